@@ -1,0 +1,145 @@
+#pragma once
+// Crumple physics: ODE world, static track geometry, vehicles, impact events.
+// Units: metres, kilograms, seconds, radians, N, N·m, N·s. World frame: +Y up.
+// Car-local frame: +X left, +Y up, +Z forward (a car with heading 0 faces world +Z).
+// Other modules see car indices and plain structs, never ODE handles.
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace crumple::physics {
+
+// Per-car parameters; defaults make a ~1.2 t car that is fun at 30-60 m/s.
+struct VehicleSettings {
+  double mass = 1200.0;                                  // kg, chassis (wheels extra)
+  glm::dvec3 chassisHalfExtents{0.90, 0.40, 2.10};       // m, collision box (x lateral, y up, z forward)
+  double chassisCentreHeight = 0.75;                     // m, box centre above ground at rest
+  double centreOfMassDrop = 0.25;                        // m, centre of mass below the box centre
+  double wheelRadius = 0.34;                             // m
+  double wheelWidth = 0.24;                              // m
+  double wheelMass = 20.0;                               // kg
+  double wheelTrackHalf = 0.80;                          // m, lateral offset of wheel centres
+  double wheelBaseFront = 1.30;                          // m, front axle ahead of chassis centre
+  double wheelBaseRear = 1.25;                           // m, rear axle behind chassis centre
+  double suspensionStiffness = 45000.0;                  // N/m per wheel
+  double suspensionDamping = 3500.0;                     // N·s/m per wheel
+  double maxSteer = 0.55;                                // rad, at standstill
+  double steerAtSpeed = 0.12;                            // rad, limit at highSpeed
+  double highSpeed = 50.0;                               // m/s, where the steering limit reaches steerAtSpeed
+  double steerRate = 3.0;                                // rad/s, how fast the wheels turn to the target
+  std::vector<std::array<double, 2>> torqueCurve{{{1000, 220}, {3000, 320}, {5000, 340}, {6500, 300}, {7200, 250}}};  // rpm, N·m
+  std::vector<double> gearRatios{3.2, 2.1, 1.5, 1.15, 0.92, 0.76};  // forward gears
+  double reverseRatio = 3.0;
+  double finalDrive = 3.7;
+  double shiftUpRpm = 6600.0;
+  double shiftDownRpm = 2800.0;
+  double idleRpm = 900.0;
+  bool allWheelDrive = false;                            // false: rear-wheel drive
+  double brakeTorque = 2600.0;                           // N·m per wheel at full brake
+  double handbrakeTorque = 3000.0;                       // N·m per rear wheel
+  double antiRollStiffness = 18000.0;                    // N/m between wheels of one axle
+  double tyreFriction = 1.6;                             // mu along the tyre heading
+  double tyreLateralFriction = 1.5;                      // mu across
+  double tyreSlipPerSpeed = 0.00012;                     // ODE slip2 per m/s of wheel speed
+  double aeroDrag = 0.38;                                // N per (m/s)^2
+};
+
+struct VehicleInput {
+  double throttle = 0.0;   // 0..1
+  double brake = 0.0;      // 0..1; at standstill a held brake selects reverse
+  double steer = 0.0;      // -1 (right) .. +1 (left)
+  bool handbrake = false;
+};
+
+struct Pose {
+  glm::dvec3 position{0.0};
+  glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+};
+
+struct VehicleState {
+  Pose chassis;                 // world pose of the chassis box centre
+  std::array<Pose, 4> wheels;   // front-left, front-right, rear-left, rear-right
+  glm::dvec3 velocity{0.0};     // m/s, world
+  double speed = 0.0;           // m/s, signed along the car's forward axis
+  int gear = 1;                 // 1.. forward, -1 reverse
+  double rpm = 0.0;
+  double steerAngle = 0.0;      // rad, front wheels
+};
+
+// One contact point of an impact, for one car. A car-car contact yields one event per car.
+struct ImpactEvent {
+  int car = -1;                 // the car whose body is hit
+  int other = -1;               // the other car, or -1 for a wall / static geometry
+  glm::dvec3 worldPoint{0.0};   // m
+  glm::dvec3 worldNormal{0.0};  // unit, the direction this car's surface is pushed (into the body)
+  glm::dvec3 localPoint{0.0};   // m, the same point in the car-local frame at contact time
+  glm::dvec3 localNormal{0.0};  // unit, car-local
+  double impulse = 0.0;         // N·s at this point
+  double relativeSpeed = 0.0;   // m/s, closing speed along the normal
+  uint64_t step = 0;            // world step in which the contact was found
+};
+
+struct WorldSettings {
+  double stepHz = 120.0;          // fixed step rate; every step is 1/stepHz s
+  double gravity = 9.81;          // m/s^2
+  int solverIterations = 30;      // QuickStep iterations
+  double minEventImpulse = 150.0; // N·s; weaker contacts are not reported as impacts
+  double pairCooldown = 0.10;     // s; after a reported impact, the same pair reports again only after this
+};
+
+// Axis-aligned in the box's own frame, rotated about +Y by heading (rad).
+struct StaticBox {
+  glm::dvec3 centre{0.0};
+  glm::dvec3 halfExtents{0.5};
+  double heading = 0.0;
+};
+
+class World {
+ public:
+  explicit World(const WorldSettings& settings = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // Track geometry (ground is the plane y = 0, always present).
+  void addWall(const StaticBox& box);
+
+  // Adds a car standing on its wheels at ground position (x, z), facing heading (rad about +Y,
+  // 0 = world +Z). Returns its index (0, 1, ...).
+  int addCar(const VehicleSettings& settings, glm::dvec3 groundPosition, double heading);
+  int carCount() const;
+
+  void setInput(int car, const VehicleInput& input);
+  // Puts a car back upright at rest at a ground position and heading.
+  void resetCar(int car, glm::dvec3 groundPosition, double heading);
+  // Sets a car's forward speed (m/s) without other change: scripted scenarios start moving.
+  void setCarSpeed(int car, double forwardSpeed);
+
+  // One fixed step of 1/stepHz s.
+  void step();
+  double stepSeconds() const;
+  uint64_t stepCount() const;
+
+  // Impacts found since the last call, in the order they were found.
+  std::vector<ImpactEvent> takeImpacts();
+
+  VehicleState car(int index) const;
+  const VehicleSettings& carSettings(int index) const;
+
+  // Cars whose state became non-finite and were put back where they last were finite.
+  int nanResets() const;
+
+  // FNV-1a over position, rotation, linear and angular velocity of every body, as hex.
+  std::string stateHash() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crumple::physics

@@ -1,0 +1,54 @@
+#pragma once
+// Car body models from glTF 2.0 (.glb or .gltf), loaded with tinygltf and validated.
+// Uses no Ogre: the headless game, tests and the fuzz target load models through this alone.
+#include "crumple/warp/warp.hpp"
+
+#include <glm/vec4.hpp>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace crumple::render {
+
+// A malformed or unreadable model. what() is one line: "<path>: <reason>".
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Decoded RGBA8 image of a material's base-colour texture.
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgba;  // width * height * 4
+};
+
+// A run of the index buffer drawn with one material.
+struct ModelPart {
+  uint32_t firstIndex = 0;
+  uint32_t indexCount = 0;
+  glm::vec4 baseColour{1.0f};  // linear RGBA factor
+  int image = -1;              // index into CarModel::images, -1 for none
+};
+
+// One body: every triangle primitive of the scene, node transforms baked into car-local space,
+// in a single vertex array (so one deformable body covers the whole shell).
+struct CarModel {
+  std::string path;
+  warp::SurfaceMesh mesh;
+  std::vector<ModelPart> parts;
+  std::vector<Image> images;
+};
+
+// Loads and validates; throws ModelError naming the file and the reason for a missing file, a file
+// that is not glTF, missing buffers, accessors of the wrong type or count, indices out of range,
+// non-finite positions, recursive or missing nodes, or no triangles. Normals are generated when absent.
+CarModel loadCarModel(const std::string& path);
+
+// Scales and offsets the model so that its bounds fill a car of the given half extents (m) centred
+// on the origin (+Y up, +Z forward). A model already within 2 % of those dimensions is left as is.
+void fitToChassis(CarModel& model, const glm::vec3& halfExtents);
+
+}  // namespace crumple::render

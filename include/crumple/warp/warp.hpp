@@ -1,0 +1,146 @@
+#pragma once
+// Crumple warping module: dents a car body mesh where an impact hit it.
+//
+// Conventions (shared by every module):
+//   units     metres, kilograms, seconds; impulses in N·s; angles in radians
+//   frame     car-local, right-handed: +X lateral (left), +Y up, +Z forward (the glTF convention)
+//   paper     the paper's axes map as x = lateral, y = vertical, z = longitudinal
+//
+// No Ogre, no ODE, no GL: positions in, positions out, plus the vertex ranges that changed.
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace crumple::warp {
+
+enum class Mode {
+  Smooth,  // default: all-axes neighbourhood, falloff to zero at the boundary, clamped depth
+  Paper,   // the paper's rule literally: x_i' = x_i + (T_i - |c_i - x_i| * k) along the impact axes
+};
+
+enum class Neighbourhood {
+  Box,        // |c_i - x_i| <= T_i on every axis
+  Ellipsoid,  // sum((c_i - x_i) / T_i)^2 <= 1
+};
+
+enum class PaperSelection {
+  AnyAxis,  // the paper's text: a vertex is a neighbour if ANY axis is within tolerance (selects slabs)
+  AllAxes,  // every axis within tolerance (the box)
+};
+
+// Parameters of the warp; plain data, defaults in class, checked once by validate().
+struct WarpSettings {
+  Mode mode = Mode::Smooth;
+  glm::vec3 tolerance{0.10f, 0.40f, 0.15f};  // m, half-extents T of the neighbourhood per car-local axis, > 0
+  float k = 0.7f;                             // material hardness, > 0; larger = stiffer = smaller dent
+  Neighbourhood shape = Neighbourhood::Ellipsoid;           // smooth mode only
+  PaperSelection paperSelection = PaperSelection::AllAxes;  // paper mode only
+  float minImpulse = 400.0f;       // N·s; impacts below this leave no dent (resting contact, scrapes)
+  float referenceImpulse = 6000.0f;  // N·s; impulse scale of the depth curve (see depthForImpulse)
+  float maxImpactDepth = 0.12f;    // m; deepest push of one impact at the centre (k = 1, huge impulse)
+  float maxDepth = 0.30f;          // m; clamp of any vertex's accumulated displacement from rest
+};
+
+// Empty when the settings are usable, else a one-line reason naming the field.
+std::string validate(const WarpSettings& settings);
+
+// One reported contact point, already in the car's local frame.
+struct Impact {
+  glm::vec3 point{0.0f};      // m, contact centre c
+  glm::vec3 direction{0.0f};  // unit, the direction the surface is pushed (into the body)
+  float impulse = 0.0f;       // N·s, magnitude of the impact at this point
+};
+
+// Contiguous run of vertices [first, first + count).
+struct VertexRange {
+  uint32_t first = 0;
+  uint32_t count = 0;
+};
+
+enum class ImpactStatus {
+  Applied,       // vertices moved
+  BelowMinimum,  // impulse under WarpSettings::minImpulse
+  NoVertices,    // nothing of the body inside the neighbourhood (contact far from the surface)
+  Rejected,      // NaN/Inf or zero-length input: ignored, counted, mesh untouched
+};
+
+struct ImpactOutcome {
+  ImpactStatus status = ImpactStatus::Rejected;
+  uint32_t verticesMoved = 0;
+};
+
+// Axis-aligned bounds of the current positions.
+struct Bounds {
+  glm::vec3 min{0.0f};
+  glm::vec3 max{0.0f};
+};
+
+// Mesh arrays as loaded; the warp module owns positions and normals after construction.
+struct SurfaceMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<glm::vec2> uvs;        // may be empty; carried through reorderForLocality only
+  std::vector<uint32_t> indices;     // triangle list
+};
+
+// Reorders vertices once at load (Morton order of positions) and remaps indices so that a dent
+// touches few, short vertex ranges. Triangles keep their corners; only vertex numbering changes.
+void reorderForLocality(SurfaceMesh& mesh);
+
+// A deformable body: rest pose, current pose, normals, weld groups (vertices sharing a position),
+// and a uniform grid over the rest pose so an impact costs O(vertices it moves).
+//
+// Known limits: the grid indexes rest positions, so accumulated dents (<= maxDepth) are searched
+// with the neighbourhood padded by maxDepth; topology never changes.
+class DeformableBody {
+ public:
+  // Throws std::invalid_argument naming the problem for non-finite positions, index out of range,
+  // an index count that is not a multiple of 3, or settings that fail validate().
+  DeformableBody(SurfaceMesh mesh, const WarpSettings& settings);
+  ~DeformableBody();
+  DeformableBody(DeformableBody&&) noexcept;
+  DeformableBody& operator=(DeformableBody&&) noexcept;
+
+  // Indexed path (the product's).
+  ImpactOutcome applyImpact(const Impact& impact);
+  // Reference path: every vertex tested. Same result as applyImpact, bit for bit.
+  ImpactOutcome applyImpactBruteForce(const Impact& impact);
+
+  // Back to the rest pose exactly; marks everything dirty.
+  void repair();
+
+  // Vertex ranges changed since the last call (positions or normals), sorted and coalesced.
+  std::vector<VertexRange> takeDirtyRanges();
+
+  const WarpSettings& settings() const;
+  std::span<const glm::vec3> positions() const;
+  std::span<const glm::vec3> normals() const;
+  std::span<const glm::vec3> restPositions() const;
+  std::span<const uint32_t> indices() const;
+  size_t vertexCount() const;
+  Bounds bounds() const;
+
+  // Largest |position - rest| over all vertices, m.
+  float maxDisplacement() const;
+  // Mean rest position of the vertices that have moved (car-local, m); zero when none has.
+  glm::vec3 dentCentroid() const;
+  // Number of vertices currently displaced from rest.
+  uint32_t movedVertexCount() const;
+  // Impacts ignored because their data was not finite or their direction had zero length.
+  uint32_t rejectedImpacts() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Depth at the centre of one smooth-mode impact, m: 0 below minImpulse, then growing monotonically
+// with impulse towards maxImpactDepth / k, scaled down by hardness.
+float depthForImpulse(const WarpSettings& settings, float impulse);
+
+}  // namespace crumple::warp

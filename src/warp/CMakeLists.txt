@@ -1,0 +1,5 @@
+add_library(crumple_warp
+  warp.cpp
+)
+target_include_directories(crumple_warp PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(crumple_warp PUBLIC glm::glm)

@@ -1,0 +1,1 @@
+# tools: programs that generate media at build time
