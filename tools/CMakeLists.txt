@@ -1,1 +1,28 @@
 # tools: programs that generate media at build time
+
+# The procedural car body; header-only use of warp::SurfaceMesh, so no link to crumple_warp.
+add_library(crumple_car_shape STATIC car_shape.cpp)
+target_include_directories(crumple_car_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(crumple_car_shape PUBLIC glm::glm)
+
+add_executable(make_car_model make_car_model.cpp)
+target_include_directories(make_car_model PRIVATE ${STB_IMAGE_DIR})
+target_link_libraries(make_car_model PRIVATE crumple_car_shape TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+
+# media/car.glb (the default body) and media/car_hi.glb (the heavy one for benchmarks), rebuilt by a
+# plain build whenever the generator changes.
+set(car_model_files)
+foreach(model_and_vertices IN ITEMS "car:60000" "car_hi:240000")
+  string(REPLACE ":" ";" model_and_vertices ${model_and_vertices})
+  list(GET model_and_vertices 0 model_name)
+  list(GET model_and_vertices 1 vertices)
+  set(model_file ${CRUMPLE_MEDIA_DIR}/${model_name}.glb)
+  add_custom_command(OUTPUT ${model_file}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CRUMPLE_MEDIA_DIR}
+    COMMAND make_car_model ${model_file} ${vertices}
+    DEPENDS make_car_model
+    COMMENT "Generating ${model_name}.glb (${vertices} vertices)"
+    VERBATIM)
+  list(APPEND car_model_files ${model_file})
+endforeach()
+add_custom_target(car_models ALL DEPENDS ${car_model_files})
