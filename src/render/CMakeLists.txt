@@ -4,3 +4,18 @@ add_library(crumple_model
 )
 target_include_directories(crumple_model PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${STB_IMAGE_DIR})
 target_link_libraries(crumple_model PUBLIC crumple_warp glm::glm PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+
+# The Ogre renderer: GLFW window, scene, deformable body buffers, HUD.
+add_library(crumple_render
+  window.cpp
+  static_mesh.cpp
+  renderer.cpp
+  ogre_scene.cpp
+  hud.cpp
+)
+target_include_directories(crumple_render PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(crumple_render PUBLIC crumple_model crumple_warp glm::glm
+  PRIVATE OgreMain OgreRTShaderSystem OgreOverlay glfw)
+find_path(CRUMPLE_FONT_DIR DejaVuSans-Bold.ttf PATHS /usr/share/fonts/truetype/dejavu REQUIRED)
+target_compile_definitions(crumple_render PRIVATE
+  OGRE_PLUGIN_DIR="${OGRE_PLUGIN_DIR}" OGRE_MEDIA_DIR="${OGRE_MEDIA_DIR}" CRUMPLE_FONT_DIR="${CRUMPLE_FONT_DIR}")

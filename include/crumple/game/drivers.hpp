@@ -1,0 +1,99 @@
+#pragma once
+// Who drives a car when the player does not: the racing AI and the autopilots of scripted crashes.
+#include "crumple/game/track.hpp"
+#include "crumple/physics/world.hpp"
+
+#include <glm/vec2.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace crumple::game {
+
+// What a driver sees each step.
+struct DriverView {
+  const physics::VehicleState& self;
+  const std::vector<glm::dvec2>& carPositions;  // every car's ground position (x, z), self included
+  int selfIndex = 0;
+  bool raceStarted = true;
+  double dt = 0.0;  // s since the last call
+};
+
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  virtual physics::VehicleInput drive(const DriverView& view) = 0;
+  // Told about every impact on its own car.
+  virtual void onImpact() {}
+};
+
+// Notices a car that wants to move but does not (against a wall, in a pile) and backs it out.
+class StuckRecovery {
+ public:
+  // True while the car should reverse. wantsToMove: the driver is asking for throttle.
+  bool update(double speed, bool wantsToMove, bool turnedAround, double dt);
+
+ private:
+  double stuckTime_ = 0.0;    // s the car has been held up
+  double reverseTime_ = 0.0;  // s of reversing left
+};
+
+// Character of one AI driver; varied per driver from the race seed.
+struct DriverProfile {
+  double lookahead = 8.0;          // m, aim point distance at standstill
+  double lookaheadPerSpeed = 0.45; // s, added aim distance per m/s
+  double cornerGrip = 10.5;        // m/s^2 of lateral acceleration it dares in corners
+  double braking = 11.0;           // m/s^2 it plans to brake with
+  double steerGain = 2.4;          // steering input per rad of aim angle
+  double lineOffset = 0.0;         // m, preferred offset from the centreline (> 0 left)
+  double topSpeed = 75.0;          // m/s
+};
+
+// A profile with per-driver variation (about ±10 %) drawn deterministically from seed and index.
+DriverProfile variedProfile(uint32_t seed, int driverIndex);
+
+// Follows the racing line through look-ahead waypoints; throttle and brake from the curvature ahead;
+// reverses out when stuck or turned around, then rejoins.
+class AiDriver : public Driver {
+ public:
+  AiDriver(const Track& track, const DriverProfile& profile);
+  physics::VehicleInput drive(const DriverView& view) override;
+
+ private:
+  double targetSpeed(double distance, double speed) const;
+
+  const Track& track_;
+  DriverProfile profile_;
+  int sample_ = -1;
+  StuckRecovery recovery_;
+};
+
+// Holds a heading and a speed; brakes hard once it has hit something (head-on and wall scenarios).
+class CruiseAutopilot : public Driver {
+ public:
+  CruiseAutopilot(double heading, double speed);
+  physics::VehicleInput drive(const DriverView& view) override;
+  void onImpact() override { impacted_ = true; }
+
+ private:
+  double heading_;
+  double speed_;
+  bool impacted_ = false;
+};
+
+// Drives at the nearest other car (or the arena centre) and keeps ramming; backs out when stuck.
+class RamAutopilot : public Driver {
+ public:
+  RamAutopilot(double speed, double aimJitter);
+  physics::VehicleInput drive(const DriverView& view) override;
+
+ private:
+  double speed_;
+  double aimJitter_;  // m, sideways offset of the aim point, so the cars don't all meet dead centre
+  StuckRecovery recovery_;
+};
+
+// Heading (rad about +Y, 0 = +Z) of a car's forward axis.
+double carHeading(const physics::VehicleState& state);
+
+}  // namespace crumple::game

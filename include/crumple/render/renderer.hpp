@@ -1,0 +1,127 @@
+#pragma once
+// Ogre 1.12 (GL3Plus + RTSS) scene of the race: track, cars with deformable bodies, camera, HUD.
+// No Ogre type appears here: other modules speak of cars by index and pass plain data.
+#include "crumple/render/model.hpp"
+#include "crumple/warp/warp.hpp"
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace crumple::render {
+
+class Window;
+
+struct RendererSettings {
+  std::string logPath = "ogre.log";  // Ogre's (long) log goes here, never to the terminal
+  glm::vec3 skyColour{0.52f, 0.68f, 0.88f};
+  bool shadows = true;               // dark blobs under the cars
+};
+
+struct VisualPose {
+  glm::vec3 position{0.0f};
+  glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+};
+
+// A car's parts in world space: the chassis (body origin) and the four wheels.
+struct CarPoses {
+  VisualPose body;
+  std::array<VisualPose, 4> wheels;
+};
+
+struct WheelShape {
+  float radius = 0.34f;  // m
+  float width = 0.24f;   // m
+};
+
+// Static coloured triangles (track surface, kerbs, lines), world space.
+struct StaticMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<glm::vec4> colours;
+  std::vector<uint32_t> indices;
+};
+
+struct BoxVisual {
+  glm::vec3 centre{0.0f};
+  glm::vec3 halfExtents{0.5f};
+  float heading = 0.0f;  // rad about +Y
+  glm::vec4 colour{1.0f};
+};
+
+// Appends a box's 24 vertices and 12 triangles to a static mesh, so many boxes draw as one batch.
+void appendBox(StaticMesh& mesh, const BoxVisual& box);
+
+struct CameraView {
+  glm::vec3 eye{0.0f, 5.0f, -10.0f};
+  glm::vec3 target{0.0f};
+  float fovY = 0.9f;  // rad
+};
+
+struct LineSegment {
+  glm::vec3 from{0.0f};
+  glm::vec3 to{0.0f};
+  glm::vec4 colour{1.0f};
+};
+
+// Text and minimap over the 3D view.
+struct HudContent {
+  std::string topLeft;       // lines separated by '\n'
+  std::string centre;        // big text (countdown, results); empty hides it
+  std::string bottomRight;
+  struct Dot {
+    float u = 0.0f, v = 0.0f;  // 0..1 within the minimap
+    glm::vec4 colour{1.0f};
+  };
+  std::vector<Dot> trackDots;  // drawn small
+  std::vector<Dot> carDots;    // drawn large
+};
+
+class Renderer {
+ public:
+  // The window's GL context must be current. Throws std::runtime_error on failure.
+  Renderer(Window& window, const RendererSettings& settings);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // The body's vertices are the deformable body's (same order); positions and normals go to a
+  // dynamic vertex source, UVs to a static one. Returns the car's index.
+  int addCar(const CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+             const glm::vec3& paint, const WheelShape& wheel, float boundsPadding);
+  void setCarPoses(int car, const CarPoses& poses);
+
+  // Uploads only the given vertex ranges (glBufferSubData, no orphaning). Returns bytes written.
+  size_t uploadBodyRanges(int car, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                          std::span<const warp::VertexRange> ranges);
+  // Uploads the whole body, discarding the old buffer contents (the naive way). Returns bytes written.
+  size_t uploadWholeBody(int car, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
+
+  void addStaticMesh(const StaticMesh& mesh);
+
+  void setCamera(const CameraView& view);
+  void setDebugLines(std::span<const LineSegment> lines);
+  void setHud(const HudContent& hud);
+  void setHudVisible(bool visible);
+
+  // Renders one frame into the window's back buffer (the caller swaps).
+  void renderFrame();
+  // Writes the last rendered frame as PNG. Throws std::runtime_error naming the path on failure.
+  void saveScreenshot(const std::string& path);
+
+  // For tests: the vertex data the GPU will draw for a car body, read back from GL.
+  std::vector<glm::vec3> readBackPositions(int car);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crumple::render

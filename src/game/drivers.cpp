@@ -1,0 +1,162 @@
+#include "crumple/game/drivers.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace crumple::game {
+
+namespace {
+
+double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+glm::dvec2 groundOf(const glm::dvec3& p) { return {p.x, p.z}; }
+
+// Steering input that turns a car at `heading` towards `direction`, and the angle between them.
+double steerTowards(double heading, const glm::dvec2& direction, double gain, double* angleOut = nullptr) {
+  const double angle = wrapAngle(headingOf(direction) - heading);
+  if (angleOut) *angleOut = angle;
+  return std::clamp(gain * angle, -1.0, 1.0);
+}
+
+// Proportional speed keeping: throttle below the target, brake well above it.
+void holdSpeed(physics::VehicleInput& input, double speed, double target) {
+  input.throttle = std::clamp((target - speed) * 0.4, 0.0, 1.0);
+  input.brake = speed > target + 1.5 ? std::clamp((speed - target) * 0.25, 0.0, 1.0) : 0.0;
+}
+
+// Splitmix64: a small, well-mixed, platform-independent source of per-driver variation.
+double unitRandom(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  x ^= x >> 31;
+  return double(x >> 11) / double(1ull << 53);  // [0, 1)
+}
+
+}  // namespace
+
+double carHeading(const physics::VehicleState& state) {
+  const glm::dvec3 forward = state.chassis.rotation * glm::dvec3(0.0, 0.0, 1.0);
+  return std::atan2(forward.x, forward.z);
+}
+
+bool StuckRecovery::update(double speed, bool wantsToMove, bool turnedAround, double dt) {
+  constexpr double kPatience = 1.5;   // s held up before backing out
+  constexpr double kReverseFor = 1.4; // s of reversing
+  if (reverseTime_ > 0.0) {
+    reverseTime_ -= dt;
+    return true;
+  }
+  const bool heldUp = wantsToMove && std::abs(speed) < 1.5;
+  stuckTime_ = (heldUp || (turnedAround && std::abs(speed) < 4.0)) ? stuckTime_ + dt : 0.0;
+  if (stuckTime_ > kPatience) {
+    stuckTime_ = 0.0;
+    reverseTime_ = kReverseFor;
+    return true;
+  }
+  return false;
+}
+
+DriverProfile variedProfile(uint32_t seed, int driverIndex) {
+  const uint64_t base = (uint64_t(seed) << 32) ^ uint64_t(driverIndex) * 0x51ED27ull;
+  auto vary = [&](int field, double amount) { return 1.0 + amount * (2.0 * unitRandom(base + uint64_t(field)) - 1.0); };
+  DriverProfile p;
+  p.lookahead *= vary(1, 0.15);
+  p.lookaheadPerSpeed *= vary(2, 0.15);
+  p.cornerGrip *= vary(3, 0.10);
+  p.braking *= vary(4, 0.10);
+  p.steerGain *= vary(5, 0.10);
+  p.lineOffset = 2.0 * (2.0 * unitRandom(base + 6) - 1.0);
+  p.topSpeed *= vary(7, 0.08);
+  return p;
+}
+
+AiDriver::AiDriver(const Track& track, const DriverProfile& profile) : track_(track), profile_(profile) {}
+
+double AiDriver::targetSpeed(double distance, double speed) const {
+  // The fastest speed from which every bend ahead can still be taken after braking for it.
+  double target = profile_.topSpeed;
+  const double horizon = speed * speed / (2.0 * profile_.braking) + 20.0;
+  for (double d = 0.0; d <= horizon; d += 4.0) {
+    const double curvature = std::abs(track_.sampleAt(distance + d).curvature);
+    const double cornerSpeed = std::sqrt(profile_.cornerGrip / std::max(curvature, 1e-4));
+    target = std::min(target, std::sqrt(cornerSpeed * cornerSpeed + 2.0 * profile_.braking * d));
+  }
+  return target;
+}
+
+physics::VehicleInput AiDriver::drive(const DriverView& view) {
+  physics::VehicleInput input;
+  const glm::dvec2 position = groundOf(view.self.chassis.position);
+  const TrackProjection here = track_.project(position, sample_);
+  sample_ = here.sample;
+  if (!view.raceStarted) {
+    input.brake = 1.0;
+    return input;
+  }
+  const double speed = view.self.speed;
+  const double aimDistance = profile_.lookahead + profile_.lookaheadPerSpeed * std::max(0.0, speed);
+  const TrackSample aim = track_.sampleAt(here.distance + aimDistance);
+  const glm::dvec2 left(aim.tangent.y, -aim.tangent.x);
+  const glm::dvec2 aimPoint = aim.point + left * profile_.lineOffset;
+  const double heading = carHeading(view.self);
+  double aimAngle = 0.0;
+  const double steer = steerTowards(heading, aimPoint - position, profile_.steerGain, &aimAngle);
+  const bool turnedAround = std::abs(wrapAngle(headingOf(track_.sampleAt(here.distance).tangent) - heading)) > 2.0;
+
+  if (recovery_.update(speed, true, turnedAround, view.dt)) {
+    input.brake = 1.0;  // held brake at standstill selects reverse
+    input.steer = -steer;
+    return input;
+  }
+  input.steer = steer;
+  holdSpeed(input, speed, targetSpeed(here.distance, speed));
+  return input;
+}
+
+CruiseAutopilot::CruiseAutopilot(double heading, double speed) : heading_(heading), speed_(speed) {}
+
+physics::VehicleInput CruiseAutopilot::drive(const DriverView& view) {
+  physics::VehicleInput input;
+  if (impacted_) {
+    input.brake = 1.0;
+    input.handbrake = true;
+    return input;
+  }
+  input.steer = steerTowards(carHeading(view.self), glm::dvec2(std::sin(heading_), std::cos(heading_)), 2.0);
+  holdSpeed(input, view.self.speed, speed_);
+  return input;
+}
+
+RamAutopilot::RamAutopilot(double speed, double aimJitter) : speed_(speed), aimJitter_(aimJitter) {}
+
+physics::VehicleInput RamAutopilot::drive(const DriverView& view) {
+  physics::VehicleInput input;
+  const glm::dvec2 self = view.carPositions[size_t(view.selfIndex)];
+  glm::dvec2 target(0.0);
+  double nearest = 1e300;
+  for (size_t i = 0; i < view.carPositions.size(); ++i) {
+    if (int(i) == view.selfIndex) continue;
+    const double d = glm::distance(self, view.carPositions[i]);
+    if (d < nearest) {
+      nearest = d;
+      target = view.carPositions[i];
+    }
+  }
+  const glm::dvec2 toTarget = target - self;
+  const double length = glm::length(toTarget);
+  if (length > 1e-6) target += glm::dvec2(toTarget.y, -toTarget.x) / length * aimJitter_;
+  const double steer = steerTowards(carHeading(view.self), target - self, 2.0);
+  if (recovery_.update(view.self.speed, true, false, view.dt)) {
+    input.brake = 1.0;
+    input.steer = -steer;
+    return input;
+  }
+  input.steer = steer;
+  holdSpeed(input, view.self.speed, speed_);
+  return input;
+}
+
+}  // namespace crumple::game

@@ -1,0 +1,210 @@
+#include "crumple/game/session.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace crumple::game {
+
+namespace {
+
+struct Livery {
+  const char* name;
+  glm::vec3 paint;
+};
+constexpr Livery kLiveries[kMaxOpponents + 1] = {
+    {"red", {0.80f, 0.08f, 0.06f}},    {"blue", {0.08f, 0.25f, 0.80f}},   {"yellow", {0.90f, 0.72f, 0.08f}},
+    {"green", {0.10f, 0.55f, 0.20f}},  {"orange", {0.95f, 0.40f, 0.05f}}, {"purple", {0.45f, 0.15f, 0.65f}},
+    {"white", {0.85f, 0.85f, 0.85f}},  {"cyan", {0.10f, 0.65f, 0.75f}},   {"black", {0.12f, 0.12f, 0.13f}},
+    {"pink", {0.90f, 0.40f, 0.60f}},   {"lime", {0.55f, 0.80f, 0.10f}},   {"silver", {0.60f, 0.62f, 0.66f}},
+};
+
+int defaultOpponents(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::Race: return 3;
+    case ScenarioKind::Headon: return 1;
+    case ScenarioKind::Pileup: return 7;
+    case ScenarioKind::Wall: return 0;
+  }
+  return 0;
+}
+
+// Splitmix64 in [-1, 1): deterministic per seed and index on every platform.
+double signedRandom(uint32_t seed, int index) {
+  uint64_t x = (uint64_t(seed) << 32) + uint64_t(index) + 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  x ^= x >> 31;
+  return 2.0 * double(x >> 11) / double(1ull << 53) - 1.0;
+}
+
+}  // namespace
+
+std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
+  for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall})
+    if (name == scenarioName(kind)) return kind;
+  return std::nullopt;
+}
+
+const char* scenarioName(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::Race: return "race";
+    case ScenarioKind::Headon: return "headon";
+    case ScenarioKind::Pileup: return "pileup";
+    case ScenarioKind::Wall: return "wall";
+  }
+  return "?";
+}
+
+Session::Session(const ScenarioSettings& settings) : settings_(settings) {
+  if (settings_.opponents < 0) settings_.opponents = defaultOpponents(settings_.kind);
+  if (settings_.opponents > kMaxOpponents) throw std::invalid_argument("at most " + std::to_string(kMaxOpponents) + " opponents");
+  if (!(settings_.speed > 0.0 && settings_.speed <= 200.0)) throw std::invalid_argument("speed must be in (0, 200] m/s");
+  if (settings_.laps < 1) throw std::invalid_argument("laps must be at least 1");
+  world_ = std::make_unique<physics::World>(settings_.world);
+
+  const int cars = settings_.opponents + 1;
+  const double speed = settings_.speed;
+  switch (settings_.kind) {
+    case ScenarioKind::Race:
+      buildRace();
+      break;
+    case ScenarioKind::Headon: {
+      // Impact about one second in; car 1 faces car 0, further cars (if asked for) wait at the side.
+      const double gap = speed * 1.0 + 2.0 * settings_.vehicle.chassisHalfExtents.z + 4.0;
+      buildArena(std::max(60.0, gap));
+      addCar({{0.0, 0.0, -gap / 2.0}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed / 2.0));
+      addCar({{0.0, 0.0, gap / 2.0}, M_PI}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(M_PI, speed / 2.0));
+      for (int i = 2; i < cars; ++i)
+        addCar({{-20.0 - 6.0 * i, 0.0, 0.0}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+      world_->setCarSpeed(0, speed / 2.0);
+      world_->setCarSpeed(1, speed / 2.0);
+      break;
+    }
+    case ScenarioKind::Wall: {
+      const double half = 60.0;
+      buildArena(half);
+      const double run = std::max(10.0, speed * 1.0);
+      const double z = half - settings_.vehicle.chassisHalfExtents.z - run;
+      addCar({{0.0, 0.0, z}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
+      for (int i = 1; i < cars; ++i)
+        addCar({{-10.0 - 6.0 * i, 0.0, z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+      world_->setCarSpeed(0, speed);
+      break;
+    }
+    case ScenarioKind::Pileup: {
+      // A ring of cars facing the centre of a small arena: they meet, then keep ramming each other
+      // and bouncing off the walls.
+      const double half = 40.0, radius = 26.0;
+      buildArena(half);
+      for (int i = 0; i < cars; ++i) {
+        const double angle = 2.0 * M_PI * i / cars;
+        const glm::dvec3 position(radius * std::sin(angle), 0.0, radius * std::cos(angle));
+        const double heading = angle + M_PI + 0.15 * signedRandom(settings_.seed, 2 * i);
+        const double jitter = 1.5 * signedRandom(settings_.seed, 2 * i + 1);
+        addCar({position, heading}, kLiveries[i].name, std::make_unique<RamAutopilot>(speed / 2.0, jitter));
+        world_->setCarSpeed(i, speed / 2.0);
+      }
+      break;
+    }
+  }
+}
+
+Session::~Session() = default;
+
+void Session::buildRace() {
+  track_ = std::make_unique<Track>();
+  walls_ = track_->walls();
+  for (const physics::StaticBox& wall : walls_) world_->addWall(wall);
+  const int cars = settings_.opponents + 1;
+  for (int i = 0; i < cars; ++i)
+    addCar(track_->gridSlot(i), kLiveries[i].name,
+           std::make_unique<AiDriver>(*track_, variedProfile(settings_.seed, i)));
+  RaceSettings race;
+  race.laps = settings_.laps;
+  race_ = std::make_unique<Race>(*track_, cars, race);
+}
+
+void Session::buildArena(double halfSize) {
+  constexpr double kThickness = 1.0, kHeight = 1.5;
+  const double reach = halfSize + kThickness;
+  walls_ = {
+      {{0.0, kHeight / 2, halfSize + kThickness / 2}, {reach, kHeight / 2, kThickness / 2}, 0.0},
+      {{0.0, kHeight / 2, -halfSize - kThickness / 2}, {reach, kHeight / 2, kThickness / 2}, 0.0},
+      {{halfSize + kThickness / 2, kHeight / 2, 0.0}, {kThickness / 2, kHeight / 2, reach}, 0.0},
+      {{-halfSize - kThickness / 2, kHeight / 2, 0.0}, {kThickness / 2, kHeight / 2, reach}, 0.0},
+  };
+  for (const physics::StaticBox& wall : walls_) world_->addWall(wall);
+}
+
+void Session::addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver) {
+  world_->addCar(settings_.vehicle, placement.position, placement.heading);
+  starts_.push_back(placement);
+  names_.push_back(std::move(name));
+  drivers_.push_back(std::move(driver));
+}
+
+glm::vec3 Session::carPaint(int car) const { return kLiveries[size_t(car)].paint; }
+
+std::vector<glm::dvec2> Session::groundPositions() const {
+  std::vector<glm::dvec2> positions(static_cast<size_t>(carCount()));
+  for (int i = 0; i < carCount(); ++i) {
+    const glm::dvec3 p = world_->car(i).chassis.position;
+    positions[size_t(i)] = {p.x, p.z};
+  }
+  return positions;
+}
+
+void Session::step() {
+  const double dt = world_->stepSeconds();
+  const std::vector<glm::dvec2> positions = groundPositions();
+  const bool started = !race_ || race_->started();
+  for (int i = 0; i < carCount(); ++i) {
+    const physics::VehicleState state = world_->car(i);
+    physics::VehicleInput input;
+    const bool done = race_ && race_->cars()[size_t(i)].finished;
+    if (!started || done) {
+      input.brake = 1.0;  // on the grid, and after the flag
+    } else if (i == 0 && playerControl_) {
+      input = playerInput_;
+    } else {
+      input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt});
+    }
+    world_->setInput(i, input);
+  }
+  world_->step();
+  for (physics::ImpactEvent& event : world_->takeImpacts()) {
+    drivers_[size_t(event.car)]->onImpact();
+    pending_.push_back(event);
+  }
+  if (race_) race_->update(dt, groundPositions());
+}
+
+void Session::advance(double seconds) {
+  leftover_ += seconds;
+  const double dt = world_->stepSeconds();
+  // A hair of tolerance so 1/60 s is exactly two 1/120 s steps despite rounding.
+  while (leftover_ >= dt * (1.0 - 1e-9)) {
+    step();
+    leftover_ -= dt;
+  }
+}
+
+double Session::simSeconds() const { return double(world_->stepCount()) * world_->stepSeconds(); }
+
+std::vector<physics::ImpactEvent> Session::takeImpacts() {
+  std::vector<physics::ImpactEvent> out;
+  out.swap(pending_);
+  return out;
+}
+
+void Session::resetCar(int car) {
+  Placement placement = starts_[size_t(car)];
+  if (track_) {
+    const glm::dvec3 p = world_->car(car).chassis.position;
+    placement = track_->placementAt(track_->project({p.x, p.z}).distance);
+    race_->carReset(car);
+  }
+  world_->resetCar(car, placement.position, placement.heading);
+}
+
+}  // namespace crumple::game

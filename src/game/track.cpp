@@ -1,0 +1,169 @@
+#include "crumple/game/track.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace crumple::game {
+
+namespace {
+
+glm::dvec2 catmullRom(const glm::dvec2& p0, const glm::dvec2& p1, const glm::dvec2& p2, const glm::dvec2& p3, double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  return 0.5 * ((2.0 * p1) + (-p0 + p2) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
+                (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t3);
+}
+
+double wrapAngle(double a) {
+  while (a > M_PI) a -= 2.0 * M_PI;
+  while (a <= -M_PI) a += 2.0 * M_PI;
+  return a;
+}
+
+// Left of the driving direction in the ground plane (+X of a car at heading 0).
+glm::dvec2 leftOf(const glm::dvec2& tangent) { return {tangent.y, -tangent.x}; }
+
+}  // namespace
+
+double headingOf(const glm::dvec2& direction) { return std::atan2(direction.x, direction.y); }
+
+Track::Track(const TrackSettings& settings) : settings_(settings) {
+  const auto& cp = settings_.controlPoints;
+  const size_t n = cp.size();
+  if (n < 4) throw std::invalid_argument("track: needs at least 4 control points");
+  if (settings_.checkpoints < 2) throw std::invalid_argument("track: needs at least 2 checkpoints");
+
+  // Dense polyline through the closed spline, then resampled at even spacing.
+  std::vector<glm::dvec2> dense;
+  constexpr int kSubdivisions = 64;
+  for (size_t i = 0; i < n; ++i)
+    for (int j = 0; j < kSubdivisions; ++j)
+      dense.push_back(catmullRom(cp[(i + n - 1) % n], cp[i], cp[(i + 1) % n], cp[(i + 2) % n], double(j) / kSubdivisions));
+  std::vector<double> along(dense.size() + 1, 0.0);
+  for (size_t i = 0; i < dense.size(); ++i) along[i + 1] = along[i] + glm::distance(dense[i], dense[(i + 1) % dense.size()]);
+  length_ = along.back();
+
+  const int count = std::max(8, int(std::round(length_ / settings_.sampleSpacing)));
+  samples_.resize(size_t(count));
+  size_t segment = 0;
+  for (int i = 0; i < count; ++i) {
+    const double s = length_ * i / count;
+    while (along[segment + 1] < s) ++segment;
+    const double t = (s - along[segment]) / std::max(1e-9, along[segment + 1] - along[segment]);
+    samples_[size_t(i)].point = glm::mix(dense[segment], dense[(segment + 1) % dense.size()], t);
+    samples_[size_t(i)].distance = s;
+  }
+  for (int i = 0; i < count; ++i) {
+    const auto& prev = samples_[size_t((i + count - 1) % count)].point;
+    const auto& next = samples_[size_t((i + 1) % count)].point;
+    samples_[size_t(i)].tangent = glm::normalize(next - prev);
+  }
+  for (int i = 0; i < count; ++i) {
+    const auto& prev = samples_[size_t((i + count - 1) % count)];
+    const auto& next = samples_[size_t((i + 1) % count)];
+    const double turn = wrapAngle(headingOf(next.tangent) - headingOf(prev.tangent));
+    samples_[size_t(i)].curvature = turn / (2.0 * length_ / count);
+  }
+}
+
+TrackSample Track::sampleAt(double distance) const {
+  const double s = std::fmod(std::fmod(distance, length_) + length_, length_);
+  const double spacing = length_ / double(samples_.size());
+  const size_t i = std::min(samples_.size() - 1, size_t(s / spacing));
+  const TrackSample& a = samples_[i];
+  const TrackSample& b = samples_[(i + 1) % samples_.size()];
+  const double t = (s - a.distance) / spacing;
+  TrackSample out;
+  out.point = glm::mix(a.point, b.point, t);
+  out.tangent = glm::normalize(glm::mix(a.tangent, b.tangent, t));
+  out.curvature = glm::mix(a.curvature, b.curvature, t);
+  out.distance = s;
+  return out;
+}
+
+double Track::headingAt(double distance) const { return headingOf(sampleAt(distance).tangent); }
+
+TrackProjection Track::project(const glm::dvec2& point, int hintSample) const {
+  const int count = int(samples_.size());
+  int best = 0;
+  double bestDistance = 1e300;
+  auto consider = [&](int i) {
+    const double d = glm::distance(point, samples_[size_t(i)].point);
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = i;
+    }
+  };
+  constexpr int kWindow = 30;  // samples either side of the hint: 60 m of track
+  if (hintSample >= 0 && hintSample < count) {
+    for (int k = -kWindow; k <= kWindow; ++k) consider((hintSample + k + count) % count);
+  }
+  // Far from the hint's neighbourhood (reset, teleport, off the track): search everything.
+  if (hintSample < 0 || bestDistance > settings_.width * 2.0)
+    for (int i = 0; i < count; ++i) consider(i);
+
+  // Refine between the nearest sample and its better neighbour.
+  const TrackSample& s = samples_[size_t(best)];
+  const double along = glm::dot(point - s.point, s.tangent);
+  TrackProjection out;
+  out.sample = best;
+  out.distance = std::fmod(s.distance + along + length_, length_);
+  out.lateral = glm::dot(point - s.point, leftOf(s.tangent));
+  return out;
+}
+
+double Track::deltaDistance(double from, double to) const {
+  double d = std::fmod(to - from, length_);
+  if (d > length_ / 2.0) d -= length_;
+  if (d <= -length_ / 2.0) d += length_;
+  return d;
+}
+
+double Track::checkpointDistance(int index) const { return length_ * index / settings_.checkpoints; }
+
+Placement Track::placementAt(double distance) const {
+  const TrackSample s = sampleAt(distance);
+  return {glm::dvec3(s.point.x, 0.0, s.point.y), headingOf(s.tangent)};
+}
+
+Placement Track::gridSlot(int slot) const {
+  constexpr double kFirstRow = 10.0;   // m behind the line
+  constexpr double kRowSpacing = 9.0;  // m between rows
+  constexpr double kStagger = 4.5;     // m the right column sits behind the left
+  const double column = (slot % 2 == 0) ? 1.0 : -1.0;
+  const double back = kFirstRow + kRowSpacing * (slot / 2) + (slot % 2) * kStagger;
+  const TrackSample s = sampleAt(-back);
+  const glm::dvec2 p = s.point + leftOf(s.tangent) * (column * settings_.width * 0.22);
+  return {glm::dvec3(p.x, 0.0, p.y), headingOf(s.tangent)};
+}
+
+std::vector<physics::StaticBox> Track::walls() const {
+  std::vector<physics::StaticBox> boxes;
+  const int count = int(samples_.size());
+  const int stride = std::max(1, int(std::round(settings_.wallSegment / (length_ / count))));
+  const double offset = settings_.width / 2.0 + settings_.wallThickness / 2.0;
+  for (double side : {1.0, -1.0}) {
+    for (int i = 0; i < count; i += stride) {
+      const TrackSample& a = samples_[size_t(i)];
+      const TrackSample& b = samples_[size_t(std::min(i + stride, count) % count)];
+      const glm::dvec2 pa = a.point + leftOf(a.tangent) * (side * offset);
+      const glm::dvec2 pb = b.point + leftOf(b.tangent) * (side * offset);
+      const glm::dvec2 span = pb - pa;
+      const double spanLength = glm::length(span);
+      if (spanLength < 1e-6) continue;  // inside of a very tight bend: the neighbours cover it
+      const glm::dvec2 mid = (pa + pb) * 0.5;
+      physics::StaticBox box;
+      box.centre = glm::dvec3(mid.x, settings_.wallHeight / 2.0, mid.y);
+      // A little longer than the span so the outside of a bend has no gaps between boxes.
+      box.halfExtents = glm::dvec3(settings_.wallThickness / 2.0, settings_.wallHeight / 2.0,
+                                   spanLength / 2.0 + settings_.wallThickness / 2.0);
+      box.heading = headingOf(span / spanLength);
+      boxes.push_back(box);
+    }
+  }
+  return boxes;
+}
+
+}  // namespace crumple::game

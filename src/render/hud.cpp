@@ -1,0 +1,127 @@
+#include "ogre_scene.hpp"
+
+#include <Overlay/OgreFontManager.h>
+#include <Overlay/OgreOverlayContainer.h>
+#include <Overlay/OgreOverlayManager.h>
+#include <Overlay/OgreTextAreaOverlayElement.h>
+
+#include <cstdio>
+
+namespace crumple::render {
+
+namespace {
+
+constexpr const char* kFont = "crumple/hudFont";
+constexpr float kMinimapSize = 190.0f;  // pixels
+constexpr float kMargin = 16.0f;        // pixels
+
+Ogre::TextAreaOverlayElement* makeText(Ogre::OverlayContainer* parent, const std::string& name, float height) {
+  auto* text = static_cast<Ogre::TextAreaOverlayElement*>(
+      Ogre::OverlayManager::getSingleton().createOverlayElement("TextArea", name));
+  text->setMetricsMode(Ogre::GMM_PIXELS);
+  text->setFontName(kFont);
+  text->setCharHeight(height);
+  text->setColour(Ogre::ColourValue(1.0f, 1.0f, 1.0f));
+  parent->addChild(text);
+  return text;
+}
+
+}  // namespace
+
+Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_(viewportHeight) {
+  Ogre::FontPtr font = Ogre::FontManager::getSingleton().create(kFont, Ogre::RGN_INTERNAL);
+  font->setType(Ogre::FT_TRUETYPE);
+  font->setSource("DejaVuSans-Bold.ttf");
+  font->setTrueTypeSize(20);
+  font->setTrueTypeResolution(96);
+  font->addCodePointRange(Ogre::Font::CodePointRange(32, 126));
+  font->load();
+
+  auto& overlays = Ogre::OverlayManager::getSingleton();
+  overlay_ = overlays.create("crumple/hud");
+  root_ = static_cast<Ogre::OverlayContainer*>(overlays.createOverlayElement("Panel", "crumple/hud/root"));
+  root_->setMetricsMode(Ogre::GMM_PIXELS);
+  root_->setDimensions(float(width_), float(height_));
+  overlay_->add2D(root_);
+
+  topLeft_ = makeText(root_, "crumple/hud/topLeft", 22.0f);
+  topLeft_->setPosition(kMargin, kMargin);
+  centre_ = makeText(root_, "crumple/hud/centre", 56.0f);
+  centre_->setAlignment(Ogre::TextAreaOverlayElement::Center);
+  centre_->setPosition(float(width_) / 2.0f, float(height_) * 0.3f);
+  centre_->setColour(Ogre::ColourValue(1.0f, 0.85f, 0.2f));
+  bottomRight_ = makeText(root_, "crumple/hud/bottomRight", 20.0f);
+  bottomRight_->setAlignment(Ogre::TextAreaOverlayElement::Right);
+  bottomRight_->setPosition(float(width_) - kMargin, float(height_) - 5.0f * 22.0f);
+
+  minimap_ = static_cast<Ogre::OverlayContainer*>(overlays.createOverlayElement("Panel", "crumple/hud/minimap"));
+  minimap_->setMetricsMode(Ogre::GMM_PIXELS);
+  minimap_->setPosition(float(width_) - kMinimapSize - kMargin, kMargin);
+  minimap_->setDimensions(kMinimapSize, kMinimapSize);
+  minimap_->setMaterial(colourMaterial(glm::vec4(0.0f, 0.0f, 0.0f, 0.35f)));
+  root_->addChild(minimap_);
+  overlay_->show();
+}
+
+Hud::~Hud() {
+  Ogre::OverlayManager::getSingleton().destroyAll();
+  materials_.clear();
+}
+
+Ogre::MaterialPtr Hud::colourMaterial(const glm::vec4& colour) {
+  char name[64];
+  std::snprintf(name, sizeof name, "crumple/hud/colour/%02x%02x%02x%02x", int(colour.r * 255), int(colour.g * 255),
+                int(colour.b * 255), int(colour.a * 255));
+  auto& manager = Ogre::MaterialManager::getSingleton();
+  if (Ogre::MaterialPtr existing = manager.getByName(name, Ogre::RGN_INTERNAL)) return existing;
+  Ogre::MaterialPtr material = manager.create(name, Ogre::RGN_INTERNAL);
+  Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
+  pass->setLightingEnabled(false);
+  pass->setDiffuse(colour.r, colour.g, colour.b, colour.a);
+  pass->setSelfIllumination(colour.r, colour.g, colour.b);
+  pass->setSceneBlending(Ogre::SBT_TRANSPARENT_ALPHA);
+  pass->setDepthCheckEnabled(false);
+  pass->setDepthWriteEnabled(false);
+  materials_.push_back(material);
+  return material;
+}
+
+Ogre::OverlayContainer* Hud::dot(std::vector<Ogre::OverlayContainer*>& pool, size_t index, float size) {
+  while (pool.size() <= index) {
+    const std::string name = "crumple/hud/dot" + std::to_string(trackDots_.size() + carDots_.size());
+    auto* panel = static_cast<Ogre::OverlayContainer*>(
+        Ogre::OverlayManager::getSingleton().createOverlayElement("Panel", name));
+    panel->setMetricsMode(Ogre::GMM_PIXELS);
+    panel->setDimensions(size, size);
+    minimap_->addChild(panel);
+    pool.push_back(panel);
+  }
+  return pool[index];
+}
+
+void Hud::placeDots(std::vector<Ogre::OverlayContainer*>& pool, std::span<const HudContent::Dot> dots, float size) {
+  for (size_t i = 0; i < dots.size(); ++i) {
+    Ogre::OverlayContainer* panel = dot(pool, i, size);
+    panel->setPosition(dots[i].u * (kMinimapSize - size), dots[i].v * (kMinimapSize - size));
+    panel->setMaterial(colourMaterial(dots[i].colour));
+    panel->show();
+  }
+  for (size_t i = dots.size(); i < pool.size(); ++i) pool[i]->hide();
+}
+
+void Hud::update(const HudContent& content) {
+  topLeft_->setCaption(content.topLeft);
+  centre_->setCaption(content.centre);
+  bottomRight_->setCaption(content.bottomRight);
+  placeDots(trackDots_, content.trackDots, 3.0f);
+  placeDots(carDots_, content.carDots, 8.0f);
+  if (content.trackDots.empty() && content.carDots.empty()) minimap_->hide();
+  else minimap_->show();
+}
+
+void Hud::setVisible(bool visible) {
+  if (visible) overlay_->show();
+  else overlay_->hide();
+}
+
+}  // namespace crumple::render

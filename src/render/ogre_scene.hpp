@@ -1,0 +1,96 @@
+#pragma once
+// Private to the render module: the Ogre objects behind Renderer, and their lifetimes.
+#include "crumple/render/renderer.hpp"
+
+#include <Ogre.h>
+#include <Overlay/OgreOverlay.h>
+#include <Overlay/OgreOverlaySystem.h>
+#include <Overlay/OgreTextAreaOverlayElement.h>
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace crumple::render {
+
+class Window;
+
+// Overlay text and minimap dots.
+class Hud {
+ public:
+  explicit Hud(int viewportWidth, int viewportHeight);
+  ~Hud();
+  Hud(const Hud&) = delete;
+  Hud& operator=(const Hud&) = delete;
+  void update(const HudContent& content);
+  void setVisible(bool visible);
+
+ private:
+  Ogre::OverlayContainer* dot(std::vector<Ogre::OverlayContainer*>& pool, size_t index, float size);
+  void placeDots(std::vector<Ogre::OverlayContainer*>& pool, std::span<const HudContent::Dot> dots, float size);
+  Ogre::MaterialPtr colourMaterial(const glm::vec4& colour);
+
+  Ogre::Overlay* overlay_ = nullptr;
+  Ogre::OverlayContainer* root_ = nullptr;
+  Ogre::OverlayContainer* minimap_ = nullptr;
+  Ogre::TextAreaOverlayElement* topLeft_ = nullptr;
+  Ogre::TextAreaOverlayElement* centre_ = nullptr;
+  Ogre::TextAreaOverlayElement* bottomRight_ = nullptr;
+  std::vector<Ogre::OverlayContainer*> trackDots_;
+  std::vector<Ogre::OverlayContainer*> carDots_;
+  std::vector<Ogre::MaterialPtr> materials_;
+  int width_ = 0;
+  int height_ = 0;
+};
+
+// Owns Ogre: log, root, GL3Plus window adopted from GLFW, RTSS, overlay system, scene manager,
+// camera, lights. Destroys them in the order Ogre needs (handles first, RTSS, then root).
+class OgreScene {
+ public:
+  OgreScene(Window& window, const RendererSettings& settings);
+  ~OgreScene();
+  OgreScene(const OgreScene&) = delete;
+  OgreScene& operator=(const OgreScene&) = delete;
+
+  const RendererSettings& settings() const { return settings_; }
+  Ogre::SceneManager* sceneManager() const { return sceneManager_; }
+  Ogre::Camera* camera() const { return camera_; }
+  Hud& hud() { return *hud_; }
+
+  Ogre::MeshPtr createCylinderMesh(const std::string& name, int segments);
+  Ogre::MeshPtr createShadowBlobMesh(const std::string& name);
+  Ogre::HardwareIndexBufferSharedPtr createIndexBuffer(std::span<const uint32_t> indices, size_t vertexCount);
+  Ogre::MaterialPtr createPaintMaterial(const std::string& name, const glm::vec4& colour, const Image* image);
+  const Ogre::MaterialPtr& tyreMaterial() const { return tyreMaterial_; }
+
+  void addStaticMesh(const StaticMesh& mesh);
+  void setDebugLines(std::span<const LineSegment> lines);
+  void renderFrame();
+  void saveScreenshot(const std::string& path);
+
+ private:
+  void setUpResources();
+  void setUpShaderGenerator();
+  void setUpScene();
+  Ogre::MaterialPtr createMaterial(const std::string& name);
+
+  RendererSettings settings_;
+  std::unique_ptr<Ogre::LogManager> logs_;
+  std::unique_ptr<Ogre::Root> root_;
+  std::unique_ptr<Ogre::OverlaySystem> overlaySystem_;
+  std::unique_ptr<Ogre::MaterialManager::Listener> shaderListener_;
+  Ogre::RenderWindow* renderWindow_ = nullptr;
+  Ogre::SceneManager* sceneManager_ = nullptr;
+  Ogre::Camera* camera_ = nullptr;
+  Ogre::ManualObject* debugLines_ = nullptr;
+  std::unique_ptr<Hud> hud_;
+  std::vector<Ogre::MaterialPtr> materials_;
+  std::vector<Ogre::TexturePtr> textures_;
+  Ogre::MaterialPtr vertexColourMaterial_;
+  Ogre::MaterialPtr unlitColourMaterial_;
+  Ogre::MaterialPtr tyreMaterial_;
+  int staticMeshes_ = 0;
+};
+
+}  // namespace crumple::render
