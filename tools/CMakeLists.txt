@@ -1,13 +1,14 @@
 # tools: programs that generate media at build time
 
-# The procedural car body; header-only use of warp::SurfaceMesh, so no link to crumple_warp.
-add_library(crumple_car_shape STATIC car_shape.cpp)
-target_include_directories(crumple_car_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(crumple_car_shape PUBLIC glm::glm)
+# The procedural car body and its .glb writer (shared by make_car_model and the model tests).
+# Header-only use of warp::SurfaceMesh, so no link to crumple_warp.
+add_library(crumple_car_shape STATIC car_shape.cpp car_model_file.cpp)
+target_include_directories(crumple_car_shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/include
+  PRIVATE ${STB_IMAGE_DIR})
+target_link_libraries(crumple_car_shape PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
 add_executable(make_car_model make_car_model.cpp)
-target_include_directories(make_car_model PRIVATE ${STB_IMAGE_DIR})
-target_link_libraries(make_car_model PRIVATE crumple_car_shape TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+target_link_libraries(make_car_model PRIVATE crumple_car_shape)
 
 # media/car.glb (the default body) and media/car_hi.glb (the heavy one for benchmarks), rebuilt by a
 # plain build whenever the generator changes.

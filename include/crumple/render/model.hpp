@@ -49,6 +49,10 @@ CarModel loadCarModel(const std::string& path);
 
 // Scales and offsets the model so that its bounds fill a car of the given half extents (m) centred
 // on the origin (+Y up, +Z forward). A model already within 2 % of those dimensions is left as is.
+// Pass the physics chassis box: the scale is uniform (proportions and normals kept) and makes the
+// footprint fit 2*x by 2*z, centred in X and Z, with the bottom at -y; the cabin then rises above
+// the box as far as the model's proportions say. media/car.glb already fits PhysicsSettings'
+// chassisHalfExtents and is left untouched.
 void fitToChassis(CarModel& model, const glm::vec3& halfExtents);
 
 }  // namespace crumple::render
