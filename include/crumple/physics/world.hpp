@@ -19,7 +19,9 @@ struct VehicleSettings {
   double mass = 1200.0;                                  // kg, chassis (wheels extra)
   glm::dvec3 chassisHalfExtents{0.90, 0.40, 2.10};       // m, collision box (x lateral, y up, z forward)
   double chassisCentreHeight = 0.75;                     // m, box centre above ground at rest
-  double centreOfMassDrop = 0.25;                        // m, centre of mass below the box centre
+  // m, centre of mass below the box centre. 0.35 (was 0.25) puts it 0.40 m above the ground:
+  // with the 0.80 m half track the car tips only beyond 2 g, safely above the tyre grip.
+  double centreOfMassDrop = 0.35;
   double wheelRadius = 0.34;                             // m
   double wheelWidth = 0.24;                              // m
   double wheelMass = 20.0;                               // kg
@@ -44,9 +46,17 @@ struct VehicleSettings {
   double handbrakeTorque = 3000.0;                       // N·m per rear wheel
   double antiRollStiffness = 18000.0;                    // N/m between wheels of one axle
   double tyreFriction = 1.6;                             // mu along the tyre heading
-  double tyreLateralFriction = 1.5;                      // mu across
-  double tyreSlipPerSpeed = 0.00012;                     // ODE slip2 per m/s of wheel speed
-  double aeroDrag = 0.38;                                // N per (m/s)^2
+  double tyreLateralFriction = 1.35;                     // mu across (was 1.5: full lock at 15 m/s rolled the car)
+  // ODE slip2 ((m/s)/N) per m/s of wheel speed. Was 0.00012: at 30 m/s and a typical 2.5 kN of
+  // cornering force per tyre that slid 9 m/s sideways (a 17 degree slip angle); 0.00004 gives ~5.
+  double tyreSlipPerSpeed = 0.00004;
+  double tyreLongitudinalSlipPerSpeed = 0.00001;         // ODE slip1 ((m/s)/N) per m/s of wheel speed
+  double tyreStiffness = 250000.0;                       // N/m, radial tyre stiffness at the ground contact
+  double tyreDamping = 5000.0;                           // N·s/m, radial tyre damping
+  double rollingResistanceTorque = 12.0;                 // N·m per wheel, always opposing wheel spin
+  double shiftDelay = 0.30;                              // s, minimum time between automatic shifts
+  double reverseEngageSpeed = 0.5;                       // m/s, below this a held brake selects reverse
+  double aeroDrag = 0.45;                                // N per (m/s)^2 (was 0.38: top speed 76 m/s, now ~72)
 };
 
 struct VehicleInput {
@@ -79,9 +89,13 @@ struct ImpactEvent {
   glm::dvec3 worldNormal{0.0};  // unit, the direction this car's surface is pushed (into the body)
   glm::dvec3 localPoint{0.0};   // m, the same point in the car-local frame at contact time
   glm::dvec3 localNormal{0.0};  // unit, car-local
+  // Impulse estimate, known before the solver runs: closing speed along the normal at this point
+  // times the pair's reduced mass (a wall counts as infinite mass, so the car's mass), divided by
+  // the number of points this pair reported in the step. It needs no dJointFeedback kept alive
+  // across the step and depends only on the pre-step state, so it is deterministic.
   double impulse = 0.0;         // N·s at this point
   double relativeSpeed = 0.0;   // m/s, closing speed along the normal
-  uint64_t step = 0;            // world step in which the contact was found
+  uint64_t step = 0;            // stepCount() right after the step in which the contact was found
 };
 
 struct WorldSettings {
@@ -99,6 +113,11 @@ struct StaticBox {
   double heading = 0.0;
 };
 
+// The ODE world. Known limits: no Ackermann geometry (both front wheels steer by the same
+// angle); wheels are spheres, so a car on its side rolls on them; the tyre model is ODE's
+// friction pyramid with force-dependent slip, not a slip-curve model. ODE's collision and
+// QuickStep use process-global state (its random seed is saved and restored per World), so
+// Worlds must not be stepped from several threads at once.
 class World {
  public:
   explicit World(const WorldSettings& settings = {});
@@ -117,6 +136,9 @@ class World {
   void setInput(int car, const VehicleInput& input);
   // Puts a car back upright at rest at a ground position and heading.
   void resetCar(int car, glm::dvec3 groundPosition, double heading);
+  // Puts a car's chassis box centre at any pose (e.g. upside down, in the air), wheels at their
+  // rest places below it, everything at rest, steering centred, first gear.
+  void setCarPose(int car, const Pose& chassis);
   // Sets a car's forward speed (m/s) without other change: scripted scenarios start moving.
   void setCarSpeed(int car, double forwardSpeed);
 
@@ -136,6 +158,10 @@ class World {
 
   // FNV-1a over position, rotation, linear and angular velocity of every body, as hex.
   std::string stateHash() const;
+
+  // Test hook only: writes NaN into the car's chassis velocity, as a solver blow-up would,
+  // so tests can check that the next step() puts the car back and counts it in nanResets().
+  void debugCorruptCar(int car);
 
  private:
   struct Impl;

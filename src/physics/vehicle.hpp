@@ -1,0 +1,91 @@
+#pragma once
+// One car in the ODE world: chassis box + four sphere wheels on hinge2 joints, and the
+// controls (steering, engine and gearbox, brakes, anti-roll, aero drag) that turn a
+// VehicleInput into forces each step. Internal to the physics module.
+#include "crumple/physics/world.hpp"
+#include "ode_handles.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace crumple::physics {
+
+// Geom category bits. They keep static geometry from being tested against itself and the ground;
+// a car's own chassis and wheels carry the same bits as other cars' and are told apart by the car
+// index stored in the geom's data.
+namespace category {
+inline constexpr unsigned long chassis = 1u << 0;
+inline constexpr unsigned long wheel = 1u << 1;
+inline constexpr unsigned long wall = 1u << 2;
+inline constexpr unsigned long ground = 1u << 3;
+}  // namespace category
+
+// A geom's data is the index of the car it belongs to plus one (0: static geometry), never an
+// address, so nothing depends on where things were allocated.
+inline void* geomTag(int carIndex) { return reinterpret_cast<void*>(static_cast<uintptr_t>(carIndex + 1)); }
+inline int carOfGeom(dGeomID g) { return static_cast<int>(reinterpret_cast<uintptr_t>(dGeomGetData(g))) - 1; }
+
+inline constexpr int kWheels = 4;               // front-left, front-right, rear-left, rear-right
+inline constexpr int kBodies = 1 + kWheels;     // chassis first, then the wheels: hash and snapshot order
+
+struct BodyPose {
+  std::array<double, 3> position{};
+  std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};  // ODE order: w, x, y, z
+};
+
+struct Vehicle {
+  VehicleSettings settings;
+  double totalMass = 0.0;                        // kg, chassis + wheels: the car's mass in impacts
+  double spawnLift = 0.0;                        // m, box centre above ground when placed (rest height + sag)
+  std::array<glm::dvec3, kWheels> wheelOffsets;  // car-local wheel centres from the box centre, as built
+
+  ode::Body chassis;
+  std::array<ode::Body, kWheels> wheels;
+  ode::Geom chassisGeom;
+  std::array<ode::Geom, kWheels> wheelGeoms;
+  std::array<ode::Joint, kWheels> suspension;    // hinge2: axis 1 steering + suspension, axis 2 spin
+
+  VehicleInput input;
+  double steerAngle = 0.0;                       // rad, current front wheel angle (+ = left)
+  int gear = 1;
+  double rpm = 0.0;
+  double shiftTimer = 0.0;                       // s until the gearbox may shift again
+  std::array<BodyPose, kBodies> lastSanePose;    // where the car goes back to after a blow-up
+
+  dBodyID body(int i) const { return i == 0 ? chassis.get() : wheels[static_cast<size_t>(i - 1)].get(); }
+};
+
+// Throws std::invalid_argument naming the first field that makes no sense.
+void validate(const VehicleSettings& s);
+
+// Builds the bodies, geoms (in `space`, tagged with `carIndex`) and joints; the car is not yet
+// placed anywhere useful: call placeVehicle.
+Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& settings, int carIndex,
+                    double gravity, double stepSeconds);
+
+// Chassis box centre at `box`, wheels at their rest places, all at rest, controls reset.
+void placeVehicle(Vehicle& v, const Pose& box);
+
+// Turns the current input into joint settings, forces and torques for the coming step.
+void driveVehicle(Vehicle& v, double stepSeconds);
+
+// Every body moves along the car's forward axis at `forwardSpeed`, wheels spinning to match.
+void setVehicleSpeed(Vehicle& v, double forwardSpeed);
+
+// Contact surface of wheel `wheel` of `v` touching the ground or static geometry.
+void setTyreSurface(const Vehicle& v, int wheel, double stepSeconds, dContact& contact);
+
+VehicleState vehicleState(const Vehicle& v);
+
+// Car-local frame: origin at the chassis box centre, axes of the chassis body.
+glm::dvec3 boxCentre(const Vehicle& v);
+glm::dvec3 worldToLocalPoint(const Vehicle& v, const glm::dvec3& p);
+glm::dvec3 worldToLocalVector(const Vehicle& v, const glm::dvec3& d);
+
+// False if any body has a non-finite or absurd value (a solver blow-up).
+bool isSane(const Vehicle& v);
+void rememberSanePose(Vehicle& v);
+// Back to the last sane pose, at rest.
+void restoreSanePose(Vehicle& v);
+
+}  // namespace crumple::physics

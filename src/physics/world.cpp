@@ -1,0 +1,382 @@
+#include "crumple/physics/world.hpp"
+
+#include "ode_handles.hpp"
+#include "vehicle.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <utility>
+
+namespace crumple::physics {
+
+namespace ode {
+namespace {
+std::mutex libraryMutex;
+int libraryUsers = 0;
+}  // namespace
+
+Library::Library() {
+  const std::lock_guard lock(libraryMutex);
+  if (libraryUsers++ == 0) dInitODE2(0);
+  // Per-thread collision data; allocating again on a thread that has it is a no-op.
+  dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+Library::~Library() {
+  const std::lock_guard lock(libraryMutex);
+  if (--libraryUsers == 0) dCloseODE();
+}
+}  // namespace ode
+
+namespace {
+
+constexpr int kMaxContactsPerPair = 8;       // box-box gives at most 8
+constexpr double kGlobalErp = 0.2;
+constexpr double kGlobalCfm = 1e-6;          // a little softness keeps QuickStep well conditioned
+// Deep penetrations (an 80 m/s crash moves 0.67 m per step) are pushed out at most this fast,
+// so they resolve over a few steps instead of launching the cars.
+constexpr double kMaxCorrectingVel = 3.0;    // m/s
+constexpr double kContactSurfaceLayer = 0.005;  // m of allowed penetration: resting contacts do not jitter
+// Bodywork against anything: painted steel on concrete or steel, a little rebound.
+constexpr double kBodyFriction = 0.5;
+constexpr double kBodyBounce = 0.1;
+constexpr double kBodyBounceMinSpeed = 1.0;  // m/s; slower contacts do not bounce
+constexpr uint64_t kNever = std::numeric_limits<uint64_t>::max();
+
+unsigned long categoryOf(dGeomID g) { return dGeomGetCategoryBits(g); }
+
+glm::dvec3 toGlm(const dReal* v) { return {v[0], v[1], v[2]}; }
+
+glm::dvec3 pointVelocity(dGeomID g, const dReal* point) {
+  dBodyID b = dGeomGetBody(g);
+  if (!b) return glm::dvec3{0.0};
+  dVector3 v;
+  dBodyGetPointVel(b, point[0], point[1], point[2], v);
+  return toGlm(v);
+}
+
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+void validate(const WorldSettings& s) {
+  require(std::isfinite(s.stepHz) && s.stepHz > 0.0, "WorldSettings: stepHz must be > 0");
+  require(std::isfinite(s.gravity), "WorldSettings: gravity must be finite");
+  require(s.solverIterations >= 1, "WorldSettings: solverIterations must be >= 1");
+  require(std::isfinite(s.minEventImpulse) && s.minEventImpulse >= 0.0, "WorldSettings: minEventImpulse must be >= 0");
+  require(std::isfinite(s.pairCooldown) && s.pairCooldown >= 0.0, "WorldSettings: pairCooldown must be >= 0");
+}
+
+double pedal(double x) { return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.0; }
+
+// A chassis contact of one car in the current step, before the impacts are filtered.
+struct ImpactCandidate {
+  int car;
+  int other;            // other car, -1 for static geometry
+  glm::dvec3 point;
+  glm::dvec3 normal;    // into this car
+  double closingSpeed;  // m/s along the normal, > 0 when approaching
+  double reducedMass;   // kg
+  double impulse = 0.0;
+};
+
+}  // namespace
+
+struct World::Impl {
+  WorldSettings settings;
+  double stepSeconds;
+  uint64_t cooldownSteps;
+
+  // Declaration order is destruction order reversed: cars (their bodies, geoms, joints) go
+  // first, then the spaces with the static geometry they own, the contact group, the world,
+  // and last the ODE library reference.
+  ode::Library library;
+  ode::World world{dWorldCreate()};
+  ode::JointGroup contacts{dJointGroupCreate(0)};
+  // Simple spaces: collision order depends only on insertion and movement order, never on
+  // addresses or hashing. Static geometry lives in its own space so it is never tested
+  // against itself.
+  ode::Space carSpace{dSimpleSpaceCreate(nullptr)};
+  ode::Space staticSpace{dSimpleSpaceCreate(nullptr)};
+  std::vector<Vehicle> cars;
+
+  uint64_t steps = 0;
+  // QuickStep reorders constraints with ODE's global random generator; each World keeps its
+  // own seed so one World's result does not depend on another World having stepped.
+  unsigned long randomSeed = 0;
+  int nanResets = 0;
+
+  std::vector<ImpactEvent> impacts;         // found since the last takeImpacts()
+  std::vector<ImpactCandidate> candidates;  // this step's chassis contacts
+  // Indexed by pairKey(car, other): step of the pair's last report, and per-step scratch.
+  std::vector<uint64_t> lastReport;
+  std::vector<int> pairPoints;
+  std::vector<char> pairReports;
+
+  explicit Impl(const WorldSettings& s)
+      : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))) {
+    dWorldID w = world.get();
+    dWorldSetGravity(w, 0, -s.gravity, 0);
+    dWorldSetERP(w, kGlobalErp);
+    dWorldSetCFM(w, kGlobalCfm);
+    dWorldSetQuickStepNumIterations(w, s.solverIterations);
+    dWorldSetContactMaxCorrectingVel(w, kMaxCorrectingVel);
+    dWorldSetContactSurfaceLayer(w, kContactSurfaceLayer);
+    dWorldSetAutoDisableFlag(w, 0);  // sleeping bodies would make results depend on history
+
+    dGeomID ground = dCreatePlane(staticSpace.get(), 0, 1, 0, 0);
+    dGeomSetCategoryBits(ground, category::ground);
+    dGeomSetCollideBits(ground, category::chassis | category::wheel);
+    dGeomSetData(ground, geomTag(-1));
+  }
+
+  size_t pairKey(int car, int other) const { return static_cast<size_t>(car) * (cars.size() + 1) + static_cast<size_t>(other + 1); }
+
+  Vehicle& checked(int car) {
+    if (car < 0 || car >= static_cast<int>(cars.size())) throw std::out_of_range("crumple::physics::World: no car " + std::to_string(car));
+    return cars[static_cast<size_t>(car)];
+  }
+
+  Pose restPose(const Vehicle& v, glm::dvec3 ground, double heading) const {
+    require(finite(ground) && std::isfinite(heading), "World: car position and heading must be finite");
+    return {ground + glm::dvec3{0.0, v.spawnLift, 0.0}, glm::angleAxis(heading, glm::dvec3{0.0, 1.0, 0.0})};
+  }
+
+  int wheelIndex(const Vehicle& v, dGeomID g) const {
+    for (int i = 0; i < kWheels; ++i)
+      if (v.wheelGeoms[static_cast<size_t>(i)].get() == g) return i;
+    return -1;
+  }
+
+  static void nearCallback(void* data, dGeomID a, dGeomID b) { static_cast<Impl*>(data)->collide(a, b); }
+
+  void collide(dGeomID a, dGeomID b) {
+    const int carA = carOfGeom(a);
+    const int carB = carOfGeom(b);
+    if (carA == carB) return;  // a car's own wheels overlap its chassis by design; statics never meet
+    std::array<dContactGeom, kMaxContactsPerPair> found;
+    const int n = dCollide(a, b, kMaxContactsPerPair, found.data(), sizeof(dContactGeom));
+    for (int i = 0; i < n; ++i) {
+      dContact contact{};
+      contact.geom = found[static_cast<size_t>(i)];
+      setSurface(a, b, contact);
+      dJointAttach(dJointCreateContact(world.get(), contacts.get(), &contact), dGeomGetBody(a), dGeomGetBody(b));
+      noteImpact(a, b, contact.geom);
+    }
+  }
+
+  // Tyre friction where a wheel touches the ground or the track (rubber on tarmac or concrete);
+  // plain bodywork friction for everything else.
+  void setSurface(dGeomID a, dGeomID b, dContact& contact) const {
+    const int carA = carOfGeom(a);
+    const int carB = carOfGeom(b);
+    if (categoryOf(a) == category::wheel && carB < 0) {
+      const Vehicle& v = cars[static_cast<size_t>(carA)];
+      setTyreSurface(v, wheelIndex(v, a), stepSeconds, contact);
+    } else if (categoryOf(b) == category::wheel && carA < 0) {
+      const Vehicle& v = cars[static_cast<size_t>(carB)];
+      setTyreSurface(v, wheelIndex(v, b), stepSeconds, contact);
+    } else {
+      contact.surface.mode = dContactBounce | dContactApprox1;
+      contact.surface.mu = kBodyFriction;
+      contact.surface.bounce = kBodyBounce;
+      contact.surface.bounce_vel = kBodyBounceMinSpeed;
+    }
+  }
+
+  // Chassis against another car (its chassis or a wheel) or a wall: a candidate impact for each
+  // chassis involved. ODE's normal points into geom a (the direction a is pushed).
+  void noteImpact(dGeomID a, dGeomID b, const dContactGeom& c) {
+    if (categoryOf(a) == category::ground || categoryOf(b) == category::ground) return;
+    const bool chassisA = categoryOf(a) == category::chassis;
+    const bool chassisB = categoryOf(b) == category::chassis;
+    if (!chassisA && !chassisB) return;
+    const int carA = carOfGeom(a);
+    const int carB = carOfGeom(b);
+    const glm::dvec3 normal = toGlm(c.normal);
+    const double closing = glm::dot(pointVelocity(b, c.pos) - pointVelocity(a, c.pos), normal);
+    // Perfectly inelastic impulse of the pair; static geometry has infinite mass.
+    const double massA = carA >= 0 ? cars[static_cast<size_t>(carA)].totalMass : 0.0;
+    const double massB = carB >= 0 ? cars[static_cast<size_t>(carB)].totalMass : 0.0;
+    const double reduced = carA < 0 ? massB : carB < 0 ? massA : massA * massB / (massA + massB);
+    const glm::dvec3 point = toGlm(c.pos);
+    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced});
+    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced});
+  }
+
+  // The pair's impulse is split evenly over the points it reported in this step, so the sum
+  // over a crash does not depend on how many points the collider happened to find.
+  void emitImpacts() {
+    const size_t pairs = cars.size() * (cars.size() + 1);
+    pairPoints.assign(pairs, 0);
+    pairReports.assign(pairs, 0);
+    for (const ImpactCandidate& c : candidates) ++pairPoints[pairKey(c.car, c.other)];
+    for (ImpactCandidate& c : candidates) {
+      const size_t key = pairKey(c.car, c.other);
+      c.impulse = c.closingSpeed * c.reducedMass / pairPoints[key];
+      const bool cooled = lastReport[key] == kNever || steps - lastReport[key] >= cooldownSteps;
+      if (std::isfinite(c.impulse) && c.impulse >= settings.minEventImpulse && cooled) pairReports[key] = 1;
+    }
+    for (const ImpactCandidate& c : candidates) {
+      const size_t key = pairKey(c.car, c.other);
+      if (!pairReports[key] || !(c.impulse >= settings.minEventImpulse)) continue;
+      const Vehicle& v = cars[static_cast<size_t>(c.car)];
+      ImpactEvent e;
+      e.car = c.car;
+      e.other = c.other;
+      e.worldPoint = c.point;
+      e.worldNormal = c.normal;
+      e.localPoint = worldToLocalPoint(v, c.point);
+      e.localNormal = worldToLocalVector(v, c.normal);
+      e.impulse = c.impulse;
+      e.relativeSpeed = c.closingSpeed;
+      e.step = steps;
+      impacts.push_back(e);
+    }
+    for (size_t key = 0; key < pairs; ++key)
+      if (pairReports[key]) lastReport[key] = steps;
+    candidates.clear();
+  }
+
+  // A car with a non-finite or absurd value goes back to its last sane pose at rest; the bad
+  // values never reach the other cars or the next step.
+  void recoverBlownUpCars() {
+    for (Vehicle& v : cars) {
+      if (isSane(v)) continue;
+      restoreSanePose(v);
+      ++nanResets;
+    }
+  }
+
+  void step() {
+    recoverBlownUpCars();  // values set from outside since the last step
+    for (Vehicle& v : cars) driveVehicle(v, stepSeconds);
+    dSpaceCollide(carSpace.get(), this, &nearCallback);
+    dSpaceCollide2(reinterpret_cast<dGeomID>(carSpace.get()), reinterpret_cast<dGeomID>(staticSpace.get()), this, &nearCallback);
+    ++steps;
+    emitImpacts();
+    dRandSetSeed(randomSeed);
+    dWorldQuickStep(world.get(), stepSeconds);
+    randomSeed = dRandGetSeed();
+    dJointGroupEmpty(contacts.get());
+    recoverBlownUpCars();
+    for (Vehicle& v : cars) rememberSanePose(v);
+  }
+};
+
+World::World(const WorldSettings& settings) {
+  validate(settings);
+  impl_ = std::make_unique<Impl>(settings);
+}
+
+World::~World() = default;
+
+void World::addWall(const StaticBox& box) {
+  require(finite(box.centre) && finite(box.halfExtents) && std::isfinite(box.heading), "World::addWall: values must be finite");
+  require(box.halfExtents.x > 0 && box.halfExtents.y > 0 && box.halfExtents.z > 0, "World::addWall: halfExtents must be > 0");
+  dGeomID g = dCreateBox(impl_->staticSpace.get(), 2 * box.halfExtents.x, 2 * box.halfExtents.y, 2 * box.halfExtents.z);
+  dGeomSetPosition(g, box.centre.x, box.centre.y, box.centre.z);
+  dMatrix3 r;
+  dRFromAxisAndAngle(r, 0, 1, 0, box.heading);
+  dGeomSetRotation(g, r);
+  dGeomSetCategoryBits(g, category::wall);
+  dGeomSetCollideBits(g, category::chassis | category::wheel);
+  dGeomSetData(g, geomTag(-1));
+}
+
+int World::addCar(const VehicleSettings& settings, glm::dvec3 groundPosition, double heading) {
+  Impl& m = *impl_;
+  const int index = static_cast<int>(m.cars.size());
+  Vehicle v = makeVehicle(m.world.get(), m.carSpace.get(), settings, index, m.settings.gravity, m.stepSeconds);
+  placeVehicle(v, m.restPose(v, groundPosition, heading));
+  // Re-lay the per-pair report table for one more car (and one more possible "other").
+  const size_t oldStride = m.cars.size() + 1;
+  std::vector<uint64_t> table((m.cars.size() + 1) * (oldStride + 1), kNever);
+  for (size_t car = 0; car < m.cars.size(); ++car)
+    for (size_t other = 0; other < oldStride; ++other) table[car * (oldStride + 1) + other] = m.lastReport[car * oldStride + other];
+  m.lastReport = std::move(table);
+  m.cars.push_back(std::move(v));
+  return index;
+}
+
+int World::carCount() const { return static_cast<int>(impl_->cars.size()); }
+
+void World::setInput(int car, const VehicleInput& input) {
+  VehicleInput& in = impl_->checked(car).input;
+  in.throttle = pedal(input.throttle);
+  in.brake = pedal(input.brake);
+  in.steer = std::isfinite(input.steer) ? std::clamp(input.steer, -1.0, 1.0) : 0.0;
+  in.handbrake = input.handbrake;
+}
+
+void World::resetCar(int car, glm::dvec3 groundPosition, double heading) {
+  Vehicle& v = impl_->checked(car);
+  placeVehicle(v, impl_->restPose(v, groundPosition, heading));
+}
+
+void World::setCarPose(int car, const Pose& chassis) {
+  Vehicle& v = impl_->checked(car);
+  const glm::dquat& q = chassis.rotation;
+  const double norm = glm::length(q);
+  require(finite(chassis.position) && std::isfinite(norm) && norm > 1e-9, "World::setCarPose: pose must be finite with a non-zero rotation");
+  placeVehicle(v, chassis);
+}
+
+void World::setCarSpeed(int car, double forwardSpeed) {
+  Vehicle& v = impl_->checked(car);
+  require(std::isfinite(forwardSpeed), "World::setCarSpeed: speed must be finite");
+  setVehicleSpeed(v, forwardSpeed);
+}
+
+void World::step() { impl_->step(); }
+
+double World::stepSeconds() const { return impl_->stepSeconds; }
+
+uint64_t World::stepCount() const { return impl_->steps; }
+
+std::vector<ImpactEvent> World::takeImpacts() { return std::exchange(impl_->impacts, {}); }
+
+VehicleState World::car(int index) const { return vehicleState(impl_->checked(index)); }
+
+const VehicleSettings& World::carSettings(int index) const { return impl_->checked(index).settings; }
+
+int World::nanResets() const { return impl_->nanResets; }
+
+std::string World::stateHash() const {
+  // FNV-1a, 64 bit, over the raw bytes of the doubles: bit-identical states hash identically.
+  uint64_t hash = 14695981039346656037ull;
+  const auto mix = [&hash](const dReal* values, int count) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(values);
+    for (size_t i = 0; i < static_cast<size_t>(count) * sizeof(dReal); ++i) {
+      hash ^= bytes[i];
+      hash *= 1099511628211ull;
+    }
+  };
+  for (const Vehicle& v : impl_->cars) {
+    for (int i = 0; i < kBodies; ++i) {
+      dBodyID b = v.body(i);
+      mix(dBodyGetPosition(b), 3);
+      mix(dBodyGetQuaternion(b), 4);
+      mix(dBodyGetLinearVel(b), 3);
+      mix(dBodyGetAngularVel(b), 3);
+    }
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+void World::debugCorruptCar(int car) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  dBodySetLinearVel(impl_->checked(car).chassis.get(), nan, nan, nan);
+}
+
+}  // namespace crumple::physics
