@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <stb_image_write.h>
 
 #include <glm/geometric.hpp>
 
@@ -206,6 +207,24 @@ TEST_F(ModelTest, ReadsNormalizedByteTexcoords) {
   file.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = uvs;
   const CarModel model = loadCarModel(file.write(dir_ / "uvs.gltf"));
   EXPECT_EQ(model.mesh.uvs, (std::vector<glm::vec2>{{0, 0}, {1, 0}, {0, 1}}));
+}
+
+TEST_F(ModelTest, ReadsBaseColourAndAnImageBesideTheFile) {
+  const std::vector<uint8_t> pixels{255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 9, 8, 7, 6};
+  ASSERT_TRUE(stbi_write_png((dir_ / "paint.png").c_str(), 2, 2, 4, pixels.data(), 8));
+  GltfFile file = triangleFile();
+  file.doc["images"] = json::array({{{"uri", "paint.png"}}});
+  file.doc["textures"] = json::array({{{"source", 0}}});
+  file.doc["materials"] = json::array(
+      {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1, 1}}, {"baseColorTexture", {{"index", 0}}}}}}});
+  file.doc["meshes"][0]["primitives"][0]["material"] = 0;
+  const CarModel model = loadCarModel(file.write(dir_ / "textured.gltf"));
+  ASSERT_EQ(model.parts.size(), 1u);
+  EXPECT_EQ(model.parts[0].baseColour, glm::vec4(0.5f, 0.25f, 1.0f, 1.0f));
+  ASSERT_EQ(model.parts[0].image, 0);
+  ASSERT_EQ(model.images.size(), 1u);
+  EXPECT_EQ(model.images[0].width, 2);
+  EXPECT_EQ(model.images[0].rgba, pixels);
 }
 
 TEST_F(ModelTest, GeneratesUnitOutwardNormalsWhenAbsent) {
