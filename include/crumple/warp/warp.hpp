@@ -22,6 +22,16 @@ enum class Mode {
   Smooth,  // default: all-axes neighbourhood, falloff to zero at the boundary, clamped depth
   Paper,   // the paper's rule literally: x_i' = x_i + (T_i - |c_i - x_i| * k) along the impact axes
 };
+// Paper mode, exactly as read here (x = current vertex position, c = contact, u = unit direction):
+//   neighbour   AnyAxis: |c_i - x_i| < T_i for at least one axis i (the paper's text and example);
+//               AllAxes: |c_i - x_i| < T_i for every axis ("menor que": strict).
+//   displace    d_i = T_i - |c_i - x_i| * k, then x_i' = x_i + d_i * u_i for each axis i.
+//               The paper adds d_i and says "the direction decides which axis moves"; scaling by
+//               u_i is that statement made exact: a frontal hit (u = -Z) moves only z, into the body.
+//   no impulse  the paper's formula has no impulse term; minImpulse still gates it (the paper runs on
+//               detected collisions, not on resting contact). No maxDepth clamp: that is Crumple's.
+// Under AnyAxis, d_i is negative on axes farther than T_i / k, so those vertices move out of the body:
+// the pathology this mode exists to show.
 
 enum class Neighbourhood {
   Box,        // |c_i - x_i| <= T_i on every axis
@@ -44,6 +54,7 @@ struct WarpSettings {
   float referenceImpulse = 6000.0f;  // N·s; impulse scale of the depth curve (see depthForImpulse)
   float maxImpactDepth = 0.12f;    // m; deepest push of one impact at the centre (k = 1, huge impulse)
   float maxDepth = 0.30f;          // m; clamp of any vertex's accumulated displacement from rest
+                                   //    (length of position - rest), smooth mode only
 };
 
 // Empty when the settings are usable, else a one-line reason naming the field.
@@ -56,6 +67,10 @@ struct Impact {
   float impulse = 0.0f;       // N·s, magnitude of the impact at this point
 };
 
+// takeDirtyRanges() merges two changed runs separated by at most this many unchanged vertices:
+// re-sending 8 vertices (192 bytes of position + normal) is cheaper than one more buffer update call.
+inline constexpr uint32_t kDirtyRangeMaxGap = 8;
+
 // Contiguous run of vertices [first, first + count).
 struct VertexRange {
   uint32_t first = 0;
@@ -63,7 +78,8 @@ struct VertexRange {
 };
 
 enum class ImpactStatus {
-  Applied,       // vertices moved
+  Applied,       // vertices inside the neighbourhood were displaced (verticesMoved may be 0 when all
+                 // of them already sat at maxDepth)
   BelowMinimum,  // impulse under WarpSettings::minImpulse
   NoVertices,    // nothing of the body inside the neighbourhood (contact far from the surface)
   Rejected,      // NaN/Inf or zero-length input: ignored, counted, mesh untouched
@@ -71,16 +87,19 @@ enum class ImpactStatus {
 
 struct ImpactOutcome {
   ImpactStatus status = ImpactStatus::Rejected;
-  uint32_t verticesMoved = 0;
+  uint32_t verticesMoved = 0;  // vertices whose position changed, welded duplicates included
 };
 
-// Axis-aligned bounds of the current positions.
+// Axis-aligned bounds of the current positions. Kept incrementally: they grow with every moved
+// vertex and shrink only at repair(), so after inward dents they may be looser than tight (never
+// tighter), which is what culling needs.
 struct Bounds {
   glm::vec3 min{0.0f};
   glm::vec3 max{0.0f};
 };
 
 // Mesh arrays as loaded; the warp module owns positions and normals after construction.
+// normals may be empty: the body then starts from area-weighted normals of the welded surface.
 struct SurfaceMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
@@ -90,13 +109,19 @@ struct SurfaceMesh {
 
 // Reorders vertices once at load (Morton order of positions) and remaps indices so that a dent
 // touches few, short vertex ranges. Triangles keep their corners; only vertex numbering changes.
+// The order of triangles in indices is kept, so index ranges (materials, parts) stay valid.
+// Vertices with equal positions end up adjacent. normals/uvs are permuted when they have one entry
+// per vertex.
 void reorderForLocality(SurfaceMesh& mesh);
 
 // A deformable body: rest pose, current pose, normals, weld groups (vertices sharing a position),
 // and a uniform grid over the rest pose so an impact costs O(vertices it moves).
 //
-// Known limits: the grid indexes rest positions, so accumulated dents (<= maxDepth) are searched
-// with the neighbourhood padded by maxDepth; topology never changes.
+// Known limits: the grid indexes rest positions, so accumulated dents are searched with the
+// neighbourhood padded by the largest per-axis displacement so far (<= maxDepth in smooth mode);
+// paper mode with PaperSelection::AnyAxis selects slabs, so its indexed path visits every vertex;
+// normals recomputed after a dent are smooth across welded duplicates, so a hard edge inside a dent
+// loses its crease until repair(); topology never changes.
 class DeformableBody {
  public:
   // Throws std::invalid_argument naming the problem for non-finite positions, index out of range,
@@ -106,7 +131,8 @@ class DeformableBody {
   DeformableBody(DeformableBody&&) noexcept;
   DeformableBody& operator=(DeformableBody&&) noexcept;
 
-  // Indexed path (the product's).
+  // Indexed path (the product's). direction need not be unit length: it is normalised here.
+  // A negative impulse, non-finite data or a zero direction is Rejected.
   ImpactOutcome applyImpact(const Impact& impact);
   // Reference path: every vertex tested. Same result as applyImpact, bit for bit.
   ImpactOutcome applyImpactBruteForce(const Impact& impact);
@@ -114,7 +140,8 @@ class DeformableBody {
   // Back to the rest pose exactly; marks everything dirty.
   void repair();
 
-  // Vertex ranges changed since the last call (positions or normals), sorted and coalesced.
+  // Vertex ranges changed since the last call (positions or normals), sorted and coalesced
+  // (gaps of up to kDirtyRangeMaxGap unchanged vertices are merged). After repair(): one range.
   std::vector<VertexRange> takeDirtyRanges();
 
   const WarpSettings& settings() const;

@@ -1,0 +1,133 @@
+// Micro-benchmarks of one dent: the indexed path against the brute-force reference, on a car-like
+// body of 10k .. 400k vertices.
+//
+//   BM_WarpImpact/<path>/<N>              a 4.2 x 1.8 x 1.4 m body: more vertices = denser surface,
+//                                         so a dent moves more vertices as N grows
+//   BM_WarpImpactFixedDensity/<path>/<N>  the body scaled by sqrt(N / 50000): the vertex density of
+//                                         the 50k body, so a dent moves the same vertices at every N
+//                                         and only the cost of finding them can grow
+//   BM_WarpImpactColdCache/<path>/100000  as BM_WarpImpact, with the L2 cache flushed before each dent
+//   BM_WarpTimingOverhead                 PauseTiming + ResumeTiming alone: what the pause that keeps
+//                                         repair() out of the figures adds to each timed iteration
+//
+// Each timed iteration is what a frame pays for one contact: applyImpact (normals included) and
+// takeDirtyRanges. The body is repaired between iterations with the timer paused, so every
+// iteration dents a body at rest.
+#include "crumple/warp/warp.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+#include <string>
+
+namespace {
+
+using namespace crumple::warp;
+
+// Closed rounded box |x|^4 + |y|^4 + |z|^4 = 1 scaled to half extents 0.9 x 0.7 x 2.1 m (times
+// scale), nose along +Z, about `vertices` vertices: a latitude-longitude sphere projected radially
+// onto it, which keeps the vertex density nearly even (a car model's is, roughly). Like an exported
+// model it has welded duplicates: a seam column (longitude 0 == 2 pi) and a pole vertex per column.
+SurfaceMesh carBody(int vertices, float scale) {
+  const int rows = std::max(4, int(std::sqrt(vertices / 2.5)));
+  const int columns = std::max(8, vertices / (rows + 1) - 1);
+  const glm::vec3 half = glm::vec3(0.9f, 0.7f, 2.1f) * scale;
+  const float pi = std::numbers::pi_v<float>;
+  SurfaceMesh mesh;
+  for (int j = 0; j <= rows; ++j) {
+    const float lat = -pi / 2 + pi * float(j) / float(rows);
+    const bool pole = j == 0 || j == rows;
+    for (int i = 0; i <= columns; ++i) {
+      const float lon = 2 * pi * float(i % columns) / float(columns);
+      const glm::vec3 s = pole ? glm::vec3(0.0f, j == 0 ? -1.0f : 1.0f, 0.0f)
+                               : glm::vec3(std::cos(lat) * std::cos(lon), std::sin(lat), std::cos(lat) * std::sin(lon));
+      const glm::vec3 s4 = s * s * s * s;
+      mesh.positions.push_back(s / std::sqrt(std::sqrt(s4.x + s4.y + s4.z)) * half);
+      mesh.uvs.push_back({float(i) / float(columns), float(j) / float(rows)});
+    }
+  }
+  const auto at = [&](int i, int j) { return uint32_t(j * (columns + 1) + i); };
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i)
+      mesh.indices.insert(mesh.indices.end(),
+                          {at(i, j), at(i + 1, j + 1), at(i + 1, j), at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+  // As the loader does: Morton order once at load, normals from the geometry.
+  reorderForLocality(mesh);
+  return mesh;
+}
+
+// Touches more memory than the per-core L2 holds, so the next dent finds the body's arrays in L3
+// at best: the first contact of a crash, after frames of rendering, rather than the follow-ups.
+void evictCaches() {
+  static std::vector<uint64_t> junk(size_t(16) << 20 >> 3);
+  for (uint64_t& word : junk) word += 1;
+  benchmark::ClobberMemory();
+}
+
+void warpImpact(benchmark::State& state, int vertices, bool indexed, bool fixedDensity, bool cold) {
+  const float scale = fixedDensity ? std::sqrt(float(vertices) / 50000.0f) : 1.0f;
+  DeformableBody body(carBody(vertices, scale), WarpSettings{});
+  // A frontal hit on the nose, pushing it back into the car.
+  const Impact impact{{0.0f, 0.0f, body.bounds().max.z}, {0.0f, 0.0f, -1.0f}, 8000.0f};
+  ImpactOutcome outcome;
+  std::vector<VertexRange> dirty;
+  for (auto _ : state) {
+    state.PauseTiming();
+    body.repair();  // O(dented vertices), yet kept out of the figure
+    body.takeDirtyRanges();
+    if (cold) evictCaches();
+    state.ResumeTiming();
+    outcome = indexed ? body.applyImpact(impact) : body.applyImpactBruteForce(impact);
+    dirty = body.takeDirtyRanges();
+    benchmark::DoNotOptimize(dirty.data());
+  }
+  if (outcome.status != ImpactStatus::Applied) state.SkipWithError("the benchmark impact did not dent the body");
+  size_t uploadedVertices = 0;
+  for (const VertexRange& r : dirty) uploadedVertices += r.count;
+  constexpr double kBytesPerVertex = 2 * sizeof(glm::vec3);  // position + normal, float3 each
+  state.counters["vertices"] = double(body.vertexCount());
+  state.counters["vertices_moved"] = double(outcome.verticesMoved);
+  state.counters["upload_ranges"] = double(dirty.size());
+  state.counters["upload_bytes"] = double(uploadedVertices) * kBytesPerVertex;
+  state.counters["upload_fraction"] = double(uploadedVertices) / double(body.vertexCount());
+}
+
+void timingOverhead(benchmark::State& state) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    state.ResumeTiming();
+  }
+}
+
+std::string name(const char* family, bool indexed, int vertices) {
+  return std::string(family) + (indexed ? "/indexed/" : "/brute/") + std::to_string(vertices);
+}
+
+int registerAll() {
+  benchmark::RegisterBenchmark("BM_WarpTimingOverhead", timingOverhead);
+  for (const bool fixedDensity : {false, true}) {
+    for (const bool indexed : {true, false}) {
+      for (const int n : {10'000, 50'000, 100'000, 200'000, 400'000}) {
+        benchmark::RegisterBenchmark(name(fixedDensity ? "BM_WarpImpactFixedDensity" : "BM_WarpImpact", indexed, n).c_str(),
+                                     warpImpact, n, indexed, fixedDensity, false)
+            ->Unit(benchmark::kMicrosecond);
+      }
+    }
+  }
+  // Each cold iteration rewrites 16 MiB untimed, so the run length is fixed by iterations here.
+  for (const bool indexed : {true, false})
+    benchmark::RegisterBenchmark(name("BM_WarpImpactColdCache", indexed, 100'000).c_str(), warpImpact, 100'000,
+                                 indexed, false, true)
+        ->Unit(benchmark::kMicrosecond)
+        ->Iterations(300);
+  return 0;
+}
+
+[[maybe_unused]] const int registered = registerAll();
+
+}  // namespace
+
+BENCHMARK_MAIN();

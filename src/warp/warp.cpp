@@ -1,0 +1,378 @@
+#include "crumple/warp/warp.hpp"
+
+#include "dirty.hpp"
+#include "grid.hpp"
+#include "topology.hpp"
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace crumple::warp {
+
+namespace {
+
+// Grid cells of half the tolerance: a neighbourhood query then spans 4-5 cells per axis, and on a
+// surface the candidates it visits are ~1.5x the vertices inside (cells of T would make it ~2.3x).
+constexpr float kCellsPerTolerance = 2.0f;
+
+bool isFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Everything one impact needs per vertex, fixed before the first vertex is visited, so both
+// candidate enumerations run the very same arithmetic.
+struct Kernel {
+  WarpSettings settings;
+  glm::vec3 centre{0.0f};
+  glm::vec3 direction{0.0f};  // unit
+  glm::vec3 inverseTolerance{1.0f};
+  float depth = 0.0f;  // smooth mode: push at the centre, m
+
+  // False when p is outside the neighbourhood; else true with the new position in out (which may
+  // equal p, e.g. when the vertex already sits at maxDepth).
+  bool displace(const glm::vec3& p, const glm::vec3& rest, glm::vec3& out) const {
+    const glm::vec3 offset = p - centre;
+    if (settings.mode == Mode::Paper) {
+      const glm::vec3 distance = glm::abs(offset);
+      const glm::bvec3 within = glm::lessThan(distance, settings.tolerance);
+      const bool neighbour =
+          settings.paperSelection == PaperSelection::AnyAxis ? glm::any(within) : glm::all(within);
+      if (!neighbour) return false;
+      out = p + (settings.tolerance - distance * settings.k) * direction;
+      return true;
+    }
+    // q: offset in units of the tolerance, so the neighbourhood is the unit ball / cube.
+    const glm::vec3 q = offset * inverseTolerance;
+    const glm::vec3 q2 = q * q;
+    float falloff;  // 1 at the centre, 0 on the boundary, with zero slope there: no visible rim
+    if (settings.shape == Neighbourhood::Ellipsoid) {
+      const float r2 = q2.x + q2.y + q2.z;
+      if (r2 > 1.0f) return false;
+      falloff = (1.0f - r2) * (1.0f - r2);
+    } else {
+      if (q2.x > 1.0f || q2.y > 1.0f || q2.z > 1.0f) return false;
+      const glm::vec3 s = (1.0f - q2) * (1.0f - q2);
+      falloff = s.x * s.y * s.z;
+    }
+    glm::vec3 moved = p + direction * (depth * falloff);
+    const glm::vec3 fromRest = moved - rest;
+    const float length2 = glm::dot(fromRest, fromRest);
+    if (length2 > settings.maxDepth * settings.maxDepth)
+      moved = rest + fromRest * (settings.maxDepth / std::sqrt(length2));
+    out = moved;
+    return true;
+  }
+};
+
+[[noreturn]] void reject(const std::string& reason) { throw std::invalid_argument(reason); }
+
+void checkMesh(const SurfaceMesh& mesh) {
+  const size_t n = mesh.positions.size();
+  if (n == 0) reject("mesh has no vertices");
+  if (n > size_t(UINT32_MAX)) reject("mesh has more than 2^32 - 1 vertices");
+  for (size_t v = 0; v < n; ++v)
+    if (!isFinite(mesh.positions[v])) reject("mesh position " + std::to_string(v) + " is not finite");
+  if (!mesh.normals.empty()) {
+    if (mesh.normals.size() != n)
+      reject("mesh has " + std::to_string(mesh.normals.size()) + " normals for " + std::to_string(n) +
+             " positions");
+    for (size_t v = 0; v < n; ++v)
+      if (!isFinite(mesh.normals[v])) reject("mesh normal " + std::to_string(v) + " is not finite");
+  }
+  if (mesh.indices.size() % 3 != 0)
+    reject("mesh index count " + std::to_string(mesh.indices.size()) + " is not a multiple of 3");
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= n)
+      reject("mesh index " + std::to_string(i) + " is " + std::to_string(mesh.indices[i]) +
+             ", out of range for " + std::to_string(n) + " vertices");
+}
+
+}  // namespace
+
+struct DeformableBody::Impl {
+  WarpSettings settings;
+
+  // Hot: what every impact reads and writes, and what the renderer uploads.
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<glm::vec3> faceNormals;  // per triangle, always those of the current positions
+
+  // Rest pose, for the clamp and for repair().
+  std::vector<glm::vec3> restPositions;
+  std::vector<glm::vec3> restNormals;
+  std::vector<glm::vec3> restFaceNormals;
+  Bounds restBounds;
+
+  std::vector<uint32_t> indices;
+  detail::Topology topology;
+  detail::UniformGrid grid;  // over the rest positions of the group representatives
+
+  // State since the last repair().
+  Bounds bounds;
+  glm::vec3 displacementBound{0.0f};     // per axis, >= |position - rest| of every vertex
+  std::vector<uint8_t> displacedFlag;    // per group
+  std::vector<uint32_t> displacedGroups;  // groups moved at least once
+  detail::DirtyVertexSet dirty;
+  uint32_t rejected = 0;
+
+  // Scratch of one impact; stamps dedupe without clearing arrays the size of the mesh.
+  uint32_t epoch = 0;
+  std::vector<uint32_t> triangleStamp;
+  std::vector<uint32_t> groupStamp;
+  std::vector<uint32_t> movedGroups;
+  std::vector<uint32_t> normalGroups;
+
+  Impl(SurfaceMesh&& mesh, const WarpSettings& s);
+
+  glm::vec3 groupNormal(uint32_t group) const;
+  void moveGroup(uint32_t group, const glm::vec3& position);
+  void updateNormals();
+  void nextEpoch();
+
+  template <class Visit>
+  void visitNearby(const Kernel& kernel, Visit&& visit) const;
+  template <class ForEachCandidate>
+  ImpactOutcome apply(const Impact& impact, ForEachCandidate&& forEachCandidate);
+};
+
+DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings(s) {
+  if (std::string reason = validate(s); !reason.empty()) reject(reason);
+  checkMesh(mesh);
+  positions = std::move(mesh.positions);
+  indices = std::move(mesh.indices);
+  restPositions = positions;
+  topology = detail::Topology(restPositions, indices);
+
+  const uint32_t triangleCount = uint32_t(indices.size() / 3);
+  faceNormals.resize(triangleCount);
+  for (uint32_t t = 0; t < triangleCount; ++t) faceNormals[t] = detail::faceNormal(positions, indices, t);
+  restFaceNormals = faceNormals;
+
+  normals = std::move(mesh.normals);
+  if (normals.empty()) {
+    normals.resize(positions.size());
+    for (uint32_t g = 0; g < topology.groupCount(); ++g) {
+      const glm::vec3 sum = groupNormal(g);
+      const float length = glm::length(sum);
+      // A vertex on no triangle of non-zero area has no direction of its own; +Y is as good as any.
+      const glm::vec3 normal = length > 0.0f ? sum / length : glm::vec3(0.0f, 1.0f, 0.0f);
+      for (uint32_t v : topology.members[g]) normals[v] = normal;
+    }
+  }
+  restNormals = normals;
+
+  restBounds = {positions[0], positions[0]};
+  for (const glm::vec3& p : positions) {
+    restBounds.min = glm::min(restBounds.min, p);
+    restBounds.max = glm::max(restBounds.max, p);
+  }
+  bounds = restBounds;
+
+  std::vector<glm::vec3> representativeRest(topology.groupCount());
+  for (uint32_t g = 0; g < topology.groupCount(); ++g)
+    representativeRest[g] = restPositions[topology.representative[g]];
+  grid = detail::UniformGrid(representativeRest, s.tolerance / kCellsPerTolerance,
+                             std::max<size_t>(4096, 4 * size_t(topology.groupCount())));
+
+  displacedFlag.assign(topology.groupCount(), 0);
+  dirty = detail::DirtyVertexSet(positions.size());
+  triangleStamp.assign(triangleCount, 0);
+  groupStamp.assign(topology.groupCount(), 0);
+}
+
+// Summed over every triangle around every member, so welded duplicates get one normal and the
+// shading has no seam; summed in the fixed order of the adjacency, so the result does not depend on
+// the order in which the impact visited vertices.
+glm::vec3 DeformableBody::Impl::groupNormal(uint32_t group) const {
+  glm::vec3 sum(0.0f);
+  for (uint32_t t : topology.triangles[group]) sum += faceNormals[t];
+  return sum;
+}
+
+void DeformableBody::Impl::moveGroup(uint32_t group, const glm::vec3& position) {
+  for (uint32_t v : topology.members[group]) {
+    positions[v] = position;
+    dirty.mark(v);
+  }
+  bounds.min = glm::min(bounds.min, position);
+  bounds.max = glm::max(bounds.max, position);
+  displacementBound =
+      glm::max(displacementBound, glm::abs(position - restPositions[topology.representative[group]]));
+  if (!displacedFlag[group]) {
+    displacedFlag[group] = 1;
+    displacedGroups.push_back(group);
+  }
+}
+
+void DeformableBody::Impl::nextEpoch() {
+  if (++epoch == 0) {
+    std::fill(triangleStamp.begin(), triangleStamp.end(), 0);
+    std::fill(groupStamp.begin(), groupStamp.end(), 0);
+    epoch = 1;
+  }
+}
+
+// Face normals of every triangle around a moved group, then vertex normals of every corner of
+// those triangles (the ring just outside the dent tilts too).
+void DeformableBody::Impl::updateNormals() {
+  nextEpoch();
+  normalGroups.clear();
+  for (uint32_t moved : movedGroups) {
+    for (uint32_t t : topology.triangles[moved]) {
+      if (triangleStamp[t] == epoch) continue;
+      triangleStamp[t] = epoch;
+      faceNormals[t] = detail::faceNormal(positions, indices, t);
+      for (int corner = 0; corner < 3; ++corner) {
+        const uint32_t g = topology.groupOfVertex[indices[3 * t + corner]];
+        if (groupStamp[g] == epoch) continue;
+        groupStamp[g] = epoch;
+        normalGroups.push_back(g);
+      }
+    }
+  }
+  for (uint32_t g : normalGroups) {
+    const glm::vec3 sum = groupNormal(g);
+    const float length2 = glm::dot(sum, sum);
+    // A group whose triangles all collapsed keeps its last normal rather than becoming NaN.
+    if (length2 <= 0.0f) continue;
+    const glm::vec3 normal = sum / std::sqrt(length2);
+    for (uint32_t v : topology.members[g]) {
+      normals[v] = normal;
+      dirty.mark(v);
+    }
+  }
+}
+
+// Candidates whose rest position lies in the neighbourhood's bounding box grown by how far any
+// vertex has moved: a superset of the groups whose current position is inside.
+template <class Visit>
+void DeformableBody::Impl::visitNearby(const Kernel& kernel, Visit&& visit) const {
+  if (settings.mode == Mode::Paper && settings.paperSelection == PaperSelection::AnyAxis) {
+    for (uint32_t g = 0; g < topology.groupCount(); ++g) visit(g);
+    return;
+  }
+  // The slack covers rounding of the box corners and of displacementBound (a few ulps).
+  const glm::vec3 c = kernel.centre;
+  const float magnitude = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z), 1.0f});
+  const glm::vec3 half = (settings.tolerance + displacementBound) * 1.0001f + 1e-5f * magnitude;
+  grid.forEachInBox(c - half, c + half, visit);
+}
+
+template <class ForEachCandidate>
+ImpactOutcome DeformableBody::Impl::apply(const Impact& impact, ForEachCandidate&& forEachCandidate) {
+  // Length in double: a finite but huge direction must not overflow to Inf and pass as "long".
+  const glm::dvec3 direction(impact.direction);
+  const double length = std::sqrt(glm::dot(direction, direction));
+  if (!isFinite(impact.point) || !isFinite(impact.direction) || !std::isfinite(impact.impulse) ||
+      impact.impulse < 0.0f || !(length > 1e-12)) {
+    ++rejected;
+    return {ImpactStatus::Rejected, 0};
+  }
+  if (impact.impulse < settings.minImpulse) return {ImpactStatus::BelowMinimum, 0};
+
+  const Kernel kernel{settings, impact.point, glm::vec3(direction / length), 1.0f / settings.tolerance,
+                      depthForImpulse(settings, impact.impulse)};
+  movedGroups.clear();
+  bool anyInside = false;
+  uint32_t verticesMoved = 0;
+  forEachCandidate(kernel, [&](uint32_t group) {
+    const uint32_t r = topology.representative[group];
+    glm::vec3 moved;
+    if (!kernel.displace(positions[r], restPositions[r], moved)) return;
+    anyInside = true;
+    if (moved == positions[r]) return;
+    moveGroup(group, moved);
+    movedGroups.push_back(group);
+    verticesMoved += uint32_t(topology.members[group].size());
+  });
+  if (!anyInside) return {ImpactStatus::NoVertices, 0};
+  updateNormals();
+  return {ImpactStatus::Applied, verticesMoved};
+}
+
+DeformableBody::DeformableBody(SurfaceMesh mesh, const WarpSettings& settings)
+    : impl_(std::make_unique<Impl>(std::move(mesh), settings)) {}
+DeformableBody::~DeformableBody() = default;
+DeformableBody::DeformableBody(DeformableBody&&) noexcept = default;
+DeformableBody& DeformableBody::operator=(DeformableBody&&) noexcept = default;
+
+ImpactOutcome DeformableBody::applyImpact(const Impact& impact) {
+  return impl_->apply(impact, [this](const Kernel& kernel, auto&& visit) { impl_->visitNearby(kernel, visit); });
+}
+
+ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
+  return impl_->apply(impact, [this](const Kernel&, auto&& visit) {
+    for (uint32_t g = 0; g < impl_->topology.groupCount(); ++g) visit(g);
+  });
+}
+
+// Restores only what dents changed, so repairing a lightly dented body costs O(dented vertices):
+// positions change only in displaced groups, face normals only around them, vertex normals only
+// at the corners of those triangles.
+void DeformableBody::repair() {
+  Impl& m = *impl_;
+  for (uint32_t g : m.displacedGroups) {
+    for (uint32_t v : m.topology.members[g]) m.positions[v] = m.restPositions[v];
+    for (uint32_t t : m.topology.triangles[g]) {
+      m.faceNormals[t] = m.restFaceNormals[t];
+      for (int corner = 0; corner < 3; ++corner) {
+        const uint32_t v = m.indices[3 * t + corner];
+        for (uint32_t w : m.topology.members[m.topology.groupOfVertex[v]]) m.normals[w] = m.restNormals[w];
+      }
+    }
+    m.displacedFlag[g] = 0;
+  }
+  m.displacedGroups.clear();
+  m.bounds = m.restBounds;
+  m.displacementBound = glm::vec3(0.0f);
+  m.dirty.markAll();
+}
+
+std::vector<VertexRange> DeformableBody::takeDirtyRanges() { return impl_->dirty.take(kDirtyRangeMaxGap); }
+
+const WarpSettings& DeformableBody::settings() const { return impl_->settings; }
+std::span<const glm::vec3> DeformableBody::positions() const { return impl_->positions; }
+std::span<const glm::vec3> DeformableBody::normals() const { return impl_->normals; }
+std::span<const glm::vec3> DeformableBody::restPositions() const { return impl_->restPositions; }
+std::span<const uint32_t> DeformableBody::indices() const { return impl_->indices; }
+size_t DeformableBody::vertexCount() const { return impl_->positions.size(); }
+Bounds DeformableBody::bounds() const { return impl_->bounds; }
+uint32_t DeformableBody::rejectedImpacts() const { return impl_->rejected; }
+
+// The reports below walk only the groups moved since repair(), never the whole mesh.
+float DeformableBody::maxDisplacement() const {
+  float largest = 0.0f;
+  for (uint32_t g : impl_->displacedGroups) {
+    const uint32_t r = impl_->topology.representative[g];
+    largest = std::max(largest, glm::length(impl_->positions[r] - impl_->restPositions[r]));
+  }
+  return largest;
+}
+
+glm::vec3 DeformableBody::dentCentroid() const {
+  glm::dvec3 sum(0.0);
+  double count = 0.0;
+  for (uint32_t g : impl_->displacedGroups) {
+    const uint32_t r = impl_->topology.representative[g];
+    if (impl_->positions[r] == impl_->restPositions[r]) continue;
+    const double members = double(impl_->topology.members[g].size());
+    sum += glm::dvec3(impl_->restPositions[r]) * members;
+    count += members;
+  }
+  return count > 0.0 ? glm::vec3(sum / count) : glm::vec3(0.0f);
+}
+
+uint32_t DeformableBody::movedVertexCount() const {
+  uint32_t count = 0;
+  for (uint32_t g : impl_->displacedGroups) {
+    const uint32_t r = impl_->topology.representative[g];
+    if (impl_->positions[r] != impl_->restPositions[r]) count += uint32_t(impl_->topology.members[g].size());
+  }
+  return count;
+}
+
+}  // namespace crumple::warp

@@ -1,0 +1,124 @@
+// Property: the indexed path and the brute-force path give bit-identical bodies, for random meshes,
+// random settings and random sequences of impacts (including dents deep enough that vertices leave
+// their rest cells, which only the padded grid query finds).
+#include "crumple/warp/warp.hpp"
+#include "meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <vector>
+
+namespace crumple::warp {
+namespace {
+
+bool bitwiseEqual(std::span<const glm::vec3> a, std::span<const glm::vec3> b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+
+// A closed ellipsoid, jittered, with some extra split duplicates, shuffled or Morton-ordered.
+SurfaceMesh randomMesh(std::mt19937& rng) {
+  std::uniform_int_distribution<int> rows(6, 40);
+  std::uniform_real_distribution<float> radius(0.3f, 2.5f);
+  SurfaceMesh mesh = test::ellipsoid(rows(rng), 2 * rows(rng), {radius(rng), radius(rng), radius(rng)});
+  std::uniform_real_distribution<float> jitter(-0.01f, 0.01f);
+  for (glm::vec3& p : mesh.positions) p += glm::vec3(jitter(rng), jitter(rng), jitter(rng));
+  // Split a few vertices the way an exporter does at hard edges: a copy that some triangles use.
+  std::uniform_int_distribution<size_t> corner(0, mesh.indices.size() - 1);
+  for (int i = 0; i < 20; ++i) {
+    uint32_t& index = mesh.indices[corner(rng)];
+    mesh.positions.push_back(mesh.positions[index]);
+    mesh.normals.push_back(mesh.normals[index]);
+    mesh.uvs.push_back(mesh.uvs[index]);
+    index = uint32_t(mesh.positions.size() - 1);
+  }
+  if (rng() % 2) reorderForLocality(mesh);
+  return mesh;
+}
+
+WarpSettings randomSettings(std::mt19937& rng) {
+  WarpSettings s;
+  std::uniform_real_distribution<float> tolerance(0.05f, 0.6f);
+  s.tolerance = {tolerance(rng), tolerance(rng), tolerance(rng)};
+  s.k = std::uniform_real_distribution<float>(0.3f, 2.0f)(rng);
+  s.maxDepth = std::uniform_real_distribution<float>(0.05f, 0.8f)(rng);
+  s.maxImpactDepth = std::uniform_real_distribution<float>(0.05f, 0.4f)(rng);
+  switch (rng() % 4) {
+    case 0: s.shape = Neighbourhood::Ellipsoid; break;
+    case 1: s.shape = Neighbourhood::Box; break;
+    case 2: s.mode = Mode::Paper; s.paperSelection = PaperSelection::AllAxes; break;
+    default: s.mode = Mode::Paper; s.paperSelection = PaperSelection::AnyAxis; break;
+  }
+  return s;
+}
+
+TEST(IndexedVersusBruteForce, BitIdenticalOnRandomMeshesAndImpacts) {
+  std::mt19937 rng(20240601);
+  int applied = 0, deepFollowUps = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const SurfaceMesh mesh = randomMesh(rng);
+    const WarpSettings settings = randomSettings(rng);
+    DeformableBody indexed(mesh, settings);
+    DeformableBody brute(mesh, settings);
+    std::uniform_int_distribution<size_t> anyVertex(0, mesh.positions.size() - 1);
+    std::normal_distribution<float> gauss(0.0f, 1.0f);
+    std::uniform_real_distribution<float> impulse(0.0f, 30000.0f);
+    for (int i = 0; i < 25; ++i) {
+      // Contacts on the current surface (often inside an earlier dent) or near it.
+      const glm::vec3 on = indexed.positions()[anyVertex(rng)];
+      const glm::vec3 point = on + 0.05f * glm::vec3(gauss(rng), gauss(rng), gauss(rng));
+      const glm::vec3 direction(gauss(rng), gauss(rng), gauss(rng));
+      const Impact impact{point, direction, impulse(rng)};
+      const ImpactOutcome a = indexed.applyImpact(impact);
+      const ImpactOutcome b = brute.applyImpactBruteForce(impact);
+      ASSERT_EQ(a.status, b.status) << "trial " << trial << " impact " << i;
+      ASSERT_EQ(a.verticesMoved, b.verticesMoved) << "trial " << trial << " impact " << i;
+      ASSERT_TRUE(bitwiseEqual(indexed.positions(), brute.positions())) << "trial " << trial << " impact " << i;
+      ASSERT_TRUE(bitwiseEqual(indexed.normals(), brute.normals())) << "trial " << trial << " impact " << i;
+      const auto ra = indexed.takeDirtyRanges();
+      const auto rb = brute.takeDirtyRanges();
+      ASSERT_EQ(ra.size(), rb.size());
+      for (size_t r = 0; r < ra.size(); ++r) {
+        ASSERT_EQ(ra[r].first, rb[r].first);
+        ASSERT_EQ(ra[r].count, rb[r].count);
+      }
+      applied += a.status == ImpactStatus::Applied && a.verticesMoved > 0;
+      deepFollowUps += indexed.maxDisplacement() > 0.5f * std::min({settings.tolerance.x, settings.tolerance.y,
+                                                                    settings.tolerance.z});
+    }
+  }
+  // The property is only worth something if the runs actually dented, and deeply.
+  EXPECT_GT(applied, 400);
+  EXPECT_GT(deepFollowUps, 100);
+}
+
+// A vertex pushed far from its rest cell must still be found by the indexed path.
+TEST(IndexedVersusBruteForce, FindsVerticesFarFromTheirRestCell) {
+  WarpSettings s;
+  s.maxDepth = 0.5f;
+  s.maxImpactDepth = 0.3f;
+  s.tolerance = {0.1f, 0.1f, 0.05f};
+  const SurfaceMesh mesh = test::sheet(40, 40, 0.01f);
+  DeformableBody indexed(mesh, s);
+  DeformableBody brute(mesh, s);
+  for (int i = 0; i < 6; ++i) {
+    const Impact impact{indexed.positions()[20 * 41 + 20], {0.0f, 0.0f, -1.0f}, 50000.0f};
+    indexed.applyImpact(impact);
+    brute.applyImpactBruteForce(impact);
+  }
+  const glm::vec3 bottom = indexed.positions()[20 * 41 + 20];
+  ASSERT_LT(bottom.z, -0.3f);  // six tolerances below the rest plane
+  const Impact sideways{bottom, {1.0f, 0.0f, 0.0f}, 50000.0f};
+  const ImpactOutcome a = indexed.applyImpact(sideways);
+  const ImpactOutcome b = brute.applyImpactBruteForce(sideways);
+  EXPECT_EQ(a.status, ImpactStatus::Applied);
+  EXPECT_GT(a.verticesMoved, 0u);
+  EXPECT_EQ(a.verticesMoved, b.verticesMoved);
+  EXPECT_TRUE(bitwiseEqual(indexed.positions(), brute.positions()));
+  EXPECT_TRUE(bitwiseEqual(indexed.normals(), brute.normals()));
+}
+
+}  // namespace
+}  // namespace crumple::warp
