@@ -144,7 +144,9 @@ void validate(const VehicleSettings& s) {
   require(nonNegative(s.brakeTorque) && nonNegative(s.handbrakeTorque) && nonNegative(s.rollingResistanceTorque),
           "brake, handbrake and rolling resistance torques must be >= 0");
   require(nonNegative(s.antiRollStiffness), "antiRollStiffness must be >= 0");
-  require(nonNegative(s.tyreFriction) && nonNegative(s.tyreLateralFriction), "tyre friction must be >= 0");
+  require(nonNegative(s.tyreFriction) && nonNegative(s.tyreLateralFriction) && nonNegative(s.rearLateralFrictionScale) &&
+              nonNegative(s.handbrakeLateralFrictionScale),
+          "tyre friction and its scales must be >= 0");
   require(nonNegative(s.tyreSlipPerSpeed) && nonNegative(s.tyreLongitudinalSlipPerSpeed), "tyre slip must be >= 0");
   require(positive(s.tyreStiffness) && nonNegative(s.tyreDamping), "tyreStiffness must be > 0, tyreDamping >= 0");
   require(nonNegative(s.shiftDelay) && nonNegative(s.reverseEngageSpeed) && nonNegative(s.aeroDrag),
@@ -355,6 +357,7 @@ void setTyreSurface(const Vehicle& v, int wheel, double h, dContact& contact) {
   surface.mode = dContactMu2 | dContactSlip1 | dContactSlip2 | dContactSoftERP | dContactSoftCFM | dContactApprox1;
   surface.mu = s.tyreFriction;
   surface.mu2 = s.tyreLateralFriction;
+  if (isRearWheel(wheel)) surface.mu2 *= s.rearLateralFrictionScale * (v.input.handbrake ? s.handbrakeLateralFrictionScale : 1.0);
   // Force-dependent slip, (m/s)/N: growing with speed, the tyre gives progressively at speed
   // instead of gripping like a rail; zero at rest, so a parked car does not creep.
   surface.slip1 = s.tyreLongitudinalSlipPerSpeed * wheelSpeed;

@@ -7,6 +7,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <cmath>
+#include <array>
 #include <cstdio>
 #include <functional>
 #include <numbers>
@@ -162,6 +163,31 @@ TEST(Vehicle, SteeringLeftTurnsLeft) {
   EXPECT_GT(headingOf(s), 0.3);
   EXPECT_GT(s.chassis.position.x, 2.0);  // +X is the car's left
   EXPECT_GT(upOf(s).y, 0.95);            // and it stays on its wheels
+}
+
+// Full-throttle slaloms at racing speeds: the car may slide, it must not roll or spin out.
+TEST(Vehicle, HighSpeedSlalomStaysOnItsWheels) {
+  for (const auto& [speed, amplitude, radPerSecond] : {std::array{45.0, 1.0, 2.0}, std::array{60.0, 1.0, 3.5}, std::array{60.0, 0.6, 2.0},
+                                                       std::array{30.0, 1.0, 4.0}}) {
+    World w;
+    w.addCar({}, {0, 0, 0}, 0.0);
+    run(w, 0.5);
+    w.setCarSpeed(0, speed);
+    double lowestUp = 1.0;
+    double worstSlip = 0.0;
+    for (int i = 0, n = steps(w, 5.0); i < n; ++i) {
+      w.setInput(0, {.throttle = 1.0, .steer = amplitude * std::sin(radPerSecond * i * w.stepSeconds())});
+      w.step();
+      const VehicleState s = w.car(0);
+      lowestUp = std::min(lowestUp, upOf(s).y);
+      worstSlip = std::max(worstSlip, std::abs(glm::dot(s.velocity, s.chassis.rotation * glm::dvec3{1, 0, 0})) / glm::length(s.velocity));
+    }
+    std::printf("[ measured ] slalom %.0f m/s, steer %.1f at %.1f rad/s: lowest up.y %.2f, worst sideways/speed %.2f\n", speed,
+                amplitude, radPerSecond, lowestUp, worstSlip);
+    EXPECT_GT(lowestUp, 0.9);
+    EXPECT_LT(worstSlip, 0.7);  // slides of up to ~45 degrees are allowed, a spin goes past 90
+    EXPECT_GT(w.car(0).speed, 0.5 * speed);
+  }
 }
 
 TEST(Vehicle, SteeringLimitShrinksWithSpeed) {

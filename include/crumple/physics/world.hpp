@@ -31,7 +31,9 @@ struct VehicleSettings {
   double suspensionStiffness = 45000.0;                  // N/m per wheel
   double suspensionDamping = 3500.0;                     // N·s/m per wheel
   double maxSteer = 0.55;                                // rad, at standstill
-  double steerAtSpeed = 0.12;                            // rad, limit at highSpeed
+  // rad, limit at highSpeed. Was 0.12: at 50 m/s that asks for ~10 g of cornering; 0.07 still
+  // saturates the front tyres but no longer snaps the car into a slide it cannot recover from.
+  double steerAtSpeed = 0.07;
   double highSpeed = 50.0;                               // m/s, where the steering limit reaches steerAtSpeed
   double steerRate = 3.0;                                // rad/s, how fast the wheels turn to the target
   std::vector<std::array<double, 2>> torqueCurve{{{1000, 220}, {3000, 320}, {5000, 340}, {6500, 300}, {7200, 250}}};  // rpm, N·m
@@ -47,9 +49,15 @@ struct VehicleSettings {
   double antiRollStiffness = 18000.0;                    // N/m between wheels of one axle
   double tyreFriction = 1.6;                             // mu along the tyre heading
   double tyreLateralFriction = 1.35;                     // mu across (was 1.5: full lock at 15 m/s rolled the car)
-  // ODE slip2 ((m/s)/N) per m/s of wheel speed. Was 0.00012: at 30 m/s and a typical 2.5 kN of
-  // cornering force per tyre that slid 9 m/s sideways (a 17 degree slip angle); 0.00004 gives ~5.
-  double tyreSlipPerSpeed = 0.00004;
+  // Rear mu across = tyreLateralFriction × this. ODE's friction scales each axle's grip with its
+  // load, so with equal tyres the car is neutral at the limit and any overshoot spins it; a grippier
+  // rear lets the front go first (understeer), and the handbrake takes rear grip away to drift.
+  double rearLateralFrictionScale = 1.1;
+  double handbrakeLateralFrictionScale = 0.45;           // rear mu across × this while the handbrake is on
+  // ODE slip2 ((m/s)/N) per m/s of wheel speed; 1/(this) is the tyre's cornering stiffness,
+  // N/rad. Was 0.00012 (8 kN/rad, a third of a real tyre's): the car slid 30 degrees sideways in a
+  // slalom and rolled when it gripped again. 0.00002 (50 kN/rad) tracks and still slides at the limit.
+  double tyreSlipPerSpeed = 0.00002;
   double tyreLongitudinalSlipPerSpeed = 0.00001;         // ODE slip1 ((m/s)/N) per m/s of wheel speed
   double tyreStiffness = 250000.0;                       // N/m, radial tyre stiffness at the ground contact
   double tyreDamping = 5000.0;                           // N·s/m, radial tyre damping
