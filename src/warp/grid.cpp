@@ -5,7 +5,8 @@
 
 namespace crumple::warp::detail {
 
-UniformGrid::UniformGrid(std::span<const glm::vec3> points, glm::vec3 cellSize, size_t maxCells) {
+UniformGrid::UniformGrid(std::span<const glm::vec3> points, glm::vec3 cellSize, size_t maxCells,
+                         std::span<const uint32_t> ids) {
   if (points.empty()) return;
   origin_ = top_ = points[0];
   for (const glm::vec3& p : points) {
@@ -38,7 +39,7 @@ UniformGrid::UniformGrid(std::span<const glm::vec3> points, glm::vec3 cellSize, 
   for (size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
   items_.resize(points.size());
   std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-  for (size_t i = 0; i < points.size(); ++i) items_[fill[cellOfPoint[i]]++] = uint32_t(i);
+  for (size_t i = 0; i < points.size(); ++i) items_[fill[cellOfPoint[i]]++] = ids[i];
 }
 
 }  // namespace crumple::warp::detail

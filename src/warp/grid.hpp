@@ -10,16 +10,18 @@
 
 namespace crumple::warp::detail {
 
-// Dense grid, cells stored x-fastest, items of each cell sorted by item id (counting sort), so the
-// items of one row of cells are one contiguous span: a query walks (rows) spans, not cells.
+// Dense grid, cells stored x-fastest, items of each cell in input order (counting sort), so the
+// items of one row of cells are one contiguous span: a query walks spans (rows), not cells.
 // Built once; the points never move inside the grid (queries pad their boxes instead).
 class UniformGrid {
  public:
   UniformGrid() = default;
 
-  // cellSize per axis, > 0. When the box of the points would need more than maxCells cells, cells
-  // are enlarged uniformly: a tiny tolerance on a big mesh must not allocate gigabytes.
-  UniformGrid(std::span<const glm::vec3> points, glm::vec3 cellSize, size_t maxCells);
+  // Item i is ids[i], at points[i]. cellSize per axis, > 0. When the box of the points would need
+  // more than maxCells cells, cells are enlarged uniformly: a tiny tolerance on a big mesh must not
+  // allocate gigabytes.
+  UniformGrid(std::span<const glm::vec3> points, glm::vec3 cellSize, size_t maxCells,
+              std::span<const uint32_t> ids);
 
   // Calls visit(item) for every item whose cell overlaps [lo, hi]: a superset of the items inside,
   // each once. Any finite box is safe, including boxes far outside the grid.

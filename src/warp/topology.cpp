@@ -53,15 +53,17 @@ Topology::Topology(std::span<const glm::vec3> rest, std::span<const uint32_t> in
     for (uint32_t v = 0; v < n; ++v) add(groupOfVertex[v], v);
   });
   const uint32_t triangleCount = uint32_t(indices.size() / 3);
+  cornerGroups.resize(triangleCount);
+  for (uint32_t t = 0; t < triangleCount; ++t)
+    cornerGroups[t] = {groupOfVertex[indices[3 * t]], groupOfVertex[indices[3 * t + 1]],
+                       groupOfVertex[indices[3 * t + 2]]};
   triangles = buildRows(groupCount(), [&](auto&& add) {
     for (uint32_t t = 0; t < triangleCount; ++t) {
-      const uint32_t g0 = groupOfVertex[indices[3 * t]];
-      const uint32_t g1 = groupOfVertex[indices[3 * t + 1]];
-      const uint32_t g2 = groupOfVertex[indices[3 * t + 2]];
+      const glm::uvec3 g = cornerGroups[t];
       // A triangle with two corners in one group (degenerate) is listed once per group.
-      add(g0, t);
-      if (g1 != g0) add(g1, t);
-      if (g2 != g0 && g2 != g1) add(g2, t);
+      add(g[0], t);
+      if (g[1] != g[0]) add(g[1], t);
+      if (g[2] != g[0] && g[2] != g[1]) add(g[2], t);
     }
   });
 }

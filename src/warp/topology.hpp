@@ -27,6 +27,8 @@ struct Topology {
   std::vector<uint32_t> representative;  // per group
   Rows members;                          // per group, ascending vertex ids
   Rows triangles;                        // per group: triangles with a corner in the group
+  std::vector<glm::uvec3> cornerGroups;  // per triangle: the groups of its corners (saves a lookup
+                                         // per corner on the path that recomputes normals)
 
   Topology() = default;
   Topology(std::span<const glm::vec3> restPositions, std::span<const uint32_t> indices);

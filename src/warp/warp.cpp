@@ -17,9 +17,10 @@ namespace crumple::warp {
 
 namespace {
 
-// Grid cells of half the tolerance: a neighbourhood query then spans 4-5 cells per axis, and on a
-// surface the candidates it visits are ~1.5x the vertices inside (cells of T would make it ~2.3x).
-constexpr float kCellsPerTolerance = 2.0f;
+// Grid cells of a quarter of the tolerance: a neighbourhood query then spans 8-9 cells per axis
+// (rows of cells are one span each, so more cells cost little), and on a surface it visits ~1.3x
+// the vertices of the box (cells of T/2: ~1.6x, cells of T: ~2.3x).
+constexpr float kCellsPerTolerance = 4.0f;
 
 bool isFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -109,7 +110,7 @@ struct DeformableBody::Impl {
 
   std::vector<uint32_t> indices;
   detail::Topology topology;
-  detail::UniformGrid grid;  // over the rest positions of the group representatives
+  detail::UniformGrid grid;  // items: representative vertices, at their rest positions
 
   // State since the last repair().
   Bounds bounds;
@@ -175,8 +176,10 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
   std::vector<glm::vec3> representativeRest(topology.groupCount());
   for (uint32_t g = 0; g < topology.groupCount(); ++g)
     representativeRest[g] = restPositions[topology.representative[g]];
+  // The grid stores representative vertex ids rather than group ids: the test of a candidate then
+  // reads its position without going through the group.
   grid = detail::UniformGrid(representativeRest, s.tolerance / kCellsPerTolerance,
-                             std::max<size_t>(4096, 4 * size_t(topology.groupCount())));
+                             std::max<size_t>(4096, 4 * size_t(topology.groupCount())), topology.representative);
 
   displacedFlag.assign(topology.groupCount(), 0);
   dirty = detail::DirtyVertexSet(positions.size());
@@ -226,8 +229,9 @@ void DeformableBody::Impl::updateNormals() {
       if (triangleStamp[t] == epoch) continue;
       triangleStamp[t] = epoch;
       faceNormals[t] = detail::faceNormal(positions, indices, t);
+      const glm::uvec3 corners = topology.cornerGroups[t];
       for (int corner = 0; corner < 3; ++corner) {
-        const uint32_t g = topology.groupOfVertex[indices[3 * t + corner]];
+        const uint32_t g = corners[corner];
         if (groupStamp[g] == epoch) continue;
         groupStamp[g] = epoch;
         normalGroups.push_back(g);
@@ -239,7 +243,7 @@ void DeformableBody::Impl::updateNormals() {
     const float length2 = glm::dot(sum, sum);
     // A group whose triangles all collapsed keeps its last normal rather than becoming NaN.
     if (length2 <= 0.0f) continue;
-    const glm::vec3 normal = sum / std::sqrt(length2);
+    const glm::vec3 normal = sum * (1.0f / std::sqrt(length2));
     for (uint32_t v : topology.members[g]) {
       normals[v] = normal;
       dirty.mark(v);
@@ -247,12 +251,12 @@ void DeformableBody::Impl::updateNormals() {
   }
 }
 
-// Candidates whose rest position lies in the neighbourhood's bounding box grown by how far any
-// vertex has moved: a superset of the groups whose current position is inside.
+// Representatives whose rest position lies in the neighbourhood's bounding box grown by how far
+// any vertex has moved: a superset of the groups whose current position is inside.
 template <class Visit>
 void DeformableBody::Impl::visitNearby(const Kernel& kernel, Visit&& visit) const {
   if (settings.mode == Mode::Paper && settings.paperSelection == PaperSelection::AnyAxis) {
-    for (uint32_t g = 0; g < topology.groupCount(); ++g) visit(g);
+    for (uint32_t r : topology.representative) visit(r);
     return;
   }
   // The slack covers rounding of the box corners and of displacementBound (a few ulps).
@@ -279,12 +283,12 @@ ImpactOutcome DeformableBody::Impl::apply(const Impact& impact, ForEachCandidate
   movedGroups.clear();
   bool anyInside = false;
   uint32_t verticesMoved = 0;
-  forEachCandidate(kernel, [&](uint32_t group) {
-    const uint32_t r = topology.representative[group];
+  forEachCandidate(kernel, [&](uint32_t r) {  // r: the representative of a group
     glm::vec3 moved;
     if (!kernel.displace(positions[r], restPositions[r], moved)) return;
     anyInside = true;
     if (moved == positions[r]) return;
+    const uint32_t group = topology.groupOfVertex[r];
     moveGroup(group, moved);
     movedGroups.push_back(group);
     verticesMoved += uint32_t(topology.members[group].size());
@@ -306,7 +310,7 @@ ImpactOutcome DeformableBody::applyImpact(const Impact& impact) {
 
 ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
   return impl_->apply(impact, [this](const Kernel&, auto&& visit) {
-    for (uint32_t g = 0; g < impl_->topology.groupCount(); ++g) visit(g);
+    for (uint32_t r : impl_->topology.representative) visit(r);
   });
 }
 
@@ -315,13 +319,17 @@ ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
 // at the corners of those triangles.
 void DeformableBody::repair() {
   Impl& m = *impl_;
+  m.nextEpoch();
   for (uint32_t g : m.displacedGroups) {
     for (uint32_t v : m.topology.members[g]) m.positions[v] = m.restPositions[v];
     for (uint32_t t : m.topology.triangles[g]) {
       m.faceNormals[t] = m.restFaceNormals[t];
+      const glm::uvec3 corners = m.topology.cornerGroups[t];
       for (int corner = 0; corner < 3; ++corner) {
-        const uint32_t v = m.indices[3 * t + corner];
-        for (uint32_t w : m.topology.members[m.topology.groupOfVertex[v]]) m.normals[w] = m.restNormals[w];
+        const uint32_t around = corners[corner];
+        if (m.groupStamp[around] == m.epoch) continue;
+        m.groupStamp[around] = m.epoch;
+        for (uint32_t v : m.topology.members[around]) m.normals[v] = m.restNormals[v];
       }
     }
     m.displacedFlag[g] = 0;

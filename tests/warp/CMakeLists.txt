@@ -10,4 +10,5 @@ add_executable(warp_tests
 # src/warp for the internal DirtyVertexSet, whose coalescing rule is tested directly.
 target_include_directories(warp_tests PRIVATE ${CMAKE_SOURCE_DIR}/src/warp)
 target_link_libraries(warp_tests PRIVATE crumple_warp GTest::gtest_main)
-gtest_discover_tests(warp_tests)
+# Prefixed so that `ctest -R warp` selects this module.
+gtest_discover_tests(warp_tests TEST_PREFIX "warp.")
