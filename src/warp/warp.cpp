@@ -201,10 +201,6 @@ void DeformableBody::Impl::moveGroup(uint32_t group, const glm::vec3& position) 
     positions[v] = position;
     dirty.mark(v);
   }
-  bounds.min = glm::min(bounds.min, position);
-  bounds.max = glm::max(bounds.max, position);
-  displacementBound =
-      glm::max(displacementBound, glm::abs(position - restPositions[topology.representative[group]]));
   if (!displacedFlag[group]) {
     displacedFlag[group] = 1;
     displacedGroups.push_back(group);
@@ -283,6 +279,10 @@ ImpactOutcome DeformableBody::Impl::apply(const Impact& impact, ForEachCandidate
   movedGroups.clear();
   bool anyInside = false;
   uint32_t verticesMoved = 0;
+  // Grown in locals and stored once: as members they are re-read and re-written around every
+  // position store, which measured ~5% of a dent.
+  Bounds grown = bounds;
+  glm::vec3 bound = displacementBound;
   forEachCandidate(kernel, [&](uint32_t r) {  // r: the representative of a group
     glm::vec3 moved;
     if (!kernel.displace(positions[r], restPositions[r], moved)) return;
@@ -290,9 +290,14 @@ ImpactOutcome DeformableBody::Impl::apply(const Impact& impact, ForEachCandidate
     if (moved == positions[r]) return;
     const uint32_t group = topology.groupOfVertex[r];
     moveGroup(group, moved);
+    grown.min = glm::min(grown.min, moved);
+    grown.max = glm::max(grown.max, moved);
+    bound = glm::max(bound, glm::abs(moved - restPositions[r]));
     movedGroups.push_back(group);
     verticesMoved += uint32_t(topology.members[group].size());
   });
+  bounds = grown;
+  displacementBound = bound;
   if (!anyInside) return {ImpactStatus::NoVertices, 0};
   updateNormals();
   return {ImpactStatus::Applied, verticesMoved};
