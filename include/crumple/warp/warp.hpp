@@ -134,10 +134,13 @@ class DeformableBody {
   // Indexed path (the product's). direction need not be unit length: it is normalised here.
   // A negative impulse, non-finite data or a zero direction is Rejected.
   ImpactOutcome applyImpact(const Impact& impact);
-  // Reference path: every vertex tested. Same result as applyImpact, bit for bit.
+  // Reference path: every vertex tested (each weld group once, through its lowest-numbered vertex).
+  // Same result as applyImpact, bit for bit: both run one per-vertex kernel and differ only in how
+  // candidates are enumerated. For tests and benchmarks.
   ImpactOutcome applyImpactBruteForce(const Impact& impact);
 
-  // Back to the rest pose exactly; marks everything dirty.
+  // Back to the rest pose exactly (positions and the normals given at construction); marks
+  // everything dirty. Costs O(vertices dented since the last repair), not O(vertex count).
   void repair();
 
   // Vertex ranges changed since the last call (positions or normals), sorted and coalesced
