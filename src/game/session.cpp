@@ -72,8 +72,11 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
       // Impact about one second in; car 1 faces car 0, further cars (if asked for) wait at the side.
       const double gap = speed * 1.0 + 2.0 * settings_.vehicle.chassisHalfExtents.z + 4.0;
       buildArena(std::max(60.0, gap));
-      addCar({{0.0, 0.0, -gap / 2.0}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed / 2.0));
-      addCar({{0.0, 0.0, gap / 2.0}, M_PI}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(M_PI, speed / 2.0));
+      // Offset by a quarter of the width each: the fronts overlap by half, as in an offset crash test,
+      // so the cars spin apart afterwards and show their crumpled corners.
+      const double offset = settings_.vehicle.chassisHalfExtents.x / 2.0;
+      addCar({{-offset, 0.0, -gap / 2.0}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed / 2.0));
+      addCar({{offset, 0.0, gap / 2.0}, M_PI}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(M_PI, speed / 2.0));
       for (int i = 2; i < cars; ++i)
         addCar({{-20.0 - 6.0 * i, 0.0, 0.0}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
       world_->setCarSpeed(0, speed / 2.0);

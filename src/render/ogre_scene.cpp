@@ -62,7 +62,6 @@ OgreScene::~OgreScene() {
   vertexColourMaterial_.reset();
   unlitColourMaterial_.reset();
   tyreMaterial_.reset();
-  if (sceneManager_) root_->destroySceneManager(sceneManager_);
   overlaySystem_.reset();
   Ogre::MaterialManager::getSingleton().removeListener(shaderListener_.get());
   Ogre::RTShader::ShaderGenerator::destroy();
@@ -95,7 +94,7 @@ void OgreScene::setUpScene() {
   sceneManager_ = root_->createSceneManager();
   Ogre::RTShader::ShaderGenerator::getSingleton().addSceneManager(sceneManager_);
   sceneManager_->addRenderQueueListener(overlaySystem_.get());
-  sceneManager_->setAmbientLight(Ogre::ColourValue(0.38f, 0.40f, 0.45f));
+  sceneManager_->setAmbientLight(Ogre::ColourValue(0.45f, 0.47f, 0.52f));
   const glm::vec3& sky = settings_.skyColour;
   sceneManager_->setFog(Ogre::FOG_LINEAR, Ogre::ColourValue(sky.r, sky.g, sky.b), 0.0f, 180.0f, 700.0f);
 
@@ -105,7 +104,7 @@ void OgreScene::setUpScene() {
   sun->setSpecularColour(1.0f, 1.0f, 1.0f);
   Ogre::SceneNode* sunNode = sceneManager_->getRootSceneNode()->createChildSceneNode();
   sunNode->attachObject(sun);
-  sunNode->setDirection(Ogre::Vector3(-0.45f, -1.0f, 0.35f).normalisedCopy(), Ogre::Node::TS_WORLD);
+  sunNode->setDirection(Ogre::Vector3(-0.55f, -0.75f, -0.35f).normalisedCopy(), Ogre::Node::TS_WORLD);
 
   camera_ = sceneManager_->createCamera("camera");
   camera_->setNearClipDistance(0.1f);

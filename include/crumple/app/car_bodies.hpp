@@ -1,0 +1,40 @@
+#pragma once
+// Carries physics impacts to the cars' deformable bodies: physics -> warp, one impact per contact point.
+#include "crumple/physics/world.hpp"
+#include "crumple/warp/warp.hpp"
+
+#include <vector>
+
+namespace crumple::app {
+
+struct DeformStats {
+  long impacts = 0;          // impacts that moved vertices
+  long verticesMoved = 0;    // summed over those impacts
+  long rejected = 0;         // impacts refused for non-finite data
+  double cpuMs = 0.0;        // warp + normals (+ upload, added by the caller)
+};
+
+class CarBodies {
+ public:
+  // One body per car, each a copy of the same (already reordered) mesh.
+  CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSettings& settings);
+
+  // Dents the hit cars. bruteForce: test every vertex (the naive benchmark peer).
+  void apply(const std::vector<physics::ImpactEvent>& impacts, bool bruteForce);
+  void repair(int car);
+
+  int count() const { return int(bodies_.size()); }
+  warp::DeformableBody& body(int car) { return bodies_[size_t(car)]; }
+  const warp::DeformableBody& body(int car) const { return bodies_[size_t(car)]; }
+  DeformStats& stats() { return stats_; }
+  const DeformStats& stats() const { return stats_; }
+
+ private:
+  std::vector<warp::DeformableBody> bodies_;
+  DeformStats stats_;
+};
+
+// The warp module's view of an impact event: car-local point, push direction and impulse.
+warp::Impact toWarpImpact(const physics::ImpactEvent& event);
+
+}  // namespace crumple::app

@@ -1,0 +1,46 @@
+#pragma once
+// The game's command line (README.md lists every option; DESIGN.md §5 is the contract).
+#include "crumple/game/session.hpp"
+#include "crumple/warp/warp.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace crumple::app {
+
+enum class CameraMode { Chase, Hood, Orbit, Crash };
+enum class WarpPath {
+  Indexed,  // spatial index + dirty-range uploads (the product)
+  Naive,    // every vertex tested, whole buffer re-uploaded with discard (a benchmark peer)
+};
+
+struct Options {
+  std::string carPath;                 // empty: the default model in media/
+  game::ScenarioSettings scenario;
+  bool scenarioGiven = false;          // --scenario on the command line: every car drives itself
+  bool deform = true;
+  warp::WarpSettings warp;
+  WarpPath warpPath = WarpPath::Indexed;
+  long frames = -1;                    // -1: run until the window closes
+  bool headless = false;
+  std::string screenshotPath;
+  std::string reportPath;
+  std::string frameTimesPath;          // CSV of per-frame milliseconds
+  int width = 1280;
+  int height = 720;
+  bool vsync = true;
+  std::optional<CameraMode> camera;    // default: chase in a race, crash view in scripted scenarios
+  bool help = false;
+};
+
+struct ParseResult {
+  Options options;
+  std::string error;  // empty on success, else one line naming the option and the reason
+};
+
+ParseResult parseOptions(const std::vector<std::string>& args);
+std::string usage();
+std::string defaultCarPath();
+
+}  // namespace crumple::app

@@ -1,0 +1,48 @@
+#pragma once
+// The run report (--report), JSON; field names are the contract of DESIGN.md §5.
+#include <glm/vec3.hpp>
+
+#include <string>
+#include <vector>
+
+namespace crumple::app {
+
+struct CarReport {
+  std::string name;
+  long vertices = 0;
+  long impacts = 0;                 // impact events physics reported for this car
+  double maxDisplacement = 0.0;     // m from rest
+  glm::dvec3 dentCentroid{0.0};     // car-local mean of moved vertices' rest positions
+  glm::dvec3 world{0.0};            // chassis position
+  int lap = 0;                      // laps completed
+  int position = 1;                 // race position, 1 = leading
+};
+
+struct RunReport {
+  long frames = 0;
+  double simSeconds = 0.0;
+  double fps = 0.0;
+  double frameP50 = 0.0, frameP99 = 0.0;  // ms
+  std::string scenario;
+  uint32_t seed = 0;
+  bool deformEnabled = true;
+  std::string deformMode;
+  std::string warpPath;
+  long deformImpacts = 0;           // impacts that moved vertices
+  long verticesMoved = 0;           // sum over those impacts
+  double deformCpuMs = 0.0;         // warp + normals + upload
+  long long uploadBytes = 0;
+  long rejectedImpacts = 0;
+  int nanResets = 0;
+  std::vector<CarReport> cars;
+  std::string stateHash;
+};
+
+std::string toJson(const RunReport& report);
+// Throws std::runtime_error naming the path when it cannot be written.
+void writeReport(const RunReport& report, const std::string& path);
+
+// Percentile (0..100) of a sample by nearest rank; 0 for an empty one.
+double percentile(std::vector<double> values, double p);
+
+}  // namespace crumple::app

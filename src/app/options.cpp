@@ -1,0 +1,170 @@
+#include "crumple/app/options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace crumple::app {
+
+namespace {
+
+// One failure of one option; caught once in parseOptions and turned into the one-line error.
+struct OptionError {
+  std::string message;
+};
+
+[[noreturn]] void fail(const std::string& option, const std::string& reason) { throw OptionError{option + ": " + reason}; }
+
+double parseNumber(const std::string& option, const std::string& text, double lo, double hi) {
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value))
+    fail(option, "expected a number, got '" + text + "'");
+  if (value < lo || value > hi) {
+    std::ostringstream reason;
+    reason << "must be between " << lo << " and " << hi << ", got " << text;
+    fail(option, reason.str());
+  }
+  return value;
+}
+
+long parseInteger(const std::string& option, const std::string& text, long lo, long hi) {
+  errno = 0;
+  char* end = nullptr;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
+    fail(option, "expected a whole number, got '" + text + "'");
+  if (value < lo || value > hi)
+    fail(option, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + text);
+  return value;
+}
+
+glm::vec3 parseTriple(const std::string& option, const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  for (std::string part; std::getline(stream, part, ',');) parts.push_back(part);
+  if (parts.size() != 3 || text.back() == ',') fail(option, "expected three numbers X,Y,Z, got '" + text + "'");
+  glm::vec3 out;
+  for (int i = 0; i < 3; ++i) out[i] = float(parseNumber(option, parts[size_t(i)], 1e-4, 10.0));
+  return out;
+}
+
+// The directory a file is to be written in must exist; the name must have the given extension.
+std::string outputPath(const std::string& option, const std::string& text, const std::string& extension) {
+  namespace fs = std::filesystem;
+  const fs::path path(text);
+  if (text.empty()) fail(option, "expected a file path");
+  if (!extension.empty() && path.extension() != extension) fail(option, "expected a " + extension + " file, got '" + text + "'");
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) fail(option, "directory '" + dir.string() + "' does not exist");
+  return text;
+}
+
+template <typename Enum>
+Enum parseChoice(const std::string& option, const std::string& text, const std::map<std::string, Enum>& choices) {
+  const auto it = choices.find(text);
+  if (it != choices.end()) return it->second;
+  std::string names;
+  for (const auto& [name, value] : choices) names += (names.empty() ? "" : "|") + name;
+  fail(option, "expected " + names + ", got '" + text + "'");
+}
+
+}  // namespace
+
+std::string defaultCarPath() { return std::string(CRUMPLE_MEDIA_DIR) + "/car.glb"; }
+
+std::string usage() {
+  return "usage: crumple [options]\n"
+         "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
+         "  --scenario race|headon|pileup|wall   the race, or a scripted crash (default: race)\n"
+         "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
+         "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
+         "  --no-deform                deformation off (physics identical)\n"
+         "  --mode smooth|paper        deformation mode (default smooth)\n"
+         "  --tolerance X,Y,Z --k K    warping parameters (defaults 0.10,0.40,0.15 and 0.7)\n"
+         "  --warp indexed|naive       how dents are found and uploaded (naive: benchmark peer)\n"
+         "  --frames N                 run N frames of 1/60 s each, then exit\n"
+         "  --headless                 no window, no GL: physics and deformation only\n"
+         "  --screenshot PATH.png      save the last rendered frame\n"
+         "  --report PATH.json         write the run report\n"
+         "  --frame-times PATH.csv     write every frame's time in ms\n"
+         "  --camera chase|hood|orbit|crash   starting camera\n"
+         "  --width W --height H       window size (default 1280x720)\n"
+         "  --no-vsync                 do not wait for the display between frames\n";
+}
+
+ParseResult parseOptions(const std::vector<std::string>& args) {
+  ParseResult result;
+  Options& o = result.options;
+  o.carPath = defaultCarPath();
+  using Handler = std::function<void(const std::string&)>;
+  const std::map<std::string, Handler> withValue = {
+      {"--car", [&](const std::string& v) { o.carPath = v; }},
+      {"--scenario",
+       [&](const std::string& v) {
+         const auto kind = game::parseScenarioKind(v);
+         if (!kind) fail("--scenario", "expected race|headon|pileup|wall, got '" + v + "'");
+         o.scenario.kind = *kind;
+         o.scenarioGiven = true;
+       }},
+      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, 1.0, 120.0); }},
+      {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, 0, game::kMaxOpponents)); }},
+      {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, 1, 100)); }},
+      {"--seed", [&](const std::string& v) { o.scenario.seed = uint32_t(parseInteger("--seed", v, 0, 4294967295L)); }},
+      {"--mode",
+       [&](const std::string& v) {
+         o.warp.mode = parseChoice<warp::Mode>("--mode", v, {{"smooth", warp::Mode::Smooth}, {"paper", warp::Mode::Paper}});
+       }},
+      {"--tolerance", [&](const std::string& v) { o.warp.tolerance = parseTriple("--tolerance", v); }},
+      {"--k", [&](const std::string& v) { o.warp.k = float(parseNumber("--k", v, 0.01, 100.0)); }},
+      {"--warp",
+       [&](const std::string& v) {
+         o.warpPath = parseChoice<WarpPath>("--warp", v, {{"indexed", WarpPath::Indexed}, {"naive", WarpPath::Naive}});
+       }},
+      {"--frames", [&](const std::string& v) { o.frames = parseInteger("--frames", v, 1, 100000000); }},
+      {"--screenshot", [&](const std::string& v) { o.screenshotPath = outputPath("--screenshot", v, ".png"); }},
+      {"--report", [&](const std::string& v) { o.reportPath = outputPath("--report", v, ".json"); }},
+      {"--frame-times", [&](const std::string& v) { o.frameTimesPath = outputPath("--frame-times", v, ".csv"); }},
+      {"--camera",
+       [&](const std::string& v) {
+         o.camera = parseChoice<CameraMode>("--camera", v,
+                                            {{"chase", CameraMode::Chase}, {"hood", CameraMode::Hood},
+                                             {"orbit", CameraMode::Orbit}, {"crash", CameraMode::Crash}});
+       }},
+      {"--width", [&](const std::string& v) { o.width = int(parseInteger("--width", v, 320, 7680)); }},
+      {"--height", [&](const std::string& v) { o.height = int(parseInteger("--height", v, 240, 4320)); }},
+  };
+  const std::map<std::string, std::function<void()>> flags = {
+      {"--no-deform", [&] { o.deform = false; }},
+      {"--headless", [&] { o.headless = true; }},
+      {"--no-vsync", [&] { o.vsync = false; }},
+      {"--help", [&] { o.help = true; }},
+      {"-h", [&] { o.help = true; }},
+  };
+  try {
+    for (size_t i = 0; i < args.size(); ++i) {
+      const std::string& arg = args[i];
+      if (const auto flag = flags.find(arg); flag != flags.end()) {
+        flag->second();
+      } else if (const auto option = withValue.find(arg); option != withValue.end()) {
+        if (i + 1 >= args.size()) fail(arg, "needs a value");
+        option->second(args[++i]);
+      } else {
+        fail(arg, "unknown option (see --help)");
+      }
+    }
+    if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
+    if (const std::string problem = warp::validate(o.warp); !problem.empty()) fail("--tolerance/--k", problem);
+  } catch (const OptionError& e) {
+    result.error = e.message;
+  }
+  return result;
+}
+
+}  // namespace crumple::app

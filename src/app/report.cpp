@@ -1,0 +1,65 @@
+#include "crumple/app/report.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace crumple::app {
+
+namespace {
+nlohmann::json vec3(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+}  // namespace
+
+std::string toJson(const RunReport& r) {
+  nlohmann::json cars = nlohmann::json::array();
+  for (const CarReport& c : r.cars) {
+    cars.push_back({{"name", c.name},
+                    {"vertices", c.vertices},
+                    {"impacts", c.impacts},
+                    {"max_displacement", c.maxDisplacement},
+                    {"dent_centroid", vec3(c.dentCentroid)},
+                    {"world", vec3(c.world)},
+                    {"lap", c.lap},
+                    {"position", c.position}});
+  }
+  const nlohmann::json json = {
+      {"frames", r.frames},
+      {"sim_seconds", r.simSeconds},
+      {"fps", r.fps},
+      {"frame_ms", {{"p50", r.frameP50}, {"p99", r.frameP99}}},
+      {"scenario", r.scenario},
+      {"seed", r.seed},
+      {"deform",
+       {{"enabled", r.deformEnabled},
+        {"mode", r.deformMode},
+        {"warp", r.warpPath},
+        {"impacts", r.deformImpacts},
+        {"vertices_moved", r.verticesMoved},
+        {"cpu_ms", r.deformCpuMs},
+        {"upload_bytes", r.uploadBytes},
+        {"rejected_impacts", r.rejectedImpacts}}},
+      {"nan_resets", r.nanResets},
+      {"cars", cars},
+      {"state_hash", r.stateHash},
+  };
+  return json.dump(2) + "\n";
+}
+
+void writeReport(const RunReport& report, const std::string& path) {
+  std::ofstream out(path);
+  out << toJson(report);
+  if (!out) throw std::runtime_error(path + ": cannot write the report");
+}
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double rank = std::ceil(p / 100.0 * double(values.size()));
+  const size_t index = size_t(std::clamp(rank, 1.0, double(values.size()))) - 1;
+  return values[index];
+}
+
+}  // namespace crumple::app

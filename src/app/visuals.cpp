@@ -1,0 +1,249 @@
+#include "crumple/app/visuals.hpp"
+
+#include "crumple/game/drivers.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace crumple::app {
+
+namespace {
+
+const glm::vec4 kGrass{0.30f, 0.50f, 0.22f, 1.0f};
+const glm::vec4 kAsphalt{0.24f, 0.24f, 0.26f, 1.0f};
+const glm::vec4 kKerbRed{0.78f, 0.12f, 0.10f, 1.0f};
+const glm::vec4 kKerbWhite{0.92f, 0.92f, 0.92f, 1.0f};
+const glm::vec4 kWallA{0.85f, 0.85f, 0.82f, 1.0f};
+const glm::vec4 kWallB{0.20f, 0.35f, 0.75f, 1.0f};
+const glm::vec4 kPost{0.95f, 0.75f, 0.10f, 1.0f};
+
+glm::vec3 ground(const glm::dvec2& p, float height) { return {float(p.x), height, float(p.y)}; }
+
+// A flat quad facing +Y (a, b, c, d counter-clockwise seen from above).
+void appendQuad(render::StaticMesh& mesh, const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d,
+                const glm::vec4& colour) {
+  const auto base = static_cast<uint32_t>(mesh.positions.size());
+  for (const glm::vec3& p : {a, b, c, d}) {
+    mesh.positions.push_back(p);
+    mesh.normals.push_back({0.0f, 1.0f, 0.0f});
+    mesh.colours.push_back(colour);
+  }
+  mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+}
+
+// A grass plane in tiles (so per-vertex fog and lighting vary across it), centred on the scene.
+render::StaticMesh groundPlane(const glm::dvec2& centre, double halfSize, const glm::vec4& colour, const glm::vec4& alternate) {
+  render::StaticMesh mesh;
+  constexpr int kTiles = 40;
+  const double tile = 2.0 * halfSize / kTiles;
+  for (int i = 0; i < kTiles; ++i)
+    for (int j = 0; j < kTiles; ++j) {
+      const double x0 = centre.x - halfSize + i * tile, z0 = centre.y - halfSize + j * tile;
+      const glm::vec4& c = (i + j) % 2 ? colour : alternate;
+      appendQuad(mesh, {x0, 0.0, z0 + tile}, {x0 + tile, 0.0, z0 + tile}, {x0 + tile, 0.0, z0}, {x0, 0.0, z0}, c);
+    }
+  return mesh;
+}
+
+// A band along the track between two lateral offsets, in pieces of `piece` samples with alternating colours.
+void appendBand(render::StaticMesh& mesh, const game::Track& track, double inner, double outer, float height, int piece,
+                const glm::vec4& colour, const glm::vec4& alternate) {
+  const auto& samples = track.samples();
+  const size_t n = samples.size();
+  for (size_t i = 0; i < n; ++i) {
+    const auto& a = samples[i];
+    const auto& b = samples[(i + 1) % n];
+    const glm::dvec2 la(a.tangent.y, -a.tangent.x), lb(b.tangent.y, -b.tangent.x);
+    const glm::vec4& c = (int(i) / piece) % 2 ? alternate : colour;
+    // Wound counter-clockwise from above whichever side of the centreline the band is on.
+    const glm::vec3 p0 = ground(a.point + la * inner, height), p1 = ground(a.point + la * outer, height);
+    const glm::vec3 p2 = ground(b.point + lb * outer, height), p3 = ground(b.point + lb * inner, height);
+    if (outer > inner) appendQuad(mesh, p0, p3, p2, p1, c);
+    else appendQuad(mesh, p0, p1, p2, p3, c);
+  }
+}
+
+std::vector<render::StaticMesh> raceScenery(const game::Session& session) {
+  const game::Track& track = *session.track();
+  const double half = track.settings().width / 2.0;
+  glm::dvec2 lo(1e9), hi(-1e9);
+  for (const auto& s : track.samples()) {
+    lo = glm::min(lo, s.point);
+    hi = glm::max(hi, s.point);
+  }
+  std::vector<render::StaticMesh> meshes;
+  meshes.push_back(groundPlane((lo + hi) * 0.5, std::max(hi.x - lo.x, hi.y - lo.y) * 0.5 + 300.0, kGrass,
+                               kGrass * glm::vec4(0.92f, 0.95f, 0.92f, 1.0f)));
+  render::StaticMesh road;
+  appendBand(road, track, -half, half, 0.01f, 1000000, kAsphalt, kAsphalt);
+  appendBand(road, track, half - 1.2, half, 0.02f, 2, kKerbRed, kKerbWhite);
+  appendBand(road, track, -half + 1.2, -half, 0.02f, 2, kKerbRed, kKerbWhite);
+  // Start/finish line: a chequered strip across the road at distance 0.
+  const game::TrackSample start = track.sampleAt(0.0);
+  const glm::dvec2 left(start.tangent.y, -start.tangent.x);
+  constexpr int kSquares = 16;
+  for (int row = 0; row < 2; ++row)
+    for (int i = 0; i < kSquares; ++i) {
+      const double l0 = -half + 2.0 * half * i / kSquares, l1 = -half + 2.0 * half * (i + 1) / kSquares;
+      const glm::dvec2 f0 = start.tangent * (row * 1.0), f1 = start.tangent * (row * 1.0 + 1.0);
+      const glm::vec4& c = (i + row) % 2 ? kKerbWhite : glm::vec4(0.05f, 0.05f, 0.05f, 1.0f);
+      appendQuad(road, ground(start.point + left * l0 + f0, 0.03f), ground(start.point + left * l0 + f1, 0.03f),
+                 ground(start.point + left * l1 + f1, 0.03f), ground(start.point + left * l1 + f0, 0.03f), c);
+    }
+  meshes.push_back(std::move(road));
+
+  render::StaticMesh walls;
+  const auto& boxes = session.walls();
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const physics::StaticBox& b = boxes[i];
+    render::appendBox(walls, {glm::vec3(b.centre), glm::vec3(b.halfExtents), float(b.heading), i % 2 ? kWallA : kWallB});
+  }
+  // Distance posts outside the walls every 40 m: something passing by tells the speed.
+  for (double d = 0.0; d < track.length(); d += 40.0) {
+    const game::TrackSample s = track.sampleAt(d);
+    const glm::dvec2 l(s.tangent.y, -s.tangent.x);
+    for (double side : {1.0, -1.0}) {
+      const glm::dvec2 p = s.point + l * (side * (half + 4.0));
+      render::appendBox(walls, {glm::vec3(p.x, 2.0, p.y), glm::vec3(0.2f, 2.0f, 0.2f), 0.0f, kPost});
+    }
+  }
+  meshes.push_back(std::move(walls));
+  return meshes;
+}
+
+std::vector<render::StaticMesh> arenaScenery(const game::Session& session) {
+  std::vector<render::StaticMesh> meshes;
+  meshes.push_back(groundPlane({0.0, 0.0}, 400.0, kGrass, kGrass * glm::vec4(0.92f, 0.95f, 0.92f, 1.0f)));
+  double half = 0.0;
+  for (const physics::StaticBox& b : session.walls()) half = std::max({half, std::abs(b.centre.x), std::abs(b.centre.z)});
+  // Chequered floor inside the walls, 5 m squares, so motion and distance read at a glance.
+  render::StaticMesh floor;
+  const int squares = int(std::ceil(2.0 * half / 5.0));
+  for (int i = 0; i < squares; ++i)
+    for (int j = 0; j < squares; ++j) {
+      const double x0 = -half + 5.0 * i, z0 = -half + 5.0 * j;
+      const double x1 = std::min(half, x0 + 5.0), z1 = std::min(half, z0 + 5.0);
+      const glm::vec4 c = (i + j) % 2 ? kAsphalt : kAsphalt * glm::vec4(1.25f, 1.25f, 1.25f, 1.0f);
+      appendQuad(floor, {x0, 0.01, z1}, {x1, 0.01, z1}, {x1, 0.01, z0}, {x0, 0.01, z0}, c);
+    }
+  meshes.push_back(std::move(floor));
+  render::StaticMesh walls;
+  for (const physics::StaticBox& b : session.walls())
+    render::appendBox(walls, {glm::vec3(b.centre), glm::vec3(b.halfExtents), float(b.heading), kWallA});
+  meshes.push_back(std::move(walls));
+  return meshes;
+}
+
+}  // namespace
+
+std::vector<render::StaticMesh> sceneryFor(const game::Session& session) {
+  return session.track() ? raceScenery(session) : arenaScenery(session);
+}
+
+render::CarPoses carPoses(const physics::VehicleState& state) {
+  render::CarPoses poses;
+  poses.body = {glm::vec3(state.chassis.position), glm::quat(state.chassis.rotation)};
+  for (size_t w = 0; w < poses.wheels.size(); ++w)
+    poses.wheels[w] = {glm::vec3(state.wheels[w].position), glm::quat(state.wheels[w].rotation)};
+  return poses;
+}
+
+void fillMinimap(const game::Session& session, render::HudContent& hud) {
+  const game::Track* track = session.track();
+  if (!track) return;
+  glm::dvec2 lo(1e9), hi(-1e9);
+  for (const auto& s : track->samples()) {
+    lo = glm::min(lo, s.point);
+    hi = glm::max(hi, s.point);
+  }
+  const double size = std::max(hi.x - lo.x, hi.y - lo.y) + 20.0;
+  const glm::dvec2 origin = (lo + hi) * 0.5 - glm::dvec2(size * 0.5);
+  // Screen u grows to the right, v downwards; the map is seen from above with +Z up the screen.
+  auto toMap = [&](const glm::dvec2& p) {
+    return render::HudContent::Dot{float(1.0 - (p.x - origin.x) / size), float(1.0 - (p.y - origin.y) / size), {}};
+  };
+  const auto& samples = track->samples();
+  const size_t stride = std::max<size_t>(1, samples.size() / 160);
+  for (size_t i = 0; i < samples.size(); i += stride) {
+    auto dot = toMap(samples[i].point);
+    dot.colour = {0.85f, 0.85f, 0.85f, 0.8f};
+    hud.trackDots.push_back(dot);
+  }
+  for (int car = 0; car < session.carCount(); ++car) {
+    const glm::dvec3 p = session.world().car(car).chassis.position;
+    auto dot = toMap({p.x, p.z});
+    dot.colour = glm::vec4(session.carPaint(car), 1.0f);
+    hud.carDots.push_back(dot);
+  }
+}
+
+void CameraRig::cycle() {
+  switch (mode_) {
+    case CameraMode::Chase: mode_ = CameraMode::Hood; break;
+    case CameraMode::Hood: mode_ = CameraMode::Orbit; break;
+    case CameraMode::Orbit: mode_ = CameraMode::Crash; break;
+    case CameraMode::Crash: mode_ = CameraMode::Chase; break;
+  }
+  placed_ = false;
+}
+
+render::CameraView CameraRig::chase(const game::Session& session, const physics::VehicleState& car, double dt) {
+  const double heading = game::carHeading(car);
+  const glm::dvec3 forward(std::sin(heading), 0.0, std::cos(heading));
+  const glm::dvec3 target = car.chassis.position + glm::dvec3(0.0, 0.9, 0.0);
+  glm::dvec3 wanted = car.chassis.position - forward * 7.5 + glm::dvec3(0.0, 2.8, 0.0);
+  if (const game::Track* track = session.track()) {
+    // Keep the camera inside the walls, so a car hugging a wall is not hidden behind it.
+    const game::TrackProjection p = track->project({wanted.x, wanted.z});
+    const double limit = track->settings().width / 2.0 - 0.8;
+    if (std::abs(p.lateral) > limit) {
+      const game::TrackSample s = track->sampleAt(p.distance);
+      const glm::dvec2 left(s.tangent.y, -s.tangent.x);
+      const glm::dvec2 inside = s.point + left * std::clamp(p.lateral, -limit, limit);
+      const glm::dvec2 along = glm::dvec2(wanted.x, wanted.z) - s.point - left * p.lateral;
+      wanted.x = inside.x + along.x;
+      wanted.z = inside.y + along.y;
+    }
+  }
+  // Exponential smoothing: the camera trails the car's turns instead of snapping with them.
+  const double blend = placed_ ? 1.0 - std::exp(-dt * 6.0) : 1.0;
+  eye_ += (wanted - eye_) * blend;
+  placed_ = true;
+  return {glm::vec3(eye_), glm::vec3(target), 0.95f};
+}
+
+render::CameraView CameraRig::crash(const game::Session& session) const {
+  const physics::World& world = session.world();
+  if (session.settings().kind == game::ScenarioKind::Pileup) return {{0.0f, 30.0f, -42.0f}, {0.0f, 0.0f, 0.0f}, 0.9f};
+  glm::dvec3 focus = world.car(0).chassis.position;
+  if (session.settings().kind == game::ScenarioKind::Headon && world.carCount() > 1)
+    focus = (focus + world.car(1).chassis.position) * 0.5;
+  if (session.settings().kind == game::ScenarioKind::Wall) focus += glm::dvec3(0.0, 0.0, 1.5);
+  // From the side and a little ahead and above: both crumpled fronts face the camera obliquely.
+  const glm::dvec3 eye = focus + glm::dvec3(7.0, 4.0, session.settings().kind == game::ScenarioKind::Wall ? -2.0 : 2.5);
+  return {glm::vec3(eye), glm::vec3(focus), 0.8f};
+}
+
+render::CameraView CameraRig::update(const game::Session& session, int focusCar, double dt) {
+  const physics::VehicleState car = session.world().car(focusCar);
+  const double heading = game::carHeading(car);
+  const glm::dvec3 forward(std::sin(heading), 0.0, std::cos(heading));
+  switch (mode_) {
+    case CameraMode::Chase: return chase(session, car, dt);
+    case CameraMode::Hood: {
+      const glm::dvec3 eye = car.chassis.position + car.chassis.rotation * glm::dvec3(0.0, 0.75, 0.3);
+      return {glm::vec3(eye), glm::vec3(eye + forward * 20.0 - glm::dvec3(0.0, 0.5, 0.0)), 1.1f};
+    }
+    case CameraMode::Orbit: {
+      orbitAngle_ += dt * 0.35;
+      const glm::dvec3 eye = car.chassis.position + glm::dvec3(8.0 * std::sin(orbitAngle_), 3.0, 8.0 * std::cos(orbitAngle_));
+      return {glm::vec3(eye), glm::vec3(car.chassis.position), 0.9f};
+    }
+    case CameraMode::Crash: return crash(session);
+  }
+  return {};
+}
+
+}  // namespace crumple::app
