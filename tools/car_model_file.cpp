@@ -69,7 +69,7 @@ tinygltf::Model carBodyModel(const SurfaceMesh& mesh) {
 
   tinygltf::Material paint;
   paint.name = "paint";
-  paint.pbrMetallicRoughness.baseColorFactor = {0.92, 0.92, 0.92, 1.0};  // near white: each car tints it with its livery
+  paint.pbrMetallicRoughness.baseColorFactor = {kPaintBaseColour, kPaintBaseColour, kPaintBaseColour, 1.0};
   paint.pbrMetallicRoughness.metallicFactor = 0.3;
   paint.pbrMetallicRoughness.roughnessFactor = 0.4;
   model.materials.push_back(paint);

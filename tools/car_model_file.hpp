@@ -8,6 +8,9 @@
 
 namespace crumple::tools {
 
+// Base colour of the paint material: near white, so each car's livery tints it.
+inline constexpr float kPaintBaseColour = 0.92f;
+
 // False when the file cannot be written.
 bool writeCarModel(const warp::SurfaceMesh& mesh, const std::string& path);
 

@@ -42,6 +42,13 @@ double carHeading(const physics::VehicleState& state) {
   return std::atan2(forward.x, forward.z);
 }
 
+physics::VehicleInput stopping(double speed) {
+  physics::VehicleInput input;
+  input.brake = std::abs(speed) > 1.0 ? 1.0 : 0.0;
+  input.handbrake = true;
+  return input;
+}
+
 bool StuckRecovery::update(double speed, bool wantsToMove, bool turnedAround, double dt) {
   constexpr double kPatience = 1.5;   // s held up before backing out
   constexpr double kReverseFor = 1.4; // s of reversing
@@ -92,10 +99,7 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
   const glm::dvec2 position = groundOf(view.self.chassis.position);
   const TrackProjection here = track_.project(position, sample_);
   sample_ = here.sample;
-  if (!view.raceStarted) {
-    input.brake = 1.0;
-    return input;
-  }
+  if (!view.raceStarted) return stopping(view.self.speed);
   const double speed = view.self.speed;
   const double aimDistance = profile_.lookahead + profile_.lookaheadPerSpeed * std::max(0.0, speed);
   const TrackSample aim = track_.sampleAt(here.distance + aimDistance);
@@ -119,12 +123,8 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
 CruiseAutopilot::CruiseAutopilot(double heading, double speed) : heading_(heading), speed_(speed) {}
 
 physics::VehicleInput CruiseAutopilot::drive(const DriverView& view) {
+  if (impacted_) return stopping(view.self.speed);
   physics::VehicleInput input;
-  if (impacted_) {
-    input.brake = 1.0;
-    input.handbrake = true;
-    return input;
-  }
   input.steer = steerTowards(carHeading(view.self), glm::dvec2(std::sin(heading_), std::cos(heading_)), 2.0);
   holdSpeed(input, view.self.speed, speed_);
   return input;

@@ -166,7 +166,7 @@ void Session::step() {
     physics::VehicleInput input;
     const bool done = race_ && race_->cars()[size_t(i)].finished;
     if (!started || done) {
-      input.brake = 1.0;  // on the grid, and after the flag
+      input = stopping(state.speed);  // on the grid, and after the flag
     } else if (i == 0 && playerControl_) {
       input = playerInput_;
     } else {
@@ -180,6 +180,24 @@ void Session::step() {
     pending_.push_back(event);
   }
   if (race_) race_->update(dt, groundPositions());
+  recoverFlippedCars(dt);
+}
+
+void Session::recoverFlippedCars(double dt) {
+  // Nobody can drive a car off its roof: after a moment it is put back, as marshals would.
+  constexpr double kPatience = 2.5;  // s on its side or roof before the reset
+  flippedFor_.resize(size_t(carCount()), 0.0);
+  for (int i = 0; i < carCount(); ++i) {
+    if (i == 0 && playerControl_) continue;  // the player has the reset key
+    const physics::VehicleState state = world_->car(i);
+    const double upright = (state.chassis.rotation * glm::dvec3(0.0, 1.0, 0.0)).y;
+    flippedFor_[size_t(i)] = upright < 0.3 ? flippedFor_[size_t(i)] + dt : 0.0;
+    if (flippedFor_[size_t(i)] > kPatience) {
+      flippedFor_[size_t(i)] = 0.0;
+      ++flipResets_;
+      resetCar(i);
+    }
+  }
 }
 
 void Session::advance(double seconds) {

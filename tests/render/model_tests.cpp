@@ -153,7 +153,7 @@ TEST_F(ModelTest, GeneratedBodyRoundTripsThroughGlb) {
   for (size_t i = 0; i < body.normals.size(); ++i) EXPECT_LT(glm::distance(model.mesh.normals[i], body.normals[i]), 1e-6f);
   ASSERT_EQ(model.parts.size(), 1u);
   EXPECT_EQ(model.parts[0].indexCount, body.indices.size());
-  EXPECT_NEAR(model.parts[0].baseColour.r, 0.70f, 1e-6f);
+  EXPECT_NEAR(model.parts[0].baseColour.r, crumple::tools::kPaintBaseColour, 1e-6f);
 }
 
 TEST_F(ModelTest, ReadsBuffersFromDataUris) {

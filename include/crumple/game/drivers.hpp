@@ -93,6 +93,10 @@ class RamAutopilot : public Driver {
   StuckRecovery recovery_;
 };
 
+// Brings a car to rest and holds it there. The foot brake is released near standstill, where
+// holding it would select reverse; the handbrake holds the car.
+physics::VehicleInput stopping(double speed);
+
 // Heading (rad about +Y, 0 = +Z) of a car's forward axis.
 double carHeading(const physics::VehicleState& state);
 

@@ -76,8 +76,11 @@ class Session {
   // Puts a car back on the track (nearest centreline point, facing the driving direction), or at its
   // starting place in an arena.
   void resetCar(int car);
+  // Cars the session put back by itself after lying on their side or roof.
+  int flipResets() const { return flipResets_; }
 
  private:
+  void recoverFlippedCars(double dt);
   void buildRace();
   void buildArena(double halfSize);
   void addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver);
@@ -95,6 +98,8 @@ class Session {
   physics::VehicleInput playerInput_;
   bool playerControl_ = false;
   double leftover_ = 0.0;
+  std::vector<double> flippedFor_;  // s each car has been lying on its side or roof
+  int flipResets_ = 0;
 };
 
 }  // namespace crumple::game
