@@ -104,13 +104,27 @@ TrackProjection Track::project(const glm::dvec2& point, int hintSample) const {
   if (hintSample < 0 || bestDistance > settings_.width * 2.0)
     for (int i = 0; i < count; ++i) consider(i);
 
-  // Refine between the nearest sample and its better neighbour.
-  const TrackSample& s = samples_[size_t(best)];
-  const double along = glm::dot(point - s.point, s.tangent);
+  // Refine on the centreline polyline: the foot of the perpendicular on the segment before or after
+  // the nearest sample, whichever is closer. Using the nearest sample's tangent line instead is off by
+  // curvature * spacing^2 / 8 (a few cm in a hairpin) even for points on the centreline.
+  const double spacing = length_ / double(count);
   TrackProjection out;
   out.sample = best;
-  out.distance = std::fmod(s.distance + along + length_, length_);
-  out.lateral = glm::dot(point - s.point, leftOf(s.tangent));
+  double bestFoot = 1e300;
+  for (int first : {(best + count - 1) % count, best}) {
+    const TrackSample& a = samples_[size_t(first)];
+    const TrackSample& b = samples_[size_t((first + 1) % count)];
+    const glm::dvec2 ab = b.point - a.point;
+    const double t = std::clamp(glm::dot(point - a.point, ab) / std::max(1e-12, glm::dot(ab, ab)), 0.0, 1.0);
+    const glm::dvec2 foot = a.point + t * ab;
+    const double d = glm::distance(point, foot);
+    if (d >= bestFoot) continue;
+    bestFoot = d;
+    // Signed by the side of the local driving direction; exact perpendicular distance on the segment.
+    const glm::dvec2 tangent = glm::normalize(glm::mix(a.tangent, b.tangent, t));
+    out.lateral = glm::dot(point - foot, leftOf(tangent)) >= 0.0 ? d : -d;
+    out.distance = std::fmod(a.distance + t * spacing, length_);
+  }
   return out;
 }
 
@@ -160,6 +174,38 @@ std::vector<physics::StaticBox> Track::walls() const {
       box.halfExtents = glm::dvec3(settings_.wallThickness / 2.0, settings_.wallHeight / 2.0,
                                    spanLength / 2.0 + settings_.wallThickness / 2.0);
       box.heading = headingOf(span / spanLength);
+      // The box is straight, the road edge is not: on the outside of a bend the box's inner face sags
+      // into the road by about chord^2 * curvature / 8, and inside a tight bend its ends poke into it
+      // (up to 8 cm on the default circuit). Push the box out until no point of its inner face is
+      // nearer the centreline than the half width; a push along a diagonal gains less than its length,
+      // hence the few rounds.
+      const glm::dvec2 across(std::cos(box.heading), -std::sin(box.heading));
+      const glm::dvec2 along = span / spanLength;
+      const glm::dvec2 outward = glm::dot(across, mid - (a.point + b.point) * 0.5) >= 0.0 ? across : -across;
+      constexpr double kClearance = 0.005;  // m; covers the face between the points checked
+      auto deficit = [&](const glm::dvec2& centre) {
+        double worst = 0.0;
+        for (double u = -1.0; u <= 1.0 + 1e-9; u += 1.0 / 32.0) {
+          const glm::dvec2 face = centre - outward * (settings_.wallThickness / 2.0) + along * (u * box.halfExtents.z);
+          double nearest = 1e300;
+          for (int k = i - 2 * stride - 4; k <= i + 3 * stride + 4; ++k) {
+            const glm::dvec2 p = samples_[size_t((k % count + count) % count)].point;
+            const glm::dvec2 q = samples_[size_t(((k + 1) % count + count) % count)].point;
+            const double t = std::clamp(glm::dot(face - p, q - p) / std::max(1e-12, glm::dot(q - p, q - p)), 0.0, 1.0);
+            nearest = std::min(nearest, glm::distance(face, p + t * (q - p)));
+          }
+          worst = std::max(worst, settings_.width / 2.0 + kClearance - nearest);
+        }
+        return worst;
+      };
+      glm::dvec2 centre = mid;
+      for (int round = 0; round < 8; ++round) {
+        const double lacking = deficit(centre);
+        if (lacking <= 0.0) break;
+        centre += outward * lacking;
+      }
+      box.centre.x = centre.x;
+      box.centre.z = centre.y;
       boxes.push_back(box);
     }
   }

@@ -1,0 +1,329 @@
+// Whole sessions with physics: AI races that finish, resets, determinism, the scripted crashes.
+// Everything runs on simulated time (Session::step, 1/120 s each); nothing depends on the wall clock.
+#include "crumple/game/session.hpp"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <set>
+#include <sstream>
+
+namespace crumple::game {
+namespace {
+
+ScenarioSettings scenario(ScenarioKind kind, int opponents = -1) {
+  ScenarioSettings s;
+  s.kind = kind;
+  s.opponents = opponents;
+  return s;
+}
+
+double uprightness(const physics::VehicleState& state) { return (state.chassis.rotation * glm::dvec3(0, 1, 0)).y; }
+
+// Heading of the chassis' forward axis, computed here from the pose (0 = +Z, rad about +Y).
+double headingOfCar(const physics::VehicleState& state) {
+  const glm::dvec3 forward = state.chassis.rotation * glm::dvec3(0, 0, 1);
+  return std::atan2(forward.x, forward.z);
+}
+
+double angleBetween(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * M_PI)); }
+
+// Steps until done() or `seconds` of simulated time have passed; returns whether done() held.
+bool stepUntil(Session& session, double seconds, const std::function<bool()>& done) {
+  const double end = session.simSeconds() + seconds;
+  while (session.simSeconds() < end - 1e-9) {
+    if (done()) return true;
+    session.step();
+  }
+  return done();
+}
+
+void stepFor(Session& session, double seconds) {
+  stepUntil(session, seconds, [] { return false; });
+}
+
+// ---- AI races -------------------------------------------------------------------------------------
+
+class AiRace : public ::testing::TestWithParam<int> {};
+
+TEST_P(AiRace, EveryCarCompletesOneLapWithinAGenerousTime) {
+  ScenarioSettings settings = scenario(ScenarioKind::Race, GetParam());
+  settings.laps = 1;
+  settings.seed = 1;
+  Session session(settings);
+  const Race& race = *session.race();
+  ASSERT_EQ(session.carCount(), GetParam() + 1);
+  // 180 s of racing for a lap a clean AI drives in well under a minute: only a car that is stuck,
+  // lost or driving the wrong way fails this.
+  constexpr double kLimit = 180.0;
+  const bool finished = stepUntil(session, race.settings().countdown + kLimit, [&] { return race.finished(); });
+
+  std::ostringstream times;
+  for (int i = 0; i < session.carCount(); ++i) {
+    const RaceCar& car = race.cars()[size_t(i)];
+    times << session.carName(i) << " P" << car.position << " "
+          << (car.finished ? std::to_string(car.finishTime) + " s" : std::string("not finished")) << "; ";
+    EXPECT_EQ(car.lapsCompleted, 1) << session.carName(i) << " at (" << session.world().car(i).chassis.position.x
+                                    << ", " << session.world().car(i).chassis.position.z << ")";
+  }
+  std::cout << "[ race " << session.carCount() << " cars ] " << times.str() << "flip resets " << session.flipResets()
+            << ", physics NaN resets " << session.world().nanResets() << "\n";
+  RecordProperty("finishing_times", times.str());
+  EXPECT_TRUE(finished);
+  EXPECT_EQ(session.world().nanResets(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Opponents, AiRace, ::testing::Values(3, 7),
+                         [](const auto& info) { return std::to_string(info.param + 1) + "Cars"; });
+
+// ---- Resets ---------------------------------------------------------------------------------------
+
+class RaceSession : public ::testing::Test {
+ protected:
+  RaceSession() : session(scenario(ScenarioKind::Race)) {}
+
+  // The car is back on the road, on its wheels, not moving, facing the way the race goes.
+  void expectPutBackOnTrack(int car) {
+    const physics::VehicleState state = session.world().car(car);
+    const Track& track = *session.track();
+    const TrackProjection p = track.project({state.chassis.position.x, state.chassis.position.z});
+    EXPECT_LT(std::abs(p.lateral), 1.0) << "car " << car;
+    EXPECT_GT(uprightness(state), 0.99) << "car " << car;
+    EXPECT_LT(glm::length(state.velocity), 0.5) << "car " << car;
+    EXPECT_LT(angleBetween(headingOfCar(state), track.headingAt(p.distance)), 0.1) << "car " << car;
+    EXPECT_GT(state.chassis.position.y, 0.3) << "car " << car << " is below the ground";
+    EXPECT_LT(state.chassis.position.y, 1.5) << "car " << car << " is in the air";
+  }
+
+  Session session;
+};
+
+TEST_F(RaceSession, ResetPutsACarFarOffTheTrackBackOnItFacingForward) {
+  const Track& track = *session.track();
+  // 40 m off to the right of a bend (the hairpin region), turned backwards and tilted, in the air.
+  const double where = 0.3 * track.length();
+  const TrackSample s = track.sampleAt(where);
+  const glm::dvec2 right(-s.tangent.y, s.tangent.x);
+  const glm::dvec2 ground = s.point + 40.0 * right;
+  physics::Pose pose;
+  pose.position = {ground.x, 2.0, ground.y};
+  pose.rotation = glm::angleAxis(track.headingAt(where) + M_PI, glm::dvec3(0, 1, 0)) *
+                  glm::angleAxis(0.4, glm::dvec3(0, 0, 1));
+  session.world().setCarPose(2, pose);
+  session.resetCar(2);
+  expectPutBackOnTrack(2);
+  const TrackProjection p = track.project({session.world().car(2).chassis.position.x, session.world().car(2).chassis.position.z});
+  EXPECT_LT(std::abs(track.deltaDistance(where, p.distance)), 30.0) << "put back near where it left the track";
+  // And it stays put on its wheels (the grid is still counting down: every car holds its brakes).
+  stepFor(session, 1.0);
+  expectPutBackOnTrack(2);
+}
+
+TEST_F(RaceSession, ResetRightsAnUpsideDownCar) {
+  stepFor(session, 0.5);
+  physics::VehicleState state = session.world().car(0);
+  physics::Pose upsideDown = state.chassis;
+  upsideDown.position.y = 1.0;
+  upsideDown.rotation = glm::angleAxis(M_PI, glm::dvec3(0, 0, 1)) * state.chassis.rotation;
+  session.world().setCarPose(0, upsideDown);
+  stepFor(session, 1.0);
+  ASSERT_LT(uprightness(session.world().car(0)), 0.0) << "the car should be lying on its roof";
+  session.resetCar(0);
+  expectPutBackOnTrack(0);
+}
+
+TEST_F(RaceSession, FlippedAiCarIsPutBackBySessionAfterAFewSeconds) {
+  stepFor(session, 6.0);  // the race is on
+  const int car = 1;
+  physics::Pose upsideDown = session.world().car(car).chassis;
+  upsideDown.position.y = 1.0;
+  upsideDown.rotation = glm::angleAxis(M_PI, glm::dvec3(1, 0, 0)) * upsideDown.rotation;
+  session.world().setCarPose(car, upsideDown);
+  stepFor(session, 1.0);
+  EXPECT_EQ(session.flipResets(), 0) << "a car gets a moment before the marshals step in";
+  ASSERT_LT(uprightness(session.world().car(car)), 0.3);
+  const bool reset = stepUntil(session, 5.0, [&] { return session.flipResets() > 0; });
+  ASSERT_TRUE(reset) << "still on its roof after 6 s";
+  EXPECT_EQ(session.flipResets(), 1);
+  expectPutBackOnTrack(car);
+}
+
+TEST_F(RaceSession, FlippedPlayerCarIsLeftToThePlayer) {
+  session.setPlayerControl(true);
+  physics::Pose upsideDown = session.world().car(0).chassis;
+  upsideDown.position.y = 1.0;
+  upsideDown.rotation = glm::angleAxis(M_PI, glm::dvec3(0, 0, 1)) * upsideDown.rotation;
+  session.world().setCarPose(0, upsideDown);
+  stepFor(session, 6.0);
+  EXPECT_EQ(session.flipResets(), 0) << "the player has the reset key";
+  EXPECT_LT(uprightness(session.world().car(0)), 0.3);
+}
+
+// ---- Determinism ----------------------------------------------------------------------------------
+
+TEST(Determinism, SameSettingsGiveTheSameStateAtEverySecond) {
+  ScenarioSettings settings = scenario(ScenarioKind::Race);
+  Session a(settings), b(settings);
+  constexpr int kSteps = 1440;  // 12 s: countdown, start and the first bends, with the cars in a pack
+  int compared = 0;
+  // Stepped interleaved: one world must not leak into the other through ODE's global state.
+  for (int i = 1; i <= kSteps; ++i) {
+    a.step();
+    b.step();
+    if (i % 60 == 0) {
+      ASSERT_EQ(a.world().stateHash(), b.world().stateHash()) << "after step " << i;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, kSteps / 60);
+}
+
+TEST(Determinism, ScriptedCrashesRepeatExactly) {
+  for (ScenarioKind kind : {ScenarioKind::Headon, ScenarioKind::Pileup}) {
+    Session a(scenario(kind)), b(scenario(kind));
+    stepFor(a, 4.0);
+    stepFor(b, 4.0);
+    EXPECT_EQ(a.world().stateHash(), b.world().stateHash()) << scenarioName(kind);
+    EXPECT_EQ(a.takeImpacts().size(), b.takeImpacts().size()) << scenarioName(kind);
+  }
+}
+
+TEST(Determinism, ADifferentSeedGivesADifferentRace) {
+  ScenarioSettings one = scenario(ScenarioKind::Race), two = one;
+  two.seed = 2;
+  Session a(one), b(two);
+  stepFor(a, 8.0);
+  stepFor(b, 8.0);
+  EXPECT_NE(a.world().stateHash(), b.world().stateHash());
+}
+
+// ---- Scripted crashes -----------------------------------------------------------------------------
+
+// Impacts of a scenario collected over a run, with the simulated time each was taken at.
+struct Recorded {
+  physics::ImpactEvent event;
+  double time;
+};
+
+std::vector<Recorded> record(Session& session, double seconds) {
+  std::vector<Recorded> out;
+  const double end = session.simSeconds() + seconds;
+  while (session.simSeconds() < end - 1e-9) {
+    session.step();
+    for (const physics::ImpactEvent& e : session.takeImpacts()) out.push_back({e, session.simSeconds()});
+  }
+  return out;
+}
+
+TEST(Headon, BothCarsAreHitFromOppositeSidesWithinTwoSeconds) {
+  ScenarioSettings settings = scenario(ScenarioKind::Headon);
+  settings.speed = 30.0;
+  Session session(settings);
+  ASSERT_EQ(session.carCount(), 2);
+  const std::vector<Recorded> impacts = record(session, 3.0);
+  ASSERT_FALSE(impacts.empty());
+  EXPECT_LT(impacts.front().time, 2.0);
+  RecordProperty("first_impact_s", std::to_string(impacts.front().time));
+
+  glm::dvec3 normal[2]{glm::dvec3(0.0), glm::dvec3(0.0)};
+  int count[2] = {0, 0};
+  for (const Recorded& r : impacts) {
+    ASSERT_TRUE(r.event.car == 0 || r.event.car == 1);
+    if (r.event.other < 0) continue;  // a later scrape along an arena wall is not the crash
+    EXPECT_EQ(r.event.other, 1 - r.event.car);
+    normal[r.event.car] += r.event.worldNormal;
+    ++count[r.event.car];
+  }
+  ASSERT_GT(count[0], 0);
+  ASSERT_GT(count[1], 0);
+  const glm::dvec3 n0 = glm::normalize(normal[0]), n1 = glm::normalize(normal[1]);
+  EXPECT_LT(glm::dot(n0, n1), -0.7) << "the two cars are pushed in opposite directions";
+  // Car 0 drives along +Z into car 1: its front is pushed back (-Z), car 1's towards +Z.
+  EXPECT_LT(n0.z, -0.5);
+  EXPECT_GT(n1.z, 0.5);
+}
+
+TEST(Wall, OnlyCarZeroHitsAndOnlyTheWall) {
+  ScenarioSettings settings = scenario(ScenarioKind::Wall, 2);  // two parked cars beside it
+  settings.speed = 30.0;
+  Session session(settings);
+  ASSERT_EQ(session.carCount(), 3);
+  const std::vector<Recorded> impacts = record(session, 3.0);
+  ASSERT_FALSE(impacts.empty());
+  EXPECT_LT(impacts.front().time, 2.0);
+  for (const Recorded& r : impacts) {
+    EXPECT_EQ(r.event.car, 0);
+    EXPECT_EQ(r.event.other, -1);
+  }
+  // Head first into the wall ahead (+Z): the front (+Z local) is pushed back.
+  EXPECT_GT(impacts.front().event.localPoint.z, 1.0);
+  EXPECT_LT(impacts.front().event.worldNormal.z, -0.7);
+}
+
+TEST(Pileup, EightCarsKeepCrashingThroughTheSecondHalf) {
+  Session session(scenario(ScenarioKind::Pileup));
+  ASSERT_EQ(session.carCount(), 8);
+  const std::vector<Recorded> impacts = record(session, 20.0);
+  std::set<int> carsHitLate;
+  int late = 0, carCar = 0;
+  for (const Recorded& r : impacts) {
+    if (r.time < 10.0) continue;
+    ++late;
+    carsHitLate.insert(r.event.car);
+    if (r.event.other >= 0) ++carCar;
+  }
+  RecordProperty("impacts_total", int(impacts.size()));
+  RecordProperty("impacts_second_half", late);
+  std::cout << "[ pileup ] " << impacts.size() << " impacts in 20 s, " << late << " in the second half (" << carCar
+            << " car-car), " << carsHitLate.size() << " cars hit\n";
+  EXPECT_GE(late, 10) << "the pile-up should keep going, not end with the first crash";
+  EXPECT_GE(carCar, 5);
+  EXPECT_GE(carsHitLate.size(), 4u);
+  EXPECT_EQ(session.world().nanResets(), 0);
+}
+
+// ---- Settings -------------------------------------------------------------------------------------
+
+TEST(SessionSettings, DefaultCarCountsPerScenario) {
+  EXPECT_EQ(Session(scenario(ScenarioKind::Race)).carCount(), 4);
+  EXPECT_EQ(Session(scenario(ScenarioKind::Headon)).carCount(), 2);
+  EXPECT_EQ(Session(scenario(ScenarioKind::Pileup)).carCount(), 8);
+  EXPECT_EQ(Session(scenario(ScenarioKind::Wall)).carCount(), 1);
+  EXPECT_EQ(Session(scenario(ScenarioKind::Race, kMaxOpponents)).carCount(), kMaxOpponents + 1);
+}
+
+TEST(SessionSettings, OutOfRangeSettingsThrow) {
+  EXPECT_THROW(Session(scenario(ScenarioKind::Race, kMaxOpponents + 1)), std::invalid_argument);
+  ScenarioSettings s = scenario(ScenarioKind::Headon);
+  s.speed = 0.0;
+  EXPECT_THROW(Session{s}, std::invalid_argument);
+  s.speed = std::nan("");
+  EXPECT_THROW(Session{s}, std::invalid_argument);
+  s = scenario(ScenarioKind::Race);
+  s.laps = 0;
+  EXPECT_THROW(Session{s}, std::invalid_argument);
+}
+
+TEST(SessionSettings, ScenarioNamesRoundTrip) {
+  for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall})
+    EXPECT_EQ(parseScenarioKind(scenarioName(kind)), kind);
+  EXPECT_FALSE(parseScenarioKind("Race").has_value());
+  EXPECT_FALSE(parseScenarioKind("").has_value());
+}
+
+TEST(SessionClock, AdvanceStepsWholeStepsAndKeepsTheRest) {
+  Session session(scenario(ScenarioKind::Wall));
+  for (int frame = 0; frame < 60; ++frame) session.advance(1.0 / 60.0);
+  EXPECT_EQ(session.world().stepCount(), 120u) << "60 frames of 1/60 s are exactly 120 steps of 1/120 s";
+  session.advance(0.004);  // less than a step: kept for later
+  EXPECT_EQ(session.world().stepCount(), 120u);
+  session.advance(0.005);
+  EXPECT_EQ(session.world().stepCount(), 121u);
+}
+
+}  // namespace
+}  // namespace crumple::game
