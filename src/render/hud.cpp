@@ -21,6 +21,10 @@ Ogre::TextAreaOverlayElement* makeText(Ogre::OverlayContainer* parent, const std
   text->setMetricsMode(Ogre::GMM_PIXELS);
   text->setFontName(kFont);
   text->setCharHeight(height);
+  // The space has no glyph in the font texture, so Ogre would make it as wide as a capital A (twice
+  // DejaVu's). DejaVu's space advance is exactly half a digit's, and a glyph's aspect ratio is its advance.
+  const Ogre::FontPtr font = Ogre::FontManager::getSingleton().getByName(kFont, Ogre::RGN_INTERNAL);
+  text->setSpaceWidth(0.5f * font->getGlyphAspectRatio('0') * height);
   text->setColour(Ogre::ColourValue(1.0f, 1.0f, 1.0f));
   parent->addChild(text);
   return text;
@@ -34,7 +38,9 @@ Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_
   font->setSource("DejaVuSans-Bold.ttf");
   font->setTrueTypeSize(20);
   font->setTrueTypeResolution(96);
-  font->addCodePointRange(Ogre::Font::CodePointRange(32, 126));
+  // Printable ASCII without the space, which has no bitmap (Ogre would log a warning for it); the
+  // text areas set its width.
+  font->addCodePointRange(Ogre::Font::CodePointRange(33, 126));
   font->load();
 
   auto& overlays = Ogre::OverlayManager::getSingleton();

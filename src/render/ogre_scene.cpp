@@ -110,7 +110,10 @@ void OgreScene::setUpScene() {
   camera_->setNearClipDistance(0.1f);
   camera_->setFarClipDistance(1200.0f);
   camera_->setAutoAspectRatio(true);
-  sceneManager_->getRootSceneNode()->createChildSceneNode()->attachObject(camera_);
+  Ogre::SceneNode* cameraNode = sceneManager_->getRootSceneNode()->createChildSceneNode();
+  // lookAt keeps +Y up; without a fixed yaw axis it turns by the shortest arc and the horizon rolls.
+  cameraNode->setFixedYawAxis(true, Ogre::Vector3::UNIT_Y);
+  cameraNode->attachObject(camera_);
   Ogre::Viewport* viewport = renderWindow_->addViewport(camera_);
   viewport->setBackgroundColour(Ogre::ColourValue(sky.r, sky.g, sky.b));
   viewport->setMaterialScheme(Ogre::RTShader::ShaderGenerator::DEFAULT_SCHEME_NAME);
@@ -253,6 +256,8 @@ void OgreScene::renderFrame() { root_->renderOneFrame(); }
 
 void OgreScene::saveScreenshot(const std::string& path) {
   try {
+    // Read the back buffer while it holds a frame: after the caller's swap its contents are undefined.
+    renderFrame();
     renderWindow_->writeContentsToFile(path);
   } catch (const Ogre::Exception& e) {
     throw std::runtime_error(path + ": cannot write screenshot: " + e.getDescription());

@@ -27,7 +27,20 @@ struct CarVisual {
   Ogre::HardwareVertexBufferSharedPtr uvs;        // static
   Ogre::HardwareIndexBufferSharedPtr indices;     // static, shared by the parts' submeshes
   size_t vertexCount = 0;
+
+  void checkArrays(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) const {
+    if (positions.size() != vertexCount || normals.size() != vertexCount)
+      throw std::out_of_range("body arrays of " + std::to_string(positions.size()) + " positions and " +
+                              std::to_string(normals.size()) + " normals for a body of " +
+                              std::to_string(vertexCount) + " vertices");
+  }
 };
+
+std::vector<glm::vec3> readBack(Ogre::HardwareVertexBuffer& buffer) {
+  std::vector<glm::vec3> out(buffer.getNumVertices());
+  buffer.readData(0, buffer.getSizeInBytes(), out.data());
+  return out;
+}
 
 }  // namespace
 
@@ -72,8 +85,12 @@ int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions
   auto& hbm = Ogre::HardwareBufferManager::getSingleton();
   const int index = static_cast<int>(impl_->cars.size());
   const std::string name = "crumple/car" + std::to_string(index);
+  if (model.mesh.positions.size() != positions.size())
+    throw std::invalid_argument("car body of " + std::to_string(positions.size()) + " vertices for a model of " +
+                                std::to_string(model.mesh.positions.size()));
   CarVisual car;
   car.vertexCount = positions.size();
+  car.checkArrays(positions, normals);
 
   car.mesh = Ogre::MeshManager::getSingleton().createManual(name, Ogre::RGN_DEFAULT);
   auto* vertexData = new Ogre::VertexData();
@@ -163,9 +180,13 @@ void Renderer::setCarPoses(int index, const CarPoses& poses) {
 size_t Renderer::uploadBodyRanges(int index, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
                                   std::span<const warp::VertexRange> ranges) {
   CarVisual& car = impl_->car(index);
+  car.checkArrays(positions, normals);
   size_t bytes = 0;
   for (const warp::VertexRange& range : ranges) {
-    if (range.count == 0 || size_t(range.first) + range.count > car.vertexCount) continue;
+    if (size_t(range.first) + range.count > car.vertexCount)
+      throw std::out_of_range("vertex range " + std::to_string(range.first) + "+" + std::to_string(range.count) +
+                              " beyond the body's " + std::to_string(car.vertexCount) + " vertices");
+    if (range.count == 0) continue;
     const size_t offset = range.first * kVec3Bytes, length = range.count * kVec3Bytes;
     // discard=false: a partial write with discard would orphan (and lose) the rest of the buffer.
     car.positions->writeData(offset, length, &positions[range.first], false);
@@ -177,17 +198,14 @@ size_t Renderer::uploadBodyRanges(int index, std::span<const glm::vec3> position
 
 size_t Renderer::uploadWholeBody(int index, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
   CarVisual& car = impl_->car(index);
+  car.checkArrays(positions, normals);
   car.positions->writeData(0, car.positions->getSizeInBytes(), positions.data(), true);
   car.normals->writeData(0, car.normals->getSizeInBytes(), normals.data(), true);
   return car.positions->getSizeInBytes() + car.normals->getSizeInBytes();
 }
 
-std::vector<glm::vec3> Renderer::readBackPositions(int index) {
-  CarVisual& car = impl_->car(index);
-  std::vector<glm::vec3> out(car.vertexCount);
-  car.positions->readData(0, car.positions->getSizeInBytes(), out.data());
-  return out;
-}
+std::vector<glm::vec3> Renderer::readBackPositions(int index) { return readBack(*impl_->car(index).positions); }
+std::vector<glm::vec3> Renderer::readBackNormals(int index) { return readBack(*impl_->car(index).normals); }
 
 void Renderer::addStaticMesh(const StaticMesh& mesh) { impl_->scene.addStaticMesh(mesh); }
 

@@ -98,10 +98,13 @@ class Renderer {
              const glm::vec3& paint, const WheelShape& wheel, float boundsPadding);
   void setCarPoses(int car, const CarPoses& poses);
 
-  // Uploads only the given vertex ranges (glBufferSubData, no orphaning). Returns bytes written.
+  // Uploads only the given vertex ranges (glBufferSubData, no orphaning). Returns the bytes written:
+  // positions and normals of every range. positions and normals hold the whole body; throws
+  // std::out_of_range for a range or array that does not fit the car's vertex count.
   size_t uploadBodyRanges(int car, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
                           std::span<const warp::VertexRange> ranges);
   // Uploads the whole body, discarding the old buffer contents (the naive way). Returns bytes written.
+  // Throws std::out_of_range when the arrays are not the car's vertex count.
   size_t uploadWholeBody(int car, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
 
   void addStaticMesh(const StaticMesh& mesh);
@@ -113,11 +116,13 @@ class Renderer {
 
   // Renders one frame into the window's back buffer (the caller swaps).
   void renderFrame();
-  // Writes the last rendered frame as PNG. Throws std::runtime_error naming the path on failure.
+  // Renders the scene as it stands and writes that frame as PNG, read from the back buffer before any
+  // swap (after a swap its contents are undefined). Throws std::runtime_error naming the path on failure.
   void saveScreenshot(const std::string& path);
 
-  // For tests: the vertex data the GPU will draw for a car body, read back from GL.
+  // For tests: the vertex data the GPU will draw for a car body, read back from GL (this stalls).
   std::vector<glm::vec3> readBackPositions(int car);
+  std::vector<glm::vec3> readBackNormals(int car);
 
  private:
   struct Impl;

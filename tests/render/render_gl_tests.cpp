@@ -1,0 +1,364 @@
+// GL tests of the renderer: a real window, Ogre GL3Plus + RTSS, screenshots read back and inspected.
+// They need an X display; scripts/test runs ctest under xvfb-run (Mesa llvmpipe gives GL 3.3 core).
+// Without DISPLAY every test fails with a message saying so, it never skips silently.
+#include "crumple/render/model.hpp"
+#include "crumple/render/renderer.hpp"
+#include "crumple/render/window.hpp"
+#include "crumple/warp/warp.hpp"
+
+#include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace crumple::render {
+namespace {
+
+// Small frames: llvmpipe is slow, and nothing here needs more pixels.
+constexpr int kWidth = 640;
+constexpr int kHeight = 360;
+const glm::vec3 kPaint{0.85f, 0.10f, 0.08f};  // red: easy to tell from the grey ground and the blue sky
+const glm::vec3 kChassisHalfExtents{0.90f, 0.40f, 2.10f};  // m, PhysicsSettings' default box
+const glm::vec3 kBodyPosition{0.0f, 0.74f, 0.0f};          // m, chassis centre above the ground
+
+std::string outputPath(const std::string& name) { return std::string(CRUMPLE_TEST_OUTPUT_DIR) + "/" + name; }
+
+struct Rgb {
+  int r = 0, g = 0, b = 0;
+};
+
+// An RGB image read back from a PNG written by the renderer; rows top to bottom.
+struct Picture {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgb;
+
+  Rgb at(int x, int y) const {
+    const uint8_t* p = &rgb[3 * (size_t(y) * size_t(width) + size_t(x))];
+    return {p[0], p[1], p[2]};
+  }
+};
+
+Picture loadPng(const std::string& path) {
+  Picture picture;
+  int channels = 0;
+  stbi_uc* data = stbi_load(path.c_str(), &picture.width, &picture.height, &channels, 3);
+  if (!data) throw std::runtime_error(path + ": cannot read PNG: " + stbi_failure_reason());
+  picture.rgb.assign(data, data + size_t(picture.width) * size_t(picture.height) * 3);
+  stbi_image_free(data);
+  return picture;
+}
+
+// Pixel rectangle [x0, x1) x [y0, y1), clipped to the picture.
+struct Region {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+Region around(const glm::vec2& centre, int halfSize) {
+  return {int(centre.x) - halfSize, int(centre.y) - halfSize, int(centre.x) + halfSize, int(centre.y) + halfSize};
+}
+
+template <typename Visit>
+void forEachPixel(const Picture& picture, Region region, Visit visit) {
+  region.x0 = std::max(region.x0, 0);
+  region.y0 = std::max(region.y0, 0);
+  region.x1 = std::min(region.x1, picture.width);
+  region.y1 = std::min(region.y1, picture.height);
+  for (int y = region.y0; y < region.y1; ++y)
+    for (int x = region.x0; x < region.x1; ++x) visit(x, y, picture.at(x, y));
+}
+
+int channelDifference(const Rgb& a, const Rgb& b) {
+  return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+}
+
+// Pixels of the region whose colour differs between two pictures of the same size by more than tolerance.
+int changedPixels(const Picture& a, const Picture& b, Region region, int tolerance = 0) {
+  int changed = 0;
+  forEachPixel(a, region, [&](int x, int y, const Rgb& pa) { changed += channelDifference(pa, b.at(x, y)) > tolerance; });
+  return changed;
+}
+
+bool isPaint(const Rgb& c) { return c.r > 60 && c.r > 2 * c.g && c.r > 2 * c.b; }
+
+// The default car body, fitted and reordered as the game does, as a deformable body.
+struct CarBody {
+  CarModel model;
+  std::optional<warp::DeformableBody> body;
+
+  CarBody() {
+    model = loadCarModel(std::string(CRUMPLE_MEDIA_DIR) + "/car.glb");
+    fitToChassis(model, kChassisHalfExtents);
+    warp::reorderForLocality(model.mesh);
+    body.emplace(model.mesh, warp::WarpSettings{});
+  }
+
+  // The body vertex farthest along `outward` among those within `radius` (m) of `near` in the other
+  // two axes: a point on the surface to hit.
+  glm::vec3 surfacePoint(const glm::vec3& near, const glm::vec3& outward, float radius) const {
+    glm::vec3 best = near;
+    float bestReach = -1e9f;
+    for (const glm::vec3& p : body->positions()) {
+      const glm::vec3 offset = p - near;
+      if (glm::length(offset - glm::dot(offset, outward) * outward) > radius) continue;
+      if (glm::dot(p, outward) > bestReach) {
+        bestReach = glm::dot(p, outward);
+        best = p;
+      }
+    }
+    return best;
+  }
+
+  // Pushes the surface inwards at the surface point found from `near` along `outward`.
+  void dent(const glm::vec3& near, const glm::vec3& outward, float impulse) {
+    const warp::Impact impact{surfacePoint(near, outward, 0.05f), -outward, impulse};
+    const warp::ImpactOutcome outcome = body->applyImpact(impact);
+    ASSERT_EQ(outcome.status, warp::ImpactStatus::Applied);
+    ASSERT_GT(outcome.verticesMoved, 0u);
+  }
+};
+
+// A window, a renderer, one car on a ground slab and a camera at the car's front left.
+class RenderScene {
+ public:
+  RenderScene() : window_(windowSettings()), renderer_(window_, rendererSettings()) {
+    car_ = renderer_.addCar(car.model, car.body->positions(), car.body->normals(), kPaint, WheelShape{},
+                            car.body->settings().maxDepth);
+    CarPoses poses;
+    poses.body.position = kBodyPosition;
+    const float wheelX = 0.80f, wheelZ = 1.35f, wheelY = WheelShape{}.radius;
+    poses.wheels = {VisualPose{{wheelX, wheelY, wheelZ}}, VisualPose{{-wheelX, wheelY, wheelZ}},
+                    VisualPose{{wheelX, wheelY, -wheelZ}}, VisualPose{{-wheelX, wheelY, -wheelZ}}};
+    renderer_.setCarPoses(car_, poses);
+    StaticMesh ground;
+    appendBox(ground, {{0.0f, -0.05f, 0.0f}, {40.0f, 0.05f, 40.0f}, 0.0f, {0.45f, 0.47f, 0.45f, 1.0f}});
+    renderer_.addStaticMesh(ground);
+    renderer_.setCamera(camera);
+    renderer_.setHud(HudContent{});
+  }
+
+  Renderer& renderer() { return renderer_; }
+  int carIndex() const { return car_; }
+
+  size_t uploadDirtyRanges() {
+    const std::vector<warp::VertexRange> ranges = car.body->takeDirtyRanges();
+    return renderer_.uploadBodyRanges(car_, car.body->positions(), car.body->normals(), ranges);
+  }
+
+  // Renders the scene as it stands and reads the PNG back.
+  Picture shoot(const std::string& name) {
+    const std::string path = outputPath(name);
+    std::filesystem::remove(path);
+    renderer_.saveScreenshot(path);
+    return loadPng(path);
+  }
+
+  // Where a car-local point appears in the picture (pixels, y down): the camera's look-at with +Y up
+  // and its vertical field of view, as Ogre's camera uses them.
+  glm::vec2 project(const glm::vec3& local) const {
+    const glm::mat4 view = glm::lookAt(camera.eye, camera.target, glm::vec3(0.0f, 1.0f, 0.0f));
+    const glm::mat4 projection = glm::perspective(camera.fovY, float(kWidth) / float(kHeight), 0.1f, 1200.0f);
+    const glm::vec4 clip = projection * view * glm::vec4(local + kBodyPosition, 1.0f);
+    const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return {(ndc.x + 1.0f) * 0.5f * float(kWidth), (1.0f - ndc.y) * 0.5f * float(kHeight)};
+  }
+
+  CarBody car;
+  const CameraView camera{{5.2f, 2.3f, 4.6f}, {0.0f, 0.6f, 0.0f}, 0.75f};
+
+ private:
+  static WindowSettings windowSettings() {
+    WindowSettings settings;
+    settings.width = kWidth;
+    settings.height = kHeight;
+    settings.vsync = false;
+    settings.title = "crumple render tests";
+    return settings;
+  }
+  static RendererSettings rendererSettings() {
+    RendererSettings settings;
+    settings.logPath = outputPath("ogre.log");
+    return settings;
+  }
+
+  Window window_;
+  Renderer renderer_;
+  int car_ = -1;
+};
+
+// A failure, not a skip: CI always has a display, so a missing one is a broken set-up.
+::testing::AssertionResult haveDisplay() {
+  const char* display = std::getenv("DISPLAY");
+  if (display && *display) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "DISPLAY is not set: the GL tests need an X server "
+                                          "(scripts/test runs ctest under xvfb-run)";
+}
+
+class RenderGl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(haveDisplay());
+    scene.emplace();
+  }
+  std::optional<RenderScene> scene;
+};
+
+TEST_F(RenderGl, SceneRendersCarGroundAndSky) {
+  const Picture picture = scene->shoot("scene.png");
+  ASSERT_EQ(picture.width, kWidth);
+  ASSERT_EQ(picture.height, kHeight);
+
+  std::set<int> colours;
+  forEachPixel(picture, {0, 0, kWidth, kHeight}, [&](int, int, const Rgb& c) { colours.insert((c.r << 16) | (c.g << 8) | c.b); });
+  EXPECT_GT(colours.size(), 250u) << "a lit, curved car body and a fogged ground have many shades";
+
+  // The car's middle, where the paint must show (lit or in shade, still red).
+  const glm::vec2 centre = scene->project(glm::vec3(0.0f));
+  int paint = 0, total = 0;
+  forEachPixel(picture, around(centre, 40), [&](int, int, const Rgb& c) {
+    paint += isPaint(c);
+    ++total;
+  });
+  EXPECT_GT(paint, total / 3) << "paint pixels around the car's centre (" << centre.x << ", " << centre.y << ")";
+
+  // The top rows are the sky: the viewport's clear colour (also the fog colour).
+  const RendererSettings defaults;
+  const Rgb sky{int(defaults.skyColour.r * 255.0f + 0.5f), int(defaults.skyColour.g * 255.0f + 0.5f),
+                int(defaults.skyColour.b * 255.0f + 0.5f)};
+  int skyPixels = 0;
+  forEachPixel(picture, {0, 0, kWidth, 10}, [&](int, int, const Rgb& c) { skyPixels += channelDifference(c, sky) <= 2; });
+  EXPECT_EQ(skyPixels, kWidth * 10);
+}
+
+TEST_F(RenderGl, UploadedRangesMatchTheBodyOnTheGpu) {
+  Renderer& renderer = scene->renderer();
+  const int car = scene->carIndex();
+  warp::DeformableBody& body = *scene->car.body;
+  ASSERT_EQ(renderer.readBackPositions(car).size(), body.vertexCount());
+
+  scene->car.dent({0.0f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}, 15000.0f);  // the nose
+  // Not uploaded yet: the GPU still has the rest pose, so the comparison below can tell.
+  std::vector<glm::vec3> gpu = renderer.readBackPositions(car);
+  ASSERT_NE(std::memcmp(gpu.data(), body.positions().data(), gpu.size() * sizeof(glm::vec3)), 0);
+
+  EXPECT_GT(scene->uploadDirtyRanges(), 0u);
+  gpu = renderer.readBackPositions(car);
+  EXPECT_EQ(std::memcmp(gpu.data(), body.positions().data(), gpu.size() * sizeof(glm::vec3)), 0);
+  std::vector<glm::vec3> gpuNormals = renderer.readBackNormals(car);
+  ASSERT_EQ(gpuNormals.size(), body.vertexCount());
+  EXPECT_EQ(std::memcmp(gpuNormals.data(), body.normals().data(), gpuNormals.size() * sizeof(glm::vec3)), 0);
+
+  // The whole-body path: another dent, uploaded in one piece.
+  scene->car.dent({0.5f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}, 15000.0f);
+  body.takeDirtyRanges();
+  const size_t bodyBytes = 2 * body.vertexCount() * sizeof(glm::vec3);
+  EXPECT_EQ(renderer.uploadWholeBody(car, body.positions(), body.normals()), bodyBytes);
+  gpu = renderer.readBackPositions(car);
+  gpuNormals = renderer.readBackNormals(car);
+  EXPECT_EQ(std::memcmp(gpu.data(), body.positions().data(), gpu.size() * sizeof(glm::vec3)), 0);
+  EXPECT_EQ(std::memcmp(gpuNormals.data(), body.normals().data(), gpuNormals.size() * sizeof(glm::vec3)), 0);
+}
+
+TEST_F(RenderGl, SmallDentUploadsFewBytes) {
+  warp::DeformableBody& body = *scene->car.body;
+  scene->car.dent({0.0f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}, 3000.0f);
+  const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
+  ASSERT_FALSE(ranges.empty());
+  size_t rangeBytes = 0;
+  for (const warp::VertexRange& range : ranges) rangeBytes += 2 * range.count * sizeof(glm::vec3);
+
+  const size_t bytes = scene->renderer().uploadBodyRanges(scene->carIndex(), body.positions(), body.normals(), ranges);
+  const size_t bodyBytes = 2 * body.vertexCount() * sizeof(glm::vec3);
+  EXPECT_GT(bytes, 0u);
+  EXPECT_EQ(bytes, rangeBytes) << "bytes reported are the positions and normals of the ranges, no more, no less";
+  EXPECT_LT(double(bytes), 0.05 * double(bodyBytes)) << ranges.size() << " ranges for one small dent";
+}
+
+TEST_F(RenderGl, DentChangesOnlyThePixelsAroundIt) {
+  const Picture before = scene->shoot("dent_before.png");
+  // The left front wing (+X is the car's left), hit from the side a few times along its length.
+  const glm::vec3 wing{0.9f, 0.05f, 1.35f}, left{1.0f, 0.0f, 0.0f};
+  for (float dz : {-0.12f, 0.0f, 0.12f}) scene->car.dent(wing + glm::vec3(0.0f, 0.0f, dz), left, 20000.0f);
+  scene->uploadDirtyRanges();
+  const Picture after = scene->shoot("dent_after.png");
+
+  const glm::vec2 dent = scene->project(scene->car.surfacePoint(wing, left, 0.05f));
+  const int nearDent = changedPixels(before, after, around(dent, 30), 3);
+  EXPECT_GT(nearDent, 150) << "pixels changed around the dent at (" << dent.x << ", " << dent.y << ")";
+
+  const glm::vec2 tail = scene->project(scene->car.surfacePoint({0.6f, 0.05f, -2.0f}, left, 0.05f));
+  EXPECT_GT(glm::length(tail - dent), 120.0f) << "the far region must be well away from the dent";
+  EXPECT_EQ(changedPixels(before, after, around(tail, 25), 1), 0) << "the rear left of the car at (" << tail.x << ", "
+                                                                    << tail.y << ")";
+  EXPECT_EQ(changedPixels(before, after, {0, 0, kWidth, kHeight / 6}, 1), 0) << "the sky";
+}
+
+// Extent in x of the bright (text) pixels in a region, -1 when there are none.
+struct Extent {
+  int first = -1, last = -1;
+};
+
+Extent brightColumns(const Picture& picture, Region region) {
+  Extent extent;
+  forEachPixel(picture, region, [&](int x, int, const Rgb& c) {
+    if (std::min({c.r, c.g, c.b}) < 200) return;
+    if (extent.first < 0 || x < extent.first) extent.first = x;
+    extent.last = std::max(extent.last, x);
+  });
+  return extent;
+}
+
+TEST_F(RenderGl, HudDrawsTextTopLeftWithNarrowSpaces) {
+  const Region topLeft{0, 0, kWidth / 2, 60};
+  const Picture plain = scene->shoot("hud_none.png");
+  HudContent hud;
+  hud.topLeft = "IIII";
+  scene->renderer().setHud(hud);
+  const Picture packed = scene->shoot("hud_packed.png");
+  hud.topLeft = "I I I I";
+  scene->renderer().setHud(hud);
+  const Picture spaced = scene->shoot("hud_spaced.png");
+
+  EXPECT_EQ(brightColumns(plain, topLeft).first, -1) << "no text, no white pixels (the sky is blue)";
+  EXPECT_GT(changedPixels(plain, packed, topLeft, 40), 40) << "text pixels in the top-left corner";
+  EXPECT_EQ(changedPixels(plain, packed, {0, kHeight / 3, kWidth, kHeight}), 0) << "the text stays in its corner";
+
+  // Three spaces widen the line by three space advances: DejaVu Sans Bold's is 0.35 em, a little under
+  // a third of the HUD's 22 px line, not the width of a capital letter.
+  const Extent a = brightColumns(packed, topLeft), b = brightColumns(spaced, topLeft);
+  ASSERT_GE(a.first, 0);
+  ASSERT_GE(b.first, 0);
+  EXPECT_EQ(a.first, b.first);
+  const float spaceWidth = float((b.last - b.first) - (a.last - a.first)) / 3.0f;
+  EXPECT_GT(spaceWidth, 4.0f);
+  EXPECT_LT(spaceWidth, 9.0f);
+}
+
+TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
+  ASSERT_TRUE(haveDisplay());
+  for (int round = 0; round < 2; ++round) {
+    RenderScene scene;  // every Ogre singleton is created here and destroyed at the end of the round
+    scene.car.dent({0.0f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}, 8000.0f);
+    scene.uploadDirtyRanges();
+    const Picture picture = scene.shoot("lifetime" + std::to_string(round) + ".png");
+    int paint = 0;
+    forEachPixel(picture, around(scene.project(glm::vec3(0.0f)), 30), [&](int, int, const Rgb& c) { paint += isPaint(c); });
+    EXPECT_GT(paint, 300) << "round " << round;
+    const std::vector<glm::vec3> gpu = scene.renderer().readBackPositions(scene.carIndex());
+    EXPECT_EQ(std::memcmp(gpu.data(), scene.car.body->positions().data(), gpu.size() * sizeof(glm::vec3)), 0)
+        << "round " << round;
+  }
+}
+
+}  // namespace
+}  // namespace crumple::render
