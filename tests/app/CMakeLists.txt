@@ -1,0 +1,15 @@
+add_executable(app_tests
+  options_test.cpp
+  report_test.cpp
+  car_bodies_test.cpp
+)
+target_link_libraries(app_tests PRIVATE crumple_app nlohmann_json::nlohmann_json GTest::gtest_main)
+# Prefixed so that `ctest -R app` selects this module.
+gtest_discover_tests(app_tests TEST_PREFIX "app.")
+
+# The command line is part of the contract: these run the real binary, headless.
+add_executable(app_cli_tests cli_test.cpp)
+target_link_libraries(app_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(app_cli_tests PRIVATE CRUMPLE_EXE="$<TARGET_FILE:crumple>")
+add_dependencies(app_cli_tests crumple)
+gtest_discover_tests(app_cli_tests TEST_PREFIX "app.cli." PROPERTIES TIMEOUT 120)

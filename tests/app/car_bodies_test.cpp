@@ -1,0 +1,119 @@
+// Physics impact events -> warp impacts -> dented bodies, one body per car.
+#include "crumple/app/car_bodies.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace crumple::app {
+namespace {
+
+// A car's front face: a flat sheet at z = +2.1 (the chassis front) facing +Z, 1.8 m x 0.8 m.
+warp::SurfaceMesh frontFace() {
+  warp::SurfaceMesh mesh;
+  constexpr int kColumns = 36, kRows = 16;
+  for (int j = 0; j <= kRows; ++j)
+    for (int i = 0; i <= kColumns; ++i) {
+      mesh.positions.push_back({-0.9f + 1.8f * float(i) / kColumns, -0.4f + 0.8f * float(j) / kRows, 2.1f});
+      mesh.normals.push_back({0.0f, 0.0f, 1.0f});
+    }
+  for (int j = 0; j < kRows; ++j)
+    for (int i = 0; i < kColumns; ++i) {
+      const uint32_t a = uint32_t(j * (kColumns + 1) + i), b = a + 1, c = a + kColumns + 2, d = a + kColumns + 1;
+      mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+    }
+  return mesh;
+}
+
+// A frontal hit on car `car`: the front pushed back (-Z local), well above the dent threshold.
+physics::ImpactEvent frontalHit(int car) {
+  physics::ImpactEvent e;
+  e.car = car;
+  e.other = 1 - car;
+  e.worldPoint = {10.0, 0.7, 20.0};     // deliberately unlike the local values:
+  e.worldNormal = {1.0, 0.0, 0.0};      // the warp must use the car-local ones
+  e.localPoint = {0.2, 0.05, 2.1};
+  e.localNormal = {0.0, 0.0, -1.0};
+  e.impulse = 9000.0;
+  e.relativeSpeed = 15.0;
+  return e;
+}
+
+bool atRest(const warp::DeformableBody& body) {
+  for (size_t i = 0; i < body.vertexCount(); ++i)
+    if (body.positions()[i] != body.restPositions()[i]) return false;
+  return true;
+}
+
+class TwoCarBodies : public ::testing::Test {
+ protected:
+  TwoCarBodies() : bodies(frontFace(), 2, warp::WarpSettings{}) {}
+  CarBodies bodies;
+};
+
+TEST(ToWarpImpact, UsesTheCarLocalPointAndNormalAndTheImpulse) {
+  const physics::ImpactEvent e = frontalHit(0);
+  const warp::Impact impact = toWarpImpact(e);
+  EXPECT_EQ(impact.point, glm::vec3(0.2f, 0.05f, 2.1f));
+  EXPECT_EQ(impact.direction, glm::vec3(0.0f, 0.0f, -1.0f));
+  EXPECT_FLOAT_EQ(impact.impulse, 9000.0f);
+}
+
+TEST_F(TwoCarBodies, AnImpactDentsOnlyTheHitCarWhereItWasHit) {
+  bodies.apply({frontalHit(1)}, false);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  const warp::DeformableBody& hit = bodies.body(1);
+  EXPECT_GT(hit.maxDisplacement(), 0.0f);
+  EXPECT_EQ(bodies.stats().impacts, 1);
+  EXPECT_EQ(bodies.stats().verticesMoved, long(hit.movedVertexCount()));
+  EXPECT_EQ(bodies.stats().rejected, 0);
+  // Dented around the contact point, pushed back along -Z.
+  EXPECT_NEAR(hit.dentCentroid().x, 0.2f, 0.05f);
+  EXPECT_NEAR(hit.dentCentroid().z, 2.1f, 1e-4f);
+  for (size_t i = 0; i < hit.vertexCount(); ++i) EXPECT_LE(hit.positions()[i].z, 2.1f + 1e-6f);
+}
+
+TEST_F(TwoCarBodies, BruteForceDentsTheSame) {
+  CarBodies reference(frontFace(), 2, warp::WarpSettings{});
+  bodies.apply({frontalHit(0)}, false);
+  reference.apply({frontalHit(0)}, true);
+  for (size_t i = 0; i < bodies.body(0).vertexCount(); ++i)
+    ASSERT_EQ(bodies.body(0).positions()[i], reference.body(0).positions()[i]) << "vertex " << i;
+}
+
+TEST_F(TwoCarBodies, NonFiniteEventIsRejectedAndLeavesTheBodyUntouched) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  physics::ImpactEvent badPoint = frontalHit(0), badNormal = frontalHit(0), badImpulse = frontalHit(0);
+  badPoint.localPoint.x = nan;
+  badNormal.localNormal = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+  badImpulse.impulse = nan;
+  bodies.apply({badPoint, badNormal, badImpulse}, false);
+  EXPECT_EQ(bodies.stats().rejected, 3);
+  EXPECT_EQ(bodies.stats().impacts, 0);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  EXPECT_TRUE(atRest(bodies.body(1)));
+  EXPECT_TRUE(bodies.body(0).takeDirtyRanges().empty());
+  // The body still takes a good impact afterwards.
+  bodies.apply({frontalHit(0)}, false);
+  EXPECT_EQ(bodies.stats().impacts, 1);
+  EXPECT_GT(bodies.body(0).maxDisplacement(), 0.0f);
+}
+
+TEST_F(TwoCarBodies, EventForACarThatDoesNotExistIsIgnored) {
+  bodies.apply({frontalHit(2), frontalHit(-1)}, false);
+  EXPECT_EQ(bodies.stats().impacts, 0);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  EXPECT_TRUE(atRest(bodies.body(1)));
+}
+
+TEST_F(TwoCarBodies, RepairReturnsTheRestPose) {
+  bodies.apply({frontalHit(0)}, false);
+  ASSERT_FALSE(atRest(bodies.body(0)));
+  bodies.repair(0);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  EXPECT_EQ(bodies.body(0).maxDisplacement(), 0.0f);
+}
+
+}  // namespace
+}  // namespace crumple::app

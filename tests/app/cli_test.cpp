@@ -1,0 +1,184 @@
+// End to end through the built `crumple` binary, headless: the command line, the exit status, the
+// one-line errors and the report are the contract (DESIGN.md §5), so they are checked as a user sees
+// them. Every run is under `timeout`, so a hang fails the test instead of blocking CI.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Outcome {
+  int status = -1;  // exit status; 124 when timeout killed it
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quoted(const std::string& arg) {
+  std::string q = "'";
+  for (char c : arg) {
+    if (c == '\'') q.append("'\\''");  // close, escaped quote, reopen
+    else q.push_back(c);
+  }
+  q.push_back('\'');
+  return q;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "crumple-cli-XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir = pattern;
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  Outcome run(const std::vector<std::string>& args) const {
+    // (Appended piecewise: "literal" + std::string trips a false -Wrestrict in GCC 12.)
+    std::string command = "timeout 60 ";
+    command += quoted(CRUMPLE_EXE);
+    for (const std::string& a : args) {
+      command += ' ';
+      command += quoted(a);
+    }
+    command += " >";
+    command += quoted((dir / "stdout").string());
+    command += " 2>";
+    command += quoted((dir / "stderr").string());
+    const int raw = std::system(command.c_str());
+    Outcome r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(dir / "stdout");
+    r.err = slurp(dir / "stderr");
+    return r;
+  }
+
+  // A headless run that must succeed and write its report; returns the report.
+  json report(std::vector<std::string> args, const std::string& name = "r.json") const {
+    const fs::path path = dir / name;
+    args.insert(args.end(), {"--headless", "--report", path.string()});
+    const Outcome r = run(args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::exists(path));
+    if (!fs::exists(path)) return json::object();
+    return json::parse(slurp(path));
+  }
+
+  // A bad value: exit status 2, exactly one line on stderr naming `what`, no report written.
+  void expectRefused(std::vector<std::string> args, const std::string& what) const {
+    const fs::path path = dir / "refused.json";
+    args.insert(args.end(), {"--headless", "--frames", "10", "--report", path.string()});
+    const Outcome r = run(args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << "stderr should name " << what << ": " << r.err;
+    EXPECT_FALSE(fs::exists(path)) << "a refused run must not write a report";
+  }
+
+  fs::path dir;
+};
+
+TEST_F(Cli, HeadonDentsBothFronts) {
+  const json j = report({"--scenario", "headon", "--frames", "240"});
+  ASSERT_EQ(j.at("cars").size(), 2u);
+  EXPECT_EQ(j.at("frames"), 240);
+  EXPECT_NEAR(j.at("sim_seconds").get<double>(), 4.0, 1e-9) << "240 frames of exactly 1/60 s";
+  for (int car = 0; car < 2; ++car) {
+    const json& c = j["cars"][car];
+    EXPECT_GT(c.at("impacts").get<int>(), 0) << "car " << car;
+    EXPECT_GT(c.at("max_displacement").get<double>(), 0.0) << "car " << car;
+    EXPECT_GT(c.at("dent_centroid")[2].get<double>(), 0.0) << "car " << car << " should be dented at the front";
+  }
+  EXPECT_TRUE(j.at("deform").at("enabled").get<bool>());
+  EXPECT_GT(j.at("deform").at("impacts").get<int>(), 0);
+  ASSERT_TRUE(j.at("state_hash").is_string());
+  EXPECT_FALSE(j.at("state_hash").get<std::string>().empty());
+  RecordProperty("max_displacement_car0", std::to_string(j["cars"][0]["max_displacement"].get<double>()));
+}
+
+TEST_F(Cli, DeformationDoesNotChangeThePhysics) {
+  const json on = report({"--scenario", "headon", "--frames", "240"}, "on.json");
+  const json off = report({"--scenario", "headon", "--frames", "240", "--no-deform"}, "off.json");
+  ASSERT_TRUE(on.contains("state_hash") && off.contains("state_hash"));
+  EXPECT_EQ(on["state_hash"], off["state_hash"]);
+  EXPECT_FALSE(off["deform"]["enabled"].get<bool>());
+  EXPECT_EQ(off["deform"]["impacts"], 0);
+  for (const json& car : off["cars"]) {
+    EXPECT_EQ(car["max_displacement"].get<double>(), 0.0);
+    EXPECT_GT(car["impacts"].get<int>(), 0) << "physics still reports the crash";
+  }
+}
+
+TEST_F(Cli, IdenticalRunsGiveTheSameStateHash) {
+  const json a = report({"--scenario", "pileup", "--frames", "180", "--seed", "3"}, "a.json");
+  const json b = report({"--scenario", "pileup", "--frames", "180", "--seed", "3"}, "b.json");
+  ASSERT_TRUE(a.contains("state_hash") && b.contains("state_hash"));
+  EXPECT_EQ(a["state_hash"], b["state_hash"]);
+  EXPECT_EQ(a["cars"].size(), 8u);
+}
+
+TEST_F(Cli, WallCrashDentsOnlyCarZero) {
+  const json j = report({"--scenario", "wall", "--frames", "150", "--speed", "25"});
+  ASSERT_GE(j.at("cars").size(), 1u);
+  EXPECT_GT(j["cars"][0]["impacts"].get<int>(), 0);
+  EXPECT_GT(j["cars"][0]["dent_centroid"][2].get<double>(), 0.0);
+}
+
+TEST_F(Cli, HeadlessRaceReportsLapsAndPositions) {
+  const json j = report({"--frames", "300", "--opponents", "2"});
+  ASSERT_EQ(j.at("cars").size(), 3u);
+  std::vector<int> positions;
+  for (const json& car : j["cars"]) {
+    EXPECT_EQ(car["lap"], 0);
+    positions.push_back(car["position"].get<int>());
+  }
+  std::sort(positions.begin(), positions.end());
+  EXPECT_EQ(positions, (std::vector<int>{1, 2, 3}));
+}
+
+TEST_F(Cli, BadOptionValuesAreRefused) {
+  expectRefused({"--speed", "abc"}, "--speed");
+  expectRefused({"--frames", "-3"}, "--frames");
+  expectRefused({"--tolerance", "1,2"}, "--tolerance");
+  expectRefused({"--k", "nan"}, "--k");
+  expectRefused({"--scenario", "drag"}, "--scenario");
+  expectRefused({"--no-such-option"}, "--no-such-option");
+}
+
+TEST_F(Cli, MissingCarModelIsRefusedNamingTheFile) {
+  expectRefused({"--car", "/nonexistent/car.glb"}, "/nonexistent/car.glb");
+}
+
+TEST_F(Cli, TextFileAsCarModelIsRefusedNamingTheFile) {
+  for (const char* name : {"notacar.glb", "notacar.gltf", "notes.txt"}) {
+    const fs::path path = dir / name;
+    std::ofstream(path) << "this is not a car model\n";
+    expectRefused({"--car", path.string()}, path.string());
+  }
+}
+
+TEST_F(Cli, HelpPrintsUsageAndExitsZero) {
+  const Outcome r = run({"--help"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("--scenario"), std::string::npos);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+}  // namespace

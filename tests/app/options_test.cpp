@@ -1,0 +1,166 @@
+// The game's command line (DESIGN.md §5): every bad value is a one-line error naming its option;
+// good ones land in the right fields; the defaults are the documented ones.
+#include "crumple/app/options.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace crumple::app {
+namespace {
+
+struct BadCase {
+  std::vector<std::string> args;
+  std::string option;  // the option the message must name
+};
+
+std::ostream& operator<<(std::ostream& out, const BadCase& c) {
+  for (const std::string& a : c.args) out << a << ' ';
+  return out;
+}
+
+class BadOption : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadOption, FailsWithOneLineNamingTheOption) {
+  const ParseResult result = parseOptions(GetParam().args);
+  ASSERT_FALSE(result.error.empty()) << "accepted";
+  EXPECT_EQ(result.error.find('\n'), std::string::npos) << result.error;
+  EXPECT_EQ(result.error.rfind(GetParam().option, 0), 0u) << "message should start with the option: " << result.error;
+}
+
+const std::string kMissingDir = "/nonexistent-crumple-dir/sub";
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, BadOption,
+    ::testing::Values(
+        // Numbers: not a number, trailing junk, NaN, infinities, out of range, missing value.
+        BadCase{{"--speed", "abc"}, "--speed"}, BadCase{{"--speed", "30x"}, "--speed"},
+        BadCase{{"--speed", "nan"}, "--speed"}, BadCase{{"--speed", "NaN"}, "--speed"},
+        BadCase{{"--speed", "inf"}, "--speed"}, BadCase{{"--speed", "-inf"}, "--speed"},
+        BadCase{{"--speed", "0"}, "--speed"}, BadCase{{"--speed", "1e9"}, "--speed"},
+        BadCase{{"--speed", ""}, "--speed"}, BadCase{{"--speed"}, "--speed"},
+        BadCase{{"--speed", "--headless"}, "--speed"},
+        BadCase{{"--k", "0"}, "--k"}, BadCase{{"--k", "-0.5"}, "--k"}, BadCase{{"--k", "nan"}, "--k"},
+        BadCase{{"--k", "0.7.1"}, "--k"}, BadCase{{"--k"}, "--k"},
+        BadCase{{"--frames", "-3"}, "--frames"}, BadCase{{"--frames", "0"}, "--frames"},
+        BadCase{{"--frames", "1.5"}, "--frames"}, BadCase{{"--frames", "10x"}, "--frames"},
+        BadCase{{"--frames", "99999999999999999999"}, "--frames"}, BadCase{{"--frames"}, "--frames"},
+        BadCase{{"--opponents", "12"}, "--opponents"}, BadCase{{"--opponents", "-1"}, "--opponents"},
+        BadCase{{"--opponents", "two"}, "--opponents"},
+        BadCase{{"--laps", "0"}, "--laps"}, BadCase{{"--laps", "3.0"}, "--laps"}, BadCase{{"--laps", "0x3"}, "--laps"},
+        BadCase{{"--seed", "-1"}, "--seed"}, BadCase{{"--seed", "4294967296"}, "--seed"}, BadCase{{"--seed", "s"}, "--seed"},
+        BadCase{{"--width", "100"}, "--width"}, BadCase{{"--height", "abc"}, "--height"},
+        // --tolerance: three positive numbers, nothing more or less.
+        BadCase{{"--tolerance", "0.1,0.4"}, "--tolerance"}, BadCase{{"--tolerance", "0.1,0.4,0.15,0.2"}, "--tolerance"},
+        BadCase{{"--tolerance", "0.1,0.4,"}, "--tolerance"}, BadCase{{"--tolerance", "0.1,,0.15"}, "--tolerance"},
+        BadCase{{"--tolerance", "0.1,nan,0.15"}, "--tolerance"}, BadCase{{"--tolerance", "0.1,0.4,inf"}, "--tolerance"},
+        BadCase{{"--tolerance", "0.1,-0.4,0.15"}, "--tolerance"}, BadCase{{"--tolerance", "0.1,0,0.15"}, "--tolerance"},
+        BadCase{{"--tolerance", "1,2"}, "--tolerance"}, BadCase{{"--tolerance", ""}, "--tolerance"},
+        BadCase{{"--tolerance", "0.1 0.4 0.15"}, "--tolerance"}, BadCase{{"--tolerance"}, "--tolerance"},
+        // Choices.
+        BadCase{{"--mode", "fancy"}, "--mode"}, BadCase{{"--mode", "Smooth"}, "--mode"},
+        BadCase{{"--scenario", "drag"}, "--scenario"}, BadCase{{"--scenario"}, "--scenario"},
+        BadCase{{"--camera", "top"}, "--camera"}, BadCase{{"--warp", "fast"}, "--warp"},
+        // Output files: extension, existing directory, not with --headless.
+        BadCase{{"--screenshot", "shot.jpg"}, "--screenshot"}, BadCase{{"--screenshot", "shot"}, "--screenshot"},
+        BadCase{{"--report", "r.txt"}, "--report"}, BadCase{{"--report", "r.json.bak"}, "--report"},
+        BadCase{{"--report", kMissingDir + "/r.json"}, "--report"},
+        BadCase{{"--screenshot", kMissingDir + "/s.png"}, "--screenshot"},
+        BadCase{{"--frame-times", "t.json"}, "--frame-times"}, BadCase{{"--report", ""}, "--report"},
+        BadCase{{"--screenshot", "s.png", "--headless"}, "--screenshot"},
+        BadCase{{"--headless", "--screenshot", "s.png"}, "--screenshot"},
+        // Unknown options, and a stray value.
+        BadCase{{"--bogus"}, "--bogus"}, BadCase{{"--speed=30"}, "--speed=30"}, BadCase{{"30"}, "30"},
+        BadCase{{"--headless", "--frames", "10", "--nodeform"}, "--nodeform"}));
+
+TEST(Options, DefaultsMatchTheDesign) {
+  const ParseResult result = parseOptions({});
+  ASSERT_EQ(result.error, "");
+  const Options& o = result.options;
+  EXPECT_FLOAT_EQ(o.warp.tolerance.x, 0.10f);
+  EXPECT_FLOAT_EQ(o.warp.tolerance.y, 0.40f);
+  EXPECT_FLOAT_EQ(o.warp.tolerance.z, 0.15f);
+  EXPECT_FLOAT_EQ(o.warp.k, 0.7f);
+  EXPECT_EQ(o.warp.mode, warp::Mode::Smooth);
+  EXPECT_TRUE(o.deform);
+  EXPECT_EQ(o.warpPath, WarpPath::Indexed);
+  EXPECT_EQ(o.scenario.kind, game::ScenarioKind::Race);
+  EXPECT_FALSE(o.scenarioGiven);
+  EXPECT_DOUBLE_EQ(o.scenario.speed, 30.0);
+  EXPECT_EQ(o.scenario.laps, 3);
+  EXPECT_EQ(o.scenario.seed, 1u);
+  EXPECT_EQ(o.scenario.opponents, -1) << "the scenario's own default (3 in a race)";
+  EXPECT_EQ(o.frames, -1);
+  EXPECT_FALSE(o.headless);
+  EXPECT_TRUE(o.screenshotPath.empty());
+  EXPECT_TRUE(o.reportPath.empty());
+  EXPECT_FALSE(o.camera.has_value());
+  EXPECT_EQ(o.carPath, defaultCarPath());
+  EXPECT_TRUE(std::filesystem::exists(defaultCarPath())) << defaultCarPath();
+}
+
+TEST(Options, EveryOptionLandsInItsField) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const ParseResult result = parseOptions({"--car", "some/car.gltf", "--scenario", "headon", "--speed", "42.5",
+                                           "--opponents", "5", "--laps", "7", "--seed", "4294967295", "--no-deform",
+                                           "--mode", "paper", "--tolerance", "0.2,0.5,1e-1", "--k", "1.5", "--warp",
+                                           "naive", "--frames", "240", "--headless", "--report", dir + "/r.json",
+                                           "--frame-times", dir + "/t.csv", "--camera", "orbit", "--width", "640",
+                                           "--height", "480", "--no-vsync"});
+  ASSERT_EQ(result.error, "");
+  const Options& o = result.options;
+  EXPECT_EQ(o.carPath, "some/car.gltf");
+  EXPECT_EQ(o.scenario.kind, game::ScenarioKind::Headon);
+  EXPECT_TRUE(o.scenarioGiven);
+  EXPECT_DOUBLE_EQ(o.scenario.speed, 42.5);
+  EXPECT_EQ(o.scenario.opponents, 5);
+  EXPECT_EQ(o.scenario.laps, 7);
+  EXPECT_EQ(o.scenario.seed, 4294967295u);
+  EXPECT_FALSE(o.deform);
+  EXPECT_EQ(o.warp.mode, warp::Mode::Paper);
+  EXPECT_FLOAT_EQ(o.warp.tolerance.x, 0.2f);
+  EXPECT_FLOAT_EQ(o.warp.tolerance.y, 0.5f);
+  EXPECT_FLOAT_EQ(o.warp.tolerance.z, 0.1f);
+  EXPECT_FLOAT_EQ(o.warp.k, 1.5f);
+  EXPECT_EQ(o.warpPath, WarpPath::Naive);
+  EXPECT_EQ(o.frames, 240);
+  EXPECT_TRUE(o.headless);
+  EXPECT_EQ(o.reportPath, dir + "/r.json");
+  EXPECT_EQ(o.frameTimesPath, dir + "/t.csv");
+  EXPECT_EQ(o.camera, CameraMode::Orbit);
+  EXPECT_EQ(o.width, 640);
+  EXPECT_EQ(o.height, 480);
+  EXPECT_FALSE(o.vsync);
+}
+
+TEST(Options, WindowedRunWithScreenshotAndEveryScenario) {
+  ParseResult result = parseOptions({"--screenshot", "shot.png", "--frames", "1"});
+  ASSERT_EQ(result.error, "");
+  EXPECT_EQ(result.options.screenshotPath, "shot.png");
+  for (const char* name : {"race", "headon", "pileup", "wall"}) {
+    result = parseOptions({"--scenario", name});
+    ASSERT_EQ(result.error, "") << name;
+    EXPECT_STREQ(game::scenarioName(result.options.scenario.kind), name);
+  }
+  result = parseOptions({"--help"});
+  EXPECT_EQ(result.error, "");
+  EXPECT_TRUE(result.options.help);
+}
+
+TEST(Options, LaterValueOfARepeatedOptionWins) {
+  const ParseResult result = parseOptions({"--speed", "20", "--speed", "50"});
+  ASSERT_EQ(result.error, "");
+  EXPECT_DOUBLE_EQ(result.options.scenario.speed, 50.0);
+}
+
+TEST(Options, UsageListsEveryContractOption) {
+  const std::string text = usage();
+  for (const char* option : {"--car", "--scenario", "--speed", "--opponents", "--laps", "--seed", "--no-deform", "--mode",
+                             "--tolerance", "--k", "--frames", "--headless", "--screenshot", "--report"})
+    EXPECT_NE(text.find(option), std::string::npos) << option;
+}
+
+}  // namespace
+}  // namespace crumple::app
