@@ -69,6 +69,16 @@ struct Kernel {
   }
 };
 
+// Unnormalised normal of a weld group: summed over every triangle around every member, so welded
+// duplicates get one normal and the shading has no seam; summed in the fixed order of the
+// adjacency, so the result does not depend on the order in which an impact visited vertices or
+// triangles (both paths of an impact, and the constructor, get the same bits).
+glm::vec3 sumAround(const detail::Rows& around, std::span<const glm::vec3> faceNormals, uint32_t group) {
+  glm::vec3 sum(0.0f);
+  for (uint32_t i = around.start[group]; i < around.start[group + 1]; ++i) sum += faceNormals[around.items[i]];
+  return sum;
+}
+
 [[noreturn]] void reject(const std::string& reason) { throw std::invalid_argument(reason); }
 
 void checkMesh(const SurfaceMesh& mesh) {
@@ -93,6 +103,22 @@ void checkMesh(const SurfaceMesh& mesh) {
 }
 
 }  // namespace
+
+// What one impact did, grown in locals and stored once at the end: as members, bounds and the
+// displacement bound are re-read and re-written around every position store (~5% of a dent).
+struct DentTally {
+  Bounds bounds;
+  glm::vec3 displacementBound{0.0f};
+  uint32_t verticesMoved = 0;
+  bool anyInside = false;
+
+  void add(const glm::vec3& moved, const glm::vec3& rest, uint32_t vertices) {
+    bounds.min = glm::min(bounds.min, moved);
+    bounds.max = glm::max(bounds.max, moved);
+    displacementBound = glm::max(displacementBound, glm::abs(moved - rest));
+    verticesMoved += vertices;
+  }
+};
 
 struct DeformableBody::Impl {
   WarpSettings settings;
@@ -120,24 +146,27 @@ struct DeformableBody::Impl {
   detail::DirtyVertexSet dirty;
   uint32_t rejected = 0;
 
-  // Scratch of one impact; stamps dedupe without clearing arrays the size of the mesh.
+  // Scratch of one impact; stamps (== epoch) dedupe without clearing arrays the size of the mesh.
+  // The lists are sized once for the largest dent (every triangle, every group), so a dent
+  // allocates nothing and appends through a cursor with no capacity check.
   uint32_t epoch = 0;
-  std::vector<uint32_t> triangleStamp;
-  std::vector<uint32_t> groupStamp;
-  std::vector<uint32_t> movedGroups;
-  std::vector<uint32_t> normalGroups;
+  std::vector<uint32_t> triangleStamp;  // in faces
+  std::vector<uint32_t> groupStamp;     // in normalGroups
+  std::vector<uint32_t> movedStamp;     // group moved (reference path)
+  std::vector<uint32_t> faces;          // [0, faceCount): triangles with a moved corner
+  uint32_t faceCount = 0;
+  std::vector<uint32_t> normalGroups;   // corners of faces, each once
 
   Impl(SurfaceMesh&& mesh, const WarpSettings& s);
 
-  glm::vec3 groupNormal(uint32_t group) const;
-  void moveGroup(uint32_t group, const glm::vec3& position);
-  void updateNormals();
   void nextEpoch();
+  bool begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early, DentTally& tally);
+  ImpactOutcome finish(const DentTally& tally);
+  void markDisplaced(uint32_t group);
+  void refreshFacesAndNormals();
 
   template <class Visit>
   void visitNearby(const Kernel& kernel, Visit&& visit) const;
-  template <class ForEachCandidate>
-  ImpactOutcome apply(const Impact& impact, ForEachCandidate&& forEachCandidate);
 };
 
 DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings(s) {
@@ -157,7 +186,7 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
   if (normals.empty()) {
     normals.resize(positions.size());
     for (uint32_t g = 0; g < topology.groupCount(); ++g) {
-      const glm::vec3 sum = groupNormal(g);
+      const glm::vec3 sum = sumAround(topology.triangles, faceNormals, g);
       const float length = glm::length(sum);
       // A vertex on no triangle of non-zero area has no direction of its own; +Y is as good as any.
       const glm::vec3 normal = length > 0.0f ? sum / length : glm::vec3(0.0f, 1.0f, 0.0f);
@@ -185,64 +214,91 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
   dirty = detail::DirtyVertexSet(positions.size());
   triangleStamp.assign(triangleCount, 0);
   groupStamp.assign(topology.groupCount(), 0);
-}
-
-// Summed over every triangle around every member, so welded duplicates get one normal and the
-// shading has no seam; summed in the fixed order of the adjacency, so the result does not depend on
-// the order in which the impact visited vertices.
-glm::vec3 DeformableBody::Impl::groupNormal(uint32_t group) const {
-  glm::vec3 sum(0.0f);
-  for (uint32_t t : topology.triangles[group]) sum += faceNormals[t];
-  return sum;
-}
-
-void DeformableBody::Impl::moveGroup(uint32_t group, const glm::vec3& position) {
-  for (uint32_t v : topology.members[group]) {
-    positions[v] = position;
-    dirty.mark(v);
-  }
-  if (!displacedFlag[group]) {
-    displacedFlag[group] = 1;
-    displacedGroups.push_back(group);
-  }
+  movedStamp.assign(topology.groupCount(), 0);
+  faces.resize(triangleCount);
+  normalGroups.resize(topology.groupCount());
 }
 
 void DeformableBody::Impl::nextEpoch() {
   if (++epoch == 0) {
-    std::fill(triangleStamp.begin(), triangleStamp.end(), 0);
-    std::fill(groupStamp.begin(), groupStamp.end(), 0);
+    for (std::vector<uint32_t>* stamps : {&triangleStamp, &groupStamp, &movedStamp})
+      std::fill(stamps->begin(), stamps->end(), 0);
     epoch = 1;
   }
 }
 
-// Face normals of every triangle around a moved group, then vertex normals of every corner of
-// those triangles (the ring just outside the dent tilts too).
-void DeformableBody::Impl::updateNormals() {
+// Checks the impact and fixes the per-vertex arithmetic; false with the outcome in early when the
+// impact leaves the body alone.
+bool DeformableBody::Impl::begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early, DentTally& tally) {
+  // Length in double: a finite but huge direction must not overflow to Inf and pass as "long".
+  const glm::dvec3 direction(impact.direction);
+  const double length = std::sqrt(glm::dot(direction, direction));
+  if (!isFinite(impact.point) || !isFinite(impact.direction) || !std::isfinite(impact.impulse) ||
+      impact.impulse < 0.0f || !(length > 1e-12)) {
+    ++rejected;
+    early = {ImpactStatus::Rejected, 0};
+    return false;
+  }
+  if (impact.impulse < settings.minImpulse) {
+    early = {ImpactStatus::BelowMinimum, 0};
+    return false;
+  }
+  kernel = {settings, impact.point, glm::vec3(direction / length), 1.0f / settings.tolerance,
+            depthForImpulse(settings, impact.impulse)};
+  tally = {bounds, displacementBound, 0, false};
   nextEpoch();
-  normalGroups.clear();
-  for (uint32_t moved : movedGroups) {
-    for (uint32_t t : topology.triangles[moved]) {
-      if (triangleStamp[t] == epoch) continue;
-      triangleStamp[t] = epoch;
-      faceNormals[t] = detail::faceNormal(positions, indices, t);
-      const glm::uvec3 corners = topology.cornerGroups[t];
-      for (int corner = 0; corner < 3; ++corner) {
-        const uint32_t g = corners[corner];
-        if (groupStamp[g] == epoch) continue;
-        groupStamp[g] = epoch;
-        normalGroups.push_back(g);
-      }
+  faceCount = 0;
+  return true;
+}
+
+// Stores the tally and recomputes the normals around the triangles in faces.
+ImpactOutcome DeformableBody::Impl::finish(const DentTally& tally) {
+  bounds = tally.bounds;
+  displacementBound = tally.displacementBound;
+  if (!tally.anyInside) return {ImpactStatus::NoVertices, 0};
+  refreshFacesAndNormals();
+  return {ImpactStatus::Applied, tally.verticesMoved};
+}
+
+void DeformableBody::Impl::markDisplaced(uint32_t group) {
+  if (displacedFlag[group]) return;
+  displacedFlag[group] = 1;
+  displacedGroups.push_back(group);
+}
+
+// New face normals of the triangles in faces, then new vertex normals of all their corners (so the
+// ring just outside the dent tilts too). Arrays are read through locals: the compiler cannot keep a
+// member's address in a register across the stores of the loop.
+void DeformableBody::Impl::refreshFacesAndNormals() {
+  const std::span<const glm::vec3> p = positions;
+  const std::span<const uint32_t> corners = indices;
+  const std::span<const glm::uvec3> cornerGroups = topology.cornerGroups;
+  const std::span<glm::vec3> face = faceNormals;
+  const std::span<uint32_t> stamp = groupStamp;
+  const uint32_t now = epoch;
+  uint32_t* nextGroup = normalGroups.data();
+  for (uint32_t t : std::span(faces.data(), faceCount)) {
+    face[t] = detail::faceNormal(p, corners, t);
+    const glm::uvec3 g = cornerGroups[t];
+    for (int c = 0; c < 3; ++c) {
+      if (stamp[g[c]] == now) continue;
+      stamp[g[c]] = now;
+      *nextGroup++ = g[c];
     }
   }
-  for (uint32_t g : normalGroups) {
-    const glm::vec3 sum = groupNormal(g);
+
+  const detail::Rows& around = topology.triangles;
+  const detail::Rows& members = topology.members;
+  const std::span<glm::vec3> n = normals;
+  for (uint32_t g : std::span(normalGroups.data(), nextGroup)) {
+    const glm::vec3 sum = sumAround(around, face, g);
     const float length2 = glm::dot(sum, sum);
     // A group whose triangles all collapsed keeps its last normal rather than becoming NaN.
     if (length2 <= 0.0f) continue;
     const glm::vec3 normal = sum * (1.0f / std::sqrt(length2));
-    for (uint32_t v : topology.members[g]) {
-      normals[v] = normal;
-      dirty.mark(v);
+    for (uint32_t i = members.start[g]; i < members.start[g + 1]; ++i) {
+      n[members.items[i]] = normal;
+      dirty.mark(members.items[i]);
     }
   }
 }
@@ -262,61 +318,85 @@ void DeformableBody::Impl::visitNearby(const Kernel& kernel, Visit&& visit) cons
   grid.forEachInBox(c - half, c + half, visit);
 }
 
-template <class ForEachCandidate>
-ImpactOutcome DeformableBody::Impl::apply(const Impact& impact, ForEachCandidate&& forEachCandidate) {
-  // Length in double: a finite but huge direction must not overflow to Inf and pass as "long".
-  const glm::dvec3 direction(impact.direction);
-  const double length = std::sqrt(glm::dot(direction, direction));
-  if (!isFinite(impact.point) || !isFinite(impact.direction) || !std::isfinite(impact.impulse) ||
-      impact.impulse < 0.0f || !(length > 1e-12)) {
-    ++rejected;
-    return {ImpactStatus::Rejected, 0};
-  }
-  if (impact.impulse < settings.minImpulse) return {ImpactStatus::BelowMinimum, 0};
-
-  const Kernel kernel{settings, impact.point, glm::vec3(direction / length), 1.0f / settings.tolerance,
-                      depthForImpulse(settings, impact.impulse)};
-  movedGroups.clear();
-  bool anyInside = false;
-  uint32_t verticesMoved = 0;
-  // Grown in locals and stored once: as members they are re-read and re-written around every
-  // position store, which measured ~5% of a dent.
-  Bounds grown = bounds;
-  glm::vec3 bound = displacementBound;
-  forEachCandidate(kernel, [&](uint32_t r) {  // r: the representative of a group
-    glm::vec3 moved;
-    if (!kernel.displace(positions[r], restPositions[r], moved)) return;
-    anyInside = true;
-    if (moved == positions[r]) return;
-    const uint32_t group = topology.groupOfVertex[r];
-    moveGroup(group, moved);
-    grown.min = glm::min(grown.min, moved);
-    grown.max = glm::max(grown.max, moved);
-    bound = glm::max(bound, glm::abs(moved - restPositions[r]));
-    movedGroups.push_back(group);
-    verticesMoved += uint32_t(topology.members[group].size());
-  });
-  bounds = grown;
-  displacementBound = bound;
-  if (!anyInside) return {ImpactStatus::NoVertices, 0};
-  updateNormals();
-  return {ImpactStatus::Applied, verticesMoved};
-}
-
 DeformableBody::DeformableBody(SurfaceMesh mesh, const WarpSettings& settings)
     : impl_(std::make_unique<Impl>(std::move(mesh), settings)) {}
 DeformableBody::~DeformableBody() = default;
 DeformableBody::DeformableBody(DeformableBody&&) noexcept = default;
 DeformableBody& DeformableBody::operator=(DeformableBody&&) noexcept = default;
 
+// Each weld group is displaced once, through its representative, and copied to its members; the
+// triangles to recompute are found through the adjacency of the moved groups.
 ImpactOutcome DeformableBody::applyImpact(const Impact& impact) {
-  return impl_->apply(impact, [this](const Kernel& kernel, auto&& visit) { impl_->visitNearby(kernel, visit); });
+  Impl& m = *impl_;
+  Kernel kernel;
+  ImpactOutcome early;
+  DentTally tally;
+  if (!m.begin(impact, kernel, early, tally)) return early;
+  const std::span<glm::vec3> positions = m.positions;
+  const std::span<const glm::vec3> rest = m.restPositions;
+  const detail::Topology& topology = m.topology;
+  const std::span<uint32_t> stamp = m.triangleStamp;
+  const uint32_t epoch = m.epoch;
+  uint32_t* nextFace = m.faces.data();
+  m.visitNearby(kernel, [&](uint32_t r) {  // r: the representative of a group
+    glm::vec3 moved;
+    if (!kernel.displace(positions[r], rest[r], moved)) return;
+    tally.anyInside = true;
+    if (moved == positions[r]) return;
+    const uint32_t group = topology.groupOfVertex[r];
+    const uint32_t end = topology.members.start[group + 1];
+    for (uint32_t i = topology.members.start[group]; i < end; ++i) {
+      positions[topology.members.items[i]] = moved;
+      m.dirty.mark(topology.members.items[i]);
+    }
+    m.markDisplaced(group);
+    tally.add(moved, rest[r], end - topology.members.start[group]);
+    for (uint32_t t : topology.triangles[group]) {
+      if (stamp[t] == epoch) continue;
+      stamp[t] = epoch;
+      *nextFace++ = t;
+    }
+  });
+  m.faceCount = uint32_t(nextFace - m.faces.data());
+  return m.finish(tally);
 }
 
+// What an implementation without the index does: every vertex through the kernel, then every
+// triangle checked for a moved corner. Welded duplicates share position and rest position, so each
+// gets the result its representative gets on the indexed path.
 ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
-  return impl_->apply(impact, [this](const Kernel&, auto&& visit) {
-    for (uint32_t r : impl_->topology.representative) visit(r);
-  });
+  Impl& m = *impl_;
+  Kernel kernel;
+  ImpactOutcome early;
+  DentTally tally;
+  if (!m.begin(impact, kernel, early, tally)) return early;
+  // Locals, not members: the calls in the loops may write memory, so without them the compiler
+  // reloads every array's address on every vertex and triangle.
+  const std::span<glm::vec3> positions = m.positions;
+  const std::span<const glm::vec3> rest = m.restPositions;
+  const std::span<uint32_t> movedStamp = m.movedStamp;
+  const uint32_t epoch = m.epoch;
+  for (uint32_t v = 0; v < uint32_t(positions.size()); ++v) {
+    glm::vec3 moved;
+    if (!kernel.displace(positions[v], rest[v], moved)) continue;
+    tally.anyInside = true;
+    if (moved == positions[v]) continue;
+    positions[v] = moved;
+    m.dirty.mark(v);
+    const uint32_t group = m.topology.groupOfVertex[v];
+    m.markDisplaced(group);
+    movedStamp[group] = epoch;
+    tally.add(moved, rest[v], 1);
+  }
+  const std::span<const glm::uvec3> cornerGroups = m.topology.cornerGroups;
+  uint32_t* nextFace = m.faces.data();
+  for (uint32_t t = 0; t < uint32_t(cornerGroups.size()); ++t) {
+    const glm::uvec3 corners = cornerGroups[t];
+    if (movedStamp[corners[0]] == epoch || movedStamp[corners[1]] == epoch || movedStamp[corners[2]] == epoch)
+      *nextFace++ = t;
+  }
+  m.faceCount = uint32_t(nextFace - m.faces.data());
+  return m.finish(tally);
 }
 
 // Restores only what dents changed, so repairing a lightly dented body costs O(dented vertices):

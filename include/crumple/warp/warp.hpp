@@ -131,12 +131,17 @@ class DeformableBody {
   DeformableBody(DeformableBody&&) noexcept;
   DeformableBody& operator=(DeformableBody&&) noexcept;
 
-  // Indexed path (the product's). direction need not be unit length: it is normalised here.
-  // A negative impulse, non-finite data or a zero direction is Rejected.
+  // Indexed path (the product's), O(vertices it moves): candidates from the grid, each weld group
+  // displaced once through its representative; the triangles whose normals change are found
+  // through the adjacency of the moved groups. direction need not be unit length: it is
+  // normalised here. A negative impulse, non-finite data or a zero direction is Rejected.
   ImpactOutcome applyImpact(const Impact& impact);
-  // Reference path: every vertex tested (each weld group once, through its lowest-numbered vertex).
-  // Same result as applyImpact, bit for bit: both run one per-vertex kernel and differ only in how
-  // candidates are enumerated. For tests and benchmarks.
+  // Reference path, O(vertices + triangles): what an implementation without the index does. Every
+  // vertex goes through the displacement (welded duplicates each on their own: they share position
+  // and rest position, so they get their group's result), then every triangle is checked for a
+  // moved corner. Same result as applyImpact, bit for bit (positions, normals, outcome, dirty
+  // ranges): both share the per-vertex arithmetic and the normal recomputation, and differ only in
+  // how they find vertices and triangles. For tests and as the peer in benchmarks.
   ImpactOutcome applyImpactBruteForce(const Impact& impact);
 
   // Back to the rest pose exactly (positions and the normals given at construction); marks
