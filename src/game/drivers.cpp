@@ -104,8 +104,34 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
   const double aimDistance = profile_.lookahead + profile_.lookaheadPerSpeed * std::max(0.0, speed);
   const TrackSample aim = track_.sampleAt(here.distance + aimDistance);
   const glm::dvec2 left(aim.tangent.y, -aim.tangent.x);
-  const glm::dvec2 aimPoint = aim.point + left * profile_.lineOffset;
   const double heading = carHeading(view.self);
+
+  // Traffic: a car in our lane ahead is passed on the side with more road, and we ease off while
+  // it is close. Without this the AI drives into the back of slower cars, climbs them and flips.
+  const glm::dvec2 forward(std::sin(heading), std::cos(heading));
+  const glm::dvec2 carLeft(forward.y, -forward.x);
+  constexpr double kLaneHalf = 2.6;  // m, sideways gap below which a car ahead is in our way
+  double closestAhead = 1e300, closestSide = 0.0;
+  for (size_t i = 0; i < view.carPositions.size(); ++i) {
+    if (int(i) == view.selfIndex) continue;
+    const glm::dvec2 d = view.carPositions[i] - position;
+    const double ahead = glm::dot(d, forward), side = glm::dot(d, carLeft);
+    if (ahead > 0.0 && ahead < 12.0 + 0.8 * std::max(0.0, speed) && std::abs(side) < kLaneHalf && ahead < closestAhead) {
+      closestAhead = ahead;
+      closestSide = side;
+    }
+  }
+  double lineOffset = profile_.lineOffset;
+  double traffic = 1e300;  // m/s, speed cap for the car ahead
+  if (closestAhead < 1e299) {
+    // Pass on the side the car ahead leaves open, unless that side is the wall.
+    const double halfRoad = track_.settings().width / 2.0 - 2.0;
+    double pass = closestSide > 0.0 ? -1.0 : 1.0;
+    if (std::abs(here.lateral + pass * 4.0) > halfRoad) pass = -pass;
+    lineOffset = std::clamp(here.lateral + pass * 4.0, -halfRoad, halfRoad);
+    if (closestAhead < 6.0 + 0.25 * std::max(0.0, speed)) traffic = std::max(5.0, speed - 3.0);
+  }
+  const glm::dvec2 aimPoint = aim.point + left * lineOffset;
   double aimAngle = 0.0;
   const double steer = steerTowards(heading, aimPoint - position, profile_.steerGain, &aimAngle);
   const bool turnedAround = std::abs(wrapAngle(headingOf(track_.sampleAt(here.distance).tangent) - heading)) > 2.0;
@@ -116,7 +142,7 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
     return input;
   }
   input.steer = steer;
-  holdSpeed(input, speed, targetSpeed(here.distance, speed));
+  holdSpeed(input, speed, std::min(traffic, targetSpeed(here.distance, speed)));
   return input;
 }
 

@@ -75,6 +75,9 @@ TEST_P(AiRace, EveryCarCompletesOneLapWithinAGenerousTime) {
   RecordProperty("finishing_times", times.str());
   EXPECT_TRUE(finished);
   EXPECT_EQ(session.world().nanResets(), 0);
+  // Racing in a pack, the AI passes slower cars rather than climbing over them: at most one car
+  // ends up on its roof in a lap (it was five of eight before the AI looked at the traffic).
+  EXPECT_LE(session.flipResets(), 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Opponents, AiRace, ::testing::Values(3, 7),
