@@ -104,8 +104,9 @@ void checkMesh(const SurfaceMesh& mesh) {
 
 }  // namespace
 
-// What one impact did, grown in locals and stored once at the end: as members, bounds and the
-// displacement bound are re-read and re-written around every position store (~5% of a dent).
+// What one impact did, grown in a local and stored once at the end: as members, bounds and the
+// displacement bound are re-read and re-written around every position store (~5% of a dent). Passed
+// by value, never by reference, so that its address does not escape and it can live in registers.
 struct DentTally {
   Bounds bounds;
   glm::vec3 displacementBound{0.0f};
@@ -115,7 +116,8 @@ struct DentTally {
   void add(const glm::vec3& moved, const glm::vec3& rest, uint32_t vertices) {
     bounds.min = glm::min(bounds.min, moved);
     bounds.max = glm::max(bounds.max, moved);
-    displacementBound = glm::max(displacementBound, glm::abs(moved - rest));
+    const glm::vec3 d = moved - rest;  // std::abs, not glm::abs: the latter compiles to branches
+    displacementBound = glm::max(displacementBound, glm::vec3(std::abs(d.x), std::abs(d.y), std::abs(d.z)));
     verticesMoved += vertices;
   }
 };
@@ -156,17 +158,17 @@ struct DeformableBody::Impl {
   std::vector<uint32_t> faces;          // [0, faceCount): triangles with a moved corner
   uint32_t faceCount = 0;
   std::vector<uint32_t> normalGroups;   // corners of faces, each once
+  std::vector<glm::uvec2> runs;         // grid runs of candidates
 
   Impl(SurfaceMesh&& mesh, const WarpSettings& s);
 
   void nextEpoch();
-  bool begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early, DentTally& tally);
-  ImpactOutcome finish(const DentTally& tally);
+  bool begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early);
+  ImpactOutcome finish(DentTally tally);
   void markDisplaced(uint32_t group);
   void refreshFacesAndNormals();
 
-  template <class Visit>
-  void visitNearby(const Kernel& kernel, Visit&& visit) const;
+  std::span<const uint32_t> collectNearby(const Kernel& kernel);
 };
 
 DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings(s) {
@@ -229,7 +231,7 @@ void DeformableBody::Impl::nextEpoch() {
 
 // Checks the impact and fixes the per-vertex arithmetic; false with the outcome in early when the
 // impact leaves the body alone.
-bool DeformableBody::Impl::begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early, DentTally& tally) {
+bool DeformableBody::Impl::begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early) {
   // Length in double: a finite but huge direction must not overflow to Inf and pass as "long".
   const glm::dvec3 direction(impact.direction);
   const double length = std::sqrt(glm::dot(direction, direction));
@@ -245,14 +247,13 @@ bool DeformableBody::Impl::begin(const Impact& impact, Kernel& kernel, ImpactOut
   }
   kernel = {settings, impact.point, glm::vec3(direction / length), 1.0f / settings.tolerance,
             depthForImpulse(settings, impact.impulse)};
-  tally = {bounds, displacementBound, 0, false};
   nextEpoch();
   faceCount = 0;
   return true;
 }
 
 // Stores the tally and recomputes the normals around the triangles in faces.
-ImpactOutcome DeformableBody::Impl::finish(const DentTally& tally) {
+ImpactOutcome DeformableBody::Impl::finish(DentTally tally) {
   bounds = tally.bounds;
   displacementBound = tally.displacementBound;
   if (!tally.anyInside) return {ImpactStatus::NoVertices, 0};
@@ -293,29 +294,57 @@ void DeformableBody::Impl::refreshFacesAndNormals() {
   for (uint32_t g : std::span(normalGroups.data(), nextGroup)) {
     const glm::vec3 sum = sumAround(around, face, g);
     const float length2 = glm::dot(sum, sum);
+    const uint32_t first = members.start[g], end = members.start[g + 1];
+    // Marked here, also for moved groups (all of them are corners of faces), rather than as they
+    // move: once per vertex, not twice.
+    for (uint32_t i = first; i < end; ++i) dirty.mark(members.items[i]);
     // A group whose triangles all collapsed keeps its last normal rather than becoming NaN.
     if (length2 <= 0.0f) continue;
     const glm::vec3 normal = sum * (1.0f / std::sqrt(length2));
-    for (uint32_t i = members.start[g]; i < members.start[g + 1]; ++i) {
-      n[members.items[i]] = normal;
-      dirty.mark(members.items[i]);
-    }
+    for (uint32_t i = first; i < end; ++i) n[members.items[i]] = normal;
   }
 }
 
-// Representatives whose rest position lies in the neighbourhood's bounding box grown by how far
-// any vertex has moved: a superset of the groups whose current position is inside.
-template <class Visit>
-void DeformableBody::Impl::visitNearby(const Kernel& kernel, Visit&& visit) const {
+// Representatives whose rest position lies in the neighbourhood grown by how far any vertex has
+// moved: a superset of the groups whose current position is inside. The box for Box and paper
+// mode; for the ellipsoid, each row of cells only across the ellipsoid's width at the row's
+// nearest point to the centre (on a surface that skips ~1/3 of the box's candidates).
+// Fills runs with [first, end) ranges of the returned array of representatives.
+std::span<const uint32_t> DeformableBody::Impl::collectNearby(const Kernel& kernel) {
+  runs.clear();
   if (settings.mode == Mode::Paper && settings.paperSelection == PaperSelection::AnyAxis) {
-    for (uint32_t r : topology.representative) visit(r);
-    return;
+    runs.push_back({0, topology.groupCount()});
+    return topology.representative;
   }
-  // The slack covers rounding of the box corners and of displacementBound (a few ulps).
+  // The slack covers rounding of the box corners, of the ellipsoid's width and of
+  // displacementBound (a few ulps each).
   const glm::vec3 c = kernel.centre;
   const float magnitude = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z), 1.0f});
-  const glm::vec3 half = (settings.tolerance + displacementBound) * 1.0001f + 1e-5f * magnitude;
-  grid.forEachInBox(c - half, c + half, visit);
+  const glm::vec3 reach = settings.tolerance * 1.0001f;
+  const glm::vec3 pad = displacementBound * 1.0001f + 1e-5f * magnitude;
+  const glm::vec3 half = reach + pad;
+  if (settings.mode == Mode::Paper || settings.shape == Neighbourhood::Box) {
+    grid.collectRuns(c - half, c + half, [&](float, float, float, float) { return glm::vec2(c.x - half.x, c.x + half.x); },
+                     runs);
+  } else {
+  // A rest position within pad of a point inside the ellipsoid: in a row whose y and z lie in
+  // [yLo, yHi] x [zLo, zHi], the point's y and z are at least the row's distance to the centre
+  // minus pad, which leaves the ellipsoid x-room of reach.x * sqrt(1 - qy^2 - qz^2).
+  const auto gap = [](float centre, float lo, float hi, float pad) {
+    return std::max({lo - centre - pad, centre - hi - pad, 0.0f});
+  };
+    grid.collectRuns(
+        c - half, c + half,
+        [&](float yLo, float yHi, float zLo, float zHi) {
+          const float qy = gap(c.y, yLo, yHi, pad.y) / reach.y, qz = gap(c.z, zLo, zHi, pad.z) / reach.z;
+          const float room = 1.0f - qy * qy - qz * qz;
+          if (room < 0.0f) return glm::vec2(1.0f, 0.0f);
+          const float width = reach.x * std::sqrt(room) * 1.0001f + pad.x;
+          return glm::vec2(c.x - width, c.x + width);
+        },
+        runs);
+  }
+  return grid.items();
 }
 
 DeformableBody::DeformableBody(SurfaceMesh mesh, const WarpSettings& settings)
@@ -330,33 +359,38 @@ ImpactOutcome DeformableBody::applyImpact(const Impact& impact) {
   Impl& m = *impl_;
   Kernel kernel;
   ImpactOutcome early;
-  DentTally tally;
-  if (!m.begin(impact, kernel, early, tally)) return early;
+  if (!m.begin(impact, kernel, early)) return early;
+  DentTally tally{m.bounds, m.displacementBound};
   const std::span<glm::vec3> positions = m.positions;
   const std::span<const glm::vec3> rest = m.restPositions;
   const detail::Topology& topology = m.topology;
   const std::span<uint32_t> stamp = m.triangleStamp;
   const uint32_t epoch = m.epoch;
   uint32_t* nextFace = m.faces.data();
-  m.visitNearby(kernel, [&](uint32_t r) {  // r: the representative of a group
-    glm::vec3 moved;
-    if (!kernel.displace(positions[r], rest[r], moved)) return;
-    tally.anyInside = true;
-    if (moved == positions[r]) return;
-    const uint32_t group = topology.groupOfVertex[r];
-    const uint32_t end = topology.members.start[group + 1];
-    for (uint32_t i = topology.members.start[group]; i < end; ++i) {
-      positions[topology.members.items[i]] = moved;
-      m.dirty.mark(topology.members.items[i]);
+  const std::span<const uint32_t> representatives = m.collectNearby(kernel);
+  for (const glm::uvec2 run : m.runs) {
+    for (uint32_t candidate = run.x; candidate < run.y; ++candidate) {
+      const uint32_t r = representatives[candidate];  // the representative of a group
+      glm::vec3 moved;
+      if (!kernel.displace(positions[r], rest[r], moved)) continue;
+      tally.anyInside = true;
+      if (moved == positions[r]) continue;
+      const uint32_t group = topology.groupOfVertex[r];
+      const uint32_t first = topology.members.start[group], end = topology.members.start[group + 1];
+      for (uint32_t i = first; i < end; ++i) positions[topology.members.items[i]] = moved;
+      m.markDisplaced(group);
+      tally.add(moved, rest[r], end - first);
+      const auto around = topology.triangles[group];
+      // Dirty marks come with the normals of the faces' corners; a group on no triangle has none.
+      if (around.empty())
+        for (uint32_t i = first; i < end; ++i) m.dirty.mark(topology.members.items[i]);
+      for (uint32_t t : around) {
+        if (stamp[t] == epoch) continue;
+        stamp[t] = epoch;
+        *nextFace++ = t;
+      }
     }
-    m.markDisplaced(group);
-    tally.add(moved, rest[r], end - topology.members.start[group]);
-    for (uint32_t t : topology.triangles[group]) {
-      if (stamp[t] == epoch) continue;
-      stamp[t] = epoch;
-      *nextFace++ = t;
-    }
-  });
+  }
   m.faceCount = uint32_t(nextFace - m.faces.data());
   return m.finish(tally);
 }
@@ -368,8 +402,8 @@ ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
   Impl& m = *impl_;
   Kernel kernel;
   ImpactOutcome early;
-  DentTally tally;
-  if (!m.begin(impact, kernel, early, tally)) return early;
+  if (!m.begin(impact, kernel, early)) return early;
+  DentTally tally{m.bounds, m.displacementBound};
   // Locals, not members: the calls in the loops may write memory, so without them the compiler
   // reloads every array's address on every vertex and triangle.
   const std::span<glm::vec3> positions = m.positions;
