@@ -120,5 +120,38 @@ TEST(IndexedVersusBruteForce, FindsVerticesFarFromTheirRestCell) {
   EXPECT_TRUE(bitwiseEqual(indexed.normals(), brute.normals()));
 }
 
+// Vertices on no triangle (and a welded pair of them) still move, count and reach the dirty
+// ranges: their dirty marks cannot come with the normals of faces around them, as the others' do.
+TEST(IndexedVersusBruteForce, VerticesOnNoTriangleMoveAndAreUploaded) {
+  SurfaceMesh mesh = test::sheet(20, 20, 0.01f);
+  const uint32_t loose = uint32_t(mesh.positions.size());
+  for (int copy = 0; copy < 3; ++copy) {  // one alone, then a welded pair
+    mesh.positions.push_back({copy == 0 ? 0.005f : -0.005f, 0.005f, 0.0f});
+    mesh.normals.push_back({0.0f, 0.0f, 1.0f});
+  }
+  DeformableBody indexed(mesh, WarpSettings{});
+  DeformableBody brute(mesh, WarpSettings{});
+  indexed.takeDirtyRanges();
+  brute.takeDirtyRanges();
+  const Impact impact{{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 9000.0f};
+  const ImpactOutcome a = indexed.applyImpact(impact);
+  const ImpactOutcome b = brute.applyImpactBruteForce(impact);
+  EXPECT_EQ(a.verticesMoved, b.verticesMoved);
+  EXPECT_TRUE(bitwiseEqual(indexed.positions(), brute.positions()));
+  EXPECT_TRUE(bitwiseEqual(indexed.normals(), brute.normals()));
+  const auto ra = indexed.takeDirtyRanges();
+  const auto rb = brute.takeDirtyRanges();
+  ASSERT_EQ(ra.size(), rb.size());
+  for (size_t r = 0; r < ra.size(); ++r) {
+    EXPECT_EQ(ra[r].first, rb[r].first);
+    EXPECT_EQ(ra[r].count, rb[r].count);
+  }
+  for (uint32_t v = loose; v < loose + 3; ++v) {
+    EXPECT_LT(indexed.positions()[v].z, 0.0f) << v;
+    EXPECT_TRUE(std::any_of(ra.begin(), ra.end(), [v](VertexRange r) { return v >= r.first && v < r.first + r.count; }))
+        << v;
+  }
+}
+
 }  // namespace
 }  // namespace crumple::warp
