@@ -306,10 +306,10 @@ void DeformableBody::Impl::refreshFacesAndNormals() {
 }
 
 // Representatives whose rest position lies in the neighbourhood grown by how far any vertex has
-// moved: a superset of the groups whose current position is inside. The box for Box and paper
-// mode; for the ellipsoid, each row of cells only across the ellipsoid's width at the row's
-// nearest point to the centre (on a surface that skips ~1/3 of the box's candidates).
-// Fills runs with [first, end) ranges of the returned array of representatives.
+// moved: a superset of the groups whose current position is inside. Fills runs with [first, end)
+// ranges of the returned array. The box for Box and paper mode; for the ellipsoid, each row of
+// cells only across the ellipsoid's width at the row's nearest point to the centre (on the 100k
+// benchmark body that skips 1/3 of the box's candidates).
 std::span<const uint32_t> DeformableBody::Impl::collectNearby(const Kernel& kernel) {
   runs.clear();
   if (settings.mode == Mode::Paper && settings.paperSelection == PaperSelection::AnyAxis) {
@@ -324,26 +324,26 @@ std::span<const uint32_t> DeformableBody::Impl::collectNearby(const Kernel& kern
   const glm::vec3 pad = displacementBound * 1.0001f + 1e-5f * magnitude;
   const glm::vec3 half = reach + pad;
   if (settings.mode == Mode::Paper || settings.shape == Neighbourhood::Box) {
-    grid.collectRuns(c - half, c + half, [&](float, float, float, float) { return glm::vec2(c.x - half.x, c.x + half.x); },
-                     runs);
-  } else {
-  // A rest position within pad of a point inside the ellipsoid: in a row whose y and z lie in
-  // [yLo, yHi] x [zLo, zHi], the point's y and z are at least the row's distance to the centre
-  // minus pad, which leaves the ellipsoid x-room of reach.x * sqrt(1 - qy^2 - qz^2).
+    grid.collectRuns(
+        c - half, c + half, [&](float, float, float, float) { return glm::vec2(c.x - half.x, c.x + half.x); }, runs);
+    return grid.items();
+  }
+  // A rest position within pad (per axis) of a point inside the ellipsoid: in a row whose y and z
+  // lie in [yLo, yHi] x [zLo, zHi], that point is at least the row's distance to the centre minus
+  // pad away in y and in z, which leaves it an x-room of reach.x * sqrt(1 - qy^2 - qz^2).
   const auto gap = [](float centre, float lo, float hi, float pad) {
     return std::max({lo - centre - pad, centre - hi - pad, 0.0f});
   };
-    grid.collectRuns(
-        c - half, c + half,
-        [&](float yLo, float yHi, float zLo, float zHi) {
-          const float qy = gap(c.y, yLo, yHi, pad.y) / reach.y, qz = gap(c.z, zLo, zHi, pad.z) / reach.z;
-          const float room = 1.0f - qy * qy - qz * qz;
-          if (room < 0.0f) return glm::vec2(1.0f, 0.0f);
-          const float width = reach.x * std::sqrt(room) * 1.0001f + pad.x;
-          return glm::vec2(c.x - width, c.x + width);
-        },
-        runs);
-  }
+  grid.collectRuns(
+      c - half, c + half,
+      [&](float yLo, float yHi, float zLo, float zHi) {
+        const float qy = gap(c.y, yLo, yHi, pad.y) / reach.y, qz = gap(c.z, zLo, zHi, pad.z) / reach.z;
+        const float room = 1.0f - qy * qy - qz * qz;
+        if (room < 0.0f) return glm::vec2(1.0f, 0.0f);
+        const float width = reach.x * std::sqrt(room) * 1.0001f + pad.x;
+        return glm::vec2(c.x - width, c.x + width);
+      },
+      runs);
   return grid.items();
 }
 
