@@ -72,6 +72,7 @@ Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_
 Hud::~Hud() {
   Ogre::OverlayManager::getSingleton().destroyAll();
   materials_.clear();
+  textures_.clear();
 }
 
 Ogre::MaterialPtr Hud::colourMaterial(const glm::vec4& colour) {
@@ -82,9 +83,15 @@ Ogre::MaterialPtr Hud::colourMaterial(const glm::vec4& colour) {
   if (Ogre::MaterialPtr existing = manager.getByName(name, Ogre::RGN_INTERNAL)) return existing;
   Ogre::MaterialPtr material = manager.create(name, Ogre::RGN_INTERNAL);
   Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
+  // RTSS ignores the diffuse and self-illumination colours of an unlit pass (it draws white), and
+  // overlay panels have no vertex colours: the colour comes from a 1x1 texture instead.
   pass->setLightingEnabled(false);
-  pass->setDiffuse(colour.r, colour.g, colour.b, colour.a);
-  pass->setSelfIllumination(colour.r, colour.g, colour.b);
+  const uint8_t texel[4] = {uint8_t(colour.r * 255.0f + 0.5f), uint8_t(colour.g * 255.0f + 0.5f),
+                            uint8_t(colour.b * 255.0f + 0.5f), uint8_t(colour.a * 255.0f + 0.5f)};
+  Ogre::Image image;
+  image.loadDynamicImage(const_cast<uint8_t*>(texel), 1, 1, 1, Ogre::PF_BYTE_RGBA);
+  textures_.push_back(Ogre::TextureManager::getSingleton().loadImage(std::string(name) + "/texture", Ogre::RGN_INTERNAL, image));
+  pass->createTextureUnitState()->setTexture(textures_.back());
   pass->setSceneBlending(Ogre::SBT_TRANSPARENT_ALPHA);
   pass->setDepthCheckEnabled(false);
   pass->setDepthWriteEnabled(false);

@@ -33,8 +33,24 @@ Ogre::Vector3 toOgre(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 }  // namespace
 
 OgreScene::OgreScene(Window& window, const RendererSettings& settings) : settings_(settings) {
+  // A constructor that throws runs no destructor: tear down what was built here, in Ogre's order, or
+  // Root's shutdown calls into the freed RTSS listener.
+  try {
+    start(window);
+  } catch (const Ogre::Exception& e) {
+    shutDown();
+    throw std::runtime_error("Ogre: " + e.getDescription());
+  } catch (...) {
+    shutDown();
+    throw;
+  }
+}
+
+OgreScene::~OgreScene() { shutDown(); }
+
+void OgreScene::start(Window& window) {
   logs_ = std::make_unique<Ogre::LogManager>();
-  logs_->createLog(settings.logPath, true, false, false);
+  logs_->createLog(settings_.logPath, true, false, false);
   root_ = std::make_unique<Ogre::Root>("", "", "");
   root_->loadPlugin(std::string(OGRE_PLUGIN_DIR) + "/RenderSystem_GL3Plus");
   root_->loadPlugin(std::string(OGRE_PLUGIN_DIR) + "/Codec_STBI");  // PNG screenshots, textures
@@ -54,17 +70,19 @@ OgreScene::OgreScene(Window& window, const RendererSettings& settings) : setting
   hud_ = std::make_unique<Hud>(window.width(), window.height());
 }
 
-OgreScene::~OgreScene() {
+// Handles first, then the overlay system and RTSS, then Root: each step only if it was reached.
+void OgreScene::shutDown() noexcept {
   hud_.reset();
-  if (sceneManager_) sceneManager_->removeRenderQueueListener(overlaySystem_.get());
+  if (sceneManager_ && overlaySystem_) sceneManager_->removeRenderQueueListener(overlaySystem_.get());
   materials_.clear();
   textures_.clear();
   vertexColourMaterial_.reset();
   unlitColourMaterial_.reset();
   tyreMaterial_.reset();
   overlaySystem_.reset();
-  Ogre::MaterialManager::getSingleton().removeListener(shaderListener_.get());
-  Ogre::RTShader::ShaderGenerator::destroy();
+  if (shaderListener_) Ogre::MaterialManager::getSingleton().removeListener(shaderListener_.get());
+  if (Ogre::RTShader::ShaderGenerator::getSingletonPtr()) Ogre::RTShader::ShaderGenerator::destroy();
+  shaderListener_.reset();
   root_.reset();
   logs_.reset();
 }

@@ -40,6 +40,7 @@ class Hud {
   std::vector<Ogre::OverlayContainer*> trackDots_;
   std::vector<Ogre::OverlayContainer*> carDots_;
   std::vector<Ogre::MaterialPtr> materials_;
+  std::vector<Ogre::TexturePtr> textures_;
   int width_ = 0;
   int height_ = 0;
 };
@@ -70,6 +71,8 @@ class OgreScene {
   void saveScreenshot(const std::string& path);
 
  private:
+  void start(Window& window);
+  void shutDown() noexcept;
   void setUpResources();
   void setUpShaderGenerator();
   void setUpScene();

@@ -49,7 +49,6 @@ struct Renderer::Impl {
   std::vector<CarVisual> cars;
   Ogre::MeshPtr wheelMesh;
   Ogre::MeshPtr shadowMesh;
-  Ogre::ManualObject* debugLines = nullptr;
 
   Impl(Window& window, const RendererSettings& settings) : scene(window, settings) {
     wheelMesh = scene.createCylinderMesh("crumple/wheel", 24);

@@ -145,6 +145,8 @@ class RenderScene {
     renderer_.addStaticMesh(ground);
     renderer_.setCamera(camera);
     renderer_.setHud(HudContent{});
+    // The first frame compiles every shader; the shots then time only what they draw.
+    renderer_.renderFrame();
   }
 
   Renderer& renderer() { return renderer_; }
@@ -342,6 +344,22 @@ TEST_F(RenderGl, HudDrawsTextTopLeftWithNarrowSpaces) {
   const float spaceWidth = float((b.last - b.first) - (a.last - a.first)) / 3.0f;
   EXPECT_GT(spaceWidth, 4.0f);
   EXPECT_LT(spaceWidth, 9.0f);
+}
+
+TEST_F(RenderGl, MinimapIsTranslucentWithColouredDots) {
+  HudContent hud;
+  hud.carDots = {{0.5f, 0.5f, {1.0f, 0.9f, 0.0f, 1.0f}}};
+  scene->renderer().setHud(hud);
+  const Picture picture = scene->shoot("minimap.png");
+  // The minimap's square (190 px, 16 px from the top right corner) darkens the sky behind it.
+  const Rgb corner = picture.at(kWidth - 16 - 180, 16 + 10);
+  const RendererSettings defaults;
+  EXPECT_LT(corner.b, int(defaults.skyColour.b * 255.0f) - 40) << "a see-through dark panel, not an opaque white one";
+  EXPECT_GT(corner.b, 40);
+  const Rgb dot = picture.at(kWidth - 16 - 95, 16 + 95);
+  EXPECT_GT(dot.r, 200);
+  EXPECT_GT(dot.g, 180);
+  EXPECT_LT(dot.b, 60) << "the car dot in its own colour";
 }
 
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
