@@ -51,8 +51,10 @@ struct WarpSettings {
   Neighbourhood shape = Neighbourhood::Ellipsoid;           // smooth mode only
   PaperSelection paperSelection = PaperSelection::AllAxes;  // paper mode only
   float minImpulse = 400.0f;       // N·s; impacts below this leave no dent (resting contact, scrapes)
-  float referenceImpulse = 6000.0f;  // N·s; impulse scale of the depth curve (see depthForImpulse)
-  float maxImpactDepth = 0.12f;    // m; deepest push of one impact at the centre (k = 1, huge impulse)
+  float referenceImpulse = 5000.0f;  // N·s; impulse scale of the depth curve (see depthForImpulse)
+  // m; deepest push of one impact at the centre (k = 1, huge impulse). A 30 m/s head-on reports about
+  // 4-6 kN·s per contact point, which at k = 0.7 pushes the centre in by ~15 cm: a dent that reads.
+  float maxImpactDepth = 0.20f;
   float maxDepth = 0.30f;          // m; clamp of any vertex's accumulated displacement from rest
                                    //    (length of position - rest), smooth mode only
 };
