@@ -3,3 +3,9 @@
 # warp: one dent, indexed vs brute force, 10k..400k vertices (Google Benchmark JSON via --benchmark_out).
 add_executable(warp_bench warp_bench.cpp)
 target_link_libraries(warp_bench PRIVATE crumple_warp benchmark::benchmark)
+
+# fps: the game itself, deformation on / off / naive, alternated (it runs the crumple binary; see the
+# comment at the top of fps_bench.cpp for fps.json).
+add_executable(fps_bench fps_bench.cpp)
+target_link_libraries(fps_bench PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(fps_bench crumple)

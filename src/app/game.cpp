@@ -42,6 +42,13 @@ render::CarModel preparedModel(render::CarModel model, const Options& options) {
   return model;
 }
 
+// What deformation cost in one drawn frame (the --frame-times columns beside its wall time).
+struct FrameDeform {
+  double warpMs = 0.0;    // finding and moving vertices, normals
+  double uploadMs = 0.0;  // writing them to the vertex buffers
+  long impacts = 0;       // impacts that moved vertices
+};
+
 // An impact drawn for a while when contact display (F3) is on.
 struct ShownImpact {
   physics::ImpactEvent event;
@@ -82,6 +89,7 @@ class GameRun {
   game::InputMapper mapper_;
   std::vector<ShownImpact> shownImpacts_;
   std::vector<double> frameMs_;
+  std::vector<FrameDeform> frameDeform_;
   long long uploadBytes_ = 0;
   double uploadMs_ = 0.0;
   double fps_ = 0.0;
@@ -115,6 +123,8 @@ void GameRun::openWindow() {
 
 int GameRun::run() {
   if (!options_.headless) openWindow();
+  // The approach to a scripted crash, simulated and dented like any frame, but neither drawn nor timed.
+  for (long frames = 0; frames < options_.fastForward; ++frames) frame(kFrameSeconds);
   Clock::time_point last = Clock::now();
   const Clock::time_point start = last;
   for (long frames = 0; !quit_ && (options_.frames < 0 || frames < options_.frames); ++frames) {
@@ -124,9 +134,12 @@ int GameRun::run() {
     last = frameStart;
     if (input_) handleActions();
     if (paused_) dt = 0.0;
+    const DeformStats before = bodies_.stats();
+    const double uploadMsBefore = uploadMs_;
     frame(dt);
     if (renderer_) draw(dt);
     frameMs_.push_back(millisecondsSince(frameStart));
+    frameDeform_.push_back({bodies_.stats().cpuMs - before.cpuMs, uploadMs_ - uploadMsBefore, bodies_.stats().impacts - before.impacts});
     if (window_ && window_->closeRequested()) quit_ = true;
   }
   const double wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -134,8 +147,11 @@ int GameRun::run() {
   if (!options_.reportPath.empty()) writeReport(report(wallSeconds), options_.reportPath);
   if (!options_.frameTimesPath.empty()) {
     std::ofstream out(options_.frameTimesPath);
-    out << "frame,ms\n";
-    for (size_t i = 0; i < frameMs_.size(); ++i) out << i << ',' << frameMs_[i] << '\n';
+    out << "frame,ms,warp_ms,upload_ms,impacts\n";
+    for (size_t i = 0; i < frameMs_.size(); ++i) {
+      const FrameDeform& d = frameDeform_[i];
+      out << i << ',' << frameMs_[i] << ',' << d.warpMs << ',' << d.uploadMs << ',' << d.impacts << '\n';
+    }
     if (!out) throw std::runtime_error(options_.frameTimesPath + ": cannot write frame times");
   }
   return 0;

@@ -90,10 +90,11 @@ std::string usage() {
          "  --tolerance X,Y,Z --k K    warping parameters (defaults 0.10,0.40,0.15 and 0.7)\n"
          "  --warp indexed|naive       how dents are found and uploaded (naive: benchmark peer)\n"
          "  --frames N                 run N frames of 1/60 s each, then exit\n"
+         "  --fast-forward N           first simulate N frames without drawing them (benchmarks)\n"
          "  --headless                 no window, no GL: physics and deformation only\n"
          "  --screenshot PATH.png      save the last rendered frame\n"
          "  --report PATH.json         write the run report\n"
-         "  --frame-times PATH.csv     write every frame's time in ms\n"
+         "  --frame-times PATH.csv     write every frame's time, and its deformation's, in ms\n"
          "  --camera chase|hood|orbit|crash   starting camera\n"
          "  --width W --height H       window size (default 1280x720)\n"
          "  --no-vsync                 do not wait for the display between frames\n";
@@ -128,6 +129,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
          o.warpPath = parseChoice<WarpPath>("--warp", v, {{"indexed", WarpPath::Indexed}, {"naive", WarpPath::Naive}});
        }},
       {"--frames", [&](const std::string& v) { o.frames = parseInteger("--frames", v, 1, 100000000); }},
+      {"--fast-forward", [&](const std::string& v) { o.fastForward = parseInteger("--fast-forward", v, 0, 100000000); }},
       {"--screenshot", [&](const std::string& v) { o.screenshotPath = outputPath("--screenshot", v, ".png"); }},
       {"--report", [&](const std::string& v) { o.reportPath = outputPath("--report", v, ".json"); }},
       {"--frame-times", [&](const std::string& v) { o.frameTimesPath = outputPath("--frame-times", v, ".csv"); }},

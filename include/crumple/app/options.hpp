@@ -23,6 +23,7 @@ struct Options {
   warp::WarpSettings warp;
   WarpPath warpPath = WarpPath::Indexed;
   long frames = -1;                    // -1: run until the window closes
+  long fastForward = 0;                // frames simulated (and dented) before the first drawn one
   bool headless = false;
   std::string screenshotPath;
   std::string reportPath;
