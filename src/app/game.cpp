@@ -254,7 +254,7 @@ render::HudContent GameRun::hudContent() const {
   std::snprintf(text, sizeof text, "Damage %.1f%%\n%.0f fps   deform %s (%s)%s", damage, fps_, deformEnabled_ ? "ON" : "OFF",
                 options_.warp.mode == warp::Mode::Paper ? "paper" : "smooth", paused_ ? "\nPAUSED" : "");
   hud.topLeft += text;
-  hud.bottomRight = "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  P pause  Esc quit";
+  hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  P pause  Esc quit";
   fillMinimap(session_, hud);
   return hud;
 }

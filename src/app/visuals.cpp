@@ -218,12 +218,16 @@ render::CameraView CameraRig::crash(const game::Session& session) const {
   const physics::World& world = session.world();
   if (session.settings().kind == game::ScenarioKind::Pileup) return {{0.0f, 30.0f, -42.0f}, {0.0f, 0.0f, 0.0f}, 0.9f};
   glm::dvec3 focus = world.car(0).chassis.position;
-  if (session.settings().kind == game::ScenarioKind::Headon && world.carCount() > 1)
+  double frame = 1.0;  // scale of the view, so two cars that have backed apart both stay in it
+  if (session.settings().kind == game::ScenarioKind::Headon && world.carCount() > 1) {
     focus = (focus + world.car(1).chassis.position) * 0.5;
+    frame = std::max(1.0, glm::distance(world.car(0).chassis.position, world.car(1).chassis.position) / 5.5);
+  }
   if (session.settings().kind == game::ScenarioKind::Wall) focus += glm::dvec3(0.0, 0.0, 1.5);
-  // From the side and a little ahead and above: both crumpled fronts face the camera obliquely.
-  const glm::dvec3 eye = focus + glm::dvec3(7.0, 4.0, session.settings().kind == game::ScenarioKind::Wall ? -2.0 : 2.5);
-  return {glm::vec3(eye), glm::vec3(focus), 0.8f};
+  // From the side and above, level with the gap: both crumpled fronts face the camera obliquely.
+  const bool wall = session.settings().kind == game::ScenarioKind::Wall;
+  const glm::dvec3 eye = focus + glm::dvec3(5.0, 4.2, wall ? -1.0 : 0.0) * frame;
+  return {glm::vec3(eye), glm::vec3(focus), 0.75f};
 }
 
 render::CameraView CameraRig::update(const game::Session& session, int focusCar, double dt) {

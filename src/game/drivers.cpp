@@ -43,8 +43,11 @@ double carHeading(const physics::VehicleState& state) {
 }
 
 physics::VehicleInput stopping(double speed) {
+  // Whichever pedal opposes the motion: the brake going forward, the throttle rolling backwards
+  // (in reverse gear the pedals swap roles, and the throttle brakes there too).
   physics::VehicleInput input;
-  input.brake = std::abs(speed) > 1.0 ? 1.0 : 0.0;
+  input.brake = speed > 1.0 ? 1.0 : 0.0;
+  input.throttle = speed < -1.0 ? 1.0 : 0.0;
   input.handbrake = true;
   return input;
 }
@@ -149,8 +152,14 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
 CruiseAutopilot::CruiseAutopilot(double heading, double speed) : heading_(heading), speed_(speed) {}
 
 physics::VehicleInput CruiseAutopilot::drive(const DriverView& view) {
-  if (impacted_) return stopping(view.self.speed);
   physics::VehicleInput input;
+  if (impacted_) {
+    constexpr double kSettle = 0.6, kBackOff = 0.8;  // s
+    sinceImpact_ += view.dt;
+    if (sinceImpact_ < kSettle || sinceImpact_ > kSettle + kBackOff) return stopping(view.self.speed);
+    input.brake = 0.4;  // held at a standstill it selects reverse, then drives backwards
+    return input;
+  }
   input.steer = steerTowards(carHeading(view.self), glm::dvec2(std::sin(heading_), std::cos(heading_)), 2.0);
   holdSpeed(input, view.self.speed, speed_);
   return input;

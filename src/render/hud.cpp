@@ -56,9 +56,8 @@ Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_
   centre_->setAlignment(Ogre::TextAreaOverlayElement::Center);
   centre_->setPosition(float(width_) / 2.0f, float(height_) * 0.3f);
   centre_->setColour(Ogre::ColourValue(1.0f, 0.85f, 0.2f));
-  bottomRight_ = makeText(root_, "crumple/hud/bottomRight", 20.0f);
-  bottomRight_->setAlignment(Ogre::TextAreaOverlayElement::Right);
-  bottomRight_->setPosition(float(width_) - kMargin, float(height_) - 5.0f * 22.0f);
+  bottomLeft_ = makeText(root_, "crumple/hud/bottomLeft", 20.0f);
+  bottomLeft_->setPosition(kMargin, float(height_) - kMargin - 2.0f * 22.0f);
 
   minimap_ = static_cast<Ogre::OverlayContainer*>(overlays.createOverlayElement("Panel", "crumple/hud/minimap"));
   minimap_->setMetricsMode(Ogre::GMM_PIXELS);
@@ -125,7 +124,7 @@ void Hud::placeDots(std::vector<Ogre::OverlayContainer*>& pool, std::span<const 
 void Hud::update(const HudContent& content) {
   topLeft_->setCaption(content.topLeft);
   centre_->setCaption(content.centre);
-  bottomRight_->setCaption(content.bottomRight);
+  bottomLeft_->setCaption(content.bottomLeft);
   placeDots(trackDots_, content.trackDots, 3.0f);
   placeDots(carDots_, content.carDots, 8.0f);
   if (content.trackDots.empty() && content.carDots.empty()) minimap_->hide();

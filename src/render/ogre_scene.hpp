@@ -36,7 +36,7 @@ class Hud {
   Ogre::OverlayContainer* minimap_ = nullptr;
   Ogre::TextAreaOverlayElement* topLeft_ = nullptr;
   Ogre::TextAreaOverlayElement* centre_ = nullptr;
-  Ogre::TextAreaOverlayElement* bottomRight_ = nullptr;
+  Ogre::TextAreaOverlayElement* bottomLeft_ = nullptr;
   std::vector<Ogre::OverlayContainer*> trackDots_;
   std::vector<Ogre::OverlayContainer*> carDots_;
   std::vector<Ogre::MaterialPtr> materials_;

@@ -68,7 +68,8 @@ class AiDriver : public Driver {
   StuckRecovery recovery_;
 };
 
-// Holds a heading and a speed; brakes hard once it has hit something (head-on and wall scenarios).
+// Holds a heading and a speed until it hits something (head-on and wall scenarios); then it stops,
+// backs off a couple of metres so the crumpled front can be seen, and stops again.
 class CruiseAutopilot : public Driver {
  public:
   CruiseAutopilot(double heading, double speed);
@@ -79,6 +80,7 @@ class CruiseAutopilot : public Driver {
   double heading_;
   double speed_;
   bool impacted_ = false;
+  double sinceImpact_ = 0.0;  // s
 };
 
 // Drives at the nearest other car (or the arena centre) and keeps ramming; backs out when stuck.

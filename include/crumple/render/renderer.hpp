@@ -75,7 +75,7 @@ struct LineSegment {
 struct HudContent {
   std::string topLeft;       // lines separated by '\n'
   std::string centre;        // big text (countdown, results); empty hides it
-  std::string bottomRight;
+  std::string bottomLeft;
   struct Dot {
     float u = 0.0f, v = 0.0f;  // 0..1 within the minimap
     glm::vec4 colour{1.0f};
