@@ -2,24 +2,26 @@
 
 #include <algorithm>
 #include <bit>
+#include <span>
 
 namespace crumple::warp::detail {
 
 DirtyVertexSet::DirtyVertexSet(size_t vertexCount)
-    : vertexCount_(vertexCount), words_((vertexCount + 63) / 64, 0) {}
+    : vertexCount_(vertexCount), words_((vertexCount + 63) / 64, 0), touchedWords_(words_.size() + 1) {}
 
 std::vector<VertexRange> DirtyVertexSet::take(uint32_t maxGap) {
   std::vector<VertexRange> ranges;
+  const std::span<uint32_t> touched(touchedWords_.data(), touchedCount_);
+  touchedCount_ = 0;
   if (all_) {
     if (vertexCount_ > 0) ranges.push_back({0, uint32_t(vertexCount_)});
-    for (uint32_t w : touchedWords_) words_[w] = 0;
-    touchedWords_.clear();
+    for (uint32_t w : touched) words_[w] = 0;
     all_ = false;
     return ranges;
   }
-  std::sort(touchedWords_.begin(), touchedWords_.end());
+  std::sort(touched.begin(), touched.end());
   uint32_t end = 0;  // one past the last vertex of ranges.back()
-  for (uint32_t w : touchedWords_) {
+  for (uint32_t w : touched) {
     for (uint64_t bits = words_[w]; bits != 0;) {
       // Take the whole run of consecutive set bits at once.
       const int low = std::countr_zero(bits);
@@ -35,7 +37,6 @@ std::vector<VertexRange> DirtyVertexSet::take(uint32_t maxGap) {
     }
     words_[w] = 0;
   }
-  touchedWords_.clear();
   return ranges;
 }
 

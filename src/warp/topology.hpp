@@ -1,7 +1,8 @@
 #pragma once
 // Connectivity of a body, built once from the rest pose: weld groups (vertices sharing a rest
 // position) and, per group, the triangles around it. Never changes afterwards.
-#include <glm/geometric.hpp>
+#include "simd.hpp"
+
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -36,13 +37,15 @@ struct Topology {
   uint32_t groupCount() const { return uint32_t(representative.size()); }
 };
 
-// Area-weighted: the length of the cross product is twice the triangle's area.
-inline glm::vec3 faceNormal(std::span<const glm::vec3> positions, std::span<const uint32_t> indices,
-                            uint32_t triangle) {
-  const glm::vec3& a = positions[indices[3 * triangle]];
-  const glm::vec3& b = positions[indices[3 * triangle + 1]];
-  const glm::vec3& c = positions[indices[3 * triangle + 2]];
-  return glm::cross(b - a, c - a);
+// Area-weighted: the length of the cross product is twice the triangle's area, so summing the
+// unnormalised products around a vertex weights each triangle by its area. positions ends with the
+// spare vec3 that load3 needs.
+inline __m128 faceNormal(std::span<const glm::vec3> positions, std::span<const uint32_t> indices, uint32_t triangle) {
+  const uint32_t* corner = &indices[3 * size_t(triangle)];
+  const __m128 a = load3(positions[corner[0]]);
+  const __m128 b = load3(positions[corner[1]]);
+  const __m128 c = load3(positions[corner[2]]);
+  return cross(_mm_sub_ps(b, a), _mm_sub_ps(c, a));
 }
 
 }  // namespace crumple::warp::detail

@@ -2,6 +2,7 @@
 
 #include "dirty.hpp"
 #include "grid.hpp"
+#include "simd.hpp"
 #include "topology.hpp"
 
 #include <glm/common.hpp>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace crumple::warp {
 
@@ -24,48 +26,89 @@ constexpr float kCellsPerTolerance = 4.0f;
 
 bool isFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-// Everything one impact needs per vertex, fixed before the first vertex is visited, so both
-// candidate enumerations run the very same arithmetic.
-struct Kernel {
-  WarpSettings settings;
+// The four neighbourhood rules. Each impact picks one, and every loop over candidates is compiled
+// once per rule (a template parameter), so the per-candidate code tests no setting.
+enum class Rule { Ellipsoid, Box, PaperAllAxes, PaperAnyAxis };
+
+Rule ruleOf(const WarpSettings& s) {
+  if (s.mode == Mode::Paper)
+    return s.paperSelection == PaperSelection::AnyAxis ? Rule::PaperAnyAxis : Rule::PaperAllAxes;
+  return s.shape == Neighbourhood::Box ? Rule::Box : Rule::Ellipsoid;
+}
+
+template <Rule rule>
+using RuleConstant = std::integral_constant<Rule, rule>;
+
+// Calls f with the rule as a compile-time constant.
+template <class F>
+decltype(auto) withRule(Rule rule, F&& f) {
+  switch (rule) {
+    case Rule::Ellipsoid: return f(RuleConstant<Rule::Ellipsoid>{});
+    case Rule::Box: return f(RuleConstant<Rule::Box>{});
+    case Rule::PaperAllAxes: return f(RuleConstant<Rule::PaperAllAxes>{});
+    case Rule::PaperAnyAxis: break;
+  }
+  return f(RuleConstant<Rule::PaperAnyAxis>{});
+}
+
+// What begin() fixes about one impact, whatever the rule.
+struct Dent {
   glm::vec3 centre{0.0f};
   glm::vec3 direction{0.0f};  // unit
-  glm::vec3 inverseTolerance{1.0f};
-  float depth = 0.0f;  // smooth mode: push at the centre, m
+  float depth = 0.0f;         // smooth mode: push at the centre, m
+};
+
+// Everything one impact needs per vertex, fixed before the first vertex is visited, so both
+// candidate enumerations run the very same arithmetic.
+template <Rule rule>
+struct Kernel {
+  static constexpr bool kPaper = rule == Rule::PaperAllAxes || rule == Rule::PaperAnyAxis;
+  __m128 centre, direction, tolerance;
+  __m128 scale;  // paper: k; smooth: 1 / tolerance
+  float depth, maxDepth, maxDepth2;
+
+  Kernel(const WarpSettings& s, const Dent& dent)
+      : centre(detail::vector3(dent.centre)),
+        direction(detail::vector3(dent.direction)),
+        tolerance(detail::vector3(s.tolerance)),
+        scale(kPaper ? detail::splat(s.k) : detail::vector3(1.0f / s.tolerance)),
+        depth(dent.depth),
+        maxDepth(s.maxDepth),
+        maxDepth2(s.maxDepth * s.maxDepth) {}
 
   // False when p is outside the neighbourhood; else true with the new position in out (which may
-  // equal p, e.g. when the vertex already sits at maxDepth).
-  bool displace(const glm::vec3& p, const glm::vec3& rest, glm::vec3& out) const {
-    const glm::vec3 offset = p - centre;
-    if (settings.mode == Mode::Paper) {
-      const glm::vec3 distance = glm::abs(offset);
-      const glm::bvec3 within = glm::lessThan(distance, settings.tolerance);
-      const bool neighbour =
-          settings.paperSelection == PaperSelection::AnyAxis ? glm::any(within) : glm::all(within);
-      if (!neighbour) return false;
-      out = p + (settings.tolerance - distance * settings.k) * direction;
+  // equal p, e.g. when the vertex already sits at maxDepth). rest is read only when p is inside.
+  bool displace(__m128 p, const glm::vec3& rest, __m128& out) const {
+    using namespace detail;
+    const __m128 offset = _mm_sub_ps(p, centre);
+    if constexpr (kPaper) {
+      const __m128 distance = abs(offset);
+      const int within = lanes3(_mm_cmplt_ps(distance, tolerance));
+      if (rule == Rule::PaperAnyAxis ? within == 0 : within != 7) return false;
+      out = _mm_add_ps(p, _mm_mul_ps(_mm_sub_ps(tolerance, _mm_mul_ps(distance, scale)), direction));
+      return true;
+    } else {
+      // q: offset in units of the tolerance, so the neighbourhood is the unit ball / cube.
+      const __m128 q = _mm_mul_ps(offset, scale);
+      const __m128 q2 = _mm_mul_ps(q, q);
+      float falloff;  // 1 at the centre, 0 on the boundary, with zero slope there: no visible rim
+      if constexpr (rule == Rule::Ellipsoid) {
+        const float r2 = sum3(q2);
+        if (r2 > 1.0f) return false;
+        falloff = (1.0f - r2) * (1.0f - r2);
+      } else {
+        if (lanes3(_mm_cmpgt_ps(q2, splat(1.0f))) != 0) return false;
+        const __m128 s = _mm_sub_ps(splat(1.0f), q2);
+        falloff = product3(_mm_mul_ps(s, s));
+      }
+      const __m128 r = load3(rest);
+      __m128 moved = _mm_add_ps(p, _mm_mul_ps(direction, splat(depth * falloff)));
+      const __m128 fromRest = _mm_sub_ps(moved, r);
+      const float fromRest2 = length2(fromRest);
+      if (fromRest2 > maxDepth2) moved = _mm_add_ps(r, _mm_mul_ps(fromRest, splat(maxDepth / std::sqrt(fromRest2))));
+      out = moved;
       return true;
     }
-    // q: offset in units of the tolerance, so the neighbourhood is the unit ball / cube.
-    const glm::vec3 q = offset * inverseTolerance;
-    const glm::vec3 q2 = q * q;
-    float falloff;  // 1 at the centre, 0 on the boundary, with zero slope there: no visible rim
-    if (settings.shape == Neighbourhood::Ellipsoid) {
-      const float r2 = q2.x + q2.y + q2.z;
-      if (r2 > 1.0f) return false;
-      falloff = (1.0f - r2) * (1.0f - r2);
-    } else {
-      if (q2.x > 1.0f || q2.y > 1.0f || q2.z > 1.0f) return false;
-      const glm::vec3 s = (1.0f - q2) * (1.0f - q2);
-      falloff = s.x * s.y * s.z;
-    }
-    glm::vec3 moved = p + direction * (depth * falloff);
-    const glm::vec3 fromRest = moved - rest;
-    const float length2 = glm::dot(fromRest, fromRest);
-    if (length2 > settings.maxDepth * settings.maxDepth)
-      moved = rest + fromRest * (settings.maxDepth / std::sqrt(length2));
-    out = moved;
-    return true;
   }
 };
 
@@ -73,9 +116,13 @@ struct Kernel {
 // duplicates get one normal and the shading has no seam; summed in the fixed order of the
 // adjacency, so the result does not depend on the order in which an impact visited vertices or
 // triangles (both paths of an impact, and the constructor, get the same bits).
-glm::vec3 sumAround(const detail::Rows& around, std::span<const glm::vec3> faceNormals, uint32_t group) {
-  glm::vec3 sum(0.0f);
-  for (uint32_t i = around.start[group]; i < around.start[group + 1]; ++i) sum += faceNormals[around.items[i]];
+// Takes the adjacency as spans, not as Rows: loops calling it then keep the arrays in registers.
+__m128 sumAround(std::span<const uint32_t> aroundStart, std::span<const uint32_t> around,
+                 std::span<const detail::Float4> faceNormals, uint32_t group) {
+  __m128 sum = _mm_setzero_ps();
+  const uint32_t* const last = around.data() + aroundStart[group + 1];
+  for (const uint32_t* t = around.data() + aroundStart[group]; t != last; ++t)
+    sum = _mm_add_ps(sum, detail::load(faceNormals[*t]));
   return sum;
 }
 
@@ -107,33 +154,39 @@ void checkMesh(const SurfaceMesh& mesh) {
 // What one impact did, grown in a local and stored once at the end: as members, bounds and the
 // displacement bound are re-read and re-written around every position store (~5% of a dent). Passed
 // by value, never by reference, so that its address does not escape and it can live in registers.
+// Lane 3 of the vectors collects the junk lane of the positions and is never stored.
 struct DentTally {
-  Bounds bounds;
-  glm::vec3 displacementBound{0.0f};
+  __m128 min, max, displacementBound;
   uint32_t verticesMoved = 0;
   bool anyInside = false;
 
-  void add(const glm::vec3& moved, const glm::vec3& rest, uint32_t vertices) {
-    bounds.min = glm::min(bounds.min, moved);
-    bounds.max = glm::max(bounds.max, moved);
-    const glm::vec3 d = moved - rest;  // std::abs, not glm::abs: the latter compiles to branches
-    displacementBound = glm::max(displacementBound, glm::vec3(std::abs(d.x), std::abs(d.y), std::abs(d.z)));
+  DentTally(const Bounds& bounds, const glm::vec3& bound)
+      : min(detail::vector3(bounds.min)), max(detail::vector3(bounds.max)), displacementBound(detail::vector3(bound)) {}
+
+  // (moved < min ? moved : min) is glm::min(min, moved), operand order included.
+  void add(__m128 moved, const glm::vec3& rest, uint32_t vertices) {
+    min = _mm_min_ps(moved, min);
+    max = _mm_max_ps(moved, max);
+    displacementBound = _mm_max_ps(detail::abs(_mm_sub_ps(moved, detail::load3(rest))), displacementBound);
     verticesMoved += vertices;
   }
 };
 
 struct DeformableBody::Impl {
   WarpSettings settings;
+  Rule rule;
+  uint32_t vertexCount;
 
-  // Hot: what every impact reads and writes, and what the renderer uploads.
+  // Hot: what every impact reads and writes, and what the renderer uploads. positions and
+  // restPositions hold one spare vec3 past the last vertex, for load3.
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
-  std::vector<glm::vec3> faceNormals;  // per triangle, always those of the current positions
+  std::vector<detail::Float4> faceNormals;  // per triangle, always those of the current positions
 
   // Rest pose, for the clamp and for repair().
   std::vector<glm::vec3> restPositions;
   std::vector<glm::vec3> restNormals;
-  std::vector<glm::vec3> restFaceNormals;
+  std::vector<detail::Float4> restFaceNormals;
   Bounds restBounds;
 
   std::vector<uint32_t> indices;
@@ -144,7 +197,8 @@ struct DeformableBody::Impl {
   Bounds bounds;
   glm::vec3 displacementBound{0.0f};     // per axis, >= |position - rest| of every vertex
   std::vector<uint8_t> displacedFlag;    // per group
-  std::vector<uint32_t> displacedGroups;  // groups moved at least once
+  std::vector<uint32_t> displacedList;   // [0, displacedCount): groups moved at least once, and a
+  uint32_t displacedCount = 0;           // spare slot for branch-free appends
   detail::DirtyVertexSet dirty;
   uint32_t rejected = 0;
 
@@ -157,38 +211,47 @@ struct DeformableBody::Impl {
   std::vector<uint32_t> movedStamp;     // group moved (reference path)
   std::vector<uint32_t> faces;          // [0, faceCount): triangles with a moved corner
   uint32_t faceCount = 0;
-  std::vector<uint32_t> normalGroups;   // corners of faces, each once
+  std::vector<uint32_t> normalGroups;   // [0, normalGroupCount): groups whose normal is recomputed
+  uint32_t normalGroupCount = 0;
   std::vector<glm::uvec2> runs;         // grid runs of candidates
 
   Impl(SurfaceMesh&& mesh, const WarpSettings& s);
 
+  std::span<const glm::vec3> vertexPositions() const { return {positions.data(), vertexCount}; }
   void nextEpoch();
-  bool begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early);
+  bool begin(const Impact& impact, Dent& dent, ImpactOutcome& early);
   ImpactOutcome finish(DentTally tally);
-  void markDisplaced(uint32_t group);
+  std::span<const uint32_t> displacedGroups() const { return {displacedList.data(), displacedCount}; }
   void refreshFacesAndNormals();
 
-  std::span<const uint32_t> collectNearby(const Kernel& kernel);
+  std::span<const uint32_t> collectNearby(const Dent& dent);
+  template <Rule rule>
+  ImpactOutcome dentIndexed(const Dent& dent);
+  template <Rule rule>
+  ImpactOutcome dentEveryVertex(const Dent& dent);
 };
 
 DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings(s) {
   if (std::string reason = validate(s); !reason.empty()) reject(reason);
   checkMesh(mesh);
+  rule = ruleOf(s);
+  vertexCount = uint32_t(mesh.positions.size());
   positions = std::move(mesh.positions);
+  positions.emplace_back(0.0f);
   indices = std::move(mesh.indices);
   restPositions = positions;
-  topology = detail::Topology(restPositions, indices);
+  topology = detail::Topology(vertexPositions(), indices);
 
   const uint32_t triangleCount = uint32_t(indices.size() / 3);
   faceNormals.resize(triangleCount);
-  for (uint32_t t = 0; t < triangleCount; ++t) faceNormals[t] = detail::faceNormal(positions, indices, t);
+  for (uint32_t t = 0; t < triangleCount; ++t) detail::store(faceNormals[t], detail::faceNormal(positions, indices, t));
   restFaceNormals = faceNormals;
 
   normals = std::move(mesh.normals);
   if (normals.empty()) {
-    normals.resize(positions.size());
+    normals.resize(vertexCount);
     for (uint32_t g = 0; g < topology.groupCount(); ++g) {
-      const glm::vec3 sum = sumAround(topology.triangles, faceNormals, g);
+      const glm::vec3 sum = detail::toVec3(sumAround(topology.triangles.start, topology.triangles.items, faceNormals, g));
       const float length = glm::length(sum);
       // A vertex on no triangle of non-zero area has no direction of its own; +Y is as good as any.
       const glm::vec3 normal = length > 0.0f ? sum / length : glm::vec3(0.0f, 1.0f, 0.0f);
@@ -198,7 +261,7 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
   restNormals = normals;
 
   restBounds = {positions[0], positions[0]};
-  for (const glm::vec3& p : positions) {
+  for (const glm::vec3& p : vertexPositions()) {
     restBounds.min = glm::min(restBounds.min, p);
     restBounds.max = glm::max(restBounds.max, p);
   }
@@ -213,12 +276,14 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
                              std::max<size_t>(4096, 4 * size_t(topology.groupCount())), topology.representative);
 
   displacedFlag.assign(topology.groupCount(), 0);
-  dirty = detail::DirtyVertexSet(positions.size());
+  displacedList.resize(size_t(topology.groupCount()) + 1);
+  dirty = detail::DirtyVertexSet(vertexCount);
   triangleStamp.assign(triangleCount, 0);
   groupStamp.assign(topology.groupCount(), 0);
   movedStamp.assign(topology.groupCount(), 0);
-  faces.resize(triangleCount);
-  normalGroups.resize(topology.groupCount());
+  // One spare slot each: a branch-free append stores before it knows whether to advance.
+  faces.resize(size_t(triangleCount) + 1);
+  normalGroups.resize(size_t(topology.groupCount()) + 1);
 }
 
 void DeformableBody::Impl::nextEpoch() {
@@ -229,9 +294,9 @@ void DeformableBody::Impl::nextEpoch() {
   }
 }
 
-// Checks the impact and fixes the per-vertex arithmetic; false with the outcome in early when the
+// Checks the impact and fixes what the kernel needs; false with the outcome in early when the
 // impact leaves the body alone.
-bool DeformableBody::Impl::begin(const Impact& impact, Kernel& kernel, ImpactOutcome& early) {
+bool DeformableBody::Impl::begin(const Impact& impact, Dent& dent, ImpactOutcome& early) {
   // Length in double: a finite but huge direction must not overflow to Inf and pass as "long".
   const glm::dvec3 direction(impact.direction);
   const double length = std::sqrt(glm::dot(direction, direction));
@@ -245,64 +310,75 @@ bool DeformableBody::Impl::begin(const Impact& impact, Kernel& kernel, ImpactOut
     early = {ImpactStatus::BelowMinimum, 0};
     return false;
   }
-  kernel = {settings, impact.point, glm::vec3(direction / length), 1.0f / settings.tolerance,
-            depthForImpulse(settings, impact.impulse)};
+  dent = {impact.point, glm::vec3(direction / length), depthForImpulse(settings, impact.impulse)};
   nextEpoch();
   faceCount = 0;
+  normalGroupCount = 0;
   return true;
 }
 
 // Stores the tally and recomputes the normals around the triangles in faces.
 ImpactOutcome DeformableBody::Impl::finish(DentTally tally) {
-  bounds = tally.bounds;
-  displacementBound = tally.displacementBound;
+  bounds = {detail::toVec3(tally.min), detail::toVec3(tally.max)};
+  displacementBound = detail::toVec3(tally.displacementBound);
   if (!tally.anyInside) return {ImpactStatus::NoVertices, 0};
   refreshFacesAndNormals();
   return {ImpactStatus::Applied, tally.verticesMoved};
 }
 
-void DeformableBody::Impl::markDisplaced(uint32_t group) {
-  if (displacedFlag[group]) return;
-  displacedFlag[group] = 1;
-  displacedGroups.push_back(group);
-}
-
 // New face normals of the triangles in faces, then new vertex normals of all their corners (so the
-// ring just outside the dent tilts too). Arrays are read through locals: the compiler cannot keep a
-// member's address in a register across the stores of the loop.
+// ring just outside the dent tilts too) and of the groups already in normalGroups. Arrays are read
+// through locals: the compiler cannot keep a member's address in a register across the stores of
+// the loop. The appends are branch-free (store always, advance the cursor only when new): whether a
+// corner is new follows no pattern a branch predictor could learn.
 void DeformableBody::Impl::refreshFacesAndNormals() {
   const std::span<const glm::vec3> p = positions;
   const std::span<const uint32_t> corners = indices;
   const std::span<const glm::uvec3> cornerGroups = topology.cornerGroups;
-  const std::span<glm::vec3> face = faceNormals;
+  const std::span<detail::Float4> face = faceNormals;
   const std::span<uint32_t> stamp = groupStamp;
   const uint32_t now = epoch;
-  uint32_t* nextGroup = normalGroups.data();
+  uint32_t* nextGroup = normalGroups.data() + normalGroupCount;
   for (uint32_t t : std::span(faces.data(), faceCount)) {
-    face[t] = detail::faceNormal(p, corners, t);
-    const glm::uvec3 g = cornerGroups[t];
+    detail::store(face[t], detail::faceNormal(p, corners, t));
+    // Through a pointer, not a uvec3 copy: GCC copies a uvec3 as one 64-bit and one 32-bit load
+    // and splits the first with shifts.
+    const uint32_t* g = &cornerGroups[t].x;
     for (int c = 0; c < 3; ++c) {
-      if (stamp[g[c]] == now) continue;
+      const bool seen = stamp[g[c]] == now;
       stamp[g[c]] = now;
-      *nextGroup++ = g[c];
+      *nextGroup = g[c];
+      nextGroup += !seen;
     }
   }
 
-  const detail::Rows& around = topology.triangles;
-  const detail::Rows& members = topology.members;
+  const std::span<const uint32_t> aroundStart = topology.triangles.start, around = topology.triangles.items;
+  const std::span<const uint32_t> memberStart = topology.members.start, member = topology.members.items;
+  const std::span<const uint32_t> representative = topology.representative;
   const std::span<glm::vec3> n = normals;
+  detail::DirtyVertexSet::Marker marks = dirty.marker();
   for (uint32_t g : std::span(normalGroups.data(), nextGroup)) {
-    const glm::vec3 sum = sumAround(around, face, g);
-    const float length2 = glm::dot(sum, sum);
-    const uint32_t first = members.start[g], end = members.start[g + 1];
-    // Marked here, also for moved groups (all of them are corners of faces), rather than as they
-    // move: once per vertex, not twice.
-    for (uint32_t i = first; i < end; ++i) dirty.mark(members.items[i]);
-    // A group whose triangles all collapsed keeps its last normal rather than becoming NaN.
-    if (length2 <= 0.0f) continue;
-    const glm::vec3 normal = sum * (1.0f / std::sqrt(length2));
-    for (uint32_t i = first; i < end; ++i) n[members.items[i]] = normal;
+    const __m128 sum = sumAround(aroundStart, around, face, g);
+    const float length2 = detail::length2(sum);
+    // One normalisation per group. A group whose triangles all collapsed, or that is on none,
+    // keeps its last normal rather than becoming NaN. Dirty marks are set here, also for moved
+    // groups (all of them are in normalGroups), rather than as they move: once per vertex, not twice.
+    const bool keep = length2 <= 0.0f;
+    const __m128 normal = _mm_mul_ps(sum, detail::splat(1.0f / std::sqrt(length2)));
+    const uint32_t first = memberStart[g], end = memberStart[g + 1];
+    // Most groups are one vertex, their representative: no walk over members for those.
+    if (end - first == 1) {
+      const uint32_t v = representative[g];
+      marks.mark(v);
+      if (!keep) detail::store3(n[v], normal);
+      continue;
+    }
+    for (uint32_t i = first; i < end; ++i) {
+      marks.mark(member[i]);
+      if (!keep) detail::store3(n[member[i]], normal);
+    }
   }
+  dirty.commit(marks);
 }
 
 // Representatives whose rest position lies in the neighbourhood grown by how far any vertex has
@@ -310,20 +386,20 @@ void DeformableBody::Impl::refreshFacesAndNormals() {
 // ranges of the returned array. The box for Box and paper mode; for the ellipsoid, each row of
 // cells only across the ellipsoid's width at the row's nearest point to the centre (on the 100k
 // benchmark body that skips 1/3 of the box's candidates).
-std::span<const uint32_t> DeformableBody::Impl::collectNearby(const Kernel& kernel) {
+std::span<const uint32_t> DeformableBody::Impl::collectNearby(const Dent& dent) {
   runs.clear();
-  if (settings.mode == Mode::Paper && settings.paperSelection == PaperSelection::AnyAxis) {
+  if (rule == Rule::PaperAnyAxis) {
     runs.push_back({0, topology.groupCount()});
     return topology.representative;
   }
   // The slack covers rounding of the box corners, of the ellipsoid's width and of
   // displacementBound (a few ulps each).
-  const glm::vec3 c = kernel.centre;
+  const glm::vec3 c = dent.centre;
   const float magnitude = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z), 1.0f});
   const glm::vec3 reach = settings.tolerance * 1.0001f;
   const glm::vec3 pad = displacementBound * 1.0001f + 1e-5f * magnitude;
   const glm::vec3 half = reach + pad;
-  if (settings.mode == Mode::Paper || settings.shape == Neighbourhood::Box) {
+  if (rule != Rule::Ellipsoid) {
     grid.collectRuns(
         c - half, c + half, [&](float, float, float, float) { return glm::vec2(c.x - half.x, c.x + half.x); }, runs);
     return grid.items();
@@ -354,83 +430,123 @@ DeformableBody::DeformableBody(DeformableBody&&) noexcept = default;
 DeformableBody& DeformableBody::operator=(DeformableBody&&) noexcept = default;
 
 // Each weld group is displaced once, through its representative, and copied to its members; the
-// triangles to recompute are found through the adjacency of the moved groups.
-ImpactOutcome DeformableBody::applyImpact(const Impact& impact) {
-  Impl& m = *impl_;
-  Kernel kernel;
-  ImpactOutcome early;
-  if (!m.begin(impact, kernel, early)) return early;
-  DentTally tally{m.bounds, m.displacementBound};
-  const std::span<glm::vec3> positions = m.positions;
-  const std::span<const glm::vec3> rest = m.restPositions;
-  const detail::Topology& topology = m.topology;
-  const std::span<uint32_t> stamp = m.triangleStamp;
-  const uint32_t epoch = m.epoch;
-  uint32_t* nextFace = m.faces.data();
-  const std::span<const uint32_t> representatives = m.collectNearby(kernel);
-  for (const glm::uvec2 run : m.runs) {
+// triangles to recompute are found through the adjacency of the moved groups, and every moved
+// group goes to normalGroups at once (it is a corner of those triangles, or on none).
+template <Rule rule>
+ImpactOutcome DeformableBody::Impl::dentIndexed(const Dent& dent) {
+  const Kernel<rule> kernel(settings, dent);
+  DentTally tally(bounds, displacementBound);
+  const std::span<glm::vec3> p = positions;
+  const std::span<const glm::vec3> rest = restPositions;
+  const std::span<const uint32_t> groupOf = topology.groupOfVertex;
+  const std::span<const uint32_t> memberStart = topology.members.start, member = topology.members.items;
+  const std::span<const uint32_t> aroundStart = topology.triangles.start, around = topology.triangles.items;
+  const std::span<uint32_t> faceStamp = triangleStamp, normalStamp = groupStamp;
+  const std::span<uint8_t> displaced = displacedFlag;
+  const uint32_t now = epoch;
+  uint32_t* nextFace = faces.data();
+  uint32_t* nextGroup = normalGroups.data();
+  uint32_t* nextDisplaced = displacedList.data() + displacedCount;
+  const std::span<const uint32_t> representatives = collectNearby(dent);
+  for (const glm::uvec2 run : runs) {
     for (uint32_t candidate = run.x; candidate < run.y; ++candidate) {
       const uint32_t r = representatives[candidate];  // the representative of a group
-      glm::vec3 moved;
-      if (!kernel.displace(positions[r], rest[r], moved)) continue;
+      const __m128 old = detail::load3(p[r]);
+      __m128 moved;
+      if (!kernel.displace(old, rest[r], moved)) continue;
       tally.anyInside = true;
-      if (moved == positions[r]) continue;
-      const uint32_t group = topology.groupOfVertex[r];
-      const uint32_t first = topology.members.start[group], end = topology.members.start[group + 1];
-      for (uint32_t i = first; i < end; ++i) positions[topology.members.items[i]] = moved;
-      m.markDisplaced(group);
+      if (detail::equal3(moved, old)) continue;
+      const uint32_t group = groupOf[r];
+      const uint32_t first = memberStart[group], end = memberStart[group + 1];
+      // Most groups are one vertex (the representative): no walk over members for those.
+      if (end - first == 1) {
+        detail::store3(p[r], moved);
+      } else {
+        for (uint32_t i = first; i < end; ++i) detail::store3(p[member[i]], moved);
+      }
+      // Branch-free appends (store always, advance the cursor only when new), as in
+      // refreshFacesAndNormals.
+      *nextDisplaced = group;
+      nextDisplaced += !displaced[group];
+      displaced[group] = 1;
       tally.add(moved, rest[r], end - first);
-      const auto around = topology.triangles[group];
-      // Dirty marks come with the normals of the faces' corners; a group on no triangle has none.
-      if (around.empty())
-        for (uint32_t i = first; i < end; ++i) m.dirty.mark(topology.members.items[i]);
-      for (uint32_t t : around) {
-        if (stamp[t] == epoch) continue;
-        stamp[t] = epoch;
-        *nextFace++ = t;
+      normalStamp[group] = now;
+      *nextGroup++ = group;
+      // The bounds in locals: the stores in the loop could alias aroundStart, so it would be
+      // re-read on every triangle.
+      const uint32_t* const last = around.data() + aroundStart[group + 1];
+      for (const uint32_t* t = around.data() + aroundStart[group]; t != last; ++t) {
+        const bool seen = faceStamp[*t] == now;
+        faceStamp[*t] = now;
+        *nextFace = *t;
+        nextFace += !seen;
       }
     }
   }
-  m.faceCount = uint32_t(nextFace - m.faces.data());
-  return m.finish(tally);
+  faceCount = uint32_t(nextFace - faces.data());
+  normalGroupCount = uint32_t(nextGroup - normalGroups.data());
+  displacedCount = uint32_t(nextDisplaced - displacedList.data());
+  return finish(tally);
+}
+
+ImpactOutcome DeformableBody::applyImpact(const Impact& impact) {
+  Impl& m = *impl_;
+  Dent dent;
+  ImpactOutcome early;
+  if (!m.begin(impact, dent, early)) return early;
+  return withRule(m.rule, [&](auto rule) { return m.dentIndexed<decltype(rule)::value>(dent); });
 }
 
 // What an implementation without the index does: every vertex through the kernel, then every
 // triangle checked for a moved corner. Welded duplicates share position and rest position, so each
 // gets the result its representative gets on the indexed path.
-ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
-  Impl& m = *impl_;
-  Kernel kernel;
-  ImpactOutcome early;
-  if (!m.begin(impact, kernel, early)) return early;
-  DentTally tally{m.bounds, m.displacementBound};
+template <Rule rule>
+ImpactOutcome DeformableBody::Impl::dentEveryVertex(const Dent& dent) {
+  const Kernel<rule> kernel(settings, dent);
+  DentTally tally(bounds, displacementBound);
   // Locals, not members: the calls in the loops may write memory, so without them the compiler
   // reloads every array's address on every vertex and triangle.
-  const std::span<glm::vec3> positions = m.positions;
-  const std::span<const glm::vec3> rest = m.restPositions;
-  const std::span<uint32_t> movedStamp = m.movedStamp;
-  const uint32_t epoch = m.epoch;
-  for (uint32_t v = 0; v < uint32_t(positions.size()); ++v) {
-    glm::vec3 moved;
-    if (!kernel.displace(positions[v], rest[v], moved)) continue;
+  const std::span<glm::vec3> p = positions;
+  const std::span<const glm::vec3> rest = restPositions;
+  const std::span<const uint32_t> groupOf = topology.groupOfVertex;
+  const std::span<uint32_t> moved = movedStamp;
+  const std::span<uint8_t> displaced = displacedFlag;
+  const uint32_t now = epoch;
+  uint32_t* nextDisplaced = displacedList.data() + displacedCount;
+  detail::DirtyVertexSet::Marker marks = dirty.marker();
+  for (uint32_t v = 0; v < vertexCount; ++v) {
+    const __m128 old = detail::load3(p[v]);
+    __m128 out;
+    if (!kernel.displace(old, rest[v], out)) continue;
     tally.anyInside = true;
-    if (moved == positions[v]) continue;
-    positions[v] = moved;
-    m.dirty.mark(v);
-    const uint32_t group = m.topology.groupOfVertex[v];
-    m.markDisplaced(group);
-    movedStamp[group] = epoch;
-    tally.add(moved, rest[v], 1);
+    if (detail::equal3(out, old)) continue;
+    detail::store3(p[v], out);
+    marks.mark(v);
+    const uint32_t group = groupOf[v];
+    *nextDisplaced = group;
+    nextDisplaced += !displaced[group];
+    displaced[group] = 1;
+    moved[group] = now;
+    tally.add(out, rest[v], 1);
   }
-  const std::span<const glm::uvec3> cornerGroups = m.topology.cornerGroups;
-  uint32_t* nextFace = m.faces.data();
+  dirty.commit(marks);
+  displacedCount = uint32_t(nextDisplaced - displacedList.data());
+  const std::span<const glm::uvec3> cornerGroups = topology.cornerGroups;
+  uint32_t* nextFace = faces.data();
   for (uint32_t t = 0; t < uint32_t(cornerGroups.size()); ++t) {
     const glm::uvec3 corners = cornerGroups[t];
-    if (movedStamp[corners[0]] == epoch || movedStamp[corners[1]] == epoch || movedStamp[corners[2]] == epoch)
-      *nextFace++ = t;
+    if (moved[corners[0]] == now || moved[corners[1]] == now || moved[corners[2]] == now) *nextFace++ = t;
   }
-  m.faceCount = uint32_t(nextFace - m.faces.data());
-  return m.finish(tally);
+  faceCount = uint32_t(nextFace - faces.data());
+  return finish(tally);
+}
+
+ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
+  Impl& m = *impl_;
+  Dent dent;
+  ImpactOutcome early;
+  if (!m.begin(impact, dent, early)) return early;
+  return withRule(m.rule, [&](auto rule) { return m.dentEveryVertex<decltype(rule)::value>(dent); });
 }
 
 // Restores only what dents changed, so repairing a lightly dented body costs O(dented vertices):
@@ -439,7 +555,7 @@ ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
 void DeformableBody::repair() {
   Impl& m = *impl_;
   m.nextEpoch();
-  for (uint32_t g : m.displacedGroups) {
+  for (uint32_t g : m.displacedGroups()) {
     for (uint32_t v : m.topology.members[g]) m.positions[v] = m.restPositions[v];
     for (uint32_t t : m.topology.triangles[g]) {
       m.faceNormals[t] = m.restFaceNormals[t];
@@ -453,7 +569,7 @@ void DeformableBody::repair() {
     }
     m.displacedFlag[g] = 0;
   }
-  m.displacedGroups.clear();
+  m.displacedCount = 0;
   m.bounds = m.restBounds;
   m.displacementBound = glm::vec3(0.0f);
   m.dirty.markAll();
@@ -462,18 +578,18 @@ void DeformableBody::repair() {
 std::vector<VertexRange> DeformableBody::takeDirtyRanges() { return impl_->dirty.take(kDirtyRangeMaxGap); }
 
 const WarpSettings& DeformableBody::settings() const { return impl_->settings; }
-std::span<const glm::vec3> DeformableBody::positions() const { return impl_->positions; }
+std::span<const glm::vec3> DeformableBody::positions() const { return impl_->vertexPositions(); }
 std::span<const glm::vec3> DeformableBody::normals() const { return impl_->normals; }
-std::span<const glm::vec3> DeformableBody::restPositions() const { return impl_->restPositions; }
+std::span<const glm::vec3> DeformableBody::restPositions() const { return {impl_->restPositions.data(), impl_->vertexCount}; }
 std::span<const uint32_t> DeformableBody::indices() const { return impl_->indices; }
-size_t DeformableBody::vertexCount() const { return impl_->positions.size(); }
+size_t DeformableBody::vertexCount() const { return impl_->vertexCount; }
 Bounds DeformableBody::bounds() const { return impl_->bounds; }
 uint32_t DeformableBody::rejectedImpacts() const { return impl_->rejected; }
 
 // The reports below walk only the groups moved since repair(), never the whole mesh.
 float DeformableBody::maxDisplacement() const {
   float largest = 0.0f;
-  for (uint32_t g : impl_->displacedGroups) {
+  for (uint32_t g : impl_->displacedGroups()) {
     const uint32_t r = impl_->topology.representative[g];
     largest = std::max(largest, glm::length(impl_->positions[r] - impl_->restPositions[r]));
   }
@@ -483,7 +599,7 @@ float DeformableBody::maxDisplacement() const {
 glm::vec3 DeformableBody::dentCentroid() const {
   glm::dvec3 sum(0.0);
   double count = 0.0;
-  for (uint32_t g : impl_->displacedGroups) {
+  for (uint32_t g : impl_->displacedGroups()) {
     const uint32_t r = impl_->topology.representative[g];
     if (impl_->positions[r] == impl_->restPositions[r]) continue;
     const double members = double(impl_->topology.members[g].size());
@@ -495,7 +611,7 @@ glm::vec3 DeformableBody::dentCentroid() const {
 
 uint32_t DeformableBody::movedVertexCount() const {
   uint32_t count = 0;
-  for (uint32_t g : impl_->displacedGroups) {
+  for (uint32_t g : impl_->displacedGroups()) {
     const uint32_t r = impl_->topology.representative[g];
     if (impl_->positions[r] != impl_->restPositions[r]) count += uint32_t(impl_->topology.members[g].size());
   }

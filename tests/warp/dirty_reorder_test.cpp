@@ -61,6 +61,27 @@ TEST(DirtyVertexSet, FullWordsAndMarkAll) {
   EXPECT_TRUE(set.take(0).empty());  // the earlier mark was consumed too
 }
 
+// A Marker batches marks (every word of the set, each vertex twice, out of order) and commit()
+// makes them count; marks through mark() before and after join the same set.
+TEST(DirtyVertexSet, MarkerBatchesMarksUntilCommitted) {
+  detail::DirtyVertexSet set(640);
+  set.mark(0);
+  detail::DirtyVertexSet::Marker marks = set.marker();
+  for (int pass = 0; pass < 2; ++pass)
+    for (int v = 639; v > 0; v -= 10) marks.mark(uint32_t(v));
+  set.commit(marks);
+  set.mark(1);
+  const std::vector<VertexRange> ranges = set.take(0);
+  ASSERT_EQ(ranges.size(), 65u);
+  EXPECT_EQ(ranges[0].first, 0u);
+  EXPECT_EQ(ranges[0].count, 2u);
+  for (size_t r = 1; r < ranges.size(); ++r) {
+    EXPECT_EQ(ranges[r].first, uint32_t(10 * r - 1));
+    EXPECT_EQ(ranges[r].count, 1u);
+  }
+  EXPECT_TRUE(set.take(0).empty());
+}
+
 TEST(DirtyRanges, CoverEveryChangeSortedAndCoalesced) {
   SurfaceMesh mesh = test::ellipsoid(60, 120, {0.9f, 0.7f, 2.1f});
   reorderForLocality(mesh);

@@ -153,5 +153,39 @@ TEST(IndexedVersusBruteForce, VerticesOnNoTriangleMoveAndAreUploaded) {
   }
 }
 
+// A neighbourhood larger than the body, under every rule: every vertex and every triangle is in
+// the dent, so the scratch lists fill to the last slot (the branch-free appends write one past
+// the last kept entry), and both paths still agree bit for bit.
+TEST(IndexedVersusBruteForce, DentOfTheWholeBodyUnderEveryRule) {
+  const SurfaceMesh mesh = test::ellipsoid(8, 16, {0.3f, 0.2f, 0.4f});
+  for (int rule = 0; rule < 4; ++rule) {
+    WarpSettings s;
+    s.tolerance = {2.0f, 2.0f, 2.0f};
+    s.k = 0.3f;
+    if (rule == 1) s.shape = Neighbourhood::Box;
+    if (rule >= 2) s.mode = Mode::Paper;
+    if (rule == 3) s.paperSelection = PaperSelection::AnyAxis;
+    DeformableBody indexed(mesh, s);
+    DeformableBody brute(mesh, s);
+    indexed.takeDirtyRanges();
+    brute.takeDirtyRanges();
+    const Impact impact{{0.05f, 0.0f, 0.1f}, {0.2f, 0.1f, -1.0f}, 20000.0f};
+    const ImpactOutcome a = indexed.applyImpact(impact);
+    const ImpactOutcome b = brute.applyImpactBruteForce(impact);
+    ASSERT_EQ(a.status, ImpactStatus::Applied) << rule;
+    EXPECT_EQ(a.verticesMoved, uint32_t(mesh.positions.size())) << rule;
+    EXPECT_EQ(a.verticesMoved, b.verticesMoved) << rule;
+    EXPECT_TRUE(bitwiseEqual(indexed.positions(), brute.positions())) << rule;
+    EXPECT_TRUE(bitwiseEqual(indexed.normals(), brute.normals())) << rule;
+    const auto ra = indexed.takeDirtyRanges();
+    const auto rb = brute.takeDirtyRanges();
+    ASSERT_EQ(ra.size(), 1u) << rule;
+    EXPECT_EQ(ra[0].first, 0u);
+    EXPECT_EQ(ra[0].count, uint32_t(mesh.positions.size()));
+    ASSERT_EQ(rb.size(), 1u) << rule;
+    EXPECT_EQ(rb[0].count, ra[0].count);
+  }
+}
+
 }  // namespace
 }  // namespace crumple::warp
