@@ -473,12 +473,14 @@ class Loader {
     return positions;
   }
 
-  // Normals go through the inverse transpose; a zero normal leaves the primitive to generated ones.
+  // Normals go through the inverse transpose; a zero normal leaves the primitive to generated ones,
+  // and so does one that overflows (a transform near the limits of double has a NaN inverse).
   static void transformNormals(std::vector<glm::vec3>& normals, const glm::dmat4& toCar) {
     const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(glm::dmat3(toCar)));
     for (glm::vec3& n : normals) {
       const glm::dvec3 transformed = normalMatrix * glm::dvec3(n);
-      if (glm::length(transformed) < 1e-12) {
+      const double length = glm::length(transformed);
+      if (!(length >= 1e-12 && std::isfinite(length))) {
         normals.clear();
         return;
       }
@@ -487,17 +489,23 @@ class Loader {
   }
 
   // Sum of the (area-weighted) face normals around each vertex; corners wind counter-clockwise
-  // seen from outside, so the result points out. A vertex on no triangle gets +Y.
+  // seen from outside, so the result points out. A vertex on no triangle gets +Y. In double: the
+  // cross product of float positions above ~1e19 apart overflows a float (Inf, then NaN once
+  // normalised), and one of positions ~1e-23 apart underflows it; in double neither can happen.
   static std::vector<glm::vec3> areaWeightedNormals(const std::vector<glm::vec3>& positions,
                                                     const std::vector<uint32_t>& corners) {
-    std::vector<glm::vec3> sums(positions.size(), glm::vec3(0.0f));
+    std::vector<glm::dvec3> sums(positions.size(), glm::dvec3(0.0));
     for (size_t t = 0; t < corners.size(); t += 3) {
-      const glm::vec3& a = positions[corners[t]];
-      const glm::vec3 areaNormal = glm::cross(positions[corners[t + 1]] - a, positions[corners[t + 2]] - a);
+      const glm::dvec3 a(positions[corners[t]]);
+      const glm::dvec3 areaNormal =
+          glm::cross(glm::dvec3(positions[corners[t + 1]]) - a, glm::dvec3(positions[corners[t + 2]]) - a);
       for (size_t k = 0; k < 3; ++k) sums[corners[t + k]] += areaNormal;
     }
-    for (glm::vec3& n : sums) n = glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0.0f, 1.0f, 0.0f);
-    return sums;
+    std::vector<glm::vec3> normals(sums.size());
+    for (size_t v = 0; v < sums.size(); ++v) {
+      normals[v] = glm::length(sums[v]) > 0.0 ? glm::vec3(glm::normalize(sums[v])) : glm::vec3(0.0f, 1.0f, 0.0f);
+    }
+    return normals;
   }
 
   ModelPart partFor(int materialIndex) {

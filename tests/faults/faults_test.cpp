@@ -1,0 +1,244 @@
+// Runtime faults end to end: physics event -> app::CarBodies -> warp body -> report. Each bad value
+// is counted, ignored or clamped, and none reaches a vertex, a normal or the JSON report as NaN.
+// The warp module's own checks of bad impacts are in tests/warp/bad_input_test.cpp and the
+// physics NaN recovery in tests/physics/world_test.cpp; these tests cover the wiring between them.
+#include "crumple/app/car_bodies.hpp"
+#include "crumple/app/report.hpp"
+#include "crumple/game/session.hpp"
+#include "crumple/render/model.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace crumple {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kFrameSeconds = 1.0 / 60.0;
+
+const warp::SurfaceMesh& carMesh() {
+  static const warp::SurfaceMesh mesh = [] {
+    render::CarModel model = render::loadCarModel(CRUMPLE_MEDIA_DIR "/car.glb");
+    render::fitToChassis(model, glm::vec3(physics::VehicleSettings{}.chassisHalfExtents));
+    warp::reorderForLocality(model.mesh);
+    return model.mesh;
+  }();
+  return mesh;
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Every position and normal finite and within maxDepth of rest.
+void expectSound(const warp::DeformableBody& body) {
+  const float limit = body.settings().maxDepth * (1.0f + 1e-5f);
+  size_t bad = 0;
+  for (size_t v = 0; v < body.vertexCount(); ++v) {
+    const bool ok = finite(body.positions()[v]) && finite(body.normals()[v]) &&
+                    glm::length(body.positions()[v] - body.restPositions()[v]) <= limit;
+    bad += ok ? 0 : 1;
+  }
+  EXPECT_EQ(bad, 0u) << "vertices non-finite or beyond maxDepth";
+  EXPECT_TRUE(std::isfinite(body.maxDisplacement()));
+  EXPECT_TRUE(finite(body.dentCentroid()));
+}
+
+bool atRest(const warp::DeformableBody& body) {
+  return std::equal(body.positions().begin(), body.positions().end(), body.restPositions().begin());
+}
+
+// A hit on the middle of the nose, as physics reports it for car 0 (car-local, pushed backwards).
+physics::ImpactEvent noseHit(double impulse) {
+  const warp::SurfaceMesh& mesh = carMesh();
+  float nose = -1e9f, low = 1e9f, high = -1e9f;
+  for (const glm::vec3& p : mesh.positions) {
+    nose = std::max(nose, p.z);
+    low = std::min(low, p.y);
+    high = std::max(high, p.y);
+  }
+  physics::ImpactEvent event;
+  event.car = 0;
+  event.other = 1;
+  event.localPoint = glm::dvec3(0.0, 0.5 * (low + high), nose);
+  event.localNormal = glm::dvec3(0.0, 0.0, -1.0);
+  event.worldPoint = event.localPoint;
+  event.worldNormal = event.localNormal;
+  event.impulse = impulse;
+  event.relativeSpeed = 10.0;
+  return event;
+}
+
+// The report the game writes, from these bodies; every number in it must be finite (nlohmann
+// writes NaN and Inf as null).
+void expectFiniteReport(const app::CarBodies& bodies) {
+  app::RunReport report;
+  report.deformImpacts = bodies.stats().impacts;
+  report.verticesMoved = bodies.stats().verticesMoved;
+  report.rejectedImpacts = bodies.stats().rejected;
+  report.deformCpuMs = bodies.stats().cpuMs;
+  for (int car = 0; car < bodies.count(); ++car) {
+    app::CarReport c;
+    c.vertices = long(bodies.body(car).vertexCount());
+    c.maxDisplacement = bodies.body(car).maxDisplacement();
+    c.dentCentroid = glm::dvec3(bodies.body(car).dentCentroid());
+    report.cars.push_back(c);
+  }
+  const nlohmann::json json = nlohmann::json::parse(app::toJson(report));
+  std::function<void(const nlohmann::json&)> walk = [&](const nlohmann::json& j) {
+    EXPECT_FALSE(j.is_null()) << "a NaN or Inf reached the report: " << json.dump();
+    if (j.is_number_float()) {
+      EXPECT_TRUE(std::isfinite(j.get<double>()));
+    }
+    if (j.is_structured()) {
+      for (const nlohmann::json& child : j) walk(child);
+    }
+  };
+  walk(json);
+}
+
+TEST(Faults, NonFiniteEventsAreRejectedCountedAndLeaveTheBodyAtRest) {
+  app::CarBodies bodies(carMesh(), 2, warp::WarpSettings{});
+  std::vector<physics::ImpactEvent> events;
+  for (int field = 0; field < 6; ++field) {
+    physics::ImpactEvent e = noseHit(8000.0);
+    switch (field) {
+      case 0: e.localPoint.x = kNaN; break;
+      case 1: e.localPoint.z = kInf; break;
+      case 2: e.localNormal.y = kNaN; break;
+      case 3: e.localNormal.z = -kInf; break;
+      case 4: e.impulse = kNaN; break;
+      case 5: e.impulse = kInf; break;
+    }
+    events.push_back(e);
+  }
+  bodies.apply(events, false);
+  bodies.apply(events, true);
+  EXPECT_EQ(bodies.stats().rejected, 12);
+  EXPECT_EQ(bodies.stats().impacts, 0);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  EXPECT_TRUE(bodies.body(0).takeDirtyRanges().empty());
+  expectFiniteReport(bodies);
+}
+
+TEST(Faults, NaNInThePhysicsNeverReachesAnEventOrABody) {
+  game::ScenarioSettings scenario;
+  scenario.kind = game::ScenarioKind::Headon;
+  game::Session session(scenario);
+  app::CarBodies bodies(carMesh(), session.carCount(), warp::WarpSettings{});
+  long events = 0;
+  int corrupted = 0;
+  for (int frame = 0; frame < 240; ++frame) {
+    // Through the approach and the crash: the solver blowing up at any moment of it.
+    if (frame % 20 == 10) {
+      session.world().debugCorruptCar(frame % 40 == 10 ? 0 : 1);
+      ++corrupted;
+    }
+    session.advance(kFrameSeconds);
+    const std::vector<physics::ImpactEvent> impacts = session.takeImpacts();
+    for (const physics::ImpactEvent& e : impacts) {
+      EXPECT_TRUE(finite(e.localPoint) && finite(e.localNormal) && std::isfinite(e.impulse)) << "frame " << frame;
+    }
+    events += long(impacts.size());
+    bodies.apply(impacts, false);
+    for (int car = 0; car < session.carCount(); ++car) {
+      EXPECT_TRUE(finite(session.world().car(car).chassis.position)) << "frame " << frame;
+    }
+  }
+  EXPECT_EQ(session.world().nanResets(), corrupted);
+  EXPECT_EQ(bodies.stats().rejected, 0);
+  for (int car = 0; car < bodies.count(); ++car) expectSound(bodies.body(car));
+  expectFiniteReport(bodies);
+  RecordProperty("impact_events", int(events));
+}
+
+TEST(Faults, HugeImpulsesAreClampedToMaxDepth) {
+  app::CarBodies bodies(carMesh(), 1, warp::WarpSettings{});
+  const warp::WarpSettings& s = bodies.body(0).settings();
+  bodies.apply({noseHit(1e12)}, false);
+  EXPECT_EQ(bodies.stats().impacts, 1);
+  EXPECT_GT(bodies.body(0).maxDisplacement(), 0.0f);
+  EXPECT_LE(bodies.body(0).maxDisplacement(), std::min(s.maxImpactDepth / s.k, s.maxDepth) * (1.0f + 1e-5f));
+  // The same crash over and over, and one beyond float range (it becomes Inf and is rejected).
+  bodies.apply(std::vector<physics::ImpactEvent>(200, noseHit(1e12)), false);
+  bodies.apply({noseHit(1e300)}, false);
+  EXPECT_EQ(bodies.stats().rejected, 1);
+  expectSound(bodies.body(0));
+  EXPECT_LE(bodies.body(0).maxDisplacement(), s.maxDepth * (1.0f + 1e-5f));
+  expectFiniteReport(bodies);
+}
+
+TEST(Faults, ContactsFarOutsideOrBesideTheBodyMoveNothing) {
+  app::CarBodies bodies(carMesh(), 1, warp::WarpSettings{});
+  const warp::Bounds bounds = bodies.body(0).bounds();
+  std::vector<physics::ImpactEvent> events;
+  for (const glm::dvec3& point : {glm::dvec3(0.0, 0.0, 1e4), glm::dvec3(-1e30, 2e30, 0.0),
+                                  // Just clear of the roof and of the flank: the zone holds no vertex.
+                                  glm::dvec3(0.0, bounds.max.y + 0.5, 0.0), glm::dvec3(bounds.max.x + 0.3, 0.0, 0.0)}) {
+    physics::ImpactEvent e = noseHit(20000.0);
+    e.localPoint = point;
+    events.push_back(e);
+  }
+  bodies.apply(events, false);
+  bodies.apply(events, true);
+  EXPECT_EQ(bodies.stats().impacts, 0);
+  EXPECT_EQ(bodies.stats().rejected, 0);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  // A point beyond float range is Inf in the car's float frame: rejected, not searched for.
+  physics::ImpactEvent beyond = noseHit(20000.0);
+  beyond.localPoint.z = 1e39;
+  bodies.apply({beyond}, false);
+  EXPECT_EQ(bodies.stats().rejected, 1);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  expectFiniteReport(bodies);
+}
+
+TEST(Faults, ZeroLengthDirectionIsRejectedAndCounted) {
+  app::CarBodies bodies(carMesh(), 1, warp::WarpSettings{});
+  physics::ImpactEvent zero = noseHit(20000.0);
+  zero.localNormal = glm::dvec3(0.0);
+  // Non-zero as a double, zero once it is a float.
+  physics::ImpactEvent underflow = noseHit(20000.0);
+  underflow.localNormal = glm::dvec3(0.0, 0.0, -1e-300);
+  bodies.apply({zero, underflow}, false);
+  bodies.apply({zero, underflow}, true);
+  EXPECT_EQ(bodies.stats().rejected, 4);
+  EXPECT_TRUE(atRest(bodies.body(0)));
+  // A short direction (well above the warp module's 1e-12 floor) is normalised and dents like a unit one.
+  physics::ImpactEvent tiny = noseHit(20000.0);
+  tiny.localNormal = glm::dvec3(0.0, 0.0, -1e-6);
+  bodies.apply({tiny}, false);
+  EXPECT_EQ(bodies.stats().impacts, 1);
+  expectSound(bodies.body(0));
+  expectFiniteReport(bodies);
+}
+
+TEST(Faults, HeadonAtTheHighestSpeedStaysFiniteAndBounded) {
+  game::ScenarioSettings scenario;
+  scenario.kind = game::ScenarioKind::Headon;
+  scenario.speed = 200.0;  // m/s closing, the most a scenario accepts: impulses far above referenceImpulse
+  game::Session session(scenario);
+  app::CarBodies bodies(carMesh(), session.carCount(), warp::WarpSettings{});
+  double largest = 0.0;
+  for (int frame = 0; frame < 180; ++frame) {
+    session.advance(kFrameSeconds);
+    const std::vector<physics::ImpactEvent> impacts = session.takeImpacts();
+    for (const physics::ImpactEvent& e : impacts) largest = std::max(largest, e.impulse);
+    bodies.apply(impacts, false);
+  }
+  EXPECT_GT(largest, 1e4) << "the crash did not happen";
+  EXPECT_GT(bodies.stats().impacts, 0);
+  EXPECT_EQ(bodies.stats().rejected, 0);
+  for (int car = 0; car < bodies.count(); ++car) expectSound(bodies.body(car));
+  expectFiniteReport(bodies);
+}
+
+}  // namespace
+}  // namespace crumple
