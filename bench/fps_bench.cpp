@@ -64,7 +64,7 @@ struct Settings {
   int rounds = 5;
   long frames = 150;
   long warmup = 15;
-  long fastForward = 60;
+  long fastForward = 30;
   long seed = 1;
   int width = 1280;
   int height = 720;
