@@ -281,9 +281,8 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
   triangleStamp.assign(triangleCount, 0);
   groupStamp.assign(topology.groupCount(), 0);
   movedStamp.assign(topology.groupCount(), 0);
-  // One spare slot each: a branch-free append stores before it knows whether to advance.
-  faces.resize(size_t(triangleCount) + 1);
-  normalGroups.resize(size_t(topology.groupCount()) + 1);
+  faces.resize(triangleCount);
+  normalGroups.resize(topology.groupCount());
 }
 
 void DeformableBody::Impl::nextEpoch() {
@@ -329,8 +328,9 @@ ImpactOutcome DeformableBody::Impl::finish(DentTally tally) {
 // New face normals of the triangles in faces, then new vertex normals of all their corners (so the
 // ring just outside the dent tilts too) and of the groups already in normalGroups. Arrays are read
 // through locals: the compiler cannot keep a member's address in a register across the stores of
-// the loop. The appends are branch-free (store always, advance the cursor only when new): whether a
-// corner is new follows no pattern a branch predictor could learn.
+// the loop. On the indexed path the moved groups are in normalGroups already, so only the ring's
+// corners are new (~150 of ~6000 on the 100k frontal dent): a test that is almost never taken
+// costs less than the two stores per corner of a branch-free append (21.6 vs 23.8 us a dent).
 void DeformableBody::Impl::refreshFacesAndNormals() {
   const std::span<const glm::vec3> p = positions;
   const std::span<const uint32_t> corners = indices;
@@ -344,11 +344,11 @@ void DeformableBody::Impl::refreshFacesAndNormals() {
     // Through a pointer, not a uvec3 copy: GCC copies a uvec3 as one 64-bit and one 32-bit load
     // and splits the first with shifts.
     const uint32_t* g = &cornerGroups[t].x;
-    for (int c = 0; c < 3; ++c) {
-      const bool seen = stamp[g[c]] == now;
-      stamp[g[c]] = now;
-      *nextGroup = g[c];
-      nextGroup += !seen;
+    const uint32_t corner[3] = {g[0], g[1], g[2]};  // once: the stores could alias cornerGroups
+    for (const uint32_t c : corner) {
+      if (stamp[c] == now) continue;
+      stamp[c] = now;
+      *nextGroup++ = c;
     }
   }
 
@@ -464,8 +464,8 @@ ImpactOutcome DeformableBody::Impl::dentIndexed(const Dent& dent) {
       } else {
         for (uint32_t i = first; i < end; ++i) detail::store3(p[member[i]], moved);
       }
-      // Branch-free appends (store always, advance the cursor only when new), as in
-      // refreshFacesAndNormals.
+      // Branch-free append (store always, advance the cursor only when new; the list has a spare
+      // slot for that store).
       *nextDisplaced = group;
       nextDisplaced += !displaced[group];
       displaced[group] = 1;
@@ -473,13 +473,15 @@ ImpactOutcome DeformableBody::Impl::dentIndexed(const Dent& dent) {
       normalStamp[group] = now;
       *nextGroup++ = group;
       // The bounds in locals: the stores in the loop could alias aroundStart, so it would be
-      // re-read on every triangle.
+      // re-read on every triangle. A third of the triangles are new here, yet neighbouring groups
+      // come one after another along the grid rows, so the test predicts well: it measured 0.8 us
+      // a dent faster than a branch-free append.
       const uint32_t* const last = around.data() + aroundStart[group + 1];
-      for (const uint32_t* t = around.data() + aroundStart[group]; t != last; ++t) {
-        const bool seen = faceStamp[*t] == now;
-        faceStamp[*t] = now;
-        *nextFace = *t;
-        nextFace += !seen;
+      for (const uint32_t* it = around.data() + aroundStart[group]; it != last; ++it) {
+        const uint32_t t = *it;  // once: the stamp store could alias *it
+        if (faceStamp[t] == now) continue;
+        faceStamp[t] = now;
+        *nextFace++ = t;
       }
     }
   }
