@@ -63,6 +63,9 @@ class GameRun {
         impactsPerCar_(size_t(session_.carCount()), 0), camera_(startCamera()) {
     session_.setPlayerControl(!options.headless && !options.scenarioGiven);
     deformEnabled_ = options.deform;
+    if (options.follow >= session_.carCount())
+      throw std::invalid_argument("--follow: there are only " + std::to_string(session_.carCount()) + " cars (0 to " +
+                                  std::to_string(session_.carCount() - 1) + ")");
   }
 
   int run();
@@ -206,7 +209,7 @@ void GameRun::handleActions() {
 
 void GameRun::draw(double dt) {
   for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world().car(car)));
-  renderer_->setCamera(camera_.update(session_, 0, dt));
+  renderer_->setCamera(camera_.update(session_, options_.follow, dt));
   std::vector<render::LineSegment> lines;
   const double now = session_.simSeconds();
   std::erase_if(shownImpacts_, [&](const ShownImpact& shown) { return shown.shownUntil < now; });
@@ -227,15 +230,16 @@ void GameRun::draw(double dt) {
 
 render::HudContent GameRun::hudContent() const {
   render::HudContent hud;
-  const physics::VehicleState car = session_.world().car(0);
-  const warp::DeformableBody& body = bodies_.body(0);
+  const int focus = options_.follow;
+  const physics::VehicleState car = session_.world().car(focus);
+  const warp::DeformableBody& body = bodies_.body(focus);
   const double damage = 100.0 * double(body.movedVertexCount()) / double(std::max<size_t>(1, body.vertexCount()));
   char text[512];
   const char* gear = car.gear < 0 ? "R" : nullptr;
   std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, gear ? gear : std::to_string(car.gear).c_str());
   hud.topLeft = text;
   if (const game::Race* race = session_.race()) {
-    const game::RaceCar& me = race->cars()[0];
+    const game::RaceCar& me = race->cars()[size_t(focus)];
     std::snprintf(text, sizeof text, "Lap %d/%d   %s\nBest %s\nPosition %d/%d\n", std::min(me.lapsCompleted + 1, race->settings().laps),
                   race->settings().laps, formatTime(race->raceTime() - me.lapStart).c_str(), formatTime(me.bestLap).c_str(),
                   me.position, session_.carCount());

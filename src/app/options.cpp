@@ -96,6 +96,7 @@ std::string usage() {
          "  --report PATH.json         write the run report\n"
          "  --frame-times PATH.csv     write every frame's time, and its deformation's, in ms\n"
          "  --camera chase|hood|orbit|crash   starting camera\n"
+         "  --follow N                 the car the camera and HUD follow (default 0)\n"
          "  --width W --height H       window size (default 1280x720)\n"
          "  --no-vsync                 do not wait for the display between frames\n";
 }
@@ -139,6 +140,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
                                             {{"chase", CameraMode::Chase}, {"hood", CameraMode::Hood},
                                              {"orbit", CameraMode::Orbit}, {"crash", CameraMode::Crash}});
        }},
+      {"--follow", [&](const std::string& v) { o.follow = int(parseInteger("--follow", v, 0, game::kMaxOpponents)); }},
       {"--width", [&](const std::string& v) { o.width = int(parseInteger("--width", v, 320, 7680)); }},
       {"--height", [&](const std::string& v) { o.height = int(parseInteger("--height", v, 240, 4320)); }},
   };

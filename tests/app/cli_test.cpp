@@ -160,6 +160,8 @@ TEST_F(Cli, BadOptionValuesAreRefused) {
   expectRefused({"--k", "nan"}, "--k");
   expectRefused({"--scenario", "drag"}, "--scenario");
   expectRefused({"--no-such-option"}, "--no-such-option");
+  // Only known once the scenario is built: headon has two cars.
+  expectRefused({"--scenario", "headon", "--follow", "2"}, "--follow");
 }
 
 TEST_F(Cli, MissingCarModelIsRefusedNamingTheFile) {

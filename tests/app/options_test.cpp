@@ -63,6 +63,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--mode", "fancy"}, "--mode"}, BadCase{{"--mode", "Smooth"}, "--mode"},
         BadCase{{"--scenario", "drag"}, "--scenario"}, BadCase{{"--scenario"}, "--scenario"},
         BadCase{{"--camera", "top"}, "--camera"}, BadCase{{"--warp", "fast"}, "--warp"},
+        BadCase{{"--follow", "-1"}, "--follow"}, BadCase{{"--follow", "first"}, "--follow"},
         // Output files: extension, existing directory, not with --headless.
         BadCase{{"--screenshot", "shot.jpg"}, "--screenshot"}, BadCase{{"--screenshot", "shot"}, "--screenshot"},
         BadCase{{"--report", "r.txt"}, "--report"}, BadCase{{"--report", "r.json.bak"}, "--report"},
@@ -108,7 +109,7 @@ TEST(Options, EveryOptionLandsInItsField) {
                                            "--mode", "paper", "--tolerance", "0.2,0.5,1e-1", "--k", "1.5", "--warp",
                                            "naive", "--frames", "240", "--headless", "--report", dir + "/r.json",
                                            "--frame-times", dir + "/t.csv", "--camera", "orbit", "--width", "640",
-                                           "--height", "480", "--no-vsync"});
+                                           "--height", "480", "--no-vsync", "--follow", "2"});
   ASSERT_EQ(result.error, "");
   const Options& o = result.options;
   EXPECT_EQ(o.carPath, "some/car.gltf");
@@ -128,6 +129,7 @@ TEST(Options, EveryOptionLandsInItsField) {
   EXPECT_EQ(o.frames, 240);
   EXPECT_TRUE(o.headless);
   EXPECT_EQ(o.reportPath, dir + "/r.json");
+  EXPECT_EQ(o.follow, 2);
   EXPECT_EQ(o.frameTimesPath, dir + "/t.csv");
   EXPECT_EQ(o.camera, CameraMode::Orbit);
   EXPECT_EQ(o.width, 640);

@@ -32,6 +32,7 @@ struct Options {
   int height = 720;
   bool vsync = true;
   std::optional<CameraMode> camera;    // default: chase in a race, crash view in scripted scenarios
+  int follow = 0;                      // the car the camera and the HUD follow
   bool help = false;
 };
 
