@@ -39,28 +39,33 @@ Rule ruleOf(const WarpSettings& s) {
 template <Rule rule>
 using RuleConstant = std::integral_constant<Rule, rule>;
 
-// Calls f with the rule as a compile-time constant.
-template <class F>
-decltype(auto) withRule(Rule rule, F&& f) {
-  switch (rule) {
-    case Rule::Ellipsoid: return f(RuleConstant<Rule::Ellipsoid>{});
-    case Rule::Box: return f(RuleConstant<Rule::Box>{});
-    case Rule::PaperAllAxes: return f(RuleConstant<Rule::PaperAllAxes>{});
-    case Rule::PaperAnyAxis: break;
-  }
-  return f(RuleConstant<Rule::PaperAnyAxis>{});
-}
-
 // What begin() fixes about one impact, whatever the rule.
 struct Dent {
   glm::vec3 centre{0.0f};
   glm::vec3 direction{0.0f};  // unit
   float depth = 0.0f;         // smooth mode: push at the centre, m
+  bool clamp = true;          // smooth mode: some vertex may end farther than maxDepth from rest
 };
 
+// Calls f with the rule and the dent's clamp as compile-time constants (paper mode never clamps).
+template <class F>
+decltype(auto) withRule(Rule rule, bool clamp, F&& f) {
+  const auto smooth = [&](auto rule) {
+    return clamp ? f(rule, std::true_type{}) : f(rule, std::false_type{});
+  };
+  switch (rule) {
+    case Rule::Ellipsoid: return smooth(RuleConstant<Rule::Ellipsoid>{});
+    case Rule::Box: return smooth(RuleConstant<Rule::Box>{});
+    case Rule::PaperAllAxes: return f(RuleConstant<Rule::PaperAllAxes>{}, std::false_type{});
+    case Rule::PaperAnyAxis: break;
+  }
+  return f(RuleConstant<Rule::PaperAnyAxis>{}, std::false_type{});
+}
+
 // Everything one impact needs per vertex, fixed before the first vertex is visited, so both
-// candidate enumerations run the very same arithmetic.
-template <Rule rule>
+// candidate enumerations run the very same arithmetic. Without clamp the test against maxDepth is
+// compiled out: begin() proved that it would never fire.
+template <Rule rule, bool clamp>
 struct Kernel {
   static constexpr bool kPaper = rule == Rule::PaperAllAxes || rule == Rule::PaperAnyAxis;
   __m128 centre, direction, tolerance;
@@ -101,11 +106,13 @@ struct Kernel {
         const __m128 s = _mm_sub_ps(splat(1.0f), q2);
         falloff = product3(_mm_mul_ps(s, s));
       }
-      const __m128 r = load3(rest);
       __m128 moved = _mm_add_ps(p, _mm_mul_ps(direction, splat(depth * falloff)));
-      const __m128 fromRest = _mm_sub_ps(moved, r);
-      const float fromRest2 = length2(fromRest);
-      if (fromRest2 > maxDepth2) moved = _mm_add_ps(r, _mm_mul_ps(fromRest, splat(maxDepth / std::sqrt(fromRest2))));
+      if constexpr (clamp) {
+        const __m128 r = load3(rest);
+        const __m128 fromRest = _mm_sub_ps(moved, r);
+        const float fromRest2 = length2(fromRest);
+        if (fromRest2 > maxDepth2) moved = _mm_add_ps(r, _mm_mul_ps(fromRest, splat(maxDepth / std::sqrt(fromRest2))));
+      }
       out = moved;
       return true;
     }
@@ -121,6 +128,9 @@ __m128 sumAround(std::span<const uint32_t> aroundStart, std::span<const uint32_t
                  std::span<const detail::Float4> faceNormals, uint32_t group) {
   __m128 sum = _mm_setzero_ps();
   const uint32_t* const last = around.data() + aroundStart[group + 1];
+  // Unrolled, one accumulator (the order of the sum stays the adjacency's): most groups have six
+  // triangles, and the loop's own count, compare and jump were a third of its instructions.
+#pragma GCC unroll 4
   for (const uint32_t* t = around.data() + aroundStart[group]; t != last; ++t)
     sum = _mm_add_ps(sum, detail::load(faceNormals[*t]));
   return sum;
@@ -225,9 +235,9 @@ struct DeformableBody::Impl {
   void refreshFacesAndNormals();
 
   std::span<const uint32_t> collectNearby(const Dent& dent);
-  template <Rule rule>
+  template <Rule rule, bool clamp>
   ImpactOutcome dentIndexed(const Dent& dent);
-  template <Rule rule>
+  template <Rule rule, bool clamp>
   ImpactOutcome dentEveryVertex(const Dent& dent);
 };
 
@@ -310,6 +320,15 @@ bool DeformableBody::Impl::begin(const Impact& impact, Dent& dent, ImpactOutcome
     return false;
   }
   dent = {impact.point, glm::vec3(direction / length), depthForImpulse(settings, impact.impulse)};
+  // A vertex ends at most |position - rest| + depth from rest, and |position - rest| is at most the
+  // length of displacementBound. When that stays under maxDepth with room for the rounding of the
+  // position (relative 1e-3, plus 1e-5 of the largest coordinate a neighbour can have), the clamp
+  // cannot fire for any vertex of this impact. On a body at rest that is every impact shallower
+  // than maxDepth; compiling the test out spares the rest position's load and ~14 instructions per
+  // moved vertex (100k frontal dent: 19.4 -> 18.4 us).
+  const float reach = std::max({std::abs(dent.centre.x), std::abs(dent.centre.y), std::abs(dent.centre.z)}) +
+                      std::max({settings.tolerance.x, settings.tolerance.y, settings.tolerance.z}) + 1.0f;
+  dent.clamp = (glm::length(displacementBound) + dent.depth) * 1.001f + 1e-5f * reach >= settings.maxDepth;
   nextEpoch();
   faceCount = 0;
   normalGroupCount = 0;
@@ -432,9 +451,9 @@ DeformableBody& DeformableBody::operator=(DeformableBody&&) noexcept = default;
 // Each weld group is displaced once, through its representative, and copied to its members; the
 // triangles to recompute are found through the adjacency of the moved groups, and every moved
 // group goes to normalGroups at once (it is a corner of those triangles, or on none).
-template <Rule rule>
+template <Rule rule, bool clamp>
 ImpactOutcome DeformableBody::Impl::dentIndexed(const Dent& dent) {
-  const Kernel<rule> kernel(settings, dent);
+  const Kernel<rule, clamp> kernel(settings, dent);
   DentTally tally(bounds, displacementBound);
   const std::span<glm::vec3> p = positions;
   const std::span<const glm::vec3> rest = restPositions;
@@ -477,6 +496,7 @@ ImpactOutcome DeformableBody::Impl::dentIndexed(const Dent& dent) {
       // come one after another along the grid rows, so the test predicts well: it measured 0.8 us
       // a dent faster than a branch-free append.
       const uint32_t* const last = around.data() + aroundStart[group + 1];
+#pragma GCC unroll 4
       for (const uint32_t* it = around.data() + aroundStart[group]; it != last; ++it) {
         const uint32_t t = *it;  // once: the stamp store could alias *it
         if (faceStamp[t] == now) continue;
@@ -496,15 +516,16 @@ ImpactOutcome DeformableBody::applyImpact(const Impact& impact) {
   Dent dent;
   ImpactOutcome early;
   if (!m.begin(impact, dent, early)) return early;
-  return withRule(m.rule, [&](auto rule) { return m.dentIndexed<decltype(rule)::value>(dent); });
+  return withRule(m.rule, dent.clamp,
+                  [&](auto rule, auto clamp) { return m.dentIndexed<decltype(rule)::value, decltype(clamp)::value>(dent); });
 }
 
 // What an implementation without the index does: every vertex through the kernel, then every
 // triangle checked for a moved corner. Welded duplicates share position and rest position, so each
 // gets the result its representative gets on the indexed path.
-template <Rule rule>
+template <Rule rule, bool clamp>
 ImpactOutcome DeformableBody::Impl::dentEveryVertex(const Dent& dent) {
-  const Kernel<rule> kernel(settings, dent);
+  const Kernel<rule, clamp> kernel(settings, dent);
   DentTally tally(bounds, displacementBound);
   // Locals, not members: the calls in the loops may write memory, so without them the compiler
   // reloads every array's address on every vertex and triangle.
@@ -548,7 +569,9 @@ ImpactOutcome DeformableBody::applyImpactBruteForce(const Impact& impact) {
   Dent dent;
   ImpactOutcome early;
   if (!m.begin(impact, dent, early)) return early;
-  return withRule(m.rule, [&](auto rule) { return m.dentEveryVertex<decltype(rule)::value>(dent); });
+  return withRule(m.rule, dent.clamp, [&](auto rule, auto clamp) {
+    return m.dentEveryVertex<decltype(rule)::value, decltype(clamp)::value>(dent);
+  });
 }
 
 // Restores only what dents changed, so repairing a lightly dented body costs O(dented vertices):

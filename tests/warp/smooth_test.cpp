@@ -123,6 +123,28 @@ TEST(SmoothMode, PileUpIsClampedToMaxDepth) {
   EXPECT_NEAR(pushed(body, centreVertex()), s.maxDepth, 1e-6f);
 }
 
+// The clamp is compiled out of impacts that cannot reach maxDepth (depth plus the deepest dent so
+// far stays under it, with room for rounding) and kept for the others; either way the centre moves
+// by the impact's depth capped at maxDepth, and both paths agree bit for bit.
+TEST(SmoothMode, ImpactsNearMaxDepthAreClampedExactlyWhenTheyReachIt) {
+  const float depth = depthForImpulse(WarpSettings{}, kHit.impulse);
+  for (const float maxDepth : {1.01f * depth, 1.0005f * depth, depth, 0.5f * depth}) {
+    WarpSettings s;
+    s.maxDepth = maxDepth;
+    DeformableBody indexed(test::sheet(kSide, kSide, kSpacing), s);
+    DeformableBody brute(test::sheet(kSide, kSide, kSpacing), s);
+    for (int i = 0; i < 2; ++i) {  // the second impact hits the bottom of the first one's dent
+      const Impact hit{indexed.positions()[centreVertex()], kHit.direction, kHit.impulse};
+      ASSERT_EQ(indexed.applyImpact(hit).status, ImpactStatus::Applied);
+      brute.applyImpactBruteForce(hit);
+      EXPECT_TRUE(std::equal(indexed.positions().begin(), indexed.positions().end(), brute.positions().begin()));
+      EXPECT_TRUE(std::equal(indexed.normals().begin(), indexed.normals().end(), brute.normals().begin()));
+      EXPECT_LE(indexed.maxDisplacement(), maxDepth * (1.0f + 1e-6f)) << maxDepth << " " << i;
+      EXPECT_FLOAT_EQ(pushed(indexed, centreVertex()), std::min(maxDepth, (i + 1) * depth)) << maxDepth << " " << i;
+    }
+  }
+}
+
 TEST(SmoothMode, BelowMinimumAndFarAwayLeaveNoTrace) {
   const WarpSettings s;
   DeformableBody body(test::sheet(kSide, kSide, kSpacing), s);
