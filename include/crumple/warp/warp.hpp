@@ -7,6 +7,7 @@
 //   paper     the paper's axes map as x = lateral, y = vertical, z = longitudinal
 //
 // No Ogre, no ODE, no GL: positions in, positions out, plus the vertex ranges that changed.
+// x86-64 only: the per-vertex and per-triangle arithmetic is SSE2 (the x86-64 baseline).
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
