@@ -224,9 +224,9 @@ render::CameraView CameraRig::crash(const game::Session& session) const {
     frame = std::max(1.0, glm::distance(world.car(0).chassis.position, world.car(1).chassis.position) / 5.5);
   }
   if (session.settings().kind == game::ScenarioKind::Wall) focus += glm::dvec3(0.0, 0.0, 1.5);
-  // From the side and above, level with the gap: both crumpled fronts face the camera obliquely.
+  // From the side, above and a little ahead of car 0, whose crumpled front faces the camera obliquely.
   const bool wall = session.settings().kind == game::ScenarioKind::Wall;
-  const glm::dvec3 eye = focus + glm::dvec3(5.0, 4.2, wall ? -1.0 : 0.0) * frame;
+  const glm::dvec3 eye = focus + (wall ? glm::dvec3(4.5, 3.2, 1.8) : glm::dvec3(5.0, 3.8, 1.8) * frame);
   return {glm::vec3(eye), glm::vec3(focus), 0.75f};
 }
 
@@ -241,8 +241,10 @@ render::CameraView CameraRig::update(const game::Session& session, int focusCar,
       return {glm::vec3(eye), glm::vec3(eye + forward * 20.0 - glm::dvec3(0.0, 0.5, 0.0)), 1.1f};
     }
     case CameraMode::Orbit: {
+      // Circles the car in its own heading frame, so the car's turns don't swing the view.
       orbitAngle_ += dt * 0.35;
-      const glm::dvec3 eye = car.chassis.position + glm::dvec3(8.0 * std::sin(orbitAngle_), 3.0, 8.0 * std::cos(orbitAngle_));
+      const double around = heading + orbitAngle_;
+      const glm::dvec3 eye = car.chassis.position + glm::dvec3(8.0 * std::sin(around), 3.0, 8.0 * std::cos(around));
       return {glm::vec3(eye), glm::vec3(car.chassis.position), 0.9f};
     }
     case CameraMode::Crash: return crash(session);

@@ -5,6 +5,7 @@
 #include <Overlay/OgreOverlayManager.h>
 #include <Overlay/OgreTextAreaOverlayElement.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace crumple::render {
@@ -14,6 +15,7 @@ namespace {
 constexpr const char* kFont = "crumple/hudFont";
 constexpr float kMinimapSize = 190.0f;  // pixels
 constexpr float kMargin = 16.0f;        // pixels
+constexpr float kBackingPad = 6.0f;     // pixels between a backing's edge and its text
 
 Ogre::TextAreaOverlayElement* makeText(Ogre::OverlayContainer* parent, const std::string& name, float height) {
   auto* text = static_cast<Ogre::TextAreaOverlayElement*>(
@@ -50,14 +52,17 @@ Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_
   root_->setDimensions(float(width_), float(height_));
   overlay_->add2D(root_);
 
-  topLeft_ = makeText(root_, "crumple/hud/topLeft", 22.0f);
-  topLeft_->setPosition(kMargin, kMargin);
+  // The corner texts sit inside translucent backings (containers draw before their children).
+  topLeftBacking_ = makeBacking("crumple/hud/topLeftBacking");
+  bottomLeftBacking_ = makeBacking("crumple/hud/bottomLeftBacking");
+  topLeft_ = makeText(topLeftBacking_, "crumple/hud/topLeft", 22.0f);
+  topLeft_->setPosition(kBackingPad, kBackingPad);
   centre_ = makeText(root_, "crumple/hud/centre", 56.0f);
   centre_->setAlignment(Ogre::TextAreaOverlayElement::Center);
   centre_->setPosition(float(width_) / 2.0f, float(height_) * 0.3f);
   centre_->setColour(Ogre::ColourValue(1.0f, 0.85f, 0.2f));
-  bottomLeft_ = makeText(root_, "crumple/hud/bottomLeft", 20.0f);
-  bottomLeft_->setPosition(kMargin, float(height_) - kMargin - 2.0f * 22.0f);
+  bottomLeft_ = makeText(bottomLeftBacking_, "crumple/hud/bottomLeft", 20.0f);
+  bottomLeft_->setPosition(kBackingPad, kBackingPad);
 
   minimap_ = static_cast<Ogre::OverlayContainer*>(overlays.createOverlayElement("Panel", "crumple/hud/minimap"));
   minimap_->setMetricsMode(Ogre::GMM_PIXELS);
@@ -98,6 +103,36 @@ Ogre::MaterialPtr Hud::colourMaterial(const glm::vec4& colour) {
   return material;
 }
 
+Ogre::OverlayContainer* Hud::makeBacking(const std::string& name) {
+  auto* panel = static_cast<Ogre::OverlayContainer*>(Ogre::OverlayManager::getSingleton().createOverlayElement("Panel", name));
+  panel->setMetricsMode(Ogre::GMM_PIXELS);
+  panel->setMaterial(colourMaterial(glm::vec4(0.0f, 0.0f, 0.0f, 0.45f)));
+  root_->addChild(panel);
+  return panel;
+}
+
+void Hud::fitBacking(Ogre::OverlayContainer* backing, const std::string& text, float x, float y, float lineHeight) {
+  size_t lines = 0, longest = 0, length = 0;
+  for (const char c : text + "\n") {
+    if (c != '\n') {
+      ++length;
+      continue;
+    }
+    if (length > 0) lines = lines + 1;
+    longest = std::max(longest, length);
+    length = 0;
+  }
+  if (lines == 0) {
+    backing->hide();
+    return;
+  }
+  // Bold DejaVu averages about half the line height per character.
+  backing->setPosition(x - kBackingPad, y - kBackingPad);
+  backing->setDimensions(float(longest) * lineHeight * 0.5f + 2.0f * kBackingPad,
+                         float(lines) * lineHeight + 2.0f * kBackingPad);
+  backing->show();
+}
+
 Ogre::OverlayContainer* Hud::dot(std::vector<Ogre::OverlayContainer*>& pool, size_t index, float size) {
   while (pool.size() <= index) {
     const std::string name = "crumple/hud/dot" + std::to_string(trackDots_.size() + carDots_.size());
@@ -125,6 +160,8 @@ void Hud::update(const HudContent& content) {
   topLeft_->setCaption(content.topLeft);
   centre_->setCaption(content.centre);
   bottomLeft_->setCaption(content.bottomLeft);
+  fitBacking(topLeftBacking_, content.topLeft, kMargin, kMargin, 22.0f);
+  fitBacking(bottomLeftBacking_, content.bottomLeft, kMargin, float(height_) - kMargin - 2.0f * 22.0f, 20.0f);
   placeDots(trackDots_, content.trackDots, 3.0f);
   placeDots(carDots_, content.carDots, 8.0f);
   if (content.trackDots.empty() && content.carDots.empty()) minimap_->hide();

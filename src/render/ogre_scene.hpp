@@ -30,10 +30,14 @@ class Hud {
   Ogre::OverlayContainer* dot(std::vector<Ogre::OverlayContainer*>& pool, size_t index, float size);
   void placeDots(std::vector<Ogre::OverlayContainer*>& pool, std::span<const HudContent::Dot> dots, float size);
   Ogre::MaterialPtr colourMaterial(const glm::vec4& colour);
+  Ogre::OverlayContainer* makeBacking(const std::string& name);
+  void fitBacking(Ogre::OverlayContainer* backing, const std::string& text, float x, float y, float lineHeight);
 
   Ogre::Overlay* overlay_ = nullptr;
   Ogre::OverlayContainer* root_ = nullptr;
   Ogre::OverlayContainer* minimap_ = nullptr;
+  Ogre::OverlayContainer* topLeftBacking_ = nullptr;     // translucent, so text reads on a white wall
+  Ogre::OverlayContainer* bottomLeftBacking_ = nullptr;
   Ogre::TextAreaOverlayElement* topLeft_ = nullptr;
   Ogre::TextAreaOverlayElement* centre_ = nullptr;
   Ogre::TextAreaOverlayElement* bottomLeft_ = nullptr;
