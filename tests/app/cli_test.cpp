@@ -1,8 +1,9 @@
-// End to end through the built `crumple` binary, headless: the command line, the exit status, the
+// End to end through the built `crumple` binary, headless (one windowed race aside): the command line, the exit status, the
 // one-line errors and the report are the contract (DESIGN.md §5), so they are checked as a user sees
 // them. Every run is under `timeout`, so a hang fails the test instead of blocking CI.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <stb_image.h>
 
 #include <sys/wait.h>
 
@@ -174,6 +175,39 @@ TEST_F(Cli, TextFileAsCarModelIsRefusedNamingTheFile) {
     std::ofstream(path) << "this is not a car model\n";
     expectRefused({"--car", path.string()}, path.string());
   }
+}
+
+// The race as a player sees it: the HUD's text block in the top-left corner and the minimap's
+// translucent panel in the top-right, drawn over the scene.
+TEST_F(Cli, RaceScreenshotShowsTheHud) {
+  ASSERT_NE(std::getenv("DISPLAY"), nullptr) << "needs a display: ./scripts/test runs ctest under xvfb-run";
+  const fs::path shot = dir / "race.png";
+  const Outcome r = run({"--scenario", "race", "--frames", "20", "--width", "640", "--height", "360", "--screenshot",
+                         shot.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  int width = 0, height = 0, channels = 0;
+  stbi_uc* pixels = stbi_load(shot.string().c_str(), &width, &height, &channels, 3);
+  ASSERT_NE(pixels, nullptr) << shot;
+  ASSERT_EQ(width, 640);
+  ASSERT_EQ(height, 360);
+  auto count = [&](int x0, int y0, int x1, int y1, auto&& predicate) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) n += predicate(pixels + 3 * (y * width + x));
+    return n;
+  };
+  auto white = [](const stbi_uc* p) { return p[0] > 220 && p[1] > 220 && p[2] > 220; };
+  // Text: speed, gear, lap, best lap, position, damage, fps - hundreds of white glyph pixels, where
+  // the sky and the grandstand-free horizon have none.
+  const int textPixels = count(10, 10, 300, 150, white);
+  const int skyWhite = count(320, 0, 440, 60, white);
+  // The minimap panel darkens the sky behind it (sky blue is about 133,173,224).
+  auto darkened = [](const stbi_uc* p) { return p[2] < 190; };
+  const int minimapDark = count(640 - 16 - 150, 30, 640 - 30, 40, darkened);
+  stbi_image_free(pixels);
+  EXPECT_GT(textPixels, 400);
+  EXPECT_EQ(skyWhite, 0);
+  EXPECT_GT(minimapDark, 1000);
 }
 
 TEST_F(Cli, HelpPrintsUsageAndExitsZero) {
