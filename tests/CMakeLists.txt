@@ -1,6 +1,5 @@
-# One folder of tests per module; each links the module's library, never the app.
-foreach(module warp physics render game app soak faults)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+# One folder of tests per module, each linking that module's library; soak and faults drive the
+# whole pipeline (physics -> warp) through the app library, and app.cli runs the executable.
+foreach(suite warp physics render game app soak faults)
+  add_subdirectory(${suite})
 endforeach()
