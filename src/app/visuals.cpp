@@ -55,7 +55,7 @@ void appendBand(render::StaticMesh& mesh, const game::Track& track, double inner
   for (size_t i = 0; i < n; ++i) {
     const auto& a = samples[i];
     const auto& b = samples[(i + 1) % n];
-    const glm::dvec2 la(a.tangent.y, -a.tangent.x), lb(b.tangent.y, -b.tangent.x);
+    const glm::dvec2 la = game::leftOf(a.tangent), lb = game::leftOf(b.tangent);
     const glm::vec4& c = (int(i) / piece) % 2 ? alternate : colour;
     // Wound counter-clockwise from above whichever side of the centreline the band is on.
     const glm::vec3 p0 = ground(a.point + la * inner, height), p1 = ground(a.point + la * outer, height);
@@ -68,11 +68,7 @@ void appendBand(render::StaticMesh& mesh, const game::Track& track, double inner
 std::vector<render::StaticMesh> raceScenery(const game::Session& session) {
   const game::Track& track = *session.track();
   const double half = track.settings().width / 2.0;
-  glm::dvec2 lo(1e9), hi(-1e9);
-  for (const auto& s : track.samples()) {
-    lo = glm::min(lo, s.point);
-    hi = glm::max(hi, s.point);
-  }
+  const glm::dvec2 lo = track.lowerCorner(), hi = track.upperCorner();
   std::vector<render::StaticMesh> meshes;
   meshes.push_back(groundPlane((lo + hi) * 0.5, std::max(hi.x - lo.x, hi.y - lo.y) * 0.5 + 300.0, kGrass,
                                kGrass * glm::vec4(0.92f, 0.95f, 0.92f, 1.0f)));
@@ -82,7 +78,7 @@ std::vector<render::StaticMesh> raceScenery(const game::Session& session) {
   appendBand(road, track, -half + 1.2, -half, 0.02f, 2, kKerbRed, kKerbWhite);
   // Start/finish line: a chequered strip across the road at distance 0.
   const game::TrackSample start = track.sampleAt(0.0);
-  const glm::dvec2 left(start.tangent.y, -start.tangent.x);
+  const glm::dvec2 left = game::leftOf(start.tangent);
   constexpr int kSquares = 16;
   for (int row = 0; row < 2; ++row)
     for (int i = 0; i < kSquares; ++i) {
@@ -103,7 +99,7 @@ std::vector<render::StaticMesh> raceScenery(const game::Session& session) {
   // Distance posts outside the walls every 40 m: something passing by tells the speed.
   for (double d = 0.0; d < track.length(); d += 40.0) {
     const game::TrackSample s = track.sampleAt(d);
-    const glm::dvec2 l(s.tangent.y, -s.tangent.x);
+    const glm::dvec2 l = game::leftOf(s.tangent);
     for (double side : {1.0, -1.0}) {
       const glm::dvec2 p = s.point + l * (side * (half + 4.0));
       render::appendBox(walls, {glm::vec3(p.x, 2.0, p.y), glm::vec3(0.2f, 2.0f, 0.2f), 0.0f, kPost});
@@ -153,11 +149,7 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
 void fillMinimap(const game::Session& session, render::HudContent& hud) {
   const game::Track* track = session.track();
   if (!track) return;
-  glm::dvec2 lo(1e9), hi(-1e9);
-  for (const auto& s : track->samples()) {
-    lo = glm::min(lo, s.point);
-    hi = glm::max(hi, s.point);
-  }
+  const glm::dvec2 lo = track->lowerCorner(), hi = track->upperCorner();
   const double size = std::max(hi.x - lo.x, hi.y - lo.y) + 20.0;
   const glm::dvec2 origin = (lo + hi) * 0.5 - glm::dvec2(size * 0.5);
   // Screen u grows to the right, v downwards; the map is seen from above with +Z up the screen.
@@ -200,7 +192,7 @@ render::CameraView CameraRig::chase(const game::Session& session, const physics:
     const double limit = track->settings().width / 2.0 - 0.8;
     if (std::abs(p.lateral) > limit) {
       const game::TrackSample s = track->sampleAt(p.distance);
-      const glm::dvec2 left(s.tangent.y, -s.tangent.x);
+      const glm::dvec2 left = game::leftOf(s.tangent);
       const glm::dvec2 inside = s.point + left * std::clamp(p.lateral, -limit, limit);
       const glm::dvec2 along = glm::dvec2(wanted.x, wanted.z) - s.point - left * p.lateral;
       wanted.x = inside.x + along.x;

@@ -26,16 +26,15 @@ void holdSpeed(physics::VehicleInput& input, double speed, double target) {
   input.brake = speed > target + 1.5 ? std::clamp((speed - target) * 0.25, 0.0, 1.0) : 0.0;
 }
 
-// Splitmix64: a small, well-mixed, platform-independent source of per-driver variation.
-double unitRandom(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
+}  // namespace
+
+double unitRandom(uint64_t key) {
+  uint64_t x = key + 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   x ^= x >> 31;
-  return double(x >> 11) / double(1ull << 53);  // [0, 1)
+  return double(x >> 11) / double(1ull << 53);
 }
-
-}  // namespace
 
 double carHeading(const physics::VehicleState& state) {
   const glm::dvec3 forward = state.chassis.rotation * glm::dvec3(0.0, 0.0, 1.0);
@@ -106,13 +105,13 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
   const double speed = view.self.speed;
   const double aimDistance = profile_.lookahead + profile_.lookaheadPerSpeed * std::max(0.0, speed);
   const TrackSample aim = track_.sampleAt(here.distance + aimDistance);
-  const glm::dvec2 left(aim.tangent.y, -aim.tangent.x);
+  const glm::dvec2 left = leftOf(aim.tangent);
   const double heading = carHeading(view.self);
 
   // Traffic: a car in our lane ahead is passed on the side with more road, and we ease off while
   // it is close. Without this the AI drives into the back of slower cars, climbs them and flips.
   const glm::dvec2 forward(std::sin(heading), std::cos(heading));
-  const glm::dvec2 carLeft(forward.y, -forward.x);
+  const glm::dvec2 carLeft = leftOf(forward);
   constexpr double kLaneHalf = 2.6;  // m, sideways gap below which a car ahead is in our way
   double closestAhead = 1e300, closestSide = 0.0;
   for (size_t i = 0; i < view.carPositions.size(); ++i) {
@@ -182,7 +181,7 @@ physics::VehicleInput RamAutopilot::drive(const DriverView& view) {
   }
   const glm::dvec2 toTarget = target - self;
   const double length = glm::length(toTarget);
-  if (length > 1e-6) target += glm::dvec2(toTarget.y, -toTarget.x) / length * aimJitter_;
+  if (length > 1e-6) target += leftOf(toTarget) / length * aimJitter_;
   const double steer = steerTowards(carHeading(view.self), target - self, 2.0);
   if (recovery_.update(view.self.speed, true, false, view.dt)) {
     input.brake = 1.0;

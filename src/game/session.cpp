@@ -28,14 +28,8 @@ int defaultOpponents(ScenarioKind kind) {
   return 0;
 }
 
-// Splitmix64 in [-1, 1): deterministic per seed and index on every platform.
-double signedRandom(uint32_t seed, int index) {
-  uint64_t x = (uint64_t(seed) << 32) + uint64_t(index) + 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  x ^= x >> 31;
-  return 2.0 * double(x >> 11) / double(1ull << 53) - 1.0;
-}
+// In [-1, 1), deterministic per seed and index on every platform.
+double signedRandom(uint32_t seed, int index) { return 2.0 * unitRandom((uint64_t(seed) << 32) + uint64_t(index)) - 1.0; }
 
 }  // namespace
 

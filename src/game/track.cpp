@@ -1,5 +1,6 @@
 #include "crumple/game/track.hpp"
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -21,9 +22,6 @@ double wrapAngle(double a) {
   while (a <= -M_PI) a += 2.0 * M_PI;
   return a;
 }
-
-// Left of the driving direction in the ground plane (+X of a car at heading 0).
-glm::dvec2 leftOf(const glm::dvec2& tangent) { return {tangent.y, -tangent.x}; }
 
 }  // namespace
 
@@ -65,6 +63,11 @@ Track::Track(const TrackSettings& settings) : settings_(settings) {
     const auto& next = samples_[size_t((i + 1) % count)];
     const double turn = wrapAngle(headingOf(next.tangent) - headingOf(prev.tangent));
     samples_[size_t(i)].curvature = turn / (2.0 * length_ / count);
+  }
+  lowerCorner_ = upperCorner_ = samples_.front().point;
+  for (const TrackSample& s : samples_) {
+    lowerCorner_ = glm::min(lowerCorner_, s.point);
+    upperCorner_ = glm::max(upperCorner_, s.point);
   }
 }
 

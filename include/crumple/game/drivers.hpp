@@ -99,6 +99,10 @@ class RamAutopilot : public Driver {
 // holding it would select reverse; the handbrake holds the car.
 physics::VehicleInput stopping(double speed);
 
+// Splitmix64 of a key, in [0, 1): a small, well-mixed, platform-independent source of the
+// per-driver and per-scenario variation drawn from the seed.
+double unitRandom(uint64_t key);
+
 // Heading (rad about +Y, 0 = +Z) of a car's forward axis.
 double carHeading(const physics::VehicleState& state);
 

@@ -53,6 +53,9 @@ class Track {
   const TrackSettings& settings() const { return settings_; }
   double length() const { return length_; }
   const std::vector<TrackSample>& samples() const { return samples_; }
+  // Corners of the centreline's bounding rectangle in the ground plane (x, z).
+  glm::dvec2 lowerCorner() const { return lowerCorner_; }
+  glm::dvec2 upperCorner() const { return upperCorner_; }
 
   // Interpolated centreline at a distance (wrapped into [0, length)).
   TrackSample sampleAt(double distance) const;
@@ -78,7 +81,12 @@ class Track {
   TrackSettings settings_;
   std::vector<TrackSample> samples_;
   double length_ = 0.0;
+  glm::dvec2 lowerCorner_{0.0};
+  glm::dvec2 upperCorner_{0.0};
 };
+
+// Left of a driving direction in the ground plane (+X of a car at heading 0).
+inline glm::dvec2 leftOf(const glm::dvec2& tangent) { return {tangent.y, -tangent.x}; }
 
 // Heading (rad about +Y, 0 = +Z) of a direction in the ground plane.
 double headingOf(const glm::dvec2& direction);
