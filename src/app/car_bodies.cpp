@@ -2,11 +2,15 @@
 
 #include <chrono>
 
+static_assert(crumple::warp::kCrushFaces == crumple::physics::kZones && crumple::warp::kCrushSamples == crumple::physics::kCrushBins,
+              "the warp draws physics' zones sample for sample");
+
 namespace crumple::app {
 
 CarBodies::CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSettings& settings) {
   bodies_.reserve(size_t(cars));
   for (int i = 0; i < cars; ++i) bodies_.emplace_back(mesh, settings);
+  drawnRevision_.assign(size_t(cars), 0);
 }
 
 warp::Impact toWarpImpact(const physics::ImpactEvent& event) {
@@ -23,15 +27,46 @@ void CarBodies::apply(const std::vector<physics::ImpactEvent>& impacts, bool bru
     if (event.car < 0 || event.car >= count()) continue;
     warp::DeformableBody& target = bodies_[size_t(event.car)];
     const warp::Impact impact = toWarpImpact(event);
-    const warp::ImpactOutcome outcome = bruteForce ? target.applyImpactBruteForce(impact) : target.applyImpact(impact);
-    if (outcome.status == warp::ImpactStatus::Applied) {
-      ++stats_.impacts;
-      stats_.verticesMoved += outcome.verticesMoved;
-    } else if (outcome.status == warp::ImpactStatus::Rejected) {
-      ++stats_.rejected;
-    }
+    count(bruteForce ? target.applyImpactBruteForce(impact) : target.applyImpact(impact));
   }
   stats_.cpuMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+warp::CrushState toWarpCrush(const physics::DamageState& damage) {
+  warp::CrushState state;
+  for (int z = 0; z < physics::kZones; ++z) {
+    const physics::ZoneCrush& from = damage.zones[size_t(z)];
+    warp::FaceCrush& to = state.faces[z];
+    for (int i = 0; i < physics::kCrushBins; ++i) to.depth[i] = float(from.depth[size_t(i)]);
+    to.spanLow = float(from.spanLow);
+    to.spanHigh = float(from.spanHigh);
+    to.hitLow = float(from.hitLow);
+    to.hitHigh = float(from.hitHigh);
+  }
+  return state;
+}
+
+void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int car = 0; car < count() && car < world.carCount(); ++car) {
+    const physics::DamageState& damage = world.damage(car);
+    if (damage.revision == drawnRevision_[size_t(car)]) continue;
+    drawnRevision_[size_t(car)] = damage.revision;
+    warp::DeformableBody& body = bodies_[size_t(car)];
+    const warp::CrushState state = toWarpCrush(damage);
+    const warp::ImpactOutcome outcome = bruteForce ? body.applyCrushBruteForce(state) : body.applyCrush(state);
+    if (outcome.status != warp::ImpactStatus::Applied || outcome.verticesMoved > 0) count(outcome);
+  }
+  stats_.cpuMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void CarBodies::count(const warp::ImpactOutcome& outcome) {
+  if (outcome.status == warp::ImpactStatus::Applied) {
+    ++stats_.impacts;
+    stats_.verticesMoved += outcome.verticesMoved;
+  } else if (outcome.status == warp::ImpactStatus::Rejected) {
+    ++stats_.rejected;
+  }
 }
 
 void CarBodies::repair(int car) { bodies_[size_t(car)].repair(); }

@@ -173,7 +173,8 @@ void GameRun::frame(double dt) {
 
 void GameRun::deform(const std::vector<physics::ImpactEvent>& impacts) {
   const bool naive = options_.warpPath == WarpPath::Naive;
-  bodies_.apply(impacts, naive);
+  if (options_.warp.mode == warp::Mode::Paper) bodies_.apply(impacts, naive);
+  else bodies_.drawDamage(session_.world(), naive);
   const Clock::time_point start = Clock::now();
   for (int car = 0; car < bodies_.count(); ++car) {
     warp::DeformableBody& body = bodies_.body(car);
@@ -193,6 +194,7 @@ void GameRun::handleActions() {
       case PlayerAction::Pause: paused_ = !paused_; break;
       case PlayerAction::ResetCar: session_.resetCar(0); break;
       case PlayerAction::Repair:
+        session_.world().repairCar(0);
         bodies_.repair(0);
         if (renderer_) uploadBytes_ += static_cast<long long>(renderer_->uploadWholeBody(0, bodies_.body(0).positions(), bodies_.body(0).normals()));
         bodies_.body(0).takeDirtyRanges();
@@ -279,6 +281,7 @@ RunReport GameRun::report(double wallSeconds) const {
   r.deformImpacts = stats.impacts;
   r.verticesMoved = stats.verticesMoved;
   r.rejectedImpacts = stats.rejected;
+  for (int car = 0; car < bodies_.count(); ++car) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies_.body(car).maxEdgeStretch()));
   r.deformCpuMs = stats.cpuMs + uploadMs_;
   r.uploadBytes = uploadBytes_;
   r.nanResets = session_.world().nanResets();
@@ -294,6 +297,8 @@ RunReport GameRun::report(double wallSeconds) const {
     c.world = session_.world().car(car).chassis.position;
     c.lap = race ? race->cars()[size_t(car)].lapsCompleted : 0;
     c.position = race ? race->cars()[size_t(car)].position : car + 1;
+    const physics::DamageState& damage = session_.world().damage(car);
+    for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
     r.cars.push_back(c);
   }
   r.stateHash = session_.world().stateHash();

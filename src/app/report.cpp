@@ -23,7 +23,9 @@ std::string toJson(const RunReport& r) {
                     {"dent_centroid", vec3(c.dentCentroid)},
                     {"world", vec3(c.world)},
                     {"lap", c.lap},
-                    {"position", c.position}});
+                    {"position", c.position},
+                    {"crush",
+                     {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}}});
   }
   const nlohmann::json json = {
       {"frames", r.frames},
@@ -40,7 +42,8 @@ std::string toJson(const RunReport& r) {
         {"vertices_moved", r.verticesMoved},
         {"cpu_ms", r.deformCpuMs},
         {"upload_bytes", r.uploadBytes},
-        {"rejected_impacts", r.rejectedImpacts}}},
+        {"rejected_impacts", r.rejectedImpacts},
+        {"max_edge_stretch", r.maxEdgeStretch}}},
       {"nan_resets", r.nanResets},
       {"cars", cars},
       {"state_hash", r.stateHash},

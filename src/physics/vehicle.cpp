@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace crumple::physics {
 namespace {
@@ -113,6 +114,31 @@ void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("VehicleSettings: ") + what);
 }
 
+// Mean crush of a zone over [low, high] of its lateral axis; the nearest sample when no sample
+// falls inside.
+double meanCrush(const DamageState& damage, Zone zone, double low, double high) {
+  const ZoneCrush& c = damage.zone(zone);
+  double sum = 0.0;
+  int count = 0;
+  int nearest = 0;
+  double nearestGap = 1e300;
+  for (int bin = 0; bin < kCrushBins; ++bin) {
+    const double u = c.spanLow + (c.spanHigh - c.spanLow) * (bin + 0.5) / kCrushBins;
+    if (u >= low && u <= high) {
+      sum += c.depth[size_t(bin)];
+      ++count;
+    }
+    const double gap = std::max(low - u, u - high);
+    if (gap < nearestGap) {
+      nearestGap = gap;
+      nearest = bin;
+    }
+  }
+  return count > 0 ? sum / count : c.depth[size_t(nearest)];
+}
+
+constexpr double kThinnestBlock = 0.05;  // m; a crushed block keeps this much so ODE's box stays valid
+
 }  // namespace
 
 void validate(const VehicleSettings& s) {
@@ -151,6 +177,80 @@ void validate(const VehicleSettings& s) {
   require(positive(s.tyreStiffness) && nonNegative(s.tyreDamping), "tyreStiffness must be > 0, tyreDamping >= 0");
   require(nonNegative(s.shiftDelay) && nonNegative(s.reverseEngageSpeed) && nonNegative(s.aeroDrag),
           "shiftDelay, reverseEngageSpeed and aeroDrag must be >= 0");
+  require(positive(s.cabinHalfExtents.x) && positive(s.cabinHalfExtents.y) && positive(s.cabinHalfExtents.z) &&
+              std::isfinite(s.cabinOffset.x) && std::isfinite(s.cabinOffset.y) && std::isfinite(s.cabinOffset.z),
+          "cabinHalfExtents must be > 0 and cabinOffset finite");
+  validate(s.crash);
+}
+
+DamageState undamaged(const VehicleSettings& s) {
+  DamageState d;
+  const glm::dvec3 h = s.chassisHalfExtents;
+  for (Zone z : {Zone::Front, Zone::Rear}) d.zone(z).spanLow = -h.x, d.zone(z).spanHigh = h.x;
+  for (Zone z : {Zone::Left, Zone::Right}) d.zone(z).spanLow = -h.z, d.zone(z).spanHigh = h.z;
+  d.zone(Zone::Roof).spanLow = s.cabinOffset.z - s.cabinHalfExtents.z;
+  d.zone(Zone::Roof).spanHigh = s.cabinOffset.z + s.cabinHalfExtents.z;
+  return d;
+}
+
+std::array<BlockBox, kBlocks> blockBoxes(const VehicleSettings& s, const DamageState& d) {
+  const glm::dvec3 h = s.chassisHalfExtents;
+  // Crumple blocks at most 40 % of the length each, so the middle section always exists.
+  const double frontLength = std::min(s.crash.zoneDepth[size_t(Zone::Front)], 0.8 * h.z);
+  const double rearLength = std::min(s.crash.zoneDepth[size_t(Zone::Rear)], 0.8 * h.z);
+  const double frontCut = h.z - frontLength, rearCut = -h.z + rearLength;
+  const auto crush = [&d](Zone zone, double low, double high) { return meanCrush(d, zone, low, high); };
+  const double frontLeft = crush(Zone::Front, 0.0, h.x), frontRight = crush(Zone::Front, -h.x, 0.0);
+  const double rearLeft = crush(Zone::Rear, 0.0, h.x), rearRight = crush(Zone::Rear, -h.x, 0.0);
+  // A crush past the crumple block reaches the middle section (the cabin cell's end).
+  const double middleFront = std::min(frontCut, h.z - 0.5 * (frontLeft + frontRight));
+  const double middleRear = std::max(rearCut, -h.z + 0.5 * (rearLeft + rearRight));
+  // x of the left (+x) and right (-x) faces over a length of the body.
+  const auto leftFace = [&](double low, double high) { return h.x - crush(Zone::Left, low, high); };
+  const auto rightFace = [&](double low, double high) { return -h.x + crush(Zone::Right, low, high); };
+  // A block between two faces; when crush has brought them closer than the thinnest block, the
+  // crushed face stays and the other gives way.
+  struct Span {
+    double low, high;
+    bool crushedAtLow;
+  };
+  const auto thick = [](Span a) {
+    if (a.high - a.low >= kThinnestBlock) return std::pair{a.low, a.high};
+    return a.crushedAtLow ? std::pair{a.low, a.low + kThinnestBlock} : std::pair{a.high - kThinnestBlock, a.high};
+  };
+  const auto block = [&](Span x, Span y, Span z) {
+    const auto [x0, x1] = thick(x);
+    const auto [y0, y1] = thick(y);
+    const auto [z0, z1] = thick(z);
+    return BlockBox{{x0, y0, z0}, {x1, y1, z1}};
+  };
+  const Span height{-h.y, h.y, false};
+  std::array<BlockBox, kBlocks> boxes;
+  boxes[size_t(Block::FrontLeft)] = block({0.0, leftFace(frontCut, h.z), false}, height, {frontCut, h.z - frontLeft, false});
+  boxes[size_t(Block::FrontRight)] = block({rightFace(frontCut, h.z), 0.0, true}, height, {frontCut, h.z - frontRight, false});
+  boxes[size_t(Block::Middle)] =
+      block({rightFace(rearCut, frontCut), leftFace(rearCut, frontCut), false}, height, {middleRear, middleFront, false});
+  boxes[size_t(Block::RearLeft)] = block({0.0, leftFace(-h.z, rearCut), false}, height, {-h.z + rearLeft, rearCut, true});
+  boxes[size_t(Block::RearRight)] = block({rightFace(-h.z, rearCut), 0.0, true}, height, {-h.z + rearRight, rearCut, true});
+  const glm::dvec3 cabinLow = s.cabinOffset - s.cabinHalfExtents, cabinHigh = s.cabinOffset + s.cabinHalfExtents;
+  const double roof = cabinHigh.y - crush(Zone::Roof, cabinLow.z, cabinHigh.z);
+  // The greenhouse never reaches past the crushed ends of the middle section.
+  boxes[size_t(Block::Cabin)] = block({cabinLow.x, cabinHigh.x, false}, {cabinLow.y, roof, false},
+                                      {std::max(cabinLow.z, middleRear), std::min(cabinHigh.z, middleFront), false});
+  return boxes;
+}
+
+void shapeBlocks(Vehicle& v) {
+  if (v.shapedRevision == v.damage.revision) return;
+  const std::array<BlockBox, kBlocks> boxes = blockBoxes(v.settings, v.damage);
+  for (int i = 0; i < kBlocks; ++i) {
+    const BlockBox& b = boxes[size_t(i)];
+    const glm::dvec3 size = b.high - b.low, centre = 0.5 * (b.low + b.high);
+    dGeomID g = v.blockGeoms[size_t(i)].get();
+    dGeomBoxSetLengths(g, size.x, size.y, size.z);
+    dGeomSetOffsetPosition(g, centre.x, centre.y + v.settings.centreOfMassDrop, centre.z);
+  }
+  v.shapedRevision = v.damage.revision;
 }
 
 Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& settings, int carIndex, double gravity,
@@ -175,19 +275,24 @@ Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& setti
                     glm::dvec3{s.wheelTrackHalf, rearY, -s.wheelBaseRear}, glm::dvec3{-s.wheelTrackHalf, rearY, -s.wheelBaseRear}};
 
   // ODE puts the centre of mass at the body origin: the body sits centreOfMassDrop below the box
-  // centre and the box geom is offset up by as much, so the geom's pose is the box centre the
-  // visual body is built around. The inertia is the box's, taken about the lowered centre.
+  // centre and the block geoms are offset up by as much, so the car-local frame's origin is the
+  // lower box's centre the visual body is built around. The inertia is the lower box's, taken about
+  // the lowered centre; crush moves no mass.
   v.chassis.reset(dBodyCreate(world));
   dMass mass;
   dMassSetBoxTotal(&mass, s.mass, 2 * s.chassisHalfExtents.x, 2 * s.chassisHalfExtents.y, 2 * s.chassisHalfExtents.z);
   dBodySetMass(v.chassis.get(), &mass);
   dBodySetMaxAngularSpeed(v.chassis.get(), kMaxChassisSpin);
-  v.chassisGeom.reset(dCreateBox(space, 2 * s.chassisHalfExtents.x, 2 * s.chassisHalfExtents.y, 2 * s.chassisHalfExtents.z));
-  dGeomSetBody(v.chassisGeom.get(), v.chassis.get());
-  dGeomSetOffsetPosition(v.chassisGeom.get(), 0, s.centreOfMassDrop, 0);
-  dGeomSetCategoryBits(v.chassisGeom.get(), category::chassis);
-  dGeomSetCollideBits(v.chassisGeom.get(), category::chassis | category::wheel | category::wall | category::ground);
-  dGeomSetData(v.chassisGeom.get(), geomTag(carIndex));
+  for (ode::Geom& block : v.blockGeoms) {
+    block.reset(dCreateBox(space, 1, 1, 1));
+    dGeomSetBody(block.get(), v.chassis.get());
+    dGeomSetCategoryBits(block.get(), category::chassis);
+    dGeomSetCollideBits(block.get(), category::chassis | category::wheel | category::wall | category::ground);
+    dGeomSetData(block.get(), geomTag(carIndex));
+  }
+  v.damage = undamaged(s);
+  v.shapedRevision = v.damage.revision + 1;  // forces the first sizing
+  shapeBlocks(v);
   dBodySetPosition(v.chassis.get(), 0, v.spawnLift - s.centreOfMassDrop, 0);
 
   const SoftConstraint suspension = springDamper(s.suspensionStiffness, s.suspensionDamping, stepSeconds);

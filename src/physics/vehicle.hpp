@@ -1,5 +1,5 @@
 #pragma once
-// One car in the ODE world: chassis box + four sphere wheels on hinge2 joints, and the
+// One car in the ODE world: chassis blocks + four sphere wheels on hinge2 joints, its crush, and the
 // controls (steering, engine and gearbox, brakes, anti-roll, aero drag) that turn a
 // VehicleInput into forces each step. Internal to the physics module.
 #include "crumple/physics/world.hpp"
@@ -28,6 +28,17 @@ inline int carOfGeom(dGeomID g) { return static_cast<int>(reinterpret_cast<uintp
 inline constexpr int kWheels = 4;               // front-left, front-right, rear-left, rear-right
 inline constexpr int kBodies = 1 + kWheels;     // chassis first, then the wheels: hash and snapshot order
 
+// The chassis body's box geoms: crumple blocks at the four corners of the lower body, its middle
+// section, and the greenhouse on top.
+enum class Block { FrontLeft, FrontRight, Middle, RearLeft, RearRight, Cabin };
+inline constexpr int kBlocks = 6;
+
+// A block as an axis-aligned box in the car-local frame (origin at the lower box's centre).
+struct BlockBox {
+  glm::dvec3 low{0.0};
+  glm::dvec3 high{0.0};
+};
+
 struct BodyPose {
   std::array<double, 3> position{};
   std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};  // ODE order: w, x, y, z
@@ -41,7 +52,7 @@ struct Vehicle {
 
   ode::Body chassis;
   std::array<ode::Body, kWheels> wheels;
-  ode::Geom chassisGeom;
+  std::array<ode::Geom, kBlocks> blockGeoms;
   std::array<ode::Geom, kWheels> wheelGeoms;
   std::array<ode::Joint, kWheels> suspension;    // hinge2: axis 1 steering + suspension, axis 2 spin
 
@@ -51,6 +62,8 @@ struct Vehicle {
   double rpm = 0.0;
   double shiftTimer = 0.0;                       // s until the gearbox may shift again
   std::array<BodyPose, kBodies> lastSanePose;    // where the car goes back to after a blow-up
+  DamageState damage;                            // crush per zone since the last repair
+  uint32_t shapedRevision = 0;                   // damage.revision the block geoms were last sized for
 
   dBodyID body(int i) const { return i == 0 ? chassis.get() : wheels[static_cast<size_t>(i - 1)].get(); }
 };
@@ -65,6 +78,17 @@ Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& setti
 
 // Chassis box centre at `box`, wheels at their rest places, all at rest, controls reset.
 void placeVehicle(Vehicle& v, const Pose& box);
+
+// The blocks of an undamaged car, and of one crushed as `damage` says: every outer face moves in by
+// the mean crush of its zone over the face, a block never gets thinner than a few centimetres, and a
+// front or rear crush deeper than its crumple block pushes the middle section's end in too.
+std::array<BlockBox, kBlocks> blockBoxes(const VehicleSettings& s, const DamageState& damage);
+
+// Fresh damage state whose zone spans are the car's lower body (roof: the cabin's length).
+DamageState undamaged(const VehicleSettings& s);
+
+// Resizes the block geoms to the current damage (a no-op when it has not changed since).
+void shapeBlocks(Vehicle& v);
 
 // Turns the current input into joint settings, forces and torques for the coming step.
 void driveVehicle(Vehicle& v, double stepSeconds);

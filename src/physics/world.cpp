@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -43,10 +44,9 @@ constexpr double kGlobalCfm = 1e-6;          // a little softness keeps QuickSte
 // so they resolve over a few steps instead of launching the cars.
 constexpr double kMaxCorrectingVel = 3.0;    // m/s
 constexpr double kContactSurfaceLayer = 0.005;  // m of allowed penetration: resting contacts do not jitter
-// Bodywork against anything: painted steel on concrete or steel, a little rebound.
+// Bodywork against anything: painted steel on concrete or steel. No rebound: a crash is plastic,
+// its energy goes into crush (see crushFromContacts), the cars do not bounce apart.
 constexpr double kBodyFriction = 0.5;
-constexpr double kBodyBounce = 0.1;
-constexpr double kBodyBounceMinSpeed = 1.0;  // m/s; slower contacts do not bounce
 constexpr uint64_t kNever = std::numeric_limits<uint64_t>::max();
 
 unsigned long categoryOf(dGeomID g) { return dGeomGetCategoryBits(g); }
@@ -88,6 +88,28 @@ struct ImpactCandidate {
   double impulse = 0.0;
 };
 
+// The zone a push in this car-local direction (into the body) lands on; none for a push from below.
+std::optional<Zone> zoneOfPush(const glm::dvec3& n) {
+  const glm::dvec3 a = glm::abs(n);
+  if (a.y >= a.x && a.y >= a.z) return n.y < 0.0 ? std::optional(Zone::Roof) : std::nullopt;
+  if (a.z >= a.x) return n.z < 0.0 ? Zone::Front : Zone::Rear;
+  return n.x < 0.0 ? Zone::Left : Zone::Right;  // pushed towards -x: hit on the left (+x) side
+}
+
+// Car-local coordinates along a zone's lateral axis and across it.
+double lateralOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Front || zone == Zone::Rear ? p.x : p.z; }
+double acrossOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Roof ? p.x : p.y; }
+
+// One car's side of a pair's contacts in a step, as the crush patch they load.
+struct PairSide {
+  glm::dvec3 pushSum{0.0};  // car-local push directions, summed
+  std::optional<Zone> zone;
+  CrushPatch patch;
+  bool seen = false;        // any point in this step
+  bool placed = false;      // patch has its first point
+};
+
+
 }  // namespace
 
 struct World::Impl {
@@ -118,8 +140,10 @@ struct World::Impl {
   std::vector<ImpactCandidate> candidates;  // this step's chassis contacts
   // Indexed by pairKey(car, other): step of the pair's last report, and per-step scratch.
   std::vector<uint64_t> lastReport;
-  std::vector<int> pairPoints;
+  std::vector<double> pairClosingSum;
   std::vector<char> pairReports;
+  std::vector<PairSide> pairSides;
+  std::vector<double> pairClosing;
 
   explicit Impl(const WorldSettings& s)
       : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))) {
@@ -185,10 +209,8 @@ struct World::Impl {
       const Vehicle& v = cars[static_cast<size_t>(carB)];
       setTyreSurface(v, wheelIndex(v, b), stepSeconds, contact);
     } else {
-      contact.surface.mode = dContactBounce | dContactApprox1;
+      contact.surface.mode = dContactApprox1;
       contact.surface.mu = kBodyFriction;
-      contact.surface.bounce = kBodyBounce;
-      contact.surface.bounce_vel = kBodyBounceMinSpeed;
     }
   }
 
@@ -212,16 +234,83 @@ struct World::Impl {
     if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced});
   }
 
-  // The pair's impulse is split evenly over the points it reported in this step, so the sum
-  // over a crash does not depend on how many points the collider happened to find.
+  // Every chassis contact of this step, pair by pair: the pair's closing kinetic energy (beyond the
+  // elastic part) goes into crush, split between two cars by their zones' compliance, all of it
+  // into the car's zone against a wall. Runs on every step's contacts, not only on reported impacts,
+  // so the crush does not depend on the events' cooldown.
+  void crushFromContacts() {
+    const size_t pairs = cars.size() * (cars.size() + 1);
+    pairSides.assign(pairs, PairSide{});
+    pairClosing.assign(pairs, 0.0);
+    for (const ImpactCandidate& c : candidates) {
+      PairSide& side = pairSides[pairKey(c.car, c.other)];
+      side.seen = true;
+      // Weighted by closing speed: faces that only slide past each other (a block's flank grazing
+      // the next block in an offset crash) push nothing and do not decide the zone.
+      side.pushSum += std::max(0.0, c.closingSpeed) * worldToLocalVector(cars[size_t(c.car)], c.normal);
+      pairClosing[pairKey(c.car, c.other)] = std::max(pairClosing[pairKey(c.car, c.other)], c.closingSpeed);
+    }
+    for (PairSide& side : pairSides)
+      if (side.seen && glm::length(side.pushSum) > 0.0) side.zone = zoneOfPush(side.pushSum), side.patch.zone = side.zone.value_or(Zone::Front);
+    for (const ImpactCandidate& c : candidates) {
+      PairSide& side = pairSides[pairKey(c.car, c.other)];
+      if (!side.zone || !(c.closingSpeed > 0.0)) continue;
+      if (zoneOfPush(worldToLocalVector(cars[size_t(c.car)], c.normal)) != side.zone) continue;  // a grazing flank
+      const glm::dvec3 p = worldToLocalPoint(cars[size_t(c.car)], c.point);
+      const double u = lateralOf(*side.zone, p), w = acrossOf(*side.zone, p);
+      CrushPatch& patch = side.patch;
+      if (!side.placed) patch.low = patch.high = u, patch.hitLow = patch.hitHigh = w, side.placed = true;
+      patch.low = std::min(patch.low, u), patch.high = std::max(patch.high, u);
+      patch.hitLow = std::min(patch.hitLow, w), patch.hitHigh = std::max(patch.hitHigh, w);
+    }
+    for (int car = 0; car < int(cars.size()); ++car) {
+      for (int other = -1; other < int(cars.size()); ++other) {
+        if (other >= 0 && other <= car) continue;  // each pair of cars once, from its lower index
+        const size_t key = pairKey(car, other);
+        const size_t back = other >= 0 ? pairKey(other, car) : key;
+        const PairSide& mine = pairSides[key];
+        const PairSide& theirs = pairSides[back];
+        const bool mineHit = mine.placed, theirsHit = other >= 0 && theirs.placed;
+        if (!mineHit && !theirsHit) continue;
+        Vehicle& a = cars[size_t(car)];
+        const double closing = std::max(pairClosing[key], other >= 0 ? pairClosing[back] : 0.0);
+        const double reduced = other < 0 ? a.totalMass : a.totalMass * cars[size_t(other)].totalMass /
+                                                             (a.totalMass + cars[size_t(other)].totalMass);
+        double elastic = a.settings.crash.elasticSpeed;
+        if (other >= 0) elastic = std::max(elastic, cars[size_t(other)].settings.crash.elasticSpeed);
+        if (!(closing > elastic)) continue;
+        const double energy = 0.5 * reduced * (closing * closing - elastic * elastic);
+        if (mineHit && theirsHit) {
+          Vehicle& b = cars[size_t(other)];
+          const auto [ea, eb] = splitEnergy(a.settings.crash, a.damage.zone(mine.patch.zone), mine.patch, b.settings.crash,
+                                            b.damage.zone(theirs.patch.zone), theirs.patch, energy);
+          crush(a, mine.patch, ea);
+          crush(b, theirs.patch, eb);
+        } else if (mineHit) {
+          crush(a, mine.patch, energy);
+        } else {
+          crush(cars[size_t(other)], theirs.patch, energy);
+        }
+      }
+    }
+  }
+
+  static void crush(Vehicle& v, const CrushPatch& patch, double energy) {
+    if (absorb(v.settings.crash, v.damage.zone(patch.zone), patch, energy)) ++v.damage.revision;
+  }
+
+  // The pair's impulse (its fastest closing speed times its reduced mass) is shared by the points it
+  // reported in this step in proportion to their closing speeds, so the sum over a crash depends
+  // neither on how many points the collider happened to find nor on flanks that only slide.
   void emitImpacts() {
     const size_t pairs = cars.size() * (cars.size() + 1);
-    pairPoints.assign(pairs, 0);
+    pairClosingSum.assign(pairs, 0.0);
     pairReports.assign(pairs, 0);
-    for (const ImpactCandidate& c : candidates) ++pairPoints[pairKey(c.car, c.other)];
+    for (const ImpactCandidate& c : candidates) pairClosingSum[pairKey(c.car, c.other)] += std::max(0.0, c.closingSpeed);
     for (ImpactCandidate& c : candidates) {
       const size_t key = pairKey(c.car, c.other);
-      c.impulse = c.closingSpeed * c.reducedMass / pairPoints[key];
+      const double share = pairClosingSum[key] > 0.0 ? std::max(0.0, c.closingSpeed) / pairClosingSum[key] : 0.0;
+      c.impulse = pairClosing[key] * c.reducedMass * share;
       const bool cooled = lastReport[key] == kNever || steps - lastReport[key] >= cooldownSteps;
       if (std::isfinite(c.impulse) && c.impulse >= settings.minEventImpulse && cooled) pairReports[key] = 1;
     }
@@ -262,11 +351,13 @@ struct World::Impl {
     dSpaceCollide(carSpace.get(), this, &nearCallback);
     dSpaceCollide2(reinterpret_cast<dGeomID>(carSpace.get()), reinterpret_cast<dGeomID>(staticSpace.get()), this, &nearCallback);
     ++steps;
+    crushFromContacts();
     emitImpacts();
     dRandSetSeed(randomSeed);
     dWorldQuickStep(world.get(), stepSeconds);
     randomSeed = dRandGetSeed();
     dJointGroupEmpty(contacts.get());
+    for (Vehicle& v : cars) shapeBlocks(v);
     recoverBlownUpCars();
     for (Vehicle& v : cars) rememberSanePose(v);
   }
@@ -350,6 +441,16 @@ const VehicleSettings& World::carSettings(int index) const { return impl_->check
 
 int World::nanResets() const { return impl_->nanResets; }
 
+const DamageState& World::damage(int car) const { return impl_->checked(car).damage; }
+
+void World::repairCar(int car) {
+  Vehicle& v = impl_->checked(car);
+  const uint32_t revision = v.damage.revision;
+  v.damage = undamaged(v.settings);
+  v.damage.revision = revision + 1;
+  shapeBlocks(v);
+}
+
 std::string World::stateHash() const {
   // FNV-1a, 64 bit, over the raw bytes of the doubles: bit-identical states hash identically.
   uint64_t hash = 14695981039346656037ull;
@@ -368,6 +469,7 @@ std::string World::stateHash() const {
       mix(dBodyGetLinearVel(b), 3);
       mix(dBodyGetAngularVel(b), 3);
     }
+    for (const ZoneCrush& zone : v.damage.zones) mix(zone.depth.data(), kCrushBins);
   }
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));

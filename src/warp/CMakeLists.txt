@@ -1,5 +1,6 @@
 add_library(crumple_warp
   warp.cpp
+  crush.cpp
   settings.cpp
   grid.cpp
   topology.cpp

@@ -37,6 +37,16 @@ std::string validate(const WarpSettings& s) {
       check("maxImpactDepth", s.maxImpactDepth, nonNegativeFinite(s.maxImpactDepth),
             "finite and >= 0 m"),
       check("maxDepth", s.maxDepth, nonNegativeFinite(s.maxDepth), "finite and >= 0 m"),
+      check("crush.band", s.crush.band, positiveFinite(s.crush.band), "finite and > 0 m"),
+      check("crush.bandPerCrush", s.crush.bandPerCrush, nonNegativeFinite(s.crush.bandPerCrush), "finite and >= 0"),
+      check("crush.acrossMargin", s.crush.acrossMargin, nonNegativeFinite(s.crush.acrossMargin), "finite and >= 0 m"),
+      check("crush.acrossFalloff", s.crush.acrossFalloff, positiveFinite(s.crush.acrossFalloff), "finite and > 0 m"),
+      check("crush.acrossFalloffPerCrush", s.crush.acrossFalloffPerCrush, nonNegativeFinite(s.crush.acrossFalloffPerCrush),
+            "finite and >= 0"),
+      check("crush.foldWavelength", s.crush.foldWavelength, positiveFinite(s.crush.foldWavelength), "finite and > 0 m"),
+      check("crush.foldRelief", s.crush.foldRelief, nonNegativeFinite(s.crush.foldRelief) && s.crush.foldRelief <= 1.0f,
+            "in [0, 1]"),
+      check("crush.foldNoiseScale", s.crush.foldNoiseScale, positiveFinite(s.crush.foldNoiseScale), "finite and > 0 m"),
   };
   for (const std::string& reason : reasons)
     if (!reason.empty()) return reason;

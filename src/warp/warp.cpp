@@ -1,9 +1,6 @@
 #include "crumple/warp/warp.hpp"
 
-#include "dirty.hpp"
-#include "grid.hpp"
-#include "simd.hpp"
-#include "topology.hpp"
+#include "body.hpp"
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -26,10 +23,6 @@ constexpr float kCellsPerTolerance = 4.0f;
 
 bool isFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-// The four neighbourhood rules. Each impact picks one, and every loop over candidates is compiled
-// once per rule (a template parameter), so the per-candidate code tests no setting.
-enum class Rule { Ellipsoid, Box, PaperAllAxes, PaperAnyAxis };
-
 Rule ruleOf(const WarpSettings& s) {
   if (s.mode == Mode::Paper)
     return s.paperSelection == PaperSelection::AnyAxis ? Rule::PaperAnyAxis : Rule::PaperAllAxes;
@@ -38,14 +31,6 @@ Rule ruleOf(const WarpSettings& s) {
 
 template <Rule rule>
 using RuleConstant = std::integral_constant<Rule, rule>;
-
-// What begin() fixes about one impact, whatever the rule.
-struct Dent {
-  glm::vec3 centre{0.0f};
-  glm::vec3 direction{0.0f};  // unit
-  float depth = 0.0f;         // smooth mode: push at the centre, m
-  bool clamp = true;          // smooth mode: some vertex may end farther than maxDepth from rest
-};
 
 // Calls f with the rule and the dent's clamp as compile-time constants (paper mode never clamps).
 template <class F>
@@ -161,86 +146,6 @@ void checkMesh(const SurfaceMesh& mesh) {
 
 }  // namespace
 
-// What one impact did, grown in a local and stored once at the end: as members, bounds and the
-// displacement bound are re-read and re-written around every position store (~5% of a dent). Passed
-// by value, never by reference, so that its address does not escape and it can live in registers.
-// Lane 3 of the vectors collects the junk lane of the positions and is never stored.
-struct DentTally {
-  __m128 min, max, displacementBound;
-  uint32_t verticesMoved = 0;
-  bool anyInside = false;
-
-  DentTally(const Bounds& bounds, const glm::vec3& bound)
-      : min(detail::vector3(bounds.min)), max(detail::vector3(bounds.max)), displacementBound(detail::vector3(bound)) {}
-
-  // (moved < min ? moved : min) is glm::min(min, moved), operand order included.
-  void add(__m128 moved, const glm::vec3& rest, uint32_t vertices) {
-    min = _mm_min_ps(moved, min);
-    max = _mm_max_ps(moved, max);
-    displacementBound = _mm_max_ps(detail::abs(_mm_sub_ps(moved, detail::load3(rest))), displacementBound);
-    verticesMoved += vertices;
-  }
-};
-
-struct DeformableBody::Impl {
-  WarpSettings settings;
-  Rule rule;
-  uint32_t vertexCount;
-
-  // Hot: what every impact reads and writes, and what the renderer uploads. positions and
-  // restPositions hold one spare vec3 past the last vertex, for load3.
-  std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;
-  std::vector<detail::Float4> faceNormals;  // per triangle, always those of the current positions
-
-  // Rest pose, for the clamp and for repair().
-  std::vector<glm::vec3> restPositions;
-  std::vector<glm::vec3> restNormals;
-  std::vector<detail::Float4> restFaceNormals;
-  Bounds restBounds;
-
-  std::vector<uint32_t> indices;
-  detail::Topology topology;
-  detail::UniformGrid grid;  // items: representative vertices, at their rest positions
-
-  // State since the last repair().
-  Bounds bounds;
-  glm::vec3 displacementBound{0.0f};     // per axis, >= |position - rest| of every vertex
-  std::vector<uint8_t> displacedFlag;    // per group
-  std::vector<uint32_t> displacedList;   // [0, displacedCount): groups moved at least once, and a
-  uint32_t displacedCount = 0;           // spare slot for branch-free appends
-  detail::DirtyVertexSet dirty;
-  uint32_t rejected = 0;
-
-  // Scratch of one impact; stamps (== epoch) dedupe without clearing arrays the size of the mesh.
-  // The lists are sized once for the largest dent (every triangle, every group), so a dent
-  // allocates nothing and appends through a cursor with no capacity check.
-  uint32_t epoch = 0;
-  std::vector<uint32_t> triangleStamp;  // in faces
-  std::vector<uint32_t> groupStamp;     // in normalGroups
-  std::vector<uint32_t> movedStamp;     // group moved (reference path)
-  std::vector<uint32_t> faces;          // [0, faceCount): triangles with a moved corner
-  uint32_t faceCount = 0;
-  std::vector<uint32_t> normalGroups;   // [0, normalGroupCount): groups whose normal is recomputed
-  uint32_t normalGroupCount = 0;
-  std::vector<glm::uvec2> runs;         // grid runs of candidates
-
-  Impl(SurfaceMesh&& mesh, const WarpSettings& s);
-
-  std::span<const glm::vec3> vertexPositions() const { return {positions.data(), vertexCount}; }
-  void nextEpoch();
-  bool begin(const Impact& impact, Dent& dent, ImpactOutcome& early);
-  ImpactOutcome finish(DentTally tally);
-  std::span<const uint32_t> displacedGroups() const { return {displacedList.data(), displacedCount}; }
-  void refreshFacesAndNormals();
-
-  std::span<const uint32_t> collectNearby(const Dent& dent);
-  template <Rule rule, bool clamp>
-  ImpactOutcome dentIndexed(const Dent& dent);
-  template <Rule rule, bool clamp>
-  ImpactOutcome dentEveryVertex(const Dent& dent);
-};
-
 DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings(s) {
   if (std::string reason = validate(s); !reason.empty()) reject(reason);
   checkMesh(mesh);
@@ -293,6 +198,7 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
   movedStamp.assign(topology.groupCount(), 0);
   faces.resize(triangleCount);
   normalGroups.resize(topology.groupCount());
+  prepareCrush();
 }
 
 void DeformableBody::Impl::nextEpoch() {
@@ -597,6 +503,8 @@ void DeformableBody::repair() {
   m.displacedCount = 0;
   m.bounds = m.restBounds;
   m.displacementBound = glm::vec3(0.0f);
+  m.shownCrush = {};
+  m.edgeStretch = 1.0f;
   m.dirty.markAll();
 }
 

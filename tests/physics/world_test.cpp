@@ -373,7 +373,8 @@ TEST(Stability, UpsideDownCarComesToRestOnItsRoof) {
   const VehicleState s = w.car(0);
   EXPECT_TRUE(finite(s));
   EXPECT_LT(upOf(s).y, -0.9);
-  EXPECT_NEAR(s.chassis.position.y, car.chassisHalfExtents.y, 0.05);
+  // Resting on the greenhouse's top: the roof is its highest point above the lower box's centre.
+  EXPECT_NEAR(s.chassis.position.y, car.cabinOffset.y + car.cabinHalfExtents.y, 0.05);
   EXPECT_LT(glm::length(s.velocity), 0.1);
   EXPECT_EQ(w.nanResets(), 0);
 }

@@ -1,5 +1,7 @@
 #pragma once
-// Carries physics impacts to the cars' deformable bodies: physics -> warp, one impact per contact point.
+// Carries physics to the cars' deformable bodies: in smooth mode each car's crush (physics state)
+// is drawn whenever it changed; in paper mode each impact event dents as the paper says, one per
+// contact point.
 #include "crumple/physics/world.hpp"
 #include "crumple/warp/warp.hpp"
 
@@ -8,7 +10,7 @@
 namespace crumple::app {
 
 struct DeformStats {
-  long impacts = 0;          // impacts that moved vertices
+  long impacts = 0;          // impacts (paper mode) or crush redraws (smooth mode) that moved vertices
   long verticesMoved = 0;    // summed over those impacts
   long rejected = 0;         // impacts refused for non-finite data
   double cpuMs = 0.0;        // warp + normals (+ upload, added by the caller)
@@ -19,8 +21,11 @@ class CarBodies {
   // One body per car, each a copy of the same (already reordered) mesh.
   CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSettings& settings);
 
-  // Dents the hit cars. bruteForce: test every vertex (the naive benchmark peer).
+  // Paper mode: dents the hit cars. bruteForce: test every vertex (the naive benchmark peer).
   void apply(const std::vector<physics::ImpactEvent>& impacts, bool bruteForce);
+  // Smooth mode: redraws every car whose crush changed since the last call. bruteForce: recompute
+  // every vertex.
+  void drawDamage(const physics::World& world, bool bruteForce);
   void repair(int car);
 
   int count() const { return int(bodies_.size()); }
@@ -30,11 +35,16 @@ class CarBodies {
   const DeformStats& stats() const { return stats_; }
 
  private:
+  void count(const warp::ImpactOutcome& outcome);
+
   std::vector<warp::DeformableBody> bodies_;
+  std::vector<uint32_t> drawnRevision_;  // per car, physics::DamageState::revision last drawn
   DeformStats stats_;
 };
 
 // The warp module's view of an impact event: car-local point, push direction and impulse.
 warp::Impact toWarpImpact(const physics::ImpactEvent& event);
+// The warp module's view of a car's crush: the same zones, samples and ranges, in float.
+warp::CrushState toWarpCrush(const physics::DamageState& damage);
 
 }  // namespace crumple::app

@@ -2,6 +2,7 @@
 // The run report (--report), JSON; field names are the contract of DESIGN.md §5.
 #include <glm/vec3.hpp>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct CarReport {
   glm::dvec3 world{0.0};            // chassis position
   int lap = 0;                      // laps completed
   int position = 1;                 // race position, 1 = leading
+  std::array<double, 5> crush{};    // m, deepest crush of front, rear, left, right, roof (physics state)
 };
 
 struct RunReport {
@@ -33,6 +35,7 @@ struct RunReport {
   double deformCpuMs = 0.0;         // warp + normals + upload
   long long uploadBytes = 0;
   long rejectedImpacts = 0;
+  double maxEdgeStretch = 1.0;      // largest deformed / rest length over moved edges
   int nanResets = 0;
   std::vector<CarReport> cars;
   std::string stateHash;

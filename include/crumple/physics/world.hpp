@@ -3,6 +3,8 @@
 // Units: metres, kilograms, seconds, radians, N, N·m, N·s. World frame: +Y up.
 // Car-local frame: +X left, +Y up, +Z forward (a car with heading 0 faces world +Z).
 // Other modules see car indices and plain structs, never ODE handles.
+#include "crumple/physics/damage.hpp"
+
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
@@ -17,7 +19,14 @@ namespace crumple::physics {
 // Per-car parameters; defaults make a ~1.2 t car that is fun at 30-60 m/s.
 struct VehicleSettings {
   double mass = 1200.0;                                  // kg, chassis (wheels extra)
-  glm::dvec3 chassisHalfExtents{0.90, 0.40, 2.10};       // m, collision box (x lateral, y up, z forward)
+  // m, the lower body's collision box (x lateral, y up, z forward). It is built as five blocks, a
+  // crumple block at each front and rear corner and the middle section, whose outer faces move in
+  // as the zones crush (CrashSettings::zoneDepth long at the front and rear).
+  glm::dvec3 chassisHalfExtents{0.90, 0.40, 2.10};
+  // m, the greenhouse (pillars and roof) above it: half extents and centre relative to the lower
+  // box's centre. Its top moves down as the roof crushes.
+  glm::dvec3 cabinHalfExtents{0.68, 0.16, 1.00};
+  glm::dvec3 cabinOffset{0.0, 0.56, -0.30};
   double chassisCentreHeight = 0.75;                     // m, box centre above ground at rest
   // m, centre of mass below the box centre. 0.35 (was 0.25) puts it 0.40 m above the ground:
   // with the 0.80 m half track the car tips only beyond 2 g, safely above the tyre grip.
@@ -65,6 +74,7 @@ struct VehicleSettings {
   double shiftDelay = 0.30;                              // s, minimum time between automatic shifts
   double reverseEngageSpeed = 0.5;                       // m/s, below this a held brake selects reverse
   double aeroDrag = 0.45;                                // N per (m/s)^2 (was 0.38: top speed 76 m/s, now ~72)
+  CrashSettings crash;                                   // how the body crushes in impacts
 };
 
 struct VehicleInput {
@@ -98,8 +108,9 @@ struct ImpactEvent {
   glm::dvec3 localPoint{0.0};   // m, the same point in the car-local frame at contact time
   glm::dvec3 localNormal{0.0};  // unit, car-local
   // Impulse estimate, known before the solver runs: closing speed along the normal at this point
-  // times the pair's reduced mass (a wall counts as infinite mass, so the car's mass), divided by
-  // the number of points this pair reported in the step. It needs no dJointFeedback kept alive
+  // times the pair's reduced mass (a wall counts as infinite mass, so the car's mass), shared by the
+  // points this pair reported in the step in proportion to their closing speeds (the fastest point's
+  // speed sets the pair's total). It needs no dJointFeedback kept alive
   // across the step and depends only on the pre-step state, so it is deterministic.
   double impulse = 0.0;         // N·s at this point
   double relativeSpeed = 0.0;   // m/s, closing speed along the normal
@@ -164,7 +175,13 @@ class World {
   // Cars whose state became non-finite and were put back where they last were finite.
   int nanResets() const;
 
-  // FNV-1a over position, rotation, linear and angular velocity of every body, as hex.
+  // The car's crush per zone, grown by every impact since the last repair.
+  const DamageState& damage(int car) const;
+  // Undoes all crush: the body's blocks return to their undamaged size.
+  void repairCar(int car);
+
+  // FNV-1a over position, rotation, linear and angular velocity of every body and every car's
+  // crush, as hex.
   std::string stateHash() const;
 
   // Test hook only: writes NaN into the car's chassis velocity, as a solver blow-up would,

@@ -20,7 +20,8 @@
 namespace crumple::warp {
 
 enum class Mode {
-  Smooth,  // default: all-axes neighbourhood, falloff to zero at the boundary, clamped depth
+  Smooth,  // default: the body drawn as physics' crush says (DeformableBody::applyCrush); as a
+           // per-impact rule (applyImpact): all-axes neighbourhood, falloff to zero, clamped depth
   Paper,   // the paper's rule literally: x_i' = x_i + (T_i - |c_i - x_i| * k) along the impact axes
 };
 // Paper mode, exactly as read here (x = current vertex position, c = contact, u = unit direction):
@@ -44,6 +45,23 @@ enum class PaperSelection {
   AllAxes,  // every axis within tolerance (the box)
 };
 
+// How crush is drawn on a body (smooth mode). The crush of a face compresses the material behind
+// it: the outer surface moves in by the crush C, a band behind it of band + bandPerCrush·C metres is
+// squeezed into what is left (so the panel bends instead of stepping), and the squeezed length
+// folds out of the surface like sheet metal does.
+struct CrushLook {
+  float band = 0.25f;           // m of material behind the crush surface that is compressed with it
+  float bandPerCrush = 0.4f;    // more band per metre of crush: deep crush bends a longer panel
+  float acrossMargin = 0.10f;   // m beyond the hit heights (x across the roof) that crush in full
+  float acrossFalloff = 0.30f;  // m over which the crush fades beyond that margin, plus
+  float acrossFalloffPerCrush = 0.8f;  //   this many metres per metre of crush (a gentle slope)
+  float foldWavelength = 0.16f; // m between folds of the compressed metal
+  // Share of the geometric fold height (the height at which the squeezed length fits in the
+  // band) that the panels show: 1 is a concertina, 0 smooth dough.
+  float foldRelief = 0.35f;
+  float foldNoiseScale = 0.45f; // m, how far across the face the folds' phase keeps its course
+};
+
 // Parameters of the warp; plain data, defaults in class, checked once by validate().
 struct WarpSettings {
   Mode mode = Mode::Smooth;
@@ -57,7 +75,25 @@ struct WarpSettings {
   // 4-6 kN·s per contact point, which at k = 0.7 pushes the centre in by ~15 cm: a dent that reads.
   float maxImpactDepth = 0.20f;
   float maxDepth = 0.30f;          // m; clamp of any vertex's accumulated displacement from rest
-                                   //    (length of position - rest), smooth mode only
+                                   //    (length of position - rest), smooth mode's applyImpact only
+  CrushLook crush;                 // applyCrush
+};
+
+// The faces crush is drawn on, in physics' zone order.
+enum class CrushFace { Front, Rear, Left, Right, Roof };
+inline constexpr int kCrushFaces = 5;
+inline constexpr int kCrushSamples = 24;
+
+// One face's crush as physics computed it, in the car-local frame. The lateral axis runs across the
+// face (x for front and rear, z for the sides and the roof); "across" is height (x on the roof).
+struct FaceCrush {
+  float depth[kCrushSamples] = {};  // m, at evenly spaced points from spanLow to spanHigh
+  float spanLow = 0.0f, spanHigh = 0.0f;
+  float hitLow = 1.0f, hitHigh = -1.0f;  // across-range of the hits; empty (low > high): none yet
+};
+
+struct CrushState {
+  FaceCrush faces[kCrushFaces];
 };
 
 // Empty when the settings are usable, else a one-line reason naming the field.
@@ -146,6 +182,19 @@ class DeformableBody {
   // ranges): both share the per-vertex arithmetic and the normal recomputation, and differ only in
   // how they find vertices and triangles. For tests and as the peer in benchmarks.
   ImpactOutcome applyImpactBruteForce(const Impact& impact);
+
+  // Draws physics' crush: every vertex goes where the crush state puts its rest position (a pure
+  // function of rest pose and state, so it never drifts and welded duplicates move together). Only
+  // vertices within reach of a face whose crush changed since the last call are recomputed, found
+  // through per-face lists sorted by depth behind the face. The body then shows `state` until the
+  // next call or repair(). Rejected for non-finite or negative depths. Do not mix with applyImpact
+  // on one body: the crush recomputes positions from the rest pose.
+  ImpactOutcome applyCrush(const CrushState& state);
+  // The same result, bit for bit, by recomputing every vertex (the naive peer of benchmarks).
+  ImpactOutcome applyCrushBruteForce(const CrushState& state);
+  // Largest deformed / rest length ratio over the edges of triangles moved by applyCrush since the
+  // last repair (1 for an undented body): the check that folds never tear spikes out of the mesh.
+  float maxEdgeStretch() const;
 
   // Back to the rest pose exactly (positions and the normals given at construction); marks
   // everything dirty. Costs O(vertices dented since the last repair), not O(vertex count).

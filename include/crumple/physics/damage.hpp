@@ -1,0 +1,89 @@
+#pragma once
+// Crash damage as physics state: crush depth per zone of a car, computed from the energy of each
+// impact with the linear-stiffness crash model used in crash reconstruction.
+//
+// The model: a zone of stiffness k (N/m) crushed by C metres holds the energy E = k·C²/2, so a
+// full-width hit that stops a car of mass m from Δv crushes it by C = Δv·√(m/k). A zone ends where
+// its crumple structure ends (zoneDepth); past that the cabin cell answers, cabinStiffnessFactor
+// times as stiff (the force keeps growing from where the zone ended: a bilinear spring). A patch
+// that covers a fraction f of the zone's span is f times as stiff (fewer rails and panels take the
+// load), so a post or a corner crushes deeper than a wall.
+//
+// Plain data and pure functions, no ODE: the world calls them, tests call them directly.
+// Units: metres, kilograms, seconds, joules, N/m. Car-local frame: +X left, +Y up, +Z forward.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace crumple::physics {
+
+enum class Zone { Front, Rear, Left, Right, Roof };
+inline constexpr int kZones = 5;
+inline constexpr int kCrushBins = 24;  // samples of a zone's crush across its span
+
+const char* zoneName(Zone zone);  // "front", "rear", "left", "right", "roof"
+
+struct CrashSettings {
+  // N/m over the whole span of the zone. Front 1 MN/m: a 1.2 t car crushes ~0.5 m at Δv = 15 m/s,
+  // as in frontal crash tests. Sides are softer (a door), so a side hit still crushes them.
+  std::array<double, kZones> stiffness{1.0e6, 0.8e6, 0.3e6, 0.3e6, 0.5e6};
+  // m, depth of each crumple zone: ~1 m at the front and rear, ~0.3 m from door skin to cabin, and
+  // 0.3 m of roof above the heads.
+  std::array<double, kZones> zoneDepth{1.0, 1.0, 0.3, 0.3, 0.3};
+  double cabinStiffnessFactor = 10.0;  // the cabin cell past a zone is this many times stiffer
+  // m/s of closing speed taken back elastically (bumper foam and springback): slower touches leave
+  // no crush, so resting contact and nudges never creep into dents.
+  double elasticSpeed = 1.0;
+  double patchMargin = 0.15;           // m, the crush spreads this far beyond the contact points
+  double minPatchFraction = 0.25;      // a patch is never counted narrower than this share of the span
+  // The crush tapers to zero beyond the patch over max(taperMin, taperPerCrush · crush): a slope the
+  // panel can follow without tearing.
+  double taperMin = 0.25;              // m
+  double taperPerCrush = 0.8;
+};
+
+// Throws std::invalid_argument naming the first field that makes no sense.
+void validate(const CrashSettings& settings);
+
+// One zone's crush. `depth` samples it at kCrushBins evenly spaced points from spanLow to spanHigh
+// along the zone's lateral axis (x for front, rear; z for the sides and the roof).
+struct ZoneCrush {
+  std::array<double, kCrushBins> depth{};  // m, inward from the undamaged surface
+  double spanLow = 0.0, spanHigh = 0.0;    // m, car-local
+  // m, car-local height (x across the roof) range the hits covered; empty (low > high) before any.
+  double hitLow = 1.0, hitHigh = -1.0;
+  double deepest() const;
+};
+
+struct DamageState {
+  std::array<ZoneCrush, kZones> zones;
+  uint32_t revision = 0;  // grows whenever any crush changes: a cheap "did anything change"
+  const ZoneCrush& zone(Zone z) const { return zones[std::size_t(z)]; }
+  ZoneCrush& zone(Zone z) { return zones[std::size_t(z)]; }
+};
+
+// An impact on one zone: where the contacts lay and the energy this car's zone must absorb.
+struct CrushPatch {
+  Zone zone = Zone::Front;
+  double low = 0.0, high = 0.0;    // m, span of the contact points along the zone's lateral axis
+  double hitLow = 0.0, hitHigh = 0.0;  // m, their span across (height; x for the roof)
+};
+
+// The crush a patch starts from: the deepest bin inside it.
+double patchCrush(const ZoneCrush& crush, const CrushPatch& patch);
+
+// New crush of a bilinear spring (stiffness k up to `zoneDepth`, k·factor beyond, force continuous)
+// that starts at `crush` and absorbs `energy` joules.
+double crushAfter(double crush, double energy, double k, double zoneDepth, double factor);
+
+// Absorbs `energy` J into the patch: its bins deepen to the crush the energy reaches, the bins
+// beyond taper off. Returns true when any bin changed.
+bool absorb(const CrashSettings& s, ZoneCrush& crush, const CrushPatch& patch, double energy);
+
+// Splits `energy` J between two cars' patches in series (the softer one crushes more), in small
+// portions so that a zone that bottoms out into its cabin cell hands the rest to the other car.
+// Returns the energies for a and b.
+std::array<double, 2> splitEnergy(const CrashSettings& sa, const ZoneCrush& a, const CrushPatch& pa,
+                                  const CrashSettings& sb, const ZoneCrush& b, const CrushPatch& pb, double energy);
+
+}  // namespace crumple::physics

@@ -1,0 +1,135 @@
+#include "crumple/physics/damage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace crumple::physics {
+namespace {
+
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("CrashSettings: ") + what);
+}
+
+double binPosition(const ZoneCrush& c, int bin) {
+  return c.spanLow + (c.spanHigh - c.spanLow) * (bin + 0.5) / kCrushBins;
+}
+
+double span(const ZoneCrush& c) { return std::max(1e-6, c.spanHigh - c.spanLow); }
+
+// Share of the zone's span the patch loads, margins included.
+double patchFraction(const CrashSettings& s, const ZoneCrush& c, const CrushPatch& p) {
+  const double width = std::min(p.high, c.spanHigh) - std::max(p.low, c.spanLow) + 2.0 * s.patchMargin;
+  return std::clamp(width / span(c), s.minPatchFraction, 1.0);
+}
+
+// Energy (J) a bilinear spring holds at crush x.
+double storedEnergy(double x, double k, double depth, double factor) {
+  if (x <= depth) return 0.5 * k * x * x;
+  const double beyond = x - depth;
+  return 0.5 * k * depth * depth + k * depth * beyond + 0.5 * k * factor * beyond * beyond;
+}
+
+}  // namespace
+
+const char* zoneName(Zone zone) {
+  switch (zone) {
+    case Zone::Front: return "front";
+    case Zone::Rear: return "rear";
+    case Zone::Left: return "left";
+    case Zone::Right: return "right";
+    case Zone::Roof: return "roof";
+  }
+  return "?";
+}
+
+void validate(const CrashSettings& s) {
+  for (int z = 0; z < kZones; ++z) {
+    require(std::isfinite(s.stiffness[size_t(z)]) && s.stiffness[size_t(z)] > 0.0, "stiffness must be > 0");
+    require(std::isfinite(s.zoneDepth[size_t(z)]) && s.zoneDepth[size_t(z)] > 0.0, "zoneDepth must be > 0");
+  }
+  require(std::isfinite(s.cabinStiffnessFactor) && s.cabinStiffnessFactor >= 1.0, "cabinStiffnessFactor must be >= 1");
+  require(std::isfinite(s.elasticSpeed) && s.elasticSpeed >= 0.0, "elasticSpeed must be >= 0");
+  require(std::isfinite(s.patchMargin) && s.patchMargin >= 0.0, "patchMargin must be >= 0");
+  require(std::isfinite(s.minPatchFraction) && s.minPatchFraction > 0.0 && s.minPatchFraction <= 1.0,
+          "minPatchFraction must be in (0, 1]");
+  require(std::isfinite(s.taperMin) && s.taperMin > 0.0, "taperMin must be > 0");
+  require(std::isfinite(s.taperPerCrush) && s.taperPerCrush >= 0.0, "taperPerCrush must be >= 0");
+}
+
+double ZoneCrush::deepest() const { return *std::max_element(depth.begin(), depth.end()); }
+
+double patchCrush(const ZoneCrush& crush, const CrushPatch& patch) {
+  double deepest = 0.0;
+  for (int bin = 0; bin < kCrushBins; ++bin) {
+    const double u = binPosition(crush, bin);
+    if (u >= patch.low && u <= patch.high) deepest = std::max(deepest, crush.depth[size_t(bin)]);
+  }
+  return deepest;
+}
+
+double crushAfter(double crush, double energy, double k, double zoneDepth, double factor) {
+  if (!(energy > 0.0)) return crush;
+  const double target = storedEnergy(crush, k, zoneDepth, factor) + energy;
+  const double zoneEnergy = 0.5 * k * zoneDepth * zoneDepth;
+  if (target <= zoneEnergy) return std::sqrt(2.0 * target / k);
+  // Past the zone: k·d·x + k·f·x²/2 = target - zoneEnergy, for x beyond the zone's end.
+  const double rest = target - zoneEnergy;
+  const double a = 0.5 * k * factor, b = k * zoneDepth;
+  return zoneDepth + (-b + std::sqrt(b * b + 4.0 * a * rest)) / (2.0 * a);
+}
+
+bool absorb(const CrashSettings& s, ZoneCrush& crush, const CrushPatch& patch, double energy) {
+  if (!(energy > 0.0)) return false;
+  const size_t z = size_t(patch.zone);
+  const double k = s.stiffness[z] * patchFraction(s, crush, patch);
+  const double reached = crushAfter(patchCrush(crush, patch), energy, k, s.zoneDepth[z], s.cabinStiffnessFactor);
+  const double low = patch.low - s.patchMargin, high = patch.high + s.patchMargin;
+  const double taper = std::max(s.taperMin, s.taperPerCrush * reached);
+  bool changed = false;
+  for (int bin = 0; bin < kCrushBins; ++bin) {
+    const double u = binPosition(crush, bin);
+    const double outside = std::max({low - u, u - high, 0.0});
+    // Smooth fall to zero across the taper (zero slope at both ends: no kink in the panel).
+    const double t = std::clamp(1.0 - outside / taper, 0.0, 1.0);
+    const double depth = reached * t * t * (3.0 - 2.0 * t);
+    double& bin_depth = crush.depth[size_t(bin)];
+    if (depth > bin_depth) {
+      bin_depth = depth;
+      changed = true;
+    }
+  }
+  if (crush.hitLow > crush.hitHigh) {
+    crush.hitLow = patch.hitLow;
+    crush.hitHigh = patch.hitHigh;
+  } else {
+    crush.hitLow = std::min(crush.hitLow, patch.hitLow);
+    crush.hitHigh = std::max(crush.hitHigh, patch.hitHigh);
+  }
+  return changed;
+}
+
+std::array<double, 2> splitEnergy(const CrashSettings& sa, const ZoneCrush& a, const CrushPatch& pa,
+                                  const CrashSettings& sb, const ZoneCrush& b, const CrushPatch& pb, double energy) {
+  constexpr int kPortions = 16;
+  const size_t za = size_t(pa.zone), zb = size_t(pb.zone);
+  const double ka = sa.stiffness[za] * patchFraction(sa, a, pa);
+  const double kb = sb.stiffness[zb] * patchFraction(sb, b, pb);
+  double crushA = patchCrush(a, pa), crushB = patchCrush(b, pb);
+  std::array<double, 2> shares{0.0, 0.0};
+  for (int i = 0; i < kPortions; ++i) {
+    // Springs in series carry one force; each takes energy in proportion to its compliance.
+    const double tangentA = crushA < sa.zoneDepth[za] ? ka : ka * sa.cabinStiffnessFactor;
+    const double tangentB = crushB < sb.zoneDepth[zb] ? kb : kb * sb.cabinStiffnessFactor;
+    const double shareA = (1.0 / tangentA) / (1.0 / tangentA + 1.0 / tangentB);
+    const double portion = energy / kPortions;
+    shares[0] += portion * shareA;
+    shares[1] += portion * (1.0 - shareA);
+    crushA = crushAfter(crushA, portion * shareA, ka, sa.zoneDepth[za], sa.cabinStiffnessFactor);
+    crushB = crushAfter(crushB, portion * (1.0 - shareA), kb, sb.zoneDepth[zb], sb.cabinStiffnessFactor);
+  }
+  return shares;
+}
+
+}  // namespace crumple::physics

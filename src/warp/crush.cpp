@@ -1,0 +1,210 @@
+// Drawing physics' crush on a body: where each vertex goes is a pure function of its rest position,
+// its rest normal and the crush state (see CrushLook in warp.hpp for the shape of the map).
+#include "body.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+namespace crumple::warp {
+namespace {
+
+// A face of the car in terms of the car-local axes (0 = x, 1 = y, 2 = z).
+struct FaceFrame {
+  int axis;     // the face's outward axis
+  float sign;   // +1: the face at the positive end of that axis
+  int lateral;  // the axis crush samples run along
+  int across;   // the axis the hits' range is measured on
+};
+constexpr FaceFrame kFrames[kCrushFaces] = {
+    {2, +1.0f, 0, 1},  // front: +z; samples across the width, hits by height
+    {2, -1.0f, 0, 1},  // rear
+    {0, +1.0f, 2, 1},  // left: +x; samples along the length
+    {0, -1.0f, 2, 1},  // right
+    {1, +1.0f, 2, 0},  // roof: +y; samples along the length, hits across the width
+};
+
+float smoothstep01(float t) {
+  t = std::clamp(t, 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+// Linear between sample points, flat beyond the first and last.
+float sampleDepth(const FaceCrush& f, float u) {
+  const float span = f.spanHigh - f.spanLow;
+  if (!(span > 0.0f)) return f.depth[0];
+  const float x = (u - f.spanLow) / span * float(kCrushSamples) - 0.5f;
+  if (x <= 0.0f) return f.depth[0];
+  if (x >= float(kCrushSamples - 1)) return f.depth[kCrushSamples - 1];
+  const int i = int(x);
+  return f.depth[i] + (f.depth[i + 1] - f.depth[i]) * (x - float(i));
+}
+
+float deepest(const FaceCrush& f) { return *std::max_element(std::begin(f.depth), std::end(f.depth)); }
+
+// Farthest behind the face a vertex can be and still move under this crush.
+float reach(const FaceCrush& f, const CrushLook& look) {
+  const float c = deepest(f);
+  return c > 0.0f ? c + look.band + look.bandPerCrush * c : 0.0f;
+}
+
+// 1 across the hits' range (plus margin), fading to 0 beyond it.
+float acrossWeight(const FaceCrush& f, float w, float crush, const CrushLook& look) {
+  if (f.hitLow > f.hitHigh) return 0.0f;
+  const float outside = std::max({f.hitLow - look.acrossMargin - w, w - f.hitHigh - look.acrossMargin, 0.0f});
+  return smoothstep01(1.0f - outside / (look.acrossFalloff + look.acrossFalloffPerCrush * crush));
+}
+
+// Smooth value noise in [0, 1), the same on every platform.
+float hash01(int32_t i) {
+  uint32_t x = uint32_t(i) * 0x9E3779B1u;
+  x ^= x >> 15;
+  x *= 0x85EBCA77u;
+  x ^= x >> 13;
+  return float(x & 0xFFFFFFu) / float(1u << 24);
+}
+float valueNoise(float x) {
+  const float cell = std::floor(x);
+  const int32_t i = int32_t(cell);
+  const float s = smoothstep01(x - cell);
+  return hash01(i) + (hash01(i + 1) - hash01(i)) * s;
+}
+
+bool finiteState(const CrushState& state) {
+  for (const FaceCrush& f : state.faces) {
+    for (float d : f.depth)
+      if (!std::isfinite(d) || d < 0.0f) return false;
+    if (!std::isfinite(f.spanLow) || !std::isfinite(f.spanHigh) || !std::isfinite(f.hitLow) || !std::isfinite(f.hitHigh))
+      return false;
+  }
+  return true;
+}
+
+// Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
+// face; the material within `length` of the face is squeezed so the face moves in by the crush c,
+// linearly less with depth, zero at `length`; the squeezed length comes out as folds, outward from
+// the body's centre line across the push (the bonnet buckles up, the wings out), so nothing folds
+// into the cabin. The fold direction depends on position only, not on the surface normal: at a
+// sharp edge two vertices a millimetre apart must not fold centimetres apart (a spike).
+glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const CrushState& state,
+                          const std::array<FaceOrder, kCrushFaces>& orders, const CrushLook& look) {
+  glm::vec3 p = rest;
+  for (int f = 0; f < kCrushFaces; ++f) {
+    const FaceFrame& frame = kFrames[f];
+    const FaceCrush& crush = state.faces[f];
+    const float full = sampleDepth(crush, rest[frame.lateral]);
+    if (!(full > 0.0f)) continue;
+    const float c = full * acrossWeight(crush, rest[frame.across], full, look);
+    const float length = c + look.band + look.bandPerCrush * c;
+    const float behind = orders[size_t(f)].extent - frame.sign * rest[frame.axis];
+    if (!(c > 0.0f) || behind >= length) continue;
+    const float push = c * (1.0f - behind / length);
+    p[frame.axis] -= frame.sign * push;
+    // Height at which a length `length` of sheet fits in `length - c` as a zigzag of the wavelength.
+    const float squeeze = length / (length - c);
+    const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(squeeze * squeeze - 1.0f);
+    glm::vec3 offAxis = rest - centre;
+    offAxis[frame.axis] = 0.0f;
+    const float radius = glm::length(offAxis);
+    if (!(radius > 1e-4f)) continue;
+    offAxis /= radius;
+    const float phase = std::numbers::pi_v<float> * (behind + push) / look.foldWavelength +
+                        2.0f * std::numbers::pi_v<float> * valueNoise(rest[frame.lateral] / look.foldNoiseScale + 17.0f * float(f));
+    // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
+    const float fade = smoothstep01((length - behind) / (0.3f * length)) * smoothstep01(behind / (0.2f * length));
+    p += offAxis * (height * fade * std::abs(std::sin(phase)));
+  }
+  return p;
+}
+
+}  // namespace
+
+void DeformableBody::Impl::prepareCrush() {
+  const uint32_t groups = topology.groupCount();
+  restCentre = 0.5f * (restBounds.min + restBounds.max);
+  for (int f = 0; f < kCrushFaces; ++f) {
+    const FaceFrame& frame = kFrames[f];
+    FaceOrder& order = faceOrders[size_t(f)];
+    order.extent = -INFINITY;
+    for (uint32_t g = 0; g < groups; ++g)
+      order.extent = std::max(order.extent, frame.sign * restPositions[topology.representative[g]][frame.axis]);
+    std::vector<std::pair<float, uint32_t>> byDepth(groups);
+    for (uint32_t g = 0; g < groups; ++g)
+      byDepth[g] = {order.extent - frame.sign * restPositions[topology.representative[g]][frame.axis], g};
+    std::sort(byDepth.begin(), byDepth.end());
+    order.depthBehind.resize(groups);
+    order.groups.resize(groups);
+    for (uint32_t i = 0; i < groups; ++i) std::tie(order.depthBehind[i], order.groups[i]) = byDepth[i];
+  }
+}
+
+template <bool everyGroup>
+ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
+  if (!finiteState(state)) {
+    ++rejected;
+    return {ImpactStatus::Rejected, 0};
+  }
+  nextEpoch();
+  faceCount = 0;
+  normalGroupCount = 0;
+  DentTally tally(bounds, displacementBound);
+  const CrushLook& look = settings.crush;
+  const uint32_t now = epoch;
+  uint32_t* nextFace = faces.data();
+  uint32_t* nextGroup = normalGroups.data();
+  uint32_t* nextDisplaced = displacedList.data() + displacedCount;
+  const auto visit = [&](uint32_t group) {
+    if constexpr (!everyGroup) {
+      if (movedStamp[group] == now) return;  // reached from two faces
+      movedStamp[group] = now;
+    }
+    const uint32_t r = topology.representative[group];
+    const glm::vec3 target = crushedPosition(restPositions[r], restCentre, state, faceOrders, look);
+    if (target == positions[r]) return;
+    for (uint32_t v : topology.members[group]) positions[v] = target;
+    *nextDisplaced = group;
+    nextDisplaced += !displacedFlag[group];
+    displacedFlag[group] = 1;
+    tally.add(detail::vector3(target), restPositions[r], uint32_t(topology.members[group].size()));
+    groupStamp[group] = now;
+    *nextGroup++ = group;
+    for (uint32_t t : topology.triangles[group]) {
+      if (triangleStamp[t] == now) continue;
+      triangleStamp[t] = now;
+      *nextFace++ = t;
+    }
+  };
+  tally.anyInside = true;
+  if constexpr (everyGroup) {
+    for (uint32_t g = 0; g < topology.groupCount(); ++g) visit(g);
+  } else {
+    for (int f = 0; f < kCrushFaces; ++f) {
+      if (std::memcmp(&state.faces[f], &shownCrush.faces[f], sizeof(FaceCrush)) == 0) continue;
+      // Vertices the old crush moved and the new one may not (or differently) are within the larger reach.
+      const float within = std::max(reach(state.faces[f], look), reach(shownCrush.faces[f], look));
+      const FaceOrder& order = faceOrders[size_t(f)];
+      for (size_t i = 0; i < order.groups.size() && order.depthBehind[i] < within; ++i) visit(order.groups[i]);
+    }
+  }
+  faceCount = uint32_t(nextFace - faces.data());
+  normalGroupCount = uint32_t(nextGroup - normalGroups.data());
+  displacedCount = uint32_t(nextDisplaced - displacedList.data());
+  for (uint32_t t : std::span(faces.data(), faceCount)) {
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = indices[3 * size_t(t) + size_t(e)], b = indices[3 * size_t(t) + size_t((e + 1) % 3)];
+      const float restLength = glm::length(restPositions[a] - restPositions[b]);
+      if (restLength > 1e-6f) edgeStretch = std::max(edgeStretch, glm::length(positions[a] - positions[b]) / restLength);
+    }
+  }
+  shownCrush = state;
+  return finish(tally);
+}
+
+ImpactOutcome DeformableBody::applyCrush(const CrushState& state) { return impl_->drawCrush<false>(state); }
+ImpactOutcome DeformableBody::applyCrushBruteForce(const CrushState& state) { return impl_->drawCrush<true>(state); }
+float DeformableBody::maxEdgeStretch() const { return impl_->edgeStretch; }
+
+}  // namespace crumple::warp
