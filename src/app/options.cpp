@@ -82,8 +82,9 @@ std::string defaultCarPath() { return std::string(CRUMPLE_MEDIA_DIR) + "/car.glb
 std::string usage() {
   return "usage: crumple [options]\n"
          "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
-         "  --scenario race|headon|pileup|wall   the race, or a scripted crash (default: race)\n"
+         "  --scenario race|headon|pileup|wall|tbone|rear   the race, or a scripted crash (default: race)\n"
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
+         "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
          "  --no-deform                deformation off (physics identical)\n"
          "  --mode smooth|paper        deformation mode (default smooth)\n"
@@ -111,11 +112,12 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--scenario",
        [&](const std::string& v) {
          const auto kind = game::parseScenarioKind(v);
-         if (!kind) fail("--scenario", "expected race|headon|pileup|wall, got '" + v + "'");
+         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear, got '" + v + "'");
          o.scenario.kind = *kind;
          o.scenarioGiven = true;
        }},
       {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, 1.0, 120.0); }},
+      {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, 0.0, 1.0); }},
       {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, 0, game::kMaxOpponents)); }},
       {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, 1, 100)); }},
       {"--seed", [&](const std::string& v) { o.scenario.seed = uint32_t(parseInteger("--seed", v, 0, 4294967295L)); }},

@@ -206,20 +206,48 @@ render::CameraView CameraRig::chase(const game::Session& session, const physics:
   return {glm::vec3(eye_), glm::vec3(target), 0.95f};
 }
 
+// Looks at the deepest crush among the scripted crash's cars, from outside that zone and off to the
+// side where the crush is: driven by physics state only, so the view is the same with and without
+// --no-deform. Before anything has crushed, it frames the cars on their way in.
 render::CameraView CameraRig::crash(const game::Session& session) const {
   const physics::World& world = session.world();
   if (session.settings().kind == game::ScenarioKind::Pileup) return {{0.0f, 30.0f, -42.0f}, {0.0f, 0.0f, 0.0f}, 0.9f};
-  glm::dvec3 focus = world.car(0).chassis.position;
-  double frame = 1.0;  // scale of the view, so two cars that have backed apart both stay in it
-  if (session.settings().kind == game::ScenarioKind::Headon && world.carCount() > 1) {
-    focus = (focus + world.car(1).chassis.position) * 0.5;
-    frame = std::max(1.0, glm::distance(world.car(0).chassis.position, world.car(1).chassis.position) / 5.5);
+  const bool twoCars = session.settings().kind != game::ScenarioKind::Wall && world.carCount() > 1;
+  // Scale of the view, so two cars that have backed apart both stay in it.
+  const double frame = twoCars ? std::max(1.0, glm::distance(world.car(0).chassis.position, world.car(1).chassis.position) / 5.5) : 1.0;
+  int car = 0;
+  physics::Zone zone = physics::Zone::Front;
+  double deepest = 0.0;
+  for (int c = 0; c < (twoCars ? 2 : 1); ++c)
+    for (int z = 0; z < physics::kZones; ++z)
+      if (const double d = world.damage(c).zones[size_t(z)].deepest(); d > deepest) deepest = d, car = c, zone = physics::Zone(z);
+  constexpr double kCrushSeen = 0.02;  // m
+  if (deepest < kCrushSeen) {
+    glm::dvec3 focus = world.car(0).chassis.position;
+    if (twoCars) focus = (focus + world.car(1).chassis.position) * 0.5;
+    else focus += glm::dvec3(0.0, 0.0, 1.5);
+    return {glm::vec3(focus + glm::dvec3(5.0, 3.8, 1.8) * frame), glm::vec3(focus), 0.75f};
   }
-  if (session.settings().kind == game::ScenarioKind::Wall) focus += glm::dvec3(0.0, 0.0, 1.5);
-  // From the side, above and a little ahead of car 0, whose crumpled front faces the camera obliquely.
-  const bool wall = session.settings().kind == game::ScenarioKind::Wall;
-  const glm::dvec3 eye = focus + (wall ? glm::dvec3(4.5, 3.2, 1.8) : glm::dvec3(5.0, 3.8, 1.8) * frame);
-  return {glm::vec3(eye), glm::vec3(focus), 0.75f};
+  const physics::ZoneCrush& crush = world.damage(car).zone(zone);
+  // Where along the zone the crush lies (its depth-weighted centre), in -1..1 of the span.
+  double weighted = 0.0, total = 0.0;
+  for (int bin = 0; bin < physics::kCrushBins; ++bin) {
+    weighted += crush.depth[size_t(bin)] * ((bin + 0.5) / physics::kCrushBins * 2.0 - 1.0);
+    total += crush.depth[size_t(bin)];
+  }
+  const double along = weighted / total >= 0.0 ? 1.0 : -1.0;
+  const glm::dvec3 outward[physics::kZones] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}};
+  const glm::dvec3 out = outward[size_t(zone)];
+  const bool endOn = zone == physics::Zone::Front || zone == physics::Zone::Rear;
+  const glm::dvec3 side = endOn ? glm::dvec3(along, 0, 0) : glm::dvec3(0, 0, along);
+  const physics::VehicleState state = world.car(car);
+  const glm::dvec3 extent = session.settings().vehicle.chassisHalfExtents;
+  const glm::dvec3 anchor = state.chassis.position + state.chassis.rotation * (out * extent);
+  // Offsets turn with the car's heading only: a car on its side must not roll the camera.
+  const glm::dquat yaw = glm::angleAxis(game::carHeading(state), glm::dvec3(0, 1, 0));
+  const glm::dvec3 offset = endOn ? out * 1.8 + side * 4.5 : out * 4.5 + side * 1.8;
+  const glm::dvec3 eye = anchor + yaw * (offset * frame) + glm::dvec3(0.0, 3.2 * frame, 0.0);
+  return {glm::vec3(eye), glm::vec3(anchor), 0.75f};
 }
 
 render::CameraView CameraRig::update(const game::Session& session, int focusCar, double dt) {

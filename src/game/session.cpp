@@ -24,6 +24,8 @@ int defaultOpponents(ScenarioKind kind) {
     case ScenarioKind::Headon: return 1;
     case ScenarioKind::Pileup: return 7;
     case ScenarioKind::Wall: return 0;
+    case ScenarioKind::Tbone: return 1;
+    case ScenarioKind::Rear: return 1;
   }
   return 0;
 }
@@ -34,7 +36,8 @@ double signedRandom(uint32_t seed, int index) { return 2.0 * unitRandom((uint64_
 }  // namespace
 
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
-  for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall})
+  for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
+                            ScenarioKind::Tbone, ScenarioKind::Rear})
     if (name == scenarioName(kind)) return kind;
   return std::nullopt;
 }
@@ -45,6 +48,8 @@ const char* scenarioName(ScenarioKind kind) {
     case ScenarioKind::Headon: return "headon";
     case ScenarioKind::Pileup: return "pileup";
     case ScenarioKind::Wall: return "wall";
+    case ScenarioKind::Tbone: return "tbone";
+    case ScenarioKind::Rear: return "rear";
   }
   return "?";
 }
@@ -54,6 +59,7 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
   if (settings_.opponents > kMaxOpponents) throw std::invalid_argument("at most " + std::to_string(kMaxOpponents) + " opponents");
   if (!(settings_.speed > 0.0 && settings_.speed <= 200.0)) throw std::invalid_argument("speed must be in (0, 200] m/s");
   if (settings_.laps < 1) throw std::invalid_argument("laps must be at least 1");
+  if (!(settings_.overlap >= 0.0 && settings_.overlap <= 1.0)) throw std::invalid_argument("overlap must be in [0, 1]");
   world_ = std::make_unique<physics::World>(settings_.world);
 
   const int cars = settings_.opponents + 1;
@@ -66,9 +72,9 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
       // Impact about one second in; car 1 faces car 0, further cars (if asked for) wait at the side.
       const double gap = speed * 1.0 + 2.0 * settings_.vehicle.chassisHalfExtents.z + 4.0;
       buildArena(std::max(60.0, gap));
-      // Offset by a quarter of the width each: the fronts overlap by half, as in an offset crash test,
-      // so the cars spin apart afterwards and show their crumpled corners.
-      const double offset = settings_.vehicle.chassisHalfExtents.x / 2.0;
+      // Each offset sideways so the fronts overlap by `overlap` of the width (half, as in an offset
+      // crash test, by default): the cars spin apart afterwards and show their crumpled corners.
+      const double offset = (1.0 - settings_.overlap) * settings_.vehicle.chassisHalfExtents.x;
       addCar({{-offset, 0.0, -gap / 2.0}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed / 2.0));
       addCar({{offset, 0.0, gap / 2.0}, M_PI}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(M_PI, speed / 2.0));
       for (int i = 2; i < cars; ++i)
@@ -85,6 +91,23 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
       addCar({{0.0, 0.0, z}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
       for (int i = 1; i < cars; ++i)
         addCar({{-10.0 - 6.0 * i, 0.0, z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+      world_->setCarSpeed(0, speed);
+      break;
+    }
+    case ScenarioKind::Tbone:
+    case ScenarioKind::Rear: {
+      // Car 1 stands still in the middle of the arena, across car 0's path (its side centred on car
+      // 0's line) or facing away (its rear ahead); car 0 arrives after about a second.
+      const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
+      const bool side = settings_.kind == ScenarioKind::Tbone;
+      const double run = std::max(10.0, speed * 1.0);
+      const double start = -(run + half.z + (side ? half.x : half.z));
+      buildArena(std::max(60.0, run + 20.0));
+      addCar({{0.0, 0.0, start}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
+      const double heading = side ? M_PI / 2.0 : 0.0;
+      addCar({{0.0, 0.0, 0.0}, heading}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(heading, 0.0));
+      for (int i = 2; i < cars; ++i)
+        addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
       world_->setCarSpeed(0, speed);
       break;
     }

@@ -103,19 +103,27 @@ glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const 
     if (!(c > 0.0f) || behind >= length) continue;
     const float push = c * (1.0f - behind / length);
     p[frame.axis] -= frame.sign * push;
-    // Height at which a length `length` of sheet fits in `length - c` as a zigzag of the wavelength.
+    // Height at which a length `length` of sheet fits in `length - c` as a zigzag: a fold of
+    // foldWavelength of panel is squeezed into foldWavelength / squeeze.
     const float squeeze = length / (length - c);
-    const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(squeeze * squeeze - 1.0f);
+    const float height = look.foldRelief * 0.5f * (look.foldWavelength / squeeze) * std::sqrt(squeeze * squeeze - 1.0f);
     glm::vec3 offAxis = rest - centre;
     offAxis[frame.axis] = 0.0f;
     const float radius = glm::length(offAxis);
     if (!(radius > 1e-4f)) continue;
     offAxis /= radius;
-    const float phase = std::numbers::pi_v<float> * (behind + push) / look.foldWavelength +
-                        2.0f * std::numbers::pi_v<float> * valueNoise(rest[frame.lateral] / look.foldNoiseScale + 17.0f * float(f));
+    // Folds run across the face but wander (their phase drifts along the lateral axis and with
+    // depth) and vary in height, as buckles that started at different weak points do.
+    constexpr float kTau = 2.0f * std::numbers::pi_v<float>;
+    const float lateral = rest[frame.lateral] / look.foldNoiseScale + 17.0f * float(f);
+    // Keyed to the rest depth, not the crushed one: neighbours that crush by different amounts
+    // (where the patch tapers off) still fold together instead of tearing apart.
+    const float restFolds = behind / look.foldWavelength;
+    const float phase = 0.5f * kTau * restFolds + kTau * valueNoise(lateral) + 0.25f * kTau * valueNoise(lateral + 0.5f * restFolds);
+    const float strength = 0.35f + 0.65f * valueNoise(1.7f * lateral + restFolds + 41.0f);
     // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
     const float fade = smoothstep01((length - behind) / (0.3f * length)) * smoothstep01(behind / (0.2f * length));
-    p += offAxis * (height * fade * std::abs(std::sin(phase)));
+    p += offAxis * (height * strength * fade * std::abs(std::sin(phase)));
   }
   return p;
 }

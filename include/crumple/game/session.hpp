@@ -21,15 +21,18 @@ enum class ScenarioKind {
   Headon,  // cars 0 and 1 drive into each other at `speed` closing speed
   Pileup,  // 8 cars (or opponents + 1) converge in a walled arena and keep ramming
   Wall,    // car 0 drives into a wall at `speed`
+  Tbone,   // car 0 drives into the side of car 1 (standing across its path) at `speed`
+  Rear,    // car 0 drives into the rear of car 1 (standing ahead of it) at `speed`
 };
 
-// "race", "headon", "pileup", "wall"; nullopt for anything else.
+// "race", "headon", "pileup", "wall", "tbone", "rear"; nullopt for anything else.
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
 const char* scenarioName(ScenarioKind kind);
 
 struct ScenarioSettings {
   ScenarioKind kind = ScenarioKind::Race;
   double speed = 30.0;      // m/s, closing speed of the scripted scenarios
+  double overlap = 0.5;     // headon: share of the width the two fronts overlap, 0..1 (0.5: offset test)
   int opponents = -1;       // -1: the scenario's default (race 3, pileup 7, headon 1, wall 0)
   int laps = 3;
   uint32_t seed = 1;

@@ -55,7 +55,7 @@ struct CrushLook {
   float acrossMargin = 0.10f;   // m beyond the hit heights (x across the roof) that crush in full
   float acrossFalloff = 0.30f;  // m over which the crush fades beyond that margin, plus
   float acrossFalloffPerCrush = 0.8f;  //   this many metres per metre of crush (a gentle slope)
-  float foldWavelength = 0.16f; // m between folds of the compressed metal
+  float foldWavelength = 0.30f; // m of undamaged panel that goes into one fold
   // Share of the geometric fold height (the height at which the squeezed length fits in the
   // band) that the panels show: 1 is a concertina, 0 smooth dough.
   float foldRelief = 0.35f;
