@@ -3,6 +3,7 @@ add_library(crumple_app
   options.cpp
   report.cpp
   car_bodies.cpp
+  car_setup.cpp
   visuals.cpp
   player_input.cpp
   game.cpp

@@ -4,7 +4,7 @@
 #include "crumple/app/report.hpp"
 #include "crumple/app/visuals.hpp"
 #include "crumple/game/controls.hpp"
-#include "crumple/render/model.hpp"
+#include "crumple/app/car_setup.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "player_input.hpp"
@@ -35,11 +35,11 @@ std::string formatTime(double seconds) {
   return text;
 }
 
-// The body fitted to the chassis box, its vertices reordered once so dents touch short ranges.
-render::CarModel preparedModel(render::CarModel model, const Options& options) {
-  render::fitToChassis(model, glm::vec3(options.scenario.vehicle.chassisHalfExtents));
-  warp::reorderForLocality(model.mesh);
-  return model;
+// The scenario with the physics fitted to the car.
+game::ScenarioSettings scenarioFor(const Options& options, const model::CarFit& fit) {
+  game::ScenarioSettings scenario = options.scenario;
+  scenario.vehicle = vehicleSettingsFor(fit, scenario.vehicle);
+  return scenario;
 }
 
 // What deformation cost in one drawn frame (the --frame-times columns beside its wall time).
@@ -57,9 +57,9 @@ struct ShownImpact {
 
 class GameRun {
  public:
-  GameRun(const Options& options, render::CarModel model)
-      : options_(options), model_(preparedModel(std::move(model), options)), session_(options.scenario),
-        bodies_(model_.mesh, session_.carCount(), options.warp),
+  GameRun(const Options& options, PreparedCar car)
+      : options_(options), car_(std::move(car)), session_(scenarioFor(options, car_.fit)),
+        bodies_(car_.model.mesh, session_.carCount(), options.warp),
         impactsPerCar_(size_t(session_.carCount()), 0), camera_(startCamera()) {
     session_.setPlayerControl(!options.headless && !options.scenarioGiven);
     deformEnabled_ = options.deform;
@@ -81,7 +81,7 @@ class GameRun {
   RunReport report(double wallSeconds) const;
 
   const Options& options_;
-  render::CarModel model_;
+  PreparedCar car_;
   game::Session session_;
   CarBodies bodies_;
   std::vector<long> impactsPerCar_;
@@ -114,10 +114,10 @@ void GameRun::openWindow() {
   windowSettings.vsync = options_.vsync;
   window_.emplace(windowSettings);
   renderer_.emplace(*window_, render::RendererSettings{});
-  const auto& vehicle = options_.scenario.vehicle;
+  const auto& vehicle = session_.settings().vehicle;
   for (int car = 0; car < session_.carCount(); ++car) {
     const warp::DeformableBody& body = bodies_.body(car);
-    renderer_->addCar(model_, body.positions(), body.normals(), session_.carPaint(car),
+    renderer_->addCar(car_.model, body.positions(), body.normals(), session_.carPaint(car),
                       {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options_.warp.maxDepth);
   }
   for (const render::StaticMesh& mesh : sceneryFor(session_)) renderer_->addStaticMesh(mesh);
@@ -288,6 +288,9 @@ RunReport GameRun::report(double wallSeconds) const {
     CarReport c;
     c.name = session_.carName(car);
     c.vertices = long(body.vertexCount());
+    c.verticesLoaded = long(car_.fit.verticesLoaded);
+    c.modelWheels = car_.fit.modelWheels;
+    c.bodySize = car_.fit.bodySize;
     c.impacts = impactsPerCar_[size_t(car)];
     c.maxDisplacement = body.maxDisplacement();
     c.dentCentroid = glm::dvec3(body.dentCentroid());
@@ -303,16 +306,16 @@ RunReport GameRun::report(double wallSeconds) const {
 }  // namespace
 
 int runGame(const Options& options) {
-  render::CarModel model;
+  PreparedCar car;
   try {
-    model = render::loadCarModel(options.carPath);
-  } catch (const render::ModelError& e) {
+    car = prepareCar(options.carPath, options.car);
+  } catch (const model::ModelError& e) {
     std::cerr << "crumple: " << e.what() << '\n';
     return 2;
   }
   std::optional<GameRun> run;
   try {
-    run.emplace(options, std::move(model));
+    run.emplace(options, std::move(car));
   } catch (const std::invalid_argument& e) {  // settings the session or the warp module refused
     std::cerr << "crumple: " << e.what() << '\n';
     return 2;

@@ -82,6 +82,8 @@ std::string defaultCarPath() { return std::string(CRUMPLE_MEDIA_DIR) + "/car.glb
 std::string usage() {
   return "usage: crumple [options]\n"
          "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
+         "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
+         "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
          "  --scenario race|headon|pileup|wall   the race, or a scripted crash (default: race)\n"
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
@@ -108,6 +110,12 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
   using Handler = std::function<void(const std::string&)>;
   const std::map<std::string, Handler> withValue = {
       {"--car", [&](const std::string& v) { o.carPath = v; }},
+      {"--car-forward",
+       [&](const std::string& v) {
+         o.car.forward = model::parseAxis(v);
+         if (!o.car.forward) fail("--car-forward", "expected +x|-x|+z|-z, got '" + v + "'");
+       }},
+      {"--car-length", [&](const std::string& v) { o.car.length = parseNumber("--car-length", v, 0.5, 30.0); }},
       {"--scenario",
        [&](const std::string& v) {
          const auto kind = game::parseScenarioKind(v);

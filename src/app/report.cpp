@@ -18,6 +18,9 @@ std::string toJson(const RunReport& r) {
   for (const CarReport& c : r.cars) {
     cars.push_back({{"name", c.name},
                     {"vertices", c.vertices},
+                    {"vertices_loaded", c.verticesLoaded},
+                    {"model_wheels", c.modelWheels},
+                    {"body_size", vec3(c.bodySize)},
                     {"impacts", c.impacts},
                     {"max_displacement", c.maxDisplacement},
                     {"dent_centroid", vec3(c.dentCentroid)},

@@ -159,7 +159,7 @@ Ogre::MaterialPtr OgreScene::createMaterial(const std::string& name) {
   return material;
 }
 
-Ogre::MaterialPtr OgreScene::createPaintMaterial(const std::string& name, const glm::vec4& colour, const Image* image) {
+Ogre::MaterialPtr OgreScene::createPaintMaterial(const std::string& name, const glm::vec4& colour, const model::Image* image) {
   Ogre::MaterialPtr material = createMaterial(name);
   Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
   pass->setDiffuse(toColour(colour));

@@ -66,7 +66,7 @@ class OgreScene {
   Ogre::MeshPtr createCylinderMesh(const std::string& name, int segments);
   Ogre::MeshPtr createShadowBlobMesh(const std::string& name);
   Ogre::HardwareIndexBufferSharedPtr createIndexBuffer(std::span<const uint32_t> indices, size_t vertexCount);
-  Ogre::MaterialPtr createPaintMaterial(const std::string& name, const glm::vec4& colour, const Image* image);
+  Ogre::MaterialPtr createPaintMaterial(const std::string& name, const glm::vec4& colour, const model::Image* image);
   const Ogre::MaterialPtr& tyreMaterial() const { return tyreMaterial_; }
 
   void addStaticMesh(const StaticMesh& mesh);

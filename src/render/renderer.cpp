@@ -22,6 +22,7 @@ struct CarVisual {
   Ogre::SceneNode* bodyNode = nullptr;
   Ogre::SceneNode* shadowNode = nullptr;
   std::array<Ogre::SceneNode*, 4> wheelNodes{};
+  std::array<Ogre::MeshPtr, 4> wheelMeshes;       // the model's own wheels; null with generated ones
   Ogre::HardwareVertexBufferSharedPtr positions;  // dynamic: rewritten where the body dents
   Ogre::HardwareVertexBufferSharedPtr normals;    // dynamic
   Ogre::HardwareVertexBufferSharedPtr uvs;        // static
@@ -40,6 +41,76 @@ std::vector<glm::vec3> readBack(Ogre::HardwareVertexBuffer& buffer) {
   std::vector<glm::vec3> out(buffer.getNumVertices());
   buffer.readData(0, buffer.getSizeInBytes(), out.data());
   return out;
+}
+
+// A vertex source of one vec3 attribute, filled and bound.
+Ogre::HardwareVertexBufferSharedPtr bindSource(Ogre::VertexData& data, unsigned short source, Ogre::VertexElementSemantic semantic,
+                                               std::span<const glm::vec3> values, Ogre::HardwareBuffer::Usage usage) {
+  data.vertexDeclaration->addElement(source, 0, Ogre::VET_FLOAT3, semantic);
+  auto buffer = Ogre::HardwareBufferManager::getSingleton().createVertexBuffer(kVec3Bytes, data.vertexCount, usage);
+  buffer->writeData(0, buffer->getSizeInBytes(), values.data(), true);
+  data.vertexBufferBinding->setBinding(source, buffer);
+  return buffer;
+}
+
+// Texture coordinates in source 2 when the mesh has one per vertex; null otherwise.
+Ogre::HardwareVertexBufferSharedPtr bindUvs(Ogre::VertexData& data, const std::vector<glm::vec2>& uvs) {
+  if (uvs.size() != data.vertexCount) return {};
+  data.vertexDeclaration->addElement(2, 0, Ogre::VET_FLOAT2, Ogre::VES_TEXTURE_COORDINATES);
+  auto buffer = Ogre::HardwareBufferManager::getSingleton().createVertexBuffer(sizeof(float) * 2, data.vertexCount,
+                                                                               Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
+  buffer->writeData(0, buffer->getSizeInBytes(), uvs.data(), true);
+  data.vertexBufferBinding->setBinding(2, buffer);
+  return buffer;
+}
+
+// One submesh per part, drawing its run of the shared index buffer with its material times tint.
+void addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, const Ogre::HardwareIndexBufferSharedPtr& indices,
+                      std::span<const model::ModelPart> parts, const std::vector<model::Image>& images, const glm::vec4& tint,
+                      const std::string& name) {
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const model::ModelPart& part = parts[p];
+    Ogre::SubMesh* sub = mesh.createSubMesh();
+    sub->useSharedVertices = true;
+    sub->indexData->indexBuffer = indices;
+    sub->indexData->indexStart = part.firstIndex;
+    sub->indexData->indexCount = part.indexCount;
+    const model::Image* image = part.image >= 0 ? &images[static_cast<size_t>(part.image)] : nullptr;
+    sub->setMaterial(scene.createPaintMaterial(name + "/part" + std::to_string(p), part.baseColour * tint, image));
+  }
+}
+
+// Bounds of the positions grown by padding on every side; returns them.
+Ogre::AxisAlignedBox setBounds(Ogre::Mesh& mesh, std::span<const glm::vec3> positions, float padding) {
+  glm::vec3 lo(0.0f), hi(0.0f);
+  if (!positions.empty()) lo = hi = positions[0];
+  for (const glm::vec3& v : positions) {
+    lo = glm::min(lo, v);
+    hi = glm::max(hi, v);
+  }
+  lo -= glm::vec3(padding);
+  hi += glm::vec3(padding);
+  const Ogre::AxisAlignedBox box(toOgre(lo), toOgre(hi));
+  mesh._setBounds(box, false);
+  mesh._setBoundingSphereRadius(glm::length(glm::max(glm::abs(lo), glm::abs(hi))));
+  return box;
+}
+
+// One of the model's own wheels as a static mesh with its own materials (wheels take no livery).
+Ogre::MeshPtr wheelMesh(OgreScene& scene, const std::string& name, const model::WheelModel& wheel,
+                        const std::vector<model::Image>& images) {
+  Ogre::MeshPtr mesh = Ogre::MeshManager::getSingleton().createManual(name, Ogre::RGN_DEFAULT);
+  auto* data = new Ogre::VertexData();
+  mesh->sharedVertexData = data;
+  data->vertexCount = wheel.mesh.positions.size();
+  bindSource(*data, 0, Ogre::VES_POSITION, wheel.mesh.positions, Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
+  bindSource(*data, 1, Ogre::VES_NORMAL, wheel.mesh.normals, Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
+  bindUvs(*data, wheel.mesh.uvs);
+  addPartSubmeshes(scene, *mesh, scene.createIndexBuffer(wheel.mesh.indices, data->vertexCount), wheel.parts, images,
+                   glm::vec4(1.0f), name);
+  setBounds(*mesh, wheel.mesh.positions, 0.0f);
+  mesh->load();
+  return mesh;
 }
 
 }  // namespace
@@ -63,6 +134,7 @@ struct Renderer::Impl {
       car.uvs.reset();
       car.indices.reset();
       car.mesh.reset();
+      for (Ogre::MeshPtr& wheel : car.wheelMeshes) wheel.reset();
     }
     wheelMesh.reset();
     shadowMesh.reset();
@@ -79,9 +151,8 @@ Renderer::Renderer(Window& window, const RendererSettings& settings)
 
 Renderer::~Renderer() = default;
 
-int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
                      const glm::vec3& paint, const WheelShape& wheel, float boundsPadding) {
-  auto& hbm = Ogre::HardwareBufferManager::getSingleton();
   const int index = static_cast<int>(impl_->cars.size());
   const std::string name = "crumple/car" + std::to_string(index);
   if (model.mesh.positions.size() != positions.size())
@@ -95,56 +166,30 @@ int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions
   auto* vertexData = new Ogre::VertexData();
   car.mesh->sharedVertexData = vertexData;
   vertexData->vertexCount = car.vertexCount;
-  Ogre::VertexDeclaration* decl = vertexData->vertexDeclaration;
-  decl->addElement(0, 0, Ogre::VET_FLOAT3, Ogre::VES_POSITION);
-  decl->addElement(1, 0, Ogre::VET_FLOAT3, Ogre::VES_NORMAL);
   // Positions and normals each in their own dynamic source, straight from the warp module's arrays,
   // so a dent uploads the changed rows with no staging copy; UVs never change.
-  car.positions = hbm.createVertexBuffer(kVec3Bytes, car.vertexCount, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
-  car.normals = hbm.createVertexBuffer(kVec3Bytes, car.vertexCount, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
-  car.positions->writeData(0, car.positions->getSizeInBytes(), positions.data(), true);
-  car.normals->writeData(0, car.normals->getSizeInBytes(), normals.data(), true);
-  vertexData->vertexBufferBinding->setBinding(0, car.positions);
-  vertexData->vertexBufferBinding->setBinding(1, car.normals);
-  const auto& uvs = model.mesh.uvs;
-  if (uvs.size() == car.vertexCount) {
-    decl->addElement(2, 0, Ogre::VET_FLOAT2, Ogre::VES_TEXTURE_COORDINATES);
-    car.uvs = hbm.createVertexBuffer(sizeof(float) * 2, car.vertexCount, Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
-    car.uvs->writeData(0, car.uvs->getSizeInBytes(), uvs.data(), true);
-    vertexData->vertexBufferBinding->setBinding(2, car.uvs);
-  }
-
+  car.positions = bindSource(*vertexData, 0, Ogre::VES_POSITION, positions, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
+  car.normals = bindSource(*vertexData, 1, Ogre::VES_NORMAL, normals, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
+  car.uvs = bindUvs(*vertexData, model.mesh.uvs);
   car.indices = impl_->scene.createIndexBuffer(model.mesh.indices, car.vertexCount);
-  for (size_t p = 0; p < model.parts.size(); ++p) {
-    const ModelPart& part = model.parts[p];
-    Ogre::SubMesh* sub = car.mesh->createSubMesh();
-    sub->useSharedVertices = true;
-    sub->indexData->indexBuffer = car.indices;
-    sub->indexData->indexStart = part.firstIndex;
-    sub->indexData->indexCount = part.indexCount;
-    const Image* image = part.image >= 0 ? &model.images[static_cast<size_t>(part.image)] : nullptr;
-    const glm::vec4 colour = part.baseColour * glm::vec4(paint, 1.0f);
-    sub->setMaterial(impl_->scene.createPaintMaterial(name + "/part" + std::to_string(p), colour, image));
-  }
-
+  addPartSubmeshes(impl_->scene, *car.mesh, car.indices, model.parts, model.images, glm::vec4(paint, 1.0f), name);
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.
-  glm::vec3 lo(0.0f), hi(0.0f);
-  if (!positions.empty()) lo = hi = positions[0];
-  for (const glm::vec3& v : positions) {
-    lo = glm::min(lo, v);
-    hi = glm::max(hi, v);
-  }
-  lo -= glm::vec3(boundsPadding);
-  hi += glm::vec3(boundsPadding);
-  car.mesh->_setBounds(Ogre::AxisAlignedBox(toOgre(lo), toOgre(hi)), false);
-  car.mesh->_setBoundingSphereRadius(glm::length(glm::max(glm::abs(lo), glm::abs(hi))));
+  const Ogre::AxisAlignedBox bounds = setBounds(*car.mesh, positions, boundsPadding);
   car.mesh->load();
 
   Ogre::SceneManager* sm = impl_->scene.sceneManager();
   car.bodyNode = sm->getRootSceneNode()->createChildSceneNode();
   car.bodyNode->attachObject(sm->createEntity(car.mesh));
-  for (auto& wheelNode : car.wheelNodes) {
+  const bool ownWheels = model.wheels.size() == car.wheelNodes.size();
+  for (size_t w = 0; w < car.wheelNodes.size(); ++w) {
+    Ogre::SceneNode*& wheelNode = car.wheelNodes[w];
     wheelNode = sm->getRootSceneNode()->createChildSceneNode();
+    if (ownWheels) {
+      // The model's wheel, in car-local axes around its centre: the physics wheel's pose spins and steers it.
+      car.wheelMeshes[w] = wheelMesh(impl_->scene, name + "/wheel" + std::to_string(w), model.wheels[w], model.images);
+      wheelNode->attachObject(sm->createEntity(car.wheelMeshes[w]));
+      continue;
+    }
     Ogre::Entity* tyre = sm->createEntity(impl_->wheelMesh);
     tyre->setMaterial(impl_->scene.tyreMaterial());
     wheelNode->attachObject(tyre);
@@ -153,7 +198,7 @@ int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions
   if (impl_->scene.settings().shadows) {
     car.shadowNode = sm->getRootSceneNode()->createChildSceneNode();
     car.shadowNode->attachObject(sm->createEntity(impl_->shadowMesh));
-    car.shadowNode->setScale(hi.x - lo.x, 1.0f, hi.z - lo.z);
+    car.shadowNode->setScale(bounds.getSize().x, 1.0f, bounds.getSize().z);
   }
   impl_->cars.push_back(std::move(car));
   return index;

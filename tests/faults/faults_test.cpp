@@ -5,7 +5,7 @@
 #include "crumple/app/car_bodies.hpp"
 #include "crumple/app/report.hpp"
 #include "crumple/game/session.hpp"
-#include "crumple/render/model.hpp"
+#include "crumple/app/car_setup.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -26,10 +26,7 @@ constexpr double kFrameSeconds = 1.0 / 60.0;
 
 const warp::SurfaceMesh& carMesh() {
   static const warp::SurfaceMesh mesh = [] {
-    render::CarModel model = render::loadCarModel(CRUMPLE_MEDIA_DIR "/car.glb");
-    render::fitToChassis(model, glm::vec3(physics::VehicleSettings{}.chassisHalfExtents));
-    warp::reorderForLocality(model.mesh);
-    return model.mesh;
+    return app::prepareCar(CRUMPLE_MEDIA_DIR "/car.glb", {}).model.mesh;
   }();
   return mesh;
 }

@@ -1,7 +1,7 @@
 // Files the fuzzer (scripts/fuzz) found, in tests/data/fuzz/: each goes through the path of
-// tests/fuzz/gltf_body_fuzzer.cpp — loader, fitToChassis, warp body, one impact — and must end in a
+// tests/fuzz/gltf_body_fuzzer.cpp — loader, fitCar, warp body, one impact — and must end in a
 // ModelError or in a sound body, never in a crash, a NaN or an exception the game does not expect.
-#include "crumple/render/model.hpp"
+#include "crumple/model/car_fit.hpp"
 #include "crumple/warp/warp.hpp"
 
 #include <gtest/gtest.h>
@@ -31,16 +31,22 @@ std::vector<fs::path> fuzzFindings() {
 
 // "" when the file is refused cleanly or gives a sound body, else what went wrong.
 std::string problemWith(const fs::path& file) {
-  render::CarModel model;
+  crumple::model::CarModel model;
   try {
-    model = render::loadCarModel(file.string());
-  } catch (const render::ModelError& e) {
+    model = crumple::model::loadCarModel(file.string());
+  } catch (const crumple::model::ModelError& e) {
     const std::string message = e.what();
     if (message.rfind(file.string() + ": ", 0) != 0) return "message does not start with the path: " + message;
     if (message.find('\n') != std::string::npos) return "message is not one line: " + message;
     return "";
   }
-  render::fitToChassis(model, glm::vec3(0.90f, 0.40f, 2.10f));  // the default chassis box, as the game does
+  try {
+    crumple::model::fitCar(model, {});  // as the game does
+  } catch (const crumple::model::ModelError& e) {
+    const std::string message = e.what();
+    if (message.rfind(file.string() + ": ", 0) != 0) return "fit message does not start with the path: " + message;
+    return "";
+  }
   warp::reorderForLocality(model.mesh);
   try {
     warp::DeformableBody body(model.mesh, warp::WarpSettings{});

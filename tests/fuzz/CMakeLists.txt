@@ -20,7 +20,8 @@ find_path(STB_IMAGE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 
 file(GLOB WARP_SOURCES CONFIGURE_DEPENDS ${CRUMPLE_ROOT}/src/warp/*.cpp)
-add_executable(gltf_body_fuzzer gltf_body_fuzzer.cpp tinygltf_impl.cpp ${CRUMPLE_ROOT}/src/render/model.cpp ${WARP_SOURCES})
+file(GLOB MODEL_SOURCES CONFIGURE_DEPENDS ${CRUMPLE_ROOT}/src/model/*.cpp)
+add_executable(gltf_body_fuzzer gltf_body_fuzzer.cpp tinygltf_impl.cpp ${MODEL_SOURCES} ${WARP_SOURCES})
 target_include_directories(gltf_body_fuzzer PRIVATE ${CRUMPLE_ROOT}/include ${STB_IMAGE_DIR})
 target_compile_options(gltf_body_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
   -fno-omit-frame-pointer)

@@ -1,7 +1,7 @@
-// libFuzzer target for the glTF-to-body path of the game: bytes -> file -> render::loadCarModel ->
-// fitToChassis -> reorderForLocality -> warp::DeformableBody -> one impact. DESIGN.md §5: bad
+// libFuzzer target for the glTF-to-body path of the game: bytes -> file -> model::loadCarModel ->
+// fitCar -> reorderForLocality -> warp::DeformableBody -> one impact. DESIGN.md §5: bad
 // input is a ModelError, never a crash, a hang or a NaN in the body.
-#include "crumple/render/model.hpp"
+#include "crumple/model/car_fit.hpp"
 #include "crumple/warp/warp.hpp"
 
 #include <glm/common.hpp>
@@ -44,14 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     file.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
     if (!file) finding("cannot write the input file");
   }
-  crumple::render::CarModel model;
+  crumple::model::CarModel model;
   try {
-    model = crumple::render::loadCarModel(inputPath());
-  } catch (const crumple::render::ModelError&) {
+    model = crumple::model::loadCarModel(inputPath());
+  } catch (const crumple::model::ModelError&) {
     return 0;  // the contract's answer to a bad file
   }
-  // What the game does with an accepted model (src/app/game.cpp): fit it to the default chassis box.
-  crumple::render::fitToChassis(model, glm::vec3(0.90f, 0.40f, 2.10f));
+  // What the game does with an accepted model (src/app/game.cpp): fit the car to it.
+  try {
+    crumple::model::fitCar(model, {});
+  } catch (const crumple::model::ModelError&) {
+    return 0;  // a body with nothing to fit (flat, a line) is refused as bad input too
+  }
   crumple::warp::reorderForLocality(model.mesh);
   std::optional<crumple::warp::DeformableBody> body;
   try {

@@ -1,10 +1,3 @@
-# Model loader and the procedural car body: no Ogre, no GL.
-add_executable(model_tests model_tests.cpp)
-target_include_directories(model_tests PRIVATE ${STB_IMAGE_DIR})
-target_link_libraries(model_tests PRIVATE crumple_model crumple_car_shape nlohmann_json::nlohmann_json
-  ${STB_LIBRARY} GTest::gtest_main)
-gtest_discover_tests(model_tests)
-
 # The renderer in a real GL 3.3 window: screenshots, GPU buffers read back, HUD, shutdown. They need an
 # X display (scripts/test runs ctest under xvfb-run) and fail, rather than skip, without one.
 add_executable(render_gl_tests render_gl_tests.cpp)

@@ -1,7 +1,7 @@
 // GL tests of the renderer: a real window, Ogre GL3Plus + RTSS, screenshots read back and inspected.
 // They need an X display; scripts/test runs ctest under xvfb-run (Mesa llvmpipe gives GL 3.3 core).
 // Without DISPLAY every test fails with a message saying so, it never skips silently.
-#include "crumple/render/model.hpp"
+#include "crumple/model/car_fit.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "crumple/warp/warp.hpp"
@@ -28,7 +28,6 @@ namespace {
 constexpr int kWidth = 640;
 constexpr int kHeight = 360;
 const glm::vec3 kPaint{0.85f, 0.10f, 0.08f};  // red: easy to tell from the grey ground and the blue sky
-const glm::vec3 kChassisHalfExtents{0.90f, 0.40f, 2.10f};  // m, PhysicsSettings' default box
 const glm::vec3 kBodyPosition{0.0f, 0.74f, 0.0f};          // m, chassis centre above the ground
 
 std::string outputPath(const std::string& name) { return std::string(CRUMPLE_TEST_OUTPUT_DIR) + "/" + name; }
@@ -93,12 +92,12 @@ bool isPaint(const Rgb& c) { return c.r > 60 && c.r > 2 * c.g && c.r > 2 * c.b; 
 
 // The default car body, fitted and reordered as the game does, as a deformable body.
 struct CarBody {
-  CarModel model;
+  crumple::model::CarModel model;
   std::optional<warp::DeformableBody> body;
 
   CarBody() {
-    model = loadCarModel(std::string(CRUMPLE_MEDIA_DIR) + "/car.glb");
-    fitToChassis(model, kChassisHalfExtents);
+    model = crumple::model::loadCarModel(std::string(CRUMPLE_MEDIA_DIR) + "/car.glb");
+    crumple::model::fitCar(model, {});
     warp::reorderForLocality(model.mesh);
     body.emplace(model.mesh, warp::WarpSettings{});
   }

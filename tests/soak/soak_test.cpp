@@ -7,7 +7,7 @@
 //   CRUMPLE_SOAK_FRAMES=10000 build/tests/soak/soak_tests
 #include "crumple/app/car_bodies.hpp"
 #include "crumple/game/session.hpp"
-#include "crumple/render/model.hpp"
+#include "crumple/app/car_setup.hpp"
 
 #include <gtest/gtest.h>
 
@@ -105,17 +105,14 @@ struct SoakResult {
   std::string hash;
 };
 
-render::CarModel preparedCar(const game::ScenarioSettings& scenario) {
-  render::CarModel model = render::loadCarModel(CRUMPLE_MEDIA_DIR "/car.glb");
-  render::fitToChassis(model, glm::vec3(scenario.vehicle.chassisHalfExtents));
-  warp::reorderForLocality(model.mesh);
-  return model;
-}
 
 SoakResult soak(long frames) {
   game::ScenarioSettings scenario;
   scenario.kind = game::ScenarioKind::Pileup;
-  const render::CarModel model = preparedCar(scenario);
+  // The default car, fitted and set up as the game does it.
+  const app::PreparedCar car = app::prepareCar(CRUMPLE_MEDIA_DIR "/car.glb", {});
+  scenario.vehicle = app::vehicleSettingsFor(car.fit, scenario.vehicle);
+  const crumple::model::CarModel& model = car.model;
   game::Session session(scenario);
   app::CarBodies bodies(model.mesh, session.carCount(), warp::WarpSettings{});
   SoakResult result;

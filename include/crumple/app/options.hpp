@@ -1,5 +1,6 @@
 #pragma once
 // The game's command line (README.md lists every option; DESIGN.md §5 is the contract).
+#include "crumple/app/car_setup.hpp"
 #include "crumple/game/session.hpp"
 #include "crumple/warp/warp.hpp"
 
@@ -17,6 +18,7 @@ enum class WarpPath {
 
 struct Options {
   std::string carPath;                 // empty: the default model in media/
+  CarOverrides car;                    // --car-forward, --car-length
   game::ScenarioSettings scenario;
   bool scenarioGiven = false;          // --scenario on the command line: every car drives itself
   bool deform = true;

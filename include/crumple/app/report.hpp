@@ -9,7 +9,10 @@ namespace crumple::app {
 
 struct CarReport {
   std::string name;
-  long vertices = 0;
+  long vertices = 0;                // the deformable body, after refinement
+  long verticesLoaded = 0;          // every vertex of the model file
+  int modelWheels = 0;              // wheels that came from the model: 0 or 4
+  glm::dvec3 bodySize{0.0};         // m, [width, height, length] of the collision body
   long impacts = 0;                 // impact events physics reported for this car
   double maxDisplacement = 0.0;     // m from rest
   glm::dvec3 dentCentroid{0.0};     // car-local mean of moved vertices' rest positions

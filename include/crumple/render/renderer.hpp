@@ -1,7 +1,7 @@
 #pragma once
 // Ogre 1.12 (GL3Plus + RTSS) scene of the race: track, cars with deformable bodies, camera, HUD.
 // No Ogre type appears here: other modules speak of cars by index and pass plain data.
-#include "crumple/render/model.hpp"
+#include "crumple/model/model.hpp"
 #include "crumple/warp/warp.hpp"
 
 #include <glm/gtc/quaternion.hpp>
@@ -93,8 +93,9 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // The body's vertices are the deformable body's (same order); positions and normals go to a
-  // dynamic vertex source, UVs to a static one. Returns the car's index.
-  int addCar(const CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+  // dynamic vertex source, UVs to a static one. The model's own four wheels, when it has them, are
+  // drawn at the wheel poses; otherwise discs of the given shape. Returns the car's index.
+  int addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
              const glm::vec3& paint, const WheelShape& wheel, float boundsPadding);
   void setCarPoses(int car, const CarPoses& poses);
 

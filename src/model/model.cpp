@@ -1,4 +1,4 @@
-#include "crumple/render/model.hpp"
+#include "crumple/model/model.hpp"
 
 #include <stb_image.h>
 #include <tiny_gltf.h>
@@ -18,7 +18,7 @@
 #include <initializer_list>
 #include <map>
 
-namespace crumple::render {
+namespace crumple::model {
 namespace {
 
 // Limits that keep any input, however hostile, to a bounded load time (well under a second) and
@@ -181,6 +181,7 @@ bool allFinite(const std::vector<double>& values) {
 struct DrawnMesh {
   int mesh = -1;
   glm::dmat4 toCar{1.0};
+  std::string nodePath;  // names of the node and its ancestors, root first, '/'-separated
 };
 
 // Merges everything the scene draws into one CarModel, validating each piece of the file as it
@@ -198,7 +199,7 @@ class Loader {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& reason) const { render::fail(path_, reason); }
+  [[noreturn]] void fail(const std::string& reason) const { model::fail(path_, reason); }
 
   std::vector<int> sceneRoots() const {
     if (gltf_.scenes.empty()) return parentlessNodes();
@@ -230,10 +231,11 @@ class Loader {
       int node;
       int parent;
       glm::dmat4 parentToCar;
+      std::string parentPath;
     };
     std::vector<Visit> pending;
     const std::vector<int> roots = sceneRoots();
-    for (auto root = roots.rbegin(); root != roots.rend(); ++root) pending.push_back({*root, -1, glm::dmat4(1.0)});
+    for (auto root = roots.rbegin(); root != roots.rend(); ++root) pending.push_back({*root, -1, glm::dmat4(1.0), ""});
     std::vector<int> parentOf(gltf_.nodes.size(), -1);
     std::vector<bool> visited(gltf_.nodes.size(), false);
     std::vector<DrawnMesh> drawn;
@@ -246,9 +248,10 @@ class Loader {
       parentOf[visit.node] = visit.parent;
       const tinygltf::Node& node = gltf_.nodes[visit.node];
       const glm::dmat4 toCar = visit.parentToCar * checkedLocalTransform(visit.node);
-      if (node.mesh >= 0) drawn.push_back({node.mesh, toCar});
+      const std::string path = visit.parentPath.empty() ? node.name : visit.parentPath + "/" + node.name;
+      if (node.mesh >= 0) drawn.push_back({node.mesh, toCar, path});
       for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) {
-        pending.push_back({*child, visit.node, toCar});
+        pending.push_back({*child, visit.node, toCar, path});
       }
     }
     return drawn;
@@ -287,6 +290,8 @@ class Loader {
     const double determinant = glm::determinant(linear);
     if (!(std::abs(determinant) > 1e-30)) fail("mesh " + std::to_string(drawn.mesh) + " is drawn with a singular transform");
     const tinygltf::Mesh& mesh = gltf_.meshes[drawn.mesh];
+    nodePath_ = drawn.nodePath;
+    meshName_ = mesh.name;
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
       context_ = "mesh " + std::to_string(drawn.mesh) + " primitive " + std::to_string(p) + ": ";
       appendPrimitive(mesh.primitives[p], drawn.toCar, determinant < 0.0);
@@ -345,6 +350,8 @@ class Loader {
       fail("more than " + std::to_string(kMaxIndices / 3) + " triangles in the scene");
     }
     ModelPart part = partFor(material);
+    part.node = nodePath_;
+    part.mesh = meshName_;
     part.firstIndex = static_cast<uint32_t>(mesh.indices.size());
     part.indexCount = static_cast<uint32_t>(corners.size());
     const auto base = static_cast<uint32_t>(mesh.positions.size());
@@ -519,6 +526,7 @@ class Loader {
       fail(context_ + "material " + std::to_string(materialIndex) + " has a malformed baseColorFactor");
     }
     part.baseColour = glm::vec4(glm::make_vec4(pbr.baseColorFactor.data()));
+    part.material = gltf_.materials[materialIndex].name;
     if (pbr.baseColorTexture.index >= 0) part.image = imageForTexture(pbr.baseColorTexture.index);
     return part;
   }
@@ -558,33 +566,12 @@ class Loader {
   bool hasUvs_ = false;
   std::map<int, int> imageSlots_;  // glTF image index -> CarModel::images index
   std::string context_;            // "mesh M primitive P: " while that primitive is read
+  std::string nodePath_;           // the drawing node's path and the mesh's name, while its primitives are read
+  std::string meshName_;
 };
 
 }  // namespace
 
 CarModel loadCarModel(const std::string& path) { return Loader(path, parseGltf(path)).load(); }
 
-void fitToChassis(CarModel& model, const glm::vec3& halfExtents) {
-  std::vector<glm::vec3>& positions = model.mesh.positions;
-  if (positions.empty()) return;
-  glm::vec3 low = positions.front(), high = positions.front();
-  for (const glm::vec3& p : positions) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
-  const glm::vec3 size = high - low;
-  if (size.x <= 0.0f || size.z <= 0.0f) return;
-  const float scale = std::min(2.0f * halfExtents.x / size.x, 2.0f * halfExtents.z / size.z);
-  // The anchor (centre of the footprint, bottom) goes to (0, -halfExtents.y, 0).
-  const glm::vec3 anchor(0.5f * (low.x + high.x), low.y, 0.5f * (low.z + high.z));
-  const glm::vec3 target(0.0f, -halfExtents.y, 0.0f);
-  const glm::vec3 offset = glm::abs(anchor - target) / (2.0f * halfExtents);
-  constexpr float kTolerance = 0.02f;
-  if (std::abs(scale - 1.0f) <= kTolerance && offset.x <= kTolerance && offset.y <= kTolerance && offset.z <= kTolerance) {
-    return;
-  }
-  // A uniform scale keeps the proportions and leaves normals unchanged.
-  for (glm::vec3& p : positions) p = (p - anchor) * scale + target;
-}
-
-}  // namespace crumple::render
+}  // namespace crumple::model

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace crumple::render {
+namespace crumple::model {
 
 // A malformed or unreadable model. what() is one line: "<path>: <reason>".
 class ModelError : public std::runtime_error {
@@ -31,15 +31,28 @@ struct ModelPart {
   uint32_t indexCount = 0;
   glm::vec4 baseColour{1.0f};  // linear RGBA factor
   int image = -1;              // index into CarModel::images, -1 for none
+  // Names as the file gives them (any may be empty); wheels and the car's front are found by them.
+  std::string node;      // the drawing node and its ancestors, root first, '/'-separated
+  std::string mesh;      // the glTF mesh
+  std::string material;  // the glTF material
+};
+
+// One of the model's own wheels, taken out of the body: its triangles in car-local axes around
+// the wheel centre (so the physics wheel's pose places and spins it), with their materials.
+struct WheelModel {
+  warp::SurfaceMesh mesh;
+  std::vector<ModelPart> parts;
 };
 
 // One body: every triangle primitive of the scene, node transforms baked into car-local space,
 // in a single vertex array (so one deformable body covers the whole shell).
+// After fitCar (car_fit.hpp) the body is in the fitted car's frame and the wheels are apart.
 struct CarModel {
   std::string path;
   warp::SurfaceMesh mesh;
   std::vector<ModelPart> parts;
   std::vector<Image> images;
+  std::vector<WheelModel> wheels;  // front-left, front-right, rear-left, rear-right; empty: none of its own
 };
 
 // Loads and validates; throws ModelError naming the file and the reason for a missing file, a file
@@ -47,12 +60,4 @@ struct CarModel {
 // non-finite positions, recursive or missing nodes, or no triangles. Normals are generated when absent.
 CarModel loadCarModel(const std::string& path);
 
-// Scales and offsets the model so that its bounds fill a car of the given half extents (m) centred
-// on the origin (+Y up, +Z forward). A model already within 2 % of those dimensions is left as is.
-// Pass the physics chassis box: the scale is uniform (proportions and normals kept) and makes the
-// footprint fit 2*x by 2*z, centred in X and Z, with the bottom at -y; the cabin then rises above
-// the box as far as the model's proportions say. media/car.glb already fits PhysicsSettings'
-// chassisHalfExtents and is left untouched.
-void fitToChassis(CarModel& model, const glm::vec3& halfExtents);
-
-}  // namespace crumple::render
+}  // namespace crumple::model

@@ -2,7 +2,7 @@
 // car body written to media/.
 #include "car_model_file.hpp"
 #include "car_shape.hpp"
-#include "crumple/render/model.hpp"
+#include "crumple/model/model.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -25,9 +25,9 @@
 namespace {
 
 namespace fs = std::filesystem;
-using crumple::render::CarModel;
-using crumple::render::ModelError;
-using crumple::render::loadCarModel;
+using crumple::model::CarModel;
+using crumple::model::ModelError;
+using crumple::model::loadCarModel;
 using nlohmann::json;
 
 constexpr int kUnsignedByte = 5121;
@@ -413,25 +413,6 @@ TEST(CarBody, SeamDuplicatesShareTheirNormal) {
     }
   }
   EXPECT_GT(duplicates, 10u);
-}
-
-TEST(FitToChassis, LeavesTheMediaCarAsItIs) {
-  CarModel model;
-  model.mesh = crumple::tools::makeCarBody(3000);
-  const std::vector<glm::vec3> before = model.mesh.positions;
-  crumple::render::fitToChassis(model, glm::vec3(0.90f, 0.40f, 2.10f));
-  EXPECT_EQ(model.mesh.positions, before);
-}
-
-TEST(FitToChassis, ScalesUniformlyToTheFootprintWithTheBottomOnTheBox) {
-  CarModel model;
-  model.mesh = crumple::tools::makeCarBody(3000);
-  for (glm::vec3& p : model.mesh.positions) p = p * 100.0f + glm::vec3(5.0f, 40.0f, -3.0f);  // centimetres, offset
-  crumple::render::fitToChassis(model, glm::vec3(0.90f, 0.40f, 2.10f));
-  const crumple::warp::SurfaceMesh reference = crumple::tools::makeCarBody(3000);
-  for (size_t i = 0; i < reference.positions.size(); ++i) {
-    EXPECT_LT(glm::distance(model.mesh.positions[i], reference.positions[i]), 1e-3f) << "vertex " << i;
-  }
 }
 
 }  // namespace

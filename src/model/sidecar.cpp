@@ -1,0 +1,126 @@
+#include "crumple/model/sidecar.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace crumple::model {
+namespace {
+
+using nlohmann::json;
+
+class SidecarReader {
+ public:
+  explicit SidecarReader(std::string path) : path_(std::move(path)) {}
+
+  FitSettings read() {
+    const json doc = parse();
+    if (!doc.is_object()) fail("(top level)", "expected a JSON object");
+    FitSettings settings;
+    for (const auto& [key, value] : doc.items()) {
+      if (key == "forward") {
+        if (!value.is_string()) fail(key, "expected one of \"+x\", \"-x\", \"+z\", \"-z\"");
+        settings.forward = parseAxis(value.get<std::string>());
+        if (!settings.forward) fail(key, "expected one of \"+x\", \"-x\", \"+z\", \"-z\", got \"" + value.get<std::string>() + "\"");
+      } else if (key == "length") {
+        settings.length = positive(key, value, 0.5, 30.0);
+      } else if (key == "mass") {
+        settings.mass = positive(key, value, 50.0, 50000.0);
+      } else if (key == "wheels") {
+        settings.wheelNodes = wheelNames(value);
+      } else if (key == "stiffness") {
+        settings.zoneStiffness = stiffness(value);
+      } else {
+        fail(key, "unknown field (known: forward, length, mass, wheels, stiffness)");
+      }
+    }
+    return settings;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& field, const std::string& reason) const {
+    throw ModelError(path_ + ": " + field + ": " + reason);
+  }
+
+  json parse() const {
+    std::ifstream in(path_);
+    if (!in) fail("(file)", "cannot be read");
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      return json::parse(text.str());
+    } catch (const json::parse_error& e) {
+      // nlohmann's message is one line: "[json.exception.parse_error.101] parse error at line 1, ...".
+      fail("(file)", std::string("not valid JSON: ") + e.what());
+    }
+  }
+
+  double positive(const std::string& field, const json& value, double lo, double hi) const {
+    if (!value.is_number()) fail(field, "expected a number");
+    const double v = value.get<double>();
+    if (!std::isfinite(v) || v <= 0.0) fail(field, "must be positive, got " + value.dump());
+    if (v < lo || v > hi) {
+      std::ostringstream reason;
+      reason << "must be between " << lo << " and " << hi << ", got " << value.dump();
+      fail(field, reason.str());
+    }
+    return v;
+  }
+
+  // A list of node names, or an object naming each corner's node.
+  std::vector<std::string> wheelNames(const json& value) const {
+    std::vector<std::string> names;
+    const auto take = [&](const std::string& field, const json& name) {
+      if (!name.is_string() || name.get<std::string>().empty()) fail(field, "expected a node name");
+      names.push_back(name.get<std::string>());
+    };
+    if (value.is_array()) {
+      for (size_t i = 0; i < value.size(); ++i) take("wheels[" + std::to_string(i) + "]", value[i]);
+    } else if (value.is_object()) {
+      for (const auto& [corner, name] : value.items()) {
+        if (corner != "front_left" && corner != "front_right" && corner != "rear_left" && corner != "rear_right")
+          fail("wheels." + corner, "unknown corner (known: front_left, front_right, rear_left, rear_right)");
+        take("wheels." + corner, name);
+      }
+    } else {
+      fail("wheels", "expected a list of node names or an object of front_left, front_right, rear_left, rear_right");
+    }
+    if (names.empty()) fail("wheels", "names no node");
+    return names;
+  }
+
+  std::array<double, 5> stiffness(const json& value) const {
+    if (!value.is_object()) fail("stiffness", "expected an object of front, rear, left, right, roof in N/m");
+    std::array<double, 5> zones{};
+    for (size_t z = 0; z < kZoneNames.size(); ++z) {
+      const std::string field = std::string("stiffness.") + kZoneNames[z];
+      if (!value.contains(kZoneNames[z])) fail(field, "missing (every zone needs a stiffness, N/m)");
+      zones[z] = positive(field, value[kZoneNames[z]], 1e3, 1e9);
+    }
+    for (const auto& [zone, unused] : value.items()) {
+      if (std::find(kZoneNames.begin(), kZoneNames.end(), zone) == kZoneNames.end())
+        fail("stiffness." + zone, "unknown zone (known: front, rear, left, right, roof)");
+    }
+    return zones;
+  }
+
+  std::string path_;
+};
+
+}  // namespace
+
+std::string sidecarPath(const std::string& modelPath) {
+  return std::filesystem::path(modelPath).replace_extension(".car.json").string();
+}
+
+FitSettings readSidecar(const std::string& modelPath) {
+  const std::string path = sidecarPath(modelPath);
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) return {};
+  return SidecarReader(path).read();
+}
+
+}  // namespace crumple::model

@@ -1,0 +1,7 @@
+# Model loader, car fitting, sidecar and the procedural car body: no Ogre, no GL.
+add_executable(model_tests model_tests.cpp)
+target_include_directories(model_tests PRIVATE ${STB_IMAGE_DIR})
+target_link_libraries(model_tests PRIVATE crumple_model crumple_car_shape nlohmann_json::nlohmann_json
+  ${STB_LIBRARY} GTest::gtest_main)
+gtest_discover_tests(model_tests)
+
