@@ -11,7 +11,7 @@ gtest_discover_tests(app_tests TEST_PREFIX "app.")
 # windowed race under the display scripts/test provides).
 add_executable(app_cli_tests cli_test.cpp)
 target_include_directories(app_cli_tests PRIVATE ${STB_IMAGE_DIR})
-target_link_libraries(app_cli_tests PRIVATE nlohmann_json::nlohmann_json ${STB_LIBRARY} GTest::gtest_main)
+target_link_libraries(app_cli_tests PRIVATE crumple_export_cars nlohmann_json::nlohmann_json ${STB_LIBRARY} GTest::gtest_main)
 target_compile_definitions(app_cli_tests PRIVATE CRUMPLE_EXE="$<TARGET_FILE:crumple>")
 add_dependencies(app_cli_tests crumple)
 gtest_discover_tests(app_cli_tests TEST_PREFIX "app.cli." PROPERTIES TIMEOUT 120)

@@ -1,6 +1,8 @@
 // End to end through the built `crumple` binary, headless (one windowed race aside): the command line, the exit status, the
 // one-line errors and the report are the contract (DESIGN.md §5), so they are checked as a user sees
 // them. Every run is under `timeout`, so a hang fails the test instead of blocking CI.
+#include "export_cars.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <stb_image.h>
@@ -208,6 +210,57 @@ TEST_F(Cli, RaceScreenshotShowsTheHud) {
   EXPECT_GT(textPixels, 400);
   EXPECT_EQ(skyWhite, 0);
   EXPECT_GT(minimapDark, 1000);
+}
+
+// Users' cars, as exported by others (tools/export_cars.hpp): each is fitted (a real car's length,
+// longer than wide), drives on its own four wheels and dents at the front in a 25 m/s wall crash.
+// The current warp dents near the contact points on the collision box; a body whose skin lies
+// a few centimetres inside the box's corners (the chamfered nose of the low-poly toy) dents less.
+TEST_F(Cli, ExportedCarsFitAndDentAtTheFront) {
+  for (const crumple::tools::ExportCar& car : crumple::tools::exportCars()) {
+    SCOPED_TRACE(car.name);
+    const fs::path model = dir / (std::string(car.name) + ".glb");
+    ASSERT_TRUE(crumple::tools::writeExportCar(car.kind, model.string()));
+    const json j = report({"--car", model.string(), "--scenario", "wall", "--speed", "25", "--frames", "240"});
+    ASSERT_EQ(j.at("cars").size(), 1u);
+    const json& c = j["cars"][0];
+    const std::vector<double> size = c.at("body_size").get<std::vector<double>>();
+    ASSERT_EQ(size.size(), 3u);
+    EXPECT_GT(size[2], 1.5 * size[0]) << "longer than wide";
+    EXPECT_GE(size[2], 3.0);
+    EXPECT_LE(size[2], 6.0);
+    EXPECT_EQ(c.at("model_wheels"), 4);
+    EXPECT_GE(c.at("vertices").get<long>(), c.at("vertices_loaded").get<long>());
+    EXPECT_GT(c.at("impacts").get<int>(), 0);
+    EXPECT_GT(c.at("dent_centroid")[2].get<double>(), 0.4 * size[2]) << "dented at the front";
+    EXPECT_GT(c.at("max_displacement").get<double>(), car.kind == crumple::tools::ExportKind::LowPoly ? 0.005 : 0.08);
+  }
+}
+
+TEST_F(Cli, DefaultCarReportsItsFit) {
+  const json j = report({"--scenario", "wall", "--frames", "2"});
+  const json& c = j["cars"][0];
+  EXPECT_EQ(c.at("model_wheels"), 0) << "the generated car has no wheels of its own yet";
+  EXPECT_NEAR(c.at("body_size")[2].get<double>(), 4.2, 0.01);
+  EXPECT_NEAR(c.at("body_size")[0].get<double>(), 1.8, 0.01);
+}
+
+TEST_F(Cli, BadCarOptionsAndSidecarsAreRefused) {
+  expectRefused({"--car-forward", "+y"}, "--car-forward");
+  expectRefused({"--car-length", "0"}, "--car-length");
+  expectRefused({"--car-length", "abc"}, "--car-length");
+  const fs::path model = dir / "mycar.glb";
+  ASSERT_TRUE(crumple::tools::writeExportCar(crumple::tools::ExportKind::FacingPlusX, model.string()));
+  const fs::path sidecar = dir / "mycar.car.json";
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"forward": "sideways"})", "forward"}, {R"({"mass": -1})", "mass"}, {"{nope", "JSON"}}) {
+    std::ofstream(sidecar) << text;
+    expectRefused({"--car", model.string()}, sidecar.string() + ": " + (field == "JSON" ? "(file)" : field));
+  }
+  // A good sidecar is used: the car is as long as it says.
+  std::ofstream(sidecar) << R"({"length": 4.8, "forward": "+x"})";
+  const json j = report({"--car", model.string(), "--frames", "2", "--scenario", "wall"});
+  EXPECT_NEAR(j["cars"][0]["body_size"][2].get<double>(), 4.8, 1e-3);
 }
 
 TEST_F(Cli, HelpPrintsUsageAndExitsZero) {
