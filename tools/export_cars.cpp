@@ -1,6 +1,5 @@
 #include "export_cars.hpp"
-
-#include <tiny_gltf.h>
+#include "gltf_buffers.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/constants.hpp>
@@ -10,9 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <type_traits>
 
 namespace crumple::tools {
 namespace {
@@ -241,10 +238,12 @@ class Writer {
       for (const glm::vec3& p : shape.positions) positions.push_back(to.map(p));
       tinygltf::Primitive primitive;
       primitive.mode = TINYGLTF_MODE_TRIANGLES;
-      primitive.attributes["POSITION"] = accessor(positions, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
-      setBounds(model_.accessors.back(), positions);
-      primitive.attributes["TEXCOORD_0"] = accessor(shape.uvs, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
-      primitive.indices = accessor(shape.indices, TINYGLTF_TYPE_SCALAR, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+      constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+      primitive.attributes["POSITION"] = appendAccessor(model_, positions, kFloat, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+      setPositionBounds(model_.accessors.back(), positions);
+      primitive.attributes["TEXCOORD_0"] = appendAccessor(model_, shape.uvs, kFloat, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+      primitive.indices = appendAccessor(model_, shape.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                         TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
       primitive.material = material;
       mesh.primitives.push_back(primitive);
     }
@@ -275,36 +274,6 @@ class Writer {
   }
 
  private:
-  template <typename T>
-  int accessor(const std::vector<T>& elements, int type, int target) {
-    std::vector<unsigned char>& bytes = model_.buffers[0].data;
-    tinygltf::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = bytes.size();
-    view.byteLength = elements.size() * sizeof(T);
-    view.target = target;
-    bytes.resize(bytes.size() + view.byteLength);
-    std::memcpy(bytes.data() + view.byteOffset, elements.data(), view.byteLength);
-    model_.bufferViews.push_back(view);
-    tinygltf::Accessor a;
-    a.bufferView = int(model_.bufferViews.size()) - 1;
-    a.componentType = std::is_same_v<T, uint32_t> ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT : TINYGLTF_COMPONENT_TYPE_FLOAT;
-    a.type = type;
-    a.count = elements.size();
-    model_.accessors.push_back(a);
-    return int(model_.accessors.size()) - 1;
-  }
-
-  static void setBounds(tinygltf::Accessor& a, const std::vector<glm::vec3>& positions) {
-    glm::vec3 lo = positions.front(), hi = positions.front();
-    for (const glm::vec3& p : positions) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-    a.minValues = {lo.x, lo.y, lo.z};
-    a.maxValues = {hi.x, hi.y, hi.z};
-  }
-
   tinygltf::Model model_;
 };
 
