@@ -109,9 +109,12 @@ glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const 
     const float height = look.foldRelief * 0.5f * (look.foldWavelength / squeeze) * std::sqrt(squeeze * squeeze - 1.0f);
     glm::vec3 offAxis = rest - centre;
     offAxis[frame.axis] = 0.0f;
+    // Faded out near the centre line, where "outward" turns round: a panel crossing it (a
+    // bulkhead, a windscreen's foot) must not fold up on one side and down on the other.
+    constexpr float kCentreFade = 0.4f;  // m
     const float radius = glm::length(offAxis);
     if (!(radius > 1e-4f)) continue;
-    offAxis /= radius;
+    offAxis *= smoothstep01(radius / kCentreFade) / radius;
     // Folds run across the face but wander (their phase drifts along the lateral axis and with
     // depth) and vary in height, as buckles that started at different weak points do.
     constexpr float kTau = 2.0f * std::numbers::pi_v<float>;
