@@ -47,16 +47,17 @@ warp::CrushState toWarpCrush(const physics::DamageState& damage) {
 }
 
 void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
+  for (int car = 0; car < count() && car < world.carCount(); ++car) drawDamage(car, world.damage(car), bruteForce);
+}
+
+void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bruteForce) {
+  if (car < 0 || car >= count() || damage.revision == drawnRevision_[size_t(car)]) return;
   const auto start = std::chrono::steady_clock::now();
-  for (int car = 0; car < count() && car < world.carCount(); ++car) {
-    const physics::DamageState& damage = world.damage(car);
-    if (damage.revision == drawnRevision_[size_t(car)]) continue;
-    drawnRevision_[size_t(car)] = damage.revision;
-    warp::DeformableBody& body = bodies_[size_t(car)];
-    const warp::CrushState state = toWarpCrush(damage);
-    const warp::ImpactOutcome outcome = bruteForce ? body.applyCrushBruteForce(state) : body.applyCrush(state);
-    if (outcome.status != warp::ImpactStatus::Applied || outcome.verticesMoved > 0) count(outcome);
-  }
+  drawnRevision_[size_t(car)] = damage.revision;
+  warp::DeformableBody& body = bodies_[size_t(car)];
+  const warp::CrushState state = toWarpCrush(damage);
+  const warp::ImpactOutcome outcome = bruteForce ? body.applyCrushBruteForce(state) : body.applyCrush(state);
+  if (outcome.status != warp::ImpactStatus::Applied || outcome.verticesMoved > 0) count(outcome);
   stats_.cpuMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 

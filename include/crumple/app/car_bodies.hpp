@@ -26,6 +26,8 @@ class CarBodies {
   // Smooth mode: redraws every car whose crush changed since the last call. bruteForce: recompute
   // every vertex.
   void drawDamage(const physics::World& world, bool bruteForce);
+  // The same for one car whose damage came from elsewhere (a network snapshot, a replay).
+  void drawDamage(int car, const physics::DamageState& damage, bool bruteForce);
   void repair(int car);
 
   int count() const { return int(bodies_.size()); }
