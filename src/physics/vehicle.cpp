@@ -514,6 +514,17 @@ VehicleState vehicleState(const Vehicle& v) {
   st.gear = v.gear;
   st.rpm = v.rpm;
   st.steerAngle = v.steerAngle;
+  // The track is the ground plane y = 0: a tyre touches it when its lowest point is within a
+  // couple of centimetres, and its contact point then moves at v + w x (-r up).
+  constexpr double kGroundContact = 0.03;  // m
+  for (int i = 0; i < kWheels; ++i) {
+    dBodyID w = v.wheels[size_t(i)].get();
+    const glm::dvec3 centre = toGlm(dBodyGetPosition(w));
+    st.wheelOnGround[size_t(i)] = centre.y - v.settings.wheelRadius < kGroundContact;
+    if (!st.wheelOnGround[size_t(i)]) continue;
+    const glm::dvec3 patch = toGlm(dBodyGetLinearVel(w)) + glm::cross(toGlm(dBodyGetAngularVel(w)), glm::dvec3(0.0, -v.settings.wheelRadius, 0.0));
+    st.wheelSlip[size_t(i)] = glm::length(glm::dvec2(patch.x, patch.z));
+  }
   return st;
 }
 

@@ -55,9 +55,21 @@ struct ZoneCrush {
   double deepest() const;
 };
 
+// What a crushed corner does to its wheel. Follows from the crush (a pure function of it) except
+// `detached`, which is an event: once off, a wheel stays off until repair.
+struct WheelDamage {
+  double toe = 0.0;      // rad the wheel points away from straight ahead, + = to the left
+  double camber = 0.0;   // rad the wheel's top leans, + = outwards
+  double setback = 0.0;  // m the wheel is pushed back (front) or forward (rear) by the crush
+  bool detached = false;
+};
+
 struct DamageState {
   std::array<ZoneCrush, kZones> zones;
-  uint32_t revision = 0;  // grows whenever any crush changes: a cheap "did anything change"
+  std::array<WheelDamage, 4> wheels;  // front-left, front-right, rear-left, rear-right
+  double engineLoss = 0.0;            // share of engine power lost, 0..1 (radiator, engine mounts)
+  int detachedParts = 0;              // body parts (bumpers, bonnet, doors, ...) torn off
+  uint32_t revision = 0;  // grows whenever any of it changes: a cheap "did anything change"
   const ZoneCrush& zone(Zone z) const { return zones[std::size_t(z)]; }
   ZoneCrush& zone(Zone z) { return zones[std::size_t(z)]; }
 };

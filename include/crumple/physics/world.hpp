@@ -97,6 +97,10 @@ struct VehicleState {
   int gear = 1;                 // 1.. forward, -1 reverse
   double rpm = 0.0;
   double steerAngle = 0.0;      // rad, front wheels
+  // m/s, how fast each tyre's contact patch slides over the ground (0 when rolling true or in the
+  // air): for tyre smoke, skid marks and squeal.
+  std::array<double, 4> wheelSlip{};
+  std::array<bool, 4> wheelOnGround{};
 };
 
 // One contact point of an impact, for one car. A car-car contact yields one event per car.
