@@ -302,6 +302,11 @@ RunReport GameRun::report(double wallSeconds) const {
     c.position = race ? race->cars()[size_t(car)].position : car + 1;
     const physics::DamageState& damage = session_.world().damage(car);
     for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
+    c.engineLoss = damage.engineLoss;
+    for (size_t w = 0; w < c.wheels.size(); ++w)
+      c.wheels[w] = {glm::degrees(damage.wheels[w].toe), glm::degrees(damage.wheels[w].camber), damage.wheels[w].detached};
+    c.detachedParts = damage.detachedParts;
+    c.driftDeg = session_.driftDegrees(car);
     r.cars.push_back(c);
   }
   r.stateHash = session_.world().stateHash();

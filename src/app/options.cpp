@@ -84,7 +84,7 @@ std::string usage() {
          "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
-         "  --scenario race|headon|pileup|wall|tbone|rear   the race, or a scripted crash (default: race)\n"
+         "  --scenario race|headon|pileup|wall|tbone|rear|pull   the race, or a scripted crash (default: race)\n"
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
@@ -120,11 +120,11 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--scenario",
        [&](const std::string& v) {
          const auto kind = game::parseScenarioKind(v);
-         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear, got '" + v + "'");
+         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull, got '" + v + "'");
          o.scenario.kind = *kind;
          o.scenarioGiven = true;
        }},
-      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, 1.0, 120.0); }},
+      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, 0.0, 120.0); }},
       {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, 0.0, 1.0); }},
       {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, 0, game::kMaxOpponents)); }},
       {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, 1, 100)); }},
@@ -174,6 +174,9 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       }
     }
     if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
+    // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
+    if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)
+      fail("--speed", "must be at least 1 m/s (0 is valid for --scenario pull only)");
     if (const std::string problem = warp::validate(o.warp); !problem.empty()) fail("--tolerance/--k", problem);
   } catch (const OptionError& e) {
     result.error = e.message;

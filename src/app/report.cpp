@@ -16,6 +16,8 @@ nlohmann::json vec3(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.
 std::string toJson(const RunReport& r) {
   nlohmann::json cars = nlohmann::json::array();
   for (const CarReport& c : r.cars) {
+    nlohmann::json wheels = nlohmann::json::array();
+    for (const WheelReport& w : c.wheels) wheels.push_back({{"toe_deg", w.toeDeg}, {"camber_deg", w.camberDeg}, {"detached", w.detached}});
     cars.push_back({{"name", c.name},
                     {"vertices", c.vertices},
                     {"vertices_loaded", c.verticesLoaded},
@@ -28,7 +30,9 @@ std::string toJson(const RunReport& r) {
                     {"lap", c.lap},
                     {"position", c.position},
                     {"crush",
-                     {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}}});
+                     {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}},
+                    {"damage", {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}}},
+                    {"drift_deg", c.driftDeg ? nlohmann::json(*c.driftDeg) : nlohmann::json(nullptr)}});
   }
   const nlohmann::json json = {
       {"frames", r.frames},

@@ -164,6 +164,53 @@ physics::VehicleInput CruiseAutopilot::drive(const DriverView& view) {
   return input;
 }
 
+PullAutopilot::PullAutopilot(double heading, double approachSpeed, const Timing& timing)
+    : heading_(heading), approachSpeed_(approachSpeed), timing_(timing) {}
+
+physics::VehicleInput PullAutopilot::drive(const DriverView& view) {
+  time_ += view.dt;
+  const glm::dvec2 here = view.carPositions[size_t(view.selfIndex)];
+  if (!start_) start_ = here;
+  const double heading = carHeading(view.self);
+  const glm::dvec2 forward(std::sin(heading_), std::cos(heading_));
+  const double windowStart = timing_.approach + timing_.backOff + timing_.straighten;
+  physics::VehicleInput input;
+  if (time_ < timing_.approach && !hit_) {
+    input.steer = steerTowards(heading, forward, 2.0);
+    holdSpeed(input, view.self.speed, approachSpeed_ > 0.0 ? approachSpeed_ : timing_.windowSpeed);
+    return input;
+  }
+  if (time_ < std::min(timing_.approach, windowStart) + timing_.backOff && hit_) {
+    input.brake = 1.0;  // held at a standstill it selects reverse, then drives backwards
+    return input;
+  }
+  if (time_ < windowStart) {
+    // Towards a point 15 m ahead on the lane: beside the post after a hit, the approach line without.
+    const glm::dvec2 right(-forward.y, forward.x);  // +x is the car's left, so right is -left
+    const glm::dvec2 laneOrigin = *start_ + (hit_ ? right * timing_.laneShift : glm::dvec2(0.0));
+    const double along = glm::dot(here - laneOrigin, forward);
+    const glm::dvec2 aim = laneOrigin + forward * (along + 15.0);
+    input.steer = steerTowards(heading, aim - here, 2.0);
+    holdSpeed(input, view.self.speed, timing_.windowSpeed);
+    lastHeading_ = heading;
+    return input;
+  }
+  if (time_ < windowStart + timing_.window) {
+    turned_ += wrapAngle(heading - lastHeading_);  // unwrapped, so a full spin still counts
+    lastHeading_ = heading;
+    holdSpeed(input, view.self.speed, timing_.windowSpeed);
+    return input;  // steering centred
+  }
+  if (!windowOver_) turned_ += wrapAngle(heading - lastHeading_);
+  windowOver_ = true;
+  return stopping(view.self.speed);
+}
+
+std::optional<double> PullAutopilot::driftDegrees() const {
+  if (!windowOver_) return std::nullopt;
+  return turned_ * 180.0 / M_PI;
+}
+
 RamAutopilot::RamAutopilot(double speed, double aimJitter) : speed_(speed), aimJitter_(aimJitter) {}
 
 physics::VehicleInput RamAutopilot::drive(const DriverView& view) {

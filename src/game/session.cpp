@@ -26,6 +26,7 @@ int defaultOpponents(ScenarioKind kind) {
     case ScenarioKind::Wall: return 0;
     case ScenarioKind::Tbone: return 1;
     case ScenarioKind::Rear: return 1;
+    case ScenarioKind::Pull: return 0;
   }
   return 0;
 }
@@ -37,7 +38,7 @@ double signedRandom(uint32_t seed, int index) { return 2.0 * unitRandom((uint64_
 
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
-                            ScenarioKind::Tbone, ScenarioKind::Rear})
+                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull})
     if (name == scenarioName(kind)) return kind;
   return std::nullopt;
 }
@@ -50,6 +51,7 @@ const char* scenarioName(ScenarioKind kind) {
     case ScenarioKind::Wall: return "wall";
     case ScenarioKind::Tbone: return "tbone";
     case ScenarioKind::Rear: return "rear";
+    case ScenarioKind::Pull: return "pull";
   }
   return "?";
 }
@@ -57,7 +59,9 @@ const char* scenarioName(ScenarioKind kind) {
 Session::Session(const ScenarioSettings& settings) : settings_(settings) {
   if (settings_.opponents < 0) settings_.opponents = defaultOpponents(settings_.kind);
   if (settings_.opponents > kMaxOpponents) throw std::invalid_argument("at most " + std::to_string(kMaxOpponents) + " opponents");
-  if (!(settings_.speed > 0.0 && settings_.speed <= 200.0)) throw std::invalid_argument("speed must be in (0, 200] m/s");
+  const bool standingStart = settings_.kind == ScenarioKind::Pull;  // speed 0: drive past the post
+  if (!((settings_.speed > 0.0 || (standingStart && settings_.speed == 0.0)) && settings_.speed <= 200.0))
+    throw std::invalid_argument(standingStart ? "speed must be in [0, 200] m/s" : "speed must be in (0, 200] m/s");
   if (settings_.laps < 1) throw std::invalid_argument("laps must be at least 1");
   if (!(settings_.overlap >= 0.0 && settings_.overlap <= 1.0)) throw std::invalid_argument("overlap must be in [0, 1]");
   world_ = std::make_unique<physics::World>(settings_.world);
@@ -109,6 +113,26 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
       for (int i = 2; i < cars; ++i)
         addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
       world_->setCarSpeed(0, speed);
+      break;
+    }
+    case ScenarioKind::Pull: {
+      // A post 0.3 m square whose edge overlaps car 0's front-left corner by 0.3 m, a second ahead;
+      // with no speed the car runs 3 m to the right of it. Room for the whole 10 s drive beyond.
+      const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
+      const PullAutopilot::Timing timing;
+      const double lead = std::max(speed, timing.windowSpeed) * 1.0;
+      const double start = -100.0;
+      buildArena(200.0);
+      constexpr double kPostHalf = 0.15, kOverlap = 0.30;
+      const physics::StaticBox post{{half.x - kOverlap + kPostHalf, 0.75, start + half.z + lead + kPostHalf}, {kPostHalf, 0.75, kPostHalf}, 0.0};
+      walls_.push_back(post);
+      world_->addWall(post);
+      auto driver = std::make_unique<PullAutopilot>(0.0, speed, timing);
+      pullDriver_ = driver.get();
+      addCar({{speed > 0.0 ? 0.0 : -3.0, 0.0, start}, 0.0}, kLiveries[0].name, std::move(driver));
+      for (int i = 1; i < cars; ++i)
+        addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+      world_->setCarSpeed(0, speed > 0.0 ? speed : timing.windowSpeed);
       break;
     }
     case ScenarioKind::Pileup: {
@@ -233,6 +257,11 @@ std::vector<physics::ImpactEvent> Session::takeImpacts() {
   std::vector<physics::ImpactEvent> out;
   out.swap(pending_);
   return out;
+}
+
+std::optional<double> Session::driftDegrees(int car) const {
+  if (car != 0 || !pullDriver_) return std::nullopt;
+  return pullDriver_->driftDegrees();
 }
 
 void Session::resetCar(int car) {

@@ -56,6 +56,11 @@ void validate(const CrashSettings& s) {
           "minPatchFraction must be in (0, 1]");
   require(std::isfinite(s.taperMin) && s.taperMin > 0.0, "taperMin must be > 0");
   require(std::isfinite(s.taperPerCrush) && s.taperPerCrush >= 0.0, "taperPerCrush must be >= 0");
+  for (double v : {s.toePerBend, s.maxToe, s.camberPerBend, s.maxCamber, s.engineCrushStart, s.engineLossPerCrush})
+    require(std::isfinite(v) && v >= 0.0, "toe, camber and engine loss settings must be >= 0");
+  require(std::isfinite(s.detachBend) && s.detachBend > 0.0, "detachBend must be > 0");
+  require(std::isfinite(s.maxEngineLoss) && s.maxEngineLoss >= 0.0 && s.maxEngineLoss <= 1.0, "maxEngineLoss must be in [0, 1]");
+  require(std::isfinite(s.debrisLifetime) && s.debrisLifetime > 0.0, "debrisLifetime must be > 0");
 }
 
 double ZoneCrush::deepest() const { return *std::max_element(depth.begin(), depth.end()); }

@@ -99,7 +99,8 @@ void resetControls(Vehicle& v) {
   v.gear = 1;
   v.rpm = v.settings.idleRpm;
   v.shiftTimer = 0.0;
-  for (const auto& j : v.suspension) setSteerStops(j.get(), 0.0);
+  for (const auto& j : v.suspension)
+    if (j) setSteerStops(j.get(), 0.0);
 }
 
 bool finite(const dReal* v, int n) {
@@ -138,6 +139,7 @@ double meanCrush(const DamageState& damage, Zone zone, double low, double high) 
 }
 
 constexpr double kThinnestBlock = 0.05;  // m; a crushed block keeps this much so ODE's box stays valid
+constexpr unsigned long kCollidesWithAll = category::chassis | category::wheel | category::wall | category::ground | category::debris;
 
 }  // namespace
 
@@ -240,8 +242,9 @@ std::array<BlockBox, kBlocks> blockBoxes(const VehicleSettings& s, const DamageS
   return boxes;
 }
 
-void shapeBlocks(Vehicle& v) {
-  if (v.shapedRevision == v.damage.revision) return;
+namespace {
+
+void resizeBlocks(Vehicle& v) {
   const std::array<BlockBox, kBlocks> boxes = blockBoxes(v.settings, v.damage);
   for (int i = 0; i < kBlocks; ++i) {
     const BlockBox& b = boxes[size_t(i)];
@@ -250,7 +253,132 @@ void shapeBlocks(Vehicle& v) {
     dGeomBoxSetLengths(g, size.x, size.y, size.z);
     dGeomSetOffsetPosition(g, centre.x, centre.y + v.settings.centreOfMassDrop, centre.z);
   }
+}
+
+// The wheel's body where its mounting now is on the chassis, moving with the chassis, and its hinge2
+// (axis 1: steering and suspension along the chassis' up, axis 2: the axle along its x).
+void mountWheel(Vehicle& v, int i) {
+  const VehicleSettings& s = v.settings;
+  dBodyID chassis = v.chassis.get();
+  dBodyID wheel = v.wheels[size_t(i)].get();
+  dVector3 centre, velocity;
+  const glm::dvec3 offset = wheelOffset(v, i) + glm::dvec3(0.0, s.centreOfMassDrop, 0.0);  // from the body origin
+  dBodyGetRelPointPos(chassis, offset.x, offset.y, offset.z, centre);
+  dBodyGetRelPointVel(chassis, offset.x, offset.y, offset.z, velocity);
+  dBodySetPosition(wheel, centre[0], centre[1], centre[2]);
+  dBodySetQuaternion(wheel, dBodyGetQuaternion(chassis));
+  dBodySetLinearVel(wheel, velocity[0], velocity[1], velocity[2]);
+  dBodySetAngularVel(wheel, 0, 0, 0);
+  dGeomSetCategoryBits(v.wheelGeoms[size_t(i)].get(), category::wheel);
+  dGeomSetCollideBits(v.wheelGeoms[size_t(i)].get(), kCollidesWithAll);
+  ode::Joint& joint = v.suspension[size_t(i)];
+  joint.reset(dJointCreateHinge2(dBodyGetWorld(chassis), nullptr));
+  dJointAttach(joint.get(), chassis, wheel);
+  dJointSetHinge2Anchor(joint.get(), centre[0], centre[1], centre[2]);
+  dVector3 steerAxis, spinAxis;
+  dBodyVectorToWorld(chassis, 0, 1, 0, steerAxis);
+  dBodyVectorToWorld(chassis, 1, 0, 0, spinAxis);
+  dJointSetHinge2Axes(joint.get(), steerAxis, spinAxis);
+  const SoftConstraint suspension = springDamper(s.suspensionStiffness, s.suspensionDamping, v.stepSeconds);
+  dJointSetHinge2Param(joint.get(), dParamSuspensionERP, suspension.erp);
+  dJointSetHinge2Param(joint.get(), dParamSuspensionCFM, suspension.cfm);
+  dJointSetHinge2Param(joint.get(), dParamVel2, 0.0);  // axis-2 motor at zero speed = brake
+}
+
+// The hinge goes; the wheel is a loose body that collides with everything, its own car included.
+void tearOff(Vehicle& v, int i) {
+  v.suspension[size_t(i)].reset();
+  dGeomSetCategoryBits(v.wheelGeoms[size_t(i)].get(), category::debris);
+  dGeomSetCollideBits(v.wheelGeoms[size_t(i)].get(), kCollidesWithAll);
+  v.debrisAge[size_t(i)] = 0.0;
+}
+
+// Moves a bent wheel's mounting along the car by `shift` metres (car-local z): the wheel body goes
+// with it and the hinge is anchored anew where the wheel now is.
+void shiftMounting(Vehicle& v, int i, double shift) {
+  dBodyID wheel = v.wheels[size_t(i)].get();
+  dVector3 along;
+  dBodyVectorToWorld(v.chassis.get(), 0, 0, shift, along);
+  const dReal* p = dBodyGetPosition(wheel);
+  dBodySetPosition(wheel, p[0] + along[0], p[1] + along[1], p[2] + along[2]);
+  dJointSetHinge2Anchor(v.suspension[size_t(i)].get(), p[0], p[1], p[2]);
+}
+
+}  // namespace
+
+bool wheelAttached(const Vehicle& v, int wheel) { return v.suspension[size_t(wheel)] != nullptr; }
+
+glm::dvec3 wheelOffset(const Vehicle& v, int wheel) {
+  const double setback = v.damage.wheels[size_t(wheel)].setback;
+  return v.wheelOffsets[size_t(wheel)] + glm::dvec3(0.0, 0.0, isRearWheel(wheel) ? setback : -setback);
+}
+
+void deriveRunningGearDamage(const VehicleSettings& s, DamageState& d) {
+  const CrashSettings& c = s.crash;
+  const glm::dvec3 h = s.chassisHalfExtents;
+  for (int i = 0; i < kWheels; ++i) {
+    const bool rear = isRearWheel(i), left = i % 2 == 0;  // +x is the left
+    const double x = left ? s.wheelTrackHalf : -s.wheelTrackHalf;
+    const double z = rear ? -s.wheelBaseRear : s.wheelBaseFront;
+    const double endCrush = meanCrush(d, rear ? Zone::Rear : Zone::Front, x - 0.5 * s.wheelWidth, x + 0.5 * s.wheelWidth);
+    const double endClearance = std::max(0.0, h.z - std::abs(z) - s.wheelRadius);
+    const double sideCrush = meanCrush(d, left ? Zone::Left : Zone::Right, z - s.wheelRadius, z + s.wheelRadius);
+    const double sideClearance = std::max(0.0, h.x - s.wheelTrackHalf - 0.5 * s.wheelWidth);
+    WheelDamage& w = d.wheels[size_t(i)];
+    w.setback = std::max(0.0, endCrush - endClearance);
+    const double bend = w.setback + std::max(0.0, sideCrush - sideClearance);
+    // A bent mounting turns the wheel towards the damaged side and leans its top out.
+    w.toe = (left ? 1.0 : -1.0) * std::min(c.maxToe, c.toePerBend * bend);
+    w.camber = std::min(c.maxCamber, c.camberPerBend * bend);
+    w.detached = w.detached || bend > c.detachBend;
+  }
+  // The radiator and engine fill the middle of the front, between the wheels: a corner can be
+  // wrecked and the engine still run.
+  const double engineCrush = meanCrush(d, Zone::Front, -0.5 * s.wheelTrackHalf, 0.5 * s.wheelTrackHalf);
+  d.engineLoss = std::clamp((engineCrush - c.engineCrushStart) * c.engineLossPerCrush, 0.0, c.maxEngineLoss);
+}
+
+void followDamage(Vehicle& v) {
+  if (v.shapedRevision == v.damage.revision) return;
+  std::array<double, kWheels> setbackBefore;
+  for (int i = 0; i < kWheels; ++i) setbackBefore[size_t(i)] = v.damage.wheels[size_t(i)].setback;
+  deriveRunningGearDamage(v.settings, v.damage);
+  resizeBlocks(v);
+  for (int i = 0; i < kWheels; ++i) {
+    if (!wheelAttached(v, i)) continue;
+    const WheelDamage& w = v.damage.wheels[size_t(i)];
+    if (w.detached) {
+      tearOff(v, i);
+    } else if (w.setback != setbackBefore[size_t(i)]) {
+      const double shift = w.setback - setbackBefore[size_t(i)];
+      shiftMounting(v, i, isRearWheel(i) ? shift : -shift);
+    }
+  }
   v.shapedRevision = v.damage.revision;
+}
+
+void reattachWheels(Vehicle& v) {
+  // Straightened: every mounting back where the wheel was built (the joint is made anew), and
+  // wheels cleared away come back.
+  for (int i = 0; i < kWheels; ++i) {
+    dBodyEnable(v.wheels[size_t(i)].get());
+    dGeomEnable(v.wheelGeoms[size_t(i)].get());
+    mountWheel(v, i);
+  }
+  resetControls(v);
+}
+
+void ageDebris(Vehicle& v, double stepSeconds) {
+  for (int i = 0; i < kWheels; ++i) {
+    if (wheelAttached(v, i)) continue;
+    dBodyID wheel = v.wheels[size_t(i)].get();
+    if (!dBodyIsEnabled(wheel)) continue;
+    v.debrisAge[size_t(i)] += stepSeconds;
+    if (v.debrisAge[size_t(i)] > v.settings.crash.debrisLifetime) {
+      dBodyDisable(wheel);
+      dGeomDisable(v.wheelGeoms[size_t(i)].get());
+    }
+  }
 }
 
 Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& settings, int carIndex, double gravity,
@@ -287,15 +415,15 @@ Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& setti
     block.reset(dCreateBox(space, 1, 1, 1));
     dGeomSetBody(block.get(), v.chassis.get());
     dGeomSetCategoryBits(block.get(), category::chassis);
-    dGeomSetCollideBits(block.get(), category::chassis | category::wheel | category::wall | category::ground);
+    dGeomSetCollideBits(block.get(), kCollidesWithAll);
     dGeomSetData(block.get(), geomTag(carIndex));
   }
   v.damage = undamaged(s);
-  v.shapedRevision = v.damage.revision + 1;  // forces the first sizing
-  shapeBlocks(v);
+  resizeBlocks(v);
+  v.shapedRevision = v.damage.revision;
   dBodySetPosition(v.chassis.get(), 0, v.spawnLift - s.centreOfMassDrop, 0);
 
-  const SoftConstraint suspension = springDamper(s.suspensionStiffness, s.suspensionDamping, stepSeconds);
+  v.stepSeconds = stepSeconds;
   for (int i = 0; i < kWheels; ++i) {
     const glm::dvec3 centre = v.wheelOffsets[static_cast<size_t>(i)] + glm::dvec3{0, v.spawnLift, 0};
     ode::Body& wheel = v.wheels[static_cast<size_t>(i)];
@@ -311,20 +439,9 @@ Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& setti
     ode::Geom& geom = v.wheelGeoms[static_cast<size_t>(i)];
     geom.reset(dCreateSphere(space, s.wheelRadius));
     dGeomSetBody(geom.get(), wheel.get());
-    dGeomSetCategoryBits(geom.get(), category::wheel);
-    dGeomSetCollideBits(geom.get(), category::chassis | category::wheel | category::wall | category::ground);
     dGeomSetData(geom.get(), geomTag(carIndex));
 
-    ode::Joint& joint = v.suspension[static_cast<size_t>(i)];
-    joint.reset(dJointCreateHinge2(world, nullptr));
-    dJointAttach(joint.get(), v.chassis.get(), wheel.get());
-    dJointSetHinge2Anchor(joint.get(), centre.x, centre.y, centre.z);
-    const dReal steerAxis[3] = {0, 1, 0};
-    const dReal spinAxis[3] = {1, 0, 0};
-    dJointSetHinge2Axes(joint.get(), steerAxis, spinAxis);
-    dJointSetHinge2Param(joint.get(), dParamSuspensionERP, suspension.erp);
-    dJointSetHinge2Param(joint.get(), dParamSuspensionCFM, suspension.cfm);
-    dJointSetHinge2Param(joint.get(), dParamVel2, 0.0);  // axis-2 motor at zero speed = brake
+    mountWheel(v, i);
   }
   resetControls(v);
   return v;
@@ -335,7 +452,7 @@ void placeVehicle(Vehicle& v, const Pose& box) {
   const auto pose = [&r](const glm::dvec3& p) { return BodyPose{{p.x, p.y, p.z}, {r.w, r.x, r.y, r.z}}; };
   setBodyAtRest(v.chassis.get(), pose(box.position + r * glm::dvec3{0, -v.settings.centreOfMassDrop, 0}));
   for (int i = 0; i < kWheels; ++i)
-    setBodyAtRest(v.wheels[static_cast<size_t>(i)].get(), pose(box.position + r * v.wheelOffsets[static_cast<size_t>(i)]));
+    if (wheelAttached(v, i)) setBodyAtRest(v.wheels[static_cast<size_t>(i)].get(), pose(box.position + r * wheelOffset(v, i)));
   resetControls(v);
   rememberSanePose(v);
 }
@@ -357,8 +474,12 @@ void driveVehicle(Vehicle& v, double h) {
   v.steerAngle += std::clamp(target - v.steerAngle, -s.steerRate * h, s.steerRate * h);
   // ODE measures hinge2 angle 1 as the chassis turning relative to the wheel, so a wheel turned
   // left (positive about the car's +Y) is a negative joint angle.
-  setSteerStops(v.suspension[0].get(), -v.steerAngle);
-  setSteerStops(v.suspension[1].get(), -v.steerAngle);
+  // A bent wheel keeps its toe on top of the steering (the rear ones only that).
+  for (int i = 0; i < kWheels; ++i) {
+    if (!wheelAttached(v, i)) continue;
+    const double steered = isRearWheel(i) ? 0.0 : v.steerAngle;
+    setSteerStops(v.suspension[size_t(i)].get(), -(steered + v.damage.wheels[size_t(i)].toe));
+  }
 
   // Direction: a brake held at (near) standstill selects reverse, where the pedals swap roles,
   // so a stuck car can back out; throttle near standstill goes back to first gear.
@@ -374,14 +495,19 @@ void driveVehicle(Vehicle& v, double h) {
   std::array<glm::dvec3, kWheels> axles;
   std::array<double, kWheels> spins;
   for (int i = 0; i < kWheels; ++i) {
-    axles[static_cast<size_t>(i)] = hingeAxle(v.suspension[static_cast<size_t>(i)].get());
+    axles[static_cast<size_t>(i)] = wheelAttached(v, i) ? hingeAxle(v.suspension[static_cast<size_t>(i)].get()) : glm::dvec3(0.0);
     spins[static_cast<size_t>(i)] =
         glm::dot(toGlm(dBodyGetAngularVel(v.wheels[static_cast<size_t>(i)].get())) - chassisSpin, axles[static_cast<size_t>(i)]);
   }
   const int firstDriven = s.allWheelDrive ? 0 : 2;
-  const int drivenCount = kWheels - firstDriven;
-  double meanSpin = 0.0;
-  for (int i = firstDriven; i < kWheels; ++i) meanSpin += spins[static_cast<size_t>(i)] / drivenCount;
+  int drivenCount = 0;
+  double spinSum = 0.0;
+  for (int i = firstDriven; i < kWheels; ++i) {
+    if (!wheelAttached(v, i)) continue;
+    ++drivenCount;
+    spinSum += spins[static_cast<size_t>(i)];
+  }
+  const double meanSpin = drivenCount > 0 ? spinSum / drivenCount : 0.0;
   v.rpm = std::max(s.idleRpm, rpmFromSpin(meanSpin, overallRatio(s, v.gear)));
   v.shiftTimer = std::max(0.0, v.shiftTimer - h);
   if (v.gear > 0 && v.shiftTimer == 0.0) {
@@ -393,11 +519,14 @@ void driveVehicle(Vehicle& v, double h) {
       v.rpm = std::max(s.idleRpm, rpmFromSpin(meanSpin, overallRatio(s, v.gear)));
     }
   }
-  const double wheelTorque =
-      engineTorque(s, v.rpm) * drivePedal * overallRatio(s, v.gear) * (v.gear > 0 ? 1.0 : -1.0) / drivenCount;
+  // A crushed front costs power (radiator, mounts, the engine itself).
+  const double wheelTorque = drivenCount == 0 ? 0.0
+                                              : engineTorque(s, v.rpm) * (1.0 - v.damage.engineLoss) * drivePedal *
+                                                    overallRatio(s, v.gear) * (v.gear > 0 ? 1.0 : -1.0) / drivenCount;
 
   for (int i = 0; i < kWheels; ++i) {
     const size_t w = static_cast<size_t>(i);
+    if (!wheelAttached(v, i)) continue;
     dBodyID wheel = v.wheels[w].get();
     const glm::dvec3 axle = axles[w];
     if (i >= firstDriven) {
@@ -418,6 +547,7 @@ void driveVehicle(Vehicle& v, double h) {
   // Anti-roll bar: a force pair between the wheels of an axle proportional to the difference in
   // suspension compression, pushing the more compressed corner's chassis up and its wheel down.
   for (int left = 0; left < kWheels; left += 2) {
+    if (!wheelAttached(v, left) || !wheelAttached(v, left + 1)) continue;  // no bar to a missing wheel
     std::array<glm::dvec3, 2> chassisPoint;
     std::array<double, 2> compression;
     for (int side = 0; side < 2; ++side) {
@@ -445,6 +575,7 @@ void setVehicleSpeed(Vehicle& v, double forwardSpeed) {
   dBodySetLinearVel(v.chassis.get(), velocity.x, velocity.y, velocity.z);
   dBodySetAngularVel(v.chassis.get(), 0, 0, 0);
   for (int i = 0; i < kWheels; ++i) {
+    if (!wheelAttached(v, i)) continue;
     dBodyID wheel = v.wheels[static_cast<size_t>(i)].get();
     const glm::dvec3 spin = (forwardSpeed / v.settings.wheelRadius) * hingeAxle(v.suspension[static_cast<size_t>(i)].get());
     dBodySetLinearVel(wheel, velocity.x, velocity.y, velocity.z);

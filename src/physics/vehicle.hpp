@@ -18,6 +18,7 @@ inline constexpr unsigned long chassis = 1u << 0;
 inline constexpr unsigned long wheel = 1u << 1;
 inline constexpr unsigned long wall = 1u << 2;
 inline constexpr unsigned long ground = 1u << 3;
+inline constexpr unsigned long debris = 1u << 4;  // torn-off pieces: collide with everything, report nothing
 }  // namespace category
 
 // A geom's data is the index of the car it belongs to plus one (0: static geometry), never an
@@ -63,7 +64,9 @@ struct Vehicle {
   double shiftTimer = 0.0;                       // s until the gearbox may shift again
   std::array<BodyPose, kBodies> lastSanePose;    // where the car goes back to after a blow-up
   DamageState damage;                            // crush per zone since the last repair
-  uint32_t shapedRevision = 0;                   // damage.revision the block geoms were last sized for
+  uint32_t shapedRevision = 0;                   // damage.revision the geoms and joints were last fitted to
+  std::array<double, kWheels> debrisAge{};       // s each torn-off wheel has lain loose
+  double stepSeconds = 0.0;                      // s, the world's step (the suspension's spring constants)
 
   dBodyID body(int i) const { return i == 0 ? chassis.get() : wheels[static_cast<size_t>(i - 1)].get(); }
 };
@@ -87,8 +90,25 @@ std::array<BlockBox, kBlocks> blockBoxes(const VehicleSettings& s, const DamageS
 // Fresh damage state whose zone spans are the car's lower body (roof: the cabin's length).
 DamageState undamaged(const VehicleSettings& s);
 
-// Resizes the block geoms to the current damage (a no-op when it has not changed since).
-void shapeBlocks(Vehicle& v);
+// The wheels' bend, toe, camber and setback and the engine's loss that the crush in `damage`
+// implies; a wheel already off stays off.
+void deriveRunningGearDamage(const VehicleSettings& s, DamageState& damage);
+
+// Fits the car to its current damage (a no-op when it has not changed since): resizes the block
+// geoms, moves bent wheels' mountings, tears off wheels whose mounting gave way.
+void followDamage(Vehicle& v);
+
+// Puts every wheel back on its mounting (after a repair cleared the damage).
+void reattachWheels(Vehicle& v);
+
+// Ages torn-off wheels and clears (disables) those that have lain longer than debrisLifetime.
+void ageDebris(Vehicle& v, double stepSeconds);
+
+// False once the wheel has been torn off (until repair).
+bool wheelAttached(const Vehicle& v, int wheel);
+
+// Car-local centre of wheel i as mounted now (its setback included).
+glm::dvec3 wheelOffset(const Vehicle& v, int wheel);
 
 // Turns the current input into joint settings, forces and torques for the coming step.
 void driveVehicle(Vehicle& v, double stepSeconds);

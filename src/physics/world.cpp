@@ -158,7 +158,7 @@ struct World::Impl {
 
     dGeomID ground = dCreatePlane(staticSpace.get(), 0, 1, 0, 0);
     dGeomSetCategoryBits(ground, category::ground);
-    dGeomSetCollideBits(ground, category::chassis | category::wheel);
+    dGeomSetCollideBits(ground, category::chassis | category::wheel | category::debris);
     dGeomSetData(ground, geomTag(-1));
   }
 
@@ -185,7 +185,10 @@ struct World::Impl {
   void collide(dGeomID a, dGeomID b) {
     const int carA = carOfGeom(a);
     const int carB = carOfGeom(b);
-    if (carA == carB) return;  // a car's own wheels overlap its chassis by design; statics never meet
+    // A car's own wheels overlap its chassis by design; statics never meet. Torn-off pieces hit
+    // their own car like anything else.
+    const bool debris = categoryOf(a) == category::debris || categoryOf(b) == category::debris;
+    if (carA == carB && !debris) return;
     std::array<dContactGeom, kMaxContactsPerPair> found;
     const int n = dCollide(a, b, kMaxContactsPerPair, found.data(), sizeof(dContactGeom));
     for (int i = 0; i < n; ++i) {
@@ -218,6 +221,7 @@ struct World::Impl {
   // chassis involved. ODE's normal points into geom a (the direction a is pushed).
   void noteImpact(dGeomID a, dGeomID b, const dContactGeom& c) {
     if (categoryOf(a) == category::ground || categoryOf(b) == category::ground) return;
+    if (categoryOf(a) == category::debris || categoryOf(b) == category::debris) return;  // a loose wheel dents nothing
     const bool chassisA = categoryOf(a) == category::chassis;
     const bool chassisB = categoryOf(b) == category::chassis;
     if (!chassisA && !chassisB) return;
@@ -357,7 +361,10 @@ struct World::Impl {
     dWorldQuickStep(world.get(), stepSeconds);
     randomSeed = dRandGetSeed();
     dJointGroupEmpty(contacts.get());
-    for (Vehicle& v : cars) shapeBlocks(v);
+    for (Vehicle& v : cars) {
+      followDamage(v);
+      ageDebris(v, stepSeconds);
+    }
     recoverBlownUpCars();
     for (Vehicle& v : cars) rememberSanePose(v);
   }
@@ -379,7 +386,7 @@ void World::addWall(const StaticBox& box) {
   dRFromAxisAndAngle(r, 0, 1, 0, box.heading);
   dGeomSetRotation(g, r);
   dGeomSetCategoryBits(g, category::wall);
-  dGeomSetCollideBits(g, category::chassis | category::wheel);
+  dGeomSetCollideBits(g, category::chassis | category::wheel | category::debris);
   dGeomSetData(g, geomTag(-1));
 }
 
@@ -448,7 +455,8 @@ void World::repairCar(int car) {
   const uint32_t revision = v.damage.revision;
   v.damage = undamaged(v.settings);
   v.damage.revision = revision + 1;
-  shapeBlocks(v);
+  followDamage(v);
+  reattachWheels(v);
 }
 
 std::string World::stateHash() const {

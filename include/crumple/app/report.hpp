@@ -3,10 +3,16 @@
 #include <glm/vec3.hpp>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace crumple::app {
+
+struct WheelReport {
+  double toeDeg = 0.0, camberDeg = 0.0;
+  bool detached = false;
+};
 
 struct CarReport {
   std::string name;
@@ -21,6 +27,10 @@ struct CarReport {
   int lap = 0;                      // laps completed
   int position = 1;                 // race position, 1 = leading
   std::array<double, 5> crush{};    // m, deepest crush of front, rear, left, right, roof (physics state)
+  double engineLoss = 0.0;          // share of engine power lost, 0..1
+  std::array<WheelReport, 4> wheels;  // FL, FR, RL, RR
+  int detachedParts = 0;
+  std::optional<double> driftDeg;   // pull scenario: heading change over its straight-line window
 };
 
 struct RunReport {

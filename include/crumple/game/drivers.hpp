@@ -6,6 +6,7 @@
 #include <glm/vec2.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace crumple::game {
@@ -66,6 +67,38 @@ class AiDriver : public Driver {
   DriverProfile profile_;
   int sample_ = -1;
   StuckRecovery recovery_;
+};
+
+// The pull test's driver: holds the heading at the approach speed (into the post it clips, or
+// alongside it); after a hit it backs off and moves over to a lane beside the post; it settles onto
+// the heading at the window speed, then holds the steering centred and the speed for the window and
+// measures how far the car turns by itself.
+class PullAutopilot : public Driver {
+ public:
+  struct Timing {
+    double approach = 1.5;      // s at the approach speed, the hit included
+    double backOff = 1.0;       // s reversing away from the post after a hit
+    double straighten = 4.0;    // s to move over and settle onto the heading
+    double window = 5.0;        // s with the steering centred
+    double windowSpeed = 15.0;  // m/s held from the straightening on
+    double laneShift = 3.0;     // m to the right of the approach line a hit car drives on
+  };
+  PullAutopilot(double heading, double approachSpeed, const Timing& timing);
+  physics::VehicleInput drive(const DriverView& view) override;
+  void onImpact() override { hit_ = true; }
+  // Degrees the heading changed over the window, + = to the left; empty until the window is over.
+  std::optional<double> driftDegrees() const;
+
+ private:
+  double heading_;
+  double approachSpeed_;
+  Timing timing_;
+  double time_ = 0.0;           // s since the start
+  bool hit_ = false;
+  std::optional<glm::dvec2> start_;  // ground position at the start
+  double turned_ = 0.0;         // rad of heading change in the window so far
+  double lastHeading_ = 0.0;    // rad, at the previous step of the window
+  bool windowOver_ = false;
 };
 
 // Holds a heading and a speed until it hits something (head-on and wall scenarios); then it stops,

@@ -23,15 +23,17 @@ enum class ScenarioKind {
   Wall,    // car 0 drives into a wall at `speed`
   Tbone,   // car 0 drives into the side of car 1 (standing across its path) at `speed`
   Rear,    // car 0 drives into the rear of car 1 (standing ahead of it) at `speed`
+  Pull,    // car 0 clips a post with its front-left corner at `speed` (0: passes it), then drives
+           // straight with the steering centred: does the damage pull it to one side?
 };
 
-// "race", "headon", "pileup", "wall", "tbone", "rear"; nullopt for anything else.
+// "race", "headon", "pileup", "wall", "tbone", "rear", "pull"; nullopt for anything else.
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
 const char* scenarioName(ScenarioKind kind);
 
 struct ScenarioSettings {
   ScenarioKind kind = ScenarioKind::Race;
-  double speed = 30.0;      // m/s, closing speed of the scripted scenarios
+  double speed = 30.0;      // m/s, closing speed of the scripted scenarios (pull: may be 0)
   double overlap = 0.5;     // headon: share of the width the two fronts overlap, 0..1 (0.5: offset test)
   int opponents = -1;       // -1: the scenario's default (race 3, pileup 7, headon 1, wall 0)
   int laps = 3;
@@ -81,6 +83,9 @@ class Session {
   void resetCar(int car);
   // Cars the session put back by itself after lying on their side or roof.
   int flipResets() const { return flipResets_; }
+  // Pull scenario, car 0: degrees its heading turned over the straight-line window, + = left;
+  // empty for other cars, other scenarios, and before the window has finished.
+  std::optional<double> driftDegrees(int car) const;
 
  private:
   void recoverFlippedCars(double dt);
@@ -102,6 +107,7 @@ class Session {
   bool playerControl_ = false;
   double leftover_ = 0.0;
   std::vector<double> flippedFor_;  // s each car has been lying on its side or roof
+  const PullAutopilot* pullDriver_ = nullptr;  // car 0's driver in the pull scenario
   int flipResets_ = 0;
 };
 

@@ -35,11 +35,26 @@ struct CrashSettings {
   // no crush, so resting contact and nudges never creep into dents.
   double elasticSpeed = 1.0;
   double patchMargin = 0.15;           // m, the crush spreads this far beyond the contact points
-  double minPatchFraction = 0.25;      // a patch is never counted narrower than this share of the span
+  double minPatchFraction = 0.5;       // a patch loads at least this share of the span (beams spread it)
   // The crush tapers to zero beyond the patch over max(taperMin, taperPerCrush · crush): a slope the
   // panel can follow without tearing.
   double taperMin = 0.25;              // m
   double taperPerCrush = 0.8;
+
+  // What crush does to the running gear. A wheel's mounting is bent by the crush that reaches it:
+  // the end crush beyond the wheel's own clearance (the front or rear overhang less its radius)
+  // plus the side crush over its arch. The bend turns into toe (the car pulls) and camber, and a
+  // mounting bent past detachBend tears the wheel off.
+  double toePerBend = 0.10;            // rad of toe per metre of bend (a 0.3 m bend: 1.7 degrees)
+  double maxToe = 0.10;                // rad
+  double camberPerBend = 0.20;         // rad of camber per metre of bend
+  double maxCamber = 0.20;             // rad
+  double detachBend = 0.60;            // m
+  // The radiator and engine sit behind the front crumple zone: front crush past this costs power.
+  double engineCrushStart = 0.25;      // m
+  double engineLossPerCrush = 1.0;     // share of power lost per metre beyond it
+  double maxEngineLoss = 0.9;          // a wrecked engine still limps
+  double debrisLifetime = 12.0;        // s a torn-off wheel lies on the track before it is cleared
 };
 
 // Throws std::invalid_argument naming the first field that makes no sense.
