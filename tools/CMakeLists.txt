@@ -10,19 +10,21 @@ target_link_libraries(crumple_car_shape PUBLIC glm::glm PRIVATE TinyGLTF::TinyGL
 add_executable(make_car_model make_car_model.cpp)
 target_link_libraries(make_car_model PRIVATE crumple_car_shape)
 
-# media/car.glb (the default body) and media/car_hi.glb (the heavy one for benchmarks), rebuilt by a
-# plain build whenever the generator changes.
+# media/car.glb (the default hatchback), media/car_hi.glb (the heavy one for benchmarks) and the other
+# body styles, rebuilt by a plain build whenever the generator changes.
 set(car_model_files)
-foreach(model_and_vertices IN ITEMS "car:60000" "car_hi:240000")
-  string(REPLACE ":" ";" model_and_vertices ${model_and_vertices})
-  list(GET model_and_vertices 0 model_name)
-  list(GET model_and_vertices 1 vertices)
+foreach(model_style_vertices IN ITEMS "car:hatchback:60000" "car_hi:hatchback:240000" "sedan:sedan:60000"
+                                      "pickup:pickup:60000")
+  string(REPLACE ":" ";" model_style_vertices ${model_style_vertices})
+  list(GET model_style_vertices 0 model_name)
+  list(GET model_style_vertices 1 style)
+  list(GET model_style_vertices 2 vertices)
   set(model_file ${CRUMPLE_MEDIA_DIR}/${model_name}.glb)
   add_custom_command(OUTPUT ${model_file}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CRUMPLE_MEDIA_DIR}
-    COMMAND make_car_model ${model_file} ${vertices}
+    COMMAND make_car_model ${model_file} ${style} ${vertices}
     DEPENDS make_car_model
-    COMMENT "Generating ${model_name}.glb (${vertices} vertices)"
+    COMMENT "Generating ${model_name}.glb (${style}, ${vertices} vertices)"
     VERBATIM)
   list(APPEND car_model_files ${model_file})
 endforeach()

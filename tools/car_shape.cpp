@@ -5,228 +5,696 @@
 #include <glm/gtc/constants.hpp>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <map>
+#include <stdexcept>
 
 namespace crumple::tools {
+
+const std::array<const char*, 15> kCarNodeNames{
+    "body",    "front_bumper", "rear_bumper", "hood",     "boot",     "door_fl",  "door_fr",  "door_rl",
+    "door_rr", "mirror_l",     "mirror_r",    "wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr"};
+
 namespace {
 
-// Side view of the cabin along Z (m): the windscreen rises from its base on the bonnet to the
-// roof, the rear window falls from the roof to the boot deck.
-constexpr float kWindscreenBaseZ = 1.05f;
-constexpr float kWindscreenTopZ = 0.05f;
-constexpr float kRearWindowTopZ = -0.95f;
-constexpr float kRearWindowBaseZ = -1.60f;
-// Cross-section of the cabin (m): the side glass meets the deck at the base half width and curves
-// in to the flat part of the roof.
-constexpr float kCabinBaseHalfWidth = 0.80f;
-constexpr float kRoofHalfWidth = 0.52f;
-// Exponent of the superellipse the cabin side follows; 2 would be an ellipse, higher is boxier.
-constexpr float kCabinSideExponent = 2.5f;
-// Approximate length of the cabin side curve at full height, m; weights its share of ring points.
-constexpr float kCabinSideLength = 0.70f;
+// ---- Side view and plan of each style -----------------------------------------------------------
 
-// A point of the right half of a ring outline before rounding: (x, y) on the lower body's box, and
-// how much of the cabin height lifts it (0 off the cabin, 1 on the roof).
-struct OutlinePoint {
-  float x = 0.0f;
-  float y = 0.0f;
-  float cabinLift = 0.0f;
+// Heights are car-local y (the ground is at -0.75), lengths car-local z.
+struct StyleProfile {
+  float frontZ = 2.12f;           // nose of the body rings; the front face bulges kEndBulge beyond
+  float rearZ = -2.05f;
+  float floorY = -0.58f;          // underside between the bumpers: 0.17 m ground clearance
+  float frontFloorY = -0.47f;     // bumper bottoms at the very ends
+  float rearFloorY = -0.45f;
+  float bonnetFrontY = 0.14f;     // top of the lower body at the nose
+  float screenBaseZ = 1.05f;      // windscreen meets the bonnet
+  float screenBaseY = 0.27f;
+  float screenTopZ = 0.15f;       // windscreen meets the roof
+  float roofY = 0.70f;            // 1.45 m above the ground
+  float roofRearZ = -1.15f;       // roof ends, the rear window (or hatch, or cab back) begins
+  float rearBaseZ = -2.00f;       // ... and meets the rear deck
+  float beltRearY = 0.31f;        // top of the lower body at rearBaseZ (the belt line rises rearwards)
+  float tailY = 0.29f;            // ... at the very rear
+  float roofHalfWidth = 0.58f;
+  float sideGlassRearZ = -0.98f;  // C-pillar
+  float bootCutZ = -1.15f;        // front edge of the boot lid or tailgate on the top
 };
 
-// One straight or curved piece of the half outline; weight ~ its length on the finished body, so
-// ring points are spread evenly by arc length.
-struct OutlinePiece {
-  float weight;
-  OutlinePoint (*at)(float t);  // t in [0, 1] along the piece
-};
-
-const glm::vec3 kBox = kLowerBodyHalfExtents;
-
-OutlinePoint bottom(float t) { return {kBox.x * t, -kBox.y, 0.0f}; }
-OutlinePoint side(float t) { return {kBox.x, glm::mix(-kBox.y, kBox.y, t), 0.0f}; }
-OutlinePoint shoulder(float t) { return {glm::mix(kBox.x, kCabinBaseHalfWidth, t), kBox.y, 0.0f}; }
-OutlinePoint cabinSide(float t) {
-  // Quarter superellipse by angle, which spaces points evenly on both the steep glass and the
-  // roof edge.
-  const float angle = t * glm::half_pi<float>();
-  const float exponent = 2.0f / kCabinSideExponent;
-  const float across = std::pow(std::cos(angle), exponent);
-  const float up = std::pow(std::sin(angle), exponent);
-  return {kRoofHalfWidth + (kCabinBaseHalfWidth - kRoofHalfWidth) * across, kBox.y, up};
-}
-OutlinePoint roof(float t) { return {kRoofHalfWidth * (1.0f - t), kBox.y, 1.0f}; }
-
-const std::array<OutlinePiece, 5> kHalfOutline{{
-    {kBox.x, bottom},
-    {2.0f * kBox.y, side},
-    {kBox.x - kCabinBaseHalfWidth, shoulder},
-    {kCabinSideLength, cabinSide},
-    {kRoofHalfWidth, roof},
-}};
-
-float halfOutlineLength() {
-  float length = 0.0f;
-  for (const OutlinePiece& piece : kHalfOutline) length += piece.weight;
-  return length;
-}
-
-// s in [0, 1]: from the bottom centre line up the right (+X) side to the roof centre line.
-OutlinePoint halfOutline(float s) {
-  float remaining = s * halfOutlineLength();
-  for (const OutlinePiece& piece : kHalfOutline) {
-    if (remaining <= piece.weight) return piece.at(remaining / piece.weight);
-    remaining -= piece.weight;
+StyleProfile profileFor(BodyStyle style) {
+  StyleProfile p;
+  switch (style) {
+    case BodyStyle::Hatchback: break;
+    case BodyStyle::Sedan:
+      p.roofY = 0.69f;
+      p.roofRearZ = -0.80f;
+      p.rearBaseZ = -1.55f;
+      p.beltRearY = 0.32f;
+      p.tailY = 0.27f;
+      p.sideGlassRearZ = -1.10f;
+      p.bootCutZ = -1.58f;
+      break;
+    case BodyStyle::Pickup:  // crew cab, the bed under a flat tonneau cover
+      p.floorY = -0.53f;
+      p.bonnetFrontY = 0.20f;
+      p.screenBaseZ = 1.10f;
+      p.screenBaseY = 0.33f;
+      p.screenTopZ = 0.32f;
+      p.roofY = 0.74f;
+      p.roofRearZ = -0.52f;
+      p.rearBaseZ = -0.64f;
+      p.beltRearY = 0.35f;
+      p.tailY = 0.33f;
+      p.roofHalfWidth = 0.62f;
+      p.sideGlassRearZ = -0.46f;
+      p.bootCutZ = -1.98f;
+      break;
   }
-  return kHalfOutline.back().at(1.0f);
+  return p;
 }
 
-// u in [0, 1] once around the ring, starting and ending on the bottom centre line (the UV seam).
-OutlinePoint ringOutline(float u) {
-  if (u <= 0.5f) return halfOutline(2.0f * u);
-  OutlinePoint mirrored = halfOutline(2.0f - 2.0f * u);
-  mirrored.x = -mirrored.x;
-  return mirrored;
+// Cross-section constants shared by the styles, m.
+constexpr float kHalfWidth = 0.895f;       // widest point of the body sides
+constexpr float kSealX = 0.765f;           // where the glasshouse (or bonnet) meets the shoulder
+constexpr float kWellInnerX = 0.60f;       // inner wall of the wheel wells
+constexpr float kBumperLineY = 0.02f;      // the side crease, which is the bumpers' top edge at the ends
+constexpr float kGap = 0.012f;             // panel gaps and seals: one row of dark triangles
+constexpr float kEndBulge = 0.04f;         // the front and rear faces bulge out this far in the middle
+constexpr float kArchClearance = 0.065f;   // arch radius = tyre radius + this
+constexpr float kCabinSideExponent = 2.5f; // superellipse of the glasshouse side: 2 would be round
+constexpr float kStripeOuterX = 0.24f;     // twin stripes over bonnet, roof and boot, from x = 0.08 to 0.24
+constexpr float kStripeInnerX = 0.08f;
+
+// Door and bumper cut lines along z (the styles share doors and wheelbase).
+constexpr float kFrontDoorZ = 0.86f;
+constexpr float kBPillarZ = -0.02f;
+constexpr float kRearDoorZ = -0.82f;
+constexpr float kFrontBumperZ = 1.78f;
+constexpr float kRearBumperZ = -1.73f;
+
+// Pieces of the right half of a cross-section, from the bottom centre line to the top centre line.
+enum class Piece { Underside, WellWall, WellTop, LowerSide, Crease, UpperSide, Shoulder, Seal, Glass, Roof, Stripe, Centre };
+constexpr int kPieceCount = 12;
+
+// Nominal length of each piece, m, which shares out the points of a ring; 0 for one-row pieces.
+constexpr std::array<float, kPieceCount> kPieceLength{0.60f, 0.0f, 0.27f, 0.45f, 0.0f, 0.20f,
+                                                      0.16f, 0.0f, 0.45f, 0.34f, 0.16f, 0.08f};
+
+float smoothstep(float edge0, float edge1, float x) {
+  const float t = glm::clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
 }
 
-// Fraction of the cabin height at z: quarter-sine ramps leave a crease where the glass meets the
-// bonnet and boot and blend smoothly into the roof.
-float cabinProfile(float z) {
-  const auto ramp = [](float from, float to, float at) {
-    const float t = glm::clamp((at - from) / (to - from), 0.0f, 1.0f);
-    return std::sin(t * glm::half_pi<float>());
-  };
-  if (z > kWindscreenTopZ) return ramp(kWindscreenBaseZ, kWindscreenTopZ, z);
-  if (z < kRearWindowTopZ) return ramp(kRearWindowBaseZ, kRearWindowTopZ, z);
-  return 1.0f;
-}
+// Everything the cross-section at one z depends on.
+struct Section {
+  float z = 0.0f;
+  float floor = 0.0f;  // underside y
+  float arch = 0.0f;   // wheel-well ceiling y (= floor away from the wheels)
+  float deck = 0.0f;   // top of the lower body: bonnet, belt line, boot
+  float cabin = 0.0f;  // glasshouse height above the deck (0 over bonnet and boot)
+  float taper = 1.0f;  // plan-view rounding of the corners: x scale
+};
 
-// Maps a point on the lower body's box surface onto the box with rounded edges: the nearest point
-// of the inner box (shrunk by the radius) plus the radius along the direction to the point.
-glm::vec3 roundEdges(const glm::vec3& onBox) {
-  const glm::vec3 inner = kBox - glm::vec3(kLowerBodyEdgeRadius);
-  const glm::vec3 core = glm::clamp(onBox, -inner, inner);
-  return core + kLowerBodyEdgeRadius * glm::normalize(onBox - core);
-}
+class Shape {
+ public:
+  Shape(BodyStyle style, const WheelLayout& wheels) : p_(profileFor(style)), wheels_(wheels) {}
 
-// A ring of the grid: body rings have capScale 1 at their z; end-cap rings shrink the outline
-// towards the cap centre.
+  const StyleProfile& profile() const { return p_; }
+
+  float deck(float z) const {
+    if (z >= p_.screenBaseZ) {
+      const float u = (z - p_.screenBaseZ) / (p_.frontZ - p_.screenBaseZ);
+      return glm::mix(p_.screenBaseY, p_.bonnetFrontY, u * u);
+    }
+    if (z >= p_.rearBaseZ) return glm::mix(p_.beltRearY, p_.screenBaseY, (z - p_.rearBaseZ) / (p_.screenBaseZ - p_.rearBaseZ));
+    const float u = (p_.rearBaseZ - z) / (p_.rearBaseZ - p_.rearZ);
+    return glm::mix(p_.beltRearY, p_.tailY, u * u);
+  }
+
+  // Top of the glasshouse: quarter-sine ramps leave a crease where the glass meets bonnet and deck
+  // and blend smoothly into the roof.
+  float roof(float z) const {
+    const float d = deck(z);
+    if (z > p_.screenBaseZ || z < p_.rearBaseZ) return d;
+    if (z > p_.screenTopZ) {
+      const float t = (p_.screenBaseZ - z) / (p_.screenBaseZ - p_.screenTopZ);
+      return glm::mix(d, p_.roofY, std::sin(t * glm::half_pi<float>()));
+    }
+    const float roofRearY = p_.roofY - 0.02f;
+    if (z >= p_.roofRearZ) return glm::mix(roofRearY, p_.roofY, (z - p_.roofRearZ) / (p_.screenTopZ - p_.roofRearZ));
+    const float t = (z - p_.rearBaseZ) / (p_.roofRearZ - p_.rearBaseZ);
+    return glm::mix(d, roofRearY, std::sin(t * glm::half_pi<float>()));
+  }
+
+  Section section(float z) const {
+    Section s;
+    s.z = z;
+    s.floor = p_.floorY;
+    constexpr float kFrontRise = 1.75f, kRearRise = -1.72f;  // the underside curves up to the bumpers from here
+    const auto quarterCircle = [](float u) { return 1.0f - std::sqrt(std::max(0.0f, 1.0f - u * u)); };
+    if (z > kFrontRise) s.floor = glm::mix(p_.floorY, p_.frontFloorY, quarterCircle((z - kFrontRise) / (p_.frontZ - kFrontRise)));
+    if (z < kRearRise) s.floor = glm::mix(p_.floorY, p_.rearFloorY, quarterCircle((kRearRise - z) / (kRearRise - p_.rearZ)));
+    s.arch = s.floor;
+    const float archRadius = wheels_.radius + kArchClearance;
+    for (float wheelZ : {wheels_.frontZ, wheels_.rearZ}) {
+      const float d = z - wheelZ;
+      if (std::abs(d) < archRadius) {
+        const float y = wheels_.centreY + std::sqrt(archRadius * archRadius - d * d);
+        s.arch = std::max(s.arch, std::min(y, kBumperLineY - 0.015f));
+      }
+    }
+    s.deck = deck(z);
+    s.cabin = roof(z) - s.deck;
+    constexpr float kFrontTaper = 1.62f, kRearTaper = -1.68f;
+    if (z > kFrontTaper) s.taper = 1.0f - 0.20f * quarterCircle((z - kFrontTaper) / (p_.frontZ - kFrontTaper));
+    if (z < kRearTaper) s.taper = 1.0f - 0.14f * quarterCircle((kRearTaper - z) / (kRearTaper - p_.rearZ));
+    return s;
+  }
+
+  // The body side between sill and shoulder: tucked under at the bottom, leaning in above the crease.
+  static float sideX(float y, const Section& s) {
+    const float tuck = glm::clamp((-0.30f - y) / 0.28f, 0.0f, 1.0f);
+    const float lean = glm::clamp((y - kBumperLineY) / std::max(0.02f, s.deck - 0.10f - kBumperLineY), 0.0f, 1.0f);
+    return kHalfWidth - 0.06f * tuck * tuck - 0.025f * lean * lean;
+  }
+
+  // A point of a piece at t in [0, 1], before the plan taper; lift is how much of the cabin height
+  // raises it (pieces from Seal on), the bonnet and roof crown on top.
+  glm::vec2 piecePoint(Piece piece, float t, const Section& s) const {
+    const float shoulderY = s.deck - 0.10f;
+    float x = 0.0f, y = 0.0f, lift = -1.0f;
+    switch (piece) {
+      case Piece::Underside: return {glm::mix(0.0f, kWellInnerX, t), s.floor};
+      case Piece::WellWall: return {kWellInnerX, glm::mix(s.floor, s.arch, t)};
+      case Piece::WellTop: return {glm::mix(kWellInnerX, sideX(s.arch, s), t), s.arch};
+      case Piece::LowerSide: y = glm::mix(s.arch, kBumperLineY, t); return {sideX(y, s), y};
+      case Piece::Crease: y = kBumperLineY + kGap * t; return {sideX(y, s), y};
+      case Piece::UpperSide: y = glm::mix(kBumperLineY + kGap, shoulderY, t); return {sideX(y, s), y};
+      case Piece::Shoulder: {
+        const float a = t * glm::half_pi<float>();
+        return {kSealX + (sideX(shoulderY, s) - kSealX) * std::cos(a), shoulderY + 0.10f * std::sin(a)};
+      }
+      case Piece::Seal: x = kSealX - kGap * t; lift = 0.0f; break;
+      case Piece::Glass: {
+        const float a = t * glm::half_pi<float>();
+        const float exponent = 2.0f / kCabinSideExponent;
+        x = p_.roofHalfWidth + (kSealX - kGap - p_.roofHalfWidth) * std::pow(std::cos(a), exponent);
+        lift = std::pow(std::sin(a), exponent);
+        break;
+      }
+      case Piece::Roof: x = glm::mix(p_.roofHalfWidth, kStripeOuterX, t); lift = 1.0f; break;
+      case Piece::Stripe: x = glm::mix(kStripeOuterX, kStripeInnerX, t); lift = 1.0f; break;
+      case Piece::Centre: x = glm::mix(kStripeInnerX, 0.0f, t); lift = 1.0f; break;
+    }
+    const float crown = 0.03f * (1.0f - (x / kSealX) * (x / kSealX));
+    return {x, s.deck + s.cabin * lift + crown};
+  }
+
+  const WheelLayout& wheels() const { return wheels_; }
+
+ private:
+  StyleProfile p_;
+  WheelLayout wheels_;
+};
+
+// ---- The body grid: rings along z, closed by two bulging end faces --------------------------------
+
+enum class End { None, Front, Rear };
+
 struct Ring {
-  float z;
-  float capScale;
+  float z = 0.0f;      // body rings: their z; end-face rings: the end's z (the bulge is added)
+  float scale = 1.0f;  // end-face rings shrink the end outline towards its centre
+  End end = End::None;
 };
 
-struct GridSize {
-  int pointsAround;  // quads around a ring; the ring stores one more vertex, the seam duplicate
-  int bodyRings;     // rings from the rear face to the front face, both included
-  int capRings;      // rings inside each end face, between its edge and its centre vertex
+// Segment counts per piece and the piece of each segment of the half outline.
+struct Outline {
+  std::vector<Piece> pieceOf;   // per segment
+  std::vector<float> tOf;       // per point (segments + 1): t within its piece
+  std::vector<Piece> pointPiece;
+  int segments() const { return static_cast<int>(pieceOf.size()); }
 };
 
-GridSize gridSizeFor(int targetVertices) {
-  const glm::vec3 b = kBox;
-  const float ringLength = 2.0f * halfOutlineLength();
-  const float area = ringLength * 2.0f * b.z + 2.0f * (4.0f * b.x * b.y);
-  const float spacing = std::sqrt(area / static_cast<float>(std::max(targetVertices, 1)));
-  GridSize grid;
-  grid.pointsAround = std::max(16, 2 * static_cast<int>(std::lround(ringLength / spacing / 2.0f)));
-  grid.capRings = std::max(1, static_cast<int>(std::lround(b.y / spacing)) - 1);
-  const int ringVertices = grid.pointsAround + 1;
-  const int capAndCentreVertices = 2 * grid.capRings * ringVertices + 2;
-  grid.bodyRings = std::max(
-      4, static_cast<int>(std::lround(static_cast<double>(targetVertices - capAndCentreVertices) /
-                                      ringVertices)));
-  return grid;
+Outline outlineFor(float spacing) {
+  Outline o;
+  for (int p = 0; p < kPieceCount; ++p) {
+    const int n = kPieceLength[p] > 0.0f ? std::max(1, static_cast<int>(std::lround(kPieceLength[p] / spacing))) : 1;
+    for (int i = 0; i < n; ++i) {
+      o.pieceOf.push_back(static_cast<Piece>(p));
+      o.pointPiece.push_back(static_cast<Piece>(p));
+      o.tOf.push_back(static_cast<float>(i) / static_cast<float>(n));
+    }
+  }
+  o.pointPiece.push_back(Piece::Centre);
+  o.tOf.push_back(1.0f);
+  return o;
 }
 
-std::vector<Ring> ringsFor(const GridSize& grid) {
-  const float halfLength = kBox.z;
-  std::vector<Ring> rings;
-  for (int i = 1; i <= grid.capRings; ++i) {
-    rings.push_back({-halfLength, static_cast<float>(i) / (grid.capRings + 1)});
+// Ring z positions: every cut line and crease is a ring (the gaps are a pair of rings kGap apart),
+// and between them rings are spread evenly by arc length along the roof line, so the steep glass
+// gets as many rings per metre of surface as the flat roof.
+std::vector<float> bodyRingZ(const Shape& shape, float spacing) {
+  const StyleProfile& p = shape.profile();
+  const WheelLayout& w = shape.wheels();
+  const float archRadius = w.radius + kArchClearance;
+  std::vector<float> stations{p.rearZ, p.frontZ, p.screenBaseZ, p.screenTopZ, p.roofRearZ, p.rearBaseZ,
+                              w.frontZ - archRadius, w.frontZ + archRadius, w.rearZ - archRadius, w.rearZ + archRadius};
+  const float hoodCut = p.screenBaseZ + 0.03f;
+  for (float cut : {kFrontDoorZ, kBPillarZ, kRearDoorZ, kFrontBumperZ, kRearBumperZ, hoodCut, p.bootCutZ}) {
+    stations.push_back(cut - 0.5f * kGap);
+    stations.push_back(cut + 0.5f * kGap);
   }
-  for (int i = 0; i < grid.bodyRings; ++i) {
-    rings.push_back({glm::mix(-halfLength, halfLength, static_cast<float>(i) / (grid.bodyRings - 1)), 1.0f});
-  }
-  for (int i = grid.capRings; i >= 1; --i) {
-    rings.push_back({halfLength, static_cast<float>(i) / (grid.capRings + 1)});
+  std::sort(stations.begin(), stations.end());
+  stations.erase(std::unique(stations.begin(), stations.end(), [](float a, float b) { return b - a < 1e-3f; }), stations.end());
+
+  std::vector<float> rings{stations.front()};
+  constexpr int kSteps = 64;
+  for (size_t k = 0; k + 1 < stations.size(); ++k) {
+    const float a = stations[k], b = stations[k + 1];
+    std::array<float, kSteps + 1> length{};
+    for (int i = 1; i <= kSteps; ++i) {
+      const float z0 = glm::mix(a, b, float(i - 1) / kSteps), z1 = glm::mix(a, b, float(i) / kSteps);
+      length[i] = length[i - 1] + std::hypot(z1 - z0, shape.roof(z1) - shape.roof(z0));
+    }
+    const int n = std::max(1, static_cast<int>(std::lround(length[kSteps] / spacing)));
+    for (int r = 1; r <= n; ++r) {
+      const float target = length[kSteps] * float(r) / float(n);
+      int i = 1;
+      while (i < kSteps && length[i] < target) ++i;
+      const float f = (target - length[i - 1]) / std::max(1e-9f, length[i] - length[i - 1]);
+      rings.push_back(glm::mix(a, b, (float(i - 1) + f) / kSteps));
+    }
   }
   return rings;
 }
 
-glm::vec3 bodyPoint(const Ring& ring, float u) {
-  const OutlinePoint outline = ringOutline(u);
-  glm::vec3 position =
-      roundEdges({outline.x * ring.capScale, outline.y * ring.capScale, ring.z});
-  position.y += kCabinHeight * cabinProfile(ring.z) * outline.cabinLift;
-  return position;
+struct Grid {
+  Outline outline;
+  std::vector<Ring> rings;
+  uint32_t ringVertices() const { return 2u * static_cast<uint32_t>(outline.segments()) + 1u; }
+  size_t vertexCount() const { return 2 + rings.size() * ringVertices(); }
+};
+
+Grid gridFor(const Shape& shape, float spacing) {
+  Grid grid;
+  grid.outline = outlineFor(spacing);
+  const std::vector<float> body = bodyRingZ(shape, spacing);
+  // End faces about 0.55 m tall: as many rings from rim to centre as half that over the spacing.
+  const int endRings = std::max(1, static_cast<int>(std::lround(0.28f / spacing)) - 1);
+  for (int i = 1; i <= endRings; ++i) grid.rings.push_back({body.front(), float(i) / float(endRings + 1), End::Rear});
+  for (float z : body) grid.rings.push_back({z, 1.0f, End::None});
+  for (int i = endRings; i >= 1; --i) grid.rings.push_back({body.back(), float(i) / float(endRings + 1), End::Front});
+  return grid;
 }
 
-void addTriangle(warp::SurfaceMesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
-  mesh.indices.insert(mesh.indices.end(), {a, b, c});
-}
-
-// Triangles wind counter-clockwise seen from outside: around the ring runs +X at the bottom, and
-// ring order runs from the rear centre through the body to the front centre.
-void addGridTriangles(warp::SurfaceMesh& mesh, uint32_t ringCount, uint32_t ringVertices) {
-  const uint32_t rearCentre = 0;
-  const uint32_t frontCentre = 1 + ringCount * ringVertices;
-  const auto vertex = [&](uint32_t ring, uint32_t j) { return 1 + ring * ringVertices + j; };
-  for (uint32_t j = 0; j + 1 < ringVertices; ++j) {
-    addTriangle(mesh, rearCentre, vertex(0, j + 1), vertex(0, j));
-    for (uint32_t ring = 0; ring + 1 < ringCount; ++ring) {
-      addTriangle(mesh, vertex(ring, j), vertex(ring, j + 1), vertex(ring + 1, j));
-      addTriangle(mesh, vertex(ring, j + 1), vertex(ring + 1, j + 1), vertex(ring + 1, j));
-    }
-    addTriangle(mesh, vertex(ringCount - 1, j), vertex(ringCount - 1, j + 1), frontCentre);
+// Grid vertex j of a ring: j in [0, 2 * segments], running from the bottom centre up the +X side,
+// over the top and down the -X side; the last is the seam duplicate of the first.
+glm::vec3 gridPoint(const Shape& shape, const Grid& grid, const Ring& ring, uint32_t j) {
+  const int segments = grid.outline.segments();
+  const bool mirrored = static_cast<int>(j) > segments;
+  const int k = mirrored ? 2 * segments - static_cast<int>(j) : static_cast<int>(j);
+  const Section s = shape.section(ring.z);
+  glm::vec2 xy = shape.piecePoint(grid.outline.pointPiece[k], grid.outline.tOf[k], s);
+  xy.x *= s.taper;
+  float z = ring.z;
+  if (ring.end != End::None) {
+    const glm::vec2 centre(0.0f, 0.5f * (s.floor + s.deck));
+    xy = centre + (xy - centre) * ring.scale;
+    z += (ring.end == End::Front ? 1.0f : -1.0f) * kEndBulge * (1.0f - ring.scale * ring.scale);
   }
+  return {mirrored ? -xy.x : xy.x, xy.y, z};
 }
 
-// Area-weighted vertex normals; a seam duplicate accumulates into its ring's first vertex so both
-// copies get the same normal.
-void addSmoothNormals(warp::SurfaceMesh& mesh, uint32_t ringVertices) {
-  const auto shared = [&](uint32_t v) {
-    const bool seamDuplicate = v > 0 && v + 1 < mesh.positions.size() && (v - 1) % ringVertices == ringVertices - 1;
-    return seamDuplicate ? v - (ringVertices - 1) : v;
-  };
+// ---- Which part and material each piece of surface belongs to -------------------------------------
+
+enum class Part { Body, FrontBumper, RearBumper, Hood, Boot, DoorFL, DoorFR, DoorRL, DoorRR };
+constexpr int kPartCount = 9;
+
+struct Region {
+  Part part = Part::Body;
+  CarMaterial material = CarMaterial::Paint;
+};
+
+bool nearCut(float z, float cut) { return std::abs(z - cut) < 0.75f * kGap; }
+
+class Classifier {
+ public:
+  explicit Classifier(const Shape& shape) : shape_(shape), p_(shape.profile()) {}
+
+  // c: the centre of a quad or triangle; piece: its outline piece; end: whether it is on an end face.
+  Region classify(const glm::vec3& c, Piece piece, End end) const {
+    const float z = glm::clamp(c.z, p_.rearZ, p_.frontZ);
+    const float ax = std::abs(c.x), y = c.y;
+    const bool left = c.x > 0.0f;
+    const Section s = shape_.section(z);
+    if (end == End::Front) return y < kBumperLineY ? Region{Part::FrontBumper, frontBumper(ax, y)} : Region{Part::Body, frontFascia(ax, y, s)};
+    if (end == End::Rear) return y < kBumperLineY ? Region{Part::RearBumper, rearBumper(ax, y)} : Region{Part::Boot, rearPanel(ax, y, s)};
+    if (piece <= Piece::WellTop) {
+      return {z > kFrontBumperZ ? Part::FrontBumper : z < kRearBumperZ ? Part::RearBumper : Part::Body, CarMaterial::Plastic};
+    }
+    if (piece <= Piece::Shoulder) return side(z, ax, y, piece, left, s);
+    return top(z, ax, y, piece, left, s);
+  }
+
+ private:
+  static CarMaterial frontBumper(float ax, float y) {
+    if (y < -0.42f) return CarMaterial::Plastic;                                   // splitter
+    if (ax < 0.52f && y > -0.38f && y < -0.24f) return CarMaterial::Plastic;       // lower intake
+    if (ax < 0.34f && y > -0.14f) return CarMaterial::Plastic;                     // grille, lower half
+    if (ax < 0.37f && y > -0.17f) return CarMaterial::Chrome;                      // grille surround
+    return CarMaterial::Paint;
+  }
+  static CarMaterial frontFascia(float ax, float y, const Section& s) {
+    if (ax > 0.40f && ax < 0.80f && y > kBumperLineY + 0.025f && y < s.deck - 0.025f) return CarMaterial::Headlight;
+    if (ax < 0.34f && y < s.deck - 0.045f) return CarMaterial::Plastic;
+    if (ax < 0.37f && y < s.deck - 0.02f) return CarMaterial::Chrome;
+    return CarMaterial::Paint;
+  }
+  static CarMaterial rearBumper(float ax, float y) {
+    if (y < -0.36f) return CarMaterial::Plastic;                                   // diffuser
+    if (ax < 0.26f && y > -0.20f && y < -0.06f) return CarMaterial::Chrome;        // number plate
+    return CarMaterial::Paint;
+  }
+  static CarMaterial rearPanel(float ax, float y, const Section& s) {
+    if (ax > 0.40f && ax < 0.82f && y > kBumperLineY + 0.06f && y < s.deck - 0.03f) return CarMaterial::Taillight;
+    return CarMaterial::Paint;
+  }
+
+  static Part door(float z, bool left) {
+    if (z > kBPillarZ && z <= kFrontDoorZ) return left ? Part::DoorFL : Part::DoorFR;
+    if (z > kRearDoorZ && z <= kBPillarZ) return left ? Part::DoorRL : Part::DoorRR;
+    return Part::Body;
+  }
+  static bool onDoorCut(float z) { return nearCut(z, kFrontDoorZ) || nearCut(z, kBPillarZ) || nearCut(z, kRearDoorZ); }
+
+  Region side(float z, float ax, float y, Piece piece, bool left, const Section& s) const {
+    const bool lower = piece <= Piece::Crease;
+    if (lower && z > kFrontBumperZ) return {Part::FrontBumper, piece == Piece::Crease ? CarMaterial::Plastic : CarMaterial::Paint};
+    if (lower && z < kRearBumperZ) return {Part::RearBumper, piece == Piece::Crease ? CarMaterial::Plastic : CarMaterial::Paint};
+    if (nearCut(z, kFrontBumperZ) || nearCut(z, kRearBumperZ)) return {Part::Body, lower ? CarMaterial::Plastic : CarMaterial::Paint};
+    // Lamps wrap round the corners.
+    if (z > 1.95f && ax > 0.40f && y > kBumperLineY + 0.025f && y < s.deck - 0.025f) return {Part::Body, CarMaterial::Headlight};
+    if (z < -1.93f && y > kBumperLineY + 0.06f && y < s.deck - 0.03f) return {Part::Boot, CarMaterial::Taillight};
+    const Part part = door(z, left);
+    if (onDoorCut(z)) return {part, CarMaterial::Plastic};
+    const bool handleHeight = piece == Piece::UpperSide && y > s.deck - 0.15f && y < s.deck - 0.115f;
+    const bool handleZ = (z > kBPillarZ + 0.10f && z < kBPillarZ + 0.24f) || (z > kRearDoorZ + 0.10f && z < kRearDoorZ + 0.24f);
+    if (handleHeight && handleZ) return {part, CarMaterial::Chrome};
+    return {part, CarMaterial::Paint};
+  }
+
+  Region top(float z, float ax, float y, Piece piece, bool left, const Section& s) const {
+    const float hoodCut = p_.screenBaseZ + 0.03f;
+    const float h = y - s.deck;  // height above the belt line
+    Part part = z > hoodCut ? Part::Hood : z < p_.bootCutZ ? Part::Boot : Part::Body;
+    if (piece == Piece::Seal) {  // hood and boot side lines; the window seal along the cabin
+      if (part == Part::Body && h < s.cabin - 0.03f) part = door(z, left);
+      return {part, CarMaterial::Plastic};
+    }
+    if (piece == Piece::Glass) {
+      const bool belowRail = h < s.cabin - 0.03f;
+      if (part == Part::Body && belowRail) part = door(z, left);
+      if (onDoorCut(z) && belowRail) return {part, CarMaterial::Plastic};
+      const bool windowZ = z > p_.sideGlassRearZ && z < kFrontDoorZ - 0.04f;
+      if (windowZ && s.cabin > 0.10f && h > 0.035f && h < s.cabin - 0.05f)
+        return {part, std::abs(z - kBPillarZ) < 0.045f ? CarMaterial::Plastic : CarMaterial::Glass};
+      if (windowZ && h > 0.0f && h <= 0.035f && s.cabin > 0.10f) return {part, CarMaterial::Chrome};  // belt trim
+      return {part, CarMaterial::Paint};
+    }
+    if (nearCut(z, hoodCut) || nearCut(z, p_.bootCutZ)) return {part, CarMaterial::Plastic};
+    const bool inWidth = ax < p_.roofHalfWidth - 0.055f;
+    const bool windscreen = z > p_.screenTopZ + 0.04f && z < p_.screenBaseZ - 0.005f;
+    const bool rearWindow = z > p_.rearBaseZ + 0.03f && z < p_.roofRearZ - 0.04f && h > 0.05f;
+    if (inWidth && (windscreen || rearWindow)) return {part, CarMaterial::Glass};
+    return {part, piece == Piece::Stripe ? CarMaterial::Stripe : CarMaterial::Paint};
+  }
+
+  const Shape& shape_;
+  StyleProfile p_;
+};
+
+// ---- Meshes -----------------------------------------------------------------------------------------
+
+// Area-weighted vertex normals; vertices with no area around them get +Y. shareOf maps a vertex to
+// the one whose sum it shares (seam duplicates), identity when null.
+void areaNormals(warp::SurfaceMesh& mesh, const std::vector<uint32_t>* shareOf = nullptr) {
+  const auto shared = [&](uint32_t v) { return shareOf ? (*shareOf)[v] : v; };
   std::vector<glm::vec3> sums(mesh.positions.size(), glm::vec3(0.0f));
-  for (size_t t = 0; t < mesh.indices.size(); t += 3) {
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
-    const glm::vec3 areaNormal =
-        glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
-    for (uint32_t v : {a, b, c}) sums[shared(v)] += areaNormal;
+    const glm::vec3 n = glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
+    for (uint32_t v : {a, b, c}) sums[shared(v)] += n;
   }
   mesh.normals.resize(mesh.positions.size());
-  for (uint32_t v = 0; v < mesh.positions.size(); ++v) mesh.normals[v] = glm::normalize(sums[shared(v)]);
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::vec3 sum = sums[shared(v)];
+    mesh.normals[v] = glm::length(sum) > 1e-12f ? glm::normalize(sum) : glm::vec3(0.0f, 1.0f, 0.0f);
+  }
+}
+
+// Splits triangles of a source mesh (positions, normals, UVs per vertex) into primitives that each
+// hold only the vertices they use.
+class PrimitiveSplitter {
+ public:
+  explicit PrimitiveSplitter(const warp::SurfaceMesh& source) : source_(source) {}
+
+  void add(const Region& region, uint32_t a, uint32_t b, uint32_t c) {
+    Bucket& bucket = buckets_[{static_cast<int>(region.part), static_cast<int>(region.material)}];
+    for (uint32_t v : {a, b, c}) {
+      auto [slot, inserted] = bucket.local.try_emplace(v, static_cast<uint32_t>(bucket.mesh.positions.size()));
+      if (inserted) {
+        bucket.mesh.positions.push_back(source_.positions[v]);
+        bucket.mesh.normals.push_back(source_.normals[v]);
+        bucket.mesh.uvs.push_back(source_.uvs[v]);
+      }
+      bucket.mesh.indices.push_back(slot->second);
+    }
+  }
+
+  // Primitives of one part, in material order.
+  std::vector<CarPrimitive> take(Part part) {
+    std::vector<CarPrimitive> primitives;
+    for (auto& [key, bucket] : buckets_) {
+      if (key.first != static_cast<int>(part)) continue;
+      primitives.push_back({static_cast<CarMaterial>(key.second), std::move(bucket.mesh)});
+    }
+    return primitives;
+  }
+
+ private:
+  struct Bucket {
+    warp::SurfaceMesh mesh;
+    std::map<uint32_t, uint32_t> local;  // source vertex -> primitive vertex
+  };
+  const warp::SurfaceMesh& source_;
+  std::map<std::pair<int, int>, Bucket> buckets_;
+};
+
+warp::SurfaceMesh bodyGridMesh(const Shape& shape, const Grid& grid) {
+  warp::SurfaceMesh mesh;
+  const uint32_t ringVertices = grid.ringVertices();
+  const float vStep = 1.0f / static_cast<float>(grid.rings.size() + 1);
+  const float rearZ = grid.rings.front().z, frontZ = grid.rings.back().z;
+  const Section rear = shape.section(rearZ), front = shape.section(frontZ);
+  mesh.positions.push_back({0.0f, 0.5f * (rear.floor + rear.deck), rearZ - kEndBulge});
+  mesh.uvs.push_back({0.5f, 0.0f});
+  for (size_t r = 0; r < grid.rings.size(); ++r) {
+    for (uint32_t j = 0; j < ringVertices; ++j) {
+      // The seam duplicate copies the ring's first position bit for bit, so welding finds it.
+      mesh.positions.push_back(j + 1 == ringVertices ? mesh.positions[mesh.positions.size() - j]
+                                                     : gridPoint(shape, grid, grid.rings[r], j));
+      mesh.uvs.push_back({static_cast<float>(j) / static_cast<float>(ringVertices - 1), static_cast<float>(r + 1) * vStep});
+    }
+  }
+  mesh.positions.push_back({0.0f, 0.5f * (front.floor + front.deck), frontZ + kEndBulge});
+  mesh.uvs.push_back({0.5f, 1.0f});
+  return mesh;
+}
+
+// The body shell: the grid, its smooth normals (across part seams, so panels meet without a
+// shading step) and its triangles shared out to the parts.
+void addBodyParts(const Shape& shape, const Grid& grid, std::vector<CarNode>& nodes) {
+  warp::SurfaceMesh mesh = bodyGridMesh(shape, grid);
+  const uint32_t ringVertices = grid.ringVertices();
+  const auto ringCount = static_cast<uint32_t>(grid.rings.size());
+  const uint32_t rearCentre = 0, frontCentre = 1 + ringCount * ringVertices;
+  const auto vertex = [&](uint32_t ring, uint32_t j) { return 1 + ring * ringVertices + j; };
+
+  struct Triangle {
+    uint32_t a, b, c;
+    Piece piece;
+    End end;
+    glm::vec3 centre;  // of its quad (both triangles of a quad share a region, so cut lines stay straight)
+  };
+  std::vector<Triangle> triangles;
+  const int segments = grid.outline.segments();
+  const auto& at = mesh.positions;
+  // Counter-clockwise seen from outside: around the ring runs +X at the bottom, rings run rear to front.
+  for (uint32_t j = 0; j + 1 < ringVertices; ++j) {
+    const int k = static_cast<int>(j) < segments ? static_cast<int>(j) : 2 * segments - 1 - static_cast<int>(j);
+    const Piece piece = grid.outline.pieceOf[k];
+    const auto fan = [&](uint32_t a, uint32_t b, uint32_t c, End end) {
+      triangles.push_back({a, b, c, piece, end, (at[a] + at[b] + at[c]) / 3.0f});
+    };
+    fan(rearCentre, vertex(0, j + 1), vertex(0, j), End::Rear);
+    for (uint32_t r = 0; r + 1 < ringCount; ++r) {
+      const End end = grid.rings[r].end != End::None ? grid.rings[r].end : grid.rings[r + 1].end;
+      const uint32_t a = vertex(r, j), b = vertex(r, j + 1), c = vertex(r + 1, j + 1), d = vertex(r + 1, j);
+      const glm::vec3 centre = 0.25f * (at[a] + at[b] + at[c] + at[d]);
+      triangles.push_back({a, b, d, piece, end, centre});
+      triangles.push_back({b, c, d, piece, end, centre});
+    }
+    fan(vertex(ringCount - 1, j), vertex(ringCount - 1, j + 1), frontCentre, End::Front);
+  }
+  for (const Triangle& t : triangles) mesh.indices.insert(mesh.indices.end(), {t.a, t.b, t.c});
+  std::vector<uint32_t> shareOf(mesh.positions.size());
+  for (uint32_t v = 0; v < shareOf.size(); ++v) {
+    const bool seamDuplicate = v > 0 && v + 1 < shareOf.size() && (v - 1) % ringVertices == ringVertices - 1;
+    shareOf[v] = seamDuplicate ? v - (ringVertices - 1) : v;
+  }
+  areaNormals(mesh, &shareOf);
+
+  const Classifier classifier(shape);
+  PrimitiveSplitter splitter(mesh);
+  for (const Triangle& t : triangles) splitter.add(classifier.classify(t.centre, t.piece, t.end), t.a, t.b, t.c);
+  for (int part = 0; part < kPartCount; ++part) {
+    nodes[static_cast<size_t>(part)].primitives = splitter.take(static_cast<Part>(part));
+  }
+}
+
+// A surface of revolution about the X axis. profile: (x, radius) points walked with the outside on
+// the left (x to the right, radius up); radius 0 closes the surface at a pole. xAt may move each
+// point along x by angle (spoke pockets).
+template <typename XAt>
+warp::SurfaceMesh revolve(const std::vector<glm::vec2>& profile, int around, XAt xAt) {
+  warp::SurfaceMesh mesh;
+  const auto n = static_cast<uint32_t>(profile.size());
+  for (uint32_t i = 0; i < n; ++i) {
+    for (int k = 0; k < around; ++k) {
+      const float angle = glm::two_pi<float>() * float(k) / float(around);
+      const glm::vec2 p = profile[i];
+      mesh.positions.push_back({xAt(p, angle), p.y * std::cos(angle), p.y * std::sin(angle)});
+      mesh.uvs.push_back({float(k) / float(around), float(i) / float(n - 1)});
+    }
+  }
+  const auto at = [&](uint32_t i, int k) { return i * static_cast<uint32_t>(around) + static_cast<uint32_t>(k % around); };
+  for (uint32_t i = 0; i + 1 < n; ++i) {
+    for (int k = 0; k < around; ++k) {
+      const uint32_t a = at(i, k), b = at(i + 1, k), c = at(i + 1, k + 1), d = at(i, k + 1);
+      mesh.indices.insert(mesh.indices.end(), {a, c, b, a, d, c});
+    }
+  }
+  areaNormals(mesh);
+  return mesh;
+}
+
+void mirrorX(warp::SurfaceMesh& mesh) {
+  for (glm::vec3& p : mesh.positions) p.x = -p.x;
+  for (glm::vec3& n : mesh.normals) n.x = -n.x;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
+}
+
+// Tyre and rim in the wheel's frame: centred, axle along X, the rim's face towards +X.
+std::vector<CarPrimitive> wheelPrimitives(const WheelLayout& w, int around) {
+  const float r = w.radius, half = 0.5f * w.width, rim = w.rimRadius;
+  // Sidewalls bulge past the tread's width; two grooves run round the tread.
+  std::vector<glm::vec2> tyre{{-half + 0.01f, rim + 0.005f}, {-half - 0.008f, rim + 0.03f}, {-half - 0.01f, 0.5f * (rim + r)},
+                              {-half - 0.004f, r - 0.02f},   {-half + 0.012f, r - 0.004f},  {-half + 0.03f, r},
+                              {-0.045f, r},                  {-0.038f, r - 0.008f},         {-0.026f, r - 0.008f},
+                              {-0.019f, r},                  {0.019f, r},                   {0.026f, r - 0.008f},
+                              {0.038f, r - 0.008f},          {0.045f, r},                   {half - 0.03f, r},
+                              {half - 0.012f, r - 0.004f},   {half + 0.004f, r - 0.02f},    {half + 0.01f, 0.5f * (rim + r)},
+                              {half + 0.008f, rim + 0.03f},  {half - 0.01f, rim + 0.005f}};
+  const float face = half - 0.025f;
+  std::vector<glm::vec2> rimProfile{{-half + 0.01f, rim}, {face - 0.03f, rim}, {face + 0.008f, rim + 0.002f}, {face + 0.012f, rim - 0.012f}};
+  constexpr int kFaceRings = 14;
+  for (int i = 0; i <= kFaceRings; ++i) rimProfile.push_back({face, (rim - 0.02f) * (1.0f - float(i) / kFaceRings)});
+  // Five spokes: between them the face is pocketed 3 cm deep, from the hub to the rim's lip.
+  const auto pockets = [&](const glm::vec2& p, float angle) {
+    if (p.x != face) return p.x;
+    const float radial = smoothstep(0.05f, 0.075f, p.y) * (1.0f - smoothstep(rim - 0.055f, rim - 0.03f, p.y));
+    const float between = smoothstep(0.3f, 0.6f, std::abs(std::sin(2.5f * angle)));
+    return face - 0.03f * radial * between + 0.012f * (1.0f - smoothstep(0.0f, 0.04f, p.y));
+  };
+  return {{CarMaterial::Rubber, revolve(tyre, around, [](const glm::vec2& p, float) { return p.x; })},
+          {CarMaterial::Chrome, revolve(rimProfile, around, pockets)}};
+}
+
+// An ellipsoid (housing of a wing mirror) with the given centre and half extents.
+warp::SurfaceMesh ellipsoid(const glm::vec3& centre, const glm::vec3& half, int around) {
+  std::vector<glm::vec2> profile;
+  const int steps = around / 2;
+  for (int i = 0; i <= steps; ++i) {  // from the -X pole to the +X pole over the top: the outside is up
+    const float a = glm::pi<float>() * (1.0f - float(i) / float(steps));
+    profile.push_back({std::cos(a), std::sin(a)});
+  }
+  warp::SurfaceMesh mesh = revolve(profile, around, [](const glm::vec2& p, float) { return p.x; });
+  for (glm::vec3& p : mesh.positions) p = centre + p * half;
+  areaNormals(mesh);
+  return mesh;
+}
+
+// A wing mirror on the left (+X) door: housing and the arm that holds it, node-local.
+std::vector<CarPrimitive> mirrorPrimitives() {
+  return {{CarMaterial::Paint, ellipsoid({0.19f, 0.04f, -0.01f}, {0.11f, 0.07f, 0.055f}, 20)},
+          {CarMaterial::Plastic, ellipsoid({0.07f, 0.01f, 0.0f}, {0.09f, 0.025f, 0.04f}, 10)}};
 }
 
 }  // namespace
 
-warp::SurfaceMesh makeCarBody(int targetVertices) {
-  const GridSize grid = gridSizeFor(targetVertices);
-  const std::vector<Ring> rings = ringsFor(grid);
-  const uint32_t ringVertices = static_cast<uint32_t>(grid.pointsAround) + 1;
-  const float vStep = 1.0f / static_cast<float>(rings.size() + 1);
+size_t CarAsset::vertexCount() const {
+  size_t count = 0;
+  for (const CarNode& node : nodes)
+    for (const CarPrimitive& primitive : node.primitives) count += primitive.mesh.positions.size();
+  return count;
+}
 
-  warp::SurfaceMesh mesh;
-  mesh.positions.push_back({0.0f, 0.0f, -kBox.z});
-  mesh.uvs.push_back({0.5f, 0.0f});
-  for (size_t r = 0; r < rings.size(); ++r) {
-    const size_t seamStart = mesh.positions.size();
-    for (int j = 0; j < grid.pointsAround; ++j) {
-      const float u = static_cast<float>(j) / static_cast<float>(grid.pointsAround);
-      mesh.positions.push_back(bodyPoint(rings[r], u));
-      mesh.uvs.push_back({u, static_cast<float>(r + 1) * vStep});
-    }
-    // The seam duplicate copies the ring's first position bit for bit, so welding finds it.
-    mesh.positions.push_back(mesh.positions[seamStart]);
-    mesh.uvs.push_back({1.0f, static_cast<float>(r + 1) * vStep});
+size_t CarAsset::bodyVertexCount() const {
+  size_t count = 0;
+  for (const CarNode& node : nodes) {
+    if (node.name.rfind("wheel_", 0) == 0) continue;
+    for (const CarPrimitive& primitive : node.primitives) count += primitive.mesh.positions.size();
   }
-  mesh.positions.push_back({0.0f, 0.0f, kBox.z});
-  mesh.uvs.push_back({0.5f, 1.0f});
+  return count;
+}
 
-  addGridTriangles(mesh, static_cast<uint32_t>(rings.size()), ringVertices);
-  addSmoothNormals(mesh, ringVertices);
-  return mesh;
+CarAsset makeCar(BodyStyle style, int targetVertices, const WheelLayout& wheels) {
+  if (targetVertices < 2000) throw std::invalid_argument("makeCar: at least 2000 vertices");
+  const Shape shape(style, wheels);
+  // The grid's spacing for the target: start from the surface area (~25 m²), then refine on counts.
+  float spacing = std::sqrt(25.0f / float(targetVertices));
+  Grid grid = gridFor(shape, spacing);
+  for (int pass = 0; pass < 4; ++pass) {
+    spacing *= std::sqrt(float(grid.vertexCount()) / float(targetVertices));
+    grid = gridFor(shape, spacing);
+  }
+  while (grid.vertexCount() < size_t(targetVertices)) grid = gridFor(shape, spacing *= 0.99f);
+
+  CarAsset car;
+  for (const char* name : kCarNodeNames) car.nodes.push_back({name, glm::vec3(0.0f), {}});
+  addBodyParts(shape, grid, car.nodes);
+
+  // Mirrors at the front of the front doors' windows, on the belt line.
+  const float mirrorZ = kFrontDoorZ - 0.03f;
+  const Section at = shape.section(mirrorZ);
+  const glm::vec3 mirrorLeft(kSealX - 0.02f, at.deck + 0.06f, mirrorZ);
+  car.nodes[9] = {"mirror_l", mirrorLeft, mirrorPrimitives()};
+  car.nodes[10] = {"mirror_r", mirrorLeft * glm::vec3(-1.0f, 1.0f, 1.0f), mirrorPrimitives()};
+  for (CarPrimitive& primitive : car.nodes[10].primitives) mirrorX(primitive.mesh);
+
+  const int around = targetVertices >= 150000 ? 96 : 64;
+  const struct {
+    size_t node;
+    glm::vec3 centre;
+  } wheelNodes[] = {{11, {wheels.lateral, wheels.centreY, wheels.frontZ}}, {12, {-wheels.lateral, wheels.centreY, wheels.frontZ}},
+                    {13, {wheels.lateral, wheels.centreY, wheels.rearZ}}, {14, {-wheels.lateral, wheels.centreY, wheels.rearZ}}};
+  for (const auto& wheel : wheelNodes) {
+    CarNode& node = car.nodes[wheel.node];
+    node.translation = wheel.centre;
+    node.primitives = wheelPrimitives(wheels, around);
+    if (wheel.centre.x < 0.0f)
+      for (CarPrimitive& primitive : node.primitives) mirrorX(primitive.mesh);
+  }
+  return car;
 }
 
 }  // namespace crumple::tools

@@ -1,27 +1,65 @@
 #pragma once
-// A procedural sedan body, the stand-in car model that make_car_model writes to media/.
+// The procedural cars that make_car_model writes to media/: a modern compact body in one of three
+// styles, built like an artist's asset — named parts that can come off, wheels with tyre and rim,
+// and a material per surface kind.
 //
-// The lower body is a rounded box that fills the physics chassis box (PhysicsSettings'
-// chassisHalfExtents 0.9 x 0.4 x 2.1 m), so contact points ODE reports on the box lie within a few
-// centimetres of the visible surface; the cabin rises above the box's top face.
+// Car-local frame (the physics chassis frame): metres, +X left, +Y up, +Z forward, origin at the
+// centre of the chassis box (PhysicsSettings' chassisHalfExtents 0.9 x 0.4 x 2.1 m, 0.75 m above
+// the ground). The body spans the box's length and width, its sills and bumpers reach below the
+// box and its cabin rises above it, as a real car's do; the wheels stand where physics puts them.
 #include "crumple/warp/warp.hpp"
 
 #include <glm/vec3.hpp>
 
+#include <array>
+#include <string>
+#include <vector>
+
 namespace crumple::tools {
 
-// Half extents of the lower body, m; equal to the physics chassis box.
-inline constexpr glm::vec3 kLowerBodyHalfExtents{0.90f, 0.40f, 2.10f};
-// Radius of every edge of the lower body, m. Small, because a box corner is
-// (sqrt(3) - 1) * radius away from the rounded surface.
-inline constexpr float kLowerBodyEdgeRadius = 0.06f;
-// Height of the roof above the lower body's top face, m.
-inline constexpr float kCabinHeight = 0.50f;
+enum class BodyStyle { Hatchback, Sedan, Pickup };
 
-// Car-local body (+X left, +Y up, +Z forward, centred in X/Z, lower body y in [-0.4, 0.4]) as a
-// closed grid of rings along Z with flat end caps. Positions, smooth outward normals and UVs; the
-// UV seam runs along the bottom centre line as duplicated vertices (same position and normal,
-// different UV). The vertex count is within 5 % of targetVertices for targets of 2 000 and more.
-warp::SurfaceMesh makeCarBody(int targetVertices);
+// The car's materials, in the order the .glb lists them (car_model_file.cpp gives each its
+// metallic-roughness values). Stripe is the livery's second colour.
+enum class CarMaterial { Paint, Stripe, Glass, Chrome, Rubber, Plastic, Headlight, Taillight };
+inline constexpr int kCarMaterialCount = 8;
+
+// Where the wheels are (car-local, m): the physics vehicle's hinge anchors at rest.
+struct WheelLayout {
+  float radius = 0.335f;        // tyre, m (physics wheelRadius 0.34)
+  float width = 0.22f;          // tyre tread, m
+  float rimRadius = 0.235f;     // m: an 18-inch rim
+  float lateral = 0.80f;        // |x| of the wheel centres
+  float centreY = -0.41f;       // 0.34 m above the ground, which is at y = -0.75
+  float frontZ = 1.30f;
+  float rearZ = -1.25f;
+};
+
+struct CarPrimitive {
+  CarMaterial material = CarMaterial::Paint;
+  warp::SurfaceMesh mesh;  // node-local positions, unit normals, UVs
+};
+
+struct CarNode {
+  std::string name;
+  glm::vec3 translation{0.0f};  // the node's only transform; right-hand parts are mirrored geometry
+  std::vector<CarPrimitive> primitives;
+};
+
+// Nodes named as users' cars name them (the loader's conventions): body, front_bumper,
+// rear_bumper, hood, boot, door_fl, door_fr, door_rl, door_rr, mirror_l, mirror_r, and
+// wheel_fl, wheel_fr, wheel_rl, wheel_rr centred on their axles (tyre and rim primitives).
+struct CarAsset {
+  std::vector<CarNode> nodes;
+  size_t vertexCount() const;
+  size_t bodyVertexCount() const;  // every node but the wheels: what deforms
+};
+
+// The names every generated car uses, each by exactly one node.
+extern const std::array<const char*, 15> kCarNodeNames;
+
+// targetVertices is met or exceeded (by at most ~10 %) by the parts that deform, the wheels come
+// on top. Throws std::invalid_argument below 2 000.
+CarAsset makeCar(BodyStyle style, int targetVertices, const WheelLayout& wheels = {});
 
 }  // namespace crumple::tools

@@ -113,7 +113,9 @@ void GameRun::openWindow() {
   windowSettings.height = options_.height;
   windowSettings.vsync = options_.vsync;
   window_.emplace(windowSettings);
-  renderer_.emplace(*window_, render::RendererSettings{});
+  render::RendererSettings rendererSettings;
+  rendererSettings.shadowMaps = options_.shadowMaps;
+  renderer_.emplace(*window_, rendererSettings);
   const auto& vehicle = options_.scenario.vehicle;
   for (int car = 0; car < session_.carCount(); ++car) {
     const warp::DeformableBody& body = bodies_.body(car);
@@ -121,6 +123,7 @@ void GameRun::openWindow() {
                       {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options_.warp.maxDepth);
   }
   for (const render::StaticMesh& mesh : sceneryFor(session_)) renderer_->addStaticMesh(mesh);
+  renderer_->addTrees(treesFor(session_));
   input_.emplace(window_->handle());
 }
 

@@ -98,7 +98,8 @@ std::string usage() {
          "  --camera chase|hood|orbit|crash   starting camera\n"
          "  --follow N                 the car the camera and HUD follow (default 0)\n"
          "  --width W --height H       window size (default 1280x720)\n"
-         "  --no-vsync                 do not wait for the display between frames\n";
+         "  --no-vsync                 do not wait for the display between frames\n"
+         "  --shadows                  shadow maps from the sun instead of blob shadows (for GPUs)\n";
 }
 
 ParseResult parseOptions(const std::vector<std::string>& args) {
@@ -148,6 +149,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--no-deform", [&] { o.deform = false; }},
       {"--headless", [&] { o.headless = true; }},
       {"--no-vsync", [&] { o.vsync = false; }},
+      {"--shadows", [&] { o.shadowMaps = true; }},
       {"--help", [&] { o.help = true; }},
       {"-h", [&] { o.help = true; }},
   };

@@ -15,9 +15,21 @@ const glm::vec4 kGrass{0.30f, 0.50f, 0.22f, 1.0f};
 const glm::vec4 kAsphalt{0.24f, 0.24f, 0.26f, 1.0f};
 const glm::vec4 kKerbRed{0.78f, 0.12f, 0.10f, 1.0f};
 const glm::vec4 kKerbWhite{0.92f, 0.92f, 0.92f, 1.0f};
-const glm::vec4 kWallA{0.85f, 0.85f, 0.82f, 1.0f};
-const glm::vec4 kWallB{0.20f, 0.35f, 0.75f, 1.0f};
+const glm::vec4 kConcrete{0.66f, 0.66f, 0.63f, 1.0f};
+const glm::vec4 kSteel{0.74f, 0.76f, 0.80f, 1.0f};
 const glm::vec4 kPost{0.95f, 0.75f, 0.10f, 1.0f};
+const glm::vec4 kLine{0.95f, 0.95f, 0.92f, 1.0f};
+const glm::vec4 kNone{0.0f};  // a band colour that leaves its quads out (dashed lines)
+constexpr float kTextureTile = 4.0f;  // m of ground per repeat of the grass and asphalt textures
+
+// Deterministic scatter (trees, crowd): the same scenery every run.
+double scatter(uint32_t i, uint32_t salt) {
+  uint32_t h = i * 0x9e3779b1u ^ salt * 0x85ebca77u;
+  h ^= h >> 16;
+  h *= 0x7feb352du;
+  h ^= h >> 15;
+  return double(h & 0xffffffu) / double(0x1000000);
+}
 
 glm::vec3 ground(const glm::dvec2& p, float height) { return {float(p.x), height, float(p.y)}; }
 
@@ -29,6 +41,8 @@ void appendQuad(render::StaticMesh& mesh, const glm::vec3& a, const glm::vec3& b
     mesh.positions.push_back(p);
     mesh.normals.push_back({0.0f, 1.0f, 0.0f});
     mesh.colours.push_back(colour);
+    // Textured ground: planar UVs in world metres, so tiles of every mesh line up.
+    if (mesh.surface != render::Surface::Plain) mesh.uvs.push_back(glm::vec2(p.x, p.z) / kTextureTile);
   }
   mesh.indices.insert(mesh.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
 }
@@ -36,6 +50,7 @@ void appendQuad(render::StaticMesh& mesh, const glm::vec3& a, const glm::vec3& b
 // A grass plane in tiles (so per-vertex fog and lighting vary across it), centred on the scene.
 render::StaticMesh groundPlane(const glm::dvec2& centre, double halfSize, const glm::vec4& colour, const glm::vec4& alternate) {
   render::StaticMesh mesh;
+  mesh.surface = render::Surface::Grass;
   constexpr int kTiles = 40;
   const double tile = 2.0 * halfSize / kTiles;
   for (int i = 0; i < kTiles; ++i)
@@ -57,11 +72,86 @@ void appendBand(render::StaticMesh& mesh, const game::Track& track, double inner
     const auto& b = samples[(i + 1) % n];
     const glm::dvec2 la = game::leftOf(a.tangent), lb = game::leftOf(b.tangent);
     const glm::vec4& c = (int(i) / piece) % 2 ? alternate : colour;
+    if (c.a == 0.0f) continue;
     // Wound counter-clockwise from above whichever side of the centreline the band is on.
     const glm::vec3 p0 = ground(a.point + la * inner, height), p1 = ground(a.point + la * outer, height);
     const glm::vec3 p2 = ground(b.point + lb * outer, height), p3 = ground(b.point + lb * inner, height);
     if (outer > inner) appendQuad(mesh, p0, p3, p2, p1, c);
     else appendQuad(mesh, p0, p1, p2, p3, c);
+  }
+}
+
+// A wall box as a concrete wall with a steel guard rail (two beams on posts' heads) along each face.
+void appendArmco(render::StaticMesh& mesh, const physics::StaticBox& wall) {
+  const glm::vec3 centre(wall.centre), half(wall.halfExtents);
+  const float heading = float(wall.heading);
+  render::appendBox(mesh, {centre, half, heading, kConcrete});
+  const glm::vec3 across(std::cos(heading), 0.0f, -std::sin(heading));  // the box's local +X in the world
+  for (float side : {1.0f, -1.0f})
+    for (float height : {0.50f, 0.78f}) {
+      const glm::vec3 rail = glm::vec3(centre.x, height, centre.z) + across * (side * (half.x + 0.04f));
+      render::appendBox(mesh, {rail, glm::vec3(0.04f, 0.11f, half.z), heading, kSteel});
+    }
+}
+
+// Two posts and a beam over the start line with the five red start lights.
+void appendGantry(render::StaticMesh& mesh, const game::Track& track) {
+  const game::TrackSample start = track.sampleAt(0.0);
+  const glm::dvec2 left = game::leftOf(start.tangent);
+  const float heading = float(game::headingOf(start.tangent));
+  const double reach = track.settings().width / 2.0 + 1.4;
+  for (double side : {1.0, -1.0}) {
+    const glm::dvec2 p = start.point + left * (side * reach);
+    render::appendBox(mesh, {glm::vec3(p.x, 3.6, p.y), glm::vec3(0.25f, 3.6f, 0.25f), heading, kSteel});
+  }
+  const glm::vec4 beamColour{0.15f, 0.16f, 0.20f, 1.0f};
+  render::appendBox(mesh, {glm::vec3(start.point.x, 6.9, start.point.y), glm::vec3(float(reach), 0.45f, 0.35f), heading + 1.5707963f,
+                           beamColour});
+  for (int i = -2; i <= 2; ++i) {
+    const glm::dvec2 p = start.point + left * (0.9 * i) - start.tangent * 0.4;
+    render::appendBox(mesh, {glm::vec3(p.x, 6.9, p.y), glm::vec3(0.28f, 0.28f, 0.06f), heading, {1.0f, 0.12f, 0.08f, 1.0f}});
+  }
+}
+
+// The side of the track at distance d with open ground beyond it: +1 left, -1 right.
+double openSide(const game::Track& track, double d) {
+  const game::TrackSample s = track.sampleAt(d);
+  const glm::dvec2 left = game::leftOf(s.tangent);
+  const double probe = track.settings().width / 2.0 + 40.0;
+  return std::abs(track.project(s.point + left * probe).lateral) >= std::abs(track.project(s.point - left * probe).lateral) ? 1.0 : -1.0;
+}
+
+// Stepped concrete tiers with a crowd, under a roof, beside the start straight.
+void appendGrandstand(render::StaticMesh& mesh, const game::Track& track) {
+  const game::TrackSample start = track.sampleAt(0.0);
+  const glm::dvec2 out = game::leftOf(start.tangent) * openSide(track, 0.0);
+  const float heading = float(game::headingOf(start.tangent));
+  constexpr int kTiers = 8;
+  constexpr double kHalfLength = 40.0, kStep = 0.9, kRise = 0.55;
+  const double first = track.settings().width / 2.0 + 6.0;
+  const glm::vec4 shirts[] = {{0.8f, 0.15f, 0.1f, 1}, {0.15f, 0.3f, 0.75f, 1}, {0.9f, 0.85f, 0.8f, 1}, {0.95f, 0.75f, 0.1f, 1},
+                              {0.2f, 0.55f, 0.25f, 1}, {0.1f, 0.1f, 0.12f, 1}};
+  for (int tier = 0; tier < kTiers; ++tier) {
+    const double top = 0.6 + kRise * tier;
+    const glm::dvec2 c = start.point + out * (first + kStep * (tier + 0.5));
+    render::appendBox(mesh, {glm::vec3(c.x, top / 2.0, c.y), glm::vec3(float(kStep / 2.0), float(top / 2.0), float(kHalfLength)), heading,
+                             kConcrete});
+    for (int seat = 0; double(seat) * 0.6 < 2.0 * kHalfLength; ++seat) {
+      const uint32_t id = uint32_t(tier * 1000 + seat);
+      if (scatter(id, 1) < 0.18) continue;  // empty seats
+      const glm::dvec2 p = c + start.tangent * (-kHalfLength + 0.3 + 0.6 * seat);
+      render::appendBox(mesh, {glm::vec3(p.x, top + 0.35, p.y), glm::vec3(0.17f, 0.35f, 0.2f), heading,
+                               shirts[size_t(scatter(id, 2) * 6.0) % 6]});
+    }
+  }
+  const double back = first + kStep * kTiers;
+  const glm::dvec2 roof = start.point + out * (first + kStep * kTiers / 2.0);
+  const double roofY = 0.6 + kRise * kTiers + 2.6;
+  render::appendBox(mesh, {glm::vec3(roof.x, roofY, roof.y), glm::vec3(float(kStep * kTiers / 2.0 + 0.8), 0.12f, float(kHalfLength + 1.0)),
+                           heading, {0.88f, 0.88f, 0.90f, 1.0f}});
+  for (double along = -kHalfLength; along <= kHalfLength; along += 10.0) {
+    const glm::dvec2 p = start.point + out * back + start.tangent * along;
+    render::appendBox(mesh, {glm::vec3(p.x, roofY / 2.0, p.y), glm::vec3(0.15f, float(roofY / 2.0), 0.15f), heading, kSteel});
   }
 }
 
@@ -73,9 +163,15 @@ std::vector<render::StaticMesh> raceScenery(const game::Session& session) {
   meshes.push_back(groundPlane((lo + hi) * 0.5, std::max(hi.x - lo.x, hi.y - lo.y) * 0.5 + 300.0, kGrass,
                                kGrass * glm::vec4(0.92f, 0.95f, 0.92f, 1.0f)));
   render::StaticMesh road;
+  road.surface = render::Surface::Asphalt;
   appendBand(road, track, -half, half, 0.01f, 1000000, kAsphalt, kAsphalt);
   appendBand(road, track, half - 1.2, half, 0.02f, 2, kKerbRed, kKerbWhite);
   appendBand(road, track, -half + 1.2, -half, 0.02f, 2, kKerbRed, kKerbWhite);
+  // Edge lines inside the kerbs and a dashed centre line (4 m dashes, 8 m gaps).
+  appendBand(road, track, half - 1.55, half - 1.35, 0.02f, 1000000, kLine, kLine);
+  appendBand(road, track, -half + 1.35, -half + 1.55, 0.02f, 1000000, kLine, kLine);
+  appendBand(road, track, -0.1, 0.1, 0.02f, 2, kNone, kLine);
+  appendBand(road, track, 0.1, -0.1, 0.02f, 2, kNone, kLine);
   // Start/finish line: a chequered strip across the road at distance 0.
   const game::TrackSample start = track.sampleAt(0.0);
   const glm::dvec2 left = game::leftOf(start.tangent);
@@ -91,11 +187,9 @@ std::vector<render::StaticMesh> raceScenery(const game::Session& session) {
   meshes.push_back(std::move(road));
 
   render::StaticMesh walls;
-  const auto& boxes = session.walls();
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    const physics::StaticBox& b = boxes[i];
-    render::appendBox(walls, {glm::vec3(b.centre), glm::vec3(b.halfExtents), float(b.heading), i % 2 ? kWallA : kWallB});
-  }
+  for (const physics::StaticBox& b : session.walls()) appendArmco(walls, b);
+  appendGantry(walls, track);
+  appendGrandstand(walls, track);
   // Distance posts outside the walls every 40 m: something passing by tells the speed.
   for (double d = 0.0; d < track.length(); d += 40.0) {
     const game::TrackSample s = track.sampleAt(d);
@@ -116,6 +210,7 @@ std::vector<render::StaticMesh> arenaScenery(const game::Session& session) {
   for (const physics::StaticBox& b : session.walls()) half = std::max({half, std::abs(b.centre.x), std::abs(b.centre.z)});
   // Chequered floor inside the walls, 5 m squares, so motion and distance read at a glance.
   render::StaticMesh floor;
+  floor.surface = render::Surface::Asphalt;
   const int squares = int(std::ceil(2.0 * half / 5.0));
   for (int i = 0; i < squares; ++i)
     for (int j = 0; j < squares; ++j) {
@@ -126,8 +221,7 @@ std::vector<render::StaticMesh> arenaScenery(const game::Session& session) {
     }
   meshes.push_back(std::move(floor));
   render::StaticMesh walls;
-  for (const physics::StaticBox& b : session.walls())
-    render::appendBox(walls, {glm::vec3(b.centre), glm::vec3(b.halfExtents), float(b.heading), kWallA});
+  for (const physics::StaticBox& b : session.walls()) appendArmco(walls, b);
   meshes.push_back(std::move(walls));
   return meshes;
 }
@@ -136,6 +230,23 @@ std::vector<render::StaticMesh> arenaScenery(const game::Session& session) {
 
 std::vector<render::StaticMesh> sceneryFor(const game::Session& session) {
   return session.track() ? raceScenery(session) : arenaScenery(session);
+}
+
+std::vector<render::TreeVisual> treesFor(const game::Session& session) {
+  std::vector<render::TreeVisual> trees;
+  const game::Track* track = session.track();
+  glm::dvec2 lo(-120.0), hi(120.0);
+  if (track) {
+    lo = track->lowerCorner() - glm::dvec2(120.0);
+    hi = track->upperCorner() + glm::dvec2(120.0);
+  }
+  const double clearance = track ? track->settings().width / 2.0 + 14.0 : 0.0;
+  for (uint32_t i = 0; i < 320; ++i) {
+    const glm::dvec2 p(glm::mix(lo.x, hi.x, scatter(i, 3)), glm::mix(lo.y, hi.y, scatter(i, 4)));
+    if (track ? std::abs(track->project(p).lateral) < clearance : std::max(std::abs(p.x), std::abs(p.y)) < 60.0) continue;
+    trees.push_back({glm::vec3(float(p.x), 0.0f, float(p.y)), float(7.0 + 6.0 * scatter(i, 5))});
+  }
+  return trees;
 }
 
 render::CarPoses carPoses(const physics::VehicleState& state) {

@@ -14,6 +14,7 @@ add_library(crumple_render
   static_mesh.cpp
   renderer.cpp
   ogre_scene.cpp
+  textures.cpp
   hud.cpp
 )
 target_include_directories(crumple_render PUBLIC ${CMAKE_SOURCE_DIR}/include)

@@ -514,11 +514,18 @@ class Loader {
     if (materialIndex >= static_cast<int>(gltf_.materials.size())) {
       fail(context_ + "refers to missing material " + std::to_string(materialIndex));
     }
-    const tinygltf::PbrMetallicRoughness& pbr = gltf_.materials[materialIndex].pbrMetallicRoughness;
+    const tinygltf::Material& material = gltf_.materials[materialIndex];
+    const tinygltf::PbrMetallicRoughness& pbr = material.pbrMetallicRoughness;
     if (pbr.baseColorFactor.size() != 4 || !allFinite(pbr.baseColorFactor)) {
       fail(context_ + "material " + std::to_string(materialIndex) + " has a malformed baseColorFactor");
     }
     part.baseColour = glm::vec4(glm::make_vec4(pbr.baseColorFactor.data()));
+    part.material = material.name;
+    // Out-of-range factors are clamped, as renderers do; non-finite ones keep glTF's defaults.
+    if (std::isfinite(pbr.metallicFactor)) part.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
+    if (std::isfinite(pbr.roughnessFactor)) part.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+    if (material.emissiveFactor.size() == 3 && allFinite(material.emissiveFactor))
+      part.emissive = glm::clamp(glm::vec3(glm::make_vec3(material.emissiveFactor.data())), 0.0f, 1.0f);
     if (pbr.baseColorTexture.index >= 0) part.image = imageForTexture(pbr.baseColorTexture.index);
     return part;
   }
@@ -580,7 +587,9 @@ void fitToChassis(CarModel& model, const glm::vec3& halfExtents) {
   const glm::vec3 target(0.0f, -halfExtents.y, 0.0f);
   const glm::vec3 offset = glm::abs(anchor - target) / (2.0f * halfExtents);
   constexpr float kTolerance = 0.02f;
-  if (std::abs(scale - 1.0f) <= kTolerance && offset.x <= kTolerance && offset.y <= kTolerance && offset.z <= kTolerance) {
+  const bool lengthFits = std::abs(size.z / (2.0f * halfExtents.z) - 1.0f) <= kTolerance;
+  const bool hangsFromBox = low.y <= -halfExtents.y + kTolerance * 2.0f * halfExtents.y && low.y >= -3.0f * halfExtents.y;
+  if (lengthFits && offset.x <= kTolerance && offset.z <= kTolerance && hangsFromBox && size.x <= 2.5f * halfExtents.x) {
     return;
   }
   // A uniform scale keeps the proportions and leaves normals unchanged.

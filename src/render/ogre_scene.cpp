@@ -1,6 +1,7 @@
 #include "ogre_scene.hpp"
 
 #include "crumple/render/window.hpp"
+#include "textures.hpp"
 
 #include <OgreRTShaderSystem.h>
 
@@ -79,6 +80,10 @@ void OgreScene::shutDown() noexcept {
   vertexColourMaterial_.reset();
   unlitColourMaterial_.reset();
   tyreMaterial_.reset();
+  grassMaterial_.reset();
+  asphaltMaterial_.reset();
+  treeMaterial_.reset();
+  environment_.reset();
   overlaySystem_.reset();
   if (shaderListener_) Ogre::MaterialManager::getSingleton().removeListener(shaderListener_.get());
   if (Ogre::RTShader::ShaderGenerator::getSingletonPtr()) Ogre::RTShader::ShaderGenerator::destroy();
@@ -144,8 +149,27 @@ void OgreScene::setUpScene() {
   unlit->setVertexColourTracking(Ogre::TVC_DIFFUSE);
   unlit->setSceneBlending(Ogre::SBT_TRANSPARENT_ALPHA);
   unlit->setDepthWriteEnabled(false);
-  tyreMaterial_ = createPaintMaterial("crumple/tyre", glm::vec4(0.06f, 0.06f, 0.07f, 1.0f), nullptr);
-  tyreMaterial_->getTechnique(0)->getPass(0)->setShininess(8.0f);
+
+  std::array<Image, 6> faces = environmentFaces(256);
+  std::vector<uint8_t> cube;
+  for (const Image& face : faces) cube.insert(cube.end(), face.rgba.begin(), face.rgba.end());
+  Ogre::Image cubeImage;
+  cubeImage.loadDynamicImage(cube.data(), 256, 256, 1, Ogre::PF_BYTE_RGBA, false, 6, 0);
+  environment_ = Ogre::TextureManager::getSingleton().loadImage("crumple/environment", Ogre::RGN_DEFAULT, cubeImage,
+                                                                 Ogre::TEX_TYPE_CUBE_MAP, 0);
+  textures_.push_back(environment_);
+  setUpSky();
+
+  tyreMaterial_ = createSurfaceMaterial("crumple/tyre", {glm::vec4(0.05f, 0.05f, 0.05f, 1.0f), 0.0f, 0.9f});
+  grassMaterial_ = createGroundMaterial("crumple/grass", grassTexture(256));
+  asphaltMaterial_ = createGroundMaterial("crumple/asphalt", asphaltTexture(256));
+  treeMaterial_ = createMaterial("crumple/tree");
+  Ogre::Pass* tree = treeMaterial_->getTechnique(0)->getPass(0);
+  tree->setLightingEnabled(false);  // billboards turn with the camera: shading them by the sun would flicker
+  tree->setCullingMode(Ogre::CULL_NONE);
+  tree->setAlphaRejectSettings(Ogre::CMPF_GREATER_EQUAL, 128);
+  tree->createTextureUnitState()->setTexture(createTexture("crumple/tree", treeTexture(256)));
+  if (settings_.shadowMaps) setUpShadowMaps();
 
   debugLines_ = sceneManager_->createManualObject("crumple/debugLines");
   debugLines_->setDynamic(true);
@@ -159,23 +183,84 @@ Ogre::MaterialPtr OgreScene::createMaterial(const std::string& name) {
   return material;
 }
 
-Ogre::MaterialPtr OgreScene::createPaintMaterial(const std::string& name, const glm::vec4& colour, const Image* image) {
+Ogre::TexturePtr OgreScene::createTexture(const std::string& name, const Image& image) {
+  Ogre::Image picture;
+  // Ogre copies the pixels into the texture; the caller keeps its own copy.
+  picture.loadDynamicImage(const_cast<uint8_t*>(image.rgba.data()), static_cast<uint32_t>(image.width),
+                           static_cast<uint32_t>(image.height), 1, Ogre::PF_BYTE_RGBA);
+  Ogre::TexturePtr texture = Ogre::TextureManager::getSingleton().loadImage(name, Ogre::RGN_DEFAULT, picture);
+  textures_.push_back(texture);
+  return texture;
+}
+
+Ogre::MaterialPtr OgreScene::createSurfaceMaterial(const std::string& name, const SurfaceLook& look) {
   Ogre::MaterialPtr material = createMaterial(name);
   Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
-  pass->setDiffuse(toColour(colour));
-  pass->setAmbient(toColour(colour * 0.8f));
-  pass->setSpecular(0.9f, 0.9f, 0.9f, 1.0f);
-  pass->setShininess(70.0f);
-  if (image && image->width > 0 && image->height > 0) {
-    Ogre::Image picture;
-    // Ogre copies the pixels into the texture; the model keeps its own copy.
-    picture.loadDynamicImage(const_cast<uint8_t*>(image->rgba.data()), static_cast<uint32_t>(image->width),
-                             static_cast<uint32_t>(image->height), 1, Ogre::PF_BYTE_RGBA);
-    Ogre::TexturePtr texture = Ogre::TextureManager::getSingleton().loadImage(name + "/texture", Ogre::RGN_DEFAULT, picture);
-    textures_.push_back(texture);
-    pass->createTextureUnitState()->setTexture(texture);
+  const glm::vec3 base(look.colour);
+  const float smooth = 1.0f - look.roughness;
+  // Metals colour their reflection and scatter little; dielectrics scatter their colour and
+  // reflect white.
+  const glm::vec3 diffuse = base * (1.0f - 0.85f * look.metallic);
+  pass->setDiffuse(diffuse.r, diffuse.g, diffuse.b, look.colour.a);
+  pass->setAmbient(0.8f * diffuse.r, 0.8f * diffuse.g, 0.8f * diffuse.b);
+  const glm::vec3 specular = look.clearCoat ? glm::vec3(1.0f) : glm::mix(glm::vec3(smooth * smooth), base, look.metallic);
+  pass->setSpecular(specular.r, specular.g, specular.b, 1.0f);
+  // A Blinn-Phong exponent whose highlight is about as wide as the GGX lobe of that roughness; the
+  // clear coat is a separate smooth layer over the paint, so its highlight is tight whatever the base.
+  const float roughness2 = std::max(1e-3f, look.roughness * look.roughness);
+  pass->setShininess(look.clearCoat ? 96.0f : std::clamp(4.0f / roughness2, 4.0f, 128.0f));
+  pass->setSelfIllumination(look.emissive.r, look.emissive.g, look.emissive.b);
+  if (look.image && look.image->width > 0 && look.image->height > 0)
+    pass->createTextureUnitState()->setTexture(createTexture(name + "/texture", *look.image));
+  // The sky reflected by a per-vertex reflection vector (RTSS's FFP environment mapping): a dent
+  // bends the tree line and the horizon across it, which is what makes a crease read from afar.
+  const float reflectivity =
+      look.metallic * 0.75f * smooth + (1.0f - look.metallic) * (look.clearCoat ? 0.24f : 0.3f * smooth * smooth);
+  if (reflectivity > 0.04f) {
+    Ogre::TextureUnitState* reflection = pass->createTextureUnitState();
+    reflection->setTexture(environment_);
+    reflection->setEnvironmentMap(true, Ogre::TextureUnitState::ENV_REFLECTION);
+    reflection->setTextureAddressingMode(Ogre::TextureUnitState::TAM_CLAMP);
+    reflection->setColourOperationEx(Ogre::LBX_BLEND_MANUAL, Ogre::LBS_TEXTURE, Ogre::LBS_CURRENT, Ogre::ColourValue::White,
+                                     Ogre::ColourValue::White, reflectivity);
   }
   return material;
+}
+
+// Vertex colours (kerbs, lines, tints) modulated x2 by a texture of mean brightness 0.5.
+Ogre::MaterialPtr OgreScene::createGroundMaterial(const std::string& name, const Image& image) {
+  Ogre::MaterialPtr material = createMaterial(name);
+  Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
+  pass->setVertexColourTracking(Ogre::TVC_AMBIENT | Ogre::TVC_DIFFUSE);
+  pass->setSpecular(0.0f, 0.0f, 0.0f, 1.0f);
+  Ogre::TextureUnitState* unit = pass->createTextureUnitState();
+  unit->setTexture(createTexture(name + "/texture", image));
+  unit->setColourOperationEx(Ogre::LBX_MODULATE_X2);
+  unit->setTextureFiltering(Ogre::TFO_BILINEAR);  // mipmapped; trilinear costs llvmpipe a third more per ground pixel
+  return material;
+}
+
+void OgreScene::setUpSky() {
+  Ogre::MaterialPtr sky = createMaterial("crumple/sky");
+  Ogre::Pass* pass = sky->getTechnique(0)->getPass(0);
+  pass->setLightingEnabled(false);
+  pass->setDepthWriteEnabled(false);
+  pass->setFog(true, Ogre::FOG_NONE);
+  Ogre::TextureUnitState* unit = pass->createTextureUnitState();
+  unit->setTexture(environment_);
+  unit->setTextureAddressingMode(Ogre::TextureUnitState::TAM_CLAMP);
+  sceneManager_->setSkyBox(true, sky->getName(), 300.0f);
+}
+
+// Modulative texture shadows from the sun, focused on what the camera sees; the ground and road
+// receive (they do not cast, or they could not receive), cars and walls cast.
+void OgreScene::setUpShadowMaps() {
+  sceneManager_->setShadowTechnique(Ogre::SHADOWTYPE_TEXTURE_MODULATIVE);
+  sceneManager_->setShadowTextureSize(2048);
+  sceneManager_->setShadowTextureCount(1);
+  sceneManager_->setShadowColour(Ogre::ColourValue(0.55f, 0.58f, 0.66f));
+  sceneManager_->setShadowFarDistance(80.0f);
+  sceneManager_->setShadowCameraSetup(Ogre::FocusedShadowCameraSetup::create());
 }
 
 Ogre::HardwareIndexBufferSharedPtr OgreScene::createIndexBuffer(std::span<const uint32_t> indices, size_t vertexCount) {
@@ -244,17 +329,36 @@ Ogre::MeshPtr OgreScene::createShadowBlobMesh(const std::string& name) {
 
 void OgreScene::addStaticMesh(const StaticMesh& mesh) {
   Ogre::ManualObject* object = sceneManager_->createManualObject("crumple/static" + std::to_string(staticMeshes_++));
-  object->begin(vertexColourMaterial_->getName(), Ogre::RenderOperation::OT_TRIANGLE_LIST, Ogre::RGN_DEFAULT);
+  const bool textured = mesh.surface != Surface::Plain && mesh.uvs.size() == mesh.positions.size();
+  const Ogre::MaterialPtr& material =
+      !textured ? vertexColourMaterial_ : mesh.surface == Surface::Grass ? grassMaterial_ : asphaltMaterial_;
+  object->begin(material->getName(), Ogre::RenderOperation::OT_TRIANGLE_LIST, Ogre::RGN_DEFAULT);
+  // The ground receives shadow maps; a caster could not.
+  object->setCastShadows(!textured);
   object->estimateVertexCount(mesh.positions.size());
   object->estimateIndexCount(mesh.indices.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     object->position(toOgre(mesh.positions[i]));
     object->normal(toOgre(mesh.normals[i]));
     object->colour(toColour(mesh.colours[i]));
+    if (textured) object->textureCoord(mesh.uvs[i].x, mesh.uvs[i].y);
   }
   for (uint32_t index : mesh.indices) object->index(index);
   object->end();
   sceneManager_->getRootSceneNode()->attachObject(object);
+}
+
+void OgreScene::addTrees(std::span<const TreeVisual> trees) {
+  if (trees.empty()) return;
+  Ogre::BillboardSet* set = sceneManager_->createBillboardSet("crumple/trees", static_cast<unsigned>(trees.size()));
+  set->setMaterial(treeMaterial_);
+  set->setBillboardOrigin(Ogre::BBO_BOTTOM_CENTER);
+  // Upright: turned towards the camera about the vertical only, so trunks stay on the ground.
+  set->setBillboardType(Ogre::BBT_ORIENTED_COMMON);
+  set->setCommonDirection(Ogre::Vector3::UNIT_Y);
+  set->setCastShadows(false);
+  for (const TreeVisual& tree : trees) set->createBillboard(toOgre(tree.base))->setDimensions(0.9f * tree.height, tree.height);
+  sceneManager_->getRootSceneNode()->attachObject(set);
 }
 
 void OgreScene::setDebugLines(std::span<const LineSegment> lines) {

@@ -16,6 +16,16 @@ namespace crumple::render {
 
 class Window;
 
+// A surface's glTF metallic-roughness look, as the scene's materials draw it.
+struct SurfaceLook {
+  glm::vec4 colour{1.0f};        // base colour, linear RGBA
+  float metallic = 0.0f;         // 0..1
+  float roughness = 0.5f;        // 0..1
+  glm::vec3 emissive{0.0f};      // lamps
+  bool clearCoat = false;        // car paint: a tight white highlight and the sky reflected over the colour
+  const Image* image = nullptr;  // base-colour texture
+};
+
 // Overlay text and minimap dots.
 class Hud {
  public:
@@ -66,10 +76,13 @@ class OgreScene {
   Ogre::MeshPtr createCylinderMesh(const std::string& name, int segments);
   Ogre::MeshPtr createShadowBlobMesh(const std::string& name);
   Ogre::HardwareIndexBufferSharedPtr createIndexBuffer(std::span<const uint32_t> indices, size_t vertexCount);
-  Ogre::MaterialPtr createPaintMaterial(const std::string& name, const glm::vec4& colour, const Image* image);
+  // Per-pixel Blinn-Phong (RTSS) with the highlight and the environment reflection that the
+  // look's metallic and roughness imply.
+  Ogre::MaterialPtr createSurfaceMaterial(const std::string& name, const SurfaceLook& look);
   const Ogre::MaterialPtr& tyreMaterial() const { return tyreMaterial_; }
 
   void addStaticMesh(const StaticMesh& mesh);
+  void addTrees(std::span<const TreeVisual> trees);
   void setDebugLines(std::span<const LineSegment> lines);
   void renderFrame();
   void saveScreenshot(const std::string& path);
@@ -80,7 +93,11 @@ class OgreScene {
   void setUpResources();
   void setUpShaderGenerator();
   void setUpScene();
+  void setUpSky();
+  void setUpShadowMaps();
   Ogre::MaterialPtr createMaterial(const std::string& name);
+  Ogre::TexturePtr createTexture(const std::string& name, const Image& image);
+  Ogre::MaterialPtr createGroundMaterial(const std::string& name, const Image& image);
 
   RendererSettings settings_;
   std::unique_ptr<Ogre::LogManager> logs_;
@@ -97,6 +114,10 @@ class OgreScene {
   Ogre::MaterialPtr vertexColourMaterial_;
   Ogre::MaterialPtr unlitColourMaterial_;
   Ogre::MaterialPtr tyreMaterial_;
+  Ogre::MaterialPtr grassMaterial_;
+  Ogre::MaterialPtr asphaltMaterial_;
+  Ogre::MaterialPtr treeMaterial_;
+  Ogre::TexturePtr environment_;  // the sky's cube map: the sky box and every reflection
   int staticMeshes_ = 0;
 };
 

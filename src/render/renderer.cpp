@@ -5,6 +5,8 @@
 
 #include <Ogre.h>
 
+#include <algorithm>
+#include <cctype>
 #include <stdexcept>
 
 namespace crumple::render {
@@ -35,6 +37,29 @@ struct CarVisual {
                               std::to_string(vertexCount) + " vertices");
   }
 };
+
+std::string lowerCase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return text;
+}
+
+// Users' cars name their materials; those with "paint" in the name (any case) take the livery.
+bool isPaint(const ModelPart& part) { return lowerCase(part.material).find("paint") != std::string::npos; }
+bool isStripe(const ModelPart& part) { return lowerCase(part.material).find("stripe") != std::string::npos; }
+
+// The livery's second colour: light stripes on dark paint, dark ones on light paint.
+glm::vec3 stripeColour(const glm::vec3& paint) {
+  const float luminance = glm::dot(paint, glm::vec3(0.2126f, 0.7152f, 0.0722f));
+  return luminance > 0.3f ? glm::vec3(0.05f, 0.05f, 0.06f) : glm::vec3(0.92f, 0.92f, 0.90f);
+}
+
+SurfaceLook lookFor(const ModelPart& part, const Image* image, const glm::vec3& paint, bool modelHasPaint) {
+  SurfaceLook look{part.baseColour, part.metallic, part.roughness, part.emissive, false, image};
+  if (modelHasPaint && !isPaint(part)) return look;
+  look.colour *= glm::vec4(isStripe(part) ? stripeColour(paint) : paint, 1.0f);
+  look.clearCoat = true;
+  return look;
+}
 
 std::vector<glm::vec3> readBack(Ogre::HardwareVertexBuffer& buffer) {
   std::vector<glm::vec3> out(buffer.getNumVertices());
@@ -115,6 +140,8 @@ int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions
   }
 
   car.indices = impl_->scene.createIndexBuffer(model.mesh.indices, car.vertexCount);
+  // A model that names no paint (one material, as most simple models) gets the livery everywhere.
+  const bool livery = std::any_of(model.parts.begin(), model.parts.end(), [](const ModelPart& part) { return isPaint(part); });
   for (size_t p = 0; p < model.parts.size(); ++p) {
     const ModelPart& part = model.parts[p];
     Ogre::SubMesh* sub = car.mesh->createSubMesh();
@@ -123,8 +150,7 @@ int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions
     sub->indexData->indexStart = part.firstIndex;
     sub->indexData->indexCount = part.indexCount;
     const Image* image = part.image >= 0 ? &model.images[static_cast<size_t>(part.image)] : nullptr;
-    const glm::vec4 colour = part.baseColour * glm::vec4(paint, 1.0f);
-    sub->setMaterial(impl_->scene.createPaintMaterial(name + "/part" + std::to_string(p), colour, image));
+    sub->setMaterial(impl_->scene.createSurfaceMaterial(name + "/part" + std::to_string(p), lookFor(part, image, paint, livery)));
   }
 
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.
@@ -150,7 +176,7 @@ int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions
     wheelNode->attachObject(tyre);
     wheelNode->setScale(wheel.width, wheel.radius, wheel.radius);
   }
-  if (impl_->scene.settings().shadows) {
+  if (impl_->scene.settings().shadows && !impl_->scene.settings().shadowMaps) {
     car.shadowNode = sm->getRootSceneNode()->createChildSceneNode();
     car.shadowNode->attachObject(sm->createEntity(impl_->shadowMesh));
     car.shadowNode->setScale(hi.x - lo.x, 1.0f, hi.z - lo.z);
@@ -207,6 +233,7 @@ std::vector<glm::vec3> Renderer::readBackPositions(int index) { return readBack(
 std::vector<glm::vec3> Renderer::readBackNormals(int index) { return readBack(*impl_->car(index).normals); }
 
 void Renderer::addStaticMesh(const StaticMesh& mesh) { impl_->scene.addStaticMesh(mesh); }
+void Renderer::addTrees(std::span<const TreeVisual> trees) { impl_->scene.addTrees(trees); }
 
 void Renderer::setCamera(const CameraView& view) {
   Ogre::Camera* camera = impl_->scene.camera();

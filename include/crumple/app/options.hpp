@@ -31,6 +31,7 @@ struct Options {
   int width = 1280;
   int height = 720;
   bool vsync = true;
+  bool shadowMaps = false;  // --shadows: real shadow maps instead of blobs (for GPUs)
   std::optional<CameraMode> camera;    // default: chase in a race, crash view in scripted scenarios
   int follow = 0;                      // the car the camera and the HUD follow
   bool help = false;

@@ -6,8 +6,11 @@
 
 namespace crumple::app {
 
-// Ground, road, kerbs, start line, walls and posts (or the arena floor and walls), as static meshes.
+// Grass, asphalt with kerbs and lines, start line and gantry, armco walls, posts and a grandstand (or
+// the arena floor and walls), as static meshes.
 std::vector<render::StaticMesh> sceneryFor(const game::Session& session);
+// Trees scattered over the fields, clear of the track.
+std::vector<render::TreeVisual> treesFor(const game::Session& session);
 
 render::CarPoses carPoses(const physics::VehicleState& state);
 

@@ -3,6 +3,7 @@
 // Uses no Ogre: the headless game, tests and the fuzz target load models through this alone.
 #include "crumple/warp/warp.hpp"
 
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include <cstdint>
@@ -25,12 +26,16 @@ struct Image {
   std::vector<uint8_t> rgba;  // width * height * 4
 };
 
-// A run of the index buffer drawn with one material.
+// A run of the index buffer drawn with one material (glTF metallic-roughness; defaults as glTF's).
 struct ModelPart {
   uint32_t firstIndex = 0;
   uint32_t indexCount = 0;
   glm::vec4 baseColour{1.0f};  // linear RGBA factor
   int image = -1;              // index into CarModel::images, -1 for none
+  std::string material;        // the glTF material's name: the renderer tints "paint" ones with the livery
+  float metallic = 1.0f;       // 0..1
+  float roughness = 1.0f;      // 0..1
+  glm::vec3 emissive{0.0f};    // linear RGB
 };
 
 // One body: every triangle primitive of the scene, node transforms baked into car-local space,
@@ -48,11 +53,14 @@ struct CarModel {
 CarModel loadCarModel(const std::string& path);
 
 // Scales and offsets the model so that its bounds fill a car of the given half extents (m) centred
-// on the origin (+Y up, +Z forward). A model already within 2 % of those dimensions is left as is.
+// on the origin (+Y up, +Z forward). A model already in car-local metres is left as is: its length
+// within 2 % of the box's, centred in X and Z, no wider than 1.25 box widths (mirrors and wheels
+// stick out), and its bottom at or below the box's but less than a box height below it (sills,
+// bumpers and wheels hang below a chassis box).
 // Pass the physics chassis box: the scale is uniform (proportions and normals kept) and makes the
 // footprint fit 2*x by 2*z, centred in X and Z, with the bottom at -y; the cabin then rises above
-// the box as far as the model's proportions say. media/car.glb already fits PhysicsSettings'
-// chassisHalfExtents and is left untouched.
+// the box as far as the model's proportions say. media/*.glb are made in PhysicsSettings' chassis
+// frame and are left untouched.
 void fitToChassis(CarModel& model, const glm::vec3& halfExtents);
 
 }  // namespace crumple::render

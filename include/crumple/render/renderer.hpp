@@ -21,8 +21,12 @@ class Window;
 
 struct RendererSettings {
   std::string logPath = "ogre.log";  // Ogre's (long) log goes here, never to the terminal
-  glm::vec3 skyColour{0.52f, 0.68f, 0.88f};
-  bool shadows = true;               // dark blobs under the cars
+  // Haze at the horizon: the fog and the clear colour, which the sky box meets at the horizon.
+  glm::vec3 skyColour{0.80f, 0.86f, 0.92f};
+  bool shadows = true;               // dark blobs under the cars (cheap on software GL)
+  // Shadow maps from the sun (texture shadows) for cars and scenery instead of blobs: for GPUs, a
+  // 2048² depth pass per frame costs llvmpipe several times the frame.
+  bool shadowMaps = false;
 };
 
 struct VisualPose {
@@ -41,12 +45,24 @@ struct WheelShape {
   float width = 0.24f;   // m
 };
 
+// What a static mesh's surface is made of: plain vertex colours, or vertex colours modulated (x2)
+// by a procedural texture through the mesh's UVs.
+enum class Surface { Plain, Grass, Asphalt };
+
 // Static coloured triangles (track surface, kerbs, lines), world space.
 struct StaticMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<glm::vec4> colours;
+  std::vector<glm::vec2> uvs;  // one per position for textured surfaces, else empty
   std::vector<uint32_t> indices;
+  Surface surface = Surface::Plain;
+};
+
+// A tree drawn as a camera-facing billboard standing on the ground.
+struct TreeVisual {
+  glm::vec3 base{0.0f};  // where the trunk meets the ground, m
+  float height = 8.0f;   // m; the crown is as wide as 0.9 of it
 };
 
 struct BoxVisual {
@@ -108,6 +124,8 @@ class Renderer {
   size_t uploadWholeBody(int car, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
 
   void addStaticMesh(const StaticMesh& mesh);
+  // All trees as one billboard set (one batch).
+  void addTrees(std::span<const TreeVisual> trees);
 
   void setCamera(const CameraView& view);
   void setDebugLines(std::span<const LineSegment> lines);
