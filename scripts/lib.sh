@@ -43,6 +43,19 @@ crumple_build() {
   grep -E 'warning:' "$log" >&2 || true
 }
 
+# The Khronos glTF validator for the gltf_validator test, from npm into the build tree (git-ignored).
+# Optional: without node/npm or a network the test is skipped and car_model_tests still check the
+# validator's core rules.
+CRUMPLE_GLTF_VALIDATOR="gltf-validator@2.0.0-dev.3.10"
+crumple_install_gltf_validator() {
+  local dir="$CRUMPLE_BUILD_DIR/gltf-validator"
+  [ -f "$dir/node_modules/gltf-validator/package.json" ] && return 0
+  command -v npm >/dev/null || return 0
+  mkdir -p "$dir"
+  timeout 120 npm install --prefix "$dir" --no-audit --no-fund --silent "$CRUMPLE_GLTF_VALIDATOR" >"$dir/npm.log" 2>&1 ||
+    echo "crumple: could not install $CRUMPLE_GLTF_VALIDATOR (see $dir/npm.log); the gltf_validator test will be skipped" >&2
+}
+
 # Runs "$@" under a virtual X display when there is no display.
 crumple_with_display() {
   if [ -n "${DISPLAY:-}" ]; then

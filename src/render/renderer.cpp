@@ -61,6 +61,11 @@ SurfaceLook lookFor(const ModelPart& part, const Image* image, const glm::vec3& 
   return look;
 }
 
+bool sameLook(const ModelPart& a, const ModelPart& b) {
+  return a.material == b.material && a.baseColour == b.baseColour && a.image == b.image && a.metallic == b.metallic &&
+         a.roughness == b.roughness && a.emissive == b.emissive;
+}
+
 std::vector<glm::vec3> readBack(Ogre::HardwareVertexBuffer& buffer) {
   std::vector<glm::vec3> out(buffer.getNumVertices());
   buffer.readData(0, buffer.getSizeInBytes(), out.data());
@@ -139,18 +144,38 @@ int Renderer::addCar(const CarModel& model, std::span<const glm::vec3> positions
     vertexData->vertexBufferBinding->setBinding(2, car.uvs);
   }
 
-  car.indices = impl_->scene.createIndexBuffer(model.mesh.indices, car.vertexCount);
+  // Parts of the same material draw as one submesh: a car of many named nodes would otherwise cost a
+  // draw call per glTF primitive, and software GL pays for each.
+  std::vector<std::vector<size_t>> groups;
+  for (size_t p = 0; p < model.parts.size(); ++p) {
+    auto group = std::find_if(groups.begin(), groups.end(), [&](const std::vector<size_t>& g) { return sameLook(model.parts[g[0]], model.parts[p]); });
+    if (group == groups.end()) groups.push_back({p});
+    else group->push_back(p);
+  }
+  std::vector<uint32_t> ordered;
+  ordered.reserve(model.mesh.indices.size());
+  std::vector<std::pair<size_t, size_t>> groupRanges;  // first index, index count
+  for (const std::vector<size_t>& group : groups) {
+    const size_t first = ordered.size();
+    for (size_t p : group) {
+      const ModelPart& part = model.parts[p];
+      ordered.insert(ordered.end(), model.mesh.indices.begin() + part.firstIndex,
+                     model.mesh.indices.begin() + part.firstIndex + part.indexCount);
+    }
+    groupRanges.emplace_back(first, ordered.size() - first);
+  }
+  car.indices = impl_->scene.createIndexBuffer(ordered, car.vertexCount);
   // A model that names no paint (one material, as most simple models) gets the livery everywhere.
   const bool livery = std::any_of(model.parts.begin(), model.parts.end(), [](const ModelPart& part) { return isPaint(part); });
-  for (size_t p = 0; p < model.parts.size(); ++p) {
-    const ModelPart& part = model.parts[p];
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const ModelPart& part = model.parts[groups[g][0]];
     Ogre::SubMesh* sub = car.mesh->createSubMesh();
     sub->useSharedVertices = true;
     sub->indexData->indexBuffer = car.indices;
-    sub->indexData->indexStart = part.firstIndex;
-    sub->indexData->indexCount = part.indexCount;
+    sub->indexData->indexStart = groupRanges[g].first;
+    sub->indexData->indexCount = groupRanges[g].second;
     const Image* image = part.image >= 0 ? &model.images[static_cast<size_t>(part.image)] : nullptr;
-    sub->setMaterial(impl_->scene.createSurfaceMaterial(name + "/part" + std::to_string(p), lookFor(part, image, paint, livery)));
+    sub->setMaterial(impl_->scene.createSurfaceMaterial(name + "/part" + std::to_string(g), lookFor(part, image, paint, livery)));
   }
 
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.

@@ -1,7 +1,6 @@
 // The glTF car model loader (every bad kind of file is a one-line ModelError) and the procedural
 // car body written to media/.
 #include "car_model_file.hpp"
-#include "car_shape.hpp"
 #include "crumple/render/model.hpp"
 
 #include <gtest/gtest.h>
@@ -140,22 +139,6 @@ class ModelTest : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(ModelTest, GeneratedBodyRoundTripsThroughGlb) {
-  const crumple::warp::SurfaceMesh body = crumple::tools::makeCarBody(5000);
-  const std::string path = (dir_ / "car.glb").string();
-  ASSERT_TRUE(crumple::tools::writeCarModel(body, path));
-  const CarModel model = loadCarModel(path);
-  EXPECT_EQ(model.path, path);
-  EXPECT_EQ(model.mesh.positions, body.positions);
-  EXPECT_EQ(model.mesh.indices, body.indices);
-  EXPECT_EQ(model.mesh.uvs, body.uvs);
-  ASSERT_EQ(model.mesh.normals.size(), body.normals.size());
-  for (size_t i = 0; i < body.normals.size(); ++i) EXPECT_LT(glm::distance(model.mesh.normals[i], body.normals[i]), 1e-6f);
-  ASSERT_EQ(model.parts.size(), 1u);
-  EXPECT_EQ(model.parts[0].indexCount, body.indices.size());
-  EXPECT_NEAR(model.parts[0].baseColour.r, crumple::tools::kPaintBaseColour, 1e-6f);
-}
-
 TEST_F(ModelTest, ReadsBuffersFromDataUris) {
   const CarModel model = loadCarModel(triangleFile().write(dir_ / "embedded.gltf", Storage::DataUri));
   EXPECT_EQ(model.mesh.positions.size(), 3u);
@@ -275,7 +258,7 @@ TEST_F(ModelTest, TextIsNotGltf) {
 
 TEST_F(ModelTest, TruncatedGlb) {
   const std::string whole = (dir_ / "whole.glb").string();
-  ASSERT_TRUE(crumple::tools::writeCarModel(crumple::tools::makeCarBody(2000), whole));
+  ASSERT_TRUE(crumple::tools::writeCarModel(crumple::tools::makeCar(crumple::tools::BodyStyle::Hatchback, 2000), whole));
   const std::string path = (dir_ / "truncated.glb").string();
   fs::copy_file(whole, path);
   fs::resize_file(path, fs::file_size(path) / 2);
@@ -363,75 +346,6 @@ TEST_F(ModelTest, NoMeshes) {
   const std::string path = (dir_ / "empty_scene.gltf").string();
   std::ofstream(path) << file.doc.dump();
   expectModelError(path, "no triangles");
-}
-
-TEST(CarBody, HasTheVertexCountsOfBothMediaModels) {
-  for (const auto& [target, minimum] : {std::pair{60000, 50000u}, std::pair{240000, 200000u}}) {
-    const crumple::warp::SurfaceMesh body = crumple::tools::makeCarBody(target);
-    EXPECT_GE(body.positions.size(), minimum);
-    EXPECT_NEAR(static_cast<double>(body.positions.size()), target, 0.05 * target);
-    EXPECT_EQ(body.normals.size(), body.positions.size());
-    EXPECT_EQ(body.uvs.size(), body.positions.size());
-  }
-}
-
-// The physics chassis box (PhysicsSettings::chassisHalfExtents) must be covered by the lower body:
-// contact points ODE reports on the box then land on the visible surface.
-TEST(CarBody, LowerBodyFitsTheChassisBox) {
-  const glm::vec3 box(0.90f, 0.40f, 2.10f);
-  constexpr float kFit = 0.03f;
-  const crumple::warp::SurfaceMesh body = crumple::tools::makeCarBody(60000);
-  glm::vec3 low(1e9f), high(-1e9f);
-  float roof = -1e9f;
-  for (const glm::vec3& p : body.positions) {
-    roof = std::max(roof, p.y);
-    if (p.y > box.y + 1e-4f) continue;  // the cabin, above the box
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
-  for (int axis = 0; axis < 3; ++axis) {
-    EXPECT_NEAR(low[axis], -box[axis], kFit) << "axis " << axis;
-    EXPECT_NEAR(high[axis], box[axis], kFit) << "axis " << axis;
-  }
-  EXPECT_GT(roof, box.y + 0.3f);
-  // A box corner is where rounding leaves the largest gap.
-  const glm::vec3 corner = box;
-  float nearest = 1e9f;
-  for (const glm::vec3& p : body.positions) nearest = std::min(nearest, glm::distance(p, corner));
-  EXPECT_LT(nearest, 0.05f);
-}
-
-TEST(CarBody, SeamDuplicatesShareTheirNormal) {
-  const crumple::warp::SurfaceMesh body = crumple::tools::makeCarBody(3000);
-  size_t duplicates = 0;
-  for (size_t i = 1; i < body.positions.size(); ++i) {
-    for (size_t j = i - 1; j > 0 && j + 200 > i; --j) {
-      if (body.positions[j] != body.positions[i]) continue;
-      ++duplicates;
-      EXPECT_EQ(body.normals[j], body.normals[i]);
-      EXPECT_NE(body.uvs[j], body.uvs[i]);
-    }
-  }
-  EXPECT_GT(duplicates, 10u);
-}
-
-TEST(FitToChassis, LeavesTheMediaCarAsItIs) {
-  CarModel model;
-  model.mesh = crumple::tools::makeCarBody(3000);
-  const std::vector<glm::vec3> before = model.mesh.positions;
-  crumple::render::fitToChassis(model, glm::vec3(0.90f, 0.40f, 2.10f));
-  EXPECT_EQ(model.mesh.positions, before);
-}
-
-TEST(FitToChassis, ScalesUniformlyToTheFootprintWithTheBottomOnTheBox) {
-  CarModel model;
-  model.mesh = crumple::tools::makeCarBody(3000);
-  for (glm::vec3& p : model.mesh.positions) p = p * 100.0f + glm::vec3(5.0f, 40.0f, -3.0f);  // centimetres, offset
-  crumple::render::fitToChassis(model, glm::vec3(0.90f, 0.40f, 2.10f));
-  const crumple::warp::SurfaceMesh reference = crumple::tools::makeCarBody(3000);
-  for (size_t i = 0; i < reference.positions.size(); ++i) {
-    EXPECT_LT(glm::distance(model.mesh.positions[i], reference.positions[i]), 1e-3f) << "vertex " << i;
-  }
 }
 
 }  // namespace

@@ -233,13 +233,10 @@ TEST_F(RenderGl, SceneRendersCarGroundAndSky) {
   });
   EXPECT_GT(paint, total / 3) << "paint pixels around the car's centre (" << centre.x << ", " << centre.y << ")";
 
-  // The top rows are the sky: the viewport's clear colour (also the fog colour).
-  const RendererSettings defaults;
-  const Rgb sky{int(defaults.skyColour.r * 255.0f + 0.5f), int(defaults.skyColour.g * 255.0f + 0.5f),
-                int(defaults.skyColour.b * 255.0f + 0.5f)};
+  // The top rows are the sky box: blue above the haze, or white clouds, never the ground.
   int skyPixels = 0;
-  forEachPixel(picture, {0, 0, kWidth, 10}, [&](int, int, const Rgb& c) { skyPixels += channelDifference(c, sky) <= 2; });
-  EXPECT_EQ(skyPixels, kWidth * 10);
+  forEachPixel(picture, {0, 0, kWidth, 10}, [&](int, int, const Rgb& c) { skyPixels += c.b >= c.r && c.b >= c.g && c.b > 150; });
+  EXPECT_GT(skyPixels, kWidth * 10 * 95 / 100);
 }
 
 TEST_F(RenderGl, UploadedRangesMatchTheBodyOnTheGpu) {

@@ -6,7 +6,13 @@ import { resolve } from 'path';
 
 const [validatorDir, ...files] = process.argv.slice(2);
 const require = createRequire(resolve(validatorDir) + '/');
-const validator = require('gltf-validator');
+let validator;
+try {
+  validator = require('gltf-validator');
+} catch {
+  console.log(`gltf-validator is not installed in ${validatorDir}: skipped (scripts/test installs it with npm)`);
+  process.exit(77);  // ctest's SKIP_RETURN_CODE
+}
 let failed = false;
 for (const file of files) {
   const report = await validator.validateBytes(new Uint8Array(readFileSync(file)), { maxIssues: 100 });
