@@ -59,7 +59,7 @@ StyleProfile profileFor(BodyStyle style) {
       p.screenBaseZ = 1.10f;
       p.screenBaseY = 0.33f;
       p.screenTopZ = 0.32f;
-      p.roofY = 0.74f;
+      p.roofY = 0.72f;
       p.roofRearZ = -0.52f;
       p.rearBaseZ = -0.64f;
       p.beltRearY = 0.35f;

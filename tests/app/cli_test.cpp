@@ -198,7 +198,7 @@ TEST_F(Cli, RaceScreenshotShowsTheHud) {
   };
   auto white = [](const stbi_uc* p) { return p[0] > 220 && p[1] > 220 && p[2] > 220; };
   // Text: speed, gear, lap, best lap, position, damage, fps - hundreds of white glyph pixels, where
-  // the sky and the grandstand-free horizon have none.
+  // the sky has at most the odd bright cloud edge.
   const int textPixels = count(10, 10, 300, 150, white);
   const int skyWhite = count(320, 0, 440, 60, white);
   // The minimap panel darkens the sky behind it (sky blue is about 133,173,224).
@@ -206,7 +206,7 @@ TEST_F(Cli, RaceScreenshotShowsTheHud) {
   const int minimapDark = count(640 - 16 - 150, 30, 640 - 30, 40, darkened);
   stbi_image_free(pixels);
   EXPECT_GT(textPixels, 400);
-  EXPECT_EQ(skyWhite, 0);
+  EXPECT_LT(skyWhite, textPixels / 20);
   EXPECT_GT(minimapDark, 1000);
 }
 

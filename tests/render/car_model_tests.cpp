@@ -130,21 +130,27 @@ TEST(GeneratedCar, EveryStyleFitsThePhysicsCar) {
   }
 }
 
-// Parts are cut from one smooth shell: where two parts meet, their vertices coincide and carry the
-// same normal, so the warp's welding keeps the seams shut and the panels meet without a shading step.
+// Parts are cut from one smooth shell: where two parts (or two materials) meet, their vertices
+// coincide and carry the same normal, so the warp's welding keeps the seams shut and the panels meet
+// without a shading step. (Away from the wheels a wheel well's wall has no height, so two rows of
+// vertices coincide there with normals from different neighbours: within half a degree.)
 TEST(GeneratedCar, PartsMeetWithTheSameNormals) {
   const CarAsset car = crumple::tools::makeCar(BodyStyle::Hatchback, 20000);
-  std::map<std::tuple<float, float, float>, glm::vec3> normalAt;
+  struct Seen {
+    glm::vec3 normal;
+    const CarPrimitive* primitive;
+  };
+  std::map<std::tuple<float, float, float>, Seen> seen;
   size_t shared = 0;
   for (const CarNode& node : car.nodes) {
     if (isWheel(node) || isMirror(node)) continue;
     for (const CarPrimitive& primitive : node.primitives)
       for (size_t i = 0; i < primitive.mesh.positions.size(); ++i) {
         const glm::vec3& p = primitive.mesh.positions[i];
-        const auto [known, inserted] = normalAt.try_emplace({p.x, p.y, p.z}, primitive.mesh.normals[i]);
-        if (inserted) continue;
+        const auto [known, inserted] = seen.try_emplace({p.x, p.y, p.z}, Seen{primitive.mesh.normals[i], &primitive});
+        if (inserted || known->second.primitive == &primitive) continue;
         ++shared;
-        ASSERT_LT(glm::distance(known->second, primitive.mesh.normals[i]), 1e-6f) << node.name;
+        ASSERT_LT(glm::distance(known->second.normal, primitive.mesh.normals[i]), 0.01f) << node.name;
       }
   }
   EXPECT_GT(shared, 1000u);
