@@ -355,12 +355,26 @@ Silhouette silhouette(const warp::SurfaceMesh& mesh, double floorY) {
   Bounds3 lower, upper;
   for (int b = 0; b < bins; ++b) (b <= belt ? lower : upper).add(slice[size_t(b)]);
   const double beltY = bottom + (belt + 1) * binHeight;
+  // Half widths from the bulk of the surface, not its extremes: mirrors, door handles and aerials
+  // stick out a hand's width, and a box that wide would hold the car off a wall it visibly touches.
+  constexpr double kWidthQuantile = 0.98;
+  std::vector<double> lowerSide, upperSide;
+  for (const glm::vec3& p : mesh.positions) {
+    if (p.y < bottom) continue;
+    (p.y < beltY ? lowerSide : upperSide).push_back(std::abs(p.x - (p.y < beltY ? lower : upper).centre().x));
+  }
+  const auto bulk = [](std::vector<double>& sides, double fallback) {
+    if (sides.empty()) return fallback;
+    const auto at = sides.begin() + std::ptrdiff_t(kWidthQuantile * double(sides.size() - 1));
+    std::nth_element(sides.begin(), at, sides.end());
+    return *at;
+  };
   Silhouette s;
   s.lower.centre = {lower.centre().x, 0.5 * (bottom + beltY), lower.centre().z};
-  s.lower.halfExtents = {0.5 * lower.size().x, 0.5 * (beltY - bottom), 0.5 * lower.size().z};
+  s.lower.halfExtents = {bulk(lowerSide, 0.5 * lower.size().x), 0.5 * (beltY - bottom), 0.5 * lower.size().z};
   if (!upper.empty() && all.hi.y - beltY >= kMinCabinHeight) {
     s.cabin.centre = {upper.centre().x, 0.5 * (beltY + all.hi.y), upper.centre().z};
-    s.cabin.halfExtents = {0.5 * upper.size().x, 0.5 * (all.hi.y - beltY), 0.5 * upper.size().z};
+    s.cabin.halfExtents = {bulk(upperSide, 0.5 * upper.size().x), 0.5 * (all.hi.y - beltY), 0.5 * upper.size().z};
   }
   return s;
 }

@@ -521,12 +521,18 @@ class Loader {
     if (materialIndex >= static_cast<int>(gltf_.materials.size())) {
       fail(context_ + "refers to missing material " + std::to_string(materialIndex));
     }
-    const tinygltf::PbrMetallicRoughness& pbr = gltf_.materials[materialIndex].pbrMetallicRoughness;
+    const tinygltf::Material& material = gltf_.materials[materialIndex];
+    const tinygltf::PbrMetallicRoughness& pbr = material.pbrMetallicRoughness;
     if (pbr.baseColorFactor.size() != 4 || !allFinite(pbr.baseColorFactor)) {
       fail(context_ + "material " + std::to_string(materialIndex) + " has a malformed baseColorFactor");
     }
     part.baseColour = glm::vec4(glm::make_vec4(pbr.baseColorFactor.data()));
-    part.material = gltf_.materials[materialIndex].name;
+    part.material = material.name;
+    // Out-of-range factors are clamped, as renderers do; non-finite ones keep glTF's defaults.
+    if (std::isfinite(pbr.metallicFactor)) part.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
+    if (std::isfinite(pbr.roughnessFactor)) part.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+    if (material.emissiveFactor.size() == 3 && allFinite(material.emissiveFactor))
+      part.emissive = glm::clamp(glm::vec3(glm::make_vec3(material.emissiveFactor.data())), 0.0f, 1.0f);
     if (pbr.baseColorTexture.index >= 0) part.image = imageForTexture(pbr.baseColorTexture.index);
     return part;
   }

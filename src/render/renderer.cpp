@@ -5,9 +5,15 @@
 
 #include <Ogre.h>
 
+#include <algorithm>
+#include <cctype>
+#include <optional>
 #include <stdexcept>
 
 namespace crumple::render {
+
+using model::Image;
+using model::ModelPart;
 
 namespace {
 
@@ -37,6 +43,34 @@ struct CarVisual {
   }
 };
 
+std::string lowerCase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return text;
+}
+
+// Users' cars name their materials; those with "paint" in the name (any case) take the livery.
+bool isPaint(const ModelPart& part) { return lowerCase(part.material).find("paint") != std::string::npos; }
+bool isStripe(const ModelPart& part) { return lowerCase(part.material).find("stripe") != std::string::npos; }
+
+// The livery's second colour: light stripes on dark paint, dark ones on light paint.
+glm::vec3 stripeColour(const glm::vec3& paint) {
+  const float luminance = glm::dot(paint, glm::vec3(0.2126f, 0.7152f, 0.0722f));
+  return luminance > 0.3f ? glm::vec3(0.05f, 0.05f, 0.06f) : glm::vec3(0.92f, 0.92f, 0.90f);
+}
+
+SurfaceLook lookFor(const ModelPart& part, const Image* image, const glm::vec3& paint, bool modelHasPaint) {
+  SurfaceLook look{part.baseColour, part.metallic, part.roughness, part.emissive, false, image};
+  if (modelHasPaint && !isPaint(part)) return look;
+  look.colour *= glm::vec4(isStripe(part) ? stripeColour(paint) : paint, 1.0f);
+  look.clearCoat = true;
+  return look;
+}
+
+bool sameLook(const ModelPart& a, const ModelPart& b) {
+  return a.material == b.material && a.baseColour == b.baseColour && a.image == b.image && a.metallic == b.metallic &&
+         a.roughness == b.roughness && a.emissive == b.emissive;
+}
+
 std::vector<glm::vec3> readBack(Ogre::HardwareVertexBuffer& buffer) {
   std::vector<glm::vec3> out(buffer.getNumVertices());
   buffer.readData(0, buffer.getSizeInBytes(), out.data());
@@ -64,20 +98,41 @@ Ogre::HardwareVertexBufferSharedPtr bindUvs(Ogre::VertexData& data, const std::v
   return buffer;
 }
 
-// One submesh per part, drawing its run of the shared index buffer with its material times tint.
-void addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, const Ogre::HardwareIndexBufferSharedPtr& indices,
-                      std::span<const model::ModelPart> parts, const std::vector<model::Image>& images, const glm::vec4& tint,
-                      const std::string& name) {
+// Submeshes by look: parts that share a material draw as one, since a car of many named nodes would
+// otherwise cost a draw call per glTF primitive, and software GL pays for each. Their index runs are
+// laid out group after group in a new index buffer, which is returned. With a livery, paint parts
+// take it (every part does in a model that names no paint); without one, parts keep their colours.
+Ogre::HardwareIndexBufferSharedPtr addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const uint32_t> indices,
+                                                    size_t vertexCount, std::span<const ModelPart> parts,
+                                                    const std::vector<Image>& images, const std::optional<glm::vec3>& livery,
+                                                    const std::string& name) {
+  std::vector<std::vector<size_t>> groups;
   for (size_t p = 0; p < parts.size(); ++p) {
-    const model::ModelPart& part = parts[p];
+    auto group = std::find_if(groups.begin(), groups.end(), [&](const std::vector<size_t>& g) { return sameLook(parts[g[0]], parts[p]); });
+    if (group == groups.end()) groups.push_back({p});
+    else group->push_back(p);
+  }
+  std::vector<uint32_t> ordered;
+  ordered.reserve(indices.size());
+  std::vector<std::pair<size_t, size_t>> groupRanges;  // first index, index count
+  for (const std::vector<size_t>& group : groups) {
+    const size_t first = ordered.size();
+    for (size_t p : group) ordered.insert(ordered.end(), indices.begin() + parts[p].firstIndex, indices.begin() + parts[p].firstIndex + parts[p].indexCount);
+    groupRanges.emplace_back(first, ordered.size() - first);
+  }
+  Ogre::HardwareIndexBufferSharedPtr buffer = scene.createIndexBuffer(ordered, vertexCount);
+  const bool namesPaint = !livery || std::any_of(parts.begin(), parts.end(), [](const ModelPart& part) { return isPaint(part); });
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const ModelPart& part = parts[groups[g][0]];
     Ogre::SubMesh* sub = mesh.createSubMesh();
     sub->useSharedVertices = true;
-    sub->indexData->indexBuffer = indices;
-    sub->indexData->indexStart = part.firstIndex;
-    sub->indexData->indexCount = part.indexCount;
-    const model::Image* image = part.image >= 0 ? &images[static_cast<size_t>(part.image)] : nullptr;
-    sub->setMaterial(scene.createPaintMaterial(name + "/part" + std::to_string(p), part.baseColour * tint, image));
+    sub->indexData->indexBuffer = buffer;
+    sub->indexData->indexStart = groupRanges[g].first;
+    sub->indexData->indexCount = groupRanges[g].second;
+    const Image* image = part.image >= 0 ? &images[static_cast<size_t>(part.image)] : nullptr;
+    sub->setMaterial(scene.createSurfaceMaterial(name + "/part" + std::to_string(g), lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint)));
   }
+  return buffer;
 }
 
 // Bounds of the positions grown by padding on every side; returns them.
@@ -106,8 +161,7 @@ Ogre::MeshPtr wheelMesh(OgreScene& scene, const std::string& name, const model::
   bindSource(*data, 0, Ogre::VES_POSITION, wheel.mesh.positions, Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
   bindSource(*data, 1, Ogre::VES_NORMAL, wheel.mesh.normals, Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
   bindUvs(*data, wheel.mesh.uvs);
-  addPartSubmeshes(scene, *mesh, scene.createIndexBuffer(wheel.mesh.indices, data->vertexCount), wheel.parts, images,
-                   glm::vec4(1.0f), name);
+  addPartSubmeshes(scene, *mesh, wheel.mesh.indices, data->vertexCount, wheel.parts, images, std::nullopt, name);
   setBounds(*mesh, wheel.mesh.positions, 0.0f);
   mesh->load();
   return mesh;
@@ -171,8 +225,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   car.positions = bindSource(*vertexData, 0, Ogre::VES_POSITION, positions, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.normals = bindSource(*vertexData, 1, Ogre::VES_NORMAL, normals, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.uvs = bindUvs(*vertexData, model.mesh.uvs);
-  car.indices = impl_->scene.createIndexBuffer(model.mesh.indices, car.vertexCount);
-  addPartSubmeshes(impl_->scene, *car.mesh, car.indices, model.parts, model.images, glm::vec4(paint, 1.0f), name);
+  car.indices = addPartSubmeshes(impl_->scene, *car.mesh, model.mesh.indices, car.vertexCount, model.parts, model.images, paint, name);
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.
   const Ogre::AxisAlignedBox bounds = setBounds(*car.mesh, positions, boundsPadding);
   car.mesh->load();
@@ -195,7 +248,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
     wheelNode->attachObject(tyre);
     wheelNode->setScale(wheel.width, wheel.radius, wheel.radius);
   }
-  if (impl_->scene.settings().shadows) {
+  if (impl_->scene.settings().shadows && !impl_->scene.settings().shadowMaps) {
     car.shadowNode = sm->getRootSceneNode()->createChildSceneNode();
     car.shadowNode->attachObject(sm->createEntity(impl_->shadowMesh));
     car.shadowNode->setScale(bounds.getSize().x, 1.0f, bounds.getSize().z);
@@ -252,6 +305,7 @@ std::vector<glm::vec3> Renderer::readBackPositions(int index) { return readBack(
 std::vector<glm::vec3> Renderer::readBackNormals(int index) { return readBack(*impl_->car(index).normals); }
 
 void Renderer::addStaticMesh(const StaticMesh& mesh) { impl_->scene.addStaticMesh(mesh); }
+void Renderer::addTrees(std::span<const TreeVisual> trees) { impl_->scene.addTrees(trees); }
 
 void Renderer::setCamera(const CameraView& view) {
   Ogre::Camera* camera = impl_->scene.camera();

@@ -200,7 +200,7 @@ TEST_F(Cli, RaceScreenshotShowsTheHud) {
   };
   auto white = [](const stbi_uc* p) { return p[0] > 220 && p[1] > 220 && p[2] > 220; };
   // Text: speed, gear, lap, best lap, position, damage, fps - hundreds of white glyph pixels, where
-  // the sky and the grandstand-free horizon have none.
+  // the sky has at most the odd bright cloud edge.
   const int textPixels = count(10, 10, 300, 150, white);
   const int skyWhite = count(320, 0, 440, 60, white);
   // The minimap panel darkens the sky behind it (sky blue is about 133,173,224).
@@ -208,7 +208,7 @@ TEST_F(Cli, RaceScreenshotShowsTheHud) {
   const int minimapDark = count(640 - 16 - 150, 30, 640 - 30, 40, darkened);
   stbi_image_free(pixels);
   EXPECT_GT(textPixels, 400);
-  EXPECT_EQ(skyWhite, 0);
+  EXPECT_LT(skyWhite, textPixels / 20);
   EXPECT_GT(minimapDark, 1000);
 }
 
@@ -243,9 +243,11 @@ TEST_F(Cli, ExportedCarsFitAndDentAtTheFront) {
 TEST_F(Cli, DefaultCarReportsItsFit) {
   const json j = report({"--scenario", "wall", "--frames", "2"});
   const json& c = j["cars"][0];
-  EXPECT_EQ(c.at("model_wheels"), 0) << "the generated car has no wheels of its own yet";
-  EXPECT_NEAR(c.at("body_size")[2].get<double>(), 4.2, 0.01);
-  EXPECT_NEAR(c.at("body_size")[0].get<double>(), 1.8, 0.01);
+  // media/car.glb is the reference user car: wheel_fl..wheel_rr nodes, 4.25 m x 1.79 m (mirrors
+  // stick out beyond that and must not widen the collision body).
+  EXPECT_EQ(c.at("model_wheels"), 4);
+  EXPECT_NEAR(c.at("body_size")[2].get<double>(), 4.25, 0.02);
+  EXPECT_NEAR(c.at("body_size")[0].get<double>(), 1.79, 0.03);
 }
 
 TEST_F(Cli, BadCarOptionsAndSidecarsAreRefused) {

@@ -109,7 +109,9 @@ TEST_F(CarFitTest, CoarseBodiesAreRefinedFineOnesKeepTheirVertices) {
   }
   // The media car is fine already: nothing of it is split but a few long edges of its end caps.
   model::CarModel media;
-  media.mesh = tools::makeCarBody(3000);
+  for (const tools::CarNode& node : tools::makeCar(tools::BodyStyle::Hatchback, 3000).nodes)
+    if (node.name == "body") media.mesh = node.primitives.at(0).mesh;
+  ASSERT_FALSE(media.mesh.indices.empty());
   media.parts.push_back({0, uint32_t(media.mesh.indices.size())});
   const size_t before = media.mesh.positions.size();
   model::refineLongEdges(media.mesh, media.parts, 1.0, 1'000'000);

@@ -3,6 +3,7 @@
 // Uses no Ogre: the headless game, tests and the fuzz target load models through this alone.
 #include "crumple/warp/warp.hpp"
 
+#include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include <cstdint>
@@ -25,7 +26,7 @@ struct Image {
   std::vector<uint8_t> rgba;  // width * height * 4
 };
 
-// A run of the index buffer drawn with one material.
+// A run of the index buffer drawn with one material (glTF metallic-roughness; defaults as glTF's).
 struct ModelPart {
   uint32_t firstIndex = 0;
   uint32_t indexCount = 0;
@@ -34,7 +35,10 @@ struct ModelPart {
   // Names as the file gives them (any may be empty); wheels and the car's front are found by them.
   std::string node;      // the drawing node and its ancestors, root first, '/'-separated
   std::string mesh;      // the glTF mesh
-  std::string material;  // the glTF material
+  std::string material;  // the glTF material: the renderer tints "paint" ones with the livery
+  float metallic = 1.0f;       // 0..1
+  float roughness = 1.0f;      // 0..1
+  glm::vec3 emissive{0.0f};    // linear RGB
 };
 
 // One of the model's own wheels, taken out of the body: its triangles in car-local axes around
