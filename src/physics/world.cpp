@@ -47,6 +47,7 @@ constexpr double kContactSurfaceLayer = 0.005;  // m of allowed penetration: res
 // Bodywork against anything: painted steel on concrete or steel. No rebound: a crash is plastic,
 // its energy goes into crush (see crushFromContacts), the cars do not bounce apart.
 constexpr double kBodyFriction = 0.5;
+constexpr double kBodyContactErp = 0.02;  // of the overlap corrected per step (the world's ERP is 0.2)
 constexpr uint64_t kNever = std::numeric_limits<uint64_t>::max();
 
 unsigned long categoryOf(dGeomID g) { return dGeomGetCategoryBits(g); }
@@ -212,8 +213,11 @@ struct World::Impl {
       const Vehicle& v = cars[static_cast<size_t>(carB)];
       setTyreSurface(v, wheelIndex(v, b), stepSeconds, contact);
     } else {
-      contact.surface.mode = dContactApprox1;
+      // Overlap is pushed out slowly: in a crash the crush shrinks the blocks by the overlap anyway
+      // (next step), and pushing it out fast would throw the cars apart (a rebound that is not there).
+      contact.surface.mode = dContactApprox1 | dContactSoftERP;
       contact.surface.mu = kBodyFriction;
+      contact.surface.soft_erp = kBodyContactErp;
     }
   }
 
