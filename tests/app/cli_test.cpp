@@ -129,6 +129,73 @@ TEST_F(Cli, DeformationDoesNotChangeThePhysics) {
   }
 }
 
+double crush(const json& car, const char* zone) { return car.at("crush").at(zone).get<double>(); }
+
+// Issue targets of the crash model, measured as a user would: the scripted crashes of the game.
+TEST_F(Cli, CrashesCrushAsTheCrashModelSays) {
+  double previous = 0.0;
+  for (const char* speed : {"15", "30", "50"}) {
+    const json j = report({"--scenario", "headon", "--speed", speed, "--frames", "240"}, std::string("headon") + speed + ".json");
+    for (int car = 0; car < 2; ++car) {
+      const double front = crush(j["cars"][car], "front");
+      std::printf("[ measured ] headon %s m/s car %d: front crush %.3f m\n", speed, car, front);
+      EXPECT_GT(front, previous) << "crush grows with speed";
+      if (std::string(speed) == "30") {
+        EXPECT_GE(front, 0.35);
+        EXPECT_LE(front, 1.3);
+      }
+    }
+    previous = crush(j["cars"][0], "front");
+    EXPECT_LE(j["deform"]["max_edge_stretch"].get<double>(), 3.0);
+  }
+  const json wall = report({"--scenario", "wall", "--speed", "30", "--frames", "240"}, "wall.json");
+  EXPECT_GE(crush(wall["cars"][0], "front"), 0.6);
+  EXPECT_LT(crush(wall["cars"][0], "roof"), 0.05);
+  EXPECT_GT(wall["cars"][0]["damage"]["engine"].get<double>(), 0.2) << "a 30 m/s wall crash costs power";
+  const json tbone = report({"--scenario", "tbone", "--speed", "15", "--frames", "240"}, "tbone.json");
+  EXPECT_GE(crush(tbone["cars"][0], "front"), 0.1) << "the striker's front";
+  EXPECT_GE(std::max(crush(tbone["cars"][1], "left"), crush(tbone["cars"][1], "right")), 0.1) << "the struck side";
+  const json rear = report({"--scenario", "rear", "--speed", "15", "--frames", "240"}, "rear.json");
+  EXPECT_GE(crush(rear["cars"][1], "rear"), 0.1);
+  for (const json* j : {&wall, &tbone, &rear}) EXPECT_LE((*j)["deform"]["max_edge_stretch"].get<double>(), 3.0);
+}
+
+TEST_F(Cli, ScriptedCrashesHappenWithinThreeSeconds) {
+  for (const char* scenario : {"headon", "wall", "tbone", "rear"}) {
+    const json j = report({"--scenario", scenario, "--speed", "15", "--frames", "180"}, std::string(scenario) + ".json");
+    EXPECT_GT(crush(j["cars"][0], "front"), 0.05) << scenario;
+  }
+}
+
+TEST_F(Cli, DamageChangesHandlingAndBreaksThings) {
+  const json clean = report({"--scenario", "pull", "--speed", "0", "--frames", "900"}, "pull0.json");
+  const json bent = report({"--scenario", "pull", "--speed", "20", "--frames", "900"}, "pull20.json");
+  ASSERT_TRUE(clean["cars"][0]["drift_deg"].is_number());
+  ASSERT_TRUE(bent["cars"][0]["drift_deg"].is_number());
+  std::printf("[ measured ] pull drift: %.2f deg undamaged, %.2f deg after a 20 m/s post\n",
+              clean["cars"][0]["drift_deg"].get<double>(), bent["cars"][0]["drift_deg"].get<double>());
+  EXPECT_LT(std::abs(clean["cars"][0]["drift_deg"].get<double>()), 1.0);
+  EXPECT_GE(bent["cars"][0]["drift_deg"].get<double>(), 5.0) << "pulled towards the damaged front-left";
+  EXPECT_GT(bent["cars"][0]["damage"]["wheels"][0]["toe_deg"].get<double>(), 0.0);
+  // Until the window is over there is no figure.
+  const json early = report({"--scenario", "pull", "--speed", "20", "--frames", "300"}, "pull-early.json");
+  EXPECT_TRUE(early["cars"][0]["drift_deg"].is_null());
+  const json hard = report({"--scenario", "headon", "--speed", "60", "--frames", "240"}, "headon60.json");
+  int lost = 0;
+  for (const json& car : hard["cars"]) {
+    lost += car["damage"]["detached_parts"].get<int>();
+    for (const json& wheel : car["damage"]["wheels"]) lost += wheel["detached"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_GE(lost, 1) << "a 60 m/s head-on tears something off";
+}
+
+TEST_F(Cli, DeformationDoesNotChangeACrushedCarsPhysics) {
+  const json on = report({"--scenario", "pull", "--speed", "20", "--frames", "600"}, "on.json");
+  const json off = report({"--scenario", "pull", "--speed", "20", "--frames", "600", "--no-deform"}, "off.json");
+  EXPECT_EQ(on["state_hash"], off["state_hash"]);
+  EXPECT_EQ(on["cars"][0]["crush"], off["cars"][0]["crush"]) << "crush is physics state, drawn or not";
+}
+
 TEST_F(Cli, IdenticalRunsGiveTheSameStateHash) {
   const json a = report({"--scenario", "pileup", "--frames", "180", "--seed", "3"}, "a.json");
   const json b = report({"--scenario", "pileup", "--frames", "180", "--seed", "3"}, "b.json");
@@ -158,6 +225,8 @@ TEST_F(Cli, HeadlessRaceReportsLapsAndPositions) {
 
 TEST_F(Cli, BadOptionValuesAreRefused) {
   expectRefused({"--speed", "abc"}, "--speed");
+  expectRefused({"--scenario", "headon", "--speed", "0"}, "--speed");
+  expectRefused({"--overlap", "1.5"}, "--overlap");
   expectRefused({"--frames", "-3"}, "--frames");
   expectRefused({"--tolerance", "1,2"}, "--tolerance");
   expectRefused({"--k", "nan"}, "--k");

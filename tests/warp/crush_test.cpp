@@ -1,0 +1,178 @@
+// Drawing physics' crush: the map's depth, reach and direction against the settings, equality of
+// the indexed and brute-force paths, purity (the same state gives the same body however reached),
+// welds, bad states, repair and the edge-stretch bound.
+#include "meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace crumple::warp {
+namespace {
+
+// A car-sized ellipsoid: 1.8 m wide, 1.4 m high, 4.2 m long, ~7k vertices with seam and pole welds.
+SurfaceMesh carShell() { return test::ellipsoid(60, 120, {0.9f, 0.7f, 2.1f}); }
+
+// A front crush of `depth` m across the whole width; hits over the whole height.
+CrushState frontCrush(float depth) {
+  CrushState s;
+  FaceCrush& f = s.faces[int(CrushFace::Front)];
+  std::fill(std::begin(f.depth), std::end(f.depth), depth);
+  f.spanLow = -0.9f;
+  f.spanHigh = 0.9f;
+  f.hitLow = -0.7f;
+  f.hitHigh = 0.7f;
+  return s;
+}
+
+float frontmost(std::span<const glm::vec3> positions) {
+  float z = -1e9f;
+  for (const glm::vec3& p : positions) z = std::max(z, p.z);
+  return z;
+}
+
+TEST(Crush, TheFaceMovesInByTheCrushAndNothingMovesOutward) {
+  DeformableBody body(carShell(), WarpSettings{});
+  const ImpactOutcome outcome = body.applyCrush(frontCrush(0.6f));
+  ASSERT_EQ(outcome.status, ImpactStatus::Applied);
+  EXPECT_GT(outcome.verticesMoved, 0u);
+  // The nose (the pole at z = 2.1) is pushed back by exactly the crush.
+  EXPECT_NEAR(frontmost(body.positions()), 2.1f - 0.6f, 1e-5f);
+  EXPECT_NEAR(body.maxDisplacement(), 0.6f, 0.05f);
+  for (size_t v = 0; v < body.vertexCount(); ++v) {
+    EXPECT_LE(body.positions()[v].z, body.restPositions()[v].z + 1e-6f) << "vertex " << v << " moved forward";
+  }
+}
+
+TEST(Crush, OnlyVerticesWithinReachMove) {
+  const WarpSettings settings;
+  DeformableBody body(carShell(), settings);
+  constexpr float kCrush = 0.5f;
+  body.applyCrush(frontCrush(kCrush));
+  // Reach behind the face: crush + band + bandPerCrush * crush.
+  const float reach = kCrush + settings.crush.band + settings.crush.bandPerCrush * kCrush;
+  size_t inside = 0;
+  for (size_t v = 0; v < body.vertexCount(); ++v) {
+    const glm::vec3 rest = body.restPositions()[v];
+    if (2.1f - rest.z >= reach) {
+      EXPECT_EQ(body.positions()[v], rest) << "vertex " << v << " is out of reach";
+    } else if (body.positions()[v] != rest) {
+      ++inside;
+    }
+  }
+  EXPECT_GT(inside, 100u);
+  EXPECT_GT(body.dentCentroid().z, 2.1f - reach);
+}
+
+TEST(Crush, AnOffsetCrushLeavesTheOtherHalfAlone) {
+  CrushState state = frontCrush(0.0f);
+  FaceCrush& front = state.faces[int(CrushFace::Front)];
+  for (int i = kCrushSamples / 2; i < kCrushSamples; ++i) front.depth[i] = 0.5f;  // x > 0: the left half
+  DeformableBody body(carShell(), WarpSettings{});
+  body.applyCrush(state);
+  // Samples are linear between their points, so the crush ends one sample spacing (0.075 m) below x = 0.
+  const float sampleSpacing = 1.8f / kCrushSamples;
+  bool leftMoved = false;
+  for (size_t v = 0; v < body.vertexCount(); ++v) {
+    const glm::vec3 rest = body.restPositions()[v];
+    if (rest.x < -sampleSpacing) EXPECT_EQ(body.positions()[v], rest);
+    if (rest.x > 0.3f && body.positions()[v] != rest) leftMoved = true;
+  }
+  EXPECT_TRUE(leftMoved);
+  EXPECT_GT(body.dentCentroid().x, 0.0f);
+}
+
+TEST(Crush, HitsLowDownLeaveTheTopAlone) {
+  const WarpSettings settings;
+  CrushState state = frontCrush(0.4f);
+  FaceCrush& front = state.faces[int(CrushFace::Front)];
+  front.hitLow = -0.7f;
+  front.hitHigh = -0.3f;
+  DeformableBody body(carShell(), settings);
+  body.applyCrush(state);
+  const float fadeEnd = front.hitHigh + settings.crush.acrossMargin + settings.crush.acrossFalloff + settings.crush.acrossFalloffPerCrush * 0.4f;
+  for (size_t v = 0; v < body.vertexCount(); ++v)
+    if (body.restPositions()[v].y > fadeEnd) EXPECT_EQ(body.positions()[v], body.restPositions()[v]);
+}
+
+TEST(Crush, IndexedAndBruteForceAgreeBitForBit) {
+  CrushState state = frontCrush(0.7f);
+  FaceCrush& left = state.faces[int(CrushFace::Left)];
+  left.spanLow = -2.1f;
+  left.spanHigh = 2.1f;
+  left.hitLow = -0.5f;
+  left.hitHigh = 0.2f;
+  for (int i = 0; i < kCrushSamples; ++i) left.depth[i] = 0.25f * std::max(0.0f, 1.0f - std::abs(i - 16.0f) / 5.0f);
+  DeformableBody indexed(carShell(), WarpSettings{}), brute(carShell(), WarpSettings{});
+  const ImpactOutcome a = indexed.applyCrush(state), b = brute.applyCrushBruteForce(state);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.verticesMoved, b.verticesMoved);
+  for (size_t v = 0; v < indexed.vertexCount(); ++v) {
+    ASSERT_EQ(indexed.positions()[v], brute.positions()[v]) << "vertex " << v;
+    ASSERT_EQ(indexed.normals()[v], brute.normals()[v]) << "vertex " << v;
+  }
+  const std::vector<VertexRange> ra = indexed.takeDirtyRanges(), rb = brute.takeDirtyRanges();
+  ASSERT_EQ(ra.size(), rb.size());
+  for (size_t i = 0; i < ra.size(); ++i) EXPECT_TRUE(ra[i].first == rb[i].first && ra[i].count == rb[i].count);
+  EXPECT_EQ(indexed.maxEdgeStretch(), brute.maxEdgeStretch());
+}
+
+TEST(Crush, TheBodyDependsOnTheStateNotOnHowItGrew) {
+  DeformableBody stepwise(carShell(), WarpSettings{}), direct(carShell(), WarpSettings{});
+  for (float c : {0.1f, 0.35f, 0.2f, 0.8f}) stepwise.applyCrush(frontCrush(c));  // also a shallower one in between
+  direct.applyCrush(frontCrush(0.8f));
+  for (size_t v = 0; v < direct.vertexCount(); ++v) {
+    ASSERT_EQ(stepwise.positions()[v], direct.positions()[v]) << "vertex " << v;
+    ASSERT_EQ(stepwise.normals()[v], direct.normals()[v]) << "vertex " << v;
+  }
+}
+
+TEST(Crush, WeldedDuplicatesMoveTogether) {
+  DeformableBody body(carShell(), WarpSettings{});
+  body.applyCrush(frontCrush(0.9f));
+  const std::span<const glm::vec3> rest = body.restPositions(), now = body.positions();
+  size_t pairs = 0;
+  for (size_t a = 0; a < body.vertexCount(); ++a)
+    for (size_t b = a + 1; b < std::min(body.vertexCount(), a + 130); ++b)
+      if (rest[a] == rest[b]) {
+        ++pairs;
+        ASSERT_EQ(now[a], now[b]) << a << " and " << b;
+      }
+  EXPECT_GT(pairs, 50u);
+}
+
+TEST(Crush, FoldsStayWithinTheStretchBound) {
+  DeformableBody body(carShell(), WarpSettings{});
+  EXPECT_EQ(body.maxEdgeStretch(), 1.0f);
+  body.applyCrush(frontCrush(1.1f));
+  EXPECT_GT(body.maxEdgeStretch(), 1.0f) << "folds lengthen some edges";
+  EXPECT_LE(body.maxEdgeStretch(), 3.0f);
+}
+
+TEST(Crush, BadStatesAreRejectedAndLeaveTheBodyAlone) {
+  DeformableBody body(carShell(), WarpSettings{});
+  CrushState nan = frontCrush(0.3f), negative = frontCrush(0.3f), span = frontCrush(0.3f);
+  nan.faces[0].depth[3] = std::numeric_limits<float>::quiet_NaN();
+  negative.faces[2].depth[0] = -0.1f;
+  span.faces[1].spanHigh = std::numeric_limits<float>::infinity();
+  for (const CrushState& bad : {nan, negative, span}) EXPECT_EQ(body.applyCrush(bad).status, ImpactStatus::Rejected);
+  EXPECT_EQ(body.rejectedImpacts(), 3u);
+  EXPECT_EQ(body.movedVertexCount(), 0u);
+  EXPECT_TRUE(body.takeDirtyRanges().empty());
+}
+
+TEST(Crush, RepairRestoresAndTheSameStateDrawsAgain) {
+  DeformableBody body(carShell(), WarpSettings{});
+  body.applyCrush(frontCrush(0.5f));
+  const std::vector<glm::vec3> crushed(body.positions().begin(), body.positions().end());
+  body.repair();
+  for (size_t v = 0; v < body.vertexCount(); ++v) ASSERT_EQ(body.positions()[v], body.restPositions()[v]);
+  EXPECT_EQ(body.maxEdgeStretch(), 1.0f);
+  body.applyCrush(frontCrush(0.5f));
+  for (size_t v = 0; v < body.vertexCount(); ++v) ASSERT_EQ(body.positions()[v], crushed[v]);
+}
+
+}  // namespace
+}  // namespace crumple::warp
