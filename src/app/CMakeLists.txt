@@ -5,6 +5,7 @@ add_library(crumple_app
   car_bodies.cpp
   car_setup.cpp
   visuals.cpp
+  effects_feed.cpp
   player_input.cpp
   game.cpp
 )

@@ -1,6 +1,7 @@
 #include "crumple/app/game.hpp"
 
 #include "crumple/app/car_bodies.hpp"
+#include "crumple/app/effects_feed.hpp"
 #include "crumple/app/report.hpp"
 #include "crumple/app/visuals.hpp"
 #include "crumple/game/controls.hpp"
@@ -75,6 +76,7 @@ class GameRun {
   void openWindow();
   void frame(double dt);
   void deform(const std::vector<physics::ImpactEvent>& impacts);
+  void drawEffects(const std::vector<physics::ImpactEvent>& impacts, double dt);
   void handleActions();
   void draw(double dt);
   render::HudContent hudContent() const;
@@ -86,6 +88,8 @@ class GameRun {
   CarBodies bodies_;
   std::vector<long> impactsPerCar_;
   CameraRig camera_;
+  EffectsFeed effects_;
+  RunReport::Effects effectsEmitted_;
   std::optional<render::Window> window_;
   std::optional<render::Renderer> renderer_;
   std::optional<PlayerInput> input_;
@@ -169,6 +173,15 @@ void GameRun::frame(double dt) {
     if (showContacts_) shownImpacts_.push_back({event, session_.simSeconds() + 1.5});
   }
   if (deformEnabled_) deform(impacts);
+  if (options_.effects) drawEffects(impacts, dt);
+}
+
+void GameRun::drawEffects(const std::vector<physics::ImpactEvent>& impacts, double dt) {
+  const render::EffectsFrame effects = effects_.update(feedCars(session_.world()), impacts, dt);
+  for (const render::SparkBurst& burst : effects.sparks) effectsEmitted_.sparks += burst.count;
+  for (const render::SmokePuffs& puffs : effects.smoke) effectsEmitted_.smokePuffs += puffs.count;
+  effectsEmitted_.skidPoints += long(effects.skids.size());
+  if (renderer_) renderer_->setEffects(effects, dt);
 }
 
 void GameRun::deform(const std::vector<physics::ImpactEvent>& impacts) {
@@ -262,6 +275,7 @@ render::HudContent GameRun::hudContent() const {
   hud.topLeft += text;
   hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  P pause  Esc quit";
   fillMinimap(session_, hud);
+  if (options_.effects) hud.damage = damageDiagram(session_.world().damage(focus), session_.world().carSettings(focus).crash);
   return hud;
 }
 
@@ -285,6 +299,8 @@ RunReport GameRun::report(double wallSeconds) const {
   r.deformCpuMs = stats.cpuMs + uploadMs_;
   r.uploadBytes = uploadBytes_;
   r.nanResets = session_.world().nanResets();
+  r.effects = effectsEmitted_;
+  r.effects.enabled = options_.effects;
   const game::Race* race = session_.race();
   for (int car = 0; car < session_.carCount(); ++car) {
     const warp::DeformableBody& body = bodies_.body(car);

@@ -89,6 +89,7 @@ std::string usage() {
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
          "  --no-deform                deformation off (physics identical)\n"
+         "  --no-effects               no sparks, smoke, skid marks or damage diagram (physics identical)\n"
          "  --mode smooth|paper        deformation mode (default smooth)\n"
          "  --tolerance X,Y,Z --k K    warping parameters (defaults 0.10,0.40,0.15 and 0.7)\n"
          "  --warp indexed|naive       how dents are found and uploaded (naive: benchmark peer)\n"
@@ -156,6 +157,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
   };
   const std::map<std::string, std::function<void()>> flags = {
       {"--no-deform", [&] { o.deform = false; }},
+      {"--no-effects", [&] { o.effects = false; }},
       {"--headless", [&] { o.headless = true; }},
       {"--no-vsync", [&] { o.vsync = false; }},
       {"--help", [&] { o.help = true; }},

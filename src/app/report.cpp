@@ -48,6 +48,11 @@ std::string toJson(const RunReport& r) {
         {"rejected_impacts", r.rejectedImpacts},
         {"max_edge_stretch", r.maxEdgeStretch}}},
       {"nan_resets", r.nanResets},
+      {"effects",
+       {{"enabled", r.effects.enabled},
+        {"sparks", r.effects.sparks},
+        {"smoke_puffs", r.effects.smokePuffs},
+        {"skid_points", r.effects.skidPoints}}},
       {"cars", cars},
       {"state_hash", r.stateHash},
   };

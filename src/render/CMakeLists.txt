@@ -5,6 +5,8 @@ add_library(crumple_render
   renderer.cpp
   ogre_scene.cpp
   hud.cpp
+  effects.cpp
+  damage_diagram.cpp
 )
 target_include_directories(crumple_render PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(crumple_render PUBLIC crumple_model crumple_warp glm::glm

@@ -1,5 +1,7 @@
 #include "ogre_scene.hpp"
 
+#include "damage_diagram.hpp"
+
 #include <Overlay/OgreFontManager.h>
 #include <Overlay/OgreOverlayContainer.h>
 #include <Overlay/OgreOverlayManager.h>
@@ -70,6 +72,9 @@ Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_
   minimap_->setDimensions(kMinimapSize, kMinimapSize);
   minimap_->setMaterial(colourMaterial(glm::vec4(0.0f, 0.0f, 0.0f, 0.35f)));
   root_->addChild(minimap_);
+  damage_ = std::make_unique<DamageDiagramPanel>(*root_, float(width_) - kMargin - DamageDiagramPanel::kWidth,
+                                                 float(height_) - kMargin - DamageDiagramPanel::kHeight,
+                                                 [this](const glm::vec4& colour) { return colourMaterial(colour); });
   overlay_->show();
 }
 
@@ -164,6 +169,7 @@ void Hud::update(const HudContent& content) {
   fitBacking(bottomLeftBacking_, content.bottomLeft, kMargin, float(height_) - kMargin - 2.0f * 22.0f, 20.0f);
   placeDots(trackDots_, content.trackDots, 3.0f);
   placeDots(carDots_, content.carDots, 8.0f);
+  damage_->update(content.damage);
   if (content.trackDots.empty() && content.carDots.empty()) minimap_->hide();
   else minimap_->show();
 }

@@ -54,6 +54,7 @@ void OgreScene::start(Window& window) {
   root_ = std::make_unique<Ogre::Root>("", "", "");
   root_->loadPlugin(std::string(OGRE_PLUGIN_DIR) + "/RenderSystem_GL3Plus");
   root_->loadPlugin(std::string(OGRE_PLUGIN_DIR) + "/Codec_STBI");  // PNG screenshots, textures
+  root_->loadPlugin(std::string(OGRE_PLUGIN_DIR) + "/Plugin_ParticleFX");  // the effects' particle affectors
   if (root_->getAvailableRenderers().empty()) throw std::runtime_error("Ogre has no GL3Plus render system");
   root_->setRenderSystem(root_->getAvailableRenderers().front());
   root_->initialise(false);

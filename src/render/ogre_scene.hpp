@@ -15,6 +15,7 @@
 namespace crumple::render {
 
 class Window;
+class DamageDiagramPanel;
 
 // Overlay text and minimap dots.
 class Hud {
@@ -43,6 +44,7 @@ class Hud {
   Ogre::TextAreaOverlayElement* bottomLeft_ = nullptr;
   std::vector<Ogre::OverlayContainer*> trackDots_;
   std::vector<Ogre::OverlayContainer*> carDots_;
+  std::unique_ptr<DamageDiagramPanel> damage_;
   std::vector<Ogre::MaterialPtr> materials_;
   std::vector<Ogre::TexturePtr> textures_;
   int width_ = 0;

@@ -1,6 +1,7 @@
 #include "crumple/render/renderer.hpp"
 
 #include "crumple/render/window.hpp"
+#include "effects.hpp"
 #include "ogre_scene.hpp"
 
 #include <Ogre.h>
@@ -117,11 +118,13 @@ Ogre::MeshPtr wheelMesh(OgreScene& scene, const std::string& name, const model::
 
 struct Renderer::Impl {
   OgreScene scene;
+  Effects effects;  // destroyed before the scene that owns Ogre
   std::vector<CarVisual> cars;
   Ogre::MeshPtr wheelMesh;
   Ogre::MeshPtr shadowMesh;
 
-  Impl(Window& window, const RendererSettings& settings) : scene(window, settings) {
+  Impl(Window& window, const RendererSettings& settings)
+      : scene(window, settings), effects(*scene.sceneManager(), settings.effects) {
     wheelMesh = scene.createCylinderMesh("crumple/wheel", 24);
     shadowMesh = scene.createShadowBlobMesh("crumple/shadow");
   }
@@ -264,6 +267,7 @@ void Renderer::setCamera(const CameraView& view) {
 void Renderer::setDebugLines(std::span<const LineSegment> lines) { impl_->scene.setDebugLines(lines); }
 void Renderer::setHud(const HudContent& hud) { impl_->scene.hud().update(hud); }
 void Renderer::setHudVisible(bool visible) { impl_->scene.hud().setVisible(visible); }
+void Renderer::setEffects(const EffectsFrame& frame, double dt) { impl_->effects.update(frame, float(dt)); }
 void Renderer::renderFrame() { impl_->scene.renderFrame(); }
 void Renderer::saveScreenshot(const std::string& path) { impl_->scene.saveScreenshot(path); }
 

@@ -2,6 +2,7 @@ add_executable(app_tests
   options_test.cpp
   report_test.cpp
   car_bodies_test.cpp
+  effects_feed_test.cpp
 )
 target_link_libraries(app_tests PRIVATE crumple_app nlohmann_json::nlohmann_json GTest::gtest_main)
 # Prefixed so that `ctest -R app` selects this module.

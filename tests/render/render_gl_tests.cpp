@@ -361,6 +361,58 @@ TEST_F(RenderGl, MinimapIsTranslucentWithColouredDots) {
   EXPECT_LT(dot.b, 60) << "the car dot in its own colour";
 }
 
+// Sparks and smoke drawn where they are emitted, a skid mark where it is laid, nothing elsewhere.
+TEST_F(RenderGl, EffectsDrawNearTheirEmittersOnly) {
+  const Picture before = scene->shoot("effects_before.png");
+  // Above the car's nose (car-local, as project() takes it) and on the ground beside its front right.
+  const glm::vec3 emitter{0.0f, 1.2f, 2.4f};
+  EffectsFrame frame;
+  frame.sparks.push_back({emitter + kBodyPosition, {0.0f, 1.0f, 0.0f}, 2.0f, 60});
+  frame.smoke.push_back({emitter + kBodyPosition, {0.0f, 0.5f, 0.0f}, 12, 0.7f, 0.3f, 0.8f});
+  const glm::vec3 skidStart{-1.6f, 0.0f, 3.0f}, skidEnd{-1.6f, 0.0f, 0.5f};
+  for (int i = 0; i <= 10; ++i) frame.skids.push_back({7, glm::mix(skidStart, skidEnd, float(i) / 10.0f), 0.3f, 0.9f});
+  scene->renderer().setEffects(frame, 0.0);
+  scene->renderer().setEffects({}, 0.1);  // they fly and spread for 0.1 s
+  const Picture after = scene->shoot("effects_after.png");
+
+  const glm::vec2 at = scene->project(emitter);
+  EXPECT_GT(changedPixels(before, after, around(at, 25), 8), 300) << "around the emitter at (" << at.x << ", " << at.y << ")";
+  const glm::vec2 mark = scene->project(glm::mix(skidStart, skidEnd, 0.5f) - kBodyPosition);
+  int darker = 0;
+  forEachPixel(after, around(mark, 4), [&](int x, int y, const Rgb& c) { darker += c.g + 20 < before.at(x, y).g; });
+  EXPECT_GT(darker, 40) << "the skid mark darkens the ground at (" << mark.x << ", " << mark.y << ")";
+  const glm::vec2 tail = scene->project(scene->car.surfacePoint({0.6f, 0.05f, -2.0f}, {1.0f, 0.0f, 0.0f}, 0.05f));
+  EXPECT_EQ(changedPixels(before, after, around(tail, 25), 1), 0) << "the car's rear left";
+
+  // Past their life (sparks 0.45 s at most 1.5x, smoke 2.2 s) everything has gone.
+  for (int i = 0; i < 30; ++i) scene->renderer().setEffects({}, 0.1);
+  const Picture later = scene->shoot("effects_later.png");
+  EXPECT_EQ(changedPixels(before, later, around(at, 25), 1), 0) << "sparks and smoke gone";
+}
+
+// The damage diagram in the bottom-right corner: a crushed front red, an undamaged rear green, a
+// missing wheel an empty red frame, a present one black.
+TEST_F(RenderGl, DamageDiagramColoursZonesAndShowsMissingWheels) {
+  HudContent hud;
+  hud.damage = DamageDiagram{{1.0f, 0.0f, 0.5f, 0.0f, 0.0f}, {false, true, false, false}};
+  scene->renderer().setHud(hud);
+  const Picture picture = scene->shoot("damage_diagram.png");
+  const int x0 = kWidth - 16 - 88, y0 = kHeight - 16 - 124;  // the diagram's corner (16 px margin)
+  const Rgb front = picture.at(x0 + 44, y0 + 16), rear = picture.at(x0 + 44, y0 + 108), left = picture.at(x0 + 21, y0 + 60);
+  EXPECT_GT(front.r, 180);
+  EXPECT_LT(front.g, 60) << "crushed: red";
+  EXPECT_GT(rear.g, 140);
+  EXPECT_LT(rear.r, 100) << "undamaged: green";
+  EXPECT_GT(left.r, 180);
+  EXPECT_GT(left.g, 150) << "half crushed: yellow";
+  const Rgb wheelFL = picture.at(x0 + 5, y0 + 30), frameFR = picture.at(x0 + 78, y0 + 30), holeFR = picture.at(x0 + 82, y0 + 30);
+  EXPECT_LT(std::max({wheelFL.r, wheelFL.g, wheelFL.b}), 40) << "a present wheel is black";
+  EXPECT_GT(frameFR.r, 200);
+  EXPECT_LT(frameFR.g, 80) << "a missing wheel's red frame";
+  EXPECT_LT(holeFR.r, 150) << "inside the frame the scene shows through, darkened";
+  EXPECT_GT(std::max({holeFR.r, holeFR.g, holeFR.b}), 40) << "not a black tyre";
+}
+
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
   ASSERT_TRUE(haveDisplay());
   for (int round = 0; round < 2; ++round) {

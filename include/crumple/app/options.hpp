@@ -22,6 +22,7 @@ struct Options {
   game::ScenarioSettings scenario;
   bool scenarioGiven = false;          // --scenario on the command line: every car drives itself
   bool deform = true;
+  bool effects = true;                 // sparks, smoke, skid marks and the HUD's damage diagram
   warp::WarpSettings warp;
   WarpPath warpPath = WarpPath::Indexed;
   long frames = -1;                    // -1: run until the window closes

@@ -40,6 +40,13 @@ struct RunReport {
   long rejectedImpacts = 0;
   double maxEdgeStretch = 1.0;      // largest deformed / rest length over moved edges
   int nanResets = 0;
+  // What the effects emitted over the run (counted with or without a window; 0 with --no-effects).
+  struct Effects {
+    bool enabled = true;
+    long sparks = 0;
+    long smokePuffs = 0;
+    long skidPoints = 0;
+  } effects;
   std::vector<CarReport> cars;
   std::string stateHash;
 };

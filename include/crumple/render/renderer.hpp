@@ -2,6 +2,7 @@
 // Ogre 1.12 (GL3Plus + RTSS) scene of the race: track, cars with deformable bodies, camera, HUD.
 // No Ogre type appears here: other modules speak of cars by index and pass plain data.
 #include "crumple/model/model.hpp"
+#include "crumple/render/effects.hpp"
 #include "crumple/warp/warp.hpp"
 
 #include <glm/gtc/quaternion.hpp>
@@ -11,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,6 +25,7 @@ struct RendererSettings {
   std::string logPath = "ogre.log";  // Ogre's (long) log goes here, never to the terminal
   glm::vec3 skyColour{0.52f, 0.68f, 0.88f};
   bool shadows = true;               // dark blobs under the cars
+  EffectsSettings effects;           // quotas of sparks, smoke and skid marks
 };
 
 struct VisualPose {
@@ -82,6 +85,7 @@ struct HudContent {
   };
   std::vector<Dot> trackDots;  // drawn small
   std::vector<Dot> carDots;    // drawn large
+  std::optional<DamageDiagram> damage;  // bottom-right corner; empty hides it
 };
 
 class Renderer {
@@ -114,6 +118,9 @@ class Renderer {
   void setDebugLines(std::span<const LineSegment> lines);
   void setHud(const HudContent& hud);
   void setHudVisible(bool visible);
+  // Advances sparks and smoke by dt seconds of simulated time, then adds the frame's sparks, smoke
+  // and skid-mark points. Effects drawn only through this call: without it there are none.
+  void setEffects(const EffectsFrame& frame, double dt);
 
   // Renders one frame into the window's back buffer (the caller swaps).
   void renderFrame();

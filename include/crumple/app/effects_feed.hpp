@@ -1,0 +1,79 @@
+#pragma once
+// Turns physics state and impact events into what the effects draw each frame: sparks where metal
+// scrapes or hits hard, smoke from damaged engines and sliding tyres, skid marks, and the damage
+// diagram. It only reads physics, so effects can never change the simulation.
+//
+// Known limits: the sliding speed at a contact is taken from the two chassis' linear velocities
+// (VehicleState has no spin), so a car spinning against a wall scrapes a little slower here than
+// it does; skid marks lie flat at ground level (the track is the plane y = 0).
+#include "crumple/physics/world.hpp"
+#include "crumple/render/effects.hpp"
+
+#include <array>
+#include <span>
+#include <vector>
+
+namespace crumple::app {
+
+struct EffectsFeedSettings {
+  // Sparks, per impact event (physics reports a pair's contact at most every pairCooldown, 0.1 s).
+  double scrapeSpeed = 2.0;          // m/s of sliding along the contact where metal starts to spark
+  double sparksPerScrapeSpeed = 2.0; // sparks per m/s of sliding
+  double hitSpeed = 6.0;             // m/s of closing speed from which a hit throws a burst
+  double sparksPerHitSpeed = 4.0;    // sparks per m/s of closing speed in such a hit
+  int maxSparksPerContact = 80;
+  // Engine smoke, from DamageState::engineLoss.
+  double engineSmokeMinLoss = 0.05;  // share of power lost below which an engine does not smoke
+  double engineSmokeRate = 30.0;     // puffs/s at full loss (in proportion below it)
+  double engineSmokeSize = 0.35;     // m, puff diameter at no loss, growing to 2x at full loss
+  // Tyres, from VehicleState::wheelSlip.
+  double skidSlip = 3.0;             // m/s of contact-patch sliding where tyres smoke and mark
+  double tyreSmokePerSlip = 4.0;     // puffs/s per m/s of sliding above skidSlip
+  double maxTyreSmokeRate = 40.0;    // puffs/s per tyre
+  double fullMarkSlip = 12.0;        // m/s of sliding at which a skid mark is darkest
+  double markSpacing = 0.3;          // m between the points of a skid mark
+};
+
+// Throws std::invalid_argument naming the first field that makes no sense.
+void validate(const EffectsFeedSettings& settings);
+
+// What the feed needs to know about one car.
+struct FeedCar {
+  physics::VehicleState state;
+  physics::DamageState damage;
+  glm::dvec3 engine{0.0, 0.45, 1.4};  // m, car-local: where engine smoke comes out (the bonnet)
+  double wheelRadius = 0.34;          // m
+  double wheelWidth = 0.24;           // m
+};
+
+// Every car of the world, as the feed sees it.
+std::vector<FeedCar> feedCars(const physics::World& world);
+
+class EffectsFeed {
+ public:
+  explicit EffectsFeed(const EffectsFeedSettings& settings = {});
+
+  // One frame of dt seconds of simulated time: the impacts found in it and the cars at its end.
+  // Smoke puffs are emitted at their rates over simulated time (fractions carry to the next frame).
+  render::EffectsFrame update(std::span<const FeedCar> cars, std::span<const physics::ImpactEvent> impacts, double dt);
+
+ private:
+  // Per tyre (car * 4 + wheel): the skid mark it is laying, and its smoke carried over.
+  struct Tyre {
+    int mark = -1;              // -1: not laying a mark
+    glm::dvec3 lastPoint{0.0};  // m, the mark's last point
+    double smokeCarry = 0.0;    // puffs
+  };
+  void sparks(std::span<const FeedCar> cars, const physics::ImpactEvent& event, render::EffectsFrame& out) const;
+  void tyre(const FeedCar& car, int wheel, Tyre& tyre, double dt, render::EffectsFrame& out);
+
+  EffectsFeedSettings settings_;
+  std::vector<Tyre> tyres_;
+  std::vector<double> engineCarry_;  // puffs, per car
+  int nextMark_ = 0;
+};
+
+// The HUD's damage diagram of one car: each zone's crush as a share of its crumple depth.
+render::DamageDiagram damageDiagram(const physics::DamageState& damage, const physics::CrashSettings& crash);
+
+}  // namespace crumple::app

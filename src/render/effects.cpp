@@ -1,0 +1,183 @@
+#include "effects.hpp"
+
+#include <OgreParticleAffector.h>
+#include <OgreParticleSystemRenderer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace crumple::render {
+
+namespace {
+
+constexpr int kPuffTexels = 32;
+constexpr float kSmokeGrowth = 0.9f;     // m/s a puff's diameter grows
+constexpr float kSmokeFade = 0.35f;      // opacity lost per second
+constexpr float kSkidHeight = 0.045f;    // m above y = 0: over the road (0.01), kerbs and start line (0.03)
+const Ogre::AxisAlignedBox kWorldBounds({-5000.0f, -50.0f, -5000.0f}, {5000.0f, 500.0f, 5000.0f});
+
+Ogre::Vector3 toOgre(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+
+// A soft round spot, white with alpha falling smoothly to the rim: one texture for sparks and smoke.
+Ogre::TexturePtr makePuffTexture() {
+  std::vector<uint8_t> texels(kPuffTexels * kPuffTexels * 4);
+  for (int y = 0; y < kPuffTexels; ++y)
+    for (int x = 0; x < kPuffTexels; ++x) {
+      const float dx = (float(x) + 0.5f) / kPuffTexels * 2.0f - 1.0f, dy = (float(y) + 0.5f) / kPuffTexels * 2.0f - 1.0f;
+      const float edge = std::max(0.0f, 1.0f - std::sqrt(dx * dx + dy * dy));
+      uint8_t* t = &texels[size_t(4 * (y * kPuffTexels + x))];
+      t[0] = t[1] = t[2] = 255;
+      t[3] = uint8_t(255.0f * edge * edge * (3.0f - 2.0f * edge));
+    }
+  Ogre::Image image;
+  image.loadDynamicImage(texels.data(), kPuffTexels, kPuffTexels, 1, Ogre::PF_BYTE_RGBA);
+  // The texture manager copies the texels; the vector may go.
+  return Ogre::TextureManager::getSingleton().loadImage("crumple/effects/puff", Ogre::RGN_DEFAULT, image);
+}
+
+void addAffector(Ogre::ParticleSystem* system, const char* type, std::initializer_list<std::pair<const char*, std::string>> params) {
+  Ogre::ParticleAffector* affector = system->addAffector(type);
+  for (const auto& [name, value] : params) affector->setParameter(name, value);
+}
+
+}  // namespace
+
+Effects::Effects(Ogre::SceneManager& scene, const EffectsSettings& settings) : scene_(scene), settings_(settings) {
+  puffTexture_ = makePuffTexture();
+  node_ = scene_.getRootSceneNode()->createChildSceneNode();
+
+  sparks_ = makeSystem("crumple/effects/sparks", settings_.maxSparks, makeMaterial("crumple/effects/spark", Ogre::SBT_ADD, true));
+  // Streaks along their flight; additive, so a spark that fades to black has gone.
+  sparks_->getRenderer()->setParameter("billboard_type", "oriented_self");
+  sparks_->setDefaultDimensions(0.035f, 0.30f);
+  addAffector(sparks_, "LinearForce", {{"force_vector", "0 -9.81 0"}});
+  addAffector(sparks_, "ColourFader", {{"red", "-0.9"}, {"green", "-2.0"}, {"blue", "-2.6"}});
+
+  smoke_ = makeSystem("crumple/effects/smoke", settings_.maxSmoke,
+                      makeMaterial("crumple/effects/smoke", Ogre::SBT_TRANSPARENT_ALPHA, true));
+  addAffector(smoke_, "LinearForce", {{"force_vector", "0 0.5 0"}});  // warm smoke rises
+  addAffector(smoke_, "ColourFader", {{"alpha", std::to_string(-kSmokeFade)}});
+  addAffector(smoke_, "Scaler", {{"rate", std::to_string(kSmokeGrowth)}});
+
+  skids_ = scene_.createBillboardChain("crumple/effects/skids");
+  skids_->setNumberOfChains(size_t(settings_.skidMarks));
+  skids_->setMaxChainElements(size_t(settings_.skidMarkPoints));
+  skids_->setUseTextureCoords(false);
+  skids_->setUseVertexColours(true);
+  // Flat on the ground: each strip spreads across its path, perpendicular to +Y.
+  skids_->setFaceCamera(false, Ogre::Vector3::UNIT_Y);
+  Ogre::MaterialPtr rubber = makeMaterial("crumple/effects/skid", Ogre::SBT_TRANSPARENT_ALPHA, false);
+  rubber->getTechnique(0)->getPass(0)->setDepthBias(1.0f, 1.0f);
+  skids_->setMaterialName(rubber->getName(), rubber->getGroup());
+  node_->attachObject(skids_);
+  chainMark_.assign(size_t(settings_.skidMarks), -1);
+}
+
+Effects::~Effects() {
+  scene_.destroyParticleSystem(sparks_);
+  scene_.destroyParticleSystem(smoke_);
+  scene_.destroyBillboardChain(skids_);
+  scene_.destroySceneNode(node_);
+  // Handles released while their managers exist; Root frees the resources.
+  materials_.clear();
+  puffTexture_.reset();
+}
+
+Ogre::MaterialPtr Effects::makeMaterial(const char* name, Ogre::SceneBlendType blend, bool puffTexture) {
+  Ogre::MaterialPtr material = Ogre::MaterialManager::getSingleton().create(name, Ogre::RGN_DEFAULT);
+  Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
+  pass->setLightingEnabled(false);
+  pass->setVertexColourTracking(Ogre::TVC_DIFFUSE);
+  pass->setSceneBlending(blend);
+  pass->setDepthWriteEnabled(false);
+  pass->setCullingMode(Ogre::CULL_NONE);
+  // Fog would add the sky's colour to additive sparks far away: they glow through it instead.
+  if (blend == Ogre::SBT_ADD) pass->setFog(true, Ogre::FOG_NONE);
+  if (puffTexture) pass->createTextureUnitState()->setTexture(puffTexture_);
+  materials_.push_back(material);
+  return material;
+}
+
+Ogre::ParticleSystem* Effects::makeSystem(const char* name, int quota, const Ogre::MaterialPtr& material) {
+  Ogre::ParticleSystem* system = scene_.createParticleSystem(name, size_t(quota));
+  system->setMaterialName(material->getName(), material->getGroup());
+  // World-space particles spread over the whole arena: fixed bounds, never culled, never recomputed.
+  system->setBounds(kWorldBounds);
+  system->setBoundsAutoUpdated(false);
+  system->setCullIndividually(false);
+  system->setSortingEnabled(false);
+  // Ogre's own per-frame update runs on wall-clock time; update() advances by simulated time instead.
+  system->setSpeedFactor(0.0f);
+  node_->attachObject(system);
+  return system;
+}
+
+void Effects::update(const EffectsFrame& frame, float dt) {
+  for (Ogre::ParticleSystem* system : {sparks_, smoke_}) {
+    system->setSpeedFactor(1.0f);
+    system->_update(std::max(0.0f, dt));  // ages, moves and retires particles; allocates the pool the first time
+    system->setSpeedFactor(0.0f);
+  }
+  for (const SparkBurst& burst : frame.sparks) emitSparks(burst);
+  for (const SmokePuffs& puffs : frame.smoke) emitSmoke(puffs);
+  for (const SkidPoint& point : frame.skids) addSkidPoint(point);
+}
+
+// splitmix64: cheap, and the same sparks on every run.
+float Effects::random01() {
+  uint64_t z = (random_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return float((z ^ (z >> 31)) >> 40) / float(1ull << 24);
+}
+
+Ogre::Vector3 Effects::randomInBall() {
+  Ogre::Vector3 v;
+  do v = {2.0f * random01() - 1.0f, 2.0f * random01() - 1.0f, 2.0f * random01() - 1.0f};
+  while (v.squaredLength() > 1.0f);
+  return v;
+}
+
+void Effects::emitSparks(const SparkBurst& burst) {
+  for (int i = 0; i < burst.count; ++i) {
+    Ogre::Particle* p = sparks_->createParticle();
+    if (!p) return;  // quota reached
+    p->mPosition = toOgre(burst.position);
+    p->mDirection = toOgre(burst.velocity) + randomInBall() * burst.spread;
+    p->mColour = Ogre::ColourValue(1.0f, 0.85f, 0.45f + 0.3f * random01(), 1.0f);
+    p->mTimeToLive = p->mTotalTimeToLive = settings_.sparkLife * (0.5f + random01());
+  }
+}
+
+void Effects::emitSmoke(const SmokePuffs& puffs) {
+  const float opacity = std::clamp(puffs.opacity, 0.0f, 1.0f);
+  for (int i = 0; i < puffs.count; ++i) {
+    Ogre::Particle* p = smoke_->createParticle();
+    if (!p) return;
+    p->mPosition = toOgre(puffs.position) + randomInBall() * (0.25f * puffs.size);
+    p->mDirection = toOgre(puffs.velocity) + randomInBall() * 0.4f;
+    p->mColour = Ogre::ColourValue(puffs.shade, puffs.shade, puffs.shade, opacity);
+    const float size = puffs.size * (0.8f + 0.4f * random01());
+    p->setDimensions(size, size);
+    // Retired when it has faded out, or at the end of its life.
+    p->mTimeToLive = p->mTotalTimeToLive = std::min(settings_.smokeLife, opacity / kSmokeFade);
+  }
+}
+
+void Effects::addSkidPoint(const SkidPoint& point) {
+  const auto found = std::find(chainMark_.begin(), chainMark_.end(), point.mark);
+  size_t chain = size_t(found - chainMark_.begin());
+  if (found == chainMark_.end()) {  // a new mark takes the strip of the oldest
+    chain = nextChain_;
+    nextChain_ = (nextChain_ + 1) % chainMark_.size();
+    skids_->clearChain(chain);
+    chainMark_[chain] = point.mark;
+  }
+  const glm::vec3 at{point.position.x, kSkidHeight, point.position.z};
+  skids_->addChainElement(chain, Ogre::BillboardChain::Element(toOgre(at), point.width, 0.0f,
+                                                               Ogre::ColourValue(0.04f, 0.04f, 0.04f, point.opacity),
+                                                               Ogre::Quaternion::IDENTITY));
+}
+
+}  // namespace crumple::render
