@@ -34,7 +34,7 @@ constexpr std::array<Box, 4> kWheels{{{0.0f, 18.0f, 11.0f, 24.0f},
                                       {77.0f, 18.0f, 11.0f, 24.0f},
                                       {0.0f, 82.0f, 11.0f, 24.0f},
                                       {77.0f, 82.0f, 11.0f, 24.0f}}};
-constexpr float kFrame = 2.0f;  // pixels of red left around a missing wheel
+constexpr float kOutline = 2.0f;  // pixels, a missing wheel's red outline
 
 }  // namespace
 
@@ -45,33 +45,39 @@ glm::vec4 crushColour(float share) {
 
 DamageDiagramPanel::DamageDiagramPanel(Ogre::OverlayContainer& parent, float x, float y, ColourMaterial colourMaterial)
     : colourMaterial_(std::move(colourMaterial)) {
-  // A panel without material draws nothing: it only places the diagram's pieces.
-  frame_ = static_cast<Ogre::OverlayContainer*>(Ogre::OverlayManager::getSingleton().createOverlayElement("Panel", "crumple/hud/damage"));
-  frame_->setMetricsMode(Ogre::GMM_PIXELS);
-  frame_->setPosition(x, y);
-  frame_->setDimensions(kWidth, kHeight);
-  parent.addChild(frame_);
-  panel(*frame_, "crumple/hud/damage/body", kBody.x, kBody.y, kBody.w, kBody.h, kBacking);
+  frame_ = panel(parent, "crumple/hud/damage", x, y, kWidth, kHeight, std::nullopt);
+  // Overlapping siblings do not reliably draw in the order they were added, but a container always
+  // draws before its children: the zones are children of the body's backing.
+  Ogre::OverlayContainer* body = panel(*frame_, "crumple/hud/damage/body", kBody.x, kBody.y, kBody.w, kBody.h, kBacking);
   for (size_t z = 0; z < zones_.size(); ++z) {
     const Box& b = kZones[z];
-    zones_[z] = panel(*frame_, "crumple/hud/damage/zone" + std::to_string(z), b.x, b.y, b.w, b.h, kUndamaged);
+    zones_[z] = panel(*body, "crumple/hud/damage/zone" + std::to_string(z), b.x - kBody.x, b.y - kBody.y, b.w, b.h, kUndamaged);
   }
-  for (size_t w = 0; w < wheels_.size(); ++w) {
+  for (size_t w = 0; w < tyres_.size(); ++w) {
     const Box& b = kWheels[w];
     const std::string name = "crumple/hud/damage/wheel" + std::to_string(w);
-    wheels_[w] = panel(*frame_, name, b.x, b.y, b.w, b.h, kTyre);
-    holes_[w] = panel(*wheels_[w], name + "/hole", kFrame, kFrame, b.w - 2.0f * kFrame, b.h - 2.0f * kFrame, kBacking);
+    Ogre::OverlayContainer* wheel = panel(*frame_, name, b.x, b.y, b.w, b.h, std::nullopt);
+    tyres_[w] = panel(*wheel, name + "/tyre", 0.0f, 0.0f, b.w, b.h, kTyre);
+    // A missing wheel: only its outline, in red, with the scene showing through.
+    outlines_[w] = panel(*wheel, name + "/outline", 0.0f, 0.0f, b.w, b.h, std::nullopt);
+    const std::array<Box, 4> edges{{{0.0f, 0.0f, b.w, kOutline},
+                                    {0.0f, b.h - kOutline, b.w, kOutline},
+                                    {0.0f, kOutline, kOutline, b.h - 2.0f * kOutline},
+                                    {b.w - kOutline, kOutline, kOutline, b.h - 2.0f * kOutline}}};
+    for (size_t e = 0; e < edges.size(); ++e)
+      panel(*outlines_[w], name + "/outline" + std::to_string(e), edges[e].x, edges[e].y, edges[e].w, edges[e].h, kMissing);
+    outlines_[w]->hide();
   }
   frame_->hide();
 }
 
 Ogre::OverlayContainer* DamageDiagramPanel::panel(Ogre::OverlayContainer& parent, const std::string& name, float x, float y,
-                                                  float w, float h, const glm::vec4& colour) {
+                                                  float w, float h, const std::optional<glm::vec4>& colour) {
   auto* p = static_cast<Ogre::OverlayContainer*>(Ogre::OverlayManager::getSingleton().createOverlayElement("Panel", name));
   p->setMetricsMode(Ogre::GMM_PIXELS);
   p->setPosition(x, y);
   p->setDimensions(w, h);
-  p->setMaterial(colourMaterial_(colour));
+  if (colour) p->setMaterial(colourMaterial_(*colour));  // a panel without material only places its children
   parent.addChild(p);
   return p;
 }
@@ -83,11 +89,15 @@ void DamageDiagramPanel::update(const std::optional<DamageDiagram>& diagram) {
   }
   frame_->show();
   for (size_t z = 0; z < zones_.size(); ++z) zones_[z]->setMaterial(colourMaterial_(crushColour(diagram->crush[z])));
-  for (size_t w = 0; w < wheels_.size(); ++w) {
+  for (size_t w = 0; w < tyres_.size(); ++w) {
     const bool missing = diagram->wheelMissing[w];
-    wheels_[w]->setMaterial(colourMaterial_(missing ? kMissing : kTyre));
-    if (missing) holes_[w]->show();
-    else holes_[w]->hide();
+    if (missing) {
+      tyres_[w]->hide();
+      outlines_[w]->show();
+    } else {
+      tyres_[w]->show();
+      outlines_[w]->hide();
+    }
   }
 }
 

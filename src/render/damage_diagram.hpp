@@ -1,7 +1,7 @@
 #pragma once
 // Private to the render module: the HUD's damage diagram, a top view of the car (front up, its
 // left on the left) in overlay panels: five zones coloured green -> yellow -> red by crush, four
-// wheels, a missing one drawn as an empty red frame.
+// wheels, a missing one drawn as an empty red outline.
 #include "crumple/render/effects.hpp"
 
 #include <Overlay/OgreOverlayContainer.h>
@@ -32,13 +32,13 @@ class DamageDiagramPanel {
 
  private:
   Ogre::OverlayContainer* panel(Ogre::OverlayContainer& parent, const std::string& name, float x, float y, float w, float h,
-                                const glm::vec4& colour);
+                                const std::optional<glm::vec4>& colour);
 
   ColourMaterial colourMaterial_;
   Ogre::OverlayContainer* frame_ = nullptr;  // places the pieces; draws nothing itself
   std::array<Ogre::OverlayContainer*, 5> zones_{};
-  std::array<Ogre::OverlayContainer*, 4> wheels_{};
-  std::array<Ogre::OverlayContainer*, 4> holes_{};  // inside a missing wheel's red frame
+  std::array<Ogre::OverlayContainer*, 4> tyres_{};     // a present wheel: solid black
+  std::array<Ogre::OverlayContainer*, 4> outlines_{};  // a missing one: a red outline
 };
 
 }  // namespace crumple::render

@@ -369,7 +369,7 @@ TEST_F(RenderGl, EffectsDrawNearTheirEmittersOnly) {
   EffectsFrame frame;
   frame.sparks.push_back({emitter + kBodyPosition, {0.0f, 1.0f, 0.0f}, 2.0f, 60});
   frame.smoke.push_back({emitter + kBodyPosition, {0.0f, 0.5f, 0.0f}, 12, 0.7f, 0.3f, 0.8f});
-  const glm::vec3 skidStart{-1.6f, 0.0f, 3.0f}, skidEnd{-1.6f, 0.0f, 0.5f};
+  const glm::vec3 skidStart{2.6f, 0.0f, -1.0f}, skidEnd{2.6f, 0.0f, 1.5f};  // between the camera and the car
   for (int i = 0; i <= 10; ++i) frame.skids.push_back({7, glm::mix(skidStart, skidEnd, float(i) / 10.0f), 0.3f, 0.9f});
   scene->renderer().setEffects(frame, 0.0);
   scene->renderer().setEffects({}, 0.1);  // they fly and spread for 0.1 s
@@ -390,27 +390,33 @@ TEST_F(RenderGl, EffectsDrawNearTheirEmittersOnly) {
   EXPECT_EQ(changedPixels(before, later, around(at, 25), 1), 0) << "sparks and smoke gone";
 }
 
-// The damage diagram in the bottom-right corner: a crushed front red, an undamaged rear green, a
-// missing wheel an empty red frame, a present one black.
+// The damage diagram in the bottom-right corner: a crushed front red, a half-crushed left yellow,
+// undamaged zones green, a present wheel black, a missing one a red outline with the scene inside.
 TEST_F(RenderGl, DamageDiagramColoursZonesAndShowsMissingWheels) {
+  const Picture plain = scene->shoot("damage_none.png");
   HudContent hud;
   hud.damage = DamageDiagram{{1.0f, 0.0f, 0.5f, 0.0f, 0.0f}, {false, true, false, false}};
   scene->renderer().setHud(hud);
   const Picture picture = scene->shoot("damage_diagram.png");
   const int x0 = kWidth - 16 - 88, y0 = kHeight - 16 - 124;  // the diagram's corner (16 px margin)
-  const Rgb front = picture.at(x0 + 44, y0 + 16), rear = picture.at(x0 + 44, y0 + 108), left = picture.at(x0 + 21, y0 + 60);
+  // Zone centres (front, rear, left, right, roof), from the layout in damage_diagram.cpp.
+  const Rgb front = picture.at(x0 + 44, y0 + 16), rear = picture.at(x0 + 44, y0 + 108), left = picture.at(x0 + 21, y0 + 60),
+            right = picture.at(x0 + 66, y0 + 60), roof = picture.at(x0 + 44, y0 + 62);
   EXPECT_GT(front.r, 180);
   EXPECT_LT(front.g, 60) << "crushed: red";
-  EXPECT_GT(rear.g, 140);
-  EXPECT_LT(rear.r, 100) << "undamaged: green";
   EXPECT_GT(left.r, 180);
-  EXPECT_GT(left.g, 150) << "half crushed: yellow";
-  const Rgb wheelFL = picture.at(x0 + 5, y0 + 30), frameFR = picture.at(x0 + 78, y0 + 30), holeFR = picture.at(x0 + 82, y0 + 30);
-  EXPECT_LT(std::max({wheelFL.r, wheelFL.g, wheelFL.b}), 40) << "a present wheel is black";
-  EXPECT_GT(frameFR.r, 200);
-  EXPECT_LT(frameFR.g, 80) << "a missing wheel's red frame";
-  EXPECT_LT(holeFR.r, 150) << "inside the frame the scene shows through, darkened";
-  EXPECT_GT(std::max({holeFR.r, holeFR.g, holeFR.b}), 40) << "not a black tyre";
+  EXPECT_GT(left.g, 150);
+  EXPECT_LT(left.b, 80) << "half crushed: yellow";
+  for (const Rgb& green : {rear, right, roof}) {
+    EXPECT_GT(green.g, 140);
+    EXPECT_LT(green.r, 100) << "undamaged: green";
+  }
+  const Rgb tyre = picture.at(x0 + 5, y0 + 30), outline = picture.at(x0 + 77, y0 + 30);
+  EXPECT_LT(std::max({tyre.r, tyre.g, tyre.b}), 40) << "the front-left wheel is there: black";
+  EXPECT_GT(outline.r, 200);
+  EXPECT_LT(outline.g, 80) << "the front-right wheel is missing: a red outline";
+  EXPECT_EQ(changedPixels(plain, picture, {x0 + 80, y0 + 21, x0 + 85, y0 + 39}), 0) << "with the scene inside it";
+  EXPECT_EQ(changedPixels(plain, picture, {0, 0, kWidth, y0}), 0) << "nothing outside the corner";
 }
 
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
