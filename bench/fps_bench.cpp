@@ -1,7 +1,7 @@
-// fps_bench: what deformation costs in frames per second. Runs the game (a real window, the 8-car
-// pile-up) with deformation on (indexed), off (--no-deform) and the naive peer (--warp naive),
-// alternating on, off, naive, on, off, naive, ... so that drift in the machine's load falls on every
-// arm alike; then compares the arms round by round. scripts/bench drives it (and the warp
+// fps_bench: what deformation and effects cost in frames per second. Runs the game (a real window,
+// the 8-car pile-up) with deformation on (indexed), off (--no-deform), the naive peer (--warp naive)
+// and effects off (--no-effects, deformation on), alternating on, off, naive, nofx, on, off, ... so
+// that drift in the machine's load falls on every arm alike; then compares the arms round by round. scripts/bench drives it (and the warp
 // micro-benchmarks and the plot); run it alone as
 //
 //   fps_bench --game PATH --out DIR --car NAME=PATH.glb [--car ...] [--rounds N] [--frames N]
@@ -15,7 +15,7 @@
 // DIR/fps.json:
 //   settings: scenario, seed, width, height, rounds, frames, warmup, fast_forward, renderer (GL_RENDERER)
 //   cars[]: name, path, vertices (per car body), state_hash (the same in every run, or fps_bench fails)
-//     arms.{on,off,naive}:
+//     arms.{on,off,naive,nofx}:
 //       args                     the game options that make the arm
 //       fps                      median over rounds of the run's fps: timed frames / their summed wall time
 //       frame_ms.p50, .p99       medians over rounds of the run's frame-time percentiles, ms
@@ -27,7 +27,7 @@
 //                                impacts, vertices_moved, upload_bytes, cpu_ms (deform.cpu_ms, median)
 //       rounds[]                 per round: fps, p50_ms, p99_ms, warp_ms, upload_ms (summed over timed
 //                                frames), impacts_timed, csv (the run's frame-times file)
-//     ratios.{fps_on_off, fps_naive_off, p99_on_off, p99_naive_off}:
+//     ratios.{fps_on_off, fps_naive_off, p99_on_off, p99_naive_off, fps_on_nofx, p99_on_nofx}:
 //       median, min, max over rounds, rounds[] — round i of one arm against round i of the other
 //   plot: the round drawn in fps.png for each car (the one whose fps on/off ratio is the median)
 //
@@ -72,9 +72,13 @@ struct Settings {
 
 struct Arm {
   const char* name;
+  const char* title;  // in the plot
   std::vector<std::string> args;
 };
-const std::vector<Arm> kArms = {{"on", {}}, {"off", {"--no-deform"}}, {"naive", {"--warp", "naive"}}};
+const std::vector<Arm> kArms = {{"on", "deform on", {}},
+                                {"off", "deform off", {"--no-deform"}},
+                                {"naive", "deform naive", {"--warp", "naive"}},
+                                {"nofx", "effects off", {"--no-effects"}}};
 
 // One run, reduced to what the timed frames (after the warm-up) cost.
 struct Run {
@@ -264,6 +268,8 @@ void printTable(const json& car, const Settings& s) {
   std::printf("  fps on/off %s   naive/off %s   p99 on/off %s   naive/off %s   (median [min..max] of %d rounds)\n",
               spread(r["fps_on_off"], 3).c_str(), spread(r["fps_naive_off"], 3).c_str(), spread(r["p99_on_off"], 3).c_str(),
               spread(r["p99_naive_off"], 3).c_str(), s.rounds);
+  std::printf("  effects: fps on/nofx %s   p99 on/nofx %s\n", spread(r["fps_on_nofx"], 3).c_str(),
+              spread(r["p99_on_nofx"], 3).c_str());
 }
 
 // Frame times of one round of every arm, a panel per car; deformation ms of the deforming arms on
@@ -285,11 +291,11 @@ std::string gnuplotScript(const json& result, const Settings& s) {
        << "; frames before " << fixed(first, 2) << " s are warm-up'\n"
        << "set arrow 1 from " << first << ", graph 0 to " << first << ", graph 1 nohead dashtype 2\n"
        << "plot ";
-    const char* colours[] = {"#d62728", "#1f77b4", "#7f7f7f"};
+    const char* colours[] = {"#d62728", "#1f77b4", "#7f7f7f", "#2ca02c"};
     for (size_t a = 0; a < kArms.size(); ++a) {
       const std::string csv = car["arms"][kArms[a].name]["rounds"][round]["csv"];
       gp << "'" << csv << "' skip 1 using (($1+" << s.fastForward << ")/60.0):2 with lines lw 1.5 lc rgb '" << colours[a]
-         << "' title 'deform " << kArms[a].name << "', ";
+         << "' title '" << kArms[a].title << "', ";
     }
     for (size_t a : {size_t(0), size_t(2)}) {
       const std::string csv = car["arms"][kArms[a].name]["rounds"][round]["csv"];
@@ -353,7 +359,9 @@ int benchmark(const Settings& s) {
     entry["ratios"] = {{"fps_on_off", ratio(arms["on"], arms["off"], &Run::fps)},
                        {"fps_naive_off", ratio(arms["naive"], arms["off"], &Run::fps)},
                        {"p99_on_off", ratio(arms["on"], arms["off"], &Run::p99)},
-                       {"p99_naive_off", ratio(arms["naive"], arms["off"], &Run::p99)}};
+                       {"p99_naive_off", ratio(arms["naive"], arms["off"], &Run::p99)},
+                       {"fps_on_nofx", ratio(arms["on"], arms["nofx"], &Run::fps)},
+                       {"p99_on_nofx", ratio(arms["on"], arms["nofx"], &Run::p99)}};
     // Plot the round that is typical of the on/off comparison, not the luckiest or the unluckiest.
     const std::vector<double> perRound = entry["ratios"]["fps_on_off"]["rounds"];
     std::vector<size_t> order(perRound.size());

@@ -107,9 +107,12 @@ void EffectsFeed::sparks(std::span<const FeedCar> cars, const physics::ImpactEve
   if (count < 1.0 || !std::isfinite(count)) return;
   render::SparkBurst burst;
   burst.position = glm::vec3(event.worldPoint);
-  // Ground-off metal leaves with the mean of the two surfaces, thrown up and out of the contact
-  // (the normal points into this car's body) and scattered by how hard the surfaces meet.
-  burst.velocity = glm::vec3(0.5 * (mine + theirs) - 1.5 * normal + 2.0 * kUp);
+  // Ground-off metal leaves along the contact with the mean of the two surfaces, thrown up, off a
+  // wall back to the car's side (the normal points into this car's body), and scattered by how
+  // hard the surfaces meet. Between two cars there is no free side: the scatter does it.
+  const glm::dvec3 mean = 0.5 * (mine + theirs);
+  const glm::dvec3 away = event.other < 0 ? 1.5 * normal : glm::dvec3(0.0);
+  burst.velocity = glm::vec3(mean - glm::dot(mean, normal) * normal + away + 2.0 * kUp);
   burst.spread = float(2.0 + 0.25 * slideSpeed + 0.15 * std::max(0.0, event.relativeSpeed));
   burst.count = std::min(settings_.maxSparksPerContact, int(count));
   out.sparks.push_back(burst);

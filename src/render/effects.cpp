@@ -50,7 +50,7 @@ Effects::Effects(Ogre::SceneManager& scene, const EffectsSettings& settings) : s
   sparks_ = makeSystem("crumple/effects/sparks", settings_.maxSparks, makeMaterial("crumple/effects/spark", Ogre::SBT_ADD, true));
   // Streaks along their flight; additive, so a spark that fades to black has gone.
   sparks_->getRenderer()->setParameter("billboard_type", "oriented_self");
-  sparks_->setDefaultDimensions(0.035f, 0.30f);
+  sparks_->setDefaultDimensions(0.02f, 0.22f);
   addAffector(sparks_, "LinearForce", {{"force_vector", "0 -9.81 0"}});
   addAffector(sparks_, "ColourFader", {{"red", "-0.9"}, {"green", "-2.0"}, {"blue", "-2.6"}});
 

@@ -129,6 +129,37 @@ TEST_F(Cli, DeformationDoesNotChangeThePhysics) {
   }
 }
 
+// The pile-up scrapes and hits (sparks), and its cars slide (tyre smoke, skid marks); switching all
+// of that off changes nothing in the physics, headless or drawn in a window.
+TEST_F(Cli, EffectsDoNotChangeThePhysics) {
+  const json on = report({"--scenario", "pileup", "--frames", "240"}, "on.json");
+  const json off = report({"--scenario", "pileup", "--frames", "240", "--no-effects"}, "off.json");
+  ASSERT_TRUE(on.contains("effects") && off.contains("effects"));
+  EXPECT_TRUE(on["effects"]["enabled"].get<bool>());
+  EXPECT_GT(on["effects"]["sparks"].get<long>(), 0);
+  EXPECT_GT(on["effects"]["smoke_puffs"].get<long>(), 0);
+  EXPECT_GT(on["effects"]["skid_points"].get<long>(), 0);
+  EXPECT_FALSE(off["effects"]["enabled"].get<bool>());
+  EXPECT_EQ(off["effects"]["sparks"], 0);
+  EXPECT_EQ(off["effects"]["skid_points"], 0);
+  EXPECT_EQ(on["state_hash"], off["state_hash"]);
+
+  ASSERT_NE(std::getenv("DISPLAY"), nullptr) << "needs a display: ./scripts/test runs ctest under xvfb-run";
+  std::vector<std::string> hashes;
+  for (const char* effects : {"", "--no-effects"}) {
+    const fs::path path = dir / (std::string("window") + effects + ".json");
+    std::vector<std::string> args{"--scenario", "wall", "--speed", "25", "--fast-forward", "60", "--frames", "10",
+                                  "--width", "426", "--height", "240", "--report", path.string()};
+    if (*effects) args.push_back(effects);
+    const Outcome r = run(args);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json j = json::parse(slurp(path));
+    if (!*effects) EXPECT_GT(j["effects"]["sparks"].get<long>(), 0) << "the wall crash sparks";
+    hashes.push_back(j["state_hash"]);
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
+}
+
 TEST_F(Cli, IdenticalRunsGiveTheSameStateHash) {
   const json a = report({"--scenario", "pileup", "--frames", "180", "--seed", "3"}, "a.json");
   const json b = report({"--scenario", "pileup", "--frames", "180", "--seed", "3"}, "b.json");

@@ -48,10 +48,20 @@ TEST(EffectsFeed, ScrapeAlongAWallSparksAtTheContact) {
   const render::SparkBurst& burst = frame.sparks[0];
   EXPECT_EQ(burst.position, glm::vec3(-0.95f, 0.5f, 1.0f));
   EXPECT_EQ(burst.count, 40) << "2 sparks per m/s of the 20 m/s slide, no hit";
-  // Half the car's speed along the wall (the wall stands still), out of the contact and up.
+  // Half the car's speed along the wall (the wall stands still), off the wall and up.
   EXPECT_FLOAT_EQ(burst.velocity.z, 10.0f);
-  EXPECT_FLOAT_EQ(burst.velocity.x, -1.5f);
+  EXPECT_FLOAT_EQ(burst.velocity.x, 1.5f);
   EXPECT_FLOAT_EQ(burst.velocity.y, 2.0f);
+}
+
+TEST(EffectsFeed, SparksOfAWallHitFlyAlongTheWallNotThroughIt) {
+  EffectsFeed feed;
+  const std::vector<FeedCar> cars{carMoving({0.0, 0.0, 25.0})};
+  const std::vector<physics::ImpactEvent> events{contact(0, -1, {0.0, 0.6, 2.1}, {0.0, 0.0, -1.0}, 25.0)};
+  const render::EffectsFrame frame = feed.update(cars, events, kDt);
+  ASSERT_EQ(frame.sparks.size(), 1u);
+  EXPECT_EQ(frame.sparks[0].count, 80) << "100 for the 25 m/s hit, capped";
+  EXPECT_FLOAT_EQ(frame.sparks[0].velocity.z, -1.5f) << "the car's speed into the wall is not the sparks'";
 }
 
 TEST(EffectsFeed, GentleTouchThrowsNoSparks) {
@@ -71,7 +81,8 @@ TEST(EffectsFeed, HardFrontalHitMakesOneBurstPerContact) {
   ASSERT_EQ(frame.sparks.size(), 1u);
   EXPECT_EQ(frame.sparks[0].count, 60) << "4 sparks per m/s of the 15 m/s hit";
   EXPECT_EQ(frame.sparks[0].position, glm::vec3(0.3f, 0.6f, 2.1f));
-  EXPECT_FLOAT_EQ(frame.sparks[0].velocity.z, 0.0f + 1.5f) << "mean of +-7.5 m/s, thrown out of car 0's nose";
+  EXPECT_FLOAT_EQ(frame.sparks[0].velocity.z, 0.0f) << "the mean of +-7.5 m/s";
+  EXPECT_FLOAT_EQ(frame.sparks[0].velocity.y, 2.0f);
 
   const std::vector<physics::ImpactEvent> harder{contact(0, 1, {0.3, 0.6, 2.1}, {0.0, 0.0, -1.0}, 40.0)};
   EXPECT_EQ(feed.update(cars, harder, kDt).sparks.at(0).count, 80) << "capped per contact";

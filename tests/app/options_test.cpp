@@ -106,7 +106,7 @@ TEST(Options, EveryOptionLandsInItsField) {
   const std::string dir = std::filesystem::temp_directory_path().string();
   const ParseResult result = parseOptions({"--car", "some/car.gltf", "--scenario", "headon", "--speed", "42.5",
                                            "--opponents", "5", "--laps", "7", "--seed", "4294967295", "--no-deform",
-                                           "--mode", "paper", "--tolerance", "0.2,0.5,1e-1", "--k", "1.5", "--warp",
+                                           "--no-effects", "--mode", "paper", "--tolerance", "0.2,0.5,1e-1", "--k", "1.5", "--warp",
                                            "naive", "--frames", "240", "--headless", "--report", dir + "/r.json",
                                            "--frame-times", dir + "/t.csv", "--camera", "orbit", "--width", "640",
                                            "--height", "480", "--no-vsync", "--follow", "2"});
@@ -120,6 +120,7 @@ TEST(Options, EveryOptionLandsInItsField) {
   EXPECT_EQ(o.scenario.laps, 7);
   EXPECT_EQ(o.scenario.seed, 4294967295u);
   EXPECT_FALSE(o.deform);
+  EXPECT_FALSE(o.effects);
   EXPECT_EQ(o.warp.mode, warp::Mode::Paper);
   EXPECT_FLOAT_EQ(o.warp.tolerance.x, 0.2f);
   EXPECT_FLOAT_EQ(o.warp.tolerance.y, 0.5f);
@@ -160,7 +161,7 @@ TEST(Options, LaterValueOfARepeatedOptionWins) {
 TEST(Options, UsageListsEveryContractOption) {
   const std::string text = usage();
   for (const char* option : {"--car", "--scenario", "--speed", "--opponents", "--laps", "--seed", "--no-deform", "--mode",
-                             "--tolerance", "--k", "--frames", "--headless", "--screenshot", "--report"})
+                             "--tolerance", "--k", "--frames", "--headless", "--screenshot", "--report", "--no-effects"})
     EXPECT_NE(text.find(option), std::string::npos) << option;
 }
 
