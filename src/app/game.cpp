@@ -76,7 +76,7 @@ class GameRun {
   void openWindow();
   void frame(double dt);
   void deform(const std::vector<physics::ImpactEvent>& impacts);
-  void drawEffects(const std::vector<physics::ImpactEvent>& impacts, double dt);
+  void feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt);
   void handleActions();
   void draw(double dt);
   render::HudContent hudContent() const;
@@ -173,10 +173,10 @@ void GameRun::frame(double dt) {
     if (showContacts_) shownImpacts_.push_back({event, session_.simSeconds() + 1.5});
   }
   if (deformEnabled_) deform(impacts);
-  if (options_.effects) drawEffects(impacts, dt);
+  if (options_.effects) feedEffects(impacts, dt);
 }
 
-void GameRun::drawEffects(const std::vector<physics::ImpactEvent>& impacts, double dt) {
+void GameRun::feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt) {
   const render::EffectsFrame effects = effects_.update(feedCars(session_.world()), impacts, dt);
   for (const render::SparkBurst& burst : effects.sparks) effectsEmitted_.sparks += burst.count;
   for (const render::SmokePuffs& puffs : effects.smoke) effectsEmitted_.smokePuffs += puffs.count;

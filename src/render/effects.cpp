@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace crumple::render {
@@ -44,6 +45,9 @@ void addAffector(Ogre::ParticleSystem* system, const char* type, std::initialize
 }  // namespace
 
 Effects::Effects(Ogre::SceneManager& scene, const EffectsSettings& settings) : scene_(scene), settings_(settings) {
+  if (settings_.maxSparks <= 0 || settings_.maxSmoke <= 0 || settings_.skidMarks <= 0 || settings_.skidMarkPoints < 2 ||
+      !(settings_.sparkLife > 0.0f) || !(settings_.smokeLife > 0.0f))
+    throw std::invalid_argument("EffectsSettings: quotas and lives must be positive (and a mark at least 2 points)");
   puffTexture_ = makePuffTexture();
   node_ = scene_.getRootSceneNode()->createChildSceneNode();
 

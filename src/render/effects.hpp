@@ -16,7 +16,8 @@ namespace crumple::render {
 
 class Effects {
  public:
-  // Needs Plugin_ParticleFX loaded (its affector factories). Throws Ogre::Exception otherwise.
+  // Needs Plugin_ParticleFX loaded (its affector factories): throws Ogre::Exception otherwise, and
+  // std::invalid_argument for settings that make no sense.
   Effects(Ogre::SceneManager& scene, const EffectsSettings& settings);
   ~Effects();
   Effects(const Effects&) = delete;

@@ -119,7 +119,7 @@ class Renderer {
   void setHud(const HudContent& hud);
   void setHudVisible(bool visible);
   // Advances sparks and smoke by dt seconds of simulated time, then adds the frame's sparks, smoke
-  // and skid-mark points. Effects drawn only through this call: without it there are none.
+  // and skid-mark points. Nothing is emitted but what these frames ask for.
   void setEffects(const EffectsFrame& frame, double dt);
 
   // Renders one frame into the window's back buffer (the caller swaps).
