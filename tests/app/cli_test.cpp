@@ -154,7 +154,9 @@ TEST_F(Cli, EffectsDoNotChangeThePhysics) {
     const Outcome r = run(args);
     ASSERT_EQ(r.status, 0) << r.err;
     const json j = json::parse(slurp(path));
-    if (!*effects) EXPECT_GT(j["effects"]["sparks"].get<long>(), 0) << "the wall crash sparks";
+    if (!*effects) {
+      EXPECT_GT(j["effects"]["sparks"].get<long>(), 0) << "the wall crash sparks";
+    }
     hashes.push_back(j["state_hash"]);
   }
   EXPECT_EQ(hashes[0], hashes[1]);
