@@ -17,6 +17,7 @@ namespace crumple::render {
 using model::Image;
 
 class Window;
+class DamageDiagramPanel;
 
 // A surface's glTF metallic-roughness look, as the scene's materials draw it.
 struct SurfaceLook {
@@ -55,6 +56,7 @@ class Hud {
   Ogre::TextAreaOverlayElement* bottomLeft_ = nullptr;
   std::vector<Ogre::OverlayContainer*> trackDots_;
   std::vector<Ogre::OverlayContainer*> carDots_;
+  std::unique_ptr<DamageDiagramPanel> damage_;
   std::vector<Ogre::MaterialPtr> materials_;
   std::vector<Ogre::TexturePtr> textures_;
   int width_ = 0;

@@ -2,6 +2,7 @@
 // Ogre 1.12 (GL3Plus + RTSS) scene of the race: track, cars with deformable bodies, camera, HUD.
 // No Ogre type appears here: other modules speak of cars by index and pass plain data.
 #include "crumple/model/model.hpp"
+#include "crumple/render/effects.hpp"
 #include "crumple/warp/warp.hpp"
 
 #include <glm/gtc/quaternion.hpp>
@@ -11,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,6 +29,7 @@ struct RendererSettings {
   // Shadow maps from the sun (texture shadows) for cars and scenery instead of blobs: for GPUs, a
   // 2048² depth pass per frame costs llvmpipe several times the frame.
   bool shadowMaps = false;
+  EffectsSettings effects;           // quotas of sparks, smoke and skid marks
 };
 
 struct VisualPose {
@@ -98,6 +101,7 @@ struct HudContent {
   };
   std::vector<Dot> trackDots;  // drawn small
   std::vector<Dot> carDots;    // drawn large
+  std::optional<DamageDiagram> damage;  // bottom-right corner; empty hides it
 };
 
 class Renderer {
@@ -132,6 +136,9 @@ class Renderer {
   void setDebugLines(std::span<const LineSegment> lines);
   void setHud(const HudContent& hud);
   void setHudVisible(bool visible);
+  // Advances sparks and smoke by dt seconds of simulated time, then adds the frame's sparks, smoke
+  // and skid-mark points. Nothing is emitted but what these frames ask for.
+  void setEffects(const EffectsFrame& frame, double dt);
 
   // Renders one frame into the window's back buffer (the caller swaps).
   void renderFrame();
