@@ -250,8 +250,11 @@ render::HudContent GameRun::hudContent() const {
   render::HudContent hud;
   const int focus = options_.follow;
   const physics::VehicleState car = session_.world().car(focus);
-  const warp::DeformableBody& body = bodies_.body(focus);
-  const double damage = 100.0 * double(body.movedVertexCount()) / double(std::max<size_t>(1, body.vertexCount()));
+  // The deepest crush and where it is: physics state, so the HUD reads the same with --no-deform.
+  const physics::DamageState& damage = session_.world().damage(focus);
+  int worst = 0;
+  for (int z = 1; z < physics::kZones; ++z)
+    if (damage.zones[size_t(z)].deepest() > damage.zones[size_t(worst)].deepest()) worst = z;
   char text[512];
   const char* gear = car.gear < 0 ? "R" : nullptr;
   std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, gear ? gear : std::to_string(car.gear).c_str());
@@ -269,11 +272,12 @@ render::HudContent GameRun::hudContent() const {
       for (int i = 0; i < session_.carCount(); ++i) {
         const game::RaceCar& c = race->cars()[size_t(i)];
         hud.centre += std::to_string(c.position) + ". " + session_.carName(i) + "  " +
-                      (c.finished ? formatTime(c.finishTime) : std::string("racing")) + "\n";
+                      (c.finished ? formatTime(c.finishTime) : c.retired ? std::string("DNF") : std::string("racing")) + "\n";
       }
     }
   }
-  std::snprintf(text, sizeof text, "Damage %.1f%%\n%.0f fps   deform %s (%s)%s", damage, fps_, deformEnabled_ ? "ON" : "OFF",
+  std::snprintf(text, sizeof text, "Crush %.2f m %s   engine %.0f%%\n%.0f fps   deform %s (%s)%s", damage.zones[size_t(worst)].deepest(),
+                physics::zoneName(physics::Zone(worst)), 100.0 * (1.0 - damage.engineLoss), fps_, deformEnabled_ ? "ON" : "OFF",
                 options_.warp.mode == warp::Mode::Paper ? "paper" : "smooth", paused_ ? "\nPAUSED" : "");
   hud.topLeft += text;
   hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  P pause  Esc quit";
@@ -319,6 +323,7 @@ RunReport GameRun::report(double wallSeconds) const {
     c.world = session_.world().car(car).chassis.position;
     c.lap = race ? race->cars()[size_t(car)].lapsCompleted : 0;
     c.position = race ? race->cars()[size_t(car)].position : car + 1;
+    c.retired = race && race->cars()[size_t(car)].retired;
     const physics::DamageState& damage = session_.world().damage(car);
     for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
     c.engineLoss = damage.engineLoss;

@@ -29,6 +29,7 @@ std::string toJson(const RunReport& r) {
                     {"world", vec3(c.world)},
                     {"lap", c.lap},
                     {"position", c.position},
+                    {"retired", c.retired},
                     {"crush",
                      {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}},
                     {"damage", {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}}},

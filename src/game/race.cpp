@@ -17,6 +17,14 @@ bool Race::finished() const { return finishedCount_ == int(cars_.size()); }
 
 void Race::carReset(int car) { justReset_[size_t(car)] = true; }
 
+void Race::retire(int car) {
+  RaceCar& c = cars_[size_t(car)];
+  if (c.finished || c.retired) return;
+  c.retired = true;
+  ++finishedCount_;
+  rankPositions();
+}
+
 double Race::progress(int car) const {
   const RaceCar& c = cars_[size_t(car)];
   const int count = track_.checkpointCount();
@@ -38,7 +46,7 @@ void Race::update(double dt, const std::vector<glm::dvec2>& carPositions) {
       justReset_[i] = false;
       continue;
     }
-    if (started() && !car.finished) passCheckpoints(int(i), previous, p.distance, p.lateral);
+    if (started() && !car.finished && !car.retired) passCheckpoints(int(i), previous, p.distance, p.lateral);
   }
   rankPositions();
 }
@@ -75,6 +83,7 @@ void Race::rankPositions() {
     const RaceCar& cb = cars_[size_t(b)];
     if (ca.finished != cb.finished) return ca.finished;
     if (ca.finished) return ca.finishTime < cb.finishTime;
+    if (ca.retired != cb.retired) return cb.retired;
     return progress(a) > progress(b);
   });
   for (size_t rank = 0; rank < order.size(); ++rank) cars_[size_t(order[rank])].position = int(rank) + 1;

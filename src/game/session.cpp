@@ -1,5 +1,6 @@
 #include "crumple/game/session.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -205,7 +206,7 @@ void Session::step() {
   for (int i = 0; i < carCount(); ++i) {
     const physics::VehicleState state = world_->car(i);
     physics::VehicleInput input;
-    const bool done = race_ && race_->cars()[size_t(i)].finished;
+    const bool done = race_ && (race_->cars()[size_t(i)].finished || race_->cars()[size_t(i)].retired);
     if (!started || done) {
       input = stopping(state.speed);  // on the grid, and after the flag
     } else if (i == 0 && playerControl_) {
@@ -220,8 +221,22 @@ void Session::step() {
     drivers_[size_t(event.car)]->onImpact();
     pending_.push_back(event);
   }
-  if (race_) race_->update(dt, groundPositions());
+  if (race_) {
+    race_->update(dt, groundPositions());
+    retireWrecks();
+  }
   recoverFlippedCars(dt);
+}
+
+// A car with two wheels gone cannot drive on: it retires (the results say DNF). One missing wheel
+// leaves a limping car that still tries, with whatever grip and power it has left.
+void Session::retireWrecks() {
+  constexpr int kWheelsToRetire = 2;
+  for (int i = 0; i < carCount(); ++i) {
+    const physics::DamageState& damage = world_->damage(i);
+    const auto lost = std::count_if(damage.wheels.begin(), damage.wheels.end(), [](const physics::WheelDamage& w) { return w.detached; });
+    if (lost >= kWheelsToRetire) race_->retire(i);
+  }
 }
 
 void Session::recoverFlippedCars(double dt) {

@@ -160,6 +160,28 @@ TEST_F(RaceOnDefaultTrack, FinishesAfterTheSetNumberOfLaps) {
   EXPECT_EQ(race.cars()[1].position, 2);
 }
 
+TEST_F(RaceOnDefaultTrack, ARetiredCarIsRankedLastAndTheRaceStillEnds) {
+  RaceSettings settings;
+  settings.laps = 1;
+  Race race(track, 2, settings);
+  const double L = track.length();
+  // Car 1 leads at first, then is wrecked (retires) half a lap in; car 0 carries on to the flag.
+  const Path leader = driving(50.0, 10.0, settings.countdown);
+  const Path chaser = driving(40.0, 19.0, settings.countdown);
+  run(race, {chaser, leader}, settings.countdown + 0.5 * L / 50.0);
+  EXPECT_EQ(race.cars()[1].position, 1);
+  race.retire(1);
+  EXPECT_TRUE(race.cars()[1].retired);
+  EXPECT_EQ(race.cars()[1].position, 2) << "a DNF ranks behind every runner";
+  EXPECT_FALSE(race.finished());
+  const Path parked = {[&](double) { return race.cars()[1].distance; }};
+  run(race, {chaser, parked}, settings.countdown + (L + 19.0 + 1.0) / 40.0);
+  EXPECT_TRUE(race.cars()[0].finished);
+  EXPECT_FALSE(race.cars()[1].finished);
+  EXPECT_EQ(race.cars()[1].lapsCompleted, 0);
+  EXPECT_TRUE(race.finished()) << "finished or retired, every car is done";
+}
+
 TEST_F(RaceOnDefaultTrack, NoCheckpointCountsBeforeTheStart) {
   RaceSettings settings;
   settings.countdown = 10.0;

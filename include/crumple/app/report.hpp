@@ -26,6 +26,7 @@ struct CarReport {
   glm::dvec3 world{0.0};            // chassis position
   int lap = 0;                      // laps completed
   int position = 1;                 // race position, 1 = leading
+  bool retired = false;             // out of the race (DNF): lost its wheels
   std::array<double, 5> crush{};    // m, deepest crush of front, rear, left, right, roof (physics state)
   double engineLoss = 0.0;          // share of engine power lost, 0..1
   std::array<WheelReport, 4> wheels;  // FL, FR, RL, RR

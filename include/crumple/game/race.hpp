@@ -24,6 +24,7 @@ struct RaceCar {
   double lastLap = 0.0;       // s, 0 until a lap is done
   double bestLap = 0.0;       // s, 0 until a lap is done
   bool finished = false;
+  bool retired = false;       // could not go on (lost its wheels): DNF, ranked behind every runner
   double finishTime = 0.0;    // s of race time
   int position = 1;           // 1 = leading
 };
@@ -36,12 +37,14 @@ class Race {
   void update(double dt, const std::vector<glm::dvec2>& carPositions);
   // The car was put back on the track by hand: its next update must not count as driving.
   void carReset(int car);
+  // The car is out of the race (DNF); the race ends when every car has finished or retired.
+  void retire(int car);
 
   bool started() const { return time_ >= settings_.countdown; }
   // Seconds left before the start (0 once started).
   double countdownLeft() const;
   double raceTime() const;  // s since the start, 0 before
-  bool finished() const;    // every car has finished
+  bool finished() const;    // every car has finished or retired
   const RaceSettings& settings() const { return settings_; }
   const std::vector<RaceCar>& cars() const { return cars_; }
   // Progress in metres: laps and checkpoints driven (for positions).

@@ -89,6 +89,7 @@ class Session {
 
  private:
   void recoverFlippedCars(double dt);
+  void retireWrecks();
   void buildRace();
   void buildArena(double halfSize);
   void addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver);
