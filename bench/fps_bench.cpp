@@ -1,34 +1,55 @@
 // fps_bench: what deformation costs in frames per second. Runs the game (a real window, the 8-car
-// pile-up) with deformation on (indexed), off (--no-deform) and the naive peer (--warp naive),
-// alternating on, off, naive, on, off, naive, ... so that drift in the machine's load falls on every
-// arm alike; then compares the arms round by round. scripts/bench drives it (and the warp
+// charge arena: some body is hit in most frames) in four arms: deformation on (indexed), off
+// (--no-deform), the naive peer (--warp naive) and a control that is "on" once more. Each round runs
+// every arm once, in an order rotated from round to round, so that drift in the machine's load and
+// any effect of running first or last fall on every arm alike. scripts/bench drives it (and the warp
 // micro-benchmarks and the plot); run it alone as
 //
 //   fps_bench --game PATH --out DIR --car NAME=PATH.glb [--car ...] [--rounds N] [--frames N]
 //             [--warmup N] [--fast-forward N] [--seed S] [--width W] [--height H]
+//             [--low-res WxH] [--low-res-car NAME] [--gl-threads N] [--resamples N] [--block N]
 //
-// Every run simulates --fast-forward frames undrawn (the approach: cars far apart, nothing to
-// measure), then draws --frames frames; the first --warmup drawn frames (shader compilation, first
-// uploads) are left out of every figure. Each run leaves DIR/runs/<car>-<arm>-<round>.{json,csv,log}:
-// the game's report, its per-frame CSV and its output.
+// Every run simulates --fast-forward frames undrawn (the approach), then draws --frames frames; the
+// first --warmup drawn frames (shader compilation, first uploads) are left out of every figure. The
+// runs are deterministic (the state hash of every run must agree, or fps_bench fails), so frame i
+// shows the same scene in every arm: the arms are compared frame by frame, round by round.
+// --gl-threads sets LP_NUM_THREADS, the software GL's rasteriser threads (default 0: it rasterises
+// in the game's main thread, so that thread's CPU time is the whole frame's work); a GPU driver
+// ignores it. Each run leaves DIR/runs/<car>-<arm>-<round>[-low].{json,csv,log}: the game's report,
+// its per-frame CSV and its output.
 //
 // DIR/fps.json:
-//   settings: scenario, seed, width, height, rounds, frames, warmup, fast_forward, renderer (GL_RENDERER)
-//   cars[]: name, path, vertices (per car body), state_hash (the same in every run, or fps_bench fails)
-//     arms.{on,off,naive}:
+//   settings: scenario, seed, width, height, rounds, frames, warmup, fast_forward, gl_threads
+//             (LP_NUM_THREADS), renderer (GL_RENDERER, GL_VERSION from Ogre's log), resamples, block
+//   cars[]: name, path, vertices (per car body), state_hash (the same in every run)
+//     arms.{on,off,naive,control}:
 //       args                     the game options that make the arm
 //       fps                      median over rounds of the run's fps: timed frames / their summed wall time
 //       frame_ms.p50, .p99       medians over rounds of the run's frame-time percentiles, ms
-//       deform_ms_per_frame      median over rounds of (warp + upload) ms per timed frame
-//       warp_ms_per_frame        ... finding and moving vertices, normals
-//       upload_ms_per_frame      ... writing them to the vertex buffers
-//       impacts_timed            impacts that dented a body during the timed frames
+//       cpu_ms_per_frame         median over rounds of the main thread's CPU ms per timed frame
+//       breakdown_ms_per_frame   medians over rounds of ms per timed frame in physics, warp, upload,
+//                                scene (poses, camera, HUD to Ogre), render (Ogre's renderFrame),
+//                                swap (presenting; software GL finishes rasterising there), other
+//                                (the rest of the frame: input, bookkeeping)
+//       frames_with_impacts      fraction of timed frames in which physics reported an impact event
+//                                or a body was redrawn because its crush grew (either counts)
+//       frames_with_events, frames_with_redraws   the two parts of that, fractions of timed frames
+//       redraws_timed            body redraws (smooth) or dents (paper) that moved vertices, timed frames
 //       report                   from the game's report, whole run including fast-forward and warm-up:
 //                                impacts, vertices_moved, upload_bytes, cpu_ms (deform.cpu_ms, median)
-//       rounds[]                 per round: fps, p50_ms, p99_ms, warp_ms, upload_ms (summed over timed
-//                                frames), impacts_timed, csv (the run's frame-times file)
-//     ratios.{fps_on_off, fps_naive_off, p99_on_off, p99_naive_off}:
-//       median, min, max over rounds, rounds[] — round i of one arm against round i of the other
+//       rounds[]                 per round: fps, p50_ms, p99_ms, cpu_ms, order (position in the
+//                                round, 0 = first), csv (the run's frame-times file)
+//     ratios.{fps_on_off, fps_naive_off, fps_on_on, p99_on_off, p99_naive_off}:
+//       {median, ci_low, ci_high, point}. fps_a_b = fps of arm a / fps of arm b over all timed frames
+//       of all rounds (b's summed frame time / a's); fps_on_on is on against the control, the noise
+//       floor; p99_a_b = a's 99th-percentile frame time / b's. point: the figure from the measured
+//       frames; median, ci_low, ci_high: median, 2.5th and 97.5th percentile of --resamples paired
+//       bootstrap resamples. A resample draws the rounds with replacement, then within each drawn
+//       round blocks of --block consecutive timed frames (circularly) with replacement; the same
+//       rounds and frames are taken from both arms, so a frame is always compared with itself.
+//       Blocks keep the frame-to-frame correlation of the machine's load in the resample.
+//     cpu_ratios: the same, from the main thread's CPU time per frame instead of wall time
+//   low_res: {settings, cars[]} with the same layout, the same runs at --low-res (absent without it)
 //   plot: the round drawn in fps.png for each car (the one whose fps on/off ratio is the median)
 //
 // DIR/fps.gp is the gnuplot script that draws DIR/fps.png from the runs' CSV files.
@@ -40,6 +61,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -47,6 +69,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -68,21 +91,41 @@ struct Settings {
   long seed = 1;
   int width = 1280;
   int height = 720;
+  int lowWidth = 0, lowHeight = 0;    // 0: no low-resolution runs
+  std::vector<std::string> lowCars;   // cars run at the low resolution (empty: all)
+  int glThreads = 0;                  // LP_NUM_THREADS
+  int resamples = 4000;               // bootstrap resamples
+  int block = 8;                      // frames per bootstrap block
 };
 
 struct Arm {
   const char* name;
   std::vector<std::string> args;
 };
-const std::vector<Arm> kArms = {{"on", {}}, {"off", {"--no-deform"}}, {"naive", {"--warp", "naive"}}};
+// The control is the "on" arm once more: on against it shows what two identical arms differ by.
+const std::vector<Arm> kArms = {
+    {"on", {}}, {"off", {"--no-deform"}}, {"naive", {"--warp", "naive"}}, {"control", {}}};
 
-// One run, reduced to what the timed frames (after the warm-up) cost.
+// The per-frame columns of the game's --frame-times file.
+const char* const kHeader = "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events";
+enum Column { kMs, kWarp, kUpload, kImpacts, kPhysics, kScene, kRender, kSwap, kCpu, kEvents, kColumns };
+
+// One run's timed frames (after the warm-up), column by column.
 struct Run {
-  double fps = 0.0, p50 = 0.0, p99 = 0.0, warpMs = 0.0, uploadMs = 0.0;
-  long impactsTimed = 0;
+  std::vector<double> column[kColumns];
+  int order = 0;  // position of the run in its round
   json report;
   fs::path csv;
+  double fps() const;
 };
+
+double sum(const std::vector<double>& values) {
+  double total = 0.0;
+  for (double v : values) total += v;
+  return total;
+}
+
+double Run::fps() const { return 1000.0 * double(column[kMs].size()) / sum(column[kMs]); }
 
 struct UsageError {
   std::string message;
@@ -117,25 +160,44 @@ Settings parseSettings(int argc, char** argv) {
     else if (option == "--seed") s.seed = integerOption(option, value, 0, 4294967295L);
     else if (option == "--width") s.width = int(integerOption(option, value, 320, 7680));
     else if (option == "--height") s.height = int(integerOption(option, value, 240, 4320));
+    else if (option == "--low-res") {
+      const size_t x = value.find('x');
+      if (x == std::string::npos) throw UsageError{"--low-res: expected WxH, got '" + value + "'"};
+      s.lowWidth = int(integerOption(option, value.substr(0, x), 320, 7680));
+      s.lowHeight = int(integerOption(option, value.substr(x + 1), 240, 4320));
+    } else if (option == "--low-res-car") s.lowCars.push_back(value);
+    else if (option == "--gl-threads") s.glThreads = int(integerOption(option, value, 0, 64));
+    else if (option == "--resamples") s.resamples = int(integerOption(option, value, 100, 1'000'000));
+    else if (option == "--block") s.block = int(integerOption(option, value, 1, 10'000));
     else throw UsageError{option + ": unknown option"};
   }
   if (s.game.empty() || s.out.empty() || s.cars.empty()) throw UsageError{"--game, --out and at least one --car are required"};
   if (s.warmup >= s.frames) throw UsageError{"--warmup: must be less than --frames"};
+  for (const std::string& name : s.lowCars)
+    if (std::none_of(s.cars.begin(), s.cars.end(), [&](const auto& car) { return car.first == name; }))
+      throw UsageError{"--low-res-car: no --car named '" + name + "'"};
   return s;
 }
 
-// Runs the game in `dir` (its ogre.log lands there), output to `log`; returns its exit status.
-int runGame(const std::string& game, const std::vector<std::string>& args, const fs::path& dir, const fs::path& log) {
+// Runs the game in `dir` (its ogre.log lands there), output to `log`, with LP_NUM_THREADS set;
+// returns its exit status.
+int runGame(const Settings& s, const std::vector<std::string>& args, const fs::path& dir, const fs::path& log) {
   std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(game.c_str()));
+  argv.push_back(const_cast<char*>(s.game.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  const std::string threads = std::to_string(s.glThreads);
   std::cout.flush();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
+    // vblank_mode (Mesa) and __GL_SYNC_TO_VBLANK (NVIDIA) keep a driver's own vsync setting from
+    // overriding --no-vsync.
+    if (setenv("LP_NUM_THREADS", threads.c_str(), 1) != 0 || setenv("vblank_mode", "0", 1) != 0 ||
+        setenv("__GL_SYNC_TO_VBLANK", "0", 1) != 0)
+      _exit(127);
     if (chdir(dir.c_str()) != 0 || !std::freopen(log.c_str(), "w", stdout) || dup2(fileno(stdout), 2) < 0) _exit(127);
-    execv(game.c_str(), argv.data());
+    execv(s.game.c_str(), argv.data());
     _exit(127);
   }
   int status = 0;
@@ -158,33 +220,29 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-// The frame-times CSV: frame,ms,warp_ms,upload_ms,impacts; rows before `warmup` are left out.
+// The frame-times CSV; rows before `warmup` are left out.
 Run readFrames(const fs::path& csv, long warmup, long frames) {
   std::ifstream in(csv);
   std::string line;
-  if (!std::getline(in, line) || line != "frame,ms,warp_ms,upload_ms,impacts")
-    throw std::runtime_error(csv.string() + ": not a frame-times file with deformation columns");
+  if (!std::getline(in, line) || line != kHeader) throw std::runtime_error(csv.string() + ": not a frame-times file with the breakdown columns");
   Run run;
   run.csv = csv;
-  std::vector<double> ms;
-  double totalMs = 0.0;
   long rows = 0;
   for (; std::getline(in, line); ++rows) {
-    long frame = 0, impacts = 0;
-    double frameMs = 0, warpMs = 0, uploadMs = 0;
-    if (std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%ld", &frame, &frameMs, &warpMs, &uploadMs, &impacts) != 5)
-      throw std::runtime_error(csv.string() + ": malformed row '" + line + "'");
-    if (frame < warmup) continue;
-    ms.push_back(frameMs);
-    totalMs += frameMs;
-    run.warpMs += warpMs;
-    run.uploadMs += uploadMs;
-    run.impactsTimed += impacts;
+    std::istringstream fields(line);
+    std::string field;
+    double values[kColumns + 1];
+    int n = 0;
+    for (; n <= kColumns && std::getline(fields, field, ','); ++n) {
+      char* end = nullptr;
+      values[n] = std::strtod(field.c_str(), &end);
+      if (field.empty() || *end != '\0' || !std::isfinite(values[n])) break;
+    }
+    if (n != kColumns + 1 || fields.rdbuf()->in_avail() > 0) throw std::runtime_error(csv.string() + ": malformed row '" + line + "'");
+    if (long(values[0]) < warmup) continue;
+    for (int c = 0; c < kColumns; ++c) run.column[c].push_back(values[c + 1]);
   }
   if (rows != frames) throw std::runtime_error(csv.string() + ": " + std::to_string(rows) + " frames, expected " + std::to_string(frames));
-  run.fps = 1000.0 * double(ms.size()) / totalMs;
-  run.p50 = percentile(ms, 50.0);
-  run.p99 = percentile(ms, 99.0);
   return run;
 }
 
@@ -196,45 +254,133 @@ json readJson(const fs::path& path) {
 
 std::string glRenderer(const fs::path& ogreLog) {
   std::ifstream in(ogreLog);
-  for (std::string line; std::getline(in, line);)
-    if (const size_t at = line.find("GL_RENDERER = "); at != std::string::npos) return line.substr(at + 14);
-  return "unknown";
+  std::string renderer = "unknown", version;
+  for (std::string line; std::getline(in, line);) {
+    if (const size_t at = line.find("GL_RENDERER = "); at != std::string::npos) renderer = line.substr(at + 14);
+    if (const size_t at = line.find("GL_VERSION = "); at != std::string::npos) version = line.substr(at + 13);
+  }
+  return version.empty() ? renderer : renderer + ", " + version;
 }
 
-// Round i of arm a against round i of arm b.
-json ratio(const std::vector<Run>& a, const std::vector<Run>& b, double Run::*field) {
-  std::vector<double> r;
-  for (size_t i = 0; i < a.size(); ++i) r.push_back(a[i].*field / b[i].*field);
-  return {{"median", median(r)}, {"min", *std::min_element(r.begin(), r.end())},
-          {"max", *std::max_element(r.begin(), r.end())}, {"rounds", r}};
+// Paired bootstrap of a ratio between two arms. Both arms' runs have the same timed frames; a
+// resample picks rounds, then blocks of frames in them, and takes the same picks from both arms.
+class PairedBootstrap {
+ public:
+  PairedBootstrap(size_t rounds, size_t frames, const Settings& s) : rounds_(rounds), frames_(frames), s_(s) {}
+
+  // statistic(a values, b values) over the picked frames of all picked rounds.
+  template <class Statistic>
+  json ratio(const std::vector<Run>& a, const std::vector<Run>& b, Column column, Statistic statistic) const {
+    std::vector<double> pickedA, pickedB;
+    const auto pickAll = [&](const std::vector<size_t>& rounds, const std::vector<std::vector<size_t>>& frames) {
+      pickedA.clear();
+      pickedB.clear();
+      for (size_t k = 0; k < rounds.size(); ++k)
+        for (size_t i : frames[k]) {
+          pickedA.push_back(a[rounds[k]].column[column][i]);
+          pickedB.push_back(b[rounds[k]].column[column][i]);
+        }
+    };
+    std::vector<size_t> identityRounds(rounds_);
+    std::vector<std::vector<size_t>> identityFrames(rounds_);
+    for (size_t r = 0; r < rounds_; ++r) {
+      identityRounds[r] = r;
+      for (size_t i = 0; i < frames_; ++i) identityFrames[r].push_back(i);
+    }
+    pickAll(identityRounds, identityFrames);
+    const double point = statistic(pickedA, pickedB);
+
+    std::mt19937_64 random(0x5eedu);  // the same resamples for every ratio and every run of the benchmark
+    std::vector<double> replicates;
+    replicates.reserve(size_t(s_.resamples));
+    std::vector<size_t> rounds(rounds_);
+    std::vector<std::vector<size_t>> frames(rounds_);
+    const size_t block = std::min(frames_, size_t(s_.block));
+    const size_t blocks = (frames_ + block - 1) / block;
+    for (int rep = 0; rep < s_.resamples; ++rep) {
+      for (size_t k = 0; k < rounds_; ++k) {
+        rounds[k] = std::uniform_int_distribution<size_t>(0, rounds_ - 1)(random);
+        frames[k].clear();
+        for (size_t j = 0; j < blocks; ++j) {
+          const size_t start = std::uniform_int_distribution<size_t>(0, frames_ - 1)(random);
+          for (size_t i = 0; i < block && frames[k].size() < frames_; ++i) frames[k].push_back((start + i) % frames_);
+        }
+      }
+      pickAll(rounds, frames);
+      replicates.push_back(statistic(pickedA, pickedB));
+    }
+    return {{"point", point}, {"median", median(replicates)}, {"ci_low", percentile(replicates, 2.5)},
+            {"ci_high", percentile(replicates, 97.5)}};
+  }
+
+ private:
+  size_t rounds_, frames_;
+  const Settings& s_;
+};
+
+// fps of a over fps of b: b's summed frame time over a's.
+double fpsRatio(const std::vector<double>& a, const std::vector<double>& b) { return sum(b) / sum(a); }
+double p99Ratio(const std::vector<double>& a, const std::vector<double>& b) { return percentile(a, 99.0) / percentile(b, 99.0); }
+
+json ratios(const std::map<std::string, std::vector<Run>>& arms, const Settings& s, long timed, Column column) {
+  const PairedBootstrap bootstrap(size_t(s.rounds), size_t(timed), s);
+  const auto& on = arms.at("on");
+  const auto& off = arms.at("off");
+  const auto& naive = arms.at("naive");
+  return {{"fps_on_off", bootstrap.ratio(on, off, column, fpsRatio)},
+          {"fps_naive_off", bootstrap.ratio(naive, off, column, fpsRatio)},
+          {"fps_on_on", bootstrap.ratio(on, arms.at("control"), column, fpsRatio)},
+          {"p99_on_off", bootstrap.ratio(on, off, column, p99Ratio)},
+          {"p99_naive_off", bootstrap.ratio(naive, off, column, p99Ratio)}};
 }
 
-json armJson(const Arm& arm, const std::vector<Run>& runs, long timedFrames) {
-  std::vector<double> fps, p50, p99, warp, upload, cpu;
+// Fraction of timed frames in which any of the columns is non-zero.
+double fractionOfFrames(const Run& run, std::initializer_list<Column> columns) {
+  const size_t n = run.column[kMs].size();
+  size_t hit = 0;
+  for (size_t i = 0; i < n; ++i)
+    hit += std::any_of(columns.begin(), columns.end(), [&](Column c) { return run.column[c][i] > 0.0; });
+  return double(hit) / double(n);
+}
+
+json armJson(const Arm& arm, const std::vector<Run>& runs) {
+  std::vector<double> fps, p50, p99, cpu, deformCpu;
+  std::map<std::string, std::vector<double>> parts;
+  const std::pair<const char*, Column> named[] = {{"physics", kPhysics}, {"warp", kWarp},     {"upload", kUpload},
+                                                  {"scene", kScene},     {"render", kRender}, {"swap", kSwap}};
   json rounds = json::array();
   for (const Run& r : runs) {
-    fps.push_back(r.fps);
-    p50.push_back(r.p50);
-    p99.push_back(r.p99);
-    warp.push_back(r.warpMs / double(timedFrames));
-    upload.push_back(r.uploadMs / double(timedFrames));
-    cpu.push_back(r.report["deform"]["cpu_ms"].get<double>());
-    rounds.push_back({{"fps", r.fps}, {"p50_ms", r.p50}, {"p99_ms", r.p99}, {"warp_ms", r.warpMs},
-                      {"upload_ms", r.uploadMs}, {"impacts_timed", r.impactsTimed}, {"csv", r.csv.string()}});
+    const double n = double(r.column[kMs].size());
+    fps.push_back(r.fps());
+    p50.push_back(percentile(r.column[kMs], 50.0));
+    p99.push_back(percentile(r.column[kMs], 99.0));
+    cpu.push_back(sum(r.column[kCpu]) / n);
+    double accounted = 0.0;
+    for (const auto& [name, column] : named) {
+      parts[name].push_back(sum(r.column[column]) / n);
+      accounted += sum(r.column[column]);
+    }
+    parts["other"].push_back((sum(r.column[kMs]) - accounted) / n);
+    deformCpu.push_back(r.report["deform"]["cpu_ms"].get<double>());
+    rounds.push_back({{"fps", fps.back()}, {"p50_ms", p50.back()}, {"p99_ms", p99.back()}, {"cpu_ms", cpu.back()},
+                      {"order", r.order}, {"csv", r.csv.string()}});
   }
-  std::vector<double> deform(warp.size());
-  for (size_t i = 0; i < warp.size(); ++i) deform[i] = warp[i] + upload[i];
-  const json& d = runs.front().report["deform"];  // the same in every round: the physics is
+  json breakdown;
+  for (const auto& [name, values] : parts) breakdown[name] = median(values);
+  const Run& first = runs.front();  // impacts and redraws are the same in every round: the physics is
+  const json& d = first.report["deform"];
   return {{"args", arm.args},
           {"fps", median(fps)},
           {"frame_ms", {{"p50", median(p50)}, {"p99", median(p99)}}},
-          {"deform_ms_per_frame", median(deform)},
-          {"warp_ms_per_frame", median(warp)},
-          {"upload_ms_per_frame", median(upload)},
-          {"impacts_timed", runs.front().impactsTimed},
+          {"cpu_ms_per_frame", median(cpu)},
+          {"breakdown_ms_per_frame", breakdown},
+          {"frames_with_impacts", fractionOfFrames(first, {kImpacts, kEvents})},
+          {"frames_with_events", fractionOfFrames(first, {kEvents})},
+          {"frames_with_redraws", fractionOfFrames(first, {kImpacts})},
+          {"redraws_timed", long(sum(first.column[kImpacts]))},
           {"report",
            {{"impacts", d["impacts"]}, {"vertices_moved", d["vertices_moved"]}, {"upload_bytes", d["upload_bytes"]},
-            {"cpu_ms", median(cpu)}}},
+            {"cpu_ms", median(deformCpu)}}},
           {"rounds", rounds}};
 }
 
@@ -244,130 +390,173 @@ std::string fixed(double value, int decimals) {
   return text;
 }
 
-std::string spread(const json& r, int decimals) {
-  return fixed(r["median"], decimals) + " [" + fixed(r["min"], decimals) + ".." + fixed(r["max"], decimals) + "]";
+std::string interval(const json& r) {
+  return fixed(r["median"], 3) + " [" + fixed(r["ci_low"], 3) + ", " + fixed(r["ci_high"], 3) + "]";
 }
 
-void printTable(const json& car, const Settings& s) {
+void printTable(const json& car) {
   std::printf("\n%s: %ld vertices per body, state hash %s\n", car["name"].get<std::string>().c_str(),
               car["vertices"].get<long>(), car["state_hash"].get<std::string>().c_str());
-  std::printf("  %-6s %7s %8s %8s %11s %11s %8s %9s %10s\n", "arm", "fps", "p50 ms", "p99 ms", "warp ms/f", "upload ms/f",
-              "impacts", "verts", "upload MB");
+  std::printf("  %-8s %6s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s\n", "arm", "fps", "p50 ms", "p99 ms", "cpu ms", "physics",
+              "warp", "upload", "scene", "render", "swap", "impact");
   for (const Arm& arm : kArms) {
     const json& a = car["arms"][arm.name];
-    std::printf("  %-6s %7.2f %8.1f %8.1f %11.3f %11.3f %8ld %9ld %10.1f\n", arm.name, a["fps"].get<double>(),
-                a["frame_ms"]["p50"].get<double>(), a["frame_ms"]["p99"].get<double>(), a["warp_ms_per_frame"].get<double>(),
-                a["upload_ms_per_frame"].get<double>(), a["report"]["impacts"].get<long>(),
-                a["report"]["vertices_moved"].get<long>(), a["report"]["upload_bytes"].get<double>() / 1e6);
+    const json& b = a["breakdown_ms_per_frame"];
+    std::printf("  %-8s %6.2f %7.1f %7.1f %7.1f %7.2f %7.3f %7.3f %7.2f %7.1f %7.1f %5.0f%%\n", arm.name, a["fps"].get<double>(),
+                a["frame_ms"]["p50"].get<double>(), a["frame_ms"]["p99"].get<double>(), a["cpu_ms_per_frame"].get<double>(),
+                b["physics"].get<double>(), b["warp"].get<double>(), b["upload"].get<double>(), b["scene"].get<double>(),
+                b["render"].get<double>(), b["swap"].get<double>(), 100.0 * a["frames_with_impacts"].get<double>());
   }
-  const json& r = car["ratios"];
-  std::printf("  fps on/off %s   naive/off %s   p99 on/off %s   naive/off %s   (median [min..max] of %d rounds)\n",
-              spread(r["fps_on_off"], 3).c_str(), spread(r["fps_naive_off"], 3).c_str(), spread(r["p99_on_off"], 3).c_str(),
-              spread(r["p99_naive_off"], 3).c_str(), s.rounds);
+  for (const char* kind : {"ratios", "cpu_ratios"}) {
+    const json& r = car[kind];
+    std::printf("  %-10s fps on/off %s  naive/off %s  on/control %s  p99 on/off %s\n", kind, interval(r["fps_on_off"]).c_str(),
+                interval(r["fps_naive_off"]).c_str(), interval(r["fps_on_on"]).c_str(), interval(r["p99_on_off"]).c_str());
+  }
 }
 
-// Frame times of one round of every arm, a panel per car; deformation ms of the deforming arms on
-// the right-hand axis, so a spike in frame time can be matched to the dent that caused it.
+using RunsByCar = std::map<std::string, std::map<std::string, std::vector<Run>>>;  // car, arm, rounds
+
+// All rounds of every arm for the given cars at one resolution; false if a run failed.
+bool runAll(const Settings& s, const std::vector<std::pair<std::string, std::string>>& cars, int width, int height,
+            const std::string& suffix, RunsByCar& runs, std::string& renderer) {
+  const fs::path runsDir = s.out / "runs";
+  for (int round = 0; round < s.rounds; ++round) {
+    for (const auto& [car, model] : cars) {
+      for (size_t k = 0; k < kArms.size(); ++k) {
+        const Arm& arm = kArms[(k + size_t(round)) % kArms.size()];
+        const std::string stem = car + "-" + arm.name + "-" + std::to_string(round + 1) + suffix;
+        const fs::path report = fs::absolute(runsDir / (stem + ".json")), csv = fs::absolute(runsDir / (stem + ".csv"));
+        std::vector<std::string> args = {"--scenario", "arena", "--seed", std::to_string(s.seed), "--car", model,
+                                         "--frames", std::to_string(s.frames), "--fast-forward", std::to_string(s.fastForward),
+                                         "--no-vsync", "--width", std::to_string(width), "--height", std::to_string(height),
+                                         "--report", report.string(), "--frame-times", csv.string()};
+        args.insert(args.end(), arm.args.begin(), arm.args.end());
+        std::printf("round %d/%d  %dx%d %-7s %-8s", round + 1, s.rounds, width, height, car.c_str(), arm.name);
+        const int status = runGame(s, args, runsDir, runsDir / (stem + ".log"));
+        if (status != 0) {
+          std::printf("\n");
+          std::cerr << "fps_bench: " << stem << " exited with status " << status << ", see " << (runsDir / (stem + ".log")).string() << '\n';
+          return false;
+        }
+        Run run = readFrames(csv, s.warmup, s.frames);
+        run.report = readJson(report);
+        run.order = int(k);
+        std::printf("  %6.2f fps  cpu %6.1f ms/frame  hash %s\n", run.fps(), sum(run.column[kCpu]) / double(run.column[kCpu].size()),
+                    run.report["state_hash"].get<std::string>().c_str());
+        runs[car][arm.name].push_back(std::move(run));
+        if (renderer.empty()) renderer = glRenderer(runsDir / "ogre.log");
+      }
+    }
+  }
+  return true;
+}
+
+// fps.json's layout for one resolution; false if the arms' state hashes differ.
+bool summarise(const Settings& s, const std::vector<std::pair<std::string, std::string>>& cars, int width, int height,
+               const std::string& renderer, RunsByCar& runs, json& result) {
+  result = {{"settings",
+             {{"scenario", "arena"}, {"seed", s.seed}, {"width", width}, {"height", height}, {"rounds", s.rounds},
+              {"frames", s.frames}, {"warmup", s.warmup}, {"fast_forward", s.fastForward}, {"gl_threads", s.glThreads},
+              {"renderer", renderer}, {"resamples", s.resamples}, {"block", s.block}}},
+            {"cars", json::array()}};
+  bool hashesAgree = true;
+  const long timed = s.frames - s.warmup;
+  for (const auto& [car, model] : cars) {
+    auto& arms = runs[car];
+    const std::string hash = arms["on"].front().report["state_hash"];
+    for (const Arm& arm : kArms)
+      for (size_t i = 0; i < arms[arm.name].size(); ++i)
+        if (const std::string h = arms[arm.name][i].report["state_hash"]; h != hash) {
+          std::cerr << "fps_bench: " << car << " " << arm.name << " round " << i + 1 << " at " << width << "x" << height
+                    << ": state hash " << h << " differs from " << hash << " (deformation changed the physics)\n";
+          hashesAgree = false;
+        }
+    json entry = {{"name", car}, {"path", model}, {"vertices", arms["on"].front().report["cars"][0]["vertices"]}, {"state_hash", hash}};
+    for (const Arm& arm : kArms) entry["arms"][arm.name] = armJson(arm, arms[arm.name]);
+    entry["ratios"] = ratios(arms, s, timed, kMs);
+    entry["cpu_ratios"] = ratios(arms, s, timed, kCpu);
+    // Plot the round that is typical of the on/off comparison, not the luckiest or the unluckiest.
+    std::vector<std::pair<double, int>> perRound;
+    for (int r = 0; r < s.rounds; ++r) perRound.emplace_back(arms["on"][size_t(r)].fps() / arms["off"][size_t(r)].fps(), r);
+    std::sort(perRound.begin(), perRound.end());
+    entry["plot_round"] = perRound[perRound.size() / 2].second;
+    result["cars"].push_back(entry);
+  }
+  return hashesAgree;
+}
+
+// Per car: the frame times of one round of every arm, then where the "on" arm's frames went
+// (stacked), with the naive arm's warp + upload beside it.
 std::string gnuplotScript(const json& result, const Settings& s) {
   std::ostringstream gp;
-  const size_t panels = result["cars"].size();
-  gp << "set terminal pngcairo size 1280," << 420 * panels << " font 'DejaVu Sans,10' noenhanced\n"
+  const size_t panels = 2 * result["cars"].size();
+  gp << "set terminal pngcairo size 1280," << 360 * panels << " font 'DejaVu Sans,10' noenhanced\n"
      << "set output '" << (s.out / "fps.png").string() << "'\n"
      << "set datafile separator ','\nset key below horizontal\nset grid\n"
-     << "set xlabel 'simulated time (s)'\nset ylabel 'frame time (ms)'\nset y2label 'deformation, warp + upload (ms)'\n"
-     << "set ytics nomirror\nset y2tics\nset yrange [0:*]\nset y2range [0:*]\n"
+     << "set xlabel 'simulated time (s)'\nset yrange [0:*]\n"
      << "set multiplot layout " << panels << ",1\n";
   const double first = double(s.fastForward + s.warmup) / 60.0;
+  const std::string x = "(($1+" + std::to_string(s.fastForward) + ")/60.0)";
   for (const json& car : result["cars"]) {
     const int round = car["plot_round"];
-    gp << "set title '" << car["name"].get<std::string>() << " (" << car["vertices"].get<long>()
-       << " vertices), 8-car pile-up, " << s.width << "x" << s.height << ", round " << round + 1
-       << "; frames before " << fixed(first, 2) << " s are warm-up'\n"
+    const std::string name = car["name"].get<std::string>() + " (" + std::to_string(car["vertices"].get<long>()) + " vertices)";
+    const auto csvOf = [&](const char* arm) { return car["arms"][arm]["rounds"][round]["csv"].get<std::string>(); };
+    gp << "set title '" << name << ", 8-car arena, " << s.width << "x" << s.height << ", round " << round + 1
+       << ": frame time of every arm; frames before " << fixed(first, 2) << " s are warm-up'\n"
+       << "set ylabel 'frame time (ms)'\n"
        << "set arrow 1 from " << first << ", graph 0 to " << first << ", graph 1 nohead dashtype 2\n"
        << "plot ";
-    const char* colours[] = {"#d62728", "#1f77b4", "#7f7f7f"};
-    for (size_t a = 0; a < kArms.size(); ++a) {
-      const std::string csv = car["arms"][kArms[a].name]["rounds"][round]["csv"];
-      gp << "'" << csv << "' skip 1 using (($1+" << s.fastForward << ")/60.0):2 with lines lw 1.5 lc rgb '" << colours[a]
-         << "' title 'deform " << kArms[a].name << "', ";
-    }
-    for (size_t a : {size_t(0), size_t(2)}) {
-      const std::string csv = car["arms"][kArms[a].name]["rounds"][round]["csv"];
-      gp << "'" << csv << "' skip 1 using (($1+" << s.fastForward << ")/60.0):($3+$4) axes x1y2 with impulses lw 2 lc rgb '"
-         << colours[a] << "' title '" << kArms[a].name << ": deformation ms'" << (a == 0 ? ", " : "\n");
-    }
+    const char* colours[] = {"#d62728", "#1f77b4", "#7f7f7f", "#ff9896"};
+    for (size_t a = 0; a < kArms.size(); ++a)
+      gp << "'" << csvOf(kArms[a].name) << "' skip 1 using " << x << ":2 with lines lw 1.3 lc rgb '" << colours[a] << "' title '"
+         << kArms[a].name << "'" << (a + 1 < kArms.size() ? ", " : "\n");
+    // Stacked: each curve is the sum of its part and every part below it. Columns: 3 warp, 4 upload,
+    // 6 physics, 7 scene, 8 render, 9 swap.
+    const std::string on = csvOf("on");
+    const std::pair<const char*, const char*> layers[] = {
+        {"($6+$3+$4+$7+$8+$9)", "swap"}, {"($6+$3+$4+$7+$8)", "render"}, {"($6+$3+$4+$7)", "scene"},
+        {"($6+$3+$4)", "upload"},        {"($6+$3)", "warp"},            {"($6)", "physics"}};
+    const char* layerColours[] = {"#9edae5", "#aec7e8", "#98df8a", "#ffbb78", "#d62728", "#c5b0d5"};
+    gp << "set title '" << name << ": where the frames of \"on\" went (stacked), and the naive arm''s warp + upload'\n"
+       << "set ylabel 'ms per frame'\nplot ";
+    for (size_t l = 0; l < 6; ++l)
+      gp << "'" << on << "' skip 1 using " << x << ":" << layers[l].first << " with filledcurves x1 lc rgb '" << layerColours[l]
+         << "' title 'on: " << layers[l].second << "', ";
+    gp << "'" << on << "' skip 1 using " << x << ":2 with lines lw 1 lc rgb '#000000' title 'on: wall time', "
+       << "'" << csvOf("naive") << "' skip 1 using " << x << ":($3+$4) with impulses lw 2 lc rgb '#7f7f7f' title 'naive: warp + upload'\n";
   }
   gp << "unset multiplot\n";
   return gp.str();
 }
 
 int benchmark(const Settings& s) {
-  const fs::path runsDir = s.out / "runs";
-  fs::create_directories(runsDir);
-  std::map<std::string, std::map<std::string, std::vector<Run>>> runs;  // car, arm, rounds
+  fs::create_directories(s.out / "runs");
+  RunsByCar runs, lowRuns;
   std::string renderer;
-  for (int round = 0; round < s.rounds; ++round) {
-    for (const auto& [car, model] : s.cars) {
-      for (const Arm& arm : kArms) {
-        const std::string stem = car + "-" + arm.name + "-" + std::to_string(round + 1);
-        const fs::path report = fs::absolute(runsDir / (stem + ".json")), csv = fs::absolute(runsDir / (stem + ".csv"));
-        std::vector<std::string> args = {"--scenario", "pileup", "--seed", std::to_string(s.seed), "--car", model,
-                                         "--frames", std::to_string(s.frames), "--fast-forward", std::to_string(s.fastForward),
-                                         "--no-vsync", "--width", std::to_string(s.width), "--height", std::to_string(s.height),
-                                         "--report", report.string(), "--frame-times", csv.string()};
-        args.insert(args.end(), arm.args.begin(), arm.args.end());
-        std::printf("round %d/%d  %-7s %-6s", round + 1, s.rounds, car.c_str(), arm.name);
-        const int status = runGame(s.game, args, runsDir, runsDir / (stem + ".log"));
-        if (status != 0) {
-          std::printf("\n");
-          std::cerr << "fps_bench: " << stem << " exited with status " << status << ", see " << (runsDir / (stem + ".log")).string() << '\n';
-          return 1;
-        }
-        Run run = readFrames(csv, s.warmup, s.frames);
-        run.report = readJson(report);
-        std::printf("  %6.2f fps  p99 %7.1f ms  hash %s\n", run.fps, run.p99, run.report["state_hash"].get<std::string>().c_str());
-        runs[car][arm.name].push_back(std::move(run));
-        if (renderer.empty()) renderer = glRenderer(runsDir / "ogre.log");
-      }
-    }
-  }
+  if (!runAll(s, s.cars, s.width, s.height, "", runs, renderer)) return 1;
+  std::vector<std::pair<std::string, std::string>> lowCars;
+  for (const auto& car : s.cars)
+    if (s.lowCars.empty() || std::find(s.lowCars.begin(), s.lowCars.end(), car.first) != s.lowCars.end()) lowCars.push_back(car);
+  const bool low = s.lowWidth > 0;
+  if (low && !runAll(s, lowCars, s.lowWidth, s.lowHeight, "-low", lowRuns, renderer)) return 1;
 
-  json result = {{"settings",
-                  {{"scenario", "pileup"}, {"seed", s.seed}, {"width", s.width}, {"height", s.height}, {"rounds", s.rounds},
-                   {"frames", s.frames}, {"warmup", s.warmup}, {"fast_forward", s.fastForward}, {"renderer", renderer}}},
-                 {"cars", json::array()}};
-  bool hashesAgree = true;
-  for (const auto& [car, model] : s.cars) {
-    auto& arms = runs[car];
-    const std::string hash = arms["on"].front().report["state_hash"];
-    for (const Arm& arm : kArms)
-      for (size_t i = 0; i < arms[arm.name].size(); ++i)
-        if (const std::string h = arms[arm.name][i].report["state_hash"]; h != hash) {
-          std::cerr << "fps_bench: " << car << " " << arm.name << " round " << i + 1 << ": state hash " << h << " differs from "
-                    << hash << " (deformation changed the physics)\n";
-          hashesAgree = false;
-        }
-    json entry = {{"name", car}, {"path", model}, {"vertices", arms["on"].front().report["cars"][0]["vertices"]}, {"state_hash", hash}};
-    const long timed = s.frames - s.warmup;
-    for (const Arm& arm : kArms) entry["arms"][arm.name] = armJson(arm, arms[arm.name], timed);
-    entry["ratios"] = {{"fps_on_off", ratio(arms["on"], arms["off"], &Run::fps)},
-                       {"fps_naive_off", ratio(arms["naive"], arms["off"], &Run::fps)},
-                       {"p99_on_off", ratio(arms["on"], arms["off"], &Run::p99)},
-                       {"p99_naive_off", ratio(arms["naive"], arms["off"], &Run::p99)}};
-    // Plot the round that is typical of the on/off comparison, not the luckiest or the unluckiest.
-    const std::vector<double> perRound = entry["ratios"]["fps_on_off"]["rounds"];
-    std::vector<size_t> order(perRound.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return perRound[a] < perRound[b]; });
-    entry["plot_round"] = order[order.size() / 2];
-    result["cars"].push_back(entry);
+  json result, lowResult;
+  bool hashesAgree = summarise(s, s.cars, s.width, s.height, renderer, runs, result);
+  if (low) {
+    hashesAgree = summarise(s, lowCars, s.lowWidth, s.lowHeight, renderer, lowRuns, lowResult) && hashesAgree;
+    result["low_res"] = lowResult;
   }
-
   std::ofstream(s.out / "fps.json") << result.dump(2) << '\n';
   std::ofstream(s.out / "fps.gp") << gnuplotScript(result, s);
-  std::printf("\n8-car pile-up, seed %ld, %dx%d, %s; %d rounds of %ld drawn frames (first %ld warm-up) after %ld fast-forwarded\n",
-              s.seed, s.width, s.height, renderer.c_str(), s.rounds, s.frames, s.warmup, s.fastForward);
-  for (const json& car : result["cars"]) printTable(car, s);
+  std::printf("\n8-car arena, seed %ld, %s, LP_NUM_THREADS=%d; %d rounds of %ld drawn frames (first %ld warm-up) after %ld "
+              "fast-forwarded; ratios: median [95 %% CI] of %d paired bootstrap resamples\n",
+              s.seed, renderer.c_str(), s.glThreads, s.rounds, s.frames, s.warmup, s.fastForward, s.resamples);
+  std::printf("\n%dx%d\n", s.width, s.height);
+  for (const json& car : result["cars"]) printTable(car);
+  if (low) {
+    std::printf("\n%dx%d (low_res)\n", s.lowWidth, s.lowHeight);
+    for (const json& car : lowResult["cars"]) printTable(car);
+  }
   if (!hashesAgree) {
     std::cerr << "fps_bench: the arms' state hashes differ: the runs did not simulate the same physics\n";
     return 1;

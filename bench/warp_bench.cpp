@@ -9,10 +9,17 @@
 //   BM_WarpImpactColdCache/<path>/100000  as BM_WarpImpact, with the L2 cache flushed before each dent
 //   BM_WarpTimingOverhead                 PauseTiming + ResumeTiming alone: what the pause that keeps
 //                                         repair() out of the figures adds to each timed iteration
+//   BM_WarpCrush/<crush>/<path>/100000    the product's path: drawing physics' crush (applyCrush, or
+//                                         applyCrushBruteForce for "brute"), normals included. <crush>:
+//                                         front30_full, front80_full (0.3 / 0.8 m over the whole front),
+//                                         front30_offset, front80_offset (the same on the left half),
+//                                         grow5 (0.16, 0.32, ... 0.8 m over the whole front, five
+//                                         redraws in a row, as a crash deepening frame by frame)
 //
-// Each timed iteration is what a frame pays for one contact: applyImpact (normals included) and
-// takeDirtyRanges. The body is repaired between iterations with the timer paused, so every
-// iteration dents a body at rest.
+// Each timed iteration of BM_WarpImpact* is what a frame pays for one contact: applyImpact (normals
+// included) and takeDirtyRanges; of BM_WarpCrush, what a frame pays to redraw one car whose crush
+// grew (counter "redraws": the redraws per iteration; cpu_time / redraws is the cost of one). The
+// body is repaired between iterations with the timer paused, so every iteration starts at rest.
 #include "crumple/warp/warp.hpp"
 
 #include <benchmark/benchmark.h>
@@ -95,6 +102,64 @@ void warpImpact(benchmark::State& state, int vertices, bool indexed, bool fixedD
   state.counters["upload_fraction"] = double(uploadedVertices) / double(body.vertexCount());
 }
 
+// One crush case: the front face's depth per sample, for each successive redraw.
+struct CrushCase {
+  const char* name;
+  std::vector<std::vector<float>> redraws;  // per redraw, kCrushSamples depths (m), across x from -0.9 to 0.9
+};
+
+std::vector<CrushCase> crushCases() {
+  const auto flat = [](float depth, bool offset) {
+    std::vector<float> d(kCrushSamples, depth);
+    if (offset)  // the left half (+x) only: a 50 % offset crash
+      for (int i = 0; i < kCrushSamples / 2; ++i) d[size_t(i)] = 0.0f;
+    return d;
+  };
+  CrushCase grow{"grow5", {}};
+  for (int step = 1; step <= 5; ++step) grow.redraws.push_back(flat(0.16f * float(step), false));
+  return {{"front30_full", {flat(0.30f, false)}},
+          {"front80_full", {flat(0.80f, false)}},
+          {"front30_offset", {flat(0.30f, true)}},
+          {"front80_offset", {flat(0.80f, true)}},
+          grow};
+}
+
+void warpCrush(benchmark::State& state, const CrushCase& crushCase, bool indexed) {
+  DeformableBody body(carBody(100'000, 1.0f), WarpSettings{});
+  const Bounds rest = body.bounds();
+  std::vector<CrushState> states;
+  for (const std::vector<float>& depths : crushCase.redraws) {
+    CrushState crush;
+    FaceCrush& front = crush.faces[int(CrushFace::Front)];
+    std::copy(depths.begin(), depths.end(), front.depth);
+    front.spanLow = rest.min.x;
+    front.spanHigh = rest.max.x;
+    front.hitLow = -0.3f;  // m, the bumper and bonnet heights a car's front meets
+    front.hitHigh = 0.3f;
+    states.push_back(crush);
+  }
+  ImpactOutcome outcome;
+  uint64_t moved = 0;
+  std::vector<VertexRange> dirty;
+  for (auto _ : state) {
+    state.PauseTiming();
+    body.repair();
+    body.takeDirtyRanges();
+    state.ResumeTiming();
+    moved = 0;
+    for (const CrushState& crush : states) {
+      outcome = indexed ? body.applyCrush(crush) : body.applyCrushBruteForce(crush);
+      moved += outcome.verticesMoved;
+      dirty = body.takeDirtyRanges();
+      benchmark::DoNotOptimize(dirty.data());
+    }
+  }
+  if (outcome.status != ImpactStatus::Applied || moved == 0) state.SkipWithError("the benchmark crush did not move the body");
+  state.counters["vertices"] = double(body.vertexCount());
+  state.counters["redraws"] = double(states.size());
+  state.counters["vertices_moved"] = double(moved) / double(states.size());  // per redraw
+}
+
 void timingOverhead(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
@@ -123,6 +188,12 @@ int registerAll() {
                                  indexed, false, true)
         ->Unit(benchmark::kMicrosecond)
         ->Iterations(300);
+  static const std::vector<CrushCase> crushes = crushCases();
+  for (const CrushCase& crushCase : crushes)
+    for (const bool indexed : {true, false})
+      benchmark::RegisterBenchmark((std::string("BM_WarpCrush/") + crushCase.name + (indexed ? "/indexed" : "/brute") + "/100000").c_str(),
+                                   warpCrush, crushCase, indexed)
+          ->Unit(benchmark::kMicrosecond);
   return 0;
 }
 

@@ -11,6 +11,8 @@
 
 #include <glm/geometric.hpp>
 
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -28,6 +30,14 @@ double millisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// CPU time this thread has used, ms: unlike wall time it does not grow while other processes have
+// the core, so it separates what a frame costs from what the machine's load adds.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
 std::string formatTime(double seconds) {
   if (seconds <= 0.0) return "-:--.--";
   char text[32];
@@ -42,11 +52,17 @@ game::ScenarioSettings scenarioFor(const Options& options, const model::CarFit& 
   return scenario;
 }
 
-// What deformation cost in one drawn frame (the --frame-times columns beside its wall time).
-struct FrameDeform {
-  double warpMs = 0.0;    // finding and moving vertices, normals
-  double uploadMs = 0.0;  // writing them to the vertex buffers
-  long impacts = 0;       // impacts that moved vertices
+// Where one drawn frame's time went: the --frame-times columns beside its wall time.
+struct FrameTimes {
+  double physicsMs = 0.0;  // drivers, world steps, race rules
+  double warpMs = 0.0;     // finding and moving vertices, normals
+  double uploadMs = 0.0;   // writing them to the vertex buffers
+  double sceneMs = 0.0;    // car poses, camera, debug lines and HUD handed to Ogre
+  double renderMs = 0.0;   // Ogre's renderFrame: culling, state, draw calls
+  double swapMs = 0.0;     // presenting: software GL finishes rasterising here, a GPU driver may wait
+  double cpuMs = 0.0;      // CPU time of the main thread over the whole frame
+  long impacts = 0;        // body redraws (smooth) or impacts (paper) that moved vertices
+  long events = 0;         // impact events physics reported
 };
 
 // An impact drawn for a while when contact display (F3) is on.
@@ -92,7 +108,8 @@ class GameRun {
   game::InputMapper mapper_;
   std::vector<ShownImpact> shownImpacts_;
   std::vector<double> frameMs_;
-  std::vector<FrameDeform> frameDeform_;
+  std::vector<FrameTimes> frameTimes_;
+  FrameTimes current_;  // the frame being timed
   long long uploadBytes_ = 0;
   double uploadMs_ = 0.0;
   double fps_ = 0.0;
@@ -138,11 +155,16 @@ int GameRun::run() {
     if (input_) handleActions();
     if (paused_) dt = 0.0;
     const DeformStats before = bodies_.stats();
-    const double uploadMsBefore = uploadMs_;
+    const double uploadMsBefore = uploadMs_, cpuStart = threadCpuMs();
+    current_ = FrameTimes{};
     frame(dt);
     if (renderer_) draw(dt);
     frameMs_.push_back(millisecondsSince(frameStart));
-    frameDeform_.push_back({bodies_.stats().cpuMs - before.cpuMs, uploadMs_ - uploadMsBefore, bodies_.stats().impacts - before.impacts});
+    current_.warpMs = bodies_.stats().cpuMs - before.cpuMs;
+    current_.uploadMs = uploadMs_ - uploadMsBefore;
+    current_.impacts = bodies_.stats().impacts - before.impacts;
+    current_.cpuMs = threadCpuMs() - cpuStart;
+    frameTimes_.push_back(current_);
     if (window_ && window_->closeRequested()) quit_ = true;
   }
   const double wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -150,10 +172,11 @@ int GameRun::run() {
   if (!options_.reportPath.empty()) writeReport(report(wallSeconds), options_.reportPath);
   if (!options_.frameTimesPath.empty()) {
     std::ofstream out(options_.frameTimesPath);
-    out << "frame,ms,warp_ms,upload_ms,impacts\n";
+    out << "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events\n";
     for (size_t i = 0; i < frameMs_.size(); ++i) {
-      const FrameDeform& d = frameDeform_[i];
-      out << i << ',' << frameMs_[i] << ',' << d.warpMs << ',' << d.uploadMs << ',' << d.impacts << '\n';
+      const FrameTimes& t = frameTimes_[i];
+      out << i << ',' << frameMs_[i] << ',' << t.warpMs << ',' << t.uploadMs << ',' << t.impacts << ',' << t.physicsMs << ','
+          << t.sceneMs << ',' << t.renderMs << ',' << t.swapMs << ',' << t.cpuMs << ',' << t.events << '\n';
     }
     if (!out) throw std::runtime_error(options_.frameTimesPath + ": cannot write frame times");
   }
@@ -162,8 +185,11 @@ int GameRun::run() {
 
 void GameRun::frame(double dt) {
   if (input_ && session_.playerControl()) session_.setPlayerInput(mapper_.update(input_->controls(), dt));
+  const Clock::time_point start = Clock::now();
   session_.advance(dt);
+  current_.physicsMs += millisecondsSince(start);
   const std::vector<physics::ImpactEvent> impacts = session_.takeImpacts();
+  current_.events += long(impacts.size());
   for (const physics::ImpactEvent& event : impacts) {
     ++impactsPerCar_[size_t(event.car)];
     if (showContacts_) shownImpacts_.push_back({event, session_.simSeconds() + 1.5});
@@ -210,6 +236,7 @@ void GameRun::handleActions() {
 }
 
 void GameRun::draw(double dt) {
+  Clock::time_point start = Clock::now();
   for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world().car(car)));
   renderer_->setCamera(camera_.update(session_, options_.follow, dt));
   std::vector<render::LineSegment> lines;
@@ -225,8 +252,13 @@ void GameRun::draw(double dt) {
   }
   renderer_->setDebugLines(lines);
   renderer_->setHud(hudContent());
+  current_.sceneMs = millisecondsSince(start);
+  start = Clock::now();
   renderer_->renderFrame();
+  current_.renderMs = millisecondsSince(start);
+  start = Clock::now();
   window_->swapBuffers();
+  current_.swapMs = millisecondsSince(start);
   if (!frameMs_.empty()) fps_ = 0.9 * fps_ + 0.1 * (1000.0 / std::max(0.1, frameMs_.back()));
 }
 

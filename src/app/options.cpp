@@ -84,7 +84,7 @@ std::string usage() {
          "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
-         "  --scenario race|headon|pileup|wall|tbone|rear   the race, or a scripted crash (default: race)\n"
+         "  --scenario race|headon|pileup|wall|tbone|rear|arena   the race, or a scripted crash (default: race)\n"
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
@@ -97,7 +97,7 @@ std::string usage() {
          "  --headless                 no window, no GL: physics and deformation only\n"
          "  --screenshot PATH.png      save the last rendered frame\n"
          "  --report PATH.json         write the run report\n"
-         "  --frame-times PATH.csv     write every frame's time, and its deformation's, in ms\n"
+         "  --frame-times PATH.csv     write every frame's time and where it went (physics, warp, upload, ...), ms\n"
          "  --camera chase|hood|orbit|crash   starting camera\n"
          "  --follow N                 the car the camera and HUD follow (default 0)\n"
          "  --width W --height H       window size (default 1280x720)\n"
@@ -120,7 +120,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--scenario",
        [&](const std::string& v) {
          const auto kind = game::parseScenarioKind(v);
-         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear, got '" + v + "'");
+         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|arena, got '" + v + "'");
          o.scenario.kind = *kind;
          o.scenarioGiven = true;
        }},

@@ -26,6 +26,7 @@ int defaultOpponents(ScenarioKind kind) {
     case ScenarioKind::Wall: return 0;
     case ScenarioKind::Tbone: return 1;
     case ScenarioKind::Rear: return 1;
+    case ScenarioKind::Arena: return 11;
   }
   return 0;
 }
@@ -37,7 +38,7 @@ double signedRandom(uint32_t seed, int index) { return 2.0 * unitRandom((uint64_
 
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
-                            ScenarioKind::Tbone, ScenarioKind::Rear})
+                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Arena})
     if (name == scenarioName(kind)) return kind;
   return std::nullopt;
 }
@@ -50,6 +51,7 @@ const char* scenarioName(ScenarioKind kind) {
     case ScenarioKind::Wall: return "wall";
     case ScenarioKind::Tbone: return "tbone";
     case ScenarioKind::Rear: return "rear";
+    case ScenarioKind::Arena: return "arena";
   }
   return "?";
 }
@@ -126,10 +128,33 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
       }
       break;
     }
+    case ScenarioKind::Arena:
+      buildSpiralArena();
+      break;
   }
 }
 
 Session::~Session() = default;
+
+void Session::buildSpiralArena() {
+  // Rammers on a spiral: car i starts kSpacing metres further out than car i - 1 (and three places
+  // round the ring, so consecutive arrivals come from different sides), all at half the closing
+  // speed towards the centre. At the default 12 cars and --speed 40 a fresh car hits the pile every
+  // 0.15 s from 0.3 s to 2 s, on top of the pile's own shoving, so some body's crush grows in most
+  // frames of that stretch: the worst case for drawing dents.
+  constexpr double kInner = 6.0, kSpacing = 3.0;  // m
+  const int cars = settings_.opponents + 1;
+  buildArena(kInner + kSpacing * cars + 6.0);
+  for (int i = 0; i < cars; ++i) {
+    const double angle = 2.0 * M_PI * double((i * 5) % cars) / cars;
+    const double radius = kInner + kSpacing * i;
+    const glm::dvec3 position(radius * std::sin(angle), 0.0, radius * std::cos(angle));
+    const double heading = angle + M_PI + 0.05 * signedRandom(settings_.seed, 2 * i);
+    const double jitter = 0.5 * signedRandom(settings_.seed, 2 * i + 1);
+    addCar({position, heading}, kLiveries[i].name, std::make_unique<RamAutopilot>(settings_.speed / 2.0, jitter));
+    world_->setCarSpeed(i, settings_.speed / 2.0);
+  }
+}
 
 void Session::buildRace() {
   track_ = std::make_unique<Track>();

@@ -111,8 +111,12 @@ TEST_F(Cli, HeadonDentsBothFronts) {
   }
   EXPECT_TRUE(j.at("deform").at("enabled").get<bool>());
   EXPECT_GT(j.at("deform").at("impacts").get<int>(), 0);
+  // 16 lowercase hex digits (64 bits), and a function of the state: one frame less is another state.
   ASSERT_TRUE(j.at("state_hash").is_string());
-  EXPECT_FALSE(j.at("state_hash").get<std::string>().empty());
+  const std::string hash = j["state_hash"];
+  EXPECT_EQ(hash.size(), 16u);
+  EXPECT_EQ(hash.find_first_not_of("0123456789abcdef"), std::string::npos) << hash;
+  EXPECT_NE(report({"--scenario", "headon", "--frames", "239"}, "shorter.json")["state_hash"], hash);
   RecordProperty("max_displacement_car0", std::to_string(j["cars"][0]["max_displacement"].get<double>()));
 }
 
@@ -145,11 +149,14 @@ TEST_F(Cli, WallCrashDentsOnlyCarZero) {
 }
 
 TEST_F(Cli, HeadlessRaceReportsLapsAndPositions) {
-  const json j = report({"--frames", "300", "--opponents", "2"});
+  // A one-lap race run long enough to finish: the 3 s countdown and 90 s for a lap the AI drives in
+  // well under a minute. Every car has then completed exactly the one lap: a lap counter that never
+  // counts reports 0, one that counts checkpoints or keeps counting after the flag more than 1.
+  const json j = report({"--frames", std::to_string(60 * (3 + 90)), "--opponents", "2", "--laps", "1"});
   ASSERT_EQ(j.at("cars").size(), 3u);
   std::vector<int> positions;
   for (const json& car : j["cars"]) {
-    EXPECT_EQ(car["lap"], 0);
+    EXPECT_EQ(car["lap"], 1) << car["name"];
     positions.push_back(car["position"].get<int>());
   }
   std::sort(positions.begin(), positions.end());

@@ -8,8 +8,10 @@
 
 #include <cmath>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <string>
 #include <numbers>
 
 namespace crumple::physics {
@@ -323,8 +325,50 @@ TEST(Determinism, IdenticalRunsHashIdenticallyEveryStep) {
     impactsB += eb.size();
   }
   EXPECT_GT(impactsA, 0u);  // the script does crash
-  EXPECT_EQ(a.stateHash().size(), 16u);
   std::printf("[ measured ] scripted scene: %zu impacts, final hash %s\n", impactsA, a.stateHash().c_str());
+}
+
+// FNV-1a 64 of raw bytes, written out here from its definition (offset basis, prime), as hex.
+struct Fnv1a {
+  uint64_t hash = 14695981039346656037ull;
+  void mix(const double* values, int count) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(values);
+    for (size_t i = 0; i < size_t(count) * sizeof(double); ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+  }
+  std::string hex() const {
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+    return text;
+  }
+};
+
+TEST(Determinism, StateHashIsFnv1aOfTheStateAsDocumented) {
+  // Nothing mixed in: the offset basis itself.
+  EXPECT_EQ(World().stateHash(), "cbf29ce484222325");
+  // One car put at rest at a known pose: every value the hash covers is known here, the chassis
+  // body (the centre of mass, centreOfMassDrop below the box centre) and wheels in place, all
+  // velocities and all crush zero.
+  World world;
+  const VehicleSettings settings;
+  world.addCar(settings, {0.0, 0.0, 0.0}, 0.0);
+  world.setCarPose(0, Pose{{0.0, 1.0, 0.0}, glm::dquat(1.0, 0.0, 0.0, 0.0)});
+  const VehicleState state = world.car(0);
+  const double zero[24] = {}, identity[4] = {1.0, 0.0, 0.0, 0.0};
+  const double chassis[3] = {0.0, 1.0 - settings.centreOfMassDrop, 0.0};
+  Fnv1a expected;
+  expected.mix(chassis, 3);
+  expected.mix(identity, 4);
+  expected.mix(zero, 3);
+  expected.mix(zero, 3);
+  for (const Pose& wheel : state.wheels) {
+    const double p[3] = {wheel.position.x, wheel.position.y, wheel.position.z};
+    expected.mix(p, 3);
+    expected.mix(identity, 4);
+    expected.mix(zero, 3);
+    expected.mix(zero, 3);
+  }
+  for (int zone = 0; zone < kZones; ++zone) expected.mix(zero, kCrushBins);
+  EXPECT_EQ(world.stateHash(), expected.hex());
 }
 
 TEST(Determinism, DifferentInputsHashDifferently) {

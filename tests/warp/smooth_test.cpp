@@ -17,6 +17,11 @@ constexpr int kSide = 80;
 constexpr float kSpacing = 0.01f;
 const Impact kHit{{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 8000.0f};
 
+// The centre's push for kHit with the default settings, worked out by hand from the depth curve
+// d = (maxImpactDepth / k) * (1 - exp(-(J - minImpulse) / referenceImpulse)):
+// (0.20 / 0.7) * (1 - exp(-(8000 - 400) / 5000)) = 0.285714 * (1 - exp(-1.52)) = 0.285714 * 0.781288.
+constexpr float kHitDepth = 0.2232252f;  // m
+
 uint32_t centreVertex() { return uint32_t((kSide / 2) * (kSide + 1) + kSide / 2); }
 
 float pushed(const DeformableBody& body, uint32_t v) {
@@ -29,7 +34,7 @@ TEST(SmoothMode, CentreMovesByTheImpulseDepthAlongTheDirection) {
   const ImpactOutcome outcome = body.applyImpact(kHit);
   ASSERT_EQ(outcome.status, ImpactStatus::Applied);
   const glm::vec3 centre = body.positions()[centreVertex()];
-  EXPECT_FLOAT_EQ(centre.z, -depthForImpulse(s, kHit.impulse));
+  EXPECT_NEAR(centre.z, -kHitDepth, 1e-6f);
   EXPECT_EQ(centre.x, 0.0f);
   EXPECT_EQ(centre.y, 0.0f);
   // Every moved vertex moved straight along the direction.
@@ -45,7 +50,7 @@ TEST(SmoothMode, FalloffDecreasesToZeroAtTheBoundary) {
   const WarpSettings s;  // T.x = 0.10: along +x, vertices 10 columns out reach the boundary
   DeformableBody body(test::sheet(kSide, kSide, kSpacing), s);
   body.applyImpact(kHit);
-  const float depth = depthForImpulse(s, kHit.impulse);
+  const float depth = kHitDepth;
   float previous = depth * 2.0f;
   for (int i = 0; i <= 12; ++i) {
     const float r = float(i) * kSpacing / s.tolerance.x;
@@ -83,7 +88,7 @@ TEST(SmoothMode, BoxReachesCornersTheEllipsoidDoesNot) {
   const uint32_t corner = centreVertex() + 32 * (kSide + 1) + 8;
   EXPECT_GT(pushed(withBox, corner), 0.0f);
   EXPECT_EQ(pushed(withEllipsoid, corner), 0.0f);
-  const float depth = depthForImpulse(box, kHit.impulse);
+  const float depth = kHitDepth;
   const float fx = (1 - 0.64f) * (1 - 0.64f);
   EXPECT_NEAR(pushed(withBox, corner), depth * fx * fx, 1e-6f);
 }
@@ -127,7 +132,9 @@ TEST(SmoothMode, PileUpIsClampedToMaxDepth) {
 // far stays under it, with room for rounding) and kept for the others; either way the centre moves
 // by the impact's depth capped at maxDepth, and both paths agree bit for bit.
 TEST(SmoothMode, ImpactsNearMaxDepthAreClampedExactlyWhenTheyReachIt) {
+  // The exact float the warp computes, so maxDepth can sit right at it; the hand figure checks it.
   const float depth = depthForImpulse(WarpSettings{}, kHit.impulse);
+  ASSERT_NEAR(depth, kHitDepth, 1e-6f);
   for (const float maxDepth : {1.01f * depth, 1.0005f * depth, depth, 0.5f * depth}) {
     WarpSettings s;
     s.maxDepth = maxDepth;

@@ -23,9 +23,10 @@ enum class ScenarioKind {
   Wall,    // car 0 drives into a wall at `speed`
   Tbone,   // car 0 drives into the side of car 1 (standing across its path) at `speed`
   Rear,    // car 0 drives into the rear of car 1 (standing ahead of it) at `speed`
+  Arena,   // 12 cars (or opponents + 1) start on a spiral and ram the pile in the middle one by one
 };
 
-// "race", "headon", "pileup", "wall", "tbone", "rear"; nullopt for anything else.
+// "race", "headon", "pileup", "wall", "tbone", "rear", "arena"; nullopt for anything else.
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
 const char* scenarioName(ScenarioKind kind);
 
@@ -33,7 +34,7 @@ struct ScenarioSettings {
   ScenarioKind kind = ScenarioKind::Race;
   double speed = 30.0;      // m/s, closing speed of the scripted scenarios
   double overlap = 0.5;     // headon: share of the width the two fronts overlap, 0..1 (0.5: offset test)
-  int opponents = -1;       // -1: the scenario's default (race 3, pileup 7, headon 1, wall 0)
+  int opponents = -1;       // -1: the scenario's default (race 3, pileup 7, arena 11, headon 1, wall 0)
   int laps = 3;
   uint32_t seed = 1;
   physics::VehicleSettings vehicle;
@@ -86,6 +87,7 @@ class Session {
   void recoverFlippedCars(double dt);
   void buildRace();
   void buildArena(double halfSize);
+  void buildSpiralArena();
   void addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver);
   std::vector<glm::dvec2> groundPositions() const;
 
