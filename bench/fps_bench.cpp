@@ -7,7 +7,7 @@
 //
 //   fps_bench --game PATH --out DIR --car NAME=PATH.glb [--car ...] [--rounds N] [--frames N]
 //             [--warmup N] [--fast-forward N] [--seed S] [--width W] [--height H]
-//             [--low-res WxH] [--low-res-car NAME] [--gl-threads N] [--resamples N] [--block N]
+//             [--low-res WxH] [--gl-threads N] [--resamples N] [--block N]
 //
 // Every run simulates --fast-forward frames undrawn (the approach), then draws --frames frames; the
 // first --warmup drawn frames (shader compilation, first uploads) are left out of every figure. The
@@ -19,7 +19,7 @@
 // its per-frame CSV and its output.
 //
 // DIR/fps.json:
-//   settings: scenario, seed, width, height, rounds, frames, warmup, fast_forward, gl_threads
+//   settings: scenario (arena at --speed 40), speed, cars_in_scene, seed, width, height, rounds, frames, warmup, fast_forward, gl_threads
 //             (LP_NUM_THREADS), renderer (GL_RENDERER, GL_VERSION from Ogre's log), resamples, block
 //   cars[]: name, path, vertices (per car body), state_hash (the same in every run)
 //     arms.{on,off,naive,control}:
@@ -39,15 +39,17 @@
 //                                impacts, vertices_moved, upload_bytes, cpu_ms (deform.cpu_ms, median)
 //       rounds[]                 per round: fps, p50_ms, p99_ms, cpu_ms, order (position in the
 //                                round, 0 = first), csv (the run's frame-times file)
-//     ratios.{fps_on_off, fps_naive_off, fps_on_on, p99_on_off, p99_naive_off}:
-//       {median, ci_low, ci_high, point}. fps_a_b = fps of arm a / fps of arm b over all timed frames
-//       of all rounds (b's summed frame time / a's); fps_on_on is on against the control, the noise
-//       floor; p99_a_b = a's 99th-percentile frame time / b's. point: the figure from the measured
-//       frames; median, ci_low, ci_high: median, 2.5th and 97.5th percentile of --resamples paired
-//       bootstrap resamples. A resample draws the rounds with replacement, then within each drawn
-//       round blocks of --block consecutive timed frames (circularly) with replacement; the same
-//       rounds and frames are taken from both arms, so a frame is always compared with itself.
-//       Blocks keep the frame-to-frame correlation of the machine's load in the resample.
+//     ratios.{fps_on_off, fps_naive_off, fps_on_on, p99_on_off, p99_naive_off}: {median, ci_low, ci_high}
+//       fps_a_b: arm a against arm b frame by frame (b's frame time over a's for the same frame of
+//       the same round): median over every timed frame of every round, > 1 when a is faster;
+//       whole_run: b's summed frame time over a's (fps of a / fps of b over all timed frames).
+//       fps_on_on is "on" against the control: the noise floor. p99_a_b: a's 99th-percentile frame
+//       time over b's, all timed frames of all rounds. ci_low, ci_high: 2.5th and 97.5th percentile
+//       of the statistic over --resamples paired bootstrap resamples. A resample draws the rounds
+//       with replacement, then within each drawn round blocks of --block consecutive timed frames
+//       (circularly) with replacement; the same rounds and frames are taken from both arms, so a
+//       frame is always compared with itself. Drawing rounds carries the run-to-run changes of the
+//       machine's load into the interval, blocks the frame-to-frame correlation of that load.
 //     cpu_ratios: the same, from the main thread's CPU time per frame instead of wall time
 //   low_res: {settings, cars[]} with the same layout, the same runs at --low-res (absent without it)
 //   plot: the round drawn in fps.png for each car (the one whose fps on/off ratio is the median)
@@ -92,7 +94,6 @@ struct Settings {
   int width = 1280;
   int height = 720;
   int lowWidth = 0, lowHeight = 0;    // 0: no low-resolution runs
-  std::vector<std::string> lowCars;   // cars run at the low resolution (empty: all)
   int glThreads = 0;                  // LP_NUM_THREADS
   int resamples = 4000;               // bootstrap resamples
   int block = 8;                      // frames per bootstrap block
@@ -147,12 +148,12 @@ Settings parseSettings(int argc, char** argv) {
     const std::string option = argv[i];
     if (i + 1 >= argc) throw UsageError{option + ": needs a value (or unknown option)"};
     const std::string value = argv[++i];
-    if (option == "--game") s.game = value;
+    if (option == "--game") s.game = fs::absolute(value).string();  // the runs start in DIR/runs
     else if (option == "--out") s.out = value;
     else if (option == "--car") {
       const size_t eq = value.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) throw UsageError{"--car: expected NAME=PATH, got '" + value + "'"};
-      s.cars.emplace_back(value.substr(0, eq), value.substr(eq + 1));
+      s.cars.emplace_back(value.substr(0, eq), fs::absolute(value.substr(eq + 1)).string());
     } else if (option == "--rounds") s.rounds = int(integerOption(option, value, 1, 100));
     else if (option == "--frames") s.frames = integerOption(option, value, 1, 1'000'000);
     else if (option == "--warmup") s.warmup = integerOption(option, value, 0, 1'000'000);
@@ -165,17 +166,13 @@ Settings parseSettings(int argc, char** argv) {
       if (x == std::string::npos) throw UsageError{"--low-res: expected WxH, got '" + value + "'"};
       s.lowWidth = int(integerOption(option, value.substr(0, x), 320, 7680));
       s.lowHeight = int(integerOption(option, value.substr(x + 1), 240, 4320));
-    } else if (option == "--low-res-car") s.lowCars.push_back(value);
-    else if (option == "--gl-threads") s.glThreads = int(integerOption(option, value, 0, 64));
+    } else if (option == "--gl-threads") s.glThreads = int(integerOption(option, value, 0, 64));
     else if (option == "--resamples") s.resamples = int(integerOption(option, value, 100, 1'000'000));
     else if (option == "--block") s.block = int(integerOption(option, value, 1, 10'000));
     else throw UsageError{option + ": unknown option"};
   }
   if (s.game.empty() || s.out.empty() || s.cars.empty()) throw UsageError{"--game, --out and at least one --car are required"};
   if (s.warmup >= s.frames) throw UsageError{"--warmup: must be less than --frames"};
-  for (const std::string& name : s.lowCars)
-    if (std::none_of(s.cars.begin(), s.cars.end(), [&](const auto& car) { return car.first == name; }))
-      throw UsageError{"--low-res-car: no --car named '" + name + "'"};
   return s;
 }
 
@@ -309,8 +306,7 @@ class PairedBootstrap {
       pickAll(rounds, frames);
       replicates.push_back(statistic(pickedA, pickedB));
     }
-    return {{"point", point}, {"median", median(replicates)}, {"ci_low", percentile(replicates, 2.5)},
-            {"ci_high", percentile(replicates, 97.5)}};
+    return {{"median", point}, {"ci_low", percentile(replicates, 2.5)}, {"ci_high", percentile(replicates, 97.5)}};
   }
 
  private:
@@ -318,8 +314,13 @@ class PairedBootstrap {
   const Settings& s_;
 };
 
-// fps of a over fps of b: b's summed frame time over a's.
-double fpsRatio(const std::vector<double>& a, const std::vector<double>& b) { return sum(b) / sum(a); }
+// fps of a over fps of b, frame by frame (b's frame time over a's for the same frame), the median
+// over the frames: a frame that the machine's load slowed in one arm moves it little.
+double fpsRatio(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> perFrame(a.size());
+  for (size_t i = 0; i < a.size(); ++i) perFrame[i] = b[i] / a[i];
+  return median(perFrame);
+}
 double p99Ratio(const std::vector<double>& a, const std::vector<double>& b) { return percentile(a, 99.0) / percentile(b, 99.0); }
 
 json ratios(const std::map<std::string, std::vector<Run>>& arms, const Settings& s, long timed, Column column) {
@@ -327,9 +328,20 @@ json ratios(const std::map<std::string, std::vector<Run>>& arms, const Settings&
   const auto& on = arms.at("on");
   const auto& off = arms.at("off");
   const auto& naive = arms.at("naive");
-  return {{"fps_on_off", bootstrap.ratio(on, off, column, fpsRatio)},
-          {"fps_naive_off", bootstrap.ratio(naive, off, column, fpsRatio)},
-          {"fps_on_on", bootstrap.ratio(on, arms.at("control"), column, fpsRatio)},
+  // fps of a over fps of b over the whole of the timed frames: b's summed time over a's.
+  const auto wholeRun = [&](const std::vector<Run>& a, const std::vector<Run>& b) {
+    double ta = 0.0, tb = 0.0;
+    for (size_t r = 0; r < a.size(); ++r) ta += sum(a[r].column[column]), tb += sum(b[r].column[column]);
+    return tb / ta;
+  };
+  const auto fps = [&](const std::vector<Run>& a, const std::vector<Run>& b) {
+    json r = bootstrap.ratio(a, b, column, fpsRatio);
+    r["whole_run"] = wholeRun(a, b);
+    return r;
+  };
+  return {{"fps_on_off", fps(on, off)},
+          {"fps_naive_off", fps(naive, off)},
+          {"fps_on_on", fps(on, arms.at("control"))},
           {"p99_on_off", bootstrap.ratio(on, off, column, p99Ratio)},
           {"p99_naive_off", bootstrap.ratio(naive, off, column, p99Ratio)}};
 }
@@ -426,7 +438,7 @@ bool runAll(const Settings& s, const std::vector<std::pair<std::string, std::str
         const Arm& arm = kArms[(k + size_t(round)) % kArms.size()];
         const std::string stem = car + "-" + arm.name + "-" + std::to_string(round + 1) + suffix;
         const fs::path report = fs::absolute(runsDir / (stem + ".json")), csv = fs::absolute(runsDir / (stem + ".csv"));
-        std::vector<std::string> args = {"--scenario", "arena", "--seed", std::to_string(s.seed), "--car", model,
+        std::vector<std::string> args = {"--scenario", "arena", "--speed", "40", "--seed", std::to_string(s.seed), "--car", model,
                                          "--frames", std::to_string(s.frames), "--fast-forward", std::to_string(s.fastForward),
                                          "--no-vsync", "--width", std::to_string(width), "--height", std::to_string(height),
                                          "--report", report.string(), "--frame-times", csv.string()};
@@ -455,10 +467,11 @@ bool runAll(const Settings& s, const std::vector<std::pair<std::string, std::str
 bool summarise(const Settings& s, const std::vector<std::pair<std::string, std::string>>& cars, int width, int height,
                const std::string& renderer, RunsByCar& runs, json& result) {
   result = {{"settings",
-             {{"scenario", "arena"}, {"seed", s.seed}, {"width", width}, {"height", height}, {"rounds", s.rounds},
+             {{"scenario", "arena"}, {"speed", 40}, {"seed", s.seed}, {"width", width}, {"height", height}, {"rounds", s.rounds},
               {"frames", s.frames}, {"warmup", s.warmup}, {"fast_forward", s.fastForward}, {"gl_threads", s.glThreads},
               {"renderer", renderer}, {"resamples", s.resamples}, {"block", s.block}}},
             {"cars", json::array()}};
+  result["settings"]["cars_in_scene"] = runs.begin()->second["on"].front().report["cars"].size();
   bool hashesAgree = true;
   const long timed = s.frames - s.warmup;
   for (const auto& [car, model] : cars) {
@@ -501,7 +514,7 @@ std::string gnuplotScript(const json& result, const Settings& s) {
     const int round = car["plot_round"];
     const std::string name = car["name"].get<std::string>() + " (" + std::to_string(car["vertices"].get<long>()) + " vertices)";
     const auto csvOf = [&](const char* arm) { return car["arms"][arm]["rounds"][round]["csv"].get<std::string>(); };
-    gp << "set title '" << name << ", 8-car arena, " << s.width << "x" << s.height << ", round " << round + 1
+    gp << "set title '" << name << ", " << result["settings"]["cars_in_scene"].get<size_t>() << "-car arena, " << s.width << "x" << s.height << ", round " << round + 1
        << ": frame time of every arm; frames before " << fixed(first, 2) << " s are warm-up'\n"
        << "set ylabel 'frame time (ms)'\n"
        << "set arrow 1 from " << first << ", graph 0 to " << first << ", graph 1 nohead dashtype 2\n"
@@ -534,23 +547,20 @@ int benchmark(const Settings& s) {
   RunsByCar runs, lowRuns;
   std::string renderer;
   if (!runAll(s, s.cars, s.width, s.height, "", runs, renderer)) return 1;
-  std::vector<std::pair<std::string, std::string>> lowCars;
-  for (const auto& car : s.cars)
-    if (s.lowCars.empty() || std::find(s.lowCars.begin(), s.lowCars.end(), car.first) != s.lowCars.end()) lowCars.push_back(car);
   const bool low = s.lowWidth > 0;
-  if (low && !runAll(s, lowCars, s.lowWidth, s.lowHeight, "-low", lowRuns, renderer)) return 1;
+  if (low && !runAll(s, s.cars, s.lowWidth, s.lowHeight, "-low", lowRuns, renderer)) return 1;
 
   json result, lowResult;
   bool hashesAgree = summarise(s, s.cars, s.width, s.height, renderer, runs, result);
   if (low) {
-    hashesAgree = summarise(s, lowCars, s.lowWidth, s.lowHeight, renderer, lowRuns, lowResult) && hashesAgree;
+    hashesAgree = summarise(s, s.cars, s.lowWidth, s.lowHeight, renderer, lowRuns, lowResult) && hashesAgree;
     result["low_res"] = lowResult;
   }
   std::ofstream(s.out / "fps.json") << result.dump(2) << '\n';
   std::ofstream(s.out / "fps.gp") << gnuplotScript(result, s);
-  std::printf("\n8-car arena, seed %ld, %s, LP_NUM_THREADS=%d; %d rounds of %ld drawn frames (first %ld warm-up) after %ld "
+  std::printf("\n%zu-car arena, seed %ld, %s, LP_NUM_THREADS=%d; %d rounds of %ld drawn frames (first %ld warm-up) after %ld "
               "fast-forwarded; ratios: median [95 %% CI] of %d paired bootstrap resamples\n",
-              s.seed, renderer.c_str(), s.glThreads, s.rounds, s.frames, s.warmup, s.fastForward, s.resamples);
+              result["settings"]["cars_in_scene"].get<size_t>(), s.seed, renderer.c_str(), s.glThreads, s.rounds, s.frames, s.warmup, s.fastForward, s.resamples);
   std::printf("\n%dx%d\n", s.width, s.height);
   for (const json& car : result["cars"]) printTable(car);
   if (low) {
