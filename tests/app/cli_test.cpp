@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -139,6 +140,36 @@ TEST_F(Cli, IdenticalRunsGiveTheSameStateHash) {
   ASSERT_TRUE(a.contains("state_hash") && b.contains("state_hash"));
   EXPECT_EQ(a["state_hash"], b["state_hash"]);
   EXPECT_EQ(a["cars"].size(), 8u);
+}
+
+TEST_F(Cli, FrameTimesBreakDownEveryFrame) {
+  const fs::path csv = dir / "frames.csv";
+  const json j = report({"--scenario", "headon", "--frames", "120", "--frame-times", csv.string()});
+  std::istringstream in(slurp(csv));
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events");
+  long rows = 0, events = 0, redraws = 0;
+  while (std::getline(in, line)) {
+    long frame = 0, impacts = 0, frameEvents = 0;
+    double ms = 0, warp = 0, upload = 0, physics = 0, scene = 0, render = 0, swap = 0, cpu = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%ld,%lf,%lf,%lf,%lf,%lf,%ld", &frame, &ms, &warp, &upload, &impacts, &physics,
+                          &scene, &render, &swap, &cpu, &frameEvents), 11)
+        << line;
+    EXPECT_EQ(frame, rows);
+    // The parts are timed inside the frame, one after another: together no longer than it.
+    EXPECT_LE(physics + warp + upload + scene + render + swap, ms * 1.0001 + 1e-3) << line;
+    EXPECT_EQ(scene + render + swap, 0.0) << "headless: nothing is drawn";
+    EXPECT_GE(cpu, 0.0);
+    events += frameEvents;
+    redraws += impacts;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 120);
+  // Every frame was recorded (no fast-forward), so the columns add up to the report's counts.
+  EXPECT_EQ(events, j["cars"][0]["impacts"].get<long>() + j["cars"][1]["impacts"].get<long>());
+  EXPECT_EQ(redraws, j["deform"]["impacts"].get<long>());
+  EXPECT_GT(events, 0);
 }
 
 TEST_F(Cli, WallCrashDentsOnlyCarZero) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -289,6 +290,41 @@ TEST(Pileup, EightCarsKeepCrashingThroughTheSecondHalf) {
   EXPECT_EQ(session.world().nanResets(), 0);
 }
 
+// The benchmark's worst case: 12 cars on a spiral, car i at 6 + 3 i m from the centre, all driving
+// in at half of --speed 40; from 0.67 s to 2.67 s (the full benchmark's timed frames) some car is
+// hit, or its crush grows, in at least half of the 1/60 s frames.
+TEST(Arena, TwelveCarsOnASpiralKeepTheBodiesDentingInMostFrames) {
+  ScenarioSettings settings = scenario(ScenarioKind::Arena);
+  settings.speed = 40.0;
+  Session session(settings);
+  ASSERT_EQ(session.carCount(), 12);
+  for (int i = 0; i < session.carCount(); ++i) {
+    const glm::dvec3 p = session.world().car(i).chassis.position;
+    EXPECT_NEAR(std::hypot(p.x, p.z), 6.0 + 3.0 * i, 0.01) << "car " << i;
+    EXPECT_NEAR(session.world().car(i).speed, 20.0, 0.01) << "car " << i;
+  }
+  std::vector<uint32_t> revisions(size_t(session.carCount()), 0);
+  int framesWithImpacts = 0, framesWithCrush = 0;
+  const int first = 40, last = 160;
+  for (int frame = 0; frame < last; ++frame) {
+    session.advance(1.0 / 60.0);
+    const bool events = !session.takeImpacts().empty();
+    bool crushed = false;
+    for (int car = 0; car < session.carCount(); ++car) {
+      crushed |= session.world().damage(car).revision != revisions[size_t(car)];
+      revisions[size_t(car)] = session.world().damage(car).revision;
+    }
+    if (frame < first) continue;
+    framesWithImpacts += events || crushed;
+    framesWithCrush += crushed;
+  }
+  std::cout << "[ arena ] " << framesWithImpacts << " of " << last - first << " frames with an impact, " << framesWithCrush
+            << " with crush growing\n";
+  EXPECT_GE(2 * framesWithImpacts, last - first);
+  EXPECT_GE(3 * framesWithCrush, last - first) << "a third of the frames, at least, redraw a body";
+  EXPECT_EQ(session.world().nanResets(), 0);
+}
+
 // ---- Settings -------------------------------------------------------------------------------------
 
 TEST(SessionSettings, DefaultCarCountsPerScenario) {
@@ -296,6 +332,7 @@ TEST(SessionSettings, DefaultCarCountsPerScenario) {
   EXPECT_EQ(Session(scenario(ScenarioKind::Headon)).carCount(), 2);
   EXPECT_EQ(Session(scenario(ScenarioKind::Pileup)).carCount(), 8);
   EXPECT_EQ(Session(scenario(ScenarioKind::Wall)).carCount(), 1);
+  EXPECT_EQ(Session(scenario(ScenarioKind::Arena)).carCount(), 12);
   EXPECT_EQ(Session(scenario(ScenarioKind::Race, kMaxOpponents)).carCount(), kMaxOpponents + 1);
 }
 
@@ -312,8 +349,10 @@ TEST(SessionSettings, OutOfRangeSettingsThrow) {
 }
 
 TEST(SessionSettings, ScenarioNamesRoundTrip) {
-  for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall})
+  for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
+                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Arena})
     EXPECT_EQ(parseScenarioKind(scenarioName(kind)), kind);
+  EXPECT_STREQ(scenarioName(ScenarioKind::Arena), "arena");
   EXPECT_FALSE(parseScenarioKind("Race").has_value());
   EXPECT_FALSE(parseScenarioKind("").has_value());
 }
