@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -111,8 +112,12 @@ TEST_F(Cli, HeadonDentsBothFronts) {
   }
   EXPECT_TRUE(j.at("deform").at("enabled").get<bool>());
   EXPECT_GT(j.at("deform").at("impacts").get<int>(), 0);
+  // 16 lowercase hex digits (64 bits), and a function of the state: one frame less is another state.
   ASSERT_TRUE(j.at("state_hash").is_string());
-  EXPECT_FALSE(j.at("state_hash").get<std::string>().empty());
+  const std::string hash = j["state_hash"];
+  EXPECT_EQ(hash.size(), 16u);
+  EXPECT_EQ(hash.find_first_not_of("0123456789abcdef"), std::string::npos) << hash;
+  EXPECT_NE(report({"--scenario", "headon", "--frames", "239"}, "shorter.json")["state_hash"], hash);
   RecordProperty("max_displacement_car0", std::to_string(j["cars"][0]["max_displacement"].get<double>()));
 }
 
@@ -237,6 +242,36 @@ TEST_F(Cli, IdenticalRunsGiveTheSameStateHash) {
   EXPECT_EQ(a["cars"].size(), 8u);
 }
 
+TEST_F(Cli, FrameTimesBreakDownEveryFrame) {
+  const fs::path csv = dir / "frames.csv";
+  const json j = report({"--scenario", "headon", "--frames", "120", "--frame-times", csv.string()});
+  std::istringstream in(slurp(csv));
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events");
+  long rows = 0, events = 0, redraws = 0;
+  while (std::getline(in, line)) {
+    long frame = 0, impacts = 0, frameEvents = 0;
+    double ms = 0, warp = 0, upload = 0, physics = 0, scene = 0, render = 0, swap = 0, cpu = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%ld,%lf,%lf,%lf,%lf,%lf,%ld", &frame, &ms, &warp, &upload, &impacts, &physics,
+                          &scene, &render, &swap, &cpu, &frameEvents), 11)
+        << line;
+    EXPECT_EQ(frame, rows);
+    // The parts are timed inside the frame, one after another: together no longer than it.
+    EXPECT_LE(physics + warp + upload + scene + render + swap, ms * 1.0001 + 1e-3) << line;
+    EXPECT_EQ(scene + render + swap, 0.0) << "headless: nothing is drawn";
+    EXPECT_GE(cpu, 0.0);
+    events += frameEvents;
+    redraws += impacts;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 120);
+  // Every frame was recorded (no fast-forward), so the columns add up to the report's counts.
+  EXPECT_EQ(events, j["cars"][0]["impacts"].get<long>() + j["cars"][1]["impacts"].get<long>());
+  EXPECT_EQ(redraws, j["deform"]["impacts"].get<long>());
+  EXPECT_GT(events, 0);
+}
+
 TEST_F(Cli, WallCrashDentsOnlyCarZero) {
   const json j = report({"--scenario", "wall", "--frames", "150", "--speed", "25"});
   ASSERT_GE(j.at("cars").size(), 1u);
@@ -245,11 +280,14 @@ TEST_F(Cli, WallCrashDentsOnlyCarZero) {
 }
 
 TEST_F(Cli, HeadlessRaceReportsLapsAndPositions) {
-  const json j = report({"--frames", "300", "--opponents", "2"});
+  // A one-lap race run long enough to finish: the 3 s countdown and 90 s for a lap the AI drives in
+  // well under a minute. Every car has then completed exactly the one lap: a lap counter that never
+  // counts reports 0, one that counts checkpoints or keeps counting after the flag more than 1.
+  const json j = report({"--frames", std::to_string(60 * (3 + 90)), "--opponents", "2", "--laps", "1"});
   ASSERT_EQ(j.at("cars").size(), 3u);
   std::vector<int> positions;
   for (const json& car : j["cars"]) {
-    EXPECT_EQ(car["lap"], 0);
+    EXPECT_EQ(car["lap"], 1) << car["name"];
     positions.push_back(car["position"].get<int>());
   }
   std::sort(positions.begin(), positions.end());
