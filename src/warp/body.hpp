@@ -49,12 +49,12 @@ struct DentTally {
   }
 };
 
-// For drawing crush: a face's groups ordered by how deep their rest position lies behind the face,
-// so the ones a crush can reach are a prefix.
+// For drawing crush, per face: how deep each group's rest position lies behind the face (by group
+// number), and the rest-only part of its fold.
 struct FaceOrder {
   float extent = 0.0f;               // m, outermost rest coordinate along the face's outward axis
-  std::vector<float> depthBehind;    // ascending
-  std::vector<uint32_t> groups;      // in that order
+  std::vector<float> depthBehind;    // m, per group
+  std::vector<glm::vec3> foldVector; // per group; filled when the face first crushes
 };
 
 struct DeformableBody::Impl {
@@ -122,6 +122,7 @@ struct DeformableBody::Impl {
   ImpactOutcome dentEveryVertex(const Dent& dent);
 
   void prepareCrush();
+  void prepareFolds(int face);
   template <bool everyGroup>
   ImpactOutcome drawCrush(const CrushState& state);
 };

@@ -85,21 +85,22 @@ bool finiteState(const CrushState& state) {
 
 // Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
 // face; the material within `length` of the face is squeezed so the face moves in by the crush c,
-// linearly less with depth, zero at `length`; the squeezed length comes out as folds, outward from
-// the body's centre line across the push (the bonnet buckles up, the wings out), so nothing folds
-// into the cabin. The fold direction depends on position only, not on the surface normal: at a
-// sharp edge two vertices a millimetre apart must not fold centimetres apart (a spike).
-glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const CrushState& state,
-                          const std::array<FaceOrder, kCrushFaces>& orders, const CrushLook& look) {
+// linearly less with depth, zero at `length`; the squeezed length comes out as folds (see
+// foldVector), as high as the squeeze needs. `reach` is each face's farthest `length` in this state
+// (0: uncrushed), so most faces cost one comparison.
+glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const CrushState& state,
+                          const std::array<FaceOrder, kCrushFaces>& orders, const float (&reach)[kCrushFaces],
+                          const CrushLook& look) {
   glm::vec3 p = rest;
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
+    const float behind = orders[size_t(f)].extent - frame.sign * rest[frame.axis];
+    if (!(behind < reach[f])) continue;
     const FaceCrush& crush = state.faces[f];
     const float full = sampleDepth(crush, rest[frame.lateral]);
     if (!(full > 0.0f)) continue;
     const float c = full * acrossWeight(crush, rest[frame.across], full, look);
     const float length = c + look.band + look.bandPerCrush * c;
-    const float behind = orders[size_t(f)].extent - frame.sign * rest[frame.axis];
     if (!(c > 0.0f) || behind >= length) continue;
     const float push = c * (1.0f - behind / length);
     p[frame.axis] -= frame.sign * push;
@@ -107,28 +108,37 @@ glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const 
     // foldWavelength of panel is squeezed into foldWavelength / squeeze.
     const float squeeze = length / (length - c);
     const float height = look.foldRelief * 0.5f * (look.foldWavelength / squeeze) * std::sqrt(squeeze * squeeze - 1.0f);
-    glm::vec3 offAxis = rest - centre;
-    offAxis[frame.axis] = 0.0f;
-    // Faded out near the centre line, where "outward" turns round: a panel crossing it (a
-    // bulkhead, a windscreen's foot) must not fold up on one side and down on the other.
-    constexpr float kCentreFade = 0.4f;  // m
-    const float radius = glm::length(offAxis);
-    if (!(radius > 1e-4f)) continue;
-    offAxis *= smoothstep01(radius / kCentreFade) / radius;
-    // Folds run across the face but wander (their phase drifts along the lateral axis and with
-    // depth) and vary in height, as buckles that started at different weak points do.
-    constexpr float kTau = 2.0f * std::numbers::pi_v<float>;
-    const float lateral = rest[frame.lateral] / look.foldNoiseScale + 17.0f * float(f);
-    // Keyed to the rest depth, not the crushed one: neighbours that crush by different amounts
-    // (where the patch tapers off) still fold together instead of tearing apart.
-    const float restFolds = behind / look.foldWavelength;
-    const float phase = 0.5f * kTau * restFolds + kTau * valueNoise(lateral) + 0.25f * kTau * valueNoise(lateral + 0.5f * restFolds);
-    const float strength = 0.35f + 0.65f * valueNoise(1.7f * lateral + restFolds + 41.0f);
     // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
     const float fade = smoothstep01((length - behind) / (0.3f * length)) * smoothstep01(behind / (0.2f * length));
-    p += offAxis * (height * strength * fade * std::abs(std::sin(phase)));
+    p += orders[size_t(f)].foldVector[group] * (height * fade);
   }
   return p;
+}
+
+// The part of a vertex's fold that depends on its rest position only: which way it folds and how
+// strongly its place on the fold pattern rises. Outward from the body's centre line across the
+// push (the bonnet buckles up, the wings out), so nothing folds into the cabin; by position, not
+// by the surface normal, so that at a sharp edge two vertices a millimetre apart do not fold
+// centimetres apart (a spike).
+glm::vec3 foldVector(const glm::vec3& rest, const glm::vec3& centre, int f, float behind, const CrushLook& look) {
+  const FaceFrame& frame = kFrames[f];
+  glm::vec3 offAxis = rest - centre;
+  offAxis[frame.axis] = 0.0f;
+  // Faded out near the centre line, where "outward" turns round: a panel crossing it (a bulkhead,
+  // a windscreen's foot) must not fold up on one side and down on the other.
+  constexpr float kCentreFade = 0.4f;  // m
+  const float radius = glm::length(offAxis);
+  if (!(radius > 1e-4f)) return glm::vec3(0.0f);
+  // Folds run across the face but wander (their phase drifts along the lateral axis and with
+  // depth) and vary in height, as buckles that started at different weak points do. Keyed to the
+  // rest depth, not the crushed one: neighbours that crush by different amounts (where the patch
+  // tapers off) still fold together instead of tearing apart.
+  constexpr float kTau = 2.0f * std::numbers::pi_v<float>;
+  const float lateral = rest[frame.lateral] / look.foldNoiseScale + 17.0f * float(f);
+  const float restFolds = behind / look.foldWavelength;
+  const float phase = 0.5f * kTau * restFolds + kTau * valueNoise(lateral) + 0.25f * kTau * valueNoise(lateral + 0.5f * restFolds);
+  const float strength = 0.35f + 0.65f * valueNoise(1.7f * lateral + restFolds + 41.0f);
+  return offAxis * (smoothstep01(radius / kCentreFade) / radius * strength * std::abs(std::sin(phase)));
 }
 
 }  // namespace
@@ -142,13 +152,19 @@ void DeformableBody::Impl::prepareCrush() {
     order.extent = -INFINITY;
     for (uint32_t g = 0; g < groups; ++g)
       order.extent = std::max(order.extent, frame.sign * restPositions[topology.representative[g]][frame.axis]);
-    std::vector<std::pair<float, uint32_t>> byDepth(groups);
-    for (uint32_t g = 0; g < groups; ++g)
-      byDepth[g] = {order.extent - frame.sign * restPositions[topology.representative[g]][frame.axis], g};
-    std::sort(byDepth.begin(), byDepth.end());
     order.depthBehind.resize(groups);
-    order.groups.resize(groups);
-    for (uint32_t i = 0; i < groups; ++i) std::tie(order.depthBehind[i], order.groups[i]) = byDepth[i];
+    for (uint32_t g = 0; g < groups; ++g)
+      order.depthBehind[g] = order.extent - frame.sign * restPositions[topology.representative[g]][frame.axis];
+  }
+}
+
+void DeformableBody::Impl::prepareFolds(int f) {
+  FaceOrder& order = faceOrders[size_t(f)];
+  if (!order.foldVector.empty()) return;
+  order.foldVector.resize(topology.groupCount());
+  for (uint32_t g = 0; g < topology.groupCount(); ++g) {
+    const glm::vec3& rest = restPositions[topology.representative[g]];
+    order.foldVector[g] = foldVector(rest, restCentre, f, order.extent - kFrames[f].sign * rest[kFrames[f].axis], settings.crush);
   }
 }
 
@@ -158,11 +174,16 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     ++rejected;
     return {ImpactStatus::Rejected, 0};
   }
+  const CrushLook& look = settings.crush;
+  float reaches[kCrushFaces];
+  for (int f = 0; f < kCrushFaces; ++f) {
+    reaches[f] = reach(state.faces[f], look);
+    if (reaches[f] > 0.0f) prepareFolds(f);  // once per face and body, when it first crushes
+  }
   nextEpoch();
   faceCount = 0;
   normalGroupCount = 0;
   DentTally tally(bounds, displacementBound);
-  const CrushLook& look = settings.crush;
   const uint32_t now = epoch;
   uint32_t* nextFace = faces.data();
   uint32_t* nextGroup = normalGroups.data();
@@ -173,7 +194,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
       movedStamp[group] = now;
     }
     const uint32_t r = topology.representative[group];
-    const glm::vec3 target = crushedPosition(restPositions[r], restCentre, state, faceOrders, look);
+    const glm::vec3 target = crushedPosition(restPositions[r], group, state, faceOrders, reaches, look);
     if (target == positions[r]) return;
     for (uint32_t v : topology.members[group]) positions[v] = target;
     *nextDisplaced = group;
@@ -192,24 +213,31 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
   if constexpr (everyGroup) {
     for (uint32_t g = 0; g < topology.groupCount(); ++g) visit(g);
   } else {
+    // Groups within reach of a face whose crush changed: the old crush's reach too, since what it
+    // moved and the new one may not must go back. One pass per such face in group order: the
+    // depths are read sequentially and the groups visited in memory order (a depth-sorted list
+    // visits them scattered, which measured slower than computing every group).
     for (int f = 0; f < kCrushFaces; ++f) {
       if (std::memcmp(&state.faces[f], &shownCrush.faces[f], sizeof(FaceCrush)) == 0) continue;
-      // Vertices the old crush moved and the new one may not (or differently) are within the larger reach.
       const float within = std::max(reach(state.faces[f], look), reach(shownCrush.faces[f], look));
-      const FaceOrder& order = faceOrders[size_t(f)];
-      for (size_t i = 0; i < order.groups.size() && order.depthBehind[i] < within; ++i) visit(order.groups[i]);
+      const std::span<const float> depth = faceOrders[size_t(f)].depthBehind;
+      for (uint32_t g = 0; g < uint32_t(depth.size()); ++g)
+        if (depth[g] < within) visit(g);
     }
   }
   faceCount = uint32_t(nextFace - faces.data());
   normalGroupCount = uint32_t(nextGroup - normalGroups.data());
   displacedCount = uint32_t(nextDisplaced - displacedList.data());
+  float stretch2 = edgeStretch * edgeStretch;  // squared ratios: one square root per redraw
   for (uint32_t t : std::span(faces.data(), faceCount)) {
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = indices[3 * size_t(t) + size_t(e)], b = indices[3 * size_t(t) + size_t((e + 1) % 3)];
-      const float restLength = glm::length(restPositions[a] - restPositions[b]);
-      if (restLength > 1e-6f) edgeStretch = std::max(edgeStretch, glm::length(positions[a] - positions[b]) / restLength);
+      const glm::vec3 restEdge = restPositions[a] - restPositions[b], edge = positions[a] - positions[b];
+      const float restLength2 = glm::dot(restEdge, restEdge);
+      if (restLength2 > 1e-12f) stretch2 = std::max(stretch2, glm::dot(edge, edge) / restLength2);
     }
   }
+  edgeStretch = std::sqrt(stretch2);
   shownCrush = state;
   return finish(tally);
 }
