@@ -105,13 +105,13 @@ bool absorb(const CrashSettings& s, ZoneCrush& crush, const CrushPatch& patch, d
       changed = true;
     }
   }
-  if (crush.hitLow > crush.hitHigh) {
-    crush.hitLow = patch.hitLow;
-    crush.hitHigh = patch.hitHigh;
-  } else {
-    crush.hitLow = std::min(crush.hitLow, patch.hitLow);
-    crush.hitHigh = std::max(crush.hitHigh, patch.hitHigh);
-  }
+  // The hits' range is drawn too (it decides how high the crush reaches): growing it is a change.
+  const bool firstHit = crush.hitLow > crush.hitHigh;
+  const double hitLow = firstHit ? patch.hitLow : std::min(crush.hitLow, patch.hitLow);
+  const double hitHigh = firstHit ? patch.hitHigh : std::max(crush.hitHigh, patch.hitHigh);
+  changed = changed || hitLow != crush.hitLow || hitHigh != crush.hitHigh;
+  crush.hitLow = hitLow;
+  crush.hitHigh = hitHigh;
   return changed;
 }
 

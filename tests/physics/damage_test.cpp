@@ -83,6 +83,11 @@ TEST(CrashModel, AbsorbDeepensThePatchAndTapersBeyondIt) {
   EXPECT_DOUBLE_EQ(zone.hitHigh, 0.3);
   // Nothing to absorb changes nothing.
   EXPECT_FALSE(absorb(s, zone, leftHalf, 0.0));
+  // A hit higher up widens the hits' range, which is drawn: a change even where no bin deepens.
+  CrushPatch higher = leftHalf;
+  higher.hitHigh = 0.6;
+  EXPECT_TRUE(absorb(s, zone, higher, 1.0));
+  EXPECT_DOUBLE_EQ(zone.hitHigh, 0.6);
 }
 
 TEST(CrashModel, BadSettingsAreRefusedByName) {
