@@ -12,10 +12,6 @@ void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("CrashSettings: ") + what);
 }
 
-double binPosition(const ZoneCrush& c, int bin) {
-  return c.spanLow + (c.spanHigh - c.spanLow) * (bin + 0.5) / kCrushBins;
-}
-
 double span(const ZoneCrush& c) { return std::max(1e-6, c.spanHigh - c.spanLow); }
 
 // Share of the zone's span the patch loads, margins included.
@@ -68,7 +64,7 @@ double ZoneCrush::deepest() const { return *std::max_element(depth.begin(), dept
 double patchCrush(const ZoneCrush& crush, const CrushPatch& patch) {
   double deepest = 0.0;
   for (int bin = 0; bin < kCrushBins; ++bin) {
-    const double u = binPosition(crush, bin);
+    const double u = crush.samplePosition(bin);
     if (u >= patch.low && u <= patch.high) deepest = std::max(deepest, crush.depth[size_t(bin)]);
   }
   return deepest;
@@ -94,7 +90,7 @@ bool absorb(const CrashSettings& s, ZoneCrush& crush, const CrushPatch& patch, d
   const double taper = std::max(s.taperMin, s.taperPerCrush * reached);
   bool changed = false;
   for (int bin = 0; bin < kCrushBins; ++bin) {
-    const double u = binPosition(crush, bin);
+    const double u = crush.samplePosition(bin);
     const double outside = std::max({low - u, u - high, 0.0});
     // Smooth fall to zero across the taper (zero slope at both ends: no kink in the panel).
     const double t = std::clamp(1.0 - outside / taper, 0.0, 1.0);

@@ -124,7 +124,7 @@ double meanCrush(const DamageState& damage, Zone zone, double low, double high) 
   int nearest = 0;
   double nearestGap = 1e300;
   for (int bin = 0; bin < kCrushBins; ++bin) {
-    const double u = c.spanLow + (c.spanHigh - c.spanLow) * (bin + 0.5) / kCrushBins;
+    const double u = c.samplePosition(bin);
     if (u >= low && u <= high) {
       sum += c.depth[size_t(bin)];
       ++count;

@@ -310,6 +310,7 @@ struct World::Impl {
   // The pair's impulse (its fastest closing speed times its reduced mass) is shared by the points it
   // reported in this step in proportion to their closing speeds, so the sum over a crash depends
   // neither on how many points the collider happened to find nor on flanks that only slide.
+  // Reads pairClosing, which crushFromContacts filled from this step's candidates.
   void emitImpacts() {
     const size_t pairs = cars.size() * (cars.size() + 1);
     pairClosingSum.assign(pairs, 0.0);

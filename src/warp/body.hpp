@@ -102,7 +102,6 @@ struct DeformableBody::Impl {
 
   // Crush drawing.
   std::array<FaceOrder, kCrushFaces> faceOrders;
-  glm::vec3 restCentre{0.0f};              // centre of the rest bounds: folds point away from it
   CrushState shownCrush{};                 // what positions show now
   float edgeStretch = 1.0f;
 

@@ -145,7 +145,6 @@ glm::vec3 foldVector(const glm::vec3& rest, const glm::vec3& centre, int f, floa
 
 void DeformableBody::Impl::prepareCrush() {
   const uint32_t groups = topology.groupCount();
-  restCentre = 0.5f * (restBounds.min + restBounds.max);
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
     FaceOrder& order = faceOrders[size_t(f)];
@@ -161,6 +160,7 @@ void DeformableBody::Impl::prepareCrush() {
 void DeformableBody::Impl::prepareFolds(int f) {
   FaceOrder& order = faceOrders[size_t(f)];
   if (!order.foldVector.empty()) return;
+  const glm::vec3 restCentre = 0.5f * (restBounds.min + restBounds.max);  // folds point away from it
   order.foldVector.resize(topology.groupCount());
   for (uint32_t g = 0; g < topology.groupCount(); ++g) {
     const glm::vec3& rest = restPositions[topology.representative[g]];

@@ -68,6 +68,8 @@ struct ZoneCrush {
   // m, car-local height (x across the roof) range the hits covered; empty (low > high) before any.
   double hitLow = 1.0, hitHigh = -1.0;
   double deepest() const;
+  // m, where along the lateral axis sample `bin` lies.
+  double samplePosition(int bin) const { return spanLow + (spanHigh - spanLow) * (bin + 0.5) / kCrushBins; }
 };
 
 // What a crushed corner does to its wheel. Follows from the crush (a pure function of it) except
