@@ -36,6 +36,7 @@ add_subdirectory(src/warp)
 add_subdirectory(src/physics)
 add_subdirectory(src/model)
 add_subdirectory(src/render)
+add_subdirectory(src/audio)
 add_subdirectory(src/game)
 add_subdirectory(src/app)
 

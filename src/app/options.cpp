@@ -77,6 +77,19 @@ Enum parseChoice(const std::string& option, const std::string& text, const std::
 
 }  // namespace
 
+std::optional<double> parseDifficulty(const std::string& name) {
+  if (name == "easy") return game::kEasyAiSkill;
+  if (name == "normal") return 1.0;
+  if (name == "hard") return game::kHardAiSkill;
+  return std::nullopt;
+}
+
+const char* difficultyName(double aiSkill) {
+  if (aiSkill == game::kEasyAiSkill) return "easy";
+  if (aiSkill == game::kHardAiSkill) return "hard";
+  return "normal";
+}
+
 std::string defaultCarPath() { return std::string(CRUMPLE_MEDIA_DIR) + "/car.glb"; }
 
 std::string usage() {
@@ -88,6 +101,8 @@ std::string usage() {
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
+         "  --difficulty easy|normal|hard        the race AI's pace (default normal)\n"
+         "  --colour NAME              the player's livery: red|blue|yellow|green|... (default red)\n"
          "  --no-deform                deformation off (physics identical)\n"
          "  --no-effects               no sparks, smoke, skid marks or damage diagram (physics identical)\n"
          "  --mode smooth|paper        deformation mode (default smooth)\n"
@@ -103,7 +118,14 @@ std::string usage() {
          "  --follow N                 the car the camera and HUD follow (default 0)\n"
          "  --width W --height H       window size (default 1280x720)\n"
          "  --no-vsync                 do not wait for the display between frames\n"
-         "  --shadows                  shadow maps from the sun instead of blob shadows (for GPUs)\n";
+         "  --shadows                  shadow maps from the sun instead of blob shadows (for GPUs)\n"
+         "  --menu                     open the start menu (a plain windowed run does; other run options skip it)\n"
+         "  --mute                     no sound\n"
+         "  --audio-out PATH.wav       render the sound in simulated time into a 16-bit WAV (plays nothing)\n"
+         "  --audio-channels 1|2       of that WAV (default 2)\n"
+         "  --record FILE              save the run's set-up and every step's input, to --replay it\n"
+         "  --replay FILE              play a recorded run back (its set-up comes from the file)\n"
+         "  --reset-settings           forget the saved settings (window, volume, keys, menu choices)\n";
 }
 
 ParseResult parseOptions(const std::vector<std::string>& args) {
@@ -125,6 +147,27 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
          if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena, got '" + v + "'");
          o.scenario.kind = *kind;
          o.scenarioGiven = true;
+         o.menuSkipped = true;
+       }},
+      {"--difficulty",
+       [&](const std::string& v) {
+         const auto skill = parseDifficulty(v);
+         if (!skill) fail("--difficulty", "expected easy|normal|hard, got '" + v + "'");
+         o.scenario.aiSkill = *skill;
+       }},
+      {"--colour",
+       [&](const std::string& v) {
+         if (!game::liveryPaint(v)) fail("--colour", "expected one of the liveries (red, blue, ...), got '" + v + "'");
+         o.colour = v;
+       }},
+      {"--audio-out", [&](const std::string& v) { o.audioOutPath = outputPath("--audio-out", v, ".wav"); }},
+      {"--audio-channels", [&](const std::string& v) { o.audioChannels = int(parseInteger("--audio-channels", v, 1, 2)); }},
+      {"--record", [&](const std::string& v) { o.recordPath = outputPath("--record", v, ""); }},
+      {"--replay",
+       [&](const std::string& v) {
+         if (v.empty()) fail("--replay", "expected a file path");
+         o.replayPath = v;
+         o.menuSkipped = true;
        }},
       {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, 0.0, 120.0); }},
       {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, 0.0, 1.0); }},
@@ -141,7 +184,11 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
        [&](const std::string& v) {
          o.warpPath = parseChoice<WarpPath>("--warp", v, {{"indexed", WarpPath::Indexed}, {"naive", WarpPath::Naive}});
        }},
-      {"--frames", [&](const std::string& v) { o.frames = parseInteger("--frames", v, 1, 100000000); }},
+      {"--frames",
+       [&](const std::string& v) {
+         o.frames = parseInteger("--frames", v, 1, 100000000);
+         o.menuSkipped = true;
+       }},
       {"--fast-forward", [&](const std::string& v) { o.fastForward = parseInteger("--fast-forward", v, 0, 100000000); }},
       {"--screenshot", [&](const std::string& v) { o.screenshotPath = outputPath("--screenshot", v, ".png"); }},
       {"--report", [&](const std::string& v) { o.reportPath = outputPath("--report", v, ".json"); }},
@@ -162,6 +209,9 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--headless", [&] { o.headless = true; }},
       {"--no-vsync", [&] { o.vsync = false; }},
       {"--shadows", [&] { o.shadowMaps = true; }},
+      {"--menu", [&] { o.menu = true; }},
+      {"--mute", [&] { o.mute = true; }},
+      {"--reset-settings", [&] { o.resetSettings = true; }},
       {"--help", [&] { o.help = true; }},
       {"-h", [&] { o.help = true; }},
   };
@@ -181,6 +231,8 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
     // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
     if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)
       fail("--speed", "must be at least 1 m/s (0 is valid for --scenario pull only)");
+    if (o.headless && o.menu) fail("--menu", "needs a window; it cannot be used with --headless");
+    if (!o.recordPath.empty() && !o.replayPath.empty()) fail("--record", "cannot record while replaying (--replay)");
     if (const std::string problem = warp::validate(o.warp); !problem.empty()) fail("--tolerance/--k", problem);
   } catch (const OptionError& e) {
     result.error = e.message;

@@ -4,10 +4,19 @@
 
 #include <glm/geometric.hpp>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 
 namespace crumple::app {
+
+std::string formatLapTime(double seconds) {
+  if (seconds <= 0.0) return "-:--.--";
+  char text[32];
+  std::snprintf(text, sizeof text, "%d:%05.2f", int(seconds / 60.0), seconds - 60.0 * int(seconds / 60.0));
+  return text;
+}
 
 namespace {
 

@@ -38,6 +38,18 @@ double signedRandom(uint32_t seed, int index) { return 2.0 * unitRandom((uint64_
 
 }  // namespace
 
+std::vector<std::string> liveryNames() {
+  std::vector<std::string> names;
+  for (const Livery& livery : kLiveries) names.emplace_back(livery.name);
+  return names;
+}
+
+std::optional<glm::vec3> liveryPaint(const std::string& name) {
+  for (const Livery& livery : kLiveries)
+    if (name == livery.name) return livery.paint;
+  return std::nullopt;
+}
+
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
                             ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull, ScenarioKind::Arena})
@@ -67,6 +79,7 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
     throw std::invalid_argument(standingStart ? "speed must be in [0, 200] m/s" : "speed must be in (0, 200] m/s");
   if (settings_.laps < 1) throw std::invalid_argument("laps must be at least 1");
   if (!(settings_.overlap >= 0.0 && settings_.overlap <= 1.0)) throw std::invalid_argument("overlap must be in [0, 1]");
+  if (!(settings_.aiSkill >= 0.5 && settings_.aiSkill <= 1.5)) throw std::invalid_argument("AI skill must be in [0.5, 1.5]");
   world_ = std::make_unique<physics::World>(settings_.world);
 
   const int cars = settings_.opponents + 1;
@@ -186,9 +199,13 @@ void Session::buildRace() {
   walls_ = track_->walls();
   for (const physics::StaticBox& wall : walls_) world_->addWall(wall);
   const int cars = settings_.opponents + 1;
-  for (int i = 0; i < cars; ++i)
-    addCar(track_->gridSlot(i), kLiveries[i].name,
-           std::make_unique<AiDriver>(*track_, variedProfile(settings_.seed, i)));
+  for (int i = 0; i < cars; ++i) {
+    DriverProfile profile = variedProfile(settings_.seed, i);
+    profile.cornerGrip *= settings_.aiSkill;
+    profile.braking *= settings_.aiSkill;
+    profile.topSpeed *= settings_.aiSkill;
+    addCar(track_->gridSlot(i), kLiveries[i].name, std::make_unique<AiDriver>(*track_, profile));
+  }
   RaceSettings race;
   race.laps = settings_.laps;
   race_ = std::make_unique<Race>(*track_, cars, race);
@@ -234,7 +251,7 @@ void Session::step() {
     const bool done = race_ && (race_->cars()[size_t(i)].finished || race_->cars()[size_t(i)].retired);
     if (!started || done) {
       input = stopping(state.speed);  // on the grid, and after the flag
-    } else if (i == 0 && playerControl_) {
+    } else if (i == playerCar_ && playerControl_) {
       input = playerInput_;
     } else {
       input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt});
@@ -269,7 +286,7 @@ void Session::recoverFlippedCars(double dt) {
   constexpr double kPatience = 2.5;  // s on its side or roof before the reset
   flippedFor_.resize(size_t(carCount()), 0.0);
   for (int i = 0; i < carCount(); ++i) {
-    if (i == 0 && playerControl_) continue;  // the player has the reset key
+    if (i == playerCar_ && playerControl_) continue;  // the player has the reset key
     const physics::VehicleState state = world_->car(i);
     const double upright = (state.chassis.rotation * glm::dvec3(0.0, 1.0, 0.0)).y;
     flippedFor_[size_t(i)] = upright < 0.3 ? flippedFor_[size_t(i)] + dt : 0.0;
@@ -281,11 +298,12 @@ void Session::recoverFlippedCars(double dt) {
   }
 }
 
-void Session::advance(double seconds) {
+void Session::advance(double seconds, const std::function<void()>& beforeStep) {
   leftover_ += seconds;
   const double dt = world_->stepSeconds();
   // A hair of tolerance so 1/60 s is exactly two 1/120 s steps despite rounding.
   while (leftover_ >= dt * (1.0 - 1e-9)) {
+    if (beforeStep) beforeStep();
     step();
     leftover_ -= dt;
   }

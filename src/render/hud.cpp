@@ -18,17 +18,24 @@ constexpr const char* kFont = "crumple/hudFont";
 constexpr float kMinimapSize = 190.0f;  // pixels
 constexpr float kMargin = 16.0f;        // pixels
 constexpr float kBackingPad = 6.0f;     // pixels between a backing's edge and its text
+constexpr float kMenuTitleHeight = 44.0f;   // pixels, character heights of the menu's texts
+constexpr float kMenuLineHeight = 32.0f;
+constexpr float kMenuFooterHeight = 20.0f;
+
+void setTextHeight(Ogre::TextAreaOverlayElement* text, float height) {
+  text->setCharHeight(height);
+  // The space has no glyph in the font texture, so Ogre would make it as wide as a capital A (twice
+  // DejaVu's). DejaVu's space advance is exactly half a digit's, and a glyph's aspect ratio is its advance.
+  const Ogre::FontPtr font = Ogre::FontManager::getSingleton().getByName(kFont, Ogre::RGN_INTERNAL);
+  text->setSpaceWidth(0.5f * font->getGlyphAspectRatio('0') * height);
+}
 
 Ogre::TextAreaOverlayElement* makeText(Ogre::OverlayContainer* parent, const std::string& name, float height) {
   auto* text = static_cast<Ogre::TextAreaOverlayElement*>(
       Ogre::OverlayManager::getSingleton().createOverlayElement("TextArea", name));
   text->setMetricsMode(Ogre::GMM_PIXELS);
   text->setFontName(kFont);
-  text->setCharHeight(height);
-  // The space has no glyph in the font texture, so Ogre would make it as wide as a capital A (twice
-  // DejaVu's). DejaVu's space advance is exactly half a digit's, and a glyph's aspect ratio is its advance.
-  const Ogre::FontPtr font = Ogre::FontManager::getSingleton().getByName(kFont, Ogre::RGN_INTERNAL);
-  text->setSpaceWidth(0.5f * font->getGlyphAspectRatio('0') * height);
+  setTextHeight(text, height);
   text->setColour(Ogre::ColourValue(1.0f, 1.0f, 1.0f));
   parent->addChild(text);
   return text;
@@ -51,8 +58,6 @@ Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_
   overlay_ = overlays.create("crumple/hud");
   root_ = static_cast<Ogre::OverlayContainer*>(overlays.createOverlayElement("Panel", "crumple/hud/root"));
   root_->setMetricsMode(Ogre::GMM_PIXELS);
-  root_->setDimensions(float(width_), float(height_));
-  overlay_->add2D(root_);
 
   // The corner texts sit inside translucent backings (containers draw before their children).
   topLeftBacking_ = makeBacking("crumple/hud/topLeftBacking");
@@ -61,21 +66,87 @@ Hud::Hud(int viewportWidth, int viewportHeight) : width_(viewportWidth), height_
   topLeft_->setPosition(kBackingPad, kBackingPad);
   centre_ = makeText(root_, "crumple/hud/centre", 56.0f);
   centre_->setAlignment(Ogre::TextAreaOverlayElement::Center);
-  centre_->setPosition(float(width_) / 2.0f, float(height_) * 0.3f);
   centre_->setColour(Ogre::ColourValue(1.0f, 0.85f, 0.2f));
   bottomLeft_ = makeText(bottomLeftBacking_, "crumple/hud/bottomLeft", 20.0f);
   bottomLeft_->setPosition(kBackingPad, kBackingPad);
 
   minimap_ = static_cast<Ogre::OverlayContainer*>(overlays.createOverlayElement("Panel", "crumple/hud/minimap"));
   minimap_->setMetricsMode(Ogre::GMM_PIXELS);
-  minimap_->setPosition(float(width_) - kMinimapSize - kMargin, kMargin);
   minimap_->setDimensions(kMinimapSize, kMinimapSize);
   minimap_->setMaterial(colourMaterial(glm::vec4(0.0f, 0.0f, 0.0f, 0.35f)));
   root_->addChild(minimap_);
   damage_ = std::make_unique<DamageDiagramPanel>(*root_, float(width_) - kMargin - DamageDiagramPanel::kWidth,
                                                  float(height_) - kMargin - DamageDiagramPanel::kHeight,
                                                  [this](const glm::vec4& colour) { return colourMaterial(colour); });
+
+  // The menu: a container draws before its children, and children in the order of their names (see
+  // add2D below), so the highlight bar ("1") lies under the texts ("2".."4").
+  menuBacking_ = makeBacking("crumple/hud/zmenu");  // last of the root's children: over the rest
+  menuBacking_->setMaterial(colourMaterial(glm::vec4(0.02f, 0.03f, 0.06f, 0.78f)));
+  menuHighlight_ = static_cast<Ogre::OverlayContainer*>(overlays.createOverlayElement("Panel", "crumple/hud/menu/1highlight"));
+  menuHighlight_->setMetricsMode(Ogre::GMM_PIXELS);
+  menuHighlight_->setMaterial(colourMaterial(glm::vec4(0.95f, 0.55f, 0.10f, 0.85f)));
+  menuBacking_->addChild(menuHighlight_);
+  menuTitle_ = makeText(menuBacking_, "crumple/hud/menu/2title", kMenuTitleHeight);
+  menuTitle_->setAlignment(Ogre::TextAreaOverlayElement::Center);
+  menuTitle_->setColour(Ogre::ColourValue(1.0f, 0.85f, 0.2f));
+  menuItems_ = makeText(menuBacking_, "crumple/hud/menu/3items", kMenuLineHeight);
+  menuItems_->setAlignment(Ogre::TextAreaOverlayElement::Center);
+  menuFooter_ = makeText(menuBacking_, "crumple/hud/menu/4footer", kMenuFooterHeight);
+  menuFooter_->setAlignment(Ogre::TextAreaOverlayElement::Center);
+  menuFooter_->setColour(Ogre::ColourValue(0.8f, 0.85f, 0.9f));
+  menuBacking_->hide();
+  layOut();
+  // Added last: add2D numbers the whole tree's z-orders (children by name), while a child added to an
+  // overlay already shown only gets its parent's + 1, level with its siblings, drawn in any order.
+  overlay_->add2D(root_);
   overlay_->show();
+}
+
+// Everything whose place depends on the viewport's size.
+void Hud::layOut() {
+  root_->setDimensions(float(width_), float(height_));
+  centre_->setPosition(float(width_) / 2.0f, float(height_) * 0.3f);
+  minimap_->setPosition(float(width_) - kMinimapSize - kMargin, kMargin);
+}
+
+void Hud::placeMenu(const HudContent::Menu& menu) {
+  if (menu.title.empty() && menu.items.empty()) {
+    menuBacking_->hide();
+    return;
+  }
+  std::string items, footer = menu.footer;
+  size_t footerLines = footer.empty() ? 0 : 1;
+  for (const char c : footer) footerLines += c == '\n';
+  for (const std::string& item : menu.items) items += item + "\n";
+  // Full size when it fits, else everything scaled down to the viewport's height (a small window).
+  const float natural = 24.0f + kMenuTitleHeight + 18.0f + float(menu.items.size()) * kMenuLineHeight +
+                        (footerLines > 0 ? 18.0f + float(footerLines) * kMenuFooterHeight : 0.0f) + 20.0f;
+  const float scale = std::min(1.0f, (float(height_) - 2.0f * kMargin) / natural);
+  const float pad = 24.0f * scale, gap = 18.0f * scale, line = kMenuLineHeight * scale;
+  const float width = std::min(float(width_) - 2.0f * kMargin, 620.0f);
+  const float titleBlock = kMenuTitleHeight * scale + gap;
+  const float itemsBlock = float(menu.items.size()) * line;
+  const float height = natural * scale;
+  menuBacking_->setPosition((float(width_) - width) / 2.0f, std::max(kMargin, (float(height_) - height) / 2.0f));
+  menuBacking_->setDimensions(width, height);
+  setTextHeight(menuTitle_, kMenuTitleHeight * scale);
+  menuTitle_->setPosition(width / 2.0f, pad);
+  menuTitle_->setCaption(menu.title);
+  setTextHeight(menuItems_, line);
+  menuItems_->setPosition(width / 2.0f, pad + titleBlock);
+  menuItems_->setCaption(items);
+  setTextHeight(menuFooter_, kMenuFooterHeight * scale);
+  menuFooter_->setPosition(width / 2.0f, pad + titleBlock + itemsBlock + gap);
+  menuFooter_->setCaption(footer);
+  if (menu.selected >= 0 && size_t(menu.selected) < menu.items.size()) {
+    menuHighlight_->setPosition(12.0f, pad + titleBlock + float(menu.selected) * line - 3.0f * scale);
+    menuHighlight_->setDimensions(width - 24.0f, line + 2.0f * scale);
+    menuHighlight_->show();
+  } else {
+    menuHighlight_->hide();
+  }
+  menuBacking_->show();
 }
 
 Hud::~Hud() {
@@ -170,6 +241,7 @@ void Hud::update(const HudContent& content) {
   placeDots(trackDots_, content.trackDots, 3.0f);
   placeDots(carDots_, content.carDots, 8.0f);
   damage_->update(content.damage);
+  placeMenu(content.menu);
   if (content.trackDots.empty() && content.carDots.empty()) minimap_->hide();
   else minimap_->show();
 }

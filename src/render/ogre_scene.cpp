@@ -61,7 +61,10 @@ void OgreScene::start(Window& window) {
   root_->initialise(false);
   overlaySystem_ = std::make_unique<Ogre::OverlaySystem>();
 
-  // GLFW made the window and its context; Ogre adopts both and leaves swapping to us.
+  // GLFW made the window and its context; Ogre adopts both and leaves swapping to us. A renderer
+  // before this one (the menu's, the last race's) left the context released.
+  window.makeContextCurrent();
+  // Ogre keeps the size the window had here: when it changes, the renderer is made anew (Renderer).
   Ogre::NameValuePairList misc{{"currentGLContext", "true"}, {"externalGLControl", "true"}};
   renderWindow_ = root_->createRenderWindow("crumple", window.width(), window.height(), false, &misc);
 

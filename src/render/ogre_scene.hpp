@@ -45,6 +45,8 @@ class Hud {
   Ogre::MaterialPtr colourMaterial(const glm::vec4& colour);
   Ogre::OverlayContainer* makeBacking(const std::string& name);
   void fitBacking(Ogre::OverlayContainer* backing, const std::string& text, float x, float y, float lineHeight);
+  void layOut();
+  void placeMenu(const HudContent::Menu& menu);
 
   Ogre::Overlay* overlay_ = nullptr;
   Ogre::OverlayContainer* root_ = nullptr;
@@ -54,6 +56,11 @@ class Hud {
   Ogre::TextAreaOverlayElement* topLeft_ = nullptr;
   Ogre::TextAreaOverlayElement* centre_ = nullptr;
   Ogre::TextAreaOverlayElement* bottomLeft_ = nullptr;
+  Ogre::OverlayContainer* menuBacking_ = nullptr;
+  Ogre::OverlayContainer* menuHighlight_ = nullptr;
+  Ogre::TextAreaOverlayElement* menuTitle_ = nullptr;
+  Ogre::TextAreaOverlayElement* menuItems_ = nullptr;
+  Ogre::TextAreaOverlayElement* menuFooter_ = nullptr;
   std::vector<Ogre::OverlayContainer*> trackDots_;
   std::vector<Ogre::OverlayContainer*> carDots_;
   std::unique_ptr<DamageDiagramPanel> damage_;

@@ -21,7 +21,7 @@ Window::Window(const WindowSettings& settings) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the Ogre render window keeps the size it was made with
+  glfwWindowHint(GLFW_RESIZABLE, settings.resizable ? GLFW_TRUE : GLFW_FALSE);
   glfwWindowHint(GLFW_VISIBLE, settings.visible ? GLFW_TRUE : GLFW_FALSE);
   window_ = glfwCreateWindow(settings.width, settings.height, settings.title.c_str(), nullptr, nullptr);
   if (!window_) {
@@ -31,6 +31,39 @@ Window::Window(const WindowSettings& settings) {
   }
   glfwMakeContextCurrent(window_);
   glfwSwapInterval(settings.vsync ? 1 : 0);
+  windowedWidth_ = settings.width;
+  windowedHeight_ = settings.height;
+  if (settings.fullscreen) setFullscreen(true);
+}
+
+bool Window::fullscreen() const { return glfwGetWindowMonitor(window_) != nullptr; }
+
+void Window::setFullscreen(bool on) {
+  if (on == fullscreen()) return;
+  if (on) {
+    GLFWmonitor* monitor = glfwGetPrimaryMonitor();
+    const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+    if (!mode) return;  // no monitor to fill (some virtual displays): stay windowed
+    glfwGetWindowPos(window_, &windowedX_, &windowedY_);
+    glfwGetWindowSize(window_, &windowedWidth_, &windowedHeight_);
+    glfwSetWindowMonitor(window_, monitor, 0, 0, mode->width, mode->height, mode->refreshRate);
+  } else {
+    glfwSetWindowMonitor(window_, nullptr, windowedX_, windowedY_, windowedWidth_, windowedHeight_, GLFW_DONT_CARE);
+  }
+}
+
+int Window::windowedWidth() const {
+  if (fullscreen()) return windowedWidth_;
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  return w;
+}
+
+int Window::windowedHeight() const {
+  if (fullscreen()) return windowedHeight_;
+  int w = 0, h = 0;
+  glfwGetWindowSize(window_, &w, &h);
+  return h;
 }
 
 Window::~Window() {
@@ -52,6 +85,7 @@ int Window::height() const {
 
 bool Window::closeRequested() const { return glfwWindowShouldClose(window_); }
 void Window::swapBuffers() { glfwSwapBuffers(window_); }
+void Window::makeContextCurrent() { glfwMakeContextCurrent(window_); }
 void Window::pollEvents() { glfwPollEvents(); }
 
 }  // namespace crumple::render

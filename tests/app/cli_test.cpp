@@ -1,103 +1,14 @@
 // End to end through the built `crumple` binary, headless (one windowed race aside): the command line, the exit status, the
-// one-line errors and the report are the contract (DESIGN.md §5), so they are checked as a user sees
+// one-line errors and the report are the contract (docs/CONTRACT.md), so they are checked as a user sees
 // them. Every run is under `timeout`, so a hang fails the test instead of blocking CI.
+#include "cli_fixture.hpp"
 #include "export_cars.hpp"
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <stb_image.h>
-
-#include <sys/wait.h>
-
-#include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string>
-#include <vector>
 
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-
-struct Outcome {
-  int status = -1;  // exit status; 124 when timeout killed it
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quoted(const std::string& arg) {
-  std::string q = "'";
-  for (char c : arg) {
-    if (c == '\'') q.append("'\\''");  // close, escaped quote, reopen
-    else q.push_back(c);
-  }
-  q.push_back('\'');
-  return q;
-}
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "crumple-cli-XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir); }
-
-  Outcome run(const std::vector<std::string>& args) const {
-    // (Appended piecewise: "literal" + std::string trips a false -Wrestrict in GCC 12.)
-    std::string command = "timeout 60 ";
-    command += quoted(CRUMPLE_EXE);
-    for (const std::string& a : args) {
-      command += ' ';
-      command += quoted(a);
-    }
-    command += " >";
-    command += quoted((dir / "stdout").string());
-    command += " 2>";
-    command += quoted((dir / "stderr").string());
-    const int raw = std::system(command.c_str());
-    Outcome r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(dir / "stdout");
-    r.err = slurp(dir / "stderr");
-    return r;
-  }
-
-  // A headless run that must succeed and write its report; returns the report.
-  json report(std::vector<std::string> args, const std::string& name = "r.json") const {
-    const fs::path path = dir / name;
-    args.insert(args.end(), {"--headless", "--report", path.string()});
-    const Outcome r = run(args);
-    EXPECT_EQ(r.status, 0) << r.err;
-    EXPECT_TRUE(fs::exists(path));
-    if (!fs::exists(path)) return json::object();
-    return json::parse(slurp(path));
-  }
-
-  // A bad value: exit status 2, exactly one line on stderr naming `what`, no report written.
-  void expectRefused(std::vector<std::string> args, const std::string& what) const {
-    const fs::path path = dir / "refused.json";
-    args.insert(args.end(), {"--headless", "--frames", "10", "--report", path.string()});
-    const Outcome r = run(args);
-    EXPECT_EQ(r.status, 2) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "stderr: " << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << "stderr should name " << what << ": " << r.err;
-    EXPECT_FALSE(fs::exists(path)) << "a refused run must not write a report";
-  }
-
-  fs::path dir;
-};
+using namespace crumple::cli;
 
 TEST_F(Cli, HeadonDentsBothFronts) {
   const json j = report({"--scenario", "headon", "--frames", "240"});

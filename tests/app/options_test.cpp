@@ -1,4 +1,4 @@
-// The game's command line (DESIGN.md §5): every bad value is a one-line error naming its option;
+// The game's command line (docs/CONTRACT.md): every bad value is a one-line error naming its option;
 // good ones land in the right fields; the defaults are the documented ones.
 #include "crumple/app/options.hpp"
 
@@ -72,6 +72,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--frame-times", "t.json"}, "--frame-times"}, BadCase{{"--report", ""}, "--report"},
         BadCase{{"--screenshot", "s.png", "--headless"}, "--screenshot"},
         BadCase{{"--headless", "--screenshot", "s.png"}, "--screenshot"},
+        // The game's: difficulty, livery, sound, replays, the menu.
+        BadCase{{"--difficulty", "insane"}, "--difficulty"}, BadCase{{"--colour", "mauve"}, "--colour"},
+        BadCase{{"--audio-out", "mix.mp3"}, "--audio-out"}, BadCase{{"--audio-out", kMissingDir + "/a.wav"}, "--audio-out"},
+        BadCase{{"--audio-channels", "3"}, "--audio-channels"}, BadCase{{"--record", kMissingDir + "/r.replay"}, "--record"},
+        BadCase{{"--replay", ""}, "--replay"}, BadCase{{"--record", "a.replay", "--replay", "b.replay"}, "--record"},
+        BadCase{{"--menu", "--headless"}, "--menu"},
         // Unknown options, and a stray value.
         BadCase{{"--bogus"}, "--bogus"}, BadCase{{"--speed=30"}, "--speed=30"}, BadCase{{"30"}, "30"},
         BadCase{{"--headless", "--frames", "10", "--nodeform"}, "--nodeform"}));
@@ -142,7 +148,7 @@ TEST(Options, WindowedRunWithScreenshotAndEveryScenario) {
   ParseResult result = parseOptions({"--screenshot", "shot.png", "--frames", "1"});
   ASSERT_EQ(result.error, "");
   EXPECT_EQ(result.options.screenshotPath, "shot.png");
-  for (const char* name : {"race", "headon", "pileup", "wall"}) {
+  for (const char* name : {"race", "headon", "pileup", "wall", "tbone", "rear"}) {
     result = parseOptions({"--scenario", name});
     ASSERT_EQ(result.error, "") << name;
     EXPECT_STREQ(game::scenarioName(result.options.scenario.kind), name);
@@ -150,6 +156,35 @@ TEST(Options, WindowedRunWithScreenshotAndEveryScenario) {
   result = parseOptions({"--help"});
   EXPECT_EQ(result.error, "");
   EXPECT_TRUE(result.options.help);
+}
+
+TEST(Options, GameOptionsLandAndDecideTheMenu) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  ParseResult result = parseOptions({"--difficulty", "hard", "--colour", "lime", "--mute", "--audio-out", dir + "/a.wav",
+                                     "--audio-channels", "1", "--record", dir + "/r.replay", "--reset-settings"});
+  ASSERT_EQ(result.error, "");
+  const Options& o = result.options;
+  EXPECT_EQ(o.scenario.aiSkill, game::kHardAiSkill);
+  EXPECT_STREQ(difficultyName(o.scenario.aiSkill), "hard");
+  EXPECT_EQ(o.colour, "lime");
+  EXPECT_TRUE(o.mute);
+  EXPECT_EQ(o.audioOutPath, dir + "/a.wav");
+  EXPECT_EQ(o.audioChannels, 1);
+  EXPECT_EQ(o.recordPath, dir + "/r.replay");
+  EXPECT_TRUE(o.resetSettings);
+  EXPECT_TRUE(o.showsMenu()) << "none of these starts a run by itself";
+  for (const std::vector<std::string>& skip : {std::vector<std::string>{"--scenario", "race"}, {"--frames", "10"},
+                                               {"--headless"}, {"--replay", "x.replay"}}) {
+    result = parseOptions(skip);
+    ASSERT_EQ(result.error, "") << skip[0];
+    EXPECT_FALSE(result.options.showsMenu()) << skip[0];
+    std::vector<std::string> forced = skip;
+    forced.push_back("--menu");
+    result = parseOptions(forced);
+    if (skip[0] != "--headless") {  // --menu --headless is refused (above)
+      EXPECT_TRUE(result.options.showsMenu()) << skip[0] << " --menu";
+    }
+  }
 }
 
 TEST(Options, LaterValueOfARepeatedOptionWins) {
@@ -161,7 +196,9 @@ TEST(Options, LaterValueOfARepeatedOptionWins) {
 TEST(Options, UsageListsEveryContractOption) {
   const std::string text = usage();
   for (const char* option : {"--car", "--scenario", "--speed", "--opponents", "--laps", "--seed", "--no-deform", "--mode",
-                             "--tolerance", "--k", "--frames", "--headless", "--screenshot", "--report", "--no-effects"})
+                             "--tolerance", "--k", "--frames", "--headless", "--screenshot", "--report", "--no-effects",
+                             "--shadows", "--menu",
+                             "--mute", "--audio-out", "--record", "--replay", "--reset-settings", "--difficulty", "--colour"})
     EXPECT_NE(text.find(option), std::string::npos) << option;
 }
 

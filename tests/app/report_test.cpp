@@ -1,4 +1,4 @@
-// The run report's JSON (DESIGN.md §5): every contract field present with its JSON type, values
+// The run report's JSON (docs/CONTRACT.md): every contract field present with its JSON type, values
 // carried through; the percentile behind frame_ms.
 #include "crumple/app/report.hpp"
 

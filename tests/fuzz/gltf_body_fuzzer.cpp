@@ -1,5 +1,5 @@
 // libFuzzer target for the glTF-to-body path of the game: bytes -> file -> model::loadCarModel ->
-// fitCar -> reorderForLocality -> warp::DeformableBody -> one impact. DESIGN.md §5: bad
+// fitCar -> reorderForLocality -> warp::DeformableBody -> one impact. docs/CONTRACT.md: bad
 // input is a ModelError, never a crash, a hang or a NaN in the body.
 #include "crumple/model/car_fit.hpp"
 #include "crumple/warp/warp.hpp"

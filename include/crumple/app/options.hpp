@@ -1,5 +1,5 @@
 #pragma once
-// The game's command line (README.md lists every option; DESIGN.md §5 is the contract).
+// The game's command line (README.md lists every option; docs/CONTRACT.md is the contract).
 #include "crumple/app/car_setup.hpp"
 #include "crumple/game/session.hpp"
 #include "crumple/warp/warp.hpp"
@@ -31,14 +31,30 @@ struct Options {
   std::string screenshotPath;
   std::string reportPath;
   std::string frameTimesPath;          // CSV of per-frame milliseconds
-  int width = 1280;
-  int height = 720;
+  std::optional<int> width;           // pixels; default: the saved settings' (1280 x 720 at first)
+  std::optional<int> height;
   bool vsync = true;
   bool shadowMaps = false;  // --shadows: real shadow maps instead of blobs (for GPUs)
   std::optional<CameraMode> camera;    // default: chase in a race, crash view in scripted scenarios
   int follow = 0;                      // the car the camera and the HUD follow
+  std::string colour;                  // the player's car's livery (game::liveryNames); empty: its own
+  bool menu = false;                   // --menu: the start menu even with options that skip it
+  bool menuSkipped = false;            // an option that starts a run directly was given (see showsMenu)
+  bool mute = false;
+  std::string audioOutPath;            // --audio-out FILE.wav: the mix rendered in simulated time
+  int audioChannels = 2;               // --audio-channels 1|2
+  std::string recordPath;              // --record FILE
+  std::string replayPath;              // --replay FILE
+  bool resetSettings = false;
   bool help = false;
+
+  // The start menu opens for a plain interactive run, or when --menu forces it.
+  bool showsMenu() const { return menu || (!menuSkipped && !headless); }
 };
+
+// easy|normal|hard and their game::ScenarioSettings::aiSkill.
+std::optional<double> parseDifficulty(const std::string& name);
+const char* difficultyName(double aiSkill);
 
 struct ParseResult {
   Options options;

@@ -1,5 +1,5 @@
 #pragma once
-// The run report (--report), JSON; field names are the contract of DESIGN.md §5.
+// The run report (--report), JSON; field names are the contract of docs/CONTRACT.md.
 #include <glm/vec3.hpp>
 
 #include <array>

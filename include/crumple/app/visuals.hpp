@@ -14,6 +14,9 @@ std::vector<render::TreeVisual> treesFor(const game::Session& session);
 
 render::CarPoses carPoses(const physics::VehicleState& state);
 
+// m:ss.ss, or -:--.-- for no time (0 or less).
+std::string formatLapTime(double seconds);
+
 // Minimap dots of the track (empty for arenas) and of every car.
 void fillMinimap(const game::Session& session, render::HudContent& hud);
 

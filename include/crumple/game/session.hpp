@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,9 +40,19 @@ struct ScenarioSettings {
   int opponents = -1;       // -1: the scenario's default (race 3, pileup 7, arena 11, headon 1, wall 0)
   int laps = 3;
   uint32_t seed = 1;
+  // Race AI: scales the drivers' cornering grip, braking and top speed (kEasy, 1 normal, kHard).
+  double aiSkill = 1.0;
   physics::VehicleSettings vehicle;
   physics::WorldSettings world;
 };
+
+constexpr double kEasyAiSkill = 0.85;
+constexpr double kHardAiSkill = 1.08;
+
+// The cars' colours, in the order cars take them: "red", "blue", ... (kMaxOpponents + 1 of them).
+std::vector<std::string> liveryNames();
+// The paint of a livery by name; nullopt for a name not in liveryNames().
+std::optional<glm::vec3> liveryPaint(const std::string& name);
 
 // Largest number of opponents a session accepts.
 constexpr int kMaxOpponents = 11;
@@ -65,15 +76,20 @@ class Session {
   const std::string& carName(int car) const { return names_[size_t(car)]; }
   glm::vec3 carPaint(int car) const;
 
-  // With player control on, car 0 takes setPlayerInput instead of its driver.
-  void setPlayerControl(bool on) { playerControl_ = on; }
+  // With player control on, the player's car (car 0 unless told) takes setPlayerInput instead of its driver.
+  void setPlayerControl(bool on, int playerCar = 0) {
+    playerControl_ = on;
+    playerCar_ = playerCar;
+  }
   bool playerControl() const { return playerControl_; }
+  int playerCar() const { return playerCar_; }
   void setPlayerInput(const physics::VehicleInput& input) { playerInput_ = input; }
 
   // One physics step: drivers decide, the world steps, the race counts.
   void step();
-  // As many whole steps as fit in `seconds` (plus what was left over last time).
-  void advance(double seconds);
+  // As many whole steps as fit in `seconds` (plus what was left over last time). beforeStep, when
+  // given, runs before each step (recording or replaying the player's input per step).
+  void advance(double seconds, const std::function<void()>& beforeStep = {});
   double simSeconds() const;
 
   // Impacts since the last call; the drivers of the hit cars have been told.
@@ -108,6 +124,7 @@ class Session {
   std::vector<physics::ImpactEvent> pending_;
   physics::VehicleInput playerInput_;
   bool playerControl_ = false;
+  int playerCar_ = 0;
   double leftover_ = 0.0;
   std::vector<double> flippedFor_;  // s each car has been lying on its side or roof
   const PullAutopilot* pullDriver_ = nullptr;  // car 0's driver in the pull scenario

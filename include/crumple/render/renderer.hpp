@@ -102,8 +102,18 @@ struct HudContent {
   std::vector<Dot> trackDots;  // drawn small
   std::vector<Dot> carDots;    // drawn large
   std::optional<DamageDiagram> damage;  // bottom-right corner; empty hides it
+  // A centred menu over everything (start menu, pause, results); empty title and items hide it.
+  struct Menu {
+    std::string title;
+    std::vector<std::string> items;  // one line each, centred
+    int selected = -1;               // highlighted item; -1 none
+    std::string footer;              // small lines under the items (hints, records)
+  };
+  Menu menu;
 };
 
+// Draws into the window at the size the window had when the renderer was made: with an adopted GL
+// context Ogre 1.12's GLX window cannot learn a new size, so a resized window gets a new renderer.
 class Renderer {
  public:
   // The window's GL context must be current. Throws std::runtime_error on failure.

@@ -1,0 +1,196 @@
+#include "loop.hpp"
+
+#include "crumple/render/renderer.hpp"
+#include "race_screen.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <iostream>
+
+namespace crumple::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double millisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// CPU time this thread has used, ms: unlike wall time it does not grow while other processes have
+// the core, so it separates what a frame costs from what the machine's load adds.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
+audio::AudioSettings audioSettings(const Options& options, const UserSettings& settings) {
+  audio::AudioSettings a;
+  a.volume = settings.volume;
+  a.mute = options.mute;
+  a.wavPath = options.audioOutPath;
+  a.wavChannels = options.audioChannels;
+  return a;
+}
+
+}  // namespace
+
+Loop::Loop(const Options& options, UserSettings settings, Records records)
+    : options_(options), settings_(std::move(settings)), records_(std::move(records)) {
+  if (!options_.headless) {
+    render::WindowSettings w;
+    w.width = options_.width.value_or(settings_.width);
+    w.height = options_.height.value_or(settings_.height);
+    w.fullscreen = settings_.fullscreen;
+    w.vsync = options_.vsync;
+    window_.emplace(w);
+    input_.emplace(window_->handle(), settings_.keys);
+    framebufferWidth_ = window_->width();
+    framebufferHeight_ = window_->height();
+  }
+  // Headless runs are physics only: sound only when it is to be written.
+  if (!options_.audioOutPath.empty() || (!options_.headless && !options_.mute)) {
+    mixer_.emplace(audioSettings(options_, settings_));
+    if (!mixer_->warning().empty()) std::cerr << "crumple: warning: " << mixer_->warning() << '\n';
+  }
+}
+
+Loop::~Loop() {
+  // Screens hold renderers that need the window's context: they go first.
+  while (!screens_.empty()) screens_.pop_back();
+}
+
+std::shared_ptr<const PreparedCar> Loop::car(const std::string& path, const CarOverrides& overrides) {
+  const std::string key = path + '\n' + (overrides.forward ? model::axisName(*overrides.forward) : "") + '\n' +
+                          (overrides.length ? std::to_string(*overrides.length) : "");
+  auto& cached = cars_[key];
+  if (!cached) cached = std::make_shared<const PreparedCar>(prepareCar(path, overrides));
+  return cached;
+}
+
+void Loop::push(ScreenFactory next) {
+  change_ = Change::Push;
+  next_ = std::move(next);
+}
+
+void Loop::pop() { change_ = Change::Pop; }
+
+void Loop::replaceAll(ScreenFactory next) {
+  change_ = Change::ReplaceAll;
+  next_ = std::move(next);
+}
+
+void Loop::leaveAll() {
+  while (!screens_.empty()) {
+    screens_.back()->leave();
+    screens_.pop_back();
+  }
+}
+
+void Loop::applyChange() {
+  const Change change = change_;
+  change_ = Change::None;
+  switch (change) {
+    case Change::None: return;
+    case Change::Push: screens_.push_back(next_()); break;
+    case Change::Pop:
+      screens_.back()->leave();
+      screens_.pop_back();
+      if (screens_.empty()) quit_ = true;
+      break;
+    case Change::ReplaceAll:
+      // The old screens (and their Ogre scenes) are gone before the new one builds its own.
+      leaveAll();
+      screens_.push_back(next_());
+      break;
+  }
+  next_ = nullptr;
+}
+
+void Loop::followWindowSize() {
+  const int w = window_->width(), h = window_->height();
+  if (w <= 0 || h <= 0) return;  // minimised: 0 x 0
+  if (w != framebufferWidth_ || h != framebufferHeight_) {
+    framebufferWidth_ = w;
+    framebufferHeight_ = h;
+    resizedAt_ = Clock::now();
+    return;
+  }
+  // A new renderer takes a moment: made once the size has settled, not for every step of a drag.
+  if (!resizedAt_ || Clock::now() - *resizedAt_ < std::chrono::milliseconds(250)) return;
+  resizedAt_.reset();
+  for (const auto& screen : screens_) screen->rebuildScene();
+}
+
+int Loop::run(const ScreenFactory& first) {
+  screens_.push_back(first());
+  // Fixed 1/60 s per frame when a frame count is given (reproducible runs) and in headless replays;
+  // real time otherwise.
+  const bool fixedStep = options_.frames >= 0 || (options_.headless && !options_.replayPath.empty());
+  Clock::time_point last = Clock::now();
+  const Clock::time_point start = last;
+  for (long frames = 0; !quit_ && !screens_.empty() && (options_.frames < 0 || frames < options_.frames); ++frames) {
+    const Clock::time_point frameStart = Clock::now();
+    const double cpuStart = threadCpuMs();
+    const double dt = fixedStep ? kFrameSeconds : std::min(0.1, std::chrono::duration<double>(frameStart - last).count());
+    last = frameStart;
+    FrameInput input;
+    if (input_) {
+      input_->poll();
+      input.device = &*input_;
+      input.menuKeys = input_->takeMenuKeys();
+      for (const PlayerAction action : input_->takeActions()) {
+        if (action == PlayerAction::Fullscreen) window_->setFullscreen(!window_->fullscreen());
+        else input.actions.push_back(action);
+      }
+      followWindowSize();
+    }
+    Screen& top = *screens_.back();
+    top.frame(*this, input, dt);
+    double swapMs = 0.0;
+    if (window_ && top.renderer()) {
+      top.draw(dt);
+      const Clock::time_point swapStart = Clock::now();
+      window_->swapBuffers();
+      swapMs = millisecondsSince(swapStart);
+    }
+    if (mixer_) mixer_->advance(dt);
+    if (RaceScreen* race = top.race()) {
+      race->noteFrameTime(millisecondsSince(frameStart), swapMs, threadCpuMs() - cpuStart);
+      if (race->playbackDone()) quit_ = true;
+    }
+    applyChange();
+    if (window_ && window_->closeRequested()) quit_ = true;
+  }
+  finish(std::chrono::duration<double>(Clock::now() - start).count());
+  return 0;
+}
+
+void Loop::finish(double wallSeconds) {
+  if (!screens_.empty()) {
+    Screen& top = *screens_.back();
+    if (render::Renderer* renderer = top.renderer(); renderer && !options_.screenshotPath.empty())
+      renderer->saveScreenshot(options_.screenshotPath);
+    if (RaceScreen* race = top.race()) race->writeOutputs(wallSeconds);
+  }
+  leaveAll();
+  if (mixer_) mixer_->finish();
+  if (window_) {
+    if (!options_.width && !options_.height) {
+      settings_.width = window_->windowedWidth();
+      settings_.height = window_->windowedHeight();
+    }
+    settings_.fullscreen = window_->fullscreen();
+    // The run itself went well: a folder that cannot be written is worth a warning, not a failure.
+    try {
+      saveSettings(settings_, settingsPath());
+      saveRecords(records_, recordsPath());
+    } catch (const std::runtime_error& e) {
+      std::cerr << "crumple: warning: " << e.what() << '\n';
+    }
+  }
+}
+
+}  // namespace crumple::app

@@ -1,0 +1,72 @@
+#pragma once
+// Private to app: the one loop every run goes through, windowed or headless. It owns what lives as long
+// as the run (window, input, mixer, the player's settings and records, prepared cars) and the stack of
+// screens; screens ask it for the next screen, which takes over after the frame.
+#include "crumple/app/car_setup.hpp"
+#include "crumple/app/options.hpp"
+#include "crumple/app/user_settings.hpp"
+#include "crumple/audio/audio.hpp"
+#include "crumple/render/window.hpp"
+#include "screen.hpp"
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace crumple::app {
+
+constexpr double kFrameSeconds = 1.0 / 60.0;  // simulated time of one --frames frame
+
+class Loop {
+ public:
+  // headless: no window, no input. Opens the mixer when there is something to hear or to write.
+  // Throws std::runtime_error for a window or WAV that cannot be opened.
+  Loop(const Options& options, UserSettings settings, Records records);
+  ~Loop();
+  Loop(const Loop&) = delete;
+  Loop& operator=(const Loop&) = delete;
+
+  // Runs until quit, the window closes, --frames is reached or a replay ends; then writes the
+  // screenshot and the race's outputs and saves settings and records. Returns the exit status.
+  int run(const ScreenFactory& first);
+
+  // The next screen, after this frame: on top, instead of the top, or instead of all of them.
+  void push(ScreenFactory next);
+  void pop();
+  void replaceAll(ScreenFactory next);
+  void quit() { quit_ = true; }
+
+  const Options& options() const { return options_; }
+  render::Window* window() { return window_ ? &*window_ : nullptr; }
+  audio::Mixer* mixer() { return mixer_ ? &*mixer_ : nullptr; }
+  UserSettings& settings() { return settings_; }
+  Records& records() { return records_; }
+  // Loaded and fitted once per run and model. Throws model::ModelError.
+  std::shared_ptr<const PreparedCar> car(const std::string& path, const CarOverrides& overrides);
+
+ private:
+  enum class Change { None, Push, Pop, ReplaceAll };
+  void applyChange();
+  void leaveAll();
+  void followWindowSize();
+  void finish(double wallSeconds);
+
+  Options options_;
+  UserSettings settings_;
+  Records records_;
+  std::optional<render::Window> window_;
+  std::optional<PlayerInput> input_;
+  std::optional<audio::Mixer> mixer_;
+  std::vector<std::unique_ptr<Screen>> screens_;
+  std::map<std::string, std::shared_ptr<const PreparedCar>> cars_;
+  Change change_ = Change::None;
+  ScreenFactory next_;
+  bool quit_ = false;
+  int framebufferWidth_ = 0, framebufferHeight_ = 0;  // the size the renderers were made for
+  std::optional<std::chrono::steady_clock::time_point> resizedAt_;  // the size last changed; null: settled
+};
+
+}  // namespace crumple::app

@@ -1,0 +1,440 @@
+#include "race_screen.hpp"
+
+#include "crumple/app/report.hpp"
+#include "loop.hpp"
+#include "screens.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numeric>
+
+namespace crumple::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double millisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The scenario with the physics fitted to the car.
+game::ScenarioSettings scenarioFor(const Options& options, const model::CarFit& fit) {
+  game::ScenarioSettings scenario = options.scenario;
+  scenario.vehicle = vehicleSettingsFor(fit, scenario.vehicle);
+  return scenario;
+}
+
+// The set-up a replay needs to reproduce the run (the other half, inputs and actions, is added as it runs).
+Replay replaySetUp(const Options& o, bool playerControl, int playerCar) {
+  Replay r;
+  r.scenario = game::scenarioName(o.scenario.kind);
+  r.speed = o.scenario.speed;
+  r.overlap = o.scenario.overlap;
+  r.opponents = o.scenario.opponents;
+  r.laps = o.scenario.laps;
+  r.seed = o.scenario.seed;
+  r.difficulty = difficultyName(o.scenario.aiSkill);
+  r.carPath = o.carPath;
+  r.carHash = carContentHash(o.carPath);
+  r.carForward = o.car.forward ? model::axisName(*o.car.forward) : "";
+  r.carLength = o.car.length.value_or(0.0);
+  r.deform = o.deform;
+  r.mode = o.warp.mode == warp::Mode::Paper ? "paper" : "smooth";
+  r.tolerance = {o.warp.tolerance.x, o.warp.tolerance.y, o.warp.tolerance.z};
+  r.k = o.warp.k;
+  r.playerControl = playerControl;
+  r.playerCar = playerCar;
+  return r;
+}
+
+}  // namespace
+
+RaceScreen::RaceScreen(Loop& loop, const Options& options, std::shared_ptr<const PreparedCar> car,
+                       std::shared_ptr<const Replay> playback)
+    : loop_(loop), options_(options), car_(std::move(car)), session_(scenarioFor(options, car_->fit)),
+      bodies_(car_->model.mesh, session_.carCount(), options.warp), impactsPerCar_(size_t(session_.carCount()), 0),
+      camera_(startCamera()), playback_(std::move(playback)) {
+  if (options_.follow >= session_.carCount())
+    throw std::invalid_argument("--follow: there are only " + std::to_string(session_.carCount()) + " cars (0 to " +
+                                std::to_string(session_.carCount() - 1) + ")");
+  if (playback_) {
+    const auto beyond = [&](int car) { return car >= session_.carCount(); };
+    bool bad = beyond(playback_->playerCar);
+    for (const ReplayAction& action : playback_->actions) bad = bad || beyond(action.car);
+    if (bad) throw std::invalid_argument(options_.replayPath + ": names a car beyond the scenario's " + std::to_string(session_.carCount()));
+  }
+  const bool playerControl = playback_ ? playback_->playerControl : !options_.headless && !options_.scenarioGiven;
+  session_.setPlayerControl(playerControl, playback_ ? playback_->playerCar : 0);
+  deformEnabled_ = options_.deform;
+  if (!options_.recordPath.empty()) recording_ = replaySetUp(options_, playerControl, playerCar());
+  if (render::Window* window = loop.window()) {
+    renderer_.emplace(*window, rendererSettings());
+    addCarsToScene();
+  }
+  // The approach to a scripted crash, simulated and dented like any frame, but neither drawn nor timed.
+  for (long frames = 0; frames < options_.fastForward; ++frames) simulate(kFrameSeconds, nullptr);
+}
+
+RaceScreen::~RaceScreen() { silence(); }
+
+void RaceScreen::silence() {
+  if (audio::Mixer* mixer = loop_.mixer()) mixer->silence();
+}
+
+CameraMode RaceScreen::startCamera() const {
+  if (options_.camera) return *options_.camera;
+  return options_.scenario.kind == game::ScenarioKind::Race ? CameraMode::Chase : CameraMode::Crash;
+}
+
+void RaceScreen::rebuildScene() {
+  if (!renderer_) return;
+  renderer_.reset();  // one Ogre root at a time
+  renderer_.emplace(*loop_.window(), rendererSettings());
+  addCarsToScene();  // the bodies as they are now, dents included
+}
+
+render::RendererSettings RaceScreen::rendererSettings() const {
+  render::RendererSettings settings;
+  settings.shadowMaps = options_.shadowMaps;
+  return settings;
+}
+
+void RaceScreen::addCarsToScene() {
+  const auto& vehicle = session_.settings().vehicle;
+  // The player's colour; the car whose livery it was takes the player's usual one instead.
+  const std::optional<glm::vec3> chosen = game::liveryPaint(options_.colour);
+  for (int car = 0; car < session_.carCount(); ++car) {
+    glm::vec3 paint = session_.carPaint(car);
+    if (chosen && car == playerCar()) paint = *chosen;
+    else if (chosen && session_.carName(car) == options_.colour) paint = session_.carPaint(playerCar());
+    const warp::DeformableBody& body = bodies_.body(car);
+    renderer_->addCar(car_->model, body.positions(), body.normals(), paint,
+                      {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options_.warp.maxDepth);
+  }
+  for (const render::StaticMesh& mesh : sceneryFor(session_)) renderer_->addStaticMesh(mesh);
+  renderer_->addTrees(treesFor(session_));
+}
+
+void RaceScreen::frame(Loop& loop, const FrameInput& input, double dt) {
+  for (const PlayerAction action : input.actions) handle(loop, action);
+  const game::ControlState controls = input.device ? input.device->controls() : game::ControlState{};
+  current_ = FrameTimes{};
+  statsBefore_ = bodies_.stats();
+  uploadMsBefore_ = uploadMs_;
+  simulate(dt, input.device ? &controls : nullptr);
+  const game::Race* race = session_.race();
+  if (race && session_.playerControl() && !resultsShown_ && race->cars()[size_t(playerCar())].finished) {
+    resultsShown_ = true;
+    loop.push(resultsScreen(*this));
+  }
+}
+
+void RaceScreen::handle(Loop& loop, PlayerAction action) {
+  switch (action) {
+    case PlayerAction::Pause: loop.push(pauseScreen(*this)); break;
+    case PlayerAction::InstantReplay:
+      if (!history_.moments.empty()) loop.push(instantReplayScreen(*this));
+      break;
+    case PlayerAction::ResetCar: apply({ReplayAction::ResetCar, playerCar()}); break;
+    case PlayerAction::Repair: apply({ReplayAction::Repair, playerCar()}); break;
+    case PlayerAction::CycleCamera: camera_.cycle(); break;
+    case PlayerAction::ToggleDeform: deformEnabled_ = !deformEnabled_; break;
+    case PlayerAction::ToggleContacts:
+      showContacts_ = !showContacts_;
+      shownImpacts_.clear();
+      break;
+    case PlayerAction::Fullscreen: break;  // the loop's
+  }
+}
+
+void RaceScreen::apply(const CarAction& action) {
+  if (playback_) return;  // a replay's actions come from the file
+  if (recording_) recording_->actions.push_back({session_.world().stepCount(), action.kind, uint8_t(action.car)});
+  if (action.kind == ReplayAction::ResetCar) {
+    session_.resetCar(action.car);
+    return;
+  }
+  session_.world().repairCar(action.car);
+  bodies_.repair(action.car);
+  if (renderer_) {
+    const warp::DeformableBody& body = bodies_.body(action.car);
+    uploadBytes_ += static_cast<long long>(renderer_->uploadWholeBody(action.car, body.positions(), body.normals()));
+  }
+  bodies_.body(action.car).takeDirtyRanges();
+}
+
+void RaceScreen::beforeStep() {
+  const uint64_t step = session_.world().stepCount();
+  if (!playback_) {
+    session_.setPlayerInput(playerInput_);
+    if (recording_) recording_->inputs.push_back(playerInput_);
+    return;
+  }
+  const std::vector<ReplayAction>& actions = playback_->actions;
+  for (; playbackAction_ < actions.size() && actions[playbackAction_].step == step; ++playbackAction_) {
+    const ReplayAction& a = actions[playbackAction_];
+    const int car = a.car;  // checked against the car count when the replay was opened
+    if (a.kind == ReplayAction::ResetCar) {
+      session_.resetCar(car);
+    } else {
+      session_.world().repairCar(car);
+      bodies_.repair(car);
+      if (renderer_) renderer_->uploadWholeBody(car, bodies_.body(car).positions(), bodies_.body(car).normals());
+      bodies_.body(car).takeDirtyRanges();
+    }
+  }
+  session_.setPlayerInput(step < playback_->inputs.size() ? playback_->inputs[size_t(step)] : physics::VehicleInput{});
+}
+
+void RaceScreen::simulate(double dt, const game::ControlState* controls) {
+  if (controls && session_.playerControl() && !playback_) playerInput_ = mapper_.update(*controls, dt);
+  if (playback_) {
+    // Never past the last recorded step: the replay ends where the recording did.
+    const double left = double(playback_->inputs.size() - std::min<uint64_t>(playback_->inputs.size(), session_.world().stepCount()));
+    dt = std::min(dt, left * session_.world().stepSeconds());
+  }
+  const Clock::time_point start = Clock::now();
+  session_.advance(dt, [this] { beforeStep(); });
+  current_.physicsMs += millisecondsSince(start);
+  const std::vector<physics::ImpactEvent> impacts = session_.takeImpacts();
+  current_.events += long(impacts.size());
+  for (const physics::ImpactEvent& event : impacts) {
+    ++impactsPerCar_[size_t(event.car)];
+    if (showContacts_) shownImpacts_.push_back({event, session_.simSeconds() + 1.5});
+  }
+  if (deformEnabled_) deform(impacts);
+  if (options_.effects) feedEffects(impacts, dt);
+  view_ = camera_.update(session_, options_.follow, dt);
+  if (audio::Mixer* mixer = loop_.mixer()) sound_.update(*mixer, session_, impacts, view_, dt);
+  if (renderer_ && dt > 0.0) history_.record(session_);
+  if (const game::Race* race = session_.race(); race && session_.playerControl() && !playback_)
+    loop_.records().offerLap(kTrackName, race->cars()[size_t(playerCar())].bestLap);
+}
+
+void RaceScreen::deform(const std::vector<physics::ImpactEvent>& impacts) {
+  const bool naive = options_.warpPath == WarpPath::Naive;
+  if (options_.warp.mode == warp::Mode::Paper) bodies_.apply(impacts, naive);
+  else bodies_.drawDamage(session_.world(), naive);
+  uploadDirty();
+}
+
+void RaceScreen::feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt) {
+  const render::EffectsFrame effects = effects_.update(feedCars(session_.world()), impacts, dt);
+  for (const render::SparkBurst& burst : effects.sparks) effectsEmitted_.sparks += burst.count;
+  for (const render::SmokePuffs& puffs : effects.smoke) effectsEmitted_.smokePuffs += puffs.count;
+  effectsEmitted_.skidPoints += long(effects.skids.size());
+  if (renderer_) renderer_->setEffects(effects, dt);
+}
+
+void RaceScreen::uploadDirty() {
+  const bool naive = options_.warpPath == WarpPath::Naive;
+  const Clock::time_point start = Clock::now();
+  for (int car = 0; car < bodies_.count(); ++car) {
+    warp::DeformableBody& body = bodies_.body(car);
+    const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
+    if (ranges.empty() || !renderer_) continue;
+    uploadBytes_ += static_cast<long long>(naive ? renderer_->uploadWholeBody(car, body.positions(), body.normals())
+                                                 : renderer_->uploadBodyRanges(car, body.positions(), body.normals(), ranges));
+  }
+  uploadMs_ += millisecondsSince(start);
+}
+
+void RaceScreen::drawMoment(const RaceMoment& moment, const render::CameraView& view, const std::string& banner) {
+  for (int car = 0; car < session_.carCount(); ++car) {
+    renderer_->setCarPoses(car, moment.poses[size_t(car)]);
+    // Paper mode dents from events, not from the damage state: its bodies stay as they are now.
+    if (options_.warp.mode != warp::Mode::Paper && deformEnabled_)
+      if (const physics::DamageState* damage = history_.find(moment.damage[size_t(car)])) bodies_.drawDamage(car, *damage, false);
+  }
+  uploadDirty();
+  renderer_->setCamera(view);
+  renderer_->setDebugLines({});
+  render::HudContent hud;
+  hud.centre = banner;
+  hud.bottomLeft = "arrows look  W/S/A/D move  Backspace/Esc back";
+  renderer_->setHud(hud);
+  renderer_->renderFrame();
+}
+
+void RaceScreen::restore() {
+  if (options_.warp.mode != warp::Mode::Paper && deformEnabled_) {
+    for (int car = 0; car < session_.carCount(); ++car) bodies_.drawDamage(car, session_.world().damage(car), false);
+    uploadDirty();
+  }
+}
+
+void RaceScreen::draw(double) { drawWith({}); }
+
+void RaceScreen::drawWith(const render::HudContent::Menu& menu) {
+  Clock::time_point start = Clock::now();
+  for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world().car(car)));
+  renderer_->setCamera(view_);
+  std::vector<render::LineSegment> lines;
+  const double now = session_.simSeconds();
+  std::erase_if(shownImpacts_, [&](const ShownImpact& shown) { return shown.shownUntil < now; });
+  for (const ShownImpact& shown : shownImpacts_) {
+    // The push direction, scaled by the impulse (1 m per 10 kN·s), from the contact point.
+    const glm::vec3 point(shown.event.worldPoint);
+    const glm::vec3 push(shown.event.worldNormal * std::min(3.0, shown.event.impulse / 10000.0 + 0.2));
+    lines.push_back({point - push, point, {1.0f, 0.15f, 0.1f, 1.0f}});
+    lines.push_back({point - glm::vec3(0.1f, 0, 0), point + glm::vec3(0.1f, 0, 0), {1.0f, 1.0f, 0.2f, 1.0f}});
+    lines.push_back({point - glm::vec3(0, 0.1f, 0), point + glm::vec3(0, 0.1f, 0), {1.0f, 1.0f, 0.2f, 1.0f}});
+  }
+  renderer_->setDebugLines(lines);
+  render::HudContent hud = hudContent();
+  hud.menu = menu;
+  if (!menu.items.empty()) hud.centre.clear();  // the menu speaks instead
+  renderer_->setHud(hud);
+  current_.sceneMs = millisecondsSince(start);
+  start = Clock::now();
+  renderer_->renderFrame();
+  current_.renderMs = millisecondsSince(start);
+}
+
+render::HudContent RaceScreen::hudContent() const {
+  render::HudContent hud;
+  const int focus = options_.follow;
+  const physics::VehicleState car = session_.world().car(focus);
+  // The deepest crush and where it is: physics state, so the HUD reads the same with --no-deform.
+  const physics::DamageState& damage = session_.world().damage(focus);
+  int worst = 0;
+  for (int z = 1; z < physics::kZones; ++z)
+    if (damage.zones[size_t(z)].deepest() > damage.zones[size_t(worst)].deepest()) worst = z;
+  char text[512];
+  const char* gear = car.gear < 0 ? "R" : nullptr;
+  std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, gear ? gear : std::to_string(car.gear).c_str());
+  hud.topLeft = text;
+  if (const game::Race* race = session_.race()) {
+    const game::RaceCar& me = race->cars()[size_t(focus)];
+    const std::optional<double> record = loop_.records().bestLap(kTrackName);
+    std::snprintf(text, sizeof text, "Lap %d/%d   %s\nBest %s   Record %s\nPosition %d/%d\n",
+                  std::min(me.lapsCompleted + 1, race->settings().laps), race->settings().laps,
+                  formatLapTime(race->raceTime() - me.lapStart).c_str(), formatLapTime(me.bestLap).c_str(),
+                  formatLapTime(record.value_or(0.0)).c_str(), me.position, session_.carCount());
+    hud.topLeft += text;
+    if (!race->started()) hud.centre = std::to_string(int(std::ceil(race->countdownLeft())));
+    else if (race->raceTime() < 1.0) hud.centre = "GO!";
+    if (me.finished) hud.centre = "FINISHED - P" + std::to_string(me.position) + "\n" + resultsText();
+  }
+  std::snprintf(text, sizeof text, "Crush %.2f m %s   engine %.0f%%\n%.0f fps   deform %s (%s)%s", damage.zones[size_t(worst)].deepest(),
+                physics::zoneName(physics::Zone(worst)), 100.0 * (1.0 - damage.engineLoss), fps_, deformEnabled_ ? "ON" : "OFF",
+                options_.warp.mode == warp::Mode::Paper ? "paper" : "smooth", playback_ ? "\nREPLAY" : "");
+  hud.topLeft += text;
+  hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  Backspace replay  Esc/P pause";
+  fillMinimap(session_, hud);
+  if (options_.effects) hud.damage = damageDiagram(damage, session_.world().carSettings(focus).crash);
+  return hud;
+}
+
+std::string RaceScreen::resultsText() const {
+  const game::Race* race = session_.race();
+  if (!race) return "";
+  std::vector<int> order(size_t(session_.carCount()));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return race->cars()[size_t(a)].position < race->cars()[size_t(b)].position; });
+  std::string out;
+  for (const int i : order) {
+    const game::RaceCar& c = race->cars()[size_t(i)];
+    out += std::to_string(c.position) + ". " + session_.carName(i) + (i == playerCar() ? " (you)" : "") + "  " +
+           (c.finished ? formatLapTime(c.finishTime) : c.retired ? std::string("DNF") : std::string("racing")) + "\n";
+  }
+  return out;
+}
+
+void RaceScreen::noteFrameTime(double ms, double swapMs, double cpuMs) {
+  frameMs_.push_back(ms);
+  current_.warpMs = bodies_.stats().cpuMs - statsBefore_.cpuMs;
+  current_.uploadMs = uploadMs_ - uploadMsBefore_;
+  current_.impacts = bodies_.stats().impacts - statsBefore_.impacts;
+  current_.swapMs = swapMs;
+  current_.cpuMs = cpuMs;
+  frameTimes_.push_back(current_);
+  if (renderer_) fps_ = 0.9 * fps_ + 0.1 * (1000.0 / std::max(0.1, ms));
+}
+
+bool RaceScreen::playbackDone() const { return playback_ && session_.world().stepCount() >= playback_->inputs.size(); }
+
+void RaceScreen::leave() {
+  if (!recording_) return;
+  recording_->frames = long(frameMs_.size()) + options_.fastForward;
+  recording_->stateHash = session_.world().stateHash();
+  writeReplay(*recording_, options_.recordPath);
+  recording_.reset();
+}
+
+void RaceScreen::writeOutputs(double wallSeconds) const {
+  if (!options_.reportPath.empty()) writeReport(report(wallSeconds), options_.reportPath);
+  if (options_.frameTimesPath.empty()) return;
+  std::ofstream out(options_.frameTimesPath);
+  out << "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events\n";
+  for (size_t i = 0; i < frameMs_.size(); ++i) {
+    const FrameTimes& t = frameTimes_[i];
+    out << i << ',' << frameMs_[i] << ',' << t.warpMs << ',' << t.uploadMs << ',' << t.impacts << ',' << t.physicsMs << ','
+        << t.sceneMs << ',' << t.renderMs << ',' << t.swapMs << ',' << t.cpuMs << ',' << t.events << '\n';
+  }
+  if (!out) throw std::runtime_error(options_.frameTimesPath + ": cannot write frame times");
+}
+
+RunReport RaceScreen::report(double wallSeconds) const {
+  RunReport r;
+  r.frames = long(frameMs_.size());
+  r.simSeconds = session_.simSeconds();
+  r.fps = wallSeconds > 0.0 ? double(r.frames) / wallSeconds : 0.0;
+  r.frameP50 = percentile(frameMs_, 50.0);
+  r.frameP99 = percentile(frameMs_, 99.0);
+  r.scenario = game::scenarioName(options_.scenario.kind);
+  r.seed = options_.scenario.seed;
+  r.deformEnabled = options_.deform;
+  r.deformMode = options_.warp.mode == warp::Mode::Paper ? "paper" : "smooth";
+  r.warpPath = options_.warpPath == WarpPath::Naive ? "naive" : "indexed";
+  const DeformStats& stats = bodies_.stats();
+  r.deformImpacts = stats.impacts;
+  r.verticesMoved = stats.verticesMoved;
+  r.rejectedImpacts = stats.rejected;
+  for (int car = 0; car < bodies_.count(); ++car) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies_.body(car).maxEdgeStretch()));
+  r.deformCpuMs = stats.cpuMs + uploadMs_;
+  r.uploadBytes = uploadBytes_;
+  r.nanResets = session_.world().nanResets();
+  r.effects = effectsEmitted_;
+  r.effects.enabled = options_.effects;
+  const game::Race* race = session_.race();
+  for (int car = 0; car < session_.carCount(); ++car) {
+    const warp::DeformableBody& body = bodies_.body(car);
+    CarReport c;
+    c.name = session_.carName(car);
+    c.vertices = long(body.vertexCount());
+    c.verticesLoaded = long(car_->fit.verticesLoaded);
+    c.modelWheels = car_->fit.modelWheels;
+    c.bodySize = car_->fit.bodySize;
+    c.impacts = impactsPerCar_[size_t(car)];
+    c.maxDisplacement = body.maxDisplacement();
+    c.dentCentroid = glm::dvec3(body.dentCentroid());
+    c.world = session_.world().car(car).chassis.position;
+    c.lap = race ? race->cars()[size_t(car)].lapsCompleted : 0;
+    c.position = race ? race->cars()[size_t(car)].position : car + 1;
+    c.retired = race && race->cars()[size_t(car)].retired;
+    const physics::DamageState& damage = session_.world().damage(car);
+    for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
+    c.engineLoss = damage.engineLoss;
+    for (size_t w = 0; w < c.wheels.size(); ++w)
+      c.wheels[w] = {glm::degrees(damage.wheels[w].toe), glm::degrees(damage.wheels[w].camber), damage.wheels[w].detached};
+    c.detachedParts = damage.detachedParts;
+    c.driftDeg = session_.driftDegrees(car);
+    r.cars.push_back(c);
+  }
+  r.stateHash = session_.world().stateHash();
+  return r;
+}
+
+ScreenFactory raceScreen(Loop& loop, const Options& options, std::shared_ptr<const Replay> playback) {
+  std::shared_ptr<const PreparedCar> car = loop.car(options.carPath, options.car);
+  return [&loop, options, car, playback] { return std::make_unique<RaceScreen>(loop, options, car, playback); };
+}
+
+}  // namespace crumple::app

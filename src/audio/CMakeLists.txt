@@ -1,0 +1,9 @@
+# Sound: synthesized voices mixed by OpenAL Soft, played or rendered into a WAV in simulated time.
+pkg_check_modules(OPENAL REQUIRED IMPORTED_TARGET openal)
+add_library(crumple_audio
+  synth.cpp
+  wav.cpp
+  mixer.cpp
+)
+target_include_directories(crumple_audio PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(crumple_audio PUBLIC glm::glm PRIVATE PkgConfig::OPENAL)
