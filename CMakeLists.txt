@@ -37,6 +37,7 @@ add_subdirectory(src/physics)
 add_subdirectory(src/model)
 add_subdirectory(src/render)
 add_subdirectory(src/game)
+add_subdirectory(src/net)
 add_subdirectory(src/app)
 
 include(CTest)

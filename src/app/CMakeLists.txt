@@ -7,9 +7,10 @@ add_library(crumple_app
   visuals.cpp
   player_input.cpp
   game.cpp
+  net_game.cpp
 )
 target_include_directories(crumple_app PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(crumple_app PUBLIC crumple_game crumple_render crumple_warp
+target_link_libraries(crumple_app PUBLIC crumple_game crumple_render crumple_warp crumple_net
   PRIVATE glfw nlohmann_json::nlohmann_json)
 target_compile_definitions(crumple_app PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}")
 

@@ -1,6 +1,8 @@
 #include "crumple/app/car_bodies.hpp"
 
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 
 static_assert(crumple::warp::kCrushFaces == crumple::physics::kZones && crumple::warp::kCrushSamples == crumple::physics::kCrushBins,
               "the warp draws physics' zones sample for sample");
@@ -71,5 +73,21 @@ void CarBodies::count(const warp::ImpactOutcome& outcome) {
 }
 
 void CarBodies::repair(int car) { bodies_[size_t(car)].repair(); }
+
+uint64_t bodyHash(const warp::DeformableBody& body) {
+  uint64_t hash = 1469598103934665603ull;
+  for (const glm::vec3& p : body.positions()) {
+    unsigned char bytes[sizeof p];
+    std::memcpy(bytes, &p, sizeof p);
+    for (unsigned char b : bytes) hash = (hash ^ b) * 1099511628211ull;
+  }
+  return hash;
+}
+
+std::string hexHash(uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
 
 }  // namespace crumple::app

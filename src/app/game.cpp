@@ -297,6 +297,7 @@ RunReport GameRun::report(double wallSeconds) const {
     c.impacts = impactsPerCar_[size_t(car)];
     c.maxDisplacement = body.maxDisplacement();
     c.dentCentroid = glm::dvec3(body.dentCentroid());
+    c.bodyHash = hexHash(bodyHash(body));
     c.world = session_.world().car(car).chassis.position;
     c.lap = race ? race->cars()[size_t(car)].lapsCompleted : 0;
     c.position = race ? race->cars()[size_t(car)].position : car + 1;

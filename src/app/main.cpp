@@ -1,5 +1,6 @@
 // crumple: the race demo with deformable car bodies. Options: see README.md or --help.
 #include "crumple/app/game.hpp"
+#include "crumple/app/net_game.hpp"
 #include "crumple/app/options.hpp"
 
 #include <exception>
@@ -16,6 +17,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
+    if (!parsed.options.serve.empty()) return crumple::app::runServer(parsed.options);
+    if (!parsed.options.join.empty()) return crumple::app::runClient(parsed.options);
     return crumple::app::runGame(parsed.options);
   } catch (const std::exception& e) {
     std::cerr << "crumple: " << e.what() << '\n';

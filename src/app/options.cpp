@@ -1,5 +1,9 @@
 #include "crumple/app/options.hpp"
 
+#include "crumple/net/host.hpp"
+#include "crumple/net/protocol.hpp"
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -75,6 +79,13 @@ Enum parseChoice(const std::string& option, const std::string& text, const std::
   fail(option, "expected " + names + ", got '" + text + "'");
 }
 
+// HOST:PORT, checked here so a typo is a one-line error before anything starts.
+std::string endpoint(const std::string& option, const std::string& text) {
+  std::string error;
+  if (!net::parseEndpoint(text, error)) fail(option, error);
+  return text;
+}
+
 }  // namespace
 
 std::string defaultCarPath() { return std::string(CRUMPLE_MEDIA_DIR) + "/car.glb"; }
@@ -101,7 +112,9 @@ std::string usage() {
          "  --camera chase|hood|orbit|crash   starting camera\n"
          "  --follow N                 the car the camera and HUD follow (default 0)\n"
          "  --width W --height H       window size (default 1280x720)\n"
-         "  --no-vsync                 do not wait for the display between frames\n";
+         "  --no-vsync                 do not wait for the display between frames\n"
+         "  --serve HOST:PORT --clients N    serve a network race to N players (1-8); --wait S for them (default 60)\n"
+         "  --join HOST:PORT           drive in a network race\n";
 }
 
 ParseResult parseOptions(const std::vector<std::string>& args) {
@@ -153,6 +166,10 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--follow", [&](const std::string& v) { o.follow = int(parseInteger("--follow", v, 0, game::kMaxOpponents)); }},
       {"--width", [&](const std::string& v) { o.width = int(parseInteger("--width", v, 320, 7680)); }},
       {"--height", [&](const std::string& v) { o.height = int(parseInteger("--height", v, 240, 4320)); }},
+      {"--serve", [&](const std::string& v) { o.serve = endpoint("--serve", v); }},
+      {"--join", [&](const std::string& v) { o.join = endpoint("--join", v); }},
+      {"--clients", [&](const std::string& v) { o.clients = int(parseInteger("--clients", v, 1, net::kMaxPlayers)); }},
+      {"--wait", [&](const std::string& v) { o.wait = parseNumber("--wait", v, 0.1, 86400.0); }},
   };
   const std::map<std::string, std::function<void()>> flags = {
       {"--no-deform", [&] { o.deform = false; }},
@@ -173,6 +190,11 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
         fail(arg, "unknown option (see --help)");
       }
     }
+    if (!o.serve.empty() && !o.join.empty()) fail("--join", "a process either serves or joins, not both");
+    const auto given = [&](const char* name) { return std::find(args.begin(), args.end(), name) != args.end(); };
+    for (const char* serverOnly : {"--clients", "--wait"})
+      if (given(serverOnly) && o.serve.empty()) fail(serverOnly, "only with --serve");
+    if (!o.join.empty() && o.scenarioGiven) fail("--scenario", "the server chooses the scenario; give it to --serve");
     if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
     if (const std::string problem = warp::validate(o.warp); !problem.empty()) fail("--tolerance/--k", problem);
   } catch (const OptionError& e) {

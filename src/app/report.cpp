@@ -16,7 +16,7 @@ nlohmann::json vec3(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.
 std::string toJson(const RunReport& r) {
   nlohmann::json cars = nlohmann::json::array();
   for (const CarReport& c : r.cars) {
-    cars.push_back({{"name", c.name},
+    nlohmann::json car = {{"name", c.name},
                     {"vertices", c.vertices},
                     {"vertices_loaded", c.verticesLoaded},
                     {"model_wheels", c.modelWheels},
@@ -28,9 +28,12 @@ std::string toJson(const RunReport& r) {
                     {"lap", c.lap},
                     {"position", c.position},
                     {"crush",
-                     {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}}});
+                     {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}},
+                    {"body_hash", c.bodyHash}};
+    if (!c.driver.empty()) car["driver"] = c.driver;
+    cars.push_back(car);
   }
-  const nlohmann::json json = {
+  nlohmann::json json = {
       {"frames", r.frames},
       {"sim_seconds", r.simSeconds},
       {"fps", r.fps},
@@ -51,6 +54,32 @@ std::string toJson(const RunReport& r) {
       {"cars", cars},
       {"state_hash", r.stateHash},
   };
+  if (r.net) {
+    const NetReport& n = *r.net;
+    json["net"] = {{"role", n.role},
+                   {"seconds", n.seconds},
+                   {"kbit_per_s", n.kbitPerS},
+                   {"sent_kbit_per_s", n.sentKbitPerS},
+                   {"received_bytes", n.receivedBytes},
+                   {"sent_bytes", n.sentBytes},
+                   {"dropped_packets", n.droppedPackets},
+                   {"damage_sequence", n.damageSequence},
+                   {"cpu_ms_per_frame", n.cpuMsPerFrame},
+                   {"cpu_share", n.cpuShare}};
+    if (n.role == "server") {
+      json["net"]["players"] = n.players;
+      json["net"]["late_joins"] = n.lateJoins;
+      json["net"]["disconnects"] = n.disconnects;
+    } else {
+      json["net"]["car"] = n.car;
+      json["net"]["snapshots"] = n.snapshots;
+      json["net"]["stale_snapshots"] = n.staleSnapshots;
+      json["net"]["damage_messages"] = n.damageMessages;
+      json["net"]["sequence_gaps"] = n.sequenceGaps;
+      json["net"]["dents"] = n.dents;
+      json["net"]["dent_latency_steps"] = {{"mean", n.dentLatencyMean}, {"max", n.dentLatencyMax}};
+    }
+  }
   return json.dump(2) + "\n";
 }
 

@@ -251,7 +251,11 @@ render::CameraView CameraRig::crash(const game::Session& session) const {
 }
 
 render::CameraView CameraRig::update(const game::Session& session, int focusCar, double dt) {
-  const physics::VehicleState car = session.world().car(focusCar);
+  if (mode_ == CameraMode::Crash) return crash(session);
+  return update(session, session.world().car(focusCar), dt);
+}
+
+render::CameraView CameraRig::update(const game::Session& session, const physics::VehicleState& car, double dt) {
   const double heading = game::carHeading(car);
   const glm::dvec3 forward(std::sin(heading), 0.0, std::cos(heading));
   switch (mode_) {
@@ -267,7 +271,7 @@ render::CameraView CameraRig::update(const game::Session& session, int focusCar,
       const glm::dvec3 eye = car.chassis.position + glm::dvec3(8.0 * std::sin(around), 3.0, 8.0 * std::cos(around));
       return {glm::vec3(eye), glm::vec3(car.chassis.position), 0.9f};
     }
-    case CameraMode::Crash: return crash(session);
+    case CameraMode::Crash: return chase(session, car, dt);
   }
   return {};
 }

@@ -161,6 +161,13 @@ void Session::addCar(const Placement& placement, std::string name, std::unique_p
   starts_.push_back(placement);
   names_.push_back(std::move(name));
   drivers_.push_back(std::move(driver));
+  humanInput_.emplace_back();
+  human_.push_back(false);
+}
+
+void Session::setHumanDriven(int car, bool on) {
+  if (car < 0 || car >= carCount()) throw std::out_of_range("no car " + std::to_string(car));
+  human_[size_t(car)] = on;
 }
 
 glm::vec3 Session::carPaint(int car) const { return kLiveries[size_t(car)].paint; }
@@ -184,8 +191,8 @@ void Session::step() {
     const bool done = race_ && race_->cars()[size_t(i)].finished;
     if (!started || done) {
       input = stopping(state.speed);  // on the grid, and after the flag
-    } else if (i == 0 && playerControl_) {
-      input = playerInput_;
+    } else if (human_[size_t(i)]) {
+      input = humanInput_[size_t(i)];
     } else {
       input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt});
     }
@@ -205,7 +212,7 @@ void Session::recoverFlippedCars(double dt) {
   constexpr double kPatience = 2.5;  // s on its side or roof before the reset
   flippedFor_.resize(size_t(carCount()), 0.0);
   for (int i = 0; i < carCount(); ++i) {
-    if (i == 0 && playerControl_) continue;  // the player has the reset key
+    if (human_[size_t(i)]) continue;  // the player has the reset key
     const physics::VehicleState state = world_->car(i);
     const double upright = (state.chassis.rotation * glm::dvec3(0.0, 1.0, 0.0)).y;
     flippedFor_[size_t(i)] = upright < 0.3 ? flippedFor_[size_t(i)] + dt : 0.0;

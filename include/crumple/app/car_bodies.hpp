@@ -5,6 +5,8 @@
 #include "crumple/physics/world.hpp"
 #include "crumple/warp/warp.hpp"
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 namespace crumple::app {
@@ -43,6 +45,11 @@ class CarBodies {
   std::vector<uint32_t> drawnRevision_;  // per car, physics::DamageState::revision last drawn
   DeformStats stats_;
 };
+
+// FNV-1a (64 bit) over the raw bytes of a body's vertex positions: equal exactly when two bodies are
+// bit-identical, which is what a network client's bodies must be to the server's.
+uint64_t bodyHash(const warp::DeformableBody& body);
+std::string hexHash(uint64_t hash);
 
 // The warp module's view of an impact event: car-local point, push direction and impulse.
 warp::Impact toWarpImpact(const physics::ImpactEvent& event);

@@ -36,6 +36,11 @@ struct Options {
   std::optional<CameraMode> camera;    // default: chase in a race, crash view in scripted scenarios
   int follow = 0;                      // the car the camera and the HUD follow
   bool help = false;
+  // Network race (README "LAN race"): serve, or join, HOST:PORT; empty for a game on this machine.
+  std::string serve;
+  std::string join;
+  int clients = 1;                     // --clients: players the server waits for before the start
+  double wait = 60.0;                  // --wait: s the server waits for them
 };
 
 struct ParseResult {

@@ -3,6 +3,8 @@
 #include <glm/vec3.hpp>
 
 #include <array>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,26 @@ struct CarReport {
   int lap = 0;                      // laps completed
   int position = 1;                 // race position, 1 = leading
   std::array<double, 5> crush{};    // m, deepest crush of front, rear, left, right, roof (physics state)
+  std::string bodyHash;             // FNV-1a of the deformed body's vertex positions, hex (bodyHash())
+  std::string driver;               // network races: "ai", "remote" (a player's) or "me" (this client's); empty elsewhere
+};
+
+// A network race's traffic and timing, as this process saw it (--serve or --join).
+struct NetReport {
+  std::string role;                 // "server" or "client"
+  int car = -1;                     // client: the car it drives
+  double seconds = 0.0;             // wall time from the start (server) or the first snapshot (client) to the end
+  double kbitPerS = 0.0;            // kbit/s received, averaged over `seconds` (UDP payload, ENet's headers included)
+  double sentKbitPerS = 0.0;        // kbit/s sent
+  long long receivedBytes = 0, sentBytes = 0;
+  int players = 0, lateJoins = 0, disconnects = 0;  // server
+  int droppedPackets = 0;           // refused by the decoder
+  long snapshots = 0, staleSnapshots = 0, damageMessages = 0, sequenceGaps = 0;  // client
+  uint32_t damageSequence = 0;      // the last damage message's number
+  long dents = 0;                   // client: damage changes drawn
+  double dentLatencyMean = 0.0, dentLatencyMax = 0.0;  // steps from the server's crush to this client's dent
+  double cpuMsPerFrame = 0.0;       // process CPU time (user + system) per 1/60 s frame
+  double cpuShare = 0.0;            // process CPU time / wall time
 };
 
 struct RunReport {
@@ -41,7 +63,8 @@ struct RunReport {
   double maxEdgeStretch = 1.0;      // largest deformed / rest length over moved edges
   int nanResets = 0;
   std::vector<CarReport> cars;
-  std::string stateHash;
+  std::string stateHash;            // empty on a network client (it runs no physics)
+  std::optional<NetReport> net;
 };
 
 std::string toJson(const RunReport& report);

@@ -21,6 +21,9 @@ class CameraRig {
   void cycle();
   CameraMode mode() const { return mode_; }
   render::CameraView update(const game::Session& session, int focusCar, double dt);
+  // The same around a car whose state comes from elsewhere (a network snapshot); the crash view,
+  // which reads the session's damage, frames that car as the chase view does.
+  render::CameraView update(const game::Session& session, const physics::VehicleState& focus, double dt);
 
  private:
   render::CameraView chase(const game::Session& session, const physics::VehicleState& car, double dt);

@@ -62,10 +62,16 @@ class Session {
   const std::string& carName(int car) const { return names_[size_t(car)]; }
   glm::vec3 carPaint(int car) const;
 
-  // With player control on, car 0 takes setPlayerInput instead of its driver.
-  void setPlayerControl(bool on) { playerControl_ = on; }
-  bool playerControl() const { return playerControl_; }
-  void setPlayerInput(const physics::VehicleInput& input) { playerInput_ = input; }
+  // A human-driven car takes the input last set for it instead of its driver's, and is left on its
+  // roof for its driver to reset. Any car can be: the local player's car 0, remote players' cars.
+  void setHumanDriven(int car, bool on);
+  bool humanDriven(int car) const { return human_[size_t(car)]; }
+  void setCarInput(int car, const physics::VehicleInput& input) { humanInput_[size_t(car)] = input; }
+
+  // The local player: car 0.
+  void setPlayerControl(bool on) { setHumanDriven(0, on); }
+  bool playerControl() const { return humanDriven(0); }
+  void setPlayerInput(const physics::VehicleInput& input) { setCarInput(0, input); }
 
   // One physics step: drivers decide, the world steps, the race counts.
   void step();
@@ -98,8 +104,8 @@ class Session {
   std::vector<std::string> names_;
   std::vector<Placement> starts_;
   std::vector<physics::ImpactEvent> pending_;
-  physics::VehicleInput playerInput_;
-  bool playerControl_ = false;
+  std::vector<physics::VehicleInput> humanInput_;  // per car
+  std::vector<bool> human_;                        // per car
   double leftover_ = 0.0;
   std::vector<double> flippedFor_;  // s each car has been lying on its side or roof
   int flipResets_ = 0;

@@ -1,0 +1,83 @@
+#pragma once
+// ENet, owned: the library's initialisation and one host (a server bound to an address, or a
+// client), its peers seen by number. Nothing of ENet leaks out of this header but the channels'
+// meaning (protocol.hpp).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace crumple::net {
+
+// HOST:PORT from the command line.
+struct Endpoint {
+  std::string host;   // a name or a dotted IPv4 address
+  uint16_t port = 0;  // 1..65535
+};
+
+// The endpoint, or an empty optional with `error` saying what is wrong ("expected HOST:PORT ...").
+std::optional<Endpoint> parseEndpoint(const std::string& text, std::string& error);
+
+struct NetError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Timeouts {
+  // ms: ENet drops a peer that has not acknowledged reliable data for timeoutMax (or for timeoutMin
+  // after enough attempts), and pings an idle one, so a vanished peer is noticed on both sides.
+  uint32_t timeoutMin = 2000;
+  uint32_t timeoutMax = 5000;
+};
+
+using PeerId = uint32_t;
+
+struct HostEvent {
+  enum class Kind { Connected, Disconnected, Received };
+  Kind kind = Kind::Received;
+  PeerId peer = 0;
+  uint8_t channel = 0;
+  std::vector<uint8_t> data;  // Received: the packet
+  uint32_t reason = 0;        // Disconnected: what the other side gave (a DisconnectReason), 0 for a timeout
+};
+
+// Why a server sends a peer away.
+enum class DisconnectReason : uint32_t { None = 0, Ended = 1, Full = 2, OtherCar = 3, BadHello = 4 };
+
+class Host {
+ public:
+  // A server on `at` for up to `maxPeers` peers. Throws NetError (the address cannot be bound).
+  static Host listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts = {});
+  // A client host with one outgoing peer slot.
+  static Host client(const Timeouts& timeouts = {});
+
+  Host(Host&&) noexcept;
+  Host& operator=(Host&&) noexcept;
+  ~Host();
+
+  // Starts connecting; the Connected event says when it worked. Throws NetError (unknown host name).
+  PeerId connect(const Endpoint& to);
+  // Waits up to timeoutMs for one event (0: only what has arrived); sends what is queued.
+  std::optional<HostEvent> service(uint32_t timeoutMs);
+  void send(PeerId peer, uint8_t channel, std::span<const uint8_t> data, bool reliable);
+  void flush();
+  // Graceful: after what is queued has been delivered, the peer gets a Disconnected event.
+  void disconnect(PeerId peer, DisconnectReason reason = DisconnectReason::None);
+  // At once, without telling the peer (it notices by timeout).
+  void drop(PeerId peer);
+  std::string address(PeerId peer) const;
+
+  // Bytes of UDP payload (ENet's headers, acknowledgements and retransmissions included) since the
+  // host was made.
+  uint64_t receivedBytes() const;
+  uint64_t sentBytes() const;
+
+ private:
+  struct Impl;
+  explicit Host(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crumple::net

@@ -1,0 +1,80 @@
+#pragma once
+// The authoritative side of a network race: the server runs the game::Session; players join,
+// take a car each (the first one no player holds), send inputs; the server sends every player
+// snapshots (unreliable) and every change of any car's damage state (reliable, numbered). A player
+// that leaves or times out hands its car back to the AI. A packet that does not decode is dropped
+// with one line on the log stream, and the server goes on.
+#include "crumple/game/session.hpp"
+#include "crumple/net/host.hpp"
+#include "crumple/net/protocol.hpp"
+
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+namespace crumple::net {
+
+struct ServerSettings {
+  uint32_t snapshotSteps = 6;  // server steps between snapshots: 20 Hz at 120 Hz (bandwidth, README)
+  Timeouts timeouts;
+};
+
+// What a server's traffic came to (the report's `net` object).
+struct ServerStats {
+  int joins = 0;               // players welcomed, late ones included
+  int lateJoins = 0;           // welcomed after the start
+  int disconnects = 0;         // players that left or timed out
+  int droppedPackets = 0;      // refused by the decoder, or of a kind a server does not take
+  uint32_t damageSequence = 0; // Damage messages numbered so far
+  uint64_t sentBytes = 0, receivedBytes = 0;
+};
+
+class Server {
+ public:
+  // Listens on `at` (throws NetError). `mesh` is the server's own Hello: players whose car model
+  // differs are refused, since their bodies could never match. `log` gets one line per event.
+  Server(game::Session& session, const Endpoint& at, const Hello& mesh, const ServerSettings& settings, std::ostream& log);
+
+  // Handles what arrives within timeoutMs: joins, inputs, leaves, bad packets.
+  void poll(uint32_t timeoutMs);
+  int players() const;
+  // Players that have sent their first Input: their bodies are built and they can draw the race.
+  int readyPlayers() const;
+  // Marks the start: players welcomed from now on are late joins.
+  void start() { started_ = true; }
+
+  // After every session step: the damage changes (reliable) and, every snapshotSteps, a snapshot.
+  void publish();
+  // Tells every player the session is over and waits up to `seconds` for them to have it.
+  void end(double seconds);
+
+  // A remote player drives the car now (false: the AI, or the local player).
+  bool remote(int car) const;
+  ServerStats stats() const;
+
+ private:
+  struct Player {
+    PeerId peer = 0;
+    int car = -1;                // -1: connected, no Hello yet
+    uint32_t lastInput = 0;      // newest Input sequence applied
+  };
+  void onReceive(PeerId peer, std::span<const uint8_t> data);
+  void welcome(Player& player, const Hello& hello);
+  void leave(PeerId peer, const char* how);
+  Player* player(PeerId peer);
+  void sendTo(PeerId peer, const Message& message, bool reliable);
+  void dropPacket(PeerId peer, const std::string& why);
+
+  game::Session& session_;
+  Host host_;
+  Hello mesh_;
+  ServerSettings settings_;
+  std::ostream& log_;
+  std::vector<Player> players_;
+  std::vector<uint32_t> sentRevision_;  // per car, the damage revision last sent
+  bool started_ = false;
+  uint32_t publishedStep_ = 0;
+  ServerStats stats_;
+};
+
+}  // namespace crumple::net

@@ -1,0 +1,430 @@
+#include "crumple/app/net_game.hpp"
+
+#include "crumple/app/car_bodies.hpp"
+#include "crumple/app/car_setup.hpp"
+#include "crumple/app/report.hpp"
+#include "crumple/app/visuals.hpp"
+#include "crumple/net/client.hpp"
+#include "crumple/net/server.hpp"
+#include "crumple/render/renderer.hpp"
+#include "crumple/render/window.hpp"
+#include "player_input.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <thread>
+
+namespace crumple::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kFrameSeconds = 1.0 / 60.0;  // one --frames frame
+constexpr double kEndSeconds = 2.0;           // the server waits this long for players to take the End
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// User + system CPU time of this process, s.
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+net::Endpoint endpointOf(const std::string& text) {
+  std::string error;
+  return *net::parseEndpoint(text, error);  // options.cpp has checked it
+}
+
+net::Hello helloFor(const warp::DeformableBody& restBody, bool autopilot) {
+  return {bodyHash(restBody), uint32_t(restBody.vertexCount()), autopilot};
+}
+
+// Calls `serve(ms)` until `until` (at least once), so the network is handled while waiting for the
+// next step or frame instead of sleeping through it.
+template <typename Serve>
+void serveUntil(Clock::time_point until, Serve&& serve) {
+  do {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+    serve(uint32_t(std::max<long long>(0, left)));
+  } while (Clock::now() < until);
+}
+
+// Runs `work` while another thread keeps answering the network with `poll` (and nothing else touches
+// the host meanwhile): ENet drops a peer that acknowledges nothing for a few seconds, and building
+// eight bodies or a window on a loaded machine can take that long.
+template <typename Poll, typename Work>
+void keepingAlive(Poll&& poll, Work&& work) {
+  std::atomic<bool> done{false};
+  std::thread pump([&] {
+    while (!done) poll(10);
+  });
+  struct Join {
+    std::atomic<bool>& done;
+    std::thread& pump;
+    ~Join() {
+      done = true;
+      pump.join();
+    }
+  } join{done, pump};
+  work();
+}
+
+// The window of a network race: the scenario's scenery, every car at the pose it is given, each
+// body's changed vertex ranges uploaded.
+class NetView {
+ public:
+  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies)
+      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)) {
+    render::WindowSettings settings;
+    settings.width = options.width;
+    settings.height = options.height;
+    settings.vsync = options.vsync;
+    window_.emplace(settings);
+    renderer_.emplace(*window_, render::RendererSettings{});
+    const physics::VehicleSettings& vehicle = scene.settings().vehicle;
+    for (int i = 0; i < bodies.count(); ++i)
+      renderer_->addCar(car.model, bodies.body(i).positions(), bodies.body(i).normals(), scene.carPaint(i),
+                        {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options.warp.maxDepth);
+    for (const render::StaticMesh& mesh : sceneryFor(scene)) renderer_->addStaticMesh(mesh);
+    input_.emplace(window_->handle());
+  }
+
+  PlayerInput& input() { return *input_; }
+  bool closeRequested() const { return quit_ || window_->closeRequested(); }
+
+  // Polls the window: Esc quits, C changes the camera; true when R asked for a reset.
+  bool handleActions() {
+    input_->poll();
+    bool reset = false;
+    for (const PlayerAction action : input_->takeActions()) {
+      if (action == PlayerAction::Quit) quit_ = true;
+      else if (action == PlayerAction::CycleCamera) camera_.cycle();
+      else if (action == PlayerAction::ResetCar) reset = true;
+    }
+    return reset;
+  }
+
+  void draw(const std::vector<physics::VehicleState>& cars, CarBodies& bodies, int follow, const std::string& hudText, double dt) {
+    for (int i = 0; i < bodies.count() && i < int(cars.size()); ++i) {
+      warp::DeformableBody& body = bodies.body(i);
+      const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
+      if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
+      renderer_->setCarPoses(i, carPoses(cars[size_t(i)]));
+    }
+    if (follow < int(cars.size())) renderer_->setCamera(camera_.update(scene_, cars[size_t(follow)], dt));
+    render::HudContent hud;
+    hud.topLeft = hudText;
+    hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit";
+    renderer_->setHud(hud);
+    renderer_->renderFrame();
+    window_->swapBuffers();
+  }
+
+  void screenshot(const std::string& path) { renderer_->saveScreenshot(path); }
+
+ private:
+  const game::Session& scene_;
+  CameraRig camera_;
+  std::optional<render::Window> window_;
+  std::optional<render::Renderer> renderer_;
+  std::optional<PlayerInput> input_;
+  bool quit_ = false;
+};
+
+std::string speedText(const physics::VehicleState& car) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, car.gear < 0 ? "R" : std::to_string(car.gear).c_str());
+  return text;
+}
+
+// One car's line of the report, from what this process has: its state and its drawn body.
+CarReport carReport(const game::Session& scene, const PreparedCar& car, const CarBodies& bodies, int index,
+                    const physics::VehicleState& state, const physics::DamageState& damage, std::string driver) {
+  const warp::DeformableBody& body = bodies.body(index);
+  CarReport c;
+  c.name = scene.carName(index);
+  c.vertices = long(body.vertexCount());
+  c.verticesLoaded = long(car.fit.verticesLoaded);
+  c.modelWheels = car.fit.modelWheels;
+  c.bodySize = car.fit.bodySize;
+  c.maxDisplacement = body.maxDisplacement();
+  c.dentCentroid = glm::dvec3(body.dentCentroid());
+  c.world = state.chassis.position;
+  c.position = index + 1;
+  for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
+  c.bodyHash = hexHash(bodyHash(body));
+  c.driver = std::move(driver);
+  return c;
+}
+
+// The fields every network run's report has.
+RunReport baseReport(const Options& options, game::ScenarioKind kind, uint32_t seed, long frames, double wallSeconds,
+                     const CarBodies& bodies) {
+  RunReport r;
+  r.frames = frames;
+  r.fps = wallSeconds > 0.0 ? double(frames) / wallSeconds : 0.0;
+  r.scenario = game::scenarioName(kind);
+  r.seed = seed;
+  r.deformEnabled = options.deform;
+  r.deformMode = "smooth";
+  r.warpPath = "indexed";
+  r.deformImpacts = bodies.stats().impacts;
+  r.verticesMoved = bodies.stats().verticesMoved;
+  r.rejectedImpacts = bodies.stats().rejected;
+  r.deformCpuMs = bodies.stats().cpuMs;
+  for (int i = 0; i < bodies.count(); ++i) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies.body(i).maxEdgeStretch()));
+  return r;
+}
+
+void fillTraffic(NetReport& n, double seconds, uint64_t received, uint64_t sent) {
+  n.seconds = seconds;
+  n.receivedBytes = (long long)received;
+  n.sentBytes = (long long)sent;
+  n.kbitPerS = seconds > 0.0 ? double(received) * 8.0 / 1000.0 / seconds : 0.0;
+  n.sentKbitPerS = seconds > 0.0 ? double(sent) * 8.0 / 1000.0 / seconds : 0.0;
+}
+
+// `cpu` s of CPU time over `wallSeconds` of `frames` frames.
+void fillCpu(NetReport& n, double cpu, double wallSeconds, long frames) {
+  n.cpuShare = wallSeconds > 0.0 ? cpu / wallSeconds : 0.0;
+  n.cpuMsPerFrame = frames > 0 ? 1000.0 * cpu / double(frames) : 0.0;
+}
+
+}  // namespace
+
+int runServer(const Options& options) {
+  if (options.warp.mode == warp::Mode::Paper) {
+    std::cerr << "crumple: --mode: a network race draws the crush (smooth); paper mode dents from impact events only\n";
+    return 2;
+  }
+  PreparedCar car;
+  std::unique_ptr<game::Session> session;
+  try {
+    car = prepareCar(options.carPath, options.car);
+    game::ScenarioSettings scenario = options.scenario;
+    scenario.vehicle = vehicleSettingsFor(car.fit, scenario.vehicle);
+    session = std::make_unique<game::Session>(scenario);
+    if (session->carCount() < options.clients) {  // AI fills the grid; the players must fit in it
+      scenario.opponents = options.clients - 1;
+      session = std::make_unique<game::Session>(scenario);
+    }
+  } catch (const model::ModelError& e) {
+    std::cerr << "crumple: " << e.what() << '\n';
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "crumple: " << e.what() << '\n';
+    return 2;
+  }
+  CarBodies bodies(car.model.mesh, session->carCount(), options.warp);
+  std::optional<NetView> view;  // opened before anyone joins: opening it takes seconds
+  if (!options.headless) view.emplace(options, car, *session, bodies);
+  std::optional<net::Server> server;
+  try {
+    server.emplace(*session, endpointOf(options.serve), helloFor(bodies.body(0), false), net::ServerSettings{}, std::cerr);
+  } catch (const net::NetError& e) {
+    std::cerr << "crumple: --serve: " << e.what() << '\n';
+    return 2;
+  }
+  std::cerr << "crumple: server: " << options.serve << ", waiting for " << options.clients << " player(s)\n";
+  const Clock::time_point waitStart = Clock::now();
+  while (server->readyPlayers() < options.clients) {
+    if (secondsSince(waitStart) > options.wait) {
+      std::cerr << "crumple: --wait: " << server->readyPlayers() << " of " << options.clients << " players joined within " << options.wait << " s\n";
+      return 1;
+    }
+    server->poll(20);
+  }
+  server->start();
+  const double cpuStart = cpuSeconds();
+  const Clock::time_point start = Clock::now();
+  const double stepSeconds = session->world().stepSeconds();
+  const long steps = options.frames < 0 ? -1 : long(std::lround(double(options.frames) * kFrameSeconds / stepSeconds));
+  std::vector<long> impacts(size_t(session->carCount()), 0);
+  long step = 0;
+  for (; steps < 0 || step < steps; ++step) {
+    // Without --frames the session lasts while anyone plays (or the window is open).
+    if (steps < 0 && !view && server->players() == 0) break;
+    if (view && (view->handleActions(), view->closeRequested())) break;
+    serveUntil(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(step) * stepSeconds)),
+               [&](uint32_t ms) { server->poll(ms); });
+    session->step();
+    for (const physics::ImpactEvent& event : session->takeImpacts()) ++impacts[size_t(event.car)];
+    if (options.deform) bodies.drawDamage(session->world(), false);
+    server->publish();
+    if (view && step % 2 == 1) {
+      std::vector<physics::VehicleState> cars;
+      for (int i = 0; i < session->carCount(); ++i) cars.push_back(session->world().car(i));
+      const int follow = std::min(options.follow, session->carCount() - 1);
+      view->draw(cars, bodies, follow, speedText(cars[size_t(follow)]) + std::to_string(server->players()) + " player(s)", 2.0 * stepSeconds);
+    }
+  }
+  const double wallSeconds = secondsSince(start);
+  const double cpu = cpuSeconds() - cpuStart;
+  server->end(kEndSeconds);
+  std::cerr << "crumple: server: the session ended after " << step << " steps\n";
+  if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
+  if (options.reportPath.empty()) return 0;
+  const long frames = long(double(step) * stepSeconds / kFrameSeconds);
+  RunReport r = baseReport(options, session->settings().kind, session->settings().seed, frames, wallSeconds, bodies);
+  r.simSeconds = session->simSeconds();
+  r.nanResets = session->world().nanResets();
+  for (int i = 0; i < session->carCount(); ++i) {
+    r.cars.push_back(carReport(*session, car, bodies, i, session->world().car(i), session->world().damage(i), server->remote(i) ? "remote" : "ai"));
+    r.cars.back().impacts = impacts[size_t(i)];
+  }
+  r.stateHash = session->world().stateHash();
+  const net::ServerStats stats = server->stats();
+  NetReport n;
+  n.role = "server";
+  fillTraffic(n, wallSeconds, stats.receivedBytes, stats.sentBytes);
+  fillCpu(n, cpu, wallSeconds, frames);
+  n.players = stats.joins;
+  n.lateJoins = stats.lateJoins;
+  n.disconnects = stats.disconnects;
+  n.droppedPackets = stats.droppedPackets;
+  n.damageSequence = stats.damageSequence;
+  r.net = n;
+  writeReport(r, options.reportPath);
+  return 0;
+}
+
+int runClient(const Options& options) {
+  if (options.warp.mode == warp::Mode::Paper) {
+    std::cerr << "crumple: --mode: a network race draws the crush (smooth); paper mode dents from impact events only\n";
+    return 2;
+  }
+  PreparedCar car;
+  try {
+    car = prepareCar(options.carPath, options.car);
+  } catch (const model::ModelError& e) {
+    std::cerr << "crumple: " << e.what() << '\n';
+    return 2;
+  }
+  const net::Hello hello = helloFor(CarBodies(car.model.mesh, 1, options.warp).body(0), options.headless);
+  std::optional<net::Client> client;
+  try {
+    client.emplace(endpointOf(options.join), hello, net::ClientSettings{}, std::cerr);
+  } catch (const net::NetError& e) {
+    std::cerr << "crumple: --join " << e.what() << '\n';
+    return 2;
+  }
+  const net::Welcome& welcome = client->welcome();
+  std::cerr << "crumple: client: driving car " << welcome.car << " of " << welcome.cars << '\n';
+  // The same scenario as the server's, never stepped: the scenery, the names and the paint.
+  game::ScenarioSettings scenario;
+  scenario.kind = welcome.scenario;
+  scenario.speed = welcome.speed;
+  scenario.overlap = welcome.overlap;
+  scenario.laps = welcome.laps;
+  scenario.seed = welcome.seed;
+  scenario.opponents = welcome.cars - 1;
+  scenario.vehicle = vehicleSettingsFor(car.fit, scenario.vehicle);
+  std::optional<game::Session> sceneSlot;
+  std::optional<CarBodies> bodySlot;
+  std::optional<NetView> view;
+  keepingAlive([&](uint32_t ms) { client->poll(ms); },
+               [&] {
+                 sceneSlot.emplace(scenario);
+                 bodySlot.emplace(car.model.mesh, welcome.cars, options.warp);
+                 if (!options.headless) view.emplace(options, car, *sceneSlot, *bodySlot);
+               });
+  const game::Session& scene = *sceneSlot;
+  CarBodies& bodies = *bodySlot;
+  std::vector<physics::DamageState> damage(size_t(welcome.cars));
+  game::InputMapper mapper;
+
+  std::vector<net::ReceivedDamage> pending;
+  long dents = 0;
+  double latencySum = 0.0, latencyMax = 0.0;
+  // Draws a damage update now; dents reached in play (not the join's full state) count for latency.
+  auto drawDamage = [&](const net::ReceivedDamage& d) {
+    damage[size_t(d.entry.car)] = d.entry.state;
+    if (options.deform) bodies.drawDamage(d.entry.car, d.entry.state, false);
+    if (d.full) return;
+    const double latency = client->serverStep() - double(d.step);
+    ++dents;
+    latencySum += latency;
+    latencyMax = std::max(latencyMax, latency);
+  };
+  const double cpuStart = cpuSeconds();
+  const Clock::time_point start = Clock::now();
+  long frame = 0;
+  std::vector<net::CarSnapshot> drawn;
+  for (; options.frames < 0 || frame < options.frames; ++frame) {
+    serveUntil(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(frame) * kFrameSeconds)),
+               [&](uint32_t ms) { client->poll(ms); });
+    if (client->ended()) break;
+    if (client->lost()) {
+      std::cerr << "crumple: --join " << options.join << ": the server stopped answering\n";
+      return 1;
+    }
+    // Every frame, so the server knows we are ready and alive; with no one at the wheel (headless)
+    // the server's AI drives and the input is ignored.
+    if (view) {
+      const bool reset = view->handleActions();
+      if (view->closeRequested()) break;
+      client->sendInput({0, mapper.update(view->input().controls(), kFrameSeconds), reset});
+    } else {
+      client->sendInput({});
+    }
+    // A dent is drawn when the interpolated poses reach the step it happened in, so the crash and
+    // the crumple are seen together.
+    for (net::ReceivedDamage& d : client->takeDamage()) pending.push_back(d);
+    const double drawStep = client->drawStep();
+    auto due = std::stable_partition(pending.begin(), pending.end(), [&](const net::ReceivedDamage& d) { return d.full || double(d.step) <= drawStep; });
+    std::for_each(pending.begin(), due, drawDamage);
+    pending.erase(pending.begin(), due);
+    drawn = client->carsAt(drawStep);
+    if (view && !drawn.empty()) {
+      std::vector<physics::VehicleState> cars;
+      for (const net::CarSnapshot& c : drawn) cars.push_back(net::vehicleStateOf(c));
+      const int follow = options.follow != 0 ? std::min(options.follow, welcome.cars - 1) : welcome.car;
+      view->draw(cars, bodies, follow, speedText(cars[size_t(follow)]) + "car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")", kFrameSeconds);
+    }
+  }
+  const bool ended = client->ended();
+  // The end: every damage change has arrived (the reliable channel keeps order), so draw what is left.
+  for (net::ReceivedDamage& d : client->takeDamage()) pending.push_back(d);
+  std::for_each(pending.begin(), pending.end(), drawDamage);
+  const double wallSeconds = secondsSince(start);
+  const double cpu = cpuSeconds() - cpuStart;
+  const net::ClientStats stats = client->stats();
+  if (!ended) client->leave(1.0);
+  std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
+  if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
+  if (options.reportPath.empty()) return 0;
+  RunReport r = baseReport(options, welcome.scenario, welcome.seed, frame, wallSeconds, bodies);
+  r.simSeconds = std::max(0.0, client->drawStep()) / welcome.stepHz;
+  for (int i = 0; i < welcome.cars; ++i) {
+    const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
+    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], i == welcome.car ? "me" : ""));
+  }
+  NetReport n;
+  n.role = "client";
+  n.car = welcome.car;
+  fillTraffic(n, stats.seconds, stats.receivedBytes, stats.sentBytes);
+  fillCpu(n, cpu, wallSeconds, frame);
+  n.damageSequence = stats.damageSequence;
+  n.droppedPackets = stats.droppedPackets;
+  n.snapshots = stats.snapshots;
+  n.staleSnapshots = stats.staleSnapshots;
+  n.damageMessages = stats.damageMessages;
+  n.sequenceGaps = stats.sequenceGaps;
+  n.dents = dents;
+  n.dentLatencyMean = dents > 0 ? latencySum / double(dents) : 0.0;
+  n.dentLatencyMax = latencyMax;
+  r.net = n;
+  writeReport(r, options.reportPath);
+  return 0;
+}
+
+}  // namespace crumple::app

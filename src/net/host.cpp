@@ -1,0 +1,163 @@
+#include "crumple/net/host.hpp"
+
+#include "crumple/net/protocol.hpp"
+
+#include <enet/enet.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <mutex>
+
+namespace crumple::net {
+
+namespace {
+
+// enet_initialize once per process; enet_deinitialize is only socket bookkeeping on Linux, and
+// the process ends soon after its last host anyway.
+void initialiseEnet() {
+  static std::once_flag once;
+  static bool ok = false;
+  std::call_once(once, [] { ok = enet_initialize() == 0; });
+  if (!ok) throw NetError("ENet could not be initialised");
+}
+
+ENetAddress resolve(const Endpoint& endpoint) {
+  ENetAddress address{};
+  if (enet_address_set_host(&address, endpoint.host.c_str()) != 0) throw NetError("unknown host '" + endpoint.host + "'");
+  address.port = endpoint.port;
+  return address;
+}
+
+// ENet refuses (and never allocates for) packets beyond this; between kMaxPacketBytes and this
+// they reach the decoder, which logs and drops them.
+constexpr size_t kEnetPacketLimit = 4 * kMaxPacketBytes;
+
+}  // namespace
+
+std::optional<Endpoint> parseEndpoint(const std::string& text, std::string& error) {
+  const size_t colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
+    error = "expected HOST:PORT, got '" + text + "'";
+    return std::nullopt;
+  }
+  const std::string port = text.substr(colon + 1);
+  errno = 0;
+  char* end = nullptr;
+  const long value = std::strtol(port.c_str(), &end, 10);
+  if (end != port.c_str() + port.size() || errno == ERANGE || value < 1 || value > 65535) {
+    error = "expected a port 1-65535 after ':', got '" + port + "'";
+    return std::nullopt;
+  }
+  return Endpoint{text.substr(0, colon), uint16_t(value)};
+}
+
+struct Host::Impl {
+  ENetHost* host = nullptr;
+  Timeouts timeouts;
+  uint64_t received = 0, sent = 0;
+
+  ~Impl() {
+    if (host) enet_host_destroy(host);
+  }
+  ENetPeer* peer(PeerId id) const { return id < host->peerCount ? &host->peers[id] : nullptr; }
+  void count() {
+    received += host->totalReceivedData;
+    sent += host->totalSentData;
+    host->totalReceivedData = 0;
+    host->totalSentData = 0;
+  }
+};
+
+Host::Host(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Host::Host(Host&&) noexcept = default;
+Host& Host::operator=(Host&&) noexcept = default;
+Host::~Host() = default;
+
+Host Host::listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts) {
+  initialiseEnet();
+  const ENetAddress address = resolve(at);
+  auto impl = std::make_unique<Impl>();
+  impl->timeouts = timeouts;
+  impl->host = enet_host_create(&address, maxPeers, kChannels, 0, 0);
+  if (!impl->host) throw NetError("cannot listen on " + at.host + ":" + std::to_string(at.port) + " (in use, or not this machine's address)");
+  impl->host->maximumPacketSize = kEnetPacketLimit;
+  return Host(std::move(impl));
+}
+
+Host Host::client(const Timeouts& timeouts) {
+  initialiseEnet();
+  auto impl = std::make_unique<Impl>();
+  impl->timeouts = timeouts;
+  impl->host = enet_host_create(nullptr, 1, kChannels, 0, 0);
+  if (!impl->host) throw NetError("cannot create a network host");
+  impl->host->maximumPacketSize = kEnetPacketLimit;
+  return Host(std::move(impl));
+}
+
+PeerId Host::connect(const Endpoint& to) {
+  const ENetAddress address = resolve(to);
+  ENetPeer* peer = enet_host_connect(impl_->host, &address, kChannels, 0);
+  if (!peer) throw NetError("no free peer slot to connect");
+  enet_peer_timeout(peer, 0, impl_->timeouts.timeoutMin, impl_->timeouts.timeoutMax);
+  return PeerId(peer - impl_->host->peers);
+}
+
+std::optional<HostEvent> Host::service(uint32_t timeoutMs) {
+  ENetEvent event;
+  const int got = enet_host_service(impl_->host, &event, timeoutMs);
+  impl_->count();
+  if (got <= 0) return std::nullopt;
+  HostEvent out;
+  out.peer = PeerId(event.peer - impl_->host->peers);
+  switch (event.type) {
+    case ENET_EVENT_TYPE_CONNECT:
+      out.kind = HostEvent::Kind::Connected;
+      enet_peer_timeout(event.peer, 0, impl_->timeouts.timeoutMin, impl_->timeouts.timeoutMax);
+      break;
+    case ENET_EVENT_TYPE_DISCONNECT:
+      out.kind = HostEvent::Kind::Disconnected;
+      out.reason = event.data;
+      break;
+    case ENET_EVENT_TYPE_RECEIVE:
+      out.kind = HostEvent::Kind::Received;
+      out.channel = event.channelID;
+      out.data.assign(event.packet->data, event.packet->data + event.packet->dataLength);
+      enet_packet_destroy(event.packet);
+      break;
+    case ENET_EVENT_TYPE_NONE: return std::nullopt;
+  }
+  return out;
+}
+
+void Host::send(PeerId id, uint8_t channel, std::span<const uint8_t> data, bool reliable) {
+  ENetPeer* peer = impl_->peer(id);
+  if (!peer || peer->state != ENET_PEER_STATE_CONNECTED) return;
+  ENetPacket* packet = enet_packet_create(data.data(), data.size(), reliable ? ENET_PACKET_FLAG_RELIABLE : 0);
+  if (packet && enet_peer_send(peer, channel, packet) != 0) enet_packet_destroy(packet);
+}
+
+void Host::flush() {
+  enet_host_flush(impl_->host);
+  impl_->count();
+}
+
+void Host::disconnect(PeerId id, DisconnectReason reason) {
+  if (ENetPeer* peer = impl_->peer(id)) enet_peer_disconnect_later(peer, uint32_t(reason));
+}
+
+void Host::drop(PeerId id) {
+  if (ENetPeer* peer = impl_->peer(id)) enet_peer_reset(peer);
+}
+
+std::string Host::address(PeerId id) const {
+  const ENetPeer* peer = impl_->peer(id);
+  if (!peer) return "?";
+  char name[64] = "?";
+  enet_address_get_host_ip(&peer->address, name, sizeof name);
+  return std::string(name) + ":" + std::to_string(peer->address.port);
+}
+
+uint64_t Host::receivedBytes() const { return impl_->received + impl_->host->totalReceivedData; }
+uint64_t Host::sentBytes() const { return impl_->sent + impl_->host->totalSentData; }
+
+}  // namespace crumple::net

@@ -1,0 +1,434 @@
+#include "crumple/net/protocol.hpp"
+
+#include <glm/gtc/quaternion.hpp>
+#include <zlib.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace crumple::net {
+
+namespace {
+
+// Quantisation steps (see the header).
+constexpr double kPositionStep = 0.001;  // m
+constexpr double kVelocityStep = 0.01;   // m/s
+constexpr double kSteerStep = 1e-4;      // rad
+constexpr int kRotationBits = 10;
+constexpr double kRotationRange = 0.70710678118654752;  // the three smaller components lie in ±1/√2
+constexpr size_t kCarSnapshotBytes = 12 + 4 + 4 * (6 + 4) + 6 + 1 + 2 + 2;
+constexpr size_t kDamageEntryBytes = 1 + 4 + physics::kZones * (physics::kCrushBins + 4) * 4;
+constexpr double kMaxCrush = 50.0;       // m; physics never crushes past a zone's depth and its cabin
+constexpr double kMaxCoordinate = 1000.0;  // m, any car-local span
+
+struct Malformed {
+  std::string reason;
+};
+
+class Writer {
+ public:
+  explicit Writer(MessageType type) {
+    u32(kMagic);
+    u16(kProtocolVersion);
+    u8(uint8_t(type));
+  }
+  void u8(uint8_t v) { bytes_.push_back(v); }
+  void u16(uint16_t v) { little(v, 2); }
+  void u32(uint32_t v) { little(v, 4); }
+  void u64(uint64_t v) { little(v, 8); }
+  void i16(int16_t v) { u16(uint16_t(v)); }
+  void i32(int32_t v) { u32(uint32_t(v)); }
+  void f32(float v) { u32(std::bit_cast<uint32_t>(v)); }
+  void f64(double v) { u64(std::bit_cast<uint64_t>(v)); }
+  void raw(std::span<const uint8_t> data) { bytes_.insert(bytes_.end(), data.begin(), data.end()); }
+  std::vector<uint8_t> take() { return std::move(bytes_); }
+
+ private:
+  void little(uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) bytes_.push_back(uint8_t(v >> (8 * i)));
+  }
+  std::vector<uint8_t> bytes_;
+};
+
+class Reader {
+ public:
+  Reader(std::span<const uint8_t> data, const char* what) : data_(data), what_(what) {}
+  uint8_t u8() { return uint8_t(little(1)); }
+  uint16_t u16() { return uint16_t(little(2)); }
+  uint32_t u32() { return uint32_t(little(4)); }
+  uint64_t u64() { return little(8); }
+  int16_t i16() { return int16_t(u16()); }
+  int32_t i32() { return int32_t(u32()); }
+  float f32() { return std::bit_cast<float>(u32()); }
+  double f64() { return std::bit_cast<double>(u64()); }
+  std::span<const uint8_t> raw(size_t n) {
+    need(n);
+    const auto out = data_.subspan(at_, n);
+    at_ += n;
+    return out;
+  }
+  size_t left() const { return data_.size() - at_; }
+  // The whole packet must have been read: trailing bytes are as wrong as missing ones.
+  void finish() const {
+    if (at_ != data_.size()) throw Malformed{std::to_string(data_.size() - at_) + " stray bytes after " + what_};
+  }
+  const char* what() const { return what_; }
+
+ private:
+  void need(size_t n) const {
+    if (data_.size() - at_ < n) throw Malformed{std::string("truncated ") + what_};
+  }
+  uint64_t little(int n) {
+    need(size_t(n));
+    uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v |= uint64_t(data_[at_ + size_t(i)]) << (8 * i);
+    at_ += size_t(n);
+    return v;
+  }
+  std::span<const uint8_t> data_;
+  size_t at_ = 0;
+  const char* what_;
+};
+
+template <typename Int>
+Int quantise(double value, double step) {
+  const double q = std::round(value / step);
+  return Int(std::clamp(q, double(std::numeric_limits<Int>::min()), double(std::numeric_limits<Int>::max())));
+}
+
+// "Smallest three": drop the largest component (its sign made positive), send the other three.
+uint32_t packRotation(glm::dquat q) {
+  q = glm::normalize(q);
+  const double c[4] = {q.w, q.x, q.y, q.z};
+  int largest = 0;
+  for (int i = 1; i < 4; ++i)
+    if (std::abs(c[i]) > std::abs(c[largest])) largest = i;
+  const double sign = c[largest] < 0.0 ? -1.0 : 1.0;
+  constexpr int kMax = (1 << kRotationBits) - 1;
+  uint32_t packed = uint32_t(largest);
+  int shift = 2;
+  for (int i = 0; i < 4; ++i) {
+    if (i == largest) continue;
+    const double unit = (c[i] * sign / kRotationRange + 1.0) * 0.5;  // 0..1
+    packed |= uint32_t(std::clamp(int(std::lround(unit * kMax)), 0, kMax)) << shift;
+    shift += kRotationBits;
+  }
+  return packed;
+}
+
+glm::dquat unpackRotation(uint32_t packed) {
+  constexpr int kMax = (1 << kRotationBits) - 1;
+  const int largest = int(packed & 3u);
+  double c[4] = {};
+  double sum = 0.0;
+  int shift = 2;
+  for (int i = 0; i < 4; ++i) {
+    if (i == largest) continue;
+    c[i] = (double((packed >> shift) & uint32_t(kMax)) / kMax * 2.0 - 1.0) * kRotationRange;
+    sum += c[i] * c[i];
+    shift += kRotationBits;
+  }
+  c[largest] = std::sqrt(std::max(0.0, 1.0 - sum));
+  return glm::normalize(glm::dquat(c[0], c[1], c[2], c[3]));
+}
+
+void writeCar(Writer& w, const CarSnapshot& car) {
+  for (int i = 0; i < 3; ++i) w.i32(quantise<int32_t>(car.chassis.position[i], kPositionStep));
+  w.u32(packRotation(car.chassis.rotation));
+  for (const physics::Pose& wheel : car.wheels) {
+    for (int i = 0; i < 3; ++i) w.i16(quantise<int16_t>(wheel.position[i], kPositionStep));
+    w.u32(packRotation(wheel.rotation));
+  }
+  for (int i = 0; i < 3; ++i) w.i16(quantise<int16_t>(car.velocity[i], kVelocityStep));
+  w.u8(uint8_t(int8_t(std::clamp(car.gear, -1, 20))));
+  w.u16(quantise<uint16_t>(car.rpm, 1.0));
+  w.i16(quantise<int16_t>(car.steerAngle, kSteerStep));
+}
+
+CarSnapshot readCar(Reader& r) {
+  CarSnapshot car;
+  for (int i = 0; i < 3; ++i) car.chassis.position[i] = r.i32() * kPositionStep;
+  car.chassis.rotation = unpackRotation(r.u32());
+  for (physics::Pose& wheel : car.wheels) {
+    for (int i = 0; i < 3; ++i) wheel.position[i] = r.i16() * kPositionStep;
+    wheel.rotation = unpackRotation(r.u32());
+  }
+  for (int i = 0; i < 3; ++i) car.velocity[i] = r.i16() * kVelocityStep;
+  car.gear = int8_t(r.u8());
+  if (car.gear < -1 || car.gear == 0 || car.gear > 20) throw Malformed{"gear out of range in Snapshot"};
+  car.rpm = r.u16();
+  car.steerAngle = r.i16() * kSteerStep;
+  return car;
+}
+
+void writeZone(Writer& w, const physics::ZoneCrush& zone) {
+  for (double depth : zone.depth) w.f32(float(depth));
+  for (double v : {zone.spanLow, zone.spanHigh, zone.hitLow, zone.hitHigh}) w.f32(float(v));
+}
+
+double finiteWithin(Reader& r, double limit, const char* field) {
+  const float v = r.f32();
+  if (!std::isfinite(v) || std::abs(v) > limit) throw Malformed{std::string(field) + " out of range in Damage"};
+  return double(v);
+}
+
+physics::ZoneCrush readZone(Reader& r) {
+  physics::ZoneCrush zone;
+  for (double& depth : zone.depth) {
+    depth = finiteWithin(r, kMaxCrush, "crush depth");
+    if (depth < 0.0) throw Malformed{"negative crush depth in Damage"};
+  }
+  zone.spanLow = finiteWithin(r, kMaxCoordinate, "span");
+  zone.spanHigh = finiteWithin(r, kMaxCoordinate, "span");
+  zone.hitLow = finiteWithin(r, kMaxCoordinate, "hit range");
+  zone.hitHigh = finiteWithin(r, kMaxCoordinate, "hit range");
+  return zone;
+}
+
+std::vector<uint8_t> encodeDamage(const Damage& d) {
+  Writer entries(MessageType::Damage);  // only its payload is used: the header is cut off below
+  for (const DamageEntry& e : d.cars) {
+    entries.u8(uint8_t(e.car));
+    entries.u32(e.state.revision);
+    for (const physics::ZoneCrush& zone : e.state.zones) writeZone(entries, zone);
+  }
+  std::vector<uint8_t> raw = entries.take();
+  raw.erase(raw.begin(), raw.begin() + kHeaderBytes);
+  uLongf packedSize = compressBound(uLong(raw.size()));
+  std::vector<uint8_t> packed(packedSize);
+  if (compress2(packed.data(), &packedSize, raw.data(), uLong(raw.size()), Z_BEST_SPEED) != Z_OK) packedSize = 0;
+  packed.resize(packedSize);
+  Writer w(MessageType::Damage);
+  w.u32(d.sequence);
+  w.u32(d.step);
+  w.u8(d.full ? 1 : 0);
+  w.u8(uint8_t(d.cars.size()));
+  w.u32(uint32_t(raw.size()));
+  w.raw(packed);
+  return w.take();
+}
+
+Damage decodeDamage(Reader& r) {
+  Damage d;
+  d.sequence = r.u32();
+  d.step = r.u32();
+  const uint8_t full = r.u8();
+  if (full > 1) throw Malformed{"bad full flag in Damage"};
+  d.full = full == 1;
+  const size_t count = r.u8();
+  if (count == 0 || count > size_t(kMaxCars)) throw Malformed{"car count out of range in Damage"};
+  const uint32_t rawSize = r.u32();
+  if (rawSize != count * kDamageEntryBytes) throw Malformed{"inflated size does not match the car count in Damage"};
+  const std::span<const uint8_t> packed = r.raw(r.left());
+  std::vector<uint8_t> raw(rawSize);
+  uLongf inflated = rawSize;
+  if (uncompress(raw.data(), &inflated, packed.data(), uLong(packed.size())) != Z_OK || inflated != rawSize)
+    throw Malformed{"corrupt compressed data in Damage"};
+  Reader entries(raw, "Damage");
+  std::array<bool, kMaxCars> seen{};
+  for (size_t i = 0; i < count; ++i) {
+    DamageEntry e;
+    e.car = entries.u8();
+    if (e.car >= kMaxCars || seen[size_t(e.car)]) throw Malformed{"car index out of range or repeated in Damage"};
+    seen[size_t(e.car)] = true;
+    e.state.revision = entries.u32();
+    for (physics::ZoneCrush& zone : e.state.zones) zone = readZone(entries);
+    d.cars.push_back(e);
+  }
+  entries.finish();
+  return d;
+}
+
+std::vector<uint8_t> encodeOne(const Hello& m) {
+  Writer w(MessageType::Hello);
+  w.u64(m.meshHash);
+  w.u32(m.vertices);
+  w.u8(m.autopilot ? 1 : 0);
+  return w.take();
+}
+std::vector<uint8_t> encodeOne(const Welcome& m) {
+  Writer w(MessageType::Welcome);
+  w.u8(uint8_t(m.car));
+  w.u8(uint8_t(m.cars));
+  w.u8(uint8_t(m.scenario));
+  w.f64(m.speed);
+  w.f64(m.overlap);
+  w.u16(uint16_t(m.laps));
+  w.u32(m.seed);
+  w.f64(m.stepHz);
+  w.u32(m.snapshotSteps);
+  return w.take();
+}
+std::vector<uint8_t> encodeOne(const Input& m) {
+  Writer w(MessageType::Input);
+  w.u32(m.sequence);
+  w.u8(quantise<uint8_t>(std::clamp(m.input.throttle, 0.0, 1.0), 1.0 / 255.0));
+  w.u8(quantise<uint8_t>(std::clamp(m.input.brake, 0.0, 1.0), 1.0 / 255.0));
+  w.u8(uint8_t(quantise<int8_t>(std::clamp(m.input.steer, -1.0, 1.0), 1.0 / 127.0)));
+  w.u8(uint8_t((m.input.handbrake ? 1 : 0) | (m.reset ? 2 : 0)));
+  return w.take();
+}
+std::vector<uint8_t> encodeOne(const Snapshot& m) {
+  Writer w(MessageType::Snapshot);
+  w.u32(m.step);
+  w.u8(uint8_t(m.cars.size()));
+  for (const CarSnapshot& car : m.cars) writeCar(w, car);
+  return w.take();
+}
+std::vector<uint8_t> encodeOne(const Damage& m) { return encodeDamage(m); }
+std::vector<uint8_t> encodeOne(const End& m) {
+  Writer w(MessageType::End);
+  w.u32(m.step);
+  return w.take();
+}
+
+Message decodeBody(MessageType type, Reader& r) {
+  switch (type) {
+    case MessageType::Hello: {
+      Hello m;
+      m.meshHash = r.u64();
+      m.vertices = r.u32();
+      const uint8_t autopilot = r.u8();
+      if (autopilot > 1) throw Malformed{"bad autopilot flag in Hello"};
+      m.autopilot = autopilot == 1;
+      return m;
+    }
+    case MessageType::Welcome: {
+      Welcome m;
+      m.car = r.u8();
+      m.cars = r.u8();
+      if (m.cars < 1 || m.cars > kMaxCars || m.car >= m.cars) throw Malformed{"car out of range in Welcome"};
+      const uint8_t kind = r.u8();
+      if (kind > uint8_t(game::ScenarioKind::Rear)) throw Malformed{"unknown scenario in Welcome"};
+      m.scenario = game::ScenarioKind(kind);
+      m.speed = r.f64();
+      m.overlap = r.f64();
+      m.laps = r.u16();
+      m.seed = r.u32();
+      m.stepHz = r.f64();
+      m.snapshotSteps = r.u32();
+      if (!(m.speed > 0.0 && m.speed <= 200.0) || !(m.overlap >= 0.0 && m.overlap <= 1.0) || m.laps < 1 ||
+          !(m.stepHz >= 10.0 && m.stepHz <= 10000.0) || m.snapshotSteps < 1 || m.snapshotSteps > 10000)
+        throw Malformed{"setting out of range in Welcome"};
+      return m;
+    }
+    case MessageType::Input: {
+      Input m;
+      m.sequence = r.u32();
+      m.input.throttle = r.u8() / 255.0;
+      m.input.brake = r.u8() / 255.0;
+      m.input.steer = std::clamp(int8_t(r.u8()) / 127.0, -1.0, 1.0);
+      const uint8_t flags = r.u8();
+      if (flags > 3) throw Malformed{"unknown flags in Input"};
+      m.input.handbrake = flags & 1;
+      m.reset = flags & 2;
+      return m;
+    }
+    case MessageType::Snapshot: {
+      Snapshot m;
+      m.step = r.u32();
+      const size_t cars = r.u8();
+      if (cars < 1 || cars > size_t(kMaxCars)) throw Malformed{"car count out of range in Snapshot"};
+      if (r.left() != cars * kCarSnapshotBytes) throw Malformed{"size does not match the car count in Snapshot"};
+      for (size_t i = 0; i < cars; ++i) m.cars.push_back(readCar(r));
+      return m;
+    }
+    case MessageType::Damage: return decodeDamage(r);
+    case MessageType::End: {
+      End m;
+      m.step = r.u32();
+      return m;
+    }
+  }
+  throw Malformed{"unknown message type " + std::to_string(int(type))};
+}
+
+const char* typeName(uint8_t type) {
+  static const char* const kNames[] = {"?", "Hello", "Welcome", "Input", "Snapshot", "Damage", "End"};
+  return type >= 1 && type <= 6 ? kNames[type] : "packet";
+}
+
+}  // namespace
+
+std::vector<uint8_t> encode(const Message& message) {
+  return std::visit([](const auto& m) { return encodeOne(m); }, message);
+}
+
+Decoded decode(std::span<const uint8_t> packet) {
+  Decoded out;
+  try {
+    if (packet.size() > kMaxPacketBytes) throw Malformed{"oversized packet of " + std::to_string(packet.size()) + " bytes"};
+    Reader header(packet, "header");
+    if (header.u32() != kMagic) throw Malformed{"not a Crumple packet"};
+    const uint16_t version = header.u16();
+    if (version != kProtocolVersion)
+      throw Malformed{"wrong protocol version " + std::to_string(version) + " (expected " + std::to_string(kProtocolVersion) + ")"};
+    const uint8_t type = header.u8();
+    if (type < uint8_t(MessageType::Hello) || type > uint8_t(MessageType::End))
+      throw Malformed{"unknown message type " + std::to_string(type)};
+    Reader body(packet.subspan(kHeaderBytes), typeName(type));
+    Message message = decodeBody(MessageType(type), body);
+    body.finish();
+    out.message = std::move(message);
+  } catch (const Malformed& e) {
+    out.error = e.reason;
+  }
+  return out;
+}
+
+physics::DamageState roundedForWire(const physics::DamageState& state) {
+  physics::DamageState out = state;
+  for (physics::ZoneCrush& zone : out.zones) {
+    for (double& depth : zone.depth) depth = double(float(depth));
+    for (double* v : {&zone.spanLow, &zone.spanHigh, &zone.hitLow, &zone.hitHigh}) *v = double(float(*v));
+  }
+  return out;
+}
+
+CarSnapshot snapshotOf(const physics::VehicleState& state) {
+  CarSnapshot car;
+  car.chassis = state.chassis;
+  const glm::dquat toLocal = glm::inverse(state.chassis.rotation);
+  for (size_t w = 0; w < car.wheels.size(); ++w) {
+    car.wheels[w].position = toLocal * (state.wheels[w].position - state.chassis.position);
+    car.wheels[w].rotation = toLocal * state.wheels[w].rotation;
+  }
+  car.velocity = state.velocity;
+  car.gear = state.gear;
+  car.rpm = state.rpm;
+  car.steerAngle = state.steerAngle;
+  return car;
+}
+
+physics::VehicleState vehicleStateOf(const CarSnapshot& car) {
+  physics::VehicleState state;
+  state.chassis = car.chassis;
+  for (size_t w = 0; w < car.wheels.size(); ++w) {
+    state.wheels[w].position = car.chassis.position + car.chassis.rotation * car.wheels[w].position;
+    state.wheels[w].rotation = car.chassis.rotation * car.wheels[w].rotation;
+  }
+  state.velocity = car.velocity;
+  state.speed = glm::dot(car.velocity, car.chassis.rotation * glm::dvec3(0.0, 0.0, 1.0));
+  state.gear = car.gear;
+  state.rpm = car.rpm;
+  state.steerAngle = car.steerAngle;
+  return state;
+}
+
+CarSnapshot interpolate(const CarSnapshot& a, const CarSnapshot& b, double t) {
+  auto pose = [t](const physics::Pose& p, const physics::Pose& q) {
+    return physics::Pose{p.position + (q.position - p.position) * t, glm::slerp(p.rotation, q.rotation, t)};
+  };
+  CarSnapshot out = t < 0.5 ? a : b;  // gear: the nearer one's
+  out.chassis = pose(a.chassis, b.chassis);
+  for (size_t w = 0; w < out.wheels.size(); ++w) out.wheels[w] = pose(a.wheels[w], b.wheels[w]);
+  out.velocity = a.velocity + (b.velocity - a.velocity) * t;
+  out.rpm = a.rpm + (b.rpm - a.rpm) * t;
+  out.steerAngle = a.steerAngle + (b.steerAngle - a.steerAngle) * t;
+  return out;
+}
+
+}  // namespace crumple::net

@@ -1,0 +1,193 @@
+#include "crumple/net/server.hpp"
+
+#include <chrono>
+#include <ostream>
+
+namespace crumple::net {
+
+namespace {
+// Events handled per poll at most, so a flood of packets cannot keep the simulation from stepping.
+constexpr int kEventsPerPoll = 256;
+}  // namespace
+
+Server::Server(game::Session& session, const Endpoint& at, const Hello& mesh, const ServerSettings& settings, std::ostream& log)
+    : session_(session), host_(Host::listen(at, size_t(kMaxPlayers) + 1, settings.timeouts)), mesh_(mesh), settings_(settings),
+      log_(log) {
+  // One peer slot more than players, so a ninth player is told "full" instead of never answered.
+  for (int car = 0; car < session_.carCount(); ++car) sentRevision_.push_back(session_.world().damage(car).revision);
+}
+
+void Server::poll(uint32_t timeoutMs) {
+  for (int handled = 0; handled < kEventsPerPoll; ++handled) {
+    std::optional<HostEvent> event = host_.service(handled == 0 ? timeoutMs : 0);
+    if (!event) return;
+    switch (event->kind) {
+      case HostEvent::Kind::Connected: players_.push_back({event->peer, -1, 0}); break;
+      case HostEvent::Kind::Disconnected: leave(event->peer, event->reason == 0 ? "timed out" : "left"); break;
+      case HostEvent::Kind::Received: onReceive(event->peer, event->data); break;
+    }
+  }
+}
+
+int Server::players() const {
+  int n = 0;
+  for (const Player& p : players_) n += p.car >= 0 ? 1 : 0;
+  return n;
+}
+
+int Server::readyPlayers() const {
+  int n = 0;
+  for (const Player& p : players_) n += p.car >= 0 && p.lastInput > 0 ? 1 : 0;
+  return n;
+}
+
+Server::Player* Server::player(PeerId peer) {
+  for (Player& p : players_)
+    if (p.peer == peer) return &p;
+  return nullptr;
+}
+
+void Server::dropPacket(PeerId peer, const std::string& why) {
+  ++stats_.droppedPackets;
+  log_ << "crumple: server: dropped a packet from " << host_.address(peer) << ": " << why << '\n';
+}
+
+void Server::onReceive(PeerId peer, std::span<const uint8_t> data) {
+  Player* from = player(peer);
+  if (!from) return;
+  const Decoded decoded = decode(data);
+  if (!decoded.ok()) return dropPacket(peer, decoded.error);
+  const Message& message = std::get<Message>(decoded.message);
+  if (const Hello* hello = std::get_if<Hello>(&message)) {
+    if (from->car >= 0) return dropPacket(peer, "a second Hello");
+    return welcome(*from, *hello);
+  }
+  const Input* input = std::get_if<Input>(&message);
+  if (!input) return dropPacket(peer, "a server takes only Hello and Input");
+  if (from->car < 0) return dropPacket(peer, "Input before Hello");
+  if (input->sequence <= from->lastInput) return;  // older than one already applied (reordered)
+  from->lastInput = input->sequence;
+  if (session_.humanDriven(from->car)) session_.setCarInput(from->car, input->input);
+  if (input->reset) session_.resetCar(from->car);
+}
+
+void Server::welcome(Player& player, const Hello& hello) {
+  if (hello.meshHash != mesh_.meshHash || hello.vertices != mesh_.vertices) {
+    log_ << "crumple: server: refused " << host_.address(player.peer) << ": it draws another car model\n";
+    host_.disconnect(player.peer, DisconnectReason::OtherCar);
+    return;
+  }
+  int car = -1;
+  for (int c = 0; c < session_.carCount() && car < 0; ++c)
+    if (!remote(c)) car = c;
+  if (car < 0 || players() >= kMaxPlayers) {
+    log_ << "crumple: server: refused " << host_.address(player.peer) << ": every car has a player\n";
+    host_.disconnect(player.peer, DisconnectReason::Full);
+    return;
+  }
+  player.car = car;
+  session_.setHumanDriven(car, !hello.autopilot);
+  ++stats_.joins;
+  if (started_) ++stats_.lateJoins;
+  log_ << "crumple: server: " << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
+       << (started_ ? ", joined late" : "") << '\n';
+  const game::ScenarioSettings& s = session_.settings();
+  Welcome w;
+  w.car = car;
+  w.cars = session_.carCount();
+  w.scenario = s.kind;
+  w.speed = s.speed;
+  w.overlap = s.overlap;
+  w.laps = s.laps;
+  w.seed = s.seed;
+  w.stepHz = 1.0 / session_.world().stepSeconds();
+  w.snapshotSteps = settings_.snapshotSteps;
+  sendTo(player.peer, w, true);
+  // Everything the client's bodies need, compressed: from here on the numbered changes continue it.
+  Damage full;
+  full.sequence = stats_.damageSequence;
+  full.step = uint32_t(session_.world().stepCount());
+  full.full = true;
+  for (int c = 0; c < session_.carCount(); ++c) full.cars.push_back({c, roundedForWire(session_.world().damage(c))});
+  sendTo(player.peer, full, true);
+}
+
+void Server::leave(PeerId peer, const char* how) {
+  Player* p = player(peer);
+  if (!p) return;
+  if (p->car >= 0) {
+    ++stats_.disconnects;
+    session_.setHumanDriven(p->car, false);
+    log_ << "crumple: server: the player of car " << p->car << " " << how << "; the AI drives it\n";
+  }
+  std::erase_if(players_, [peer](const Player& q) { return q.peer == peer; });
+}
+
+void Server::sendTo(PeerId peer, const Message& message, bool reliable) {
+  const std::vector<uint8_t> bytes = encode(message);
+  host_.send(peer, reliable ? kReliableChannel : kUnreliableChannel, bytes, reliable);
+}
+
+void Server::publish() {
+  const uint32_t step = uint32_t(session_.world().stepCount());
+  if (step == publishedStep_) return;
+  publishedStep_ = step;
+  Damage changes;
+  changes.step = step;
+  for (int car = 0; car < session_.carCount(); ++car) {
+    const physics::DamageState& state = session_.world().damage(car);
+    if (state.revision == sentRevision_[size_t(car)]) continue;
+    sentRevision_[size_t(car)] = state.revision;
+    changes.cars.push_back({car, roundedForWire(state)});
+  }
+  const bool snapshot = step % settings_.snapshotSteps == 0;
+  if (changes.cars.empty() && !snapshot) return;
+  std::vector<uint8_t> damageBytes, snapshotBytes;
+  if (!changes.cars.empty()) {
+    changes.sequence = ++stats_.damageSequence;
+    damageBytes = encode(changes);
+  }
+  if (snapshot) {
+    Snapshot s;
+    s.step = step;
+    for (int car = 0; car < session_.carCount(); ++car) s.cars.push_back(snapshotOf(session_.world().car(car)));
+    snapshotBytes = encode(s);
+  }
+  for (const Player& p : players_) {
+    if (p.car < 0) continue;
+    if (!damageBytes.empty()) host_.send(p.peer, kReliableChannel, damageBytes, true);
+    if (!snapshotBytes.empty()) host_.send(p.peer, kUnreliableChannel, snapshotBytes, false);
+  }
+  host_.flush();
+}
+
+void Server::end(double seconds) {
+  const End end{uint32_t(session_.world().stepCount())};
+  for (const Player& p : players_) {
+    if (p.car < 0) continue;
+    sendTo(p.peer, end, true);
+    host_.disconnect(p.peer, DisconnectReason::Ended);
+  }
+  // The players acknowledge the End (queued before the disconnect) and then the disconnect itself.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!players_.empty() && std::chrono::steady_clock::now() < deadline) {
+    std::optional<HostEvent> event = host_.service(10);
+    if (event && event->kind == HostEvent::Kind::Disconnected)
+      std::erase_if(players_, [&](const Player& q) { return q.peer == event->peer; });
+  }
+}
+
+bool Server::remote(int car) const {
+  for (const Player& p : players_)
+    if (p.car == car) return true;
+  return false;
+}
+
+ServerStats Server::stats() const {
+  ServerStats s = stats_;
+  s.sentBytes = host_.sentBytes();
+  s.receivedBytes = host_.receivedBytes();
+  return s;
+}
+
+}  // namespace crumple::net
