@@ -225,8 +225,6 @@ int runServer(const Options& options) {
     return 2;
   }
   CarBodies bodies(car.model.mesh, session->carCount(), options.warp);
-  std::optional<NetView> view;  // opened before anyone joins: opening it takes seconds
-  if (!options.headless) view.emplace(options, car, *session, bodies);
   std::optional<net::Server> server;
   try {
     server.emplace(*session, endpointOf(options.serve), helloFor(bodies.body(0), false), net::ServerSettings{}, std::cerr);
@@ -234,6 +232,9 @@ int runServer(const Options& options) {
     std::cerr << "crumple: --serve: " << e.what() << '\n';
     return 2;
   }
+  // Opened before anyone joins (opening takes seconds); players knocking meanwhile are let in after.
+  std::optional<NetView> view;
+  if (!options.headless) view.emplace(options, car, *session, bodies);
   std::cerr << "crumple: server: " << options.serve << ", waiting for " << options.clients << " player(s)\n";
   const Clock::time_point waitStart = Clock::now();
   while (server->readyPlayers() < options.clients) {
@@ -244,6 +245,7 @@ int runServer(const Options& options) {
     server->poll(20);
   }
   server->start();
+  std::cerr << "crumple: server: the race starts\n";
   const double cpuStart = cpuSeconds();
   const Clock::time_point start = Clock::now();
   const double stepSeconds = session->world().stepSeconds();
@@ -269,6 +271,8 @@ int runServer(const Options& options) {
   }
   const double wallSeconds = secondsSince(start);
   const double cpu = cpuSeconds() - cpuStart;
+  std::vector<bool> remote;  // before the end, when every player leaves
+  for (int i = 0; i < session->carCount(); ++i) remote.push_back(server->remote(i));
   server->end(kEndSeconds);
   std::cerr << "crumple: server: the session ended after " << step << " steps\n";
   if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
@@ -278,7 +282,7 @@ int runServer(const Options& options) {
   r.simSeconds = session->simSeconds();
   r.nanResets = session->world().nanResets();
   for (int i = 0; i < session->carCount(); ++i) {
-    r.cars.push_back(carReport(*session, car, bodies, i, session->world().car(i), session->world().damage(i), server->remote(i) ? "remote" : "ai"));
+    r.cars.push_back(carReport(*session, car, bodies, i, session->world().car(i), session->world().damage(i), remote[size_t(i)] ? "remote" : "ai"));
     r.cars.back().impacts = impacts[size_t(i)];
   }
   r.stateHash = session->world().stateHash();
@@ -357,9 +361,10 @@ int runClient(const Options& options) {
   };
   const double cpuStart = cpuSeconds();
   const Clock::time_point start = Clock::now();
-  long frame = 0;
+  long frame = 0, raceFrames = 0;  // frames since the loop began, and since the first snapshot (--frames)
   std::vector<net::CarSnapshot> drawn;
-  for (; options.frames < 0 || frame < options.frames; ++frame) {
+  for (; options.frames < 0 || raceFrames < options.frames; ++frame) {
+    if (client->drawStep() >= 0.0) ++raceFrames;
     serveUntil(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(frame) * kFrameSeconds)),
                [&](uint32_t ms) { client->poll(ms); });
     if (client->ended()) break;

@@ -104,7 +104,7 @@ void Client::sendInput(Input input) {
 }
 
 void Client::leave(double seconds) {
-  host_.disconnect(server_);
+  host_.disconnect(server_, DisconnectReason::Left);
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   while (Clock::now() < deadline) {
     const std::optional<HostEvent> event = host_.service(10);

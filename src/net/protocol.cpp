@@ -225,8 +225,10 @@ Damage decodeDamage(Reader& r) {
   const std::span<const uint8_t> packed = r.raw(r.left());
   std::vector<uint8_t> raw(rawSize);
   uLongf inflated = rawSize;
-  if (uncompress(raw.data(), &inflated, packed.data(), uLong(packed.size())) != Z_OK || inflated != rawSize)
+  uLong consumed = uLong(packed.size());
+  if (uncompress2(raw.data(), &inflated, packed.data(), &consumed) != Z_OK || inflated != rawSize)
     throw Malformed{"corrupt compressed data in Damage"};
+  if (consumed != packed.size()) throw Malformed{std::to_string(packed.size() - consumed) + " stray bytes after Damage"};
   Reader entries(raw, "Damage");
   std::array<bool, kMaxCars> seen{};
   for (size_t i = 0; i < count; ++i) {

@@ -14,7 +14,7 @@ Server::Server(game::Session& session, const Endpoint& at, const Hello& mesh, co
     : session_(session), host_(Host::listen(at, size_t(kMaxPlayers) + 1, settings.timeouts)), mesh_(mesh), settings_(settings),
       log_(log) {
   // One peer slot more than players, so a ninth player is told "full" instead of never answered.
-  for (int car = 0; car < session_.carCount(); ++car) sentRevision_.push_back(session_.world().damage(car).revision);
+  for (int car = 0; car < session_.carCount(); ++car) sent_.push_back(roundedForWire(session_.world().damage(car)));
 }
 
 void Server::poll(uint32_t timeoutMs) {
@@ -108,7 +108,7 @@ void Server::welcome(Player& player, const Hello& hello) {
   full.sequence = stats_.damageSequence;
   full.step = uint32_t(session_.world().stepCount());
   full.full = true;
-  for (int c = 0; c < session_.carCount(); ++c) full.cars.push_back({c, roundedForWire(session_.world().damage(c))});
+  for (int c = 0; c < session_.carCount(); ++c) full.cars.push_back({c, sent_[size_t(c)]});
   sendTo(player.peer, full, true);
 }
 
@@ -136,9 +136,9 @@ void Server::publish() {
   changes.step = step;
   for (int car = 0; car < session_.carCount(); ++car) {
     const physics::DamageState& state = session_.world().damage(car);
-    if (state.revision == sentRevision_[size_t(car)]) continue;
-    sentRevision_[size_t(car)] = state.revision;
-    changes.cars.push_back({car, roundedForWire(state)});
+    if (state.revision == sent_[size_t(car)].revision) continue;
+    sent_[size_t(car)] = roundedForWire(state);
+    changes.cars.push_back({car, sent_[size_t(car)]});
   }
   const bool snapshot = step % settings_.snapshotSteps == 0;
   if (changes.cars.empty() && !snapshot) return;

@@ -43,8 +43,8 @@ struct HostEvent {
   uint32_t reason = 0;        // Disconnected: what the other side gave (a DisconnectReason), 0 for a timeout
 };
 
-// Why a server sends a peer away.
-enum class DisconnectReason : uint32_t { None = 0, Ended = 1, Full = 2, OtherCar = 3, BadHello = 4 };
+// Why a peer ends the connection; a timeout gives None.
+enum class DisconnectReason : uint32_t { None = 0, Ended = 1, Full = 2, OtherCar = 3, Left = 4 };
 
 class Host {
  public:

@@ -71,7 +71,11 @@ class Server {
   ServerSettings settings_;
   std::ostream& log_;
   std::vector<Player> players_;
-  std::vector<uint32_t> sentRevision_;  // per car, the damage revision last sent
+  // Per car, the damage state last sent: what every player has drawn, and what a late joiner gets.
+  // Not the world's current state: physics widens a zone's hit range without a new revision when
+  // no crush bin deepens, and a body is redrawn only on a new revision, so the current state can
+  // differ from the one every body shows.
+  std::vector<physics::DamageState> sent_;
   bool started_ = false;
   uint32_t publishedStep_ = 0;
   ServerStats stats_;

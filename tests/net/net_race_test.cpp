@@ -1,0 +1,435 @@
+// Network races on loopback through the real binary: a server and headless clients as processes,
+// every one of them under a deadline (a hang fails the test). The bodies must come out bit-identical
+// everywhere (cars[].body_hash), through a late join, a disconnect, a killed peer, packet loss and
+// reordering (a UDP relay in this test between a client and the server), and bad packets.
+#include "crumple/net/host.hpp"
+#include "crumple/net/protocol.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+using namespace crumple;
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int countOf(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// A free UDP port on loopback (bound and released; nothing else on this machine races for it in
+// the moment between).
+uint16_t freePort() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  close(fd);
+  return ntohs(a.sin_port);
+}
+
+// One crumple process with its stdout and stderr in files.
+class Process {
+ public:
+  Process(const fs::path& dir, const std::string& name, const std::vector<std::string>& args) : err_(dir / (name + ".err")) {
+    std::vector<std::string> argv{CRUMPLE_EXE};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> raw;
+    for (std::string& a : argv) raw.push_back(a.data());
+    raw.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 1, (dir / (name + ".out")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&files, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (posix_spawn(&pid_, CRUMPLE_EXE, &files, nullptr, raw.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&files);
+  }
+  ~Process() {
+    if (pid_ > 0 && status_ < 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  // The exit status, or -1 when it had to be killed at the deadline.
+  int wait(double seconds) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (status_ < 0) {
+      int raw = 0;
+      if (waitpid(pid_, &raw, WNOHANG) == pid_) {
+        status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+        break;
+      }
+      if (Clock::now() > deadline) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, nullptr, 0);
+        status_ = -1;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return status_;
+  }
+  void killNow() { kill(pid_, SIGKILL); }
+  std::string err() const { return slurp(err_); }
+  // Waits (bounded) until the process has written `what` to stderr.
+  bool waitForLog(const std::string& what, double seconds) const {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < deadline) {
+      if (err().find(what) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -100;
+  fs::path err_;
+};
+
+// A UDP relay between one client and the server that loses and reorders datagrams: each one is
+// dropped with probability `loss`, and with probability `reorder` held back until the next one in
+// the same direction has gone. Both directions, ENet's acknowledgements and resends included.
+class LossyRelay {
+ public:
+  LossyRelay(uint16_t serverPort, double loss, double reorder) : loss_(loss), reorder_(reorder) {
+    front_ = socket(AF_INET, SOCK_DGRAM, 0);
+    back_ = socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(front_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    bind(back_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t len = sizeof a;
+    getsockname(front_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    server_ = a;
+    server_.sin_port = htons(serverPort);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~LossyRelay() {
+    stop_ = true;
+    thread_.join();
+    close(front_);
+    close(back_);
+  }
+  uint16_t port() const { return port_; }
+  long dropped() const { return dropped_; }
+  long reordered() const { return reordered_; }
+
+ private:
+  struct Direction {
+    std::vector<uint8_t> held;
+    bool holding = false;
+  };
+  void forward(int fd, const sockaddr_in& to, Direction& dir, const std::vector<uint8_t>& packet) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    if (unit(random_) < loss_) {
+      ++dropped_;
+      return;
+    }
+    auto send = [&](const std::vector<uint8_t>& p) { sendto(fd, p.data(), p.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to); };
+    if (!dir.holding && unit(random_) < reorder_) {
+      dir.held = packet;
+      dir.holding = true;
+      ++reordered_;
+      return;
+    }
+    send(packet);
+    if (dir.holding) {
+      send(dir.held);
+      dir.holding = false;
+    }
+  }
+  void run() {
+    bool haveClient = false;
+    sockaddr_in client{};
+    std::vector<uint8_t> buffer(65536);
+    while (!stop_) {
+      pollfd fds[2] = {{front_, POLLIN, 0}, {back_, POLLIN, 0}};
+      if (::poll(fds, 2, 20) <= 0) continue;
+      if (fds[0].revents & POLLIN) {
+        socklen_t len = sizeof client;
+        const ssize_t n = recvfrom(front_, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(&client), &len);
+        haveClient = true;
+        if (n > 0) forward(back_, server_, up_, {buffer.begin(), buffer.begin() + n});
+      }
+      if (fds[1].revents & POLLIN) {
+        const ssize_t n = recv(back_, buffer.data(), buffer.size(), 0);
+        if (n > 0 && haveClient) forward(front_, client, down_, {buffer.begin(), buffer.begin() + n});
+      }
+    }
+  }
+  double loss_, reorder_;
+  int front_ = -1, back_ = -1;
+  uint16_t port_ = 0;
+  sockaddr_in server_{};
+  Direction up_, down_;
+  std::mt19937 random_{17};
+  std::atomic<bool> stop_{false};
+  std::atomic<long> dropped_{0}, reordered_{0};
+  std::thread thread_;
+};
+
+class NetRace : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "crumple-net-XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir = pattern;
+    port = freePort();
+    address = "127.0.0.1:" + std::to_string(port);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  std::unique_ptr<Process> start(const std::string& name, std::vector<std::string> args) const {
+    args.insert(args.end(), {"--headless", "--report", (dir / (name + ".json")).string()});
+    return std::make_unique<Process>(dir, name, args);
+  }
+  std::unique_ptr<Process> server(int clients, int frames, std::vector<std::string> more = {}) const {
+    std::vector<std::string> args{"--serve", address, "--clients", std::to_string(clients), "--frames", std::to_string(frames),
+                                  "--scenario", "pileup", "--wait", "20"};
+    args.insert(args.end(), more.begin(), more.end());
+    return start("server", args);
+  }
+  std::unique_ptr<Process> client(const std::string& name, std::vector<std::string> more = {}, const std::string& to = "") const {
+    std::vector<std::string> args{"--join", to.empty() ? address : to};
+    args.insert(args.end(), more.begin(), more.end());
+    return start(name, args);
+  }
+  json report(const std::string& name) const {
+    const std::string text = slurp(dir / (name + ".json"));
+    return text.empty() ? json() : json::parse(text);
+  }
+  static std::vector<std::string> hashes(const json& r) {
+    std::vector<std::string> out;
+    for (const json& car : r["cars"]) out.push_back(car["body_hash"]);
+    return out;
+  }
+
+  fs::path dir;
+  uint16_t port = 0;
+  std::string address;
+};
+
+// Deadlines: sessions are a few seconds of real time; building eight bodies takes a few more on a
+// loaded machine.
+constexpr double kDeadline = 60.0;
+
+TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
+  auto s = server(2, 240);
+  auto a = client("a");
+  auto b = client("b");
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(a->wait(kDeadline), 0) << a->err();
+  ASSERT_EQ(b->wait(kDeadline), 0) << b->err();
+  const json rs = report("server"), ra = report("a"), rb = report("b");
+  ASSERT_EQ(rs["cars"].size(), 8u);
+  EXPECT_EQ(hashes(ra), hashes(rs));
+  EXPECT_EQ(hashes(rb), hashes(rs));
+  // Something was dented, and the changes came as numbered messages without a gap.
+  int dented = 0;
+  for (const json& car : rs["cars"]) dented += car["max_displacement"].get<double>() > 0.01 ? 1 : 0;
+  EXPECT_GE(dented, 2);
+  EXPECT_GT(rs["net"]["damage_sequence"].get<int>(), 0);
+  EXPECT_EQ(ra["net"]["damage_sequence"], rs["net"]["damage_sequence"]);
+  EXPECT_EQ(ra["net"]["sequence_gaps"], 0);
+  EXPECT_GT(ra["net"]["dents"].get<int>(), 0);
+  // The server simulated exactly 240 frames of 1/60 s, and every car is AI-driven (headless
+  // players), so its physics is the scenario's own: the same state as a pile-up run on one machine.
+  EXPECT_EQ(rs["frames"], 240);
+  EXPECT_EQ(rs["cars"][0]["driver"], "remote");
+  EXPECT_EQ(rs["cars"][2]["driver"], "ai");
+  EXPECT_EQ(rs["net"]["players"], 2);
+  // 8 cars' snapshots at 20 Hz: 559 bytes of message + ENet's framing, about 90-100 kbit/s.
+  for (const json* r : {&ra, &rb}) {
+    EXPECT_GT((*r)["net"]["kbit_per_s"].get<double>(), 60.0);
+    EXPECT_LE((*r)["net"]["kbit_per_s"].get<double>(), 128.0);
+  }
+}
+
+TEST_F(NetRace, ALateJoinerGetsTheFullDamageStateAndEndsEqual) {
+  auto s = server(1, 300);
+  auto a = client("a");
+  // After the first crush has happened on the server (the cars meet within 2 s of the start).
+  ASSERT_TRUE(s->waitForLog("the race starts", kDeadline)) << s->err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  auto late = client("late");
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(a->wait(kDeadline), 0) << a->err();
+  ASSERT_EQ(late->wait(kDeadline), 0) << late->err();
+  const json rs = report("server"), rl = report("late");
+  EXPECT_EQ(rs["net"]["late_joins"], 1) << s->err();
+  EXPECT_EQ(hashes(rl), hashes(rs));
+  EXPECT_EQ(hashes(report("a")), hashes(rs));
+  // It came in after some damage messages had gone out, and never saw a gap.
+  EXPECT_LT(rl["net"]["damage_messages"].get<int>(), report("a")["net"]["damage_messages"].get<int>());
+  EXPECT_EQ(rl["net"]["sequence_gaps"], 0);
+  EXPECT_EQ(rl["net"]["damage_sequence"], rs["net"]["damage_sequence"]);
+}
+
+TEST_F(NetRace, ALeavingAndAKilledClientHandTheirCarsToTheAi) {
+  auto s = server(3, 420);
+  auto stays = client("stays");
+  auto leaves = client("leaves", {"--frames", "60"});
+  auto killed = client("killed");
+  // Killed once the race runs (its first snapshot arrived: the server has started).
+  ASSERT_TRUE(leaves->waitForLog("left the session", kDeadline)) << leaves->err();
+  killed->killNow();
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(stays->wait(kDeadline), 0) << stays->err();
+  EXPECT_EQ(leaves->wait(kDeadline), 0) << leaves->err();
+  const json rs = report("server");
+  EXPECT_EQ(rs["net"]["disconnects"], 2) << s->err();
+  EXPECT_EQ(countOf(s->err(), "left; the AI drives it"), 1) << s->err();
+  EXPECT_EQ(countOf(s->err(), "timed out; the AI drives it"), 1) << s->err();
+  int remote = 0;
+  for (const json& car : rs["cars"]) remote += car["driver"] == "remote" ? 1 : 0;
+  EXPECT_EQ(remote, 1);
+  EXPECT_EQ(hashes(report("stays")), hashes(rs));
+}
+
+TEST_F(NetRace, LossAndReorderingStillEndWithTheServersBodies) {
+  auto s = server(2, 300);
+  LossyRelay relay(port, 0.1, 0.1);
+  auto direct = client("direct");
+  auto lossy = client("lossy", {}, "127.0.0.1:" + std::to_string(relay.port()));
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(direct->wait(kDeadline), 0) << direct->err();
+  ASSERT_EQ(lossy->wait(kDeadline), 0) << lossy->err();
+  const json rs = report("server"), rl = report("lossy"), rd = report("direct");
+  EXPECT_GT(relay.dropped(), 30);
+  EXPECT_GT(relay.reordered(), 10);
+  EXPECT_EQ(hashes(rl), hashes(rs));
+  EXPECT_EQ(hashes(rd), hashes(rs));
+  // Damage is reliable: resent until it arrived, in order, nothing missing.
+  EXPECT_EQ(rl["net"]["sequence_gaps"], 0);
+  EXPECT_EQ(rl["net"]["damage_sequence"], rs["net"]["damage_sequence"]);
+  // Snapshots are not: a tenth lost, a tenth of the rest overtaken by a newer one (ENet drops those,
+  // as it should for sequenced unreliable packets), none resent.
+  EXPECT_LT(rl["net"]["snapshots"].get<int>(), rd["net"]["snapshots"].get<int>() * 95 / 100);
+}
+
+TEST_F(NetRace, BadPacketsAreDroppedWithOneLineAndTheServerGoesOn) {
+  auto s = server(1, 120);
+  ASSERT_TRUE(s->waitForLog("waiting for", kDeadline));
+  {
+    net::Host raw = net::Host::client();
+    const net::PeerId peer = raw.connect(net::Endpoint{"127.0.0.1", port});
+    bool connected = false;
+    for (int i = 0; i < 300 && !connected; ++i)
+      if (auto e = raw.service(10); e && e->kind == net::HostEvent::Kind::Connected) connected = true;
+    ASSERT_TRUE(connected);
+    std::vector<uint8_t> wrongVersion = net::encode(net::Hello{1, 2, true});
+    wrongVersion[4] = 9;
+    const std::vector<uint8_t> hello = net::encode(net::Hello{1, 2, true});
+    const std::vector<std::vector<uint8_t>> bad = {
+        {1, 2, 3},                                                 // not a Crumple packet
+        wrongVersion,                                              // another version
+        std::vector<uint8_t>(hello.begin(), hello.end() - 3),      // truncated
+        std::vector<uint8_t>(net::kMaxPacketBytes + 4000, 0x43),   // oversized
+        net::encode(net::Input{}),                                 // Input before Hello
+        net::encode(net::End{3}),                                  // a server's message
+    };
+    for (const auto& packet : bad) raw.send(peer, net::kReliableChannel, packet, true);
+    for (int i = 0; i < 50; ++i) raw.service(10);  // deliver them
+    ASSERT_TRUE(s->waitForLog("a server takes only Hello and Input", 10.0)) << s->err();
+    raw.disconnect(peer);
+    for (int i = 0; i < 30; ++i) raw.service(10);
+  }
+  auto c = client("c");
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(c->wait(kDeadline), 0) << c->err();
+  const std::string log = s->err();
+  EXPECT_EQ(countOf(log, "dropped a packet"), 6) << log;
+  EXPECT_EQ(countOf(log, "wrong protocol version 9"), 1) << log;
+  EXPECT_EQ(countOf(log, "oversized packet"), 1) << log;
+  EXPECT_EQ(countOf(log, "truncated Hello"), 1) << log;
+  EXPECT_EQ(report("server")["net"]["dropped_packets"], 6);
+  EXPECT_EQ(hashes(report("c")), hashes(report("server")));
+}
+
+TEST_F(NetRace, AClientWithNoServerRetriesForTenSecondsThenExits2WithOneLine) {
+  const auto begin = Clock::now();
+  auto c = client("c");
+  EXPECT_EQ(c->wait(30.0), 2);
+  const double took = std::chrono::duration<double>(Clock::now() - begin).count();
+  EXPECT_GE(took, 10.0);
+  EXPECT_LT(took, 20.0);
+  const std::string err = c->err();
+  EXPECT_EQ(countOf(err, "\n"), 1) << err;
+  EXPECT_NE(err.find("no server answered within 10 s"), std::string::npos) << err;
+}
+
+TEST_F(NetRace, AClientWhoseServerVanishesTimesOutWithOneLine) {
+  auto s = server(1, 6000);
+  auto c = client("c");
+  ASSERT_TRUE(c->waitForLog("driving car", kDeadline)) << c->err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  s->killNow();
+  const auto killedAt = Clock::now();
+  EXPECT_EQ(c->wait(30.0), 1);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - killedAt).count(), 12.0);
+  EXPECT_NE(c->err().find("the server stopped answering"), std::string::npos) << c->err();
+}
+
+TEST_F(NetRace, AServerNobodyJoinsGivesUpAfterWait) {
+  auto s = start("server", {"--serve", address, "--clients", "2", "--wait", "1"});
+  EXPECT_EQ(s->wait(30.0), 1);
+  EXPECT_NE(s->err().find("--wait: 0 of 2 players joined within 1 s"), std::string::npos) << s->err();
+}
+
+TEST_F(NetRace, BadNetworkOptionsExit2WithOneLine) {
+  const std::vector<std::vector<std::string>> bad = {
+      {"--serve", "127.0.0.1"},         {"--serve", "127.0.0.1:70000"}, {"--join", "nohost:"},
+      {"--serve", address, "--clients", "9"}, {"--clients", "2"},      {"--join", address, "--scenario", "pileup"},
+      {"--serve", address, "--join", address}, {"--join", address, "--wait", "3"},
+      {"--serve", "203.0.113.7:4000"},  // not this machine's address: it cannot be bound
+  };
+  int i = 0;
+  for (const auto& args : bad) {
+    Process p(dir, "bad" + std::to_string(i++), args);
+    EXPECT_EQ(p.wait(20.0), 2) << args[0] << ' ' << args[1];
+    EXPECT_EQ(countOf(p.err(), "\n"), 1) << p.err();
+    EXPECT_EQ(p.err().rfind("crumple: --", 0), 0u) << p.err();
+  }
+}
+
+}  // namespace

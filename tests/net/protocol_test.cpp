@@ -1,0 +1,255 @@
+// The message formats: what goes in comes out (within the stated quantisation), and anything else a
+// network can deliver — short, long, foreign, from another version, out of range — is refused with
+// a reason instead of being half-applied.
+#include "crumple/net/host.hpp"
+#include "crumple/net/protocol.hpp"
+
+#include <glm/gtc/quaternion.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace {
+
+using namespace crumple;
+using net::decode;
+using net::encode;
+
+template <typename T>
+T roundTrip(const T& message) {
+  const net::Decoded d = decode(encode(message));
+  EXPECT_TRUE(d.ok()) << d.error;
+  return std::get<T>(std::get<net::Message>(d.message));
+}
+
+physics::DamageState sampleDamage() {
+  physics::DamageState s;
+  for (int z = 0; z < physics::kZones; ++z) {
+    s.zones[size_t(z)].spanLow = -0.9;
+    s.zones[size_t(z)].spanHigh = 0.9;
+  }
+  s.zone(physics::Zone::Front).depth[10] = 0.123456789;  // not a float: must arrive as float(0.123456789)
+  s.zone(physics::Zone::Front).depth[11] = 0.2;
+  s.zone(physics::Zone::Left).depth[3] = 0.05;
+  s.zone(physics::Zone::Front).hitLow = 0.3;
+  s.zone(physics::Zone::Front).hitHigh = 0.7;
+  s.revision = 7;
+  return s;
+}
+
+net::Snapshot sampleSnapshot(int cars) {
+  net::Snapshot s;
+  s.step = 1234;
+  for (int i = 0; i < cars; ++i) {
+    net::CarSnapshot c;
+    c.chassis.position = {12.3456 + i, 0.7502, -33.2101};
+    c.chassis.rotation = glm::angleAxis(0.4 + 0.1 * i, glm::normalize(glm::dvec3(0.1, 1.0, 0.05)));
+    for (size_t w = 0; w < 4; ++w) {
+      c.wheels[w].position = {w % 2 ? -0.8 : 0.8, -0.31, w < 2 ? 1.3 : -1.25};
+      c.wheels[w].rotation = glm::angleAxis(2.0 + double(w), glm::dvec3(1.0, 0.0, 0.0));
+    }
+    c.velocity = {14.237, -0.5, 3.001};
+    c.gear = 3;
+    c.rpm = 4321.4;
+    c.steerAngle = -0.21;
+    s.cars.push_back(c);
+  }
+  return s;
+}
+
+// Angle between two rotations, rad.
+double angleBetween(const glm::dquat& a, const glm::dquat& b) { return 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(a, b)))); }
+
+TEST(Protocol, SnapshotRoundTripsWithinTheQuantisation) {
+  const net::Snapshot sent = sampleSnapshot(8);
+  const std::vector<uint8_t> bytes = encode(sent);
+  // Header 7 + step 4 + count 1 + 67 per car: the figure the bandwidth estimate in README uses.
+  EXPECT_EQ(bytes.size(), 7u + 4u + 1u + 8u * 67u);
+  const net::Snapshot got = roundTrip(sent);
+  ASSERT_EQ(got.cars.size(), 8u);
+  EXPECT_EQ(got.step, 1234u);
+  for (size_t i = 0; i < 8; ++i) {
+    const net::CarSnapshot &a = sent.cars[i], &b = got.cars[i];
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(a.chassis.position[k], b.chassis.position[k], 0.0005);  // half a mm step
+      EXPECT_NEAR(a.velocity[k], b.velocity[k], 0.005);                   // half a cm/s step
+    }
+    // Three components of ±1/√2 in 10 bits: steps of 0.0014, an angle error of at most ~0.004 rad.
+    EXPECT_LT(angleBetween(a.chassis.rotation, b.chassis.rotation), 0.004);
+    for (size_t w = 0; w < 4; ++w) {
+      EXPECT_LT(angleBetween(a.wheels[w].rotation, b.wheels[w].rotation), 0.004);
+      EXPECT_NEAR(a.wheels[w].position.z, b.wheels[w].position.z, 0.0005);
+    }
+    EXPECT_EQ(b.gear, 3);
+    EXPECT_NEAR(b.rpm, 4321.0, 0.5);
+    EXPECT_NEAR(b.steerAngle, -0.21, 5e-5);
+  }
+}
+
+TEST(Protocol, WheelPosesGoChassisLocalAndComeBackInTheWorld) {
+  physics::VehicleState state;
+  state.chassis.position = {5.0, 0.75, -2.0};
+  state.chassis.rotation = glm::angleAxis(M_PI / 2.0, glm::dvec3(0.0, 1.0, 0.0));  // facing world +X
+  // The front-left wheel 1.3 m ahead and 0.8 m to the left (+X local) of the centre: a quarter turn
+  // about +Y maps local +Z to world +X and local +X to world -Z.
+  state.wheels[0].position = state.chassis.position + glm::dvec3(1.3, -0.4, -0.8);
+  state.wheels[0].rotation = state.chassis.rotation;
+  state.velocity = {20.0, 0.0, 0.0};
+  const net::CarSnapshot snap = net::snapshotOf(state);
+  EXPECT_NEAR(snap.wheels[0].position.x, 0.8, 1e-12);
+  EXPECT_NEAR(snap.wheels[0].position.y, -0.4, 1e-12);
+  EXPECT_NEAR(snap.wheels[0].position.z, 1.3, 1e-12);
+  const physics::VehicleState back = net::vehicleStateOf(snap);
+  EXPECT_NEAR(glm::distance(back.wheels[0].position, state.wheels[0].position), 0.0, 1e-12);
+  EXPECT_NEAR(back.speed, 20.0, 1e-9);  // forward speed from the velocity along local +Z
+}
+
+TEST(Protocol, InterpolationIsLinearInPositionAndSlerpsRotation) {
+  net::CarSnapshot a, b;
+  a.chassis.position = {0.0, 1.0, 0.0};
+  b.chassis.position = {10.0, 1.0, -4.0};
+  b.chassis.rotation = glm::angleAxis(1.0, glm::dvec3(0.0, 1.0, 0.0));
+  const net::CarSnapshot mid = net::interpolate(a, b, 0.25);
+  EXPECT_NEAR(mid.chassis.position.x, 2.5, 1e-12);
+  EXPECT_NEAR(mid.chassis.position.z, -1.0, 1e-12);
+  EXPECT_NEAR(angleBetween(mid.chassis.rotation, glm::angleAxis(0.25, glm::dvec3(0.0, 1.0, 0.0))), 0.0, 1e-6);
+}
+
+TEST(Protocol, DamageArrivesAsTheFloatsTheWarpDraws) {
+  net::Damage sent;
+  sent.sequence = 42;
+  sent.step = 999;
+  sent.cars.push_back({3, net::roundedForWire(sampleDamage())});
+  const net::Damage got = roundTrip(sent);
+  EXPECT_EQ(got.sequence, 42u);
+  EXPECT_EQ(got.step, 999u);
+  EXPECT_FALSE(got.full);
+  ASSERT_EQ(got.cars.size(), 1u);
+  EXPECT_EQ(got.cars[0].car, 3);
+  EXPECT_EQ(got.cars[0].state.revision, 7u);
+  const physics::ZoneCrush& front = got.cars[0].state.zone(physics::Zone::Front);
+  EXPECT_EQ(front.depth[10], double(float(0.123456789)));  // bit for bit
+  EXPECT_NE(front.depth[10], 0.123456789);
+  EXPECT_EQ(front.depth[11], double(0.2f));
+  EXPECT_EQ(front.hitHigh, double(0.7f));
+  EXPECT_EQ(got.cars[0].state.zone(physics::Zone::Left).depth[3], double(0.05f));
+}
+
+TEST(Protocol, AFullDamageStateIsCompressed) {
+  // A late join gets every car's state: 12 cars x (5 zones x 28 floats + car + revision) = 6780 bytes
+  // raw; mostly zeros and repeated spans, so deflate must take it far below that.
+  net::Damage full;
+  full.full = true;
+  for (int car = 0; car < net::kMaxCars; ++car) full.cars.push_back({car, net::roundedForWire(sampleDamage())});
+  const std::vector<uint8_t> bytes = encode(full);
+  EXPECT_LT(bytes.size(), 6780u / 4u);
+  const net::Damage got = roundTrip(full);
+  EXPECT_TRUE(got.full);
+  EXPECT_EQ(got.cars.size(), size_t(net::kMaxCars));
+}
+
+TEST(Protocol, OtherMessagesRoundTrip) {
+  const net::Hello hello = roundTrip(net::Hello{0x0123456789abcdefull, 60000, true});
+  EXPECT_EQ(hello.meshHash, 0x0123456789abcdefull);
+  EXPECT_EQ(hello.vertices, 60000u);
+  EXPECT_TRUE(hello.autopilot);
+  net::Welcome w;
+  w.car = 5;
+  w.cars = 8;
+  w.scenario = game::ScenarioKind::Pileup;
+  w.seed = 77;
+  const net::Welcome gw = roundTrip(w);
+  EXPECT_EQ(gw.car, 5);
+  EXPECT_EQ(gw.cars, 8);
+  EXPECT_EQ(gw.scenario, game::ScenarioKind::Pileup);
+  EXPECT_EQ(gw.seed, 77u);
+  net::Input in;
+  in.sequence = 9;
+  in.input = {1.0, 0.0, -1.0, true};
+  in.reset = true;
+  const net::Input gi = roundTrip(in);
+  EXPECT_EQ(gi.sequence, 9u);
+  EXPECT_EQ(gi.input.throttle, 1.0);
+  EXPECT_EQ(gi.input.steer, -1.0);
+  EXPECT_TRUE(gi.input.handbrake);
+  EXPECT_TRUE(gi.reset);
+  EXPECT_EQ(roundTrip(net::End{600}).step, 600u);
+}
+
+TEST(Protocol, EveryTruncationIsRefused) {
+  net::Damage damage;
+  damage.cars.push_back({0, sampleDamage()});
+  for (const net::Message& m : {net::Message(sampleSnapshot(3)), net::Message(damage), net::Message(net::Hello{1, 2, false}),
+                                net::Message(net::Input{})}) {
+    const std::vector<uint8_t> bytes = encode(m);
+    for (size_t n = 0; n < bytes.size(); ++n) {
+      const net::Decoded d = decode(std::span(bytes).first(n));
+      EXPECT_FALSE(d.ok()) << "accepted " << n << " of " << bytes.size() << " bytes";
+    }
+    std::vector<uint8_t> longer = bytes;
+    longer.push_back(0);
+    EXPECT_FALSE(decode(longer).ok()) << "accepted a stray byte";
+  }
+}
+
+TEST(Protocol, ForeignVersionsOversizedAndOutOfRangeAreRefusedWithAReason) {
+  std::vector<uint8_t> bytes = encode(net::End{1});
+  bytes[4] = uint8_t(net::kProtocolVersion + 1);
+  EXPECT_NE(decode(bytes).error.find("wrong protocol version 2"), std::string::npos) << decode(bytes).error;
+  bytes = encode(net::End{1});
+  bytes[0] = 'X';
+  EXPECT_EQ(decode(bytes).error, "not a Crumple packet");
+  bytes = encode(net::End{1});
+  bytes[6] = 99;
+  EXPECT_EQ(decode(bytes).error, "unknown message type 99");
+  EXPECT_NE(decode(std::vector<uint8_t>(net::kMaxPacketBytes + 1, 0)).error.find("oversized"), std::string::npos);
+
+  // A snapshot whose car count says 9 but carries 8 cars.
+  bytes = encode(sampleSnapshot(8));
+  bytes[11] = 9;
+  EXPECT_FALSE(decode(bytes).ok());
+  // A gear that does not exist.
+  bytes = encode(sampleSnapshot(1));
+  bytes[7 + 4 + 1 + 12 + 4 + 40 + 6] = 0;
+  EXPECT_NE(decode(bytes).error.find("gear"), std::string::npos);
+  // Welcome giving a car beyond the grid.
+  net::Welcome w;
+  w.car = 3;
+  w.cars = 2;
+  EXPECT_FALSE(decode(encode(w)).ok());
+}
+
+TEST(Protocol, DamageWithNonFiniteOrNegativeCrushOrACorruptStreamIsRefused) {
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -0.1, 1e6}) {
+    physics::DamageState s = sampleDamage();
+    s.zone(physics::Zone::Rear).depth[5] = bad;
+    net::Damage d;
+    d.cars.push_back({1, s});
+    EXPECT_FALSE(decode(encode(d)).ok()) << "accepted a crush of " << bad;
+  }
+  net::Damage twice;
+  twice.cars.push_back({1, sampleDamage()});
+  twice.cars.push_back({1, sampleDamage()});
+  EXPECT_FALSE(decode(encode(twice)).ok());
+  net::Damage d;
+  d.cars.push_back({1, sampleDamage()});
+  std::vector<uint8_t> bytes = encode(d);
+  bytes[bytes.size() - 5] ^= 0x5a;  // inside the deflate stream (its adler32 check catches it)
+  EXPECT_EQ(decode(bytes).error, "corrupt compressed data in Damage");
+}
+
+TEST(Endpoint, ParsesHostAndPortAndNamesWhatIsWrong) {
+  std::string error;
+  const auto e = net::parseEndpoint("127.0.0.1:4000", error);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->host, "127.0.0.1");
+  EXPECT_EQ(e->port, 4000);
+  for (const char* bad : {"127.0.0.1", ":4000", "host:", "host:0", "host:65536", "host:12ab"}) {
+    error.clear();
+    EXPECT_FALSE(net::parseEndpoint(bad, error)) << bad;
+    EXPECT_FALSE(error.empty());
+  }
+}
+
+}  // namespace
