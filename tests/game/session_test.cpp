@@ -166,6 +166,31 @@ TEST_F(RaceSession, FlippedPlayerCarIsLeftToThePlayer) {
   EXPECT_LT(uprightness(session.world().car(0)), 0.3);
 }
 
+TEST(HumanDriven, AnyCarTakesItsOwnInputAndOnlyWhileHumanDriven) {
+  // Head-on with three opponents: cars 2 and 3 wait at the side, their autopilots holding 0 m/s,
+  // both facing +Z.
+  Session session(scenario(ScenarioKind::Headon, 3));
+  ASSERT_EQ(session.carCount(), 4);
+  session.setHumanDriven(3, true);
+  EXPECT_TRUE(session.humanDriven(3));
+  EXPECT_FALSE(session.humanDriven(0));
+  physics::VehicleInput flatOut;
+  flatOut.throttle = 1.0;
+  session.setCarInput(3, flatOut);
+  session.setCarInput(2, flatOut);  // not human-driven: its autopilot keeps it standing
+  const glm::dvec3 start3 = session.world().car(3).chassis.position, start2 = session.world().car(2).chassis.position;
+  stepFor(session, 2.0);
+  // Full throttle from rest for 2 s: at least 1.5 m/s² even in a high gear, so over 3 m along +Z.
+  EXPECT_GT(session.world().car(3).chassis.position.z - start3.z, 3.0);
+  EXPECT_LT(glm::distance(session.world().car(2).chassis.position, start2), 0.5);
+  // Handed back to its autopilot (0 m/s), the same throttle no longer counts: it slows down.
+  session.setHumanDriven(3, false);
+  const double before = session.world().car(3).speed;
+  stepFor(session, 1.5);
+  EXPECT_LT(session.world().car(3).speed, before - 1.0);
+  EXPECT_THROW(session.setHumanDriven(4, true), std::out_of_range);
+}
+
 // ---- Determinism ----------------------------------------------------------------------------------
 
 TEST(Determinism, SameSettingsGiveTheSameStateAtEverySecond) {
