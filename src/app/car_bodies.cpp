@@ -84,6 +84,19 @@ uint64_t bodyHash(const warp::DeformableBody& body) {
   return hash;
 }
 
+CarReport bodyReport(const warp::DeformableBody& body, const model::CarFit& fit, const physics::DamageState& damage) {
+  CarReport c;
+  c.vertices = long(body.vertexCount());
+  c.verticesLoaded = long(fit.verticesLoaded);
+  c.modelWheels = fit.modelWheels;
+  c.bodySize = fit.bodySize;
+  c.maxDisplacement = body.maxDisplacement();
+  c.dentCentroid = glm::dvec3(body.dentCentroid());
+  for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
+  c.bodyHash = hexHash(bodyHash(body));
+  return c;
+}
+
 std::string hexHash(uint64_t hash) {
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));

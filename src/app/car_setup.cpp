@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 namespace crumple::app {
 
@@ -16,6 +17,15 @@ PreparedCar prepareCar(const std::string& path, const CarOverrides& overrides) {
   car.fit = model::fitCar(car.model, settings);
   warp::reorderForLocality(car.model.mesh);
   return car;
+}
+
+std::optional<PreparedCar> prepareCarOrSay(const std::string& path, const CarOverrides& overrides) {
+  try {
+    return prepareCar(path, overrides);
+  } catch (const model::ModelError& e) {
+    std::cerr << "crumple: " << e.what() << '\n';
+    return std::nullopt;
+  }
 }
 
 physics::VehicleSettings vehicleSettingsFor(const model::CarFit& fit, physics::VehicleSettings base) {

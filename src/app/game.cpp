@@ -108,19 +108,9 @@ CameraMode GameRun::startCamera() const {
 }
 
 void GameRun::openWindow() {
-  render::WindowSettings windowSettings;
-  windowSettings.width = options_.width;
-  windowSettings.height = options_.height;
-  windowSettings.vsync = options_.vsync;
-  window_.emplace(windowSettings);
+  window_.emplace(windowSettingsFor(options_));
   renderer_.emplace(*window_, render::RendererSettings{});
-  const auto& vehicle = session_.settings().vehicle;
-  for (int car = 0; car < session_.carCount(); ++car) {
-    const warp::DeformableBody& body = bodies_.body(car);
-    renderer_->addCar(car_.model, body.positions(), body.normals(), session_.carPaint(car),
-                      {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options_.warp.maxDepth);
-  }
-  for (const render::StaticMesh& mesh : sceneryFor(session_)) renderer_->addStaticMesh(mesh);
+  addScene(*renderer_, car_.model, session_, bodies_, options_.warp.maxDepth);
   input_.emplace(window_->handle());
 }
 
@@ -287,22 +277,12 @@ RunReport GameRun::report(double wallSeconds) const {
   r.nanResets = session_.world().nanResets();
   const game::Race* race = session_.race();
   for (int car = 0; car < session_.carCount(); ++car) {
-    const warp::DeformableBody& body = bodies_.body(car);
-    CarReport c;
+    CarReport c = bodyReport(bodies_.body(car), car_.fit, session_.world().damage(car));
     c.name = session_.carName(car);
-    c.vertices = long(body.vertexCount());
-    c.verticesLoaded = long(car_.fit.verticesLoaded);
-    c.modelWheels = car_.fit.modelWheels;
-    c.bodySize = car_.fit.bodySize;
     c.impacts = impactsPerCar_[size_t(car)];
-    c.maxDisplacement = body.maxDisplacement();
-    c.dentCentroid = glm::dvec3(body.dentCentroid());
-    c.bodyHash = hexHash(bodyHash(body));
     c.world = session_.world().car(car).chassis.position;
     c.lap = race ? race->cars()[size_t(car)].lapsCompleted : 0;
     c.position = race ? race->cars()[size_t(car)].position : car + 1;
-    const physics::DamageState& damage = session_.world().damage(car);
-    for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
     r.cars.push_back(c);
   }
   r.stateHash = session_.world().stateHash();
@@ -312,16 +292,11 @@ RunReport GameRun::report(double wallSeconds) const {
 }  // namespace
 
 int runGame(const Options& options) {
-  PreparedCar car;
-  try {
-    car = prepareCar(options.carPath, options.car);
-  } catch (const model::ModelError& e) {
-    std::cerr << "crumple: " << e.what() << '\n';
-    return 2;
-  }
+  std::optional<PreparedCar> car = prepareCarOrSay(options.carPath, options.car);
+  if (!car) return 2;
   std::optional<GameRun> run;
   try {
-    run.emplace(options, std::move(car));
+    run.emplace(options, std::move(*car));
   } catch (const std::invalid_argument& e) {  // settings the session or the warp module refused
     std::cerr << "crumple: " << e.what() << '\n';
     return 2;

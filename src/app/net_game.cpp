@@ -84,17 +84,9 @@ class NetView {
  public:
   NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies)
       : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)) {
-    render::WindowSettings settings;
-    settings.width = options.width;
-    settings.height = options.height;
-    settings.vsync = options.vsync;
-    window_.emplace(settings);
+    window_.emplace(windowSettingsFor(options));
     renderer_.emplace(*window_, render::RendererSettings{});
-    const physics::VehicleSettings& vehicle = scene.settings().vehicle;
-    for (int i = 0; i < bodies.count(); ++i)
-      renderer_->addCar(car.model, bodies.body(i).positions(), bodies.body(i).normals(), scene.carPaint(i),
-                        {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options.warp.maxDepth);
-    for (const render::StaticMesh& mesh : sceneryFor(scene)) renderer_->addStaticMesh(mesh);
+    addScene(*renderer_, car.model, scene, bodies, options.warp.maxDepth);
     input_.emplace(window_->handle());
   }
 
@@ -149,19 +141,10 @@ std::string speedText(const physics::VehicleState& car) {
 // One car's line of the report, from what this process has: its state and its drawn body.
 CarReport carReport(const game::Session& scene, const PreparedCar& car, const CarBodies& bodies, int index,
                     const physics::VehicleState& state, const physics::DamageState& damage, std::string driver) {
-  const warp::DeformableBody& body = bodies.body(index);
-  CarReport c;
+  CarReport c = bodyReport(bodies.body(index), car.fit, damage);
   c.name = scene.carName(index);
-  c.vertices = long(body.vertexCount());
-  c.verticesLoaded = long(car.fit.verticesLoaded);
-  c.modelWheels = car.fit.modelWheels;
-  c.bodySize = car.fit.bodySize;
-  c.maxDisplacement = body.maxDisplacement();
-  c.dentCentroid = glm::dvec3(body.dentCentroid());
   c.world = state.chassis.position;
   c.position = index + 1;
-  for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
-  c.bodyHash = hexHash(bodyHash(body));
   c.driver = std::move(driver);
   return c;
 }
@@ -199,17 +182,24 @@ void fillCpu(NetReport& n, double cpu, double wallSeconds, long frames) {
   n.cpuMsPerFrame = frames > 0 ? 1000.0 * cpu / double(frames) : 0.0;
 }
 
+// The car of a network race, or nullopt after one line on stderr. Paper mode dents from each
+// process's own impact events, which a client does not have: only the crush (smooth) is drawn alike.
+std::optional<PreparedCar> networkCar(const Options& options) {
+  if (options.warp.mode == warp::Mode::Paper) {
+    std::cerr << "crumple: --mode: a network race draws the crush (smooth); paper mode needs every impact event\n";
+    return std::nullopt;
+  }
+  return prepareCarOrSay(options.carPath, options.car);
+}
+
 }  // namespace
 
 int runServer(const Options& options) {
-  if (options.warp.mode == warp::Mode::Paper) {
-    std::cerr << "crumple: --mode: a network race draws the crush (smooth); paper mode dents from impact events only\n";
-    return 2;
-  }
-  PreparedCar car;
+  std::optional<PreparedCar> loaded = networkCar(options);
+  if (!loaded) return 2;
+  const PreparedCar& car = *loaded;
   std::unique_ptr<game::Session> session;
   try {
-    car = prepareCar(options.carPath, options.car);
     game::ScenarioSettings scenario = options.scenario;
     scenario.vehicle = vehicleSettingsFor(car.fit, scenario.vehicle);
     session = std::make_unique<game::Session>(scenario);
@@ -217,9 +207,6 @@ int runServer(const Options& options) {
       scenario.opponents = options.clients - 1;
       session = std::make_unique<game::Session>(scenario);
     }
-  } catch (const model::ModelError& e) {
-    std::cerr << "crumple: " << e.what() << '\n';
-    return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "crumple: " << e.what() << '\n';
     return 2;
@@ -302,17 +289,9 @@ int runServer(const Options& options) {
 }
 
 int runClient(const Options& options) {
-  if (options.warp.mode == warp::Mode::Paper) {
-    std::cerr << "crumple: --mode: a network race draws the crush (smooth); paper mode dents from impact events only\n";
-    return 2;
-  }
-  PreparedCar car;
-  try {
-    car = prepareCar(options.carPath, options.car);
-  } catch (const model::ModelError& e) {
-    std::cerr << "crumple: " << e.what() << '\n';
-    return 2;
-  }
+  std::optional<PreparedCar> loaded = networkCar(options);
+  if (!loaded) return 2;
+  const PreparedCar& car = *loaded;
   const net::Hello hello = helloFor(CarBodies(car.model.mesh, 1, options.warp).body(0), options.headless);
   std::optional<net::Client> client;
   try {

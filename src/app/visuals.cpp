@@ -146,6 +146,25 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
   return poses;
 }
 
+render::WindowSettings windowSettingsFor(const Options& options) {
+  render::WindowSettings settings;
+  settings.width = options.width;
+  settings.height = options.height;
+  settings.vsync = options.vsync;
+  return settings;
+}
+
+void addScene(render::Renderer& renderer, const model::CarModel& model, const game::Session& session, const CarBodies& bodies,
+              float maxDepth) {
+  const physics::VehicleSettings& vehicle = session.settings().vehicle;
+  for (int car = 0; car < session.carCount() && car < bodies.count(); ++car) {
+    const warp::DeformableBody& body = bodies.body(car);
+    renderer.addCar(model, body.positions(), body.normals(), session.carPaint(car),
+                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, maxDepth);
+  }
+  for (const render::StaticMesh& mesh : sceneryFor(session)) renderer.addStaticMesh(mesh);
+}
+
 void fillMinimap(const game::Session& session, render::HudContent& hud) {
   const game::Track* track = session.track();
   if (!track) return;

@@ -211,13 +211,18 @@ std::vector<uint8_t> encodeDamage(const Damage& d) {
   return w.take();
 }
 
+// A byte that must be 0 or 1.
+bool readFlag(Reader& r, const char* name) {
+  const uint8_t v = r.u8();
+  if (v > 1) throw Malformed{std::string("bad ") + name + " flag in " + r.what()};
+  return v == 1;
+}
+
 Damage decodeDamage(Reader& r) {
   Damage d;
   d.sequence = r.u32();
   d.step = r.u32();
-  const uint8_t full = r.u8();
-  if (full > 1) throw Malformed{"bad full flag in Damage"};
-  d.full = full == 1;
+  d.full = readFlag(r, "full");
   const size_t count = r.u8();
   if (count == 0 || count > size_t(kMaxCars)) throw Malformed{"car count out of range in Damage"};
   const uint32_t rawSize = r.u32();
@@ -293,9 +298,7 @@ Message decodeBody(MessageType type, Reader& r) {
       Hello m;
       m.meshHash = r.u64();
       m.vertices = r.u32();
-      const uint8_t autopilot = r.u8();
-      if (autopilot > 1) throw Malformed{"bad autopilot flag in Hello"};
-      m.autopilot = autopilot == 1;
+      m.autopilot = readFlag(r, "autopilot");
       return m;
     }
     case MessageType::Welcome: {

@@ -2,6 +2,8 @@
 // Carries physics to the cars' deformable bodies: in smooth mode each car's crush (physics state)
 // is drawn whenever it changed; in paper mode each impact event dents as the paper says, one per
 // contact point.
+#include "crumple/app/report.hpp"
+#include "crumple/model/car_fit.hpp"
 #include "crumple/physics/world.hpp"
 #include "crumple/warp/warp.hpp"
 
@@ -50,6 +52,10 @@ class CarBodies {
 // bit-identical, which is what a network client's bodies must be to the server's.
 uint64_t bodyHash(const warp::DeformableBody& body);
 std::string hexHash(uint64_t hash);
+
+// The report's fields of one car that its drawn body, its fit and its damage state give (the rest —
+// name, impacts, place, race — the caller knows).
+CarReport bodyReport(const warp::DeformableBody& body, const model::CarFit& fit, const physics::DamageState& damage);
 
 // The warp module's view of an impact event: car-local point, push direction and impulse.
 warp::Impact toWarpImpact(const physics::ImpactEvent& event);

@@ -23,6 +23,9 @@ struct PreparedCar {
 // Loads the model and its sidecar, fits the car and reorders the body's vertices once so dents
 // touch short ranges. Throws model::ModelError (one line naming the model or sidecar file).
 PreparedCar prepareCar(const std::string& path, const CarOverrides& overrides);
+// The same for a run: a bad model or sidecar is written to stderr as one line ("crumple: ...") and
+// gives nullopt, for exit status 2.
+std::optional<PreparedCar> prepareCarOrSay(const std::string& path, const CarOverrides& overrides);
 
 // `base` with the fields the car's shape decides: mass, collision box, wheel layout (physics takes
 // one symmetric layout, so left/right and the two wheels of an axle are averaged), and the

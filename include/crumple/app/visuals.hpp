@@ -1,8 +1,10 @@
 #pragma once
 // What the session looks like: track or arena geometry, car poses, camera rig, minimap.
+#include "crumple/app/car_bodies.hpp"
 #include "crumple/app/options.hpp"
 #include "crumple/game/session.hpp"
 #include "crumple/render/renderer.hpp"
+#include "crumple/render/window.hpp"
 
 namespace crumple::app {
 
@@ -10,6 +12,13 @@ namespace crumple::app {
 std::vector<render::StaticMesh> sceneryFor(const game::Session& session);
 
 render::CarPoses carPoses(const physics::VehicleState& state);
+
+// The window the options ask for (size, vsync).
+render::WindowSettings windowSettingsFor(const Options& options);
+// Every car of the session, its body as drawn now and its wheels, and the session's scenery, into
+// a renderer.
+void addScene(render::Renderer& renderer, const model::CarModel& model, const game::Session& session, const CarBodies& bodies,
+              float maxDepth);
 
 // Minimap dots of the track (empty for arenas) and of every car.
 void fillMinimap(const game::Session& session, render::HudContent& hud);
