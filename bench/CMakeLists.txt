@@ -9,3 +9,9 @@ target_link_libraries(warp_bench PRIVATE crumple_warp benchmark::benchmark)
 add_executable(fps_bench fps_bench.cpp)
 target_link_libraries(fps_bench PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(fps_bench crumple)
+
+# net: a server and its clients on loopback, bandwidth, latency to the dent and CPU per client
+# against the same race on one machine (see the comment at the top of net_bench.cpp for net.json).
+add_executable(net_bench net_bench.cpp)
+target_link_libraries(net_bench PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(net_bench crumple)
