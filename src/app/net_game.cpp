@@ -271,6 +271,10 @@ int runServer(const Options& options) {
   for (int i = 0; i < session->carCount(); ++i) {
     r.cars.push_back(carReport(*session, car, bodies, i, session->world().car(i), session->world().damage(i), remote[size_t(i)] ? "remote" : "ai"));
     r.cars.back().impacts = impacts[size_t(i)];
+    if (const game::Race* race = session->race()) {
+      r.cars.back().lap = race->cars()[size_t(i)].lapsCompleted;
+      r.cars.back().position = race->cars()[size_t(i)].position;
+    }
   }
   r.stateHash = session->world().stateHash();
   const net::ServerStats stats = server->stats();
@@ -372,7 +376,9 @@ int runClient(const Options& options) {
       std::vector<physics::VehicleState> cars;
       for (const net::CarSnapshot& c : drawn) cars.push_back(net::vehicleStateOf(c));
       const int follow = options.follow != 0 ? std::min(options.follow, welcome.cars - 1) : welcome.car;
-      view->draw(cars, bodies, follow, speedText(cars[size_t(follow)]) + "car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")", kFrameSeconds);
+      std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
+      if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
+      view->draw(cars, bodies, follow, hud, kFrameSeconds);
     }
   }
   const bool ended = client->ended();
