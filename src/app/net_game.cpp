@@ -301,7 +301,7 @@ int runClient(const Options& options) {
   try {
     client.emplace(endpointOf(options.join), hello, net::ClientSettings{}, std::cerr);
   } catch (const net::NetError& e) {
-    std::cerr << "crumple: --join " << e.what() << '\n';
+    std::cerr << "crumple: --join " << options.join << ": " << e.what() << '\n';
     return 2;
   }
   const net::Welcome& welcome = client->welcome();

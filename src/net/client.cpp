@@ -9,14 +9,12 @@ namespace {
 constexpr size_t kSnapshotsKept = 16;  // 0.8 s at 20 Hz: far more than interpolation needs
 constexpr int kEventsPerPoll = 256;
 
-std::string joinTarget(const Endpoint& server) { return server.host + ":" + std::to_string(server.port); }
 }  // namespace
 
 Client::Client(const Endpoint& server, const Hello& mine, const ClientSettings& settings, std::ostream& log)
     : host_(Host::client(settings.timeouts)), settings_(settings), log_(log) {
   using Seconds = std::chrono::duration<double>;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(Seconds(settings.connectSeconds));
-  const std::string target = joinTarget(server);
   bool connected = false;
   // ENet's own connect attempt gives up after the peer timeout; until the deadline, try again.
   server_ = host_.connect(server);
@@ -30,9 +28,9 @@ Client::Client(const Endpoint& server, const Hello& mine, const ClientSettings& 
         host_.send(server_, kReliableChannel, encode(mine), true);
         break;
       case HostEvent::Kind::Disconnected:
-        if (event->reason == uint32_t(DisconnectReason::Full)) throw ConnectError(target + ": the server is full");
+        if (event->reason == uint32_t(DisconnectReason::Full)) throw ConnectError("the server is full");
         if (event->reason == uint32_t(DisconnectReason::OtherCar))
-          throw ConnectError(target + ": the server races another car model (give the same --car)");
+          throw ConnectError("the server races another car model (give the same --car)");
         connected = false;
         server_ = host_.connect(server);
         break;
@@ -40,7 +38,7 @@ Client::Client(const Endpoint& server, const Hello& mine, const ClientSettings& 
     }
   }
   if (!welcomed_)
-    throw ConnectError(target + (connected ? ": the server did not welcome us" : ": no server answered") + " within " +
+    throw ConnectError(std::string(connected ? "the server did not welcome us" : "no server answered") + " within " +
                        std::to_string(int(settings.connectSeconds)) + " s");
 }
 

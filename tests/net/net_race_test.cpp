@@ -421,7 +421,8 @@ TEST_F(NetRace, BadNetworkOptionsExit2WithOneLine) {
       {"--serve", "127.0.0.1"},         {"--serve", "127.0.0.1:70000"}, {"--join", "nohost:"},
       {"--serve", address, "--clients", "9"}, {"--clients", "2"},      {"--join", address, "--scenario", "pileup"},
       {"--serve", address, "--join", address}, {"--join", address, "--wait", "3"},
-      {"--serve", "203.0.113.7:4000"},  // not this machine's address: it cannot be bound
+      {"--serve", "203.0.113.7:4000", "--headless"},  // not this machine's address: it cannot be bound
+      {"--join", "nohost.invalid:4000", "--headless"},  // a name that resolves to nothing
   };
   int i = 0;
   for (const auto& args : bad) {
