@@ -87,8 +87,8 @@ void Client::onReceive(std::span<const uint8_t> data) {
     damageSequence_ = d->sequence;
     for (const DamageEntry& e : d->cars)
       if (e.car < welcome_.cars) damage_.push_back({d->step, d->full, e});
-  } else if (const End* e = std::get_if<End>(&message)) {
-    ended_ = e->step;
+  } else if (std::holds_alternative<End>(message)) {
+    ended_ = true;
   } else {
     ++stats_.droppedPackets;
     log_ << "crumple: client: dropped a packet a server does not send\n";

@@ -145,10 +145,6 @@ void Host::disconnect(PeerId id, DisconnectReason reason) {
   if (ENetPeer* peer = impl_->peer(id)) enet_peer_disconnect_later(peer, uint32_t(reason));
 }
 
-void Host::drop(PeerId id) {
-  if (ENetPeer* peer = impl_->peer(id)) enet_peer_reset(peer);
-}
-
 std::string Host::address(PeerId id) const {
   const ENetPeer* peer = impl_->peer(id);
   if (!peer) return "?";

@@ -61,8 +61,7 @@ class Client {
   // to acknowledge.
   void leave(double seconds);
   // The server said the session is over; or it vanished (timed out, or dropped us).
-  bool ended() const { return ended_.has_value(); }
-  uint32_t endStep() const { return ended_.value_or(0); }
+  bool ended() const { return ended_; }
   bool lost() const { return lost_; }
 
   // The server step being drawn now: the newest snapshot's step, advanced by the time since it
@@ -93,7 +92,7 @@ class Client {
   std::vector<ReceivedDamage> damage_;
   uint32_t damageSequence_ = 0;     // the last one applied
   uint32_t inputSequence_ = 0;
-  std::optional<uint32_t> ended_;
+  bool ended_ = false;
   bool lost_ = false;
   ClientStats stats_;
 };

@@ -65,8 +65,6 @@ class Host {
   void flush();
   // Graceful: after what is queued has been delivered, the peer gets a Disconnected event.
   void disconnect(PeerId peer, DisconnectReason reason = DisconnectReason::None);
-  // At once, without telling the peer (it notices by timeout).
-  void drop(PeerId peer);
   std::string address(PeerId peer) const;
 
   // Bytes of UDP payload (ENet's headers, acknowledgements and retransmissions included) since the
