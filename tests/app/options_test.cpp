@@ -74,7 +74,28 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--headless", "--screenshot", "s.png"}, "--screenshot"},
         // Unknown options, and a stray value.
         BadCase{{"--bogus"}, "--bogus"}, BadCase{{"--speed=30"}, "--speed=30"}, BadCase{{"30"}, "30"},
-        BadCase{{"--headless", "--frames", "10", "--nodeform"}, "--nodeform"}));
+        BadCase{{"--headless", "--frames", "10", "--nodeform"}, "--nodeform"},
+        // Network races: HOST:PORT, players 1-8, the options of one side only.
+        BadCase{{"--serve", "localhost"}, "--serve"}, BadCase{{"--serve", "localhost:0"}, "--serve"},
+        BadCase{{"--join", ":4000"}, "--join"}, BadCase{{"--join", "host:port"}, "--join"},
+        BadCase{{"--serve", "h:4000", "--clients", "0"}, "--clients"}, BadCase{{"--serve", "h:4000", "--clients", "9"}, "--clients"},
+        BadCase{{"--serve", "h:4000", "--wait", "0"}, "--wait"}, BadCase{{"--clients", "2"}, "--clients"},
+        BadCase{{"--join", "h:4000", "--wait", "5"}, "--wait"}, BadCase{{"--serve", "h:1", "--join", "h:2"}, "--join"},
+        BadCase{{"--join", "h:4000", "--scenario", "race"}, "--scenario"}));
+
+TEST(Options, NetworkRaceOptionsLandInTheirFields) {
+  const ParseResult serve = parseOptions({"--serve", "0.0.0.0:4000", "--clients", "8", "--wait", "2.5", "--scenario", "pileup"});
+  ASSERT_TRUE(serve.error.empty()) << serve.error;
+  EXPECT_EQ(serve.options.serve, "0.0.0.0:4000");
+  EXPECT_EQ(serve.options.clients, 8);
+  EXPECT_EQ(serve.options.wait, 2.5);
+  EXPECT_TRUE(serve.options.join.empty());
+  const ParseResult join = parseOptions({"--join", "192.168.1.20:65535"});
+  ASSERT_TRUE(join.error.empty()) << join.error;
+  EXPECT_EQ(join.options.join, "192.168.1.20:65535");
+  EXPECT_EQ(join.options.clients, 1);   // the defaults: one player, a minute's wait
+  EXPECT_EQ(join.options.wait, 60.0);
+}
 
 TEST(Options, DefaultsMatchTheDesign) {
   const ParseResult result = parseOptions({});
