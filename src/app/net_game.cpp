@@ -82,8 +82,9 @@ void keepingAlive(Poll&& poll, Work&& work) {
 // body's changed vertex ranges uploaded.
 class NetView {
  public:
-  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies)
-      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)) {
+  // `help`: the key line at the bottom (a server's window only watches).
+  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies, std::string help)
+      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)), help_(std::move(help)) {
     window_.emplace(windowSettingsFor(options));
     renderer_.emplace(*window_, render::RendererSettings{});
     addScene(*renderer_, car.model, scene, bodies, options.warp.maxDepth);
@@ -115,7 +116,7 @@ class NetView {
     if (follow < int(cars.size())) renderer_->setCamera(camera_.update(scene_, cars[size_t(follow)], dt));
     render::HudContent hud;
     hud.topLeft = hudText;
-    hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit";
+    hud.bottomLeft = help_;
     renderer_->setHud(hud);
     renderer_->renderFrame();
     window_->swapBuffers();
@@ -126,11 +127,18 @@ class NetView {
  private:
   const game::Session& scene_;
   CameraRig camera_;
+  std::string help_;
   std::optional<render::Window> window_;
   std::optional<render::Renderer> renderer_;
   std::optional<PlayerInput> input_;
   bool quit_ = false;
 };
+
+std::vector<physics::VehicleState> carStates(const game::Session& session) {
+  std::vector<physics::VehicleState> cars;
+  for (int i = 0; i < session.carCount(); ++i) cars.push_back(session.world().car(i));
+  return cars;
+}
 
 std::string speedText(const physics::VehicleState& car) {
   char text[64];
@@ -212,6 +220,18 @@ int runServer(const Options& options) {
     return 2;
   }
   CarBodies bodies(car.model.mesh, session->carCount(), options.warp);
+  // The window first: opening it can take longer than a player keeps knocking (10 s) on a loaded
+  // machine, and nobody answers a player while it opens.
+  std::optional<NetView> view;
+  const int follow = std::min(options.follow, session->carCount() - 1);
+  auto draw = [&](const std::string& status) {
+    const std::vector<physics::VehicleState> cars = carStates(*session);
+    view->draw(cars, bodies, follow, speedText(cars[size_t(follow)]) + status, kFrameSeconds);
+  };
+  if (!options.headless) {
+    view.emplace(options, car, *session, bodies, "C camera  Esc end the session");
+    draw("waiting for players");  // the first frame compiles the shaders: seconds on software GL
+  }
   std::optional<net::Server> server;
   try {
     server.emplace(*session, endpointOf(options.serve), helloFor(bodies.body(0), false), net::ServerSettings{}, std::cerr);
@@ -219,9 +239,6 @@ int runServer(const Options& options) {
     std::cerr << "crumple: --serve: " << e.what() << '\n';
     return 2;
   }
-  // Opened before anyone joins (opening takes seconds); players knocking meanwhile are let in after.
-  std::optional<NetView> view;
-  if (!options.headless) view.emplace(options, car, *session, bodies);
   std::cerr << "crumple: server: " << options.serve << ", waiting for " << options.clients << " player(s)\n";
   const Clock::time_point waitStart = Clock::now();
   while (server->readyPlayers() < options.clients) {
@@ -239,22 +256,19 @@ int runServer(const Options& options) {
   const long steps = options.frames < 0 ? -1 : long(std::lround(double(options.frames) * kFrameSeconds / stepSeconds));
   std::vector<long> impacts(size_t(session->carCount()), 0);
   long step = 0;
+  auto stepTime = [&](long k) { return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(k) * stepSeconds)); };
   for (; steps < 0 || step < steps; ++step) {
     // Without --frames the session lasts while anyone plays (or the window is open).
     if (steps < 0 && !view && server->players() == 0) break;
     if (view && (view->handleActions(), view->closeRequested())) break;
-    serveUntil(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(step) * stepSeconds)),
-               [&](uint32_t ms) { server->poll(ms); });
+    serveUntil(stepTime(step), [&](uint32_t ms) { server->poll(ms); });
     session->step();
     for (const physics::ImpactEvent& event : session->takeImpacts()) ++impacts[size_t(event.car)];
     if (options.deform) bodies.drawDamage(session->world(), false);
     server->publish();
-    if (view && step % 2 == 1) {
-      std::vector<physics::VehicleState> cars;
-      for (int i = 0; i < session->carCount(); ++i) cars.push_back(session->world().car(i));
-      const int follow = std::min(options.follow, session->carCount() - 1);
-      view->draw(cars, bodies, follow, speedText(cars[size_t(follow)]) + std::to_string(server->players()) + " player(s)", 2.0 * stepSeconds);
-    }
+    // Every other step (60 Hz) while on time; a window slower than that (software GL) is drawn when
+    // the simulation has caught up again, so the players' race keeps real time.
+    if (view && step % 2 == 1 && Clock::now() < stepTime(step + 1)) draw(std::to_string(server->players()) + " player(s)");
   }
   const double wallSeconds = secondsSince(start);
   const double cpu = cpuSeconds() - cpuStart;
@@ -322,7 +336,11 @@ int runClient(const Options& options) {
                [&] {
                  sceneSlot.emplace(scenario);
                  bodySlot.emplace(car.model.mesh, welcome.cars, options.warp);
-                 if (!options.headless) view.emplace(options, car, *sceneSlot, *bodySlot);
+                 if (!options.headless) {
+                   view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit");
+                   // The first frame compiles the shaders (seconds on software GL): the cars where they start.
+                   view->draw(carStates(*sceneSlot), *bodySlot, welcome.car, "connected", kFrameSeconds);
+                 }
                });
   const game::Session& scene = *sceneSlot;
   CarBodies& bodies = *bodySlot;
