@@ -306,12 +306,12 @@ TEST_F(NetRace, ALateJoinerGetsTheFullDamageStateAndEndsEqual) {
 }
 
 TEST_F(NetRace, ALeavingAndAKilledClientHandTheirCarsToTheAi) {
-  auto s = server(3, 420);
+  // 10 s: room for the killed player's timeout (up to 5 s) on a slow (sanitizer) build.
+  auto s = server(3, 600);
   auto stays = client("stays");
   auto leaves = client("leaves", {"--frames", "60"});
   auto killed = client("killed");
-  // Killed once the race runs (its first snapshot arrived: the server has started).
-  ASSERT_TRUE(leaves->waitForLog("left the session", kDeadline)) << leaves->err();
+  ASSERT_TRUE(s->waitForLog("the race starts", kDeadline)) << s->err();
   killed->killNow();
   ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
   ASSERT_EQ(stays->wait(kDeadline), 0) << stays->err();
