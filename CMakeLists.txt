@@ -38,6 +38,7 @@ add_subdirectory(src/model)
 add_subdirectory(src/render)
 add_subdirectory(src/audio)
 add_subdirectory(src/game)
+add_subdirectory(src/net)
 add_subdirectory(src/app)
 
 include(CTest)

@@ -1,6 +1,8 @@
 #include "crumple/app/car_bodies.hpp"
 
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 
 static_assert(crumple::warp::kCrushFaces == crumple::physics::kZones && crumple::warp::kCrushSamples == crumple::physics::kCrushBins,
               "the warp draws physics' zones sample for sample");
@@ -71,5 +73,38 @@ void CarBodies::count(const warp::ImpactOutcome& outcome) {
 }
 
 void CarBodies::repair(int car) { bodies_[size_t(car)].repair(); }
+
+uint64_t bodyHash(const warp::DeformableBody& body) {
+  uint64_t hash = 1469598103934665603ull;
+  for (const glm::vec3& p : body.positions()) {
+    unsigned char bytes[sizeof p];
+    std::memcpy(bytes, &p, sizeof p);
+    for (unsigned char b : bytes) hash = (hash ^ b) * 1099511628211ull;
+  }
+  return hash;
+}
+
+CarReport bodyReport(const warp::DeformableBody& body, const model::CarFit& fit, const physics::DamageState& damage) {
+  CarReport c;
+  c.vertices = long(body.vertexCount());
+  c.verticesLoaded = long(fit.verticesLoaded);
+  c.modelWheels = fit.modelWheels;
+  c.bodySize = fit.bodySize;
+  c.maxDisplacement = body.maxDisplacement();
+  c.dentCentroid = glm::dvec3(body.dentCentroid());
+  for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
+  c.engineLoss = damage.engineLoss;
+  for (size_t w = 0; w < c.wheels.size(); ++w)
+    c.wheels[w] = {glm::degrees(damage.wheels[w].toe), glm::degrees(damage.wheels[w].camber), damage.wheels[w].detached};
+  c.detachedParts = damage.detachedParts;
+  c.bodyHash = hexHash(bodyHash(body));
+  return c;
+}
+
+std::string hexHash(uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
 
 }  // namespace crumple::app

@@ -1,5 +1,9 @@
 #include "crumple/app/options.hpp"
 
+#include "crumple/net/host.hpp"
+#include "crumple/net/protocol.hpp"
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -75,6 +79,13 @@ Enum parseChoice(const std::string& option, const std::string& text, const std::
   fail(option, "expected " + names + ", got '" + text + "'");
 }
 
+// HOST:PORT, checked here so a typo is a one-line error before anything starts.
+std::string endpoint(const std::string& option, const std::string& text) {
+  std::string error;
+  if (!net::parseEndpoint(text, error)) fail(option, error);
+  return text;
+}
+
 }  // namespace
 
 std::optional<double> parseDifficulty(const std::string& name) {
@@ -126,6 +137,8 @@ std::string usage() {
          "  --record FILE              save the run's set-up and every step's input, to --replay it\n"
          "  --replay FILE              play a recorded run back (its set-up comes from the file)\n"
          "  --reset-settings           forget the saved settings (window, volume, keys, menu choices)\n";
+         "  --serve HOST:PORT --clients N    serve a network race to N players (1-8); --wait S for them (default 60)\n"
+         "  --join HOST:PORT           drive in a network race\n";
 }
 
 ParseResult parseOptions(const std::vector<std::string>& args) {
@@ -202,6 +215,18 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--follow", [&](const std::string& v) { o.follow = int(parseInteger("--follow", v, 0, game::kMaxOpponents)); }},
       {"--width", [&](const std::string& v) { o.width = int(parseInteger("--width", v, 320, 7680)); }},
       {"--height", [&](const std::string& v) { o.height = int(parseInteger("--height", v, 240, 4320)); }},
+      {"--serve",
+       [&](const std::string& v) {
+         o.serve = endpoint("--serve", v);
+         o.menuSkipped = true;
+       }},
+      {"--join",
+       [&](const std::string& v) {
+         o.join = endpoint("--join", v);
+         o.menuSkipped = true;
+       }},
+      {"--clients", [&](const std::string& v) { o.clients = int(parseInteger("--clients", v, 1, net::kMaxPlayers)); }},
+      {"--wait", [&](const std::string& v) { o.wait = parseNumber("--wait", v, 0.1, 86400.0); }},
   };
   const std::map<std::string, std::function<void()>> flags = {
       {"--no-deform", [&] { o.deform = false; }},
@@ -227,6 +252,11 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
         fail(arg, "unknown option (see --help)");
       }
     }
+    if (!o.serve.empty() && !o.join.empty()) fail("--join", "a process either serves or joins, not both");
+    const auto given = [&](const char* name) { return std::find(args.begin(), args.end(), name) != args.end(); };
+    for (const char* serverOnly : {"--clients", "--wait"})
+      if (given(serverOnly) && o.serve.empty()) fail(serverOnly, "only with --serve");
+    if (!o.join.empty() && o.scenarioGiven) fail("--scenario", "the server chooses the scenario; give it to --serve");
     if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
     // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
     if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)

@@ -105,19 +105,15 @@ render::RendererSettings RaceScreen::rendererSettings() const {
 }
 
 void RaceScreen::addCarsToScene() {
-  const auto& vehicle = session_.settings().vehicle;
   // The player's colour; the car whose livery it was takes the player's usual one instead.
   const std::optional<glm::vec3> chosen = game::liveryPaint(options_.colour);
+  std::vector<glm::vec3> paints;
   for (int car = 0; car < session_.carCount(); ++car) {
-    glm::vec3 paint = session_.carPaint(car);
-    if (chosen && car == playerCar()) paint = *chosen;
-    else if (chosen && session_.carName(car) == options_.colour) paint = session_.carPaint(playerCar());
-    const warp::DeformableBody& body = bodies_.body(car);
-    renderer_->addCar(car_->model, body.positions(), body.normals(), paint,
-                      {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options_.warp.maxDepth);
+    paints.push_back(session_.carPaint(car));
+    if (chosen && car == playerCar()) paints.back() = *chosen;
+    else if (chosen && session_.carName(car) == options_.colour) paints.back() = session_.carPaint(playerCar());
   }
-  for (const render::StaticMesh& mesh : sceneryFor(session_)) renderer_->addStaticMesh(mesh);
-  renderer_->addTrees(treesFor(session_));
+  addScene(*renderer_, car_->model, session_, bodies_, paints, options_.warp.maxDepth);
 }
 
 void RaceScreen::frame(Loop& loop, const FrameInput& input, double dt) {
@@ -405,26 +401,13 @@ RunReport RaceScreen::report(double wallSeconds) const {
   r.effects.enabled = options_.effects;
   const game::Race* race = session_.race();
   for (int car = 0; car < session_.carCount(); ++car) {
-    const warp::DeformableBody& body = bodies_.body(car);
-    CarReport c;
+    CarReport c = bodyReport(bodies_.body(car), car_->fit, session_.world().damage(car));
     c.name = session_.carName(car);
-    c.vertices = long(body.vertexCount());
-    c.verticesLoaded = long(car_->fit.verticesLoaded);
-    c.modelWheels = car_->fit.modelWheels;
-    c.bodySize = car_->fit.bodySize;
     c.impacts = impactsPerCar_[size_t(car)];
-    c.maxDisplacement = body.maxDisplacement();
-    c.dentCentroid = glm::dvec3(body.dentCentroid());
     c.world = session_.world().car(car).chassis.position;
     c.lap = race ? race->cars()[size_t(car)].lapsCompleted : 0;
     c.position = race ? race->cars()[size_t(car)].position : car + 1;
     c.retired = race && race->cars()[size_t(car)].retired;
-    const physics::DamageState& damage = session_.world().damage(car);
-    for (int zone = 0; zone < physics::kZones; ++zone) c.crush[size_t(zone)] = damage.zones[size_t(zone)].deepest();
-    c.engineLoss = damage.engineLoss;
-    for (size_t w = 0; w < c.wheels.size(); ++w)
-      c.wheels[w] = {glm::degrees(damage.wheels[w].toe), glm::degrees(damage.wheels[w].camber), damage.wheels[w].detached};
-    c.detachedParts = damage.detachedParts;
     c.driftDeg = session_.driftDegrees(car);
     r.cars.push_back(c);
   }

@@ -18,7 +18,7 @@ std::string toJson(const RunReport& r) {
   for (const CarReport& c : r.cars) {
     nlohmann::json wheels = nlohmann::json::array();
     for (const WheelReport& w : c.wheels) wheels.push_back({{"toe_deg", w.toeDeg}, {"camber_deg", w.camberDeg}, {"detached", w.detached}});
-    cars.push_back({{"name", c.name},
+    nlohmann::json car = {{"name", c.name},
                     {"vertices", c.vertices},
                     {"vertices_loaded", c.verticesLoaded},
                     {"model_wheels", c.modelWheels},
@@ -33,9 +33,12 @@ std::string toJson(const RunReport& r) {
                     {"crush",
                      {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}},
                     {"damage", {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}}},
-                    {"drift_deg", c.driftDeg ? nlohmann::json(*c.driftDeg) : nlohmann::json(nullptr)}});
+                    {"drift_deg", c.driftDeg ? nlohmann::json(*c.driftDeg) : nlohmann::json(nullptr)},
+                    {"body_hash", c.bodyHash}};
+    if (!c.driver.empty()) car["driver"] = c.driver;
+    cars.push_back(car);
   }
-  const nlohmann::json json = {
+  nlohmann::json json = {
       {"frames", r.frames},
       {"sim_seconds", r.simSeconds},
       {"fps", r.fps},
@@ -61,6 +64,32 @@ std::string toJson(const RunReport& r) {
       {"cars", cars},
       {"state_hash", r.stateHash},
   };
+  if (r.net) {
+    const NetReport& n = *r.net;
+    json["net"] = {{"role", n.role},
+                   {"seconds", n.seconds},
+                   {"kbit_per_s", n.kbitPerS},
+                   {"sent_kbit_per_s", n.sentKbitPerS},
+                   {"received_bytes", n.receivedBytes},
+                   {"sent_bytes", n.sentBytes},
+                   {"dropped_packets", n.droppedPackets},
+                   {"damage_sequence", n.damageSequence},
+                   {"cpu_ms_per_frame", n.cpuMsPerFrame},
+                   {"cpu_share", n.cpuShare}};
+    if (n.role == "server") {
+      json["net"]["players"] = n.players;
+      json["net"]["late_joins"] = n.lateJoins;
+      json["net"]["disconnects"] = n.disconnects;
+    } else {
+      json["net"]["car"] = n.car;
+      json["net"]["snapshots"] = n.snapshots;
+      json["net"]["stale_snapshots"] = n.staleSnapshots;
+      json["net"]["damage_messages"] = n.damageMessages;
+      json["net"]["sequence_gaps"] = n.sequenceGaps;
+      json["net"]["dents"] = n.dents;
+      json["net"]["dent_latency_steps"] = {{"mean", n.dentLatencyMean}, {"max", n.dentLatencyMax}};
+    }
+  }
   return json.dump(2) + "\n";
 }
 

@@ -266,6 +266,32 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
   return poses;
 }
 
+render::WindowSettings windowSettingsFor(const Options& options) {
+  render::WindowSettings settings;
+  settings.width = options.width.value_or(settings.width);
+  settings.height = options.height.value_or(settings.height);
+  settings.vsync = options.vsync;
+  return settings;
+}
+
+std::vector<glm::vec3> carPaints(const game::Session& session) {
+  std::vector<glm::vec3> paints;
+  for (int car = 0; car < session.carCount(); ++car) paints.push_back(session.carPaint(car));
+  return paints;
+}
+
+void addScene(render::Renderer& renderer, const model::CarModel& model, const game::Session& session, const CarBodies& bodies,
+              const std::vector<glm::vec3>& paints, float maxDepth) {
+  const physics::VehicleSettings& vehicle = session.settings().vehicle;
+  for (int car = 0; car < session.carCount() && car < bodies.count(); ++car) {
+    const warp::DeformableBody& body = bodies.body(car);
+    renderer.addCar(model, body.positions(), body.normals(), paints.at(size_t(car)),
+                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, maxDepth);
+  }
+  for (const render::StaticMesh& mesh : sceneryFor(session)) renderer.addStaticMesh(mesh);
+  renderer.addTrees(treesFor(session));
+}
+
 void fillMinimap(const game::Session& session, render::HudContent& hud) {
   const game::Track* track = session.track();
   if (!track) return;
@@ -372,7 +398,11 @@ render::CameraView CameraRig::crash(const game::Session& session) const {
 }
 
 render::CameraView CameraRig::update(const game::Session& session, int focusCar, double dt) {
-  const physics::VehicleState car = session.world().car(focusCar);
+  if (mode_ == CameraMode::Crash) return crash(session);
+  return update(session, session.world().car(focusCar), dt);
+}
+
+render::CameraView CameraRig::update(const game::Session& session, const physics::VehicleState& car, double dt) {
   const double heading = game::carHeading(car);
   const glm::dvec3 forward(std::sin(heading), 0.0, std::cos(heading));
   switch (mode_) {
@@ -388,7 +418,7 @@ render::CameraView CameraRig::update(const game::Session& session, int focusCar,
       const glm::dvec3 eye = car.chassis.position + glm::dvec3(8.0 * std::sin(around), 3.0, 8.0 * std::cos(around));
       return {glm::vec3(eye), glm::vec3(car.chassis.position), 0.9f};
     }
-    case CameraMode::Crash: return crash(session);
+    case CameraMode::Crash: return chase(session, car, dt);
   }
   return {};
 }

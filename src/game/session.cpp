@@ -228,6 +228,19 @@ void Session::addCar(const Placement& placement, std::string name, std::unique_p
   starts_.push_back(placement);
   names_.push_back(std::move(name));
   drivers_.push_back(std::move(driver));
+  humanInput_.emplace_back();
+  human_.push_back(false);
+}
+
+void Session::setHumanDriven(int car, bool on) {
+  if (car < 0 || car >= carCount()) throw std::out_of_range("no car " + std::to_string(car));
+  human_[size_t(car)] = on;
+}
+
+void Session::setPlayerControl(bool on, int playerCar) {
+  if (playerCar != playerCar_) setHumanDriven(playerCar_, false);
+  setHumanDriven(playerCar, on);
+  playerCar_ = playerCar;
 }
 
 glm::vec3 Session::carPaint(int car) const { return kLiveries[size_t(car)].paint; }
@@ -251,8 +264,8 @@ void Session::step() {
     const bool done = race_ && (race_->cars()[size_t(i)].finished || race_->cars()[size_t(i)].retired);
     if (!started || done) {
       input = stopping(state.speed);  // on the grid, and after the flag
-    } else if (i == playerCar_ && playerControl_) {
-      input = playerInput_;
+    } else if (human_[size_t(i)]) {
+      input = humanInput_[size_t(i)];
     } else {
       input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt});
     }
@@ -286,7 +299,7 @@ void Session::recoverFlippedCars(double dt) {
   constexpr double kPatience = 2.5;  // s on its side or roof before the reset
   flippedFor_.resize(size_t(carCount()), 0.0);
   for (int i = 0; i < carCount(); ++i) {
-    if (i == playerCar_ && playerControl_) continue;  // the player has the reset key
+    if (human_[size_t(i)]) continue;  // the player has the reset key
     const physics::VehicleState state = world_->car(i);
     const double upright = (state.chassis.rotation * glm::dvec3(0.0, 1.0, 0.0)).y;
     flippedFor_[size_t(i)] = upright < 0.3 ? flippedFor_[size_t(i)] + dt : 0.0;

@@ -50,6 +50,11 @@ struct Options {
 
   // The start menu opens for a plain interactive run, or when --menu forces it.
   bool showsMenu() const { return menu || (!menuSkipped && !headless); }
+  // Network race (README "LAN race"): serve, or join, HOST:PORT; empty for a game on this machine.
+  std::string serve;
+  std::string join;
+  int clients = 1;                     // --clients: players the server waits for before the start
+  double wait = 60.0;                  // --wait: s the server waits for them
 };
 
 // easy|normal|hard and their game::ScenarioSettings::aiSkill.

@@ -3,6 +3,7 @@
 #include <glm/vec3.hpp>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,26 @@ struct CarReport {
   std::array<WheelReport, 4> wheels;  // FL, FR, RL, RR
   int detachedParts = 0;
   std::optional<double> driftDeg;   // pull scenario: heading change over its straight-line window
+  std::string bodyHash;             // FNV-1a of the deformed body's vertex positions, hex (bodyHash())
+  std::string driver;               // network races: "ai", "remote" (a player's) or "me" (this client's); empty elsewhere
+};
+
+// A network race's traffic and timing, as this process saw it (--serve or --join).
+struct NetReport {
+  std::string role;                 // "server" or "client"
+  int car = -1;                     // client: the car it drives
+  double seconds = 0.0;             // wall time from the start (server) or the first snapshot (client) to the end
+  double kbitPerS = 0.0;            // kbit/s received, averaged over `seconds` (UDP payload, ENet's headers included)
+  double sentKbitPerS = 0.0;        // kbit/s sent
+  long long receivedBytes = 0, sentBytes = 0;
+  int players = 0, lateJoins = 0, disconnects = 0;  // server
+  int droppedPackets = 0;           // refused by the decoder
+  long snapshots = 0, staleSnapshots = 0, damageMessages = 0, sequenceGaps = 0;  // client
+  uint32_t damageSequence = 0;      // the last damage message's number
+  long dents = 0;                   // client: damage changes drawn
+  double dentLatencyMean = 0.0, dentLatencyMax = 0.0;  // steps from the server's crush to this client's dent
+  double cpuMsPerFrame = 0.0;       // process CPU time (user + system) per 1/60 s frame
+  double cpuShare = 0.0;            // process CPU time / wall time
 };
 
 struct RunReport {
@@ -59,7 +80,8 @@ struct RunReport {
     long skidPoints = 0;
   } effects;
   std::vector<CarReport> cars;
-  std::string stateHash;
+  std::string stateHash;            // empty on a network client (it runs no physics)
+  std::optional<NetReport> net;
 };
 
 std::string toJson(const RunReport& report);

@@ -1,8 +1,10 @@
 #pragma once
 // What the session looks like: track or arena geometry, car poses, camera rig, minimap.
+#include "crumple/app/car_bodies.hpp"
 #include "crumple/app/options.hpp"
 #include "crumple/game/session.hpp"
 #include "crumple/render/renderer.hpp"
+#include "crumple/render/window.hpp"
 
 namespace crumple::app {
 
@@ -16,6 +18,14 @@ render::CarPoses carPoses(const physics::VehicleState& state);
 
 // m:ss.ss, or -:--.-- for no time (0 or less).
 std::string formatLapTime(double seconds);
+// The window the options ask for (size, vsync).
+render::WindowSettings windowSettingsFor(const Options& options);
+// The session's liveries, one per car.
+std::vector<glm::vec3> carPaints(const game::Session& session);
+// Every car of the session in its paint, its body as drawn now and its wheels, and the session's
+// scenery and trees, into a renderer.
+void addScene(render::Renderer& renderer, const model::CarModel& model, const game::Session& session, const CarBodies& bodies,
+              const std::vector<glm::vec3>& paints, float maxDepth);
 
 // Minimap dots of the track (empty for arenas) and of every car.
 void fillMinimap(const game::Session& session, render::HudContent& hud);
@@ -27,6 +37,9 @@ class CameraRig {
   void cycle();
   CameraMode mode() const { return mode_; }
   render::CameraView update(const game::Session& session, int focusCar, double dt);
+  // The same around a car whose state comes from elsewhere (a network snapshot); the crash view,
+  // which reads the session's damage, frames that car as the chase view does.
+  render::CameraView update(const game::Session& session, const physics::VehicleState& focus, double dt);
 
  private:
   render::CameraView chase(const game::Session& session, const physics::VehicleState& car, double dt);

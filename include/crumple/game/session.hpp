@@ -76,14 +76,17 @@ class Session {
   const std::string& carName(int car) const { return names_[size_t(car)]; }
   glm::vec3 carPaint(int car) const;
 
-  // With player control on, the player's car (car 0 unless told) takes setPlayerInput instead of its driver.
-  void setPlayerControl(bool on, int playerCar = 0) {
-    playerControl_ = on;
-    playerCar_ = playerCar;
-  }
-  bool playerControl() const { return playerControl_; }
+  // A human-driven car takes the input last set for it instead of its driver's, and is left on its
+  // roof for its driver to reset. Any car can be: the local player's, remote players' cars.
+  void setHumanDriven(int car, bool on);
+  bool humanDriven(int car) const { return human_[size_t(car)]; }
+  void setCarInput(int car, const physics::VehicleInput& input) { humanInput_[size_t(car)] = input; }
+
+  // The local player: car 0 unless told.
+  void setPlayerControl(bool on, int playerCar = 0);
+  bool playerControl() const { return humanDriven(playerCar_); }
   int playerCar() const { return playerCar_; }
-  void setPlayerInput(const physics::VehicleInput& input) { playerInput_ = input; }
+  void setPlayerInput(const physics::VehicleInput& input) { setCarInput(playerCar_, input); }
 
   // One physics step: drivers decide, the world steps, the race counts.
   void step();
@@ -122,8 +125,8 @@ class Session {
   std::vector<std::string> names_;
   std::vector<Placement> starts_;
   std::vector<physics::ImpactEvent> pending_;
-  physics::VehicleInput playerInput_;
-  bool playerControl_ = false;
+  std::vector<physics::VehicleInput> humanInput_;  // per car
+  std::vector<bool> human_;                        // per car
   int playerCar_ = 0;
   double leftover_ = 0.0;
   std::vector<double> flippedFor_;  // s each car has been lying on its side or roof
