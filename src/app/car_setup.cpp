@@ -2,8 +2,11 @@
 
 #include "crumple/model/sidecar.hpp"
 
+#include <glm/common.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace crumple::app {
 
@@ -44,6 +47,65 @@ physics::VehicleSettings vehicleSettingsFor(const model::CarFit& fit, physics::V
   constexpr double kMassHeightShare = 0.40 / 1.45;
   base.centreOfMassDrop = std::max(0.0, base.chassisCentreHeight - kMassHeightShare * fit.bodySize.y);
   return base;
+}
+
+namespace {
+
+std::optional<physics::PartKind> kindOnPath(const std::string& nodePath) {
+  std::istringstream path(nodePath);
+  std::optional<physics::PartKind> found;
+  for (std::string node; std::getline(path, node, '/');)
+    if (const auto kind = physics::partNamed(node)) found = kind;  // the nearest named node wins
+  return found;
+}
+
+// Axis-aligned bounds of the vertices of the model's parts that draw `kind`.
+struct Bounds {
+  glm::dvec3 low{1e300}, high{-1e300};
+  bool empty() const { return low.x > high.x; }
+};
+
+Bounds boundsOf(const model::CarModel& model, const std::vector<std::optional<physics::PartKind>>& kinds, physics::PartKind kind) {
+  Bounds b;
+  for (size_t p = 0; p < model.parts.size(); ++p) {
+    if (kinds[p] != kind) continue;
+    const model::ModelPart& part = model.parts[p];
+    for (uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i) {
+      const glm::dvec3 v(model.mesh.positions[model.mesh.indices[i]]);
+      b.low = glm::min(b.low, v);
+      b.high = glm::max(b.high, v);
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+std::vector<std::optional<physics::PartKind>> detachableKinds(const model::CarModel& model) {
+  std::vector<std::optional<physics::PartKind>> kinds;
+  kinds.reserve(model.parts.size());
+  for (const model::ModelPart& part : model.parts) kinds.push_back(kindOnPath(part.node));
+  return kinds;
+}
+
+std::vector<physics::PartSettings> partSettingsFor(const model::CarModel& model, const physics::VehicleSettings& vehicle) {
+  const std::vector<std::optional<physics::PartKind>> kinds = detachableKinds(model);
+  std::vector<physics::PartKind> present;
+  for (const auto& kind : kinds)
+    if (kind && std::find(present.begin(), present.end(), *kind) == present.end()) present.push_back(*kind);
+  std::sort(present.begin(), present.end());  // the same order whatever order the file has them in
+  std::vector<physics::PartSettings> parts = physics::defaultParts(vehicle, present);
+  constexpr double kThinnest = 0.01;  // m, half thickness of a debris box: ODE needs some
+  for (physics::PartSettings& part : parts) {
+    const Bounds b = boundsOf(model, kinds, part.kind);
+    if (b.empty()) continue;
+    part.halfExtents = glm::max(0.5 * (b.high - b.low), glm::dvec3(kThinnest));
+    part.offset = 0.5 * (b.low + b.high);
+    const bool acrossTheEnd = part.zone == physics::Zone::Front || part.zone == physics::Zone::Rear;
+    part.spanLow = acrossTheEnd ? b.low.x : b.low.z;
+    part.spanHigh = acrossTheEnd ? b.high.x : b.high.z;
+  }
+  return parts;
 }
 
 }  // namespace crumple::app

@@ -46,10 +46,11 @@ std::string formatTime(double seconds) {
   return text;
 }
 
-// The scenario with the physics fitted to the car.
-game::ScenarioSettings scenarioFor(const Options& options, const model::CarFit& fit) {
+// The scenario with the physics fitted to the car, its named parts among them.
+game::ScenarioSettings scenarioFor(const Options& options, const PreparedCar& car) {
   game::ScenarioSettings scenario = options.scenario;
-  scenario.vehicle = vehicleSettingsFor(fit, scenario.vehicle);
+  scenario.vehicle = vehicleSettingsFor(car.fit, scenario.vehicle);
+  scenario.vehicle.parts = partSettingsFor(car.model, scenario.vehicle);
   return scenario;
 }
 
@@ -75,7 +76,7 @@ struct ShownImpact {
 class GameRun {
  public:
   GameRun(const Options& options, PreparedCar car)
-      : options_(options), car_(std::move(car)), session_(scenarioFor(options, car_.fit)),
+      : options_(options), car_(std::move(car)), session_(scenarioFor(options, car_)),
         bodies_(car_.model.mesh, session_.carCount(), options.warp),
         impactsPerCar_(size_t(session_.carCount()), 0), camera_(startCamera()) {
     session_.setPlayerControl(!options.headless && !options.scenarioGiven);
@@ -138,10 +139,12 @@ void GameRun::openWindow() {
   rendererSettings.shadowMaps = options_.shadowMaps;
   renderer_.emplace(*window_, rendererSettings);
   const auto& vehicle = session_.settings().vehicle;
+  std::vector<int> pieceOfPart;
+  for (const auto& kind : detachableKinds(car_.model)) pieceOfPart.push_back(kind ? int(*kind) : -1);
   for (int car = 0; car < session_.carCount(); ++car) {
     const warp::DeformableBody& body = bodies_.body(car);
     renderer_->addCar(car_.model, body.positions(), body.normals(), session_.carPaint(car),
-                      {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options_.warp.maxDepth);
+                      {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, options_.warp.maxDepth, pieceOfPart);
   }
   for (const render::StaticMesh& mesh : sceneryFor(session_)) renderer_->addStaticMesh(mesh);
   renderer_->addTrees(treesFor(session_));
@@ -253,7 +256,8 @@ void GameRun::handleActions() {
 
 void GameRun::draw(double dt) {
   Clock::time_point start = Clock::now();
-  for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world().car(car)));
+  const std::vector<physics::PartDebris> debris = session_.world().debris();
+  for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world(), car, debris));
   renderer_->setCamera(camera_.update(session_, options_.follow, dt));
   std::vector<render::LineSegment> lines;
   const double now = session_.simSeconds();

@@ -257,6 +257,19 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
   return poses;
 }
 
+render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris) {
+  render::CarPoses poses = carPoses(world.car(car));
+  poses.piecesOff = world.damage(car).detachedPartMask;
+  for (const physics::PartDebris& piece : debris) {
+    if (piece.car != car) continue;
+    // The piece's vertices are car-local; its body started at localOffset, turned as the car was.
+    const glm::quat rotation(piece.pose.rotation);
+    const glm::vec3 origin = glm::vec3(piece.pose.position) - rotation * glm::vec3(piece.localOffset);
+    poses.loosePieces.push_back({int(piece.kind), {origin, rotation}});
+  }
+  return poses;
+}
+
 void fillMinimap(const game::Session& session, render::HudContent& hud) {
   const game::Track* track = session.track();
   if (!track) return;

@@ -2,6 +2,8 @@ add_library(crumple_physics
   world.cpp
   vehicle.cpp
   damage.cpp
+  parts.cpp
+  debris.cpp
 )
 target_include_directories(crumple_physics PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(crumple_physics PUBLIC glm::glm PRIVATE PkgConfig::ODE)

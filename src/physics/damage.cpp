@@ -61,6 +61,26 @@ void validate(const CrashSettings& s) {
 
 double ZoneCrush::deepest() const { return *std::max_element(depth.begin(), depth.end()); }
 
+double meanCrush(const ZoneCrush& c, double low, double high) {
+  double sum = 0.0;
+  int count = 0;
+  int nearest = 0;
+  double nearestGap = 1e300;
+  for (int bin = 0; bin < kCrushBins; ++bin) {
+    const double u = c.samplePosition(bin);
+    if (u >= low && u <= high) {
+      sum += c.depth[size_t(bin)];
+      ++count;
+    }
+    const double gap = std::max(low - u, u - high);
+    if (gap < nearestGap) {
+      nearestGap = gap;
+      nearest = bin;
+    }
+  }
+  return count > 0 ? sum / count : c.depth[size_t(nearest)];
+}
+
 double patchCrush(const ZoneCrush& crush, const CrushPatch& patch) {
   double deepest = 0.0;
   for (int bin = 0; bin < kCrushBins; ++bin) {

@@ -3,6 +3,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -12,9 +13,7 @@
 namespace crumple::physics {
 namespace {
 
-// Angular speed caps (ODE clamps during integration). A chassis spinning faster than this is a
-// solver artefact, never driving; wheels need ~240 rad/s at 80 m/s, plus room for wheelspin.
-constexpr double kMaxChassisSpin = 40.0;   // rad/s
+// Wheels need ~240 rad/s at 80 m/s, plus room for wheelspin (the chassis: kMaxBodySpin).
 constexpr double kMaxWheelSpin = 450.0;    // rad/s
 constexpr double kPedalOn = 0.1;           // pedal travel that counts as pressed for gear selection
 // Beyond these a body has blown up even if its numbers are still finite.
@@ -115,31 +114,7 @@ void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("VehicleSettings: ") + what);
 }
 
-// Mean crush of a zone over [low, high] of its lateral axis; the nearest sample when no sample
-// falls inside.
-double meanCrush(const DamageState& damage, Zone zone, double low, double high) {
-  const ZoneCrush& c = damage.zone(zone);
-  double sum = 0.0;
-  int count = 0;
-  int nearest = 0;
-  double nearestGap = 1e300;
-  for (int bin = 0; bin < kCrushBins; ++bin) {
-    const double u = c.samplePosition(bin);
-    if (u >= low && u <= high) {
-      sum += c.depth[size_t(bin)];
-      ++count;
-    }
-    const double gap = std::max(low - u, u - high);
-    if (gap < nearestGap) {
-      nearestGap = gap;
-      nearest = bin;
-    }
-  }
-  return count > 0 ? sum / count : c.depth[size_t(nearest)];
-}
-
 constexpr double kThinnestBlock = 0.05;  // m; a crushed block keeps this much so ODE's box stays valid
-constexpr unsigned long kCollidesWithAll = category::chassis | category::wheel | category::wall | category::ground | category::debris;
 
 }  // namespace
 
@@ -183,6 +158,12 @@ void validate(const VehicleSettings& s) {
               std::isfinite(s.cabinOffset.x) && std::isfinite(s.cabinOffset.y) && std::isfinite(s.cabinOffset.z),
           "cabinHalfExtents must be > 0 and cabinOffset finite");
   validate(s.crash);
+  uint32_t kinds = 0;
+  for (const PartSettings& part : s.parts) {
+    validate(part);
+    require(!(kinds & partBit(part.kind)), "parts must not repeat a kind");
+    kinds |= partBit(part.kind);
+  }
 }
 
 DamageState undamaged(const VehicleSettings& s) {
@@ -201,7 +182,7 @@ std::array<BlockBox, kBlocks> blockBoxes(const VehicleSettings& s, const DamageS
   const double frontLength = std::min(s.crash.zoneDepth[size_t(Zone::Front)], 0.8 * h.z);
   const double rearLength = std::min(s.crash.zoneDepth[size_t(Zone::Rear)], 0.8 * h.z);
   const double frontCut = h.z - frontLength, rearCut = -h.z + rearLength;
-  const auto crush = [&d](Zone zone, double low, double high) { return meanCrush(d, zone, low, high); };
+  const auto crush = [&d](Zone zone, double low, double high) { return meanCrush(d.zone(zone), low, high); };
   const double frontLeft = crush(Zone::Front, 0.0, h.x), frontRight = crush(Zone::Front, -h.x, 0.0);
   const double rearLeft = crush(Zone::Rear, 0.0, h.x), rearRight = crush(Zone::Rear, -h.x, 0.0);
   // A crush past the crumple block reaches the middle section (the cabin cell's end).
@@ -270,7 +251,7 @@ void mountWheel(Vehicle& v, int i) {
   dBodySetLinearVel(wheel, velocity[0], velocity[1], velocity[2]);
   dBodySetAngularVel(wheel, 0, 0, 0);
   dGeomSetCategoryBits(v.wheelGeoms[size_t(i)].get(), category::wheel);
-  dGeomSetCollideBits(v.wheelGeoms[size_t(i)].get(), kCollidesWithAll);
+  dGeomSetCollideBits(v.wheelGeoms[size_t(i)].get(), category::all);
   ode::Joint& joint = v.suspension[size_t(i)];
   joint.reset(dJointCreateHinge2(dBodyGetWorld(chassis), nullptr));
   dJointAttach(joint.get(), chassis, wheel);
@@ -289,7 +270,7 @@ void mountWheel(Vehicle& v, int i) {
 void tearOff(Vehicle& v, int i) {
   v.suspension[size_t(i)].reset();
   dGeomSetCategoryBits(v.wheelGeoms[size_t(i)].get(), category::debris);
-  dGeomSetCollideBits(v.wheelGeoms[size_t(i)].get(), kCollidesWithAll);
+  dGeomSetCollideBits(v.wheelGeoms[size_t(i)].get(), category::all);
   v.debrisAge[size_t(i)] = 0.0;
 }
 
@@ -320,9 +301,9 @@ void deriveRunningGearDamage(const VehicleSettings& s, DamageState& d) {
     const bool rear = isRearWheel(i), left = i % 2 == 0;  // +x is the left
     const double x = left ? s.wheelTrackHalf : -s.wheelTrackHalf;
     const double z = rear ? -s.wheelBaseRear : s.wheelBaseFront;
-    const double endCrush = meanCrush(d, rear ? Zone::Rear : Zone::Front, x - 0.5 * s.wheelWidth, x + 0.5 * s.wheelWidth);
+    const double endCrush = meanCrush(d.zone(rear ? Zone::Rear : Zone::Front), x - 0.5 * s.wheelWidth, x + 0.5 * s.wheelWidth);
     const double endClearance = std::max(0.0, h.z - std::abs(z) - s.wheelRadius);
-    const double sideCrush = meanCrush(d, left ? Zone::Left : Zone::Right, z - s.wheelRadius, z + s.wheelRadius);
+    const double sideCrush = meanCrush(d.zone(left ? Zone::Left : Zone::Right), z - s.wheelRadius, z + s.wheelRadius);
     const double sideClearance = std::max(0.0, h.x - s.wheelTrackHalf - 0.5 * s.wheelWidth);
     WheelDamage& w = d.wheels[size_t(i)];
     w.setback = std::max(0.0, endCrush - endClearance);
@@ -334,15 +315,26 @@ void deriveRunningGearDamage(const VehicleSettings& s, DamageState& d) {
   }
   // The radiator and engine fill the middle of the front, between the wheels: a corner can be
   // wrecked and the engine still run.
-  const double engineCrush = meanCrush(d, Zone::Front, -0.5 * s.wheelTrackHalf, 0.5 * s.wheelTrackHalf);
+  const double engineCrush = meanCrush(d.zone(Zone::Front), -0.5 * s.wheelTrackHalf, 0.5 * s.wheelTrackHalf);
   d.engineLoss = std::clamp((engineCrush - c.engineCrushStart) * c.engineLossPerCrush, 0.0, c.maxEngineLoss);
 }
 
-void followDamage(Vehicle& v) {
-  if (v.shapedRevision == v.damage.revision) return;
+uint32_t detachParts(const VehicleSettings& s, DamageState& d) {
+  uint32_t torn = 0;
+  for (const PartSettings& part : s.parts)
+    if (!(d.detachedPartMask & partBit(part.kind)) && tearsOff(part, d)) torn |= partBit(part.kind);
+  d.detachedPartMask |= torn;
+  d.detachedParts = std::popcount(d.detachedPartMask);
+  return torn;
+}
+
+uint32_t followDamage(Vehicle& v) {
+  if (v.shapedRevision == v.damage.revision) return 0;
   std::array<double, kWheels> setbackBefore;
   for (int i = 0; i < kWheels; ++i) setbackBefore[size_t(i)] = v.damage.wheels[size_t(i)].setback;
   deriveRunningGearDamage(v.settings, v.damage);
+  const uint32_t torn = detachParts(v.settings, v.damage);
+  if (torn) ++v.damage.revision;
   resizeBlocks(v);
   for (int i = 0; i < kWheels; ++i) {
     if (!wheelAttached(v, i)) continue;
@@ -355,6 +347,7 @@ void followDamage(Vehicle& v) {
     }
   }
   v.shapedRevision = v.damage.revision;
+  return torn;
 }
 
 void reattachWheels(Vehicle& v) {
@@ -410,12 +403,12 @@ Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& setti
   dMass mass;
   dMassSetBoxTotal(&mass, s.mass, 2 * s.chassisHalfExtents.x, 2 * s.chassisHalfExtents.y, 2 * s.chassisHalfExtents.z);
   dBodySetMass(v.chassis.get(), &mass);
-  dBodySetMaxAngularSpeed(v.chassis.get(), kMaxChassisSpin);
+  dBodySetMaxAngularSpeed(v.chassis.get(), kMaxBodySpin);
   for (ode::Geom& block : v.blockGeoms) {
     block.reset(dCreateBox(space, 1, 1, 1));
     dGeomSetBody(block.get(), v.chassis.get());
     dGeomSetCategoryBits(block.get(), category::chassis);
-    dGeomSetCollideBits(block.get(), kCollidesWithAll);
+    dGeomSetCollideBits(block.get(), category::all);
     dGeomSetData(block.get(), geomTag(carIndex));
   }
   v.damage = undamaged(s);
@@ -659,15 +652,17 @@ VehicleState vehicleState(const Vehicle& v) {
   return st;
 }
 
+bool isSane(dBodyID b) {
+  const dReal* p = dBodyGetPosition(b);
+  const dReal* lin = dBodyGetLinearVel(b);
+  const dReal* ang = dBodyGetAngularVel(b);
+  if (!finite(p, 3) || !finite(dBodyGetQuaternion(b), 4) || !finite(lin, 3) || !finite(ang, 3)) return false;
+  return length3(p) <= kMaxSanePosition && length3(lin) <= kMaxSaneSpeed && length3(ang) <= kMaxSaneSpin;
+}
+
 bool isSane(const Vehicle& v) {
-  for (int i = 0; i < kBodies; ++i) {
-    dBodyID b = v.body(i);
-    const dReal* p = dBodyGetPosition(b);
-    const dReal* lin = dBodyGetLinearVel(b);
-    const dReal* ang = dBodyGetAngularVel(b);
-    if (!finite(p, 3) || !finite(dBodyGetQuaternion(b), 4) || !finite(lin, 3) || !finite(ang, 3)) return false;
-    if (length3(p) > kMaxSanePosition || length3(lin) > kMaxSaneSpeed || length3(ang) > kMaxSaneSpin) return false;
-  }
+  for (int i = 0; i < kBodies; ++i)
+    if (!isSane(v.body(i))) return false;
   return true;
 }
 

@@ -19,12 +19,17 @@ inline constexpr unsigned long wheel = 1u << 1;
 inline constexpr unsigned long wall = 1u << 2;
 inline constexpr unsigned long ground = 1u << 3;
 inline constexpr unsigned long debris = 1u << 4;  // torn-off pieces: collide with everything, report nothing
+inline constexpr unsigned long all = chassis | wheel | wall | ground | debris;
 }  // namespace category
 
 // A geom's data is the index of the car it belongs to plus one (0: static geometry), never an
 // address, so nothing depends on where things were allocated.
 inline void* geomTag(int carIndex) { return reinterpret_cast<void*>(static_cast<uintptr_t>(carIndex + 1)); }
 inline int carOfGeom(dGeomID g) { return static_cast<int>(reinterpret_cast<uintptr_t>(dGeomGetData(g))) - 1; }
+
+// Angular speed cap of a chassis or a loose part (ODE clamps during integration): faster is a
+// solver artefact, never driving or tumbling.
+inline constexpr double kMaxBodySpin = 40.0;  // rad/s
 
 inline constexpr int kWheels = 4;               // front-left, front-right, rear-left, rear-right
 inline constexpr int kBodies = 1 + kWheels;     // chassis first, then the wheels: hash and snapshot order
@@ -94,9 +99,14 @@ DamageState undamaged(const VehicleSettings& s);
 // implies; a wheel already off stays off.
 void deriveRunningGearDamage(const VehicleSettings& s, DamageState& damage);
 
+// Marks the parts whose crush has torn them off in the damage state (a part once off stays off);
+// returns the bits of those that came off now.
+uint32_t detachParts(const VehicleSettings& s, DamageState& damage);
+
 // Fits the car to its current damage (a no-op when it has not changed since): resizes the block
-// geoms, moves bent wheels' mountings, tears off wheels whose mounting gave way.
-void followDamage(Vehicle& v);
+// geoms, moves bent wheels' mountings, tears off wheels whose mounting gave way and marks parts
+// torn off. Returns the bits of the parts that came off now, for the world to throw as debris.
+uint32_t followDamage(Vehicle& v);
 
 // Puts every wheel back on its mounting (after a repair cleared the damage).
 void reattachWheels(Vehicle& v);
@@ -126,7 +136,8 @@ glm::dvec3 boxCentre(const Vehicle& v);
 glm::dvec3 worldToLocalPoint(const Vehicle& v, const glm::dvec3& p);
 glm::dvec3 worldToLocalVector(const Vehicle& v, const glm::dvec3& d);
 
-// False if any body has a non-finite or absurd value (a solver blow-up).
+// False if the body (any of the car's bodies) has a non-finite or absurd value (a solver blow-up).
+bool isSane(dBodyID body);
 bool isSane(const Vehicle& v);
 void rememberSanePose(Vehicle& v);
 // Back to the last sane pose, at rest.

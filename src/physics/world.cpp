@@ -1,5 +1,6 @@
 #include "crumple/physics/world.hpp"
 
+#include "debris.hpp"
 #include "ode_handles.hpp"
 #include "vehicle.hpp"
 
@@ -74,6 +75,7 @@ void validate(const WorldSettings& s) {
   require(s.solverIterations >= 1, "WorldSettings: solverIterations must be >= 1");
   require(std::isfinite(s.minEventImpulse) && s.minEventImpulse >= 0.0, "WorldSettings: minEventImpulse must be >= 0");
   require(std::isfinite(s.pairCooldown) && s.pairCooldown >= 0.0, "WorldSettings: pairCooldown must be >= 0");
+  require(s.maxDebris >= 0, "WorldSettings: maxDebris must be >= 0");
 }
 
 double pedal(double x) { return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.0; }
@@ -130,6 +132,7 @@ struct World::Impl {
   ode::Space carSpace{dSimpleSpaceCreate(nullptr)};
   ode::Space staticSpace{dSimpleSpaceCreate(nullptr)};
   std::vector<Vehicle> cars;
+  DebrisPile debris;  // after the cars and spaces: its bodies and geoms go first
 
   uint64_t steps = 0;
   // QuickStep reorders constraints with ODE's global random generator; each World keeps its
@@ -147,7 +150,8 @@ struct World::Impl {
   std::vector<double> pairClosing;
 
   explicit Impl(const WorldSettings& s)
-      : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))) {
+      : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))),
+        debris(s.maxDebris) {
     dWorldID w = world.get();
     dWorldSetGravity(w, 0, -s.gravity, 0);
     dWorldSetERP(w, kGlobalErp);
@@ -366,10 +370,15 @@ struct World::Impl {
     dWorldQuickStep(world.get(), stepSeconds);
     randomSeed = dRandGetSeed();
     dJointGroupEmpty(contacts.get());
-    for (Vehicle& v : cars) {
-      followDamage(v);
+    for (size_t car = 0; car < cars.size(); ++car) {
+      Vehicle& v = cars[car];
+      const uint32_t torn = followDamage(v);
+      for (const PartSettings& part : v.settings.parts)
+        if (torn & partBit(part.kind)) debris.tearOff(v, int(car), part);
       ageDebris(v, stepSeconds);
     }
+    debris.age(stepSeconds, cars);
+    debris.clearBlownUp();
     recoverBlownUpCars();
     for (Vehicle& v : cars) rememberSanePose(v);
   }
@@ -462,28 +471,34 @@ void World::repairCar(int car) {
   v.damage.revision = revision + 1;
   followDamage(v);
   reattachWheels(v);
+  impl_->debris.clearCar(car);
 }
+
+std::vector<PartDebris> World::debris() const { return impl_->debris.pieces(); }
 
 std::string World::stateHash() const {
   // FNV-1a, 64 bit, over the raw bytes of the doubles: bit-identical states hash identically.
   uint64_t hash = 14695981039346656037ull;
-  const auto mix = [&hash](const dReal* values, int count) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(values);
-    for (size_t i = 0; i < static_cast<size_t>(count) * sizeof(dReal); ++i) {
+  const auto mixBytes = [&hash](const void* data, size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) {
       hash ^= bytes[i];
       hash *= 1099511628211ull;
     }
   };
+  const auto mix = [&mixBytes](const dReal* values, int count) { mixBytes(values, size_t(count) * sizeof(dReal)); };
+  const auto mixBody = [&mix](dBodyID b) {
+    mix(dBodyGetPosition(b), 3);
+    mix(dBodyGetQuaternion(b), 4);
+    mix(dBodyGetLinearVel(b), 3);
+    mix(dBodyGetAngularVel(b), 3);
+  };
   for (const Vehicle& v : impl_->cars) {
-    for (int i = 0; i < kBodies; ++i) {
-      dBodyID b = v.body(i);
-      mix(dBodyGetPosition(b), 3);
-      mix(dBodyGetQuaternion(b), 4);
-      mix(dBodyGetLinearVel(b), 3);
-      mix(dBodyGetAngularVel(b), 3);
-    }
+    for (int i = 0; i < kBodies; ++i) mixBody(v.body(i));
     for (const ZoneCrush& zone : v.damage.zones) mix(zone.depth.data(), kCrushBins);
+    mixBytes(&v.damage.detachedPartMask, sizeof v.damage.detachedPartMask);
   }
+  for (dBodyID piece : impl_->debris.bodies()) mixBody(piece);
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;

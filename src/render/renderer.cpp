@@ -23,6 +23,15 @@ Ogre::Quaternion toOgre(const glm::quat& q) { return {q.w, q.x, q.y, q.z}; }
 
 constexpr size_t kVec3Bytes = sizeof(float) * 3;
 
+// A detachable piece of a body: where its triangles are in the body's index buffer (hidden there
+// once it is off) and its own mesh on the body's vertex buffers, drawn where it lies.
+struct PieceVisual {
+  int id = 0;
+  std::vector<std::pair<size_t, size_t>> runs;  // first index, index count
+  Ogre::MeshPtr mesh;
+  Ogre::SceneNode* node = nullptr;
+};
+
 // A deformable car body and its wheels in the scene.
 struct CarVisual {
   Ogre::MeshPtr mesh;
@@ -34,6 +43,9 @@ struct CarVisual {
   Ogre::HardwareVertexBufferSharedPtr normals;    // dynamic
   Ogre::HardwareVertexBufferSharedPtr uvs;        // static
   Ogre::HardwareIndexBufferSharedPtr indices;     // static, shared by the parts' submeshes
+  std::vector<uint32_t> indexCopy;                // what it holds with every piece on
+  std::vector<PieceVisual> pieces;
+  uint32_t piecesOff = 0;
   size_t vertexCount = 0;
 
   void checkArrays(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) const {
@@ -99,41 +111,58 @@ Ogre::HardwareVertexBufferSharedPtr bindUvs(Ogre::VertexData& data, const std::v
   return buffer;
 }
 
+// Where addPartSubmeshes put the parts: the index buffer, what it holds, where each part's run
+// begins in it and the material each part is drawn with.
+struct PartLayout {
+  Ogre::HardwareIndexBufferSharedPtr buffer;
+  std::vector<uint32_t> indices;
+  std::vector<size_t> partStart;
+  std::vector<Ogre::MaterialPtr> partMaterial;
+};
+
 // Submeshes by look: parts that share a material draw as one, since a car of many named nodes would
 // otherwise cost a draw call per glTF primitive, and software GL pays for each. Their index runs are
-// laid out group after group in a new index buffer, which is returned. With a livery, paint parts
-// take it (every part does in a model that names no paint); without one, parts keep their colours.
-Ogre::HardwareIndexBufferSharedPtr addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const uint32_t> indices,
-                                                    size_t vertexCount, std::span<const ModelPart> parts,
-                                                    const std::vector<Image>& images, const std::optional<glm::vec3>& livery,
-                                                    const std::string& name) {
+// laid out group after group in a new index buffer. With a livery, paint parts take it (every part
+// does in a model that names no paint); without one, parts keep their colours.
+PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const uint32_t> indices, size_t vertexCount,
+                            std::span<const ModelPart> parts, const std::vector<Image>& images,
+                            const std::optional<glm::vec3>& livery, const std::string& name) {
   std::vector<std::vector<size_t>> groups;
   for (size_t p = 0; p < parts.size(); ++p) {
     auto group = std::find_if(groups.begin(), groups.end(), [&](const std::vector<size_t>& g) { return sameLook(parts[g[0]], parts[p]); });
     if (group == groups.end()) groups.push_back({p});
     else group->push_back(p);
   }
-  std::vector<uint32_t> ordered;
+  PartLayout layout;
+  std::vector<uint32_t>& ordered = layout.indices;
   ordered.reserve(indices.size());
+  layout.partStart.resize(parts.size());
+  layout.partMaterial.resize(parts.size());
   std::vector<std::pair<size_t, size_t>> groupRanges;  // first index, index count
   for (const std::vector<size_t>& group : groups) {
     const size_t first = ordered.size();
-    for (size_t p : group) ordered.insert(ordered.end(), indices.begin() + parts[p].firstIndex, indices.begin() + parts[p].firstIndex + parts[p].indexCount);
+    for (size_t p : group) {
+      layout.partStart[p] = ordered.size();
+      ordered.insert(ordered.end(), indices.begin() + parts[p].firstIndex, indices.begin() + parts[p].firstIndex + parts[p].indexCount);
+    }
     groupRanges.emplace_back(first, ordered.size() - first);
   }
-  Ogre::HardwareIndexBufferSharedPtr buffer = scene.createIndexBuffer(ordered, vertexCount);
+  layout.buffer = scene.createIndexBuffer(ordered, vertexCount);
   const bool namesPaint = !livery || std::any_of(parts.begin(), parts.end(), [](const ModelPart& part) { return isPaint(part); });
   for (size_t g = 0; g < groups.size(); ++g) {
     const ModelPart& part = parts[groups[g][0]];
     Ogre::SubMesh* sub = mesh.createSubMesh();
     sub->useSharedVertices = true;
-    sub->indexData->indexBuffer = buffer;
+    sub->indexData->indexBuffer = layout.buffer;
     sub->indexData->indexStart = groupRanges[g].first;
     sub->indexData->indexCount = groupRanges[g].second;
     const Image* image = part.image >= 0 ? &images[static_cast<size_t>(part.image)] : nullptr;
-    sub->setMaterial(scene.createSurfaceMaterial(name + "/part" + std::to_string(g), lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint)));
+    const Ogre::MaterialPtr material =
+        scene.createSurfaceMaterial(name + "/part" + std::to_string(g), lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint));
+    sub->setMaterial(material);
+    for (size_t p : groups[g]) layout.partMaterial[p] = material;
   }
-  return buffer;
+  return layout;
 }
 
 // Bounds of the positions grown by padding on every side; returns them.
@@ -150,6 +179,78 @@ Ogre::AxisAlignedBox setBounds(Ogre::Mesh& mesh, std::span<const glm::vec3> posi
   mesh._setBounds(box, false);
   mesh._setBoundingSphereRadius(glm::length(glm::max(glm::abs(lo), glm::abs(hi))));
   return box;
+}
+
+// Writes a run of an index buffer in the buffer's index width (discard=false: only that run changes).
+void writeIndices(Ogre::HardwareIndexBuffer& buffer, size_t first, std::span<const uint32_t> values) {
+  if (buffer.getType() == Ogre::HardwareIndexBuffer::IT_16BIT) {
+    const std::vector<uint16_t> narrow(values.begin(), values.end());
+    buffer.writeData(first * sizeof(uint16_t), narrow.size() * sizeof(uint16_t), narrow.data(), false);
+  } else {
+    buffer.writeData(first * sizeof(uint32_t), values.size() * sizeof(uint32_t), values.data(), false);
+  }
+}
+
+// Piece `id` of a body: its parts' runs in the body's index buffer, and their triangles as a mesh of
+// their own on the body's vertex buffers (so the piece is drawn as crushed as the body is), with the
+// body's materials. The node is hidden until the piece comes off.
+PieceVisual makePiece(OgreScene& scene, const std::string& name, const Ogre::Mesh& body, const PartLayout& layout,
+                      std::span<const ModelPart> parts, std::span<const int> pieceOfPart, int id,
+                      std::span<const glm::vec3> positions, float boundsPadding) {
+  PieceVisual piece;
+  piece.id = id;
+  piece.mesh = Ogre::MeshManager::getSingleton().createManual(name, Ogre::RGN_DEFAULT);
+  piece.mesh->sharedVertexData = body.sharedVertexData->clone(false);  // the same buffers, not a copy
+  std::vector<uint32_t> indices;
+  std::vector<Ogre::SubMesh*> submeshes;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    if (pieceOfPart[p] != id) continue;
+    piece.runs.emplace_back(layout.partStart[p], parts[p].indexCount);
+    Ogre::SubMesh* sub = piece.mesh->createSubMesh();
+    sub->useSharedVertices = true;
+    sub->indexData->indexStart = indices.size();
+    sub->indexData->indexCount = parts[p].indexCount;
+    sub->setMaterial(layout.partMaterial[p]);
+    submeshes.push_back(sub);
+    const auto run = layout.indices.begin() + std::ptrdiff_t(layout.partStart[p]);
+    indices.insert(indices.end(), run, run + parts[p].indexCount);
+  }
+  const Ogre::HardwareIndexBufferSharedPtr buffer = scene.createIndexBuffer(indices, positions.size());
+  for (Ogre::SubMesh* sub : submeshes) sub->indexData->indexBuffer = buffer;
+  std::vector<glm::vec3> corners;
+  corners.reserve(indices.size());
+  for (uint32_t i : indices) corners.push_back(positions[i]);
+  setBounds(*piece.mesh, corners, boundsPadding);
+  piece.mesh->load();
+  Ogre::SceneManager* sm = scene.sceneManager();
+  piece.node = sm->getRootSceneNode()->createChildSceneNode();
+  piece.node->attachObject(sm->createEntity(piece.mesh));
+  piece.node->setVisible(false);
+  return piece;
+}
+
+// Hides the pieces that are off on the body and shows them where they lie.
+void showPieces(CarVisual& car, const CarPoses& poses) {
+  // A piece that is off leaves degenerate triangles (every index 0) in the body's index buffer, so
+  // the body draws as many batches as before; back on, its indices are written back.
+  for (PieceVisual& piece : car.pieces) {
+    const uint32_t bit = 1u << unsigned(piece.id);
+    if ((car.piecesOff & bit) != (poses.piecesOff & bit))
+      for (const auto& [first, count] : piece.runs) {
+        const std::vector<uint32_t> hidden(count, 0u);
+        const std::span<const uint32_t> on(car.indexCopy.data() + first, count);
+        writeIndices(*car.indices, first, poses.piecesOff & bit ? std::span<const uint32_t>(hidden) : on);
+      }
+    piece.node->setVisible(false);
+  }
+  car.piecesOff = poses.piecesOff;
+  for (const LoosePiece& loose : poses.loosePieces) {
+    const auto piece = std::find_if(car.pieces.begin(), car.pieces.end(), [&](const PieceVisual& p) { return p.id == loose.piece; });
+    if (piece == car.pieces.end()) continue;
+    piece->node->setPosition(toOgre(loose.pose.position));
+    piece->node->setOrientation(toOgre(loose.pose.rotation));
+    piece->node->setVisible(true);
+  }
 }
 
 // One of the model's own wheels as a static mesh with its own materials (wheels take no livery).
@@ -191,6 +292,7 @@ struct Renderer::Impl {
       car.uvs.reset();
       car.indices.reset();
       car.mesh.reset();
+      for (PieceVisual& piece : car.pieces) piece.mesh.reset();
       for (Ogre::MeshPtr& wheel : car.wheelMeshes) wheel.reset();
     }
     wheelMesh.reset();
@@ -209,12 +311,15 @@ Renderer::Renderer(Window& window, const RendererSettings& settings)
 Renderer::~Renderer() = default;
 
 int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
-                     const glm::vec3& paint, const WheelShape& wheel, float boundsPadding) {
+                     const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart) {
   const int index = static_cast<int>(impl_->cars.size());
   const std::string name = "crumple/car" + std::to_string(index);
   if (model.mesh.positions.size() != positions.size())
     throw std::invalid_argument("car body of " + std::to_string(positions.size()) + " vertices for a model of " +
                                 std::to_string(model.mesh.positions.size()));
+  if (!pieceOfPart.empty() && pieceOfPart.size() != model.parts.size())
+    throw std::invalid_argument("pieces given for " + std::to_string(pieceOfPart.size()) + " parts of a model of " +
+                                std::to_string(model.parts.size()));
   CarVisual car;
   car.vertexCount = positions.size();
   car.checkArrays(positions, normals);
@@ -228,10 +333,16 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   car.positions = bindSource(*vertexData, 0, Ogre::VES_POSITION, positions, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.normals = bindSource(*vertexData, 1, Ogre::VES_NORMAL, normals, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.uvs = bindUvs(*vertexData, model.mesh.uvs);
-  car.indices = addPartSubmeshes(impl_->scene, *car.mesh, model.mesh.indices, car.vertexCount, model.parts, model.images, paint, name);
+  PartLayout layout = addPartSubmeshes(impl_->scene, *car.mesh, model.mesh.indices, car.vertexCount, model.parts, model.images, paint, name);
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.
   const Ogre::AxisAlignedBox bounds = setBounds(*car.mesh, positions, boundsPadding);
   car.mesh->load();
+  for (int id = 0; id < 32; ++id)
+    if (std::find(pieceOfPart.begin(), pieceOfPart.end(), id) != pieceOfPart.end())
+      car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, model.parts, pieceOfPart, id,
+                                     positions, boundsPadding));
+  car.indices = std::move(layout.buffer);
+  car.indexCopy = std::move(layout.indices);
 
   Ogre::SceneManager* sm = impl_->scene.sceneManager();
   car.bodyNode = sm->getRootSceneNode()->createChildSceneNode();
@@ -262,6 +373,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
 
 void Renderer::setCarPoses(int index, const CarPoses& poses) {
   CarVisual& car = impl_->car(index);
+  showPieces(car, poses);
   car.bodyNode->setPosition(toOgre(poses.body.position));
   car.bodyNode->setOrientation(toOgre(poses.body.rotation));
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {

@@ -111,7 +111,7 @@ void run(World& w, double seconds) {
 // Car 0 drives into a wall at `speed`; returns the world after the crash has settled.
 struct WallCrash {
   World world;
-  explicit WallCrash(double speed, const VehicleSettings& car = {}) {
+  explicit WallCrash(double speed, const VehicleSettings& car = {}, const WorldSettings& settings = {}) : world(settings) {
     world.addWall({{0.0, 0.75, 20.5}, {10.0, 0.75, 0.5}, 0.0});  // its face at z = 20
     world.addCar(car, {0.0, 0.0, 20.0 - car.chassisHalfExtents.z - 5.0}, 0.0);
     run(world, 0.3);

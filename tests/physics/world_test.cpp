@@ -331,10 +331,11 @@ TEST(Determinism, IdenticalRunsHashIdenticallyEveryStep) {
 // FNV-1a 64 of raw bytes, written out here from its definition (offset basis, prime), as hex.
 struct Fnv1a {
   uint64_t hash = 14695981039346656037ull;
-  void mix(const double* values, int count) {
-    const auto* bytes = reinterpret_cast<const unsigned char*>(values);
-    for (size_t i = 0; i < size_t(count) * sizeof(double); ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+  void mixBytes(const void* data, size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
   }
+  void mix(const double* values, int count) { mixBytes(values, size_t(count) * sizeof(double)); }
   std::string hex() const {
     char text[17];
     std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
@@ -347,7 +348,7 @@ TEST(Determinism, StateHashIsFnv1aOfTheStateAsDocumented) {
   EXPECT_EQ(World().stateHash(), "cbf29ce484222325");
   // One car put at rest at a known pose: every value the hash covers is known here, the chassis
   // body (the centre of mass, centreOfMassDrop below the box centre) and wheels in place, all
-  // velocities and all crush zero.
+  // velocities, all crush and the detached-part mask zero, no debris.
   World world;
   const VehicleSettings settings;
   world.addCar(settings, {0.0, 0.0, 0.0}, 0.0);
@@ -368,6 +369,8 @@ TEST(Determinism, StateHashIsFnv1aOfTheStateAsDocumented) {
     expected.mix(zero, 3);
   }
   for (int zone = 0; zone < kZones; ++zone) expected.mix(zero, kCrushBins);
+  const uint32_t noPartsOff = 0;
+  expected.mixBytes(&noPartsOff, sizeof noPartsOff);
   EXPECT_EQ(world.stateHash(), expected.hex());
 }
 

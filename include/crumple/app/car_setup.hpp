@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace crumple::app {
 
@@ -28,5 +29,14 @@ PreparedCar prepareCar(const std::string& path, const CarOverrides& overrides);
 // one symmetric layout, so left/right and the two wheels of an axle are averaged), and the
 // suspension stiffened with the mass so every car sags and rides alike.
 physics::VehicleSettings vehicleSettingsFor(const model::CarFit& fit, physics::VehicleSettings base);
+
+// For each of the model's parts, the detachable part it draws: the kind named by a node on its path
+// (physics::partName, any case: "front_bumper", "hood", "door_fl", ...); none for the rest of the body.
+std::vector<std::optional<physics::PartKind>> detachableKinds(const model::CarModel& model);
+
+// The parts the fitted model has, with physics' defaults for the car (thresholds, masses) except
+// each one's box and span, which are its vertices' bounds: its debris is the size of its drawing.
+// A model that names none of them gets none.
+std::vector<physics::PartSettings> partSettingsFor(const model::CarModel& model, const physics::VehicleSettings& vehicle);
 
 }  // namespace crumple::app

@@ -4,6 +4,8 @@
 #include "crumple/game/session.hpp"
 #include "crumple/render/renderer.hpp"
 
+#include <span>
+
 namespace crumple::app {
 
 // Grass, asphalt with kerbs and lines, start line and gantry, armco walls, posts and a grandstand (or
@@ -13,6 +15,9 @@ std::vector<render::StaticMesh> sceneryFor(const game::Session& session);
 std::vector<render::TreeVisual> treesFor(const game::Session& session);
 
 render::CarPoses carPoses(const physics::VehicleState& state);
+// The same with the car's torn-off parts: not drawn on the body, drawn where their debris lies
+// (a part is the renderer's piece int(kind)).
+render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris);
 
 // Minimap dots of the track (empty for arenas) and of every car.
 void fillMinimap(const game::Session& session, render::HudContent& hud);

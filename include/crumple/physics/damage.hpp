@@ -54,7 +54,7 @@ struct CrashSettings {
   double engineCrushStart = 0.25;      // m
   double engineLossPerCrush = 1.0;     // share of power lost per metre beyond it
   double maxEngineLoss = 0.9;          // a wrecked engine still limps
-  double debrisLifetime = 12.0;        // s a torn-off wheel lies on the track before it is cleared
+  double debrisLifetime = 12.0;        // s a torn-off wheel or part lies on the track before it is cleared
 };
 
 // Throws std::invalid_argument naming the first field that makes no sense.
@@ -85,7 +85,8 @@ struct DamageState {
   std::array<ZoneCrush, kZones> zones;
   std::array<WheelDamage, 4> wheels;  // front-left, front-right, rear-left, rear-right
   double engineLoss = 0.0;            // share of engine power lost, 0..1 (radiator, engine mounts)
-  int detachedParts = 0;              // body parts (bumpers, bonnet, doors, ...) torn off
+  uint32_t detachedPartMask = 0;      // body parts torn off, a bit per PartKind (parts.hpp)
+  int detachedParts = 0;              // how many: the bits set in detachedPartMask
   uint32_t revision = 0;  // grows whenever any of it changes: a cheap "did anything change"
   const ZoneCrush& zone(Zone z) const { return zones[std::size_t(z)]; }
   ZoneCrush& zone(Zone z) { return zones[std::size_t(z)]; }
@@ -97,6 +98,10 @@ struct CrushPatch {
   double low = 0.0, high = 0.0;    // m, span of the contact points along the zone's lateral axis
   double hitLow = 0.0, hitHigh = 0.0;  // m, their span across (height; x for the roof)
 };
+
+// Mean crush over [low, high] of the zone's lateral axis; the nearest sample when no sample falls
+// inside.
+double meanCrush(const ZoneCrush& crush, double low, double high);
 
 // The crush a patch starts from: the deepest bin inside it.
 double patchCrush(const ZoneCrush& crush, const CrushPatch& patch);

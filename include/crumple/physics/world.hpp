@@ -4,6 +4,7 @@
 // Car-local frame: +X left, +Y up, +Z forward (a car with heading 0 faces world +Z).
 // Other modules see car indices and plain structs, never ODE handles.
 #include "crumple/physics/damage.hpp"
+#include "crumple/physics/parts.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -11,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,7 +77,17 @@ struct VehicleSettings {
   double reverseEngageSpeed = 0.5;                       // m/s, below this a held brake selects reverse
   double aeroDrag = 0.45;                                // N per (m/s)^2 (was 0.38: top speed 76 m/s, now ~72)
   CrashSettings crash;                                   // how the body crushes in impacts
+  // Body parts that tear off at their own crush, each a kind at most once; empty: the car loses
+  // none (its model names no such parts). defaultParts makes them for this body.
+  std::vector<PartSettings> parts;
 };
+
+// Parts of the given kinds for a car of these settings, sized from its lower box and cabin (so they
+// scale with the car) and torn off by crush in proportion to their zone's depth: bumpers at 0.35 of
+// the front or rear zone (0.35 m on the default 1 m), bonnet and boot lid at 0.6, doors at 0.83 of
+// the side zone (0.25 m of 0.3), mirrors at 1/6 (5 cm). Masses for a 1200 kg car, scaled with
+// the mass: bumper 8 kg, bonnet 15, boot lid 12, door 22, mirror 1.5.
+std::vector<PartSettings> defaultParts(const VehicleSettings& s, std::span<const PartKind> kinds);
 
 struct VehicleInput {
   double throttle = 0.0;   // 0..1
@@ -121,12 +133,23 @@ struct ImpactEvent {
   uint64_t step = 0;            // stepCount() right after the step in which the contact was found
 };
 
+// A torn-off part lying loose. Its body started at `localOffset` in its car's frame, turned as the
+// car was: a drawing of the part in car-local coordinates, moved by -localOffset and then by `pose`,
+// follows the piece.
+struct PartDebris {
+  int car = -1;
+  PartKind kind = PartKind::FrontBumper;
+  Pose pose;                     // world pose of the debris box's centre
+  glm::dvec3 localOffset{0.0};   // m, car-local centre of the box when it came off
+};
+
 struct WorldSettings {
   double stepHz = 120.0;          // fixed step rate; every step is 1/stepHz s
   double gravity = 9.81;          // m/s^2
   int solverIterations = 30;      // QuickStep iterations
   double minEventImpulse = 150.0; // N·s; weaker contacts are not reported as impacts
   double pairCooldown = 0.10;     // s; after a reported impact, the same pair reports again only after this
+  int maxDebris = 24;             // torn-off parts lying about, all cars together; more clear the oldest
 };
 
 // Axis-aligned in the box's own frame, rotated about +Y by heading (rad).
@@ -181,11 +204,14 @@ class World {
 
   // The car's crush per zone, grown by every impact since the last repair.
   const DamageState& damage(int car) const;
-  // Undoes all crush: the body's blocks return to their undamaged size.
+  // Torn-off parts still lying about, oldest first.
+  std::vector<PartDebris> debris() const;
+  // Undoes all crush: the body's blocks return to their undamaged size, wheels and parts go back on
+  // (their debris is cleared).
   void repairCar(int car);
 
-  // FNV-1a over position, rotation, linear and angular velocity of every body and every car's
-  // crush, as hex.
+  // FNV-1a over position, rotation, linear and angular velocity of every body, every car's crush
+  // and detached-part mask, then every part debris body, as hex.
   std::string stateHash() const;
 
   // Test hook only: writes NaN into the car's chassis velocity, as a solver blow-up would,

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -37,10 +38,20 @@ struct VisualPose {
   glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
 };
 
-// A car's parts in world space: the chassis (body origin) and the four wheels.
+// A detachable piece of a car's body (bumper, door, ...) that has come off, where it lies: the
+// pose takes the piece's body-local vertices to the world.
+struct LoosePiece {
+  int piece = 0;  // as addCar was told, 0..31
+  VisualPose pose;
+};
+
+// A car's parts in world space: the chassis (body origin), the four wheels, and the pieces of its
+// body that have come off (a bit per piece: not drawn on the body) with where they lie.
 struct CarPoses {
   VisualPose body;
   std::array<VisualPose, 4> wheels;
+  uint32_t piecesOff = 0;
+  std::vector<LoosePiece> loosePieces;
 };
 
 struct WheelShape {
@@ -114,9 +125,12 @@ class Renderer {
 
   // The body's vertices are the deformable body's (same order); positions and normals go to a
   // dynamic vertex source, UVs to a static one. The model's own four wheels, when it has them, are
-  // drawn at the wheel poses; otherwise discs of the given shape. Returns the car's index.
+  // drawn at the wheel poses; otherwise discs of the given shape. pieceOfPart gives, per model part,
+  // the detachable piece (0..31) it belongs to or -1; empty: none. A piece that comes off
+  // (CarPoses) is drawn on its own from the same vertex buffers, crushed as the body is.
+  // Returns the car's index.
   int addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
-             const glm::vec3& paint, const WheelShape& wheel, float boundsPadding);
+             const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart = {});
   void setCarPoses(int car, const CarPoses& poses);
 
   // Uploads only the given vertex ranges (glBufferSubData, no orphaning). Returns the bytes written:
