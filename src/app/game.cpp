@@ -366,6 +366,8 @@ RunReport GameRun::report(double wallSeconds) const {
     for (size_t w = 0; w < c.wheels.size(); ++w)
       c.wheels[w] = {glm::degrees(damage.wheels[w].toe), glm::degrees(damage.wheels[w].camber), damage.wheels[w].detached};
     c.detachedParts = damage.detachedParts;
+    for (int kind = 0; kind < physics::kPartKinds; ++kind)
+      if (damage.detachedPartMask & physics::partBit(physics::PartKind(kind))) c.partsOff.push_back(physics::partName(physics::PartKind(kind)));
     c.driftDeg = session_.driftDegrees(car);
     r.cars.push_back(c);
   }

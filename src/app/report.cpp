@@ -32,7 +32,7 @@ std::string toJson(const RunReport& r) {
                     {"retired", c.retired},
                     {"crush",
                      {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}},
-                    {"damage", {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}}},
+                    {"damage", {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}, {"parts_off", c.partsOff}}},
                     {"drift_deg", c.driftDeg ? nlohmann::json(*c.driftDeg) : nlohmann::json(nullptr)}});
   }
   const nlohmann::json json = {

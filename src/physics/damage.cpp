@@ -57,6 +57,8 @@ void validate(const CrashSettings& s) {
   require(std::isfinite(s.detachBend) && s.detachBend > 0.0, "detachBend must be > 0");
   require(std::isfinite(s.maxEngineLoss) && s.maxEngineLoss >= 0.0 && s.maxEngineLoss <= 1.0, "maxEngineLoss must be in [0, 1]");
   require(std::isfinite(s.debrisLifetime) && s.debrisLifetime > 0.0, "debrisLifetime must be > 0");
+  require(std::isfinite(s.partFlingSpeed) && s.partFlingSpeed >= 0.0, "partFlingSpeed must be >= 0");
+  require(std::isfinite(s.partClearTime) && s.partClearTime >= 0.0, "partClearTime must be >= 0");
 }
 
 double ZoneCrush::deepest() const { return *std::max_element(depth.begin(), depth.end()); }

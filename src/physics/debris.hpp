@@ -1,6 +1,7 @@
 #pragma once
-// Torn-off body parts lying loose, all cars together: ODE box bodies in the debris category (they
-// collide with everything and dent nothing). Internal to the physics module.
+// Torn-off body parts lying loose, all cars together: ODE box bodies, flung clear of the cars first
+// (category::flung), then debris (they collide with everything and dent nothing). Internal to the
+// physics module.
 #include "vehicle.hpp"
 
 #include <deque>

@@ -19,7 +19,10 @@ inline constexpr unsigned long wheel = 1u << 1;
 inline constexpr unsigned long wall = 1u << 2;
 inline constexpr unsigned long ground = 1u << 3;
 inline constexpr unsigned long debris = 1u << 4;  // torn-off pieces: collide with everything, report nothing
-inline constexpr unsigned long all = chassis | wheel | wall | ground | debris;
+// A part just torn off, flung clear of the wreck it would otherwise stay wedged in: it meets only the
+// ground, walls and other debris until it has flown CrashSettings::partClearTime, then it is debris.
+inline constexpr unsigned long flung = 1u << 5;
+inline constexpr unsigned long all = chassis | wheel | wall | ground | debris | flung;
 }  // namespace category
 
 // A geom's data is the index of the car it belongs to plus one (0: static geometry), never an

@@ -163,7 +163,7 @@ struct World::Impl {
 
     dGeomID ground = dCreatePlane(staticSpace.get(), 0, 1, 0, 0);
     dGeomSetCategoryBits(ground, category::ground);
-    dGeomSetCollideBits(ground, category::chassis | category::wheel | category::debris);
+    dGeomSetCollideBits(ground, category::chassis | category::wheel | category::debris | category::flung);
     dGeomSetData(ground, geomTag(-1));
   }
 
@@ -400,7 +400,7 @@ void World::addWall(const StaticBox& box) {
   dRFromAxisAndAngle(r, 0, 1, 0, box.heading);
   dGeomSetRotation(g, r);
   dGeomSetCategoryBits(g, category::wall);
-  dGeomSetCollideBits(g, category::chassis | category::wheel | category::debris);
+  dGeomSetCollideBits(g, category::chassis | category::wheel | category::debris | category::flung);
   dGeomSetData(g, geomTag(-1));
 }
 

@@ -30,7 +30,8 @@ struct CarReport {
   std::array<double, 5> crush{};    // m, deepest crush of front, rear, left, right, roof (physics state)
   double engineLoss = 0.0;          // share of engine power lost, 0..1
   std::array<WheelReport, 4> wheels;  // FL, FR, RL, RR
-  int detachedParts = 0;
+  int detachedParts = 0;            // body parts torn off since the last repair
+  std::vector<std::string> partsOff;  // their node names, in physics::PartKind order
   std::optional<double> driftDeg;   // pull scenario: heading change over its straight-line window
 };
 

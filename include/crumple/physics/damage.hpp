@@ -55,6 +55,11 @@ struct CrashSettings {
   double engineLossPerCrush = 1.0;     // share of power lost per metre beyond it
   double maxEngineLoss = 0.9;          // a wrecked engine still limps
   double debrisLifetime = 12.0;        // s a torn-off wheel or part lies on the track before it is cleared
+  // m/s a torn-off body part is flung at, on top of the car's velocity: up and along its zone
+  // towards the less crushed end (where the crash leaves room), passing through the cars for
+  // partClearTime, so that it falls clear of the wreck instead of staying wedged between two fronts.
+  double partFlingSpeed = 5.0;
+  double partClearTime = 0.5;          // s
 };
 
 // Throws std::invalid_argument naming the first field that makes no sense.
