@@ -194,6 +194,32 @@ TEST_F(Cli, DamageChangesHandlingAndBreaksThings) {
   EXPECT_GE(lost, 1) << "a 60 m/s head-on tears something off";
 }
 
+bool lost(const json& car, const char* part) {
+  const json& off = car.at("damage").at("parts_off");
+  return std::find(off.begin(), off.end(), part) != off.end();
+}
+
+// The default car's named nodes (front_bumper, hood, door_fl, ...) are its detachable parts.
+TEST_F(Cli, BodyPartsComeOffAtTheirThresholds) {
+  const json hard = report({"--scenario", "headon", "--speed", "60", "--frames", "240"}, "headon60.json");
+  const json soft = report({"--scenario", "headon", "--speed", "15", "--frames", "240"}, "headon15.json");
+  const json wall = report({"--scenario", "wall", "--speed", "30", "--frames", "240"}, "wall30.json");
+  for (int car = 0; car < 2; ++car) {
+    std::printf("[ measured ] head-on car %d: parts off at 60 m/s %d (front crush %.2f m), at 15 m/s %d (%.2f m)\n", car,
+                hard["cars"][car]["damage"]["detached_parts"].get<int>(), crush(hard["cars"][car], "front"),
+                soft["cars"][car]["damage"]["detached_parts"].get<int>(), crush(soft["cars"][car], "front"));
+    EXPECT_GE(hard["cars"][car]["damage"]["detached_parts"].get<int>(), 1);
+    EXPECT_EQ(hard["cars"][car]["damage"]["detached_parts"].get<int>(), int(hard["cars"][car]["damage"]["parts_off"].size()));
+    EXPECT_EQ(soft["cars"][car]["damage"]["detached_parts"].get<int>(), 0) << "0.33 m does not reach the bumper's 0.35 m";
+  }
+  EXPECT_TRUE(lost(wall["cars"][0], "front_bumper"));
+  EXPECT_FALSE(lost(wall["cars"][0], "rear_bumper"));
+  EXPECT_FALSE(lost(wall["cars"][0], "door_rl"));
+  const json off = report({"--scenario", "headon", "--speed", "60", "--frames", "240", "--no-deform"}, "headon60-off.json");
+  EXPECT_EQ(off["state_hash"], hard["state_hash"]) << "parts and their debris are physics state";
+  EXPECT_EQ(off["cars"][0]["damage"], hard["cars"][0]["damage"]);
+}
+
 TEST_F(Cli, DeformationDoesNotChangeACrushedCarsPhysics) {
   const json on = report({"--scenario", "pull", "--speed", "20", "--frames", "600"}, "on.json");
   const json off = report({"--scenario", "pull", "--speed", "20", "--frames", "600", "--no-deform"}, "off.json");
@@ -377,6 +403,7 @@ TEST_F(Cli, ExportedCarsFitAndDentAtTheFront) {
     EXPECT_GT(c.at("dent_centroid")[2].get<double>(), 0.25 * size[2]) << "dented at the front";
     EXPECT_GE(c.at("max_displacement").get<double>(), 0.15);
     EXPECT_GT(c.at("crush").at("front").get<double>(), 0.15);
+    EXPECT_EQ(c.at("damage").at("detached_parts"), 0) << "it names no bumper, bonnet or doors: nothing to come off";
   }
 }
 
