@@ -100,6 +100,23 @@ struct CarBody {
     crumple::model::fitCar(model, {});
     warp::reorderForLocality(model.mesh);
     body.emplace(model.mesh, warp::WarpSettings{});
+    for (const crumple::model::ModelPart& part : model.parts)
+      pieceOfPart.push_back(part.node.find("front_bumper") != std::string::npos ? kBumperPiece : -1);
+  }
+
+  static constexpr int kBumperPiece = 0;
+  std::vector<int> pieceOfPart;  // the front bumper is a detachable piece, the rest is body
+
+  // Car-local centre of the bumper's vertices.
+  glm::vec3 bumperCentre() const {
+    glm::vec3 sum(0.0f);
+    int count = 0;
+    for (size_t p = 0; p < model.parts.size(); ++p) {
+      if (pieceOfPart[p] != kBumperPiece) continue;
+      for (uint32_t i = model.parts[p].firstIndex; i < model.parts[p].firstIndex + model.parts[p].indexCount; ++i, ++count)
+        sum += body->positions()[model.mesh.indices[i]];
+    }
+    return sum / float(std::max(count, 1));
   }
 
   // The body vertex farthest along `outward` among those within `radius` (m) of `near` in the other
@@ -132,8 +149,7 @@ class RenderScene {
  public:
   RenderScene() : window_(windowSettings()), renderer_(window_, rendererSettings()) {
     car_ = renderer_.addCar(car.model, car.body->positions(), car.body->normals(), kPaint, WheelShape{},
-                            car.body->settings().maxDepth);
-    CarPoses poses;
+                            car.body->settings().maxDepth, car.pieceOfPart);
     poses.body.position = kBodyPosition;
     const float wheelX = 0.80f, wheelZ = 1.35f, wheelY = WheelShape{}.radius;
     poses.wheels = {VisualPose{{wheelX, wheelY, wheelZ}}, VisualPose{{-wheelX, wheelY, wheelZ}},
@@ -176,6 +192,7 @@ class RenderScene {
 
   CarBody car;
   const CameraView camera{{5.2f, 2.3f, 4.6f}, {0.0f, 0.6f, 0.0f}, 0.75f};
+  CarPoses poses;  // the car standing still, every piece on
 
  private:
   static WindowSettings windowSettings() {
@@ -336,6 +353,28 @@ Extent brightColumns(const Picture& picture, Region region) {
     extent.last = std::max(extent.last, x);
   });
   return extent;
+}
+
+// A piece that comes off leaves its place on the body and is drawn where it lies; put back, the
+// body is drawn exactly as before.
+TEST_F(RenderGl, PieceOffIsHiddenOnTheBodyAndDrawnWhereItLies) {
+  const Picture whole = scene->shoot("piece_on.png");
+  const glm::vec3 bumper = scene->car.bumperCentre();
+  const glm::vec3 moved = bumper + glm::vec3(1.5f, 0.0f, 1.2f);  // on the ground ahead and to the left
+  CarPoses off = scene->poses;
+  off.piecesOff = 1u << CarBody::kBumperPiece;
+  off.loosePieces.push_back({CarBody::kBumperPiece, {kBodyPosition + moved - bumper, glm::quat(1.0f, 0.0f, 0.0f, 0.0f)}});
+  scene->renderer().setCarPoses(scene->carIndex(), off);
+  const Picture torn = scene->shoot("piece_off.png");
+  const Region where = around(scene->project(bumper), 12), lying = around(scene->project(moved), 12);
+  EXPECT_GT(changedPixels(whole, torn, where, 40), 100) << "the body no longer draws the bumper";
+  int paintThere = 0, paintBefore = 0;
+  forEachPixel(torn, lying, [&](int, int, const Rgb& c) { paintThere += isPaint(c); });
+  forEachPixel(whole, lying, [&](int, int, const Rgb& c) { paintBefore += isPaint(c); });
+  EXPECT_GT(paintThere, paintBefore + 100) << "the bumper is drawn where it lies";
+  scene->renderer().setCarPoses(scene->carIndex(), scene->poses);
+  const Picture back = scene->shoot("piece_back.png");
+  EXPECT_EQ(changedPixels(whole, back, {0, 0, kWidth, kHeight}), 0);
 }
 
 TEST_F(RenderGl, HudDrawsTextTopLeftWithNarrowSpaces) {
