@@ -97,6 +97,8 @@ CarReport bodyReport(const warp::DeformableBody& body, const model::CarFit& fit,
   for (size_t w = 0; w < c.wheels.size(); ++w)
     c.wheels[w] = {glm::degrees(damage.wheels[w].toe), glm::degrees(damage.wheels[w].camber), damage.wheels[w].detached};
   c.detachedParts = damage.detachedParts;
+  for (int kind = 0; kind < physics::kPartKinds; ++kind)
+    if (damage.detachedPartMask & physics::partBit(physics::PartKind(kind))) c.partsOff.push_back(physics::partName(physics::PartKind(kind)));
   c.bodyHash = hexHash(bodyHash(body));
   return c;
 }

@@ -110,16 +110,17 @@ class NetView {
     return reset;
   }
 
-  // `damage`: the followed car's, for the damage diagram (none while nothing has arrived).
-  void draw(const std::vector<physics::VehicleState>& cars, CarBodies& bodies, int follow, const std::string& hudText,
-            const physics::DamageState* damage, double dt) {
-    for (int i = 0; i < bodies.count() && i < int(cars.size()); ++i) {
+  // `followed`: the car the camera follows; `damage`: its damage, for the damage diagram (none
+  // while nothing has arrived).
+  void draw(const std::vector<render::CarPoses>& poses, CarBodies& bodies, const physics::VehicleState& followed,
+            const std::string& hudText, const physics::DamageState* damage, double dt) {
+    for (int i = 0; i < bodies.count() && i < int(poses.size()); ++i) {
       warp::DeformableBody& body = bodies.body(i);
       const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
       if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
-      renderer_->setCarPoses(i, carPoses(cars[size_t(i)]));
+      renderer_->setCarPoses(i, poses[size_t(i)]);
     }
-    if (follow < int(cars.size())) renderer_->setCamera(camera_.update(scene_, cars[size_t(follow)], dt));
+    renderer_->setCamera(camera_.update(scene_, followed, dt));
     render::HudContent hud;
     hud.topLeft = hudText;
     hud.bottomLeft = help_;
@@ -142,10 +143,12 @@ class NetView {
   bool quit_ = false;
 };
 
-std::vector<physics::VehicleState> carStates(const game::Session& session) {
-  std::vector<physics::VehicleState> cars;
-  for (int i = 0; i < session.carCount(); ++i) cars.push_back(session.world().car(i));
-  return cars;
+// Every car of a session as drawn: its parts that are off hidden, and lying where they lie.
+std::vector<render::CarPoses> sessionPoses(const game::Session& session) {
+  const std::vector<physics::PartDebris> debris = session.world().debris();
+  std::vector<render::CarPoses> poses;
+  for (int i = 0; i < session.carCount(); ++i) poses.push_back(carPoses(session.world(), i, debris));
+  return poses;
 }
 
 std::string speedText(const physics::VehicleState& car) {
@@ -217,7 +220,7 @@ int runServer(const Options& options) {
   std::unique_ptr<game::Session> session;
   try {
     game::ScenarioSettings scenario = options.scenario;
-    scenario.vehicle = vehicleSettingsFor(car.fit, scenario.vehicle);
+    scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
     session = std::make_unique<game::Session>(scenario);
     if (session->carCount() < options.clients) {  // AI fills the grid; the players must fit in it
       scenario.opponents = options.clients - 1;
@@ -233,8 +236,8 @@ int runServer(const Options& options) {
   std::optional<NetView> view;
   const int follow = std::min(options.follow, session->carCount() - 1);
   auto draw = [&](const std::string& status) {
-    const std::vector<physics::VehicleState> cars = carStates(*session);
-    view->draw(cars, bodies, follow, speedText(cars[size_t(follow)]) + status, &session->world().damage(follow), kFrameSeconds);
+    const physics::VehicleState followed = session->world().car(follow);
+    view->draw(sessionPoses(*session), bodies, followed, speedText(followed) + status, &session->world().damage(follow), kFrameSeconds);
   };
   if (!options.headless) {
     view.emplace(options, car, *session, bodies, "C camera  Esc end the session");
@@ -336,7 +339,7 @@ int runClient(const Options& options) {
   scenario.laps = welcome.laps;
   scenario.seed = welcome.seed;
   scenario.opponents = welcome.cars - 1;
-  scenario.vehicle = vehicleSettingsFor(car.fit, scenario.vehicle);
+  scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
   std::optional<game::Session> sceneSlot;
   std::optional<CarBodies> bodySlot;
   std::optional<NetView> view;
@@ -347,7 +350,8 @@ int runClient(const Options& options) {
                  if (!options.headless) {
                    view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit");
                    // The first frame compiles the shaders (seconds on software GL): the cars where they start.
-                   view->draw(carStates(*sceneSlot), *bodySlot, welcome.car, "connected", nullptr, kFrameSeconds);
+                   view->draw(sessionPoses(*sceneSlot), *bodySlot, sceneSlot->world().car(welcome.car), "connected", nullptr,
+                              kFrameSeconds);
                  }
                });
   const game::Session& scene = *sceneSlot;
@@ -400,11 +404,17 @@ int runClient(const Options& options) {
     drawn = client->carsAt(drawStep);
     if (view && !drawn.empty()) {
       std::vector<physics::VehicleState> cars;
-      for (const net::CarSnapshot& c : drawn) cars.push_back(net::vehicleStateOf(c));
+      std::vector<render::CarPoses> poses;
+      for (const net::CarSnapshot& c : drawn) {
+        cars.push_back(net::vehicleStateOf(c));
+        // Parts that are off are hidden; where their debris lies is the server's alone (not sent).
+        poses.push_back(carPoses(cars.back()));
+        poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask;
+      }
       const int follow = options.follow != 0 ? std::min(options.follow, welcome.cars - 1) : welcome.car;
       std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
       if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
-      view->draw(cars, bodies, follow, hud, &damage[size_t(follow)], kFrameSeconds);
+      view->draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
     }
   }
   const bool ended = client->ended();

@@ -15,8 +15,9 @@ const physics::DamageState* RaceHistory::find(int id) const {
 void RaceHistory::record(const game::Session& session) {
   RaceMoment moment;
   moment.simSeconds = session.simSeconds();
+  const std::vector<physics::PartDebris> debris = session.world().debris();
   for (int car = 0; car < session.carCount(); ++car) {
-    moment.poses.push_back(carPoses(session.world().car(car)));
+    moment.poses.push_back(carPoses(session.world(), car, debris));
     const physics::DamageState& state = session.world().damage(car);
     const bool same = !moments.empty() && find(moments.back().damage[size_t(car)])->revision == state.revision;
     if (same) {

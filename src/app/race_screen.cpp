@@ -23,9 +23,9 @@ double millisecondsSince(Clock::time_point start) {
 }
 
 // The scenario with the physics fitted to the car.
-game::ScenarioSettings scenarioFor(const Options& options, const model::CarFit& fit) {
+game::ScenarioSettings scenarioFor(const Options& options, const PreparedCar& car) {
   game::ScenarioSettings scenario = options.scenario;
-  scenario.vehicle = vehicleSettingsFor(fit, scenario.vehicle);
+  scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
   return scenario;
 }
 
@@ -56,7 +56,7 @@ Replay replaySetUp(const Options& o, bool playerControl, int playerCar) {
 
 RaceScreen::RaceScreen(Loop& loop, const Options& options, std::shared_ptr<const PreparedCar> car,
                        std::shared_ptr<const Replay> playback)
-    : loop_(loop), options_(options), car_(std::move(car)), session_(scenarioFor(options, car_->fit)),
+    : loop_(loop), options_(options), car_(std::move(car)), session_(scenarioFor(options, *car_)),
       bodies_(car_->model.mesh, session_.carCount(), options.warp), impactsPerCar_(size_t(session_.carCount()), 0),
       camera_(startCamera()), playback_(std::move(playback)) {
   if (options_.follow >= session_.carCount())
@@ -268,7 +268,8 @@ void RaceScreen::draw(double) { drawWith({}); }
 
 void RaceScreen::drawWith(const render::HudContent::Menu& menu) {
   Clock::time_point start = Clock::now();
-  for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world().car(car)));
+  const std::vector<physics::PartDebris> debris = session_.world().debris();
+  for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world(), car, debris));
   renderer_->setCamera(view_);
   std::vector<render::LineSegment> lines;
   const double now = session_.simSeconds();

@@ -1,5 +1,6 @@
 #include "crumple/app/visuals.hpp"
 
+#include "crumple/app/car_setup.hpp"
 #include "crumple/game/drivers.hpp"
 
 #include <glm/geometric.hpp>
@@ -266,6 +267,19 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
   return poses;
 }
 
+render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris) {
+  render::CarPoses poses = carPoses(world.car(car));
+  poses.piecesOff = world.damage(car).detachedPartMask;
+  for (const physics::PartDebris& piece : debris) {
+    if (piece.car != car) continue;
+    // The piece's vertices are car-local; its body started at localOffset, turned as the car was.
+    const glm::quat rotation(piece.pose.rotation);
+    const glm::vec3 origin = glm::vec3(piece.pose.position) - rotation * glm::vec3(piece.localOffset);
+    poses.loosePieces.push_back({int(piece.kind), {origin, rotation}});
+  }
+  return poses;
+}
+
 render::WindowSettings windowSettingsFor(const Options& options) {
   render::WindowSettings settings;
   settings.width = options.width.value_or(settings.width);
@@ -283,10 +297,12 @@ std::vector<glm::vec3> carPaints(const game::Session& session) {
 void addScene(render::Renderer& renderer, const model::CarModel& model, const game::Session& session, const CarBodies& bodies,
               const std::vector<glm::vec3>& paints, float maxDepth) {
   const physics::VehicleSettings& vehicle = session.settings().vehicle;
+  std::vector<int> pieceOfPart;  // the renderer's piece of each model part: its PartKind, -1 for the body
+  for (const auto& kind : detachableKinds(model)) pieceOfPart.push_back(kind ? int(*kind) : -1);
   for (int car = 0; car < session.carCount() && car < bodies.count(); ++car) {
     const warp::DeformableBody& body = bodies.body(car);
     renderer.addCar(model, body.positions(), body.normals(), paints.at(size_t(car)),
-                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, maxDepth);
+                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, maxDepth, pieceOfPart);
   }
   for (const render::StaticMesh& mesh : sceneryFor(session)) renderer.addStaticMesh(mesh);
   renderer.addTrees(treesFor(session));

@@ -1,5 +1,7 @@
 #include "crumple/net/protocol.hpp"
 
+#include "crumple/physics/parts.hpp"
+
 #include <glm/gtc/quaternion.hpp>
 #include <zlib.h>
 
@@ -21,8 +23,9 @@ constexpr int kRotationBits = 10;
 constexpr double kRotationRange = 0.70710678118654752;  // the three smaller components lie in ±1/√2
 constexpr size_t kCarSnapshotBytes = 12 + 4 + 4 * (6 + 4) + 6 + 1 + 2 + 2;
 constexpr size_t kWheelDamageBytes = 3 * 4 + 1;  // toe, camber, setback, detached
-// car, revision, zones, wheels, engine loss, detached parts
-constexpr size_t kDamageEntryBytes = 1 + 4 + physics::kZones * (physics::kCrushBins + 4) * 4 + 4 * kWheelDamageBytes + 4 + 1;
+// car, revision, zones, wheels, engine loss, the parts that are off (a bit each)
+constexpr size_t kDamageEntryBytes = 1 + 4 + physics::kZones * (physics::kCrushBins + 4) * 4 + 4 * kWheelDamageBytes + 4 + 2;
+constexpr uint32_t kAllParts = (1u << physics::kPartKinds) - 1;
 constexpr double kMaxWheelAngle = 3.2;  // rad; physics bends a wheel far less
 constexpr double kMaxCrush = 50.0;       // m; physics never crushes past a zone's depth and its cabin
 constexpr double kMaxCoordinate = 1000.0;  // m, any car-local span
@@ -184,7 +187,7 @@ void writeRunningGear(Writer& w, const physics::DamageState& state) {
     w.u8(wheel.detached ? 1 : 0);
   }
   w.f32(float(state.engineLoss));
-  w.u8(uint8_t(std::clamp(state.detachedParts, 0, 255)));
+  w.u16(uint16_t(state.detachedPartMask));
 }
 
 // A byte that must be 0 or 1.
@@ -203,7 +206,9 @@ void readRunningGear(Reader& r, physics::DamageState& state) {
   }
   state.engineLoss = finiteWithin(r, 1.0, "engine loss");
   if (state.engineLoss < 0.0) throw Malformed{"negative engine loss in Damage"};
-  state.detachedParts = r.u8();
+  state.detachedPartMask = r.u16();
+  if (state.detachedPartMask & ~kAllParts) throw Malformed{"unknown part bits in Damage"};
+  state.detachedParts = std::popcount(state.detachedPartMask);
 }
 
 physics::ZoneCrush readZone(Reader& r) {

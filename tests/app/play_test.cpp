@@ -56,7 +56,7 @@ TEST_F(Cli, ReplayedPlayerInputsGiveTheHashOfTheSameInputsSteppedByHand) {
   const app::PreparedCar car = app::prepareCar(app::defaultCarPath(), {});
   crumple::game::ScenarioSettings settings;
   settings.opponents = 1;
-  settings.vehicle = app::vehicleSettingsFor(car.fit, settings.vehicle);
+  settings.vehicle = app::vehicleSettingsFor(car, settings.vehicle);
   crumple::game::Session session(settings);
   session.setPlayerControl(true);
   app::Replay replay;

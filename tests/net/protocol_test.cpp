@@ -37,6 +37,7 @@ physics::DamageState sampleDamage() {
   s.wheels[0] = {0.05, 0.1, 0.2, false};
   s.wheels[3].detached = true;
   s.engineLoss = 0.3;
+  s.detachedPartMask = physics::partBit(physics::PartKind::FrontBumper) | physics::partBit(physics::PartKind::Bonnet);
   s.detachedParts = 2;
   s.revision = 7;
   return s;
@@ -145,17 +146,18 @@ TEST(Protocol, DamageArrivesAsTheFloatsTheWarpDraws) {
   EXPECT_FALSE(state.wheels[0].detached);
   EXPECT_TRUE(state.wheels[3].detached);
   EXPECT_EQ(state.engineLoss, double(0.3f));
+  EXPECT_EQ(state.detachedPartMask, sampleDamage().detachedPartMask);
   EXPECT_EQ(state.detachedParts, 2);
 }
 
 TEST(Protocol, AFullDamageStateIsCompressed) {
-  // A late join gets every car's state: 12 cars x (5 zones x 28 floats, 4 wheels x 13 bytes, engine, parts, car, revision) = 7464 bytes
+  // A late join gets every car's state: 12 cars x (5 zones x 28 floats, 4 wheels x 13 bytes, engine, parts, car, revision) = 7476 bytes
   // raw; mostly zeros and repeated spans, so deflate must take it far below that.
   net::Damage full;
   full.full = true;
   for (int car = 0; car < net::kMaxCars; ++car) full.cars.push_back({car, net::roundedForWire(sampleDamage())});
   const std::vector<uint8_t> bytes = encode(full);
-  EXPECT_LT(bytes.size(), 7464u / 4u);
+  EXPECT_LT(bytes.size(), 7476u / 4u);
   const net::Damage got = roundTrip(full);
   EXPECT_TRUE(got.full);
   EXPECT_EQ(got.cars.size(), size_t(net::kMaxCars));
@@ -253,6 +255,11 @@ TEST(Protocol, DamageWithNonFiniteOrNegativeCrushOrACorruptStreamIsRefused) {
   net::Damage bent;
   bent.cars.push_back({1, bentTooFar});
   EXPECT_FALSE(decode(encode(bent)).ok());
+  physics::DamageState unknownPart = sampleDamage();
+  unknownPart.detachedPartMask = 1u << physics::kPartKinds;
+  net::Damage unknown;
+  unknown.cars.push_back({1, unknownPart});
+  EXPECT_EQ(decode(encode(unknown)).error, "unknown part bits in Damage");
   net::Damage twice;
   twice.cars.push_back({1, sampleDamage()});
   twice.cars.push_back({1, sampleDamage()});

@@ -111,7 +111,7 @@ SoakResult soak(long frames) {
   scenario.kind = game::ScenarioKind::Pileup;
   // The default car, fitted and set up as the game does it.
   const app::PreparedCar car = app::prepareCar(CRUMPLE_MEDIA_DIR "/car.glb", {});
-  scenario.vehicle = app::vehicleSettingsFor(car.fit, scenario.vehicle);
+  scenario.vehicle = app::vehicleSettingsFor(car, scenario.vehicle);
   const crumple::model::CarModel& model = car.model;
   game::Session session(scenario);
   app::CarBodies bodies(model.mesh, session.carCount(), warp::WarpSettings{});

@@ -6,6 +6,8 @@
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 
+#include <span>
+
 namespace crumple::app {
 
 // Grass, asphalt with kerbs and lines, start line and gantry, armco walls, posts and a grandstand (or
@@ -15,6 +17,9 @@ std::vector<render::StaticMesh> sceneryFor(const game::Session& session);
 std::vector<render::TreeVisual> treesFor(const game::Session& session);
 
 render::CarPoses carPoses(const physics::VehicleState& state);
+// The same with the car's torn-off parts: not drawn on the body, drawn where their debris lies
+// (a part is the renderer's piece int(kind)).
+render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris);
 
 // m:ss.ss, or -:--.-- for no time (0 or less).
 std::string formatLapTime(double seconds);
