@@ -278,10 +278,15 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
   EXPECT_EQ(rs["cars"][0]["driver"], "remote");
   EXPECT_EQ(rs["cars"][2]["driver"], "ai");
   EXPECT_EQ(rs["net"]["players"], 2);
-  // 8 cars' snapshots at 20 Hz: 559 bytes of message + ENet's framing, about 90-100 kbit/s.
+  // 8 cars' snapshots at 20 Hz: 559 bytes of message + ENet's framing, about 90-100 kbit/s of
+  // simulated time. Per simulated second, not over the wall time `kbit_per_s` divides by: on a loaded
+  // machine the race runs late and the same bytes spread over more seconds.
+  const double simSeconds = rs["sim_seconds"].get<double>();
   for (const json* r : {&ra, &rb}) {
-    EXPECT_GT((*r)["net"]["kbit_per_s"].get<double>(), 60.0);
-    EXPECT_LE((*r)["net"]["kbit_per_s"].get<double>(), 128.0);
+    const double kbitPerSimSecond = (*r)["net"]["received_bytes"].get<double>() * 8.0 / 1000.0 / simSeconds;
+    EXPECT_GT(kbitPerSimSecond, 60.0);
+    EXPECT_LE(kbitPerSimSecond, 128.0);
+    EXPECT_GT((*r)["net"]["kbit_per_s"].get<double>(), 0.0);
   }
 }
 
