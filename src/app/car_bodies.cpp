@@ -15,6 +15,12 @@ CarBodies::CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSe
   drawnRevision_.assign(size_t(cars), 0);
 }
 
+CarBodies::CarBodies(const std::vector<const warp::SurfaceMesh*>& meshes, const warp::WarpSettings& settings) {
+  bodies_.reserve(meshes.size());
+  for (const warp::SurfaceMesh* mesh : meshes) bodies_.emplace_back(*mesh, settings);
+  drawnRevision_.assign(meshes.size(), 0);
+}
+
 warp::Impact toWarpImpact(const physics::ImpactEvent& event) {
   warp::Impact impact;
   impact.point = glm::vec3(event.localPoint);

@@ -91,7 +91,7 @@ class NetView {
     render::RendererSettings rendererSettings;
     rendererSettings.shadowMaps = options.shadowMaps;
     renderer_.emplace(*window_, rendererSettings);
-    addScene(*renderer_, car.model, scene, bodies, carPaints(scene), options.warp.maxDepth);
+    addScene(*renderer_, {&car.model}, scene, bodies, carPaints(scene), options.warp.maxDepth);
     input_.emplace(window_->handle(), defaultKeyBindings());
   }
 

@@ -103,6 +103,11 @@ const char* difficultyName(double aiSkill) {
 
 std::string defaultCarPath() { return std::string(CRUMPLE_MEDIA_DIR) + "/car.glb"; }
 
+std::vector<std::string> fieldCarPaths() {
+  const std::string media = CRUMPLE_MEDIA_DIR;
+  return {media + "/sedan.glb", media + "/pickup.glb", media + "/car.glb"};
+}
+
 std::string usage() {
   return "usage: crumple [options]\n"
          "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"

@@ -22,11 +22,27 @@ double millisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The scenario with the physics fitted to the car.
-game::ScenarioSettings scenarioFor(const Options& options, const PreparedCar& car) {
+// Car i's body: the player's for car 0, the field's in turn for the others.
+std::vector<std::shared_ptr<const PreparedCar>> carsOf(std::shared_ptr<const PreparedCar> car,
+                                                       const std::vector<std::shared_ptr<const PreparedCar>>& field, int count) {
+  std::vector<std::shared_ptr<const PreparedCar>> cars{car};
+  for (int i = 1; i < count; ++i) cars.push_back(field.empty() ? car : field[size_t(i - 1) % field.size()]);
+  return cars;
+}
+
+// The scenario with the physics fitted to the cars.
+game::ScenarioSettings scenarioFor(const Options& options, const PreparedCar& car,
+                                   const std::vector<std::shared_ptr<const PreparedCar>>& field) {
   game::ScenarioSettings scenario = options.scenario;
+  for (const auto& other : field) scenario.fieldVehicles.push_back(vehicleSettingsFor(*other, scenario.vehicle));
   scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
   return scenario;
+}
+
+std::vector<const warp::SurfaceMesh*> meshesOf(const std::vector<std::shared_ptr<const PreparedCar>>& cars) {
+  std::vector<const warp::SurfaceMesh*> meshes;
+  for (const auto& car : cars) meshes.push_back(&car->model.mesh);
+  return meshes;
 }
 
 // The set-up a replay needs to reproduce the run (the other half, inputs and actions, is added as it runs).
@@ -55,9 +71,10 @@ Replay replaySetUp(const Options& o, bool playerControl, int playerCar) {
 }  // namespace
 
 RaceScreen::RaceScreen(Loop& loop, const Options& options, std::shared_ptr<const PreparedCar> car,
-                       std::shared_ptr<const Replay> playback)
-    : loop_(loop), options_(options), car_(std::move(car)), session_(scenarioFor(options, *car_)),
-      bodies_(car_->model.mesh, session_.carCount(), options.warp), impactsPerCar_(size_t(session_.carCount()), 0),
+                       std::vector<std::shared_ptr<const PreparedCar>> field, std::shared_ptr<const Replay> playback)
+    : loop_(loop), options_(options), session_(scenarioFor(options, *car, field)),
+      cars_(carsOf(car, field, session_.carCount())), bodies_(meshesOf(cars_), options.warp),
+      impactsPerCar_(size_t(session_.carCount()), 0),
       camera_(startCamera()), playback_(std::move(playback)) {
   if (options_.follow >= session_.carCount())
     throw std::invalid_argument("--follow: there are only " + std::to_string(session_.carCount()) + " cars (0 to " +
@@ -113,7 +130,9 @@ void RaceScreen::addCarsToScene() {
     if (chosen && car == playerCar()) paints.back() = *chosen;
     else if (chosen && session_.carName(car) == options_.colour) paints.back() = session_.carPaint(playerCar());
   }
-  addScene(*renderer_, car_->model, session_, bodies_, paints, options_.warp.maxDepth);
+  std::vector<const model::CarModel*> models;
+  for (const auto& prepared : cars_) models.push_back(&prepared->model);
+  addScene(*renderer_, models, session_, bodies_, paints, options_.warp.maxDepth);
 }
 
 void RaceScreen::frame(Loop& loop, const FrameInput& input, double dt) {
@@ -402,7 +421,7 @@ RunReport RaceScreen::report(double wallSeconds) const {
   r.effects.enabled = options_.effects;
   const game::Race* race = session_.race();
   for (int car = 0; car < session_.carCount(); ++car) {
-    CarReport c = bodyReport(bodies_.body(car), car_->fit, session_.world().damage(car));
+    CarReport c = bodyReport(bodies_.body(car), cars_[size_t(car)]->fit, session_.world().damage(car));
     c.name = session_.carName(car);
     c.impacts = impactsPerCar_[size_t(car)];
     c.world = session_.world().car(car).chassis.position;
@@ -418,7 +437,11 @@ RunReport RaceScreen::report(double wallSeconds) const {
 
 ScreenFactory raceScreen(Loop& loop, const Options& options, std::shared_ptr<const Replay> playback) {
   std::shared_ptr<const PreparedCar> car = loop.car(options.carPath, options.car);
-  return [&loop, options, car, playback] { return std::make_unique<RaceScreen>(loop, options, car, playback); };
+  // A race's field shows every body style; the crash tests and the benchmark crash one body into itself.
+  std::vector<std::shared_ptr<const PreparedCar>> field;
+  if (options.scenario.kind == game::ScenarioKind::Race)
+    for (const std::string& path : fieldCarPaths()) field.push_back(loop.car(path, {}));
+  return [&loop, options, car, field, playback] { return std::make_unique<RaceScreen>(loop, options, car, field, playback); };
 }
 
 }  // namespace crumple::app

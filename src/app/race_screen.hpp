@@ -32,7 +32,9 @@ class RaceScreen : public Screen {
   // options: the race's set-up (scenario, car, colour, deformation, camera, report paths, replay).
   // playback: the replay to play, or null. Throws std::invalid_argument for settings the session or
   // the warp refuse.
-  RaceScreen(Loop& loop, const Options& options, std::shared_ptr<const PreparedCar> car, std::shared_ptr<const Replay> playback);
+  // car: the player's (car 0); field: the bodies the other cars take in turn (empty: the player's).
+  RaceScreen(Loop& loop, const Options& options, std::shared_ptr<const PreparedCar> car,
+             std::vector<std::shared_ptr<const PreparedCar>> field, std::shared_ptr<const Replay> playback);
   ~RaceScreen() override;
 
   void frame(Loop& loop, const FrameInput& input, double dt) override;
@@ -84,8 +86,8 @@ class RaceScreen : public Screen {
 
   Loop& loop_;
   Options options_;
-  std::shared_ptr<const PreparedCar> car_;
   game::Session session_;
+  std::vector<std::shared_ptr<const PreparedCar>> cars_;  // each car's body, model and fit
   CarBodies bodies_;
   std::vector<long> impactsPerCar_;
   CameraRig camera_;

@@ -224,7 +224,10 @@ void Session::buildArena(double halfSize) {
 }
 
 void Session::addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver) {
-  world_->addCar(settings_.vehicle, placement.position, placement.heading);
+  const int car = int(starts_.size());
+  const auto& field = settings_.fieldVehicles;
+  world_->addCar(car == 0 || field.empty() ? settings_.vehicle : field[size_t(car - 1) % field.size()], placement.position,
+                 placement.heading);
   starts_.push_back(placement);
   names_.push_back(std::move(name));
   drivers_.push_back(std::move(driver));

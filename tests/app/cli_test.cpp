@@ -231,6 +231,22 @@ TEST_F(Cli, HeadlessRaceReportsLapsAndPositions) {
   EXPECT_EQ(positions, (std::vector<int>{1, 2, 3}));
 }
 
+TEST_F(Cli, ARaceFieldHasEveryBodyStyleAndACrashTestOne) {
+  // Car 0 is the player's hatchback; the AI cars take the sedan, the pickup and the hatchback in turn,
+  // each with its own body (vertex count) and collision box (height: the pickup's cab is taller).
+  const json race = report({"--frames", "1", "--opponents", "4"}, "race.json");
+  ASSERT_EQ(race.at("cars").size(), 5u);
+  const auto vertices = [&](const json& j, int car) { return j["cars"][car]["vertices"].get<long>(); };
+  EXPECT_NE(vertices(race, 1), vertices(race, 0)) << "sedan";
+  EXPECT_NE(vertices(race, 2), vertices(race, 0)) << "pickup";
+  EXPECT_NE(vertices(race, 2), vertices(race, 1));
+  EXPECT_EQ(vertices(race, 3), vertices(race, 0)) << "the hatchback again";
+  EXPECT_EQ(vertices(race, 4), vertices(race, 1)) << "then the sedan";
+  EXPECT_NE(race["cars"][2]["body_size"], race["cars"][0]["body_size"]);
+  const json pileup = report({"--scenario", "pileup", "--frames", "1"}, "pileup.json");
+  for (const json& car : pileup["cars"]) EXPECT_EQ(car["vertices"], pileup["cars"][0]["vertices"]) << car["name"];
+}
+
 TEST_F(Cli, BadOptionValuesAreRefused) {
   expectRefused({"--speed", "abc"}, "--speed");
   expectRefused({"--scenario", "headon", "--speed", "0"}, "--speed");

@@ -56,6 +56,9 @@ TEST_F(Cli, ReplayedPlayerInputsGiveTheHashOfTheSameInputsSteppedByHand) {
   const app::PreparedCar car = app::prepareCar(app::defaultCarPath(), {});
   crumple::game::ScenarioSettings settings;
   settings.opponents = 1;
+  // The field the game gives a race: the built-in styles, before the player's car is fitted.
+  for (const std::string& path : app::fieldCarPaths())
+    settings.fieldVehicles.push_back(app::vehicleSettingsFor(app::prepareCar(path, {}), settings.vehicle));
   settings.vehicle = app::vehicleSettingsFor(car, settings.vehicle);
   crumple::game::Session session(settings);
   session.setPlayerControl(true);

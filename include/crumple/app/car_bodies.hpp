@@ -24,6 +24,8 @@ class CarBodies {
  public:
   // One body per car, each a copy of the same (already reordered) mesh.
   CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSettings& settings);
+  // One body per car from that car's mesh.
+  CarBodies(const std::vector<const warp::SurfaceMesh*>& meshes, const warp::WarpSettings& settings);
 
   // Paper mode: dents the hit cars. bruteForce: test every vertex (the naive benchmark peer).
   void apply(const std::vector<physics::ImpactEvent>& impacts, bool bruteForce);

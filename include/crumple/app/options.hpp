@@ -69,5 +69,8 @@ struct ParseResult {
 ParseResult parseOptions(const std::vector<std::string>& args);
 std::string usage();
 std::string defaultCarPath();
+// The race field's built-in body styles, which the AI cars of a race take in turn: sedan, pickup,
+// hatchback (media/).
+std::vector<std::string> fieldCarPaths();
 
 }  // namespace crumple::app

@@ -29,8 +29,9 @@ render::WindowSettings windowSettingsFor(const Options& options);
 std::vector<glm::vec3> carPaints(const game::Session& session);
 // Every car of the session in its paint, its body as drawn now and its wheels, and the session's
 // scenery and trees, into a renderer.
-void addScene(render::Renderer& renderer, const model::CarModel& model, const game::Session& session, const CarBodies& bodies,
-              const std::vector<glm::vec3>& paints, float maxDepth);
+// models: each car's (one for all when they are the same).
+void addScene(render::Renderer& renderer, const std::vector<const model::CarModel*>& models, const game::Session& session,
+              const CarBodies& bodies, const std::vector<glm::vec3>& paints, float maxDepth);
 
 // Minimap dots of the track (empty for arenas) and of every car.
 void fillMinimap(const game::Session& session, render::HudContent& hud);

@@ -43,6 +43,9 @@ struct ScenarioSettings {
   // Race AI: scales the drivers' cornering grip, braking and top speed (kEasy, 1 normal, kHard).
   double aiSkill = 1.0;
   physics::VehicleSettings vehicle;
+  // The other cars' bodies when they are not all `vehicle`: car i >= 1 is fieldVehicles[(i - 1) %
+  // size] (a race field of several body styles); empty: every car is `vehicle`.
+  std::vector<physics::VehicleSettings> fieldVehicles;
   physics::WorldSettings world;
 };
 
