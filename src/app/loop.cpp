@@ -3,28 +3,11 @@
 #include "crumple/render/renderer.hpp"
 #include "race_screen.hpp"
 
-#include <time.h>
-
-#include <chrono>
 #include <iostream>
 
 namespace crumple::app {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// CPU time this thread has used, ms: unlike wall time it does not grow while other processes have
-// the core, so it separates what a frame costs from what the machine's load adds.
-double threadCpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
-}
 
 audio::AudioSettings audioSettings(const Options& options, const UserSettings& settings) {
   audio::AudioSettings a;

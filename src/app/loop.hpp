@@ -7,6 +7,7 @@
 #include "crumple/app/user_settings.hpp"
 #include "crumple/audio/audio.hpp"
 #include "crumple/render/window.hpp"
+#include "frame_clock.hpp"
 #include "screen.hpp"
 
 #include <chrono>
@@ -17,8 +18,6 @@
 #include <vector>
 
 namespace crumple::app {
-
-constexpr double kFrameSeconds = 1.0 / 60.0;  // simulated time of one --frames frame
 
 class Loop {
  public:

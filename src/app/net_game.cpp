@@ -10,6 +10,7 @@
 #include "crumple/net/server.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
+#include "frame_clock.hpp"
 #include "player_input.hpp"
 
 #include <sys/resource.h>
@@ -28,11 +29,7 @@ namespace crumple::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-constexpr double kFrameSeconds = 1.0 / 60.0;  // one --frames frame
-constexpr double kEndSeconds = 2.0;           // the server waits this long for players to take the End
-
-double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+constexpr double kEndSeconds = 2.0;  // the server waits this long for players to take the End
 
 // User + system CPU time of this process, s.
 double cpuSeconds() {

@@ -16,12 +16,6 @@ namespace crumple::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double millisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 // Car i's body: the player's for car 0, the field's in turn for the others.
 std::vector<std::shared_ptr<const PreparedCar>> carsOf(std::shared_ptr<const PreparedCar> car,
                                                        const std::vector<std::shared_ptr<const PreparedCar>>& field, int count) {

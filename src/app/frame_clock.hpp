@@ -1,0 +1,25 @@
+#pragma once
+// Private to app: how the run loops measure time. Frames advance fixed simulated time; wall and
+// CPU time are what they cost.
+#include <time.h>
+
+#include <chrono>
+
+namespace crumple::app {
+
+constexpr double kFrameSeconds = 1.0 / 60.0;  // simulated time of one --frames frame
+
+using Clock = std::chrono::steady_clock;
+
+inline double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+inline double millisecondsSince(Clock::time_point start) { return 1e3 * secondsSince(start); }
+
+// CPU time this thread has used, ms: unlike wall time it does not grow while other processes have
+// the core, so it separates what a frame costs from what the machine's load adds.
+inline double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
+}  // namespace crumple::app
