@@ -9,11 +9,8 @@ static_assert(crumple::warp::kCrushFaces == crumple::physics::kZones && crumple:
 
 namespace crumple::app {
 
-CarBodies::CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSettings& settings) {
-  bodies_.reserve(size_t(cars));
-  for (int i = 0; i < cars; ++i) bodies_.emplace_back(mesh, settings);
-  drawnRevision_.assign(size_t(cars), 0);
-}
+CarBodies::CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSettings& settings)
+    : CarBodies(std::vector<const warp::SurfaceMesh*>(size_t(cars), &mesh), settings) {}
 
 CarBodies::CarBodies(const std::vector<const warp::SurfaceMesh*>& meshes, const warp::WarpSettings& settings) {
   bodies_.reserve(meshes.size());

@@ -88,7 +88,9 @@ class NetView {
     render::RendererSettings rendererSettings;
     rendererSettings.shadowMaps = options.shadowMaps;
     renderer_.emplace(*window_, rendererSettings);
-    addScene(*renderer_, {&car.model}, scene, bodies, carPaints(scene), options.warp.maxDepth);
+    // Every car of a network race has the one model the server and its players agreed on (Hello).
+    const std::vector<const model::CarModel*> models(size_t(scene.carCount()), &car.model);
+    addScene(*renderer_, models, scene, bodies, carPaints(scene), options.warp.maxDepth);
     input_.emplace(window_->handle(), defaultKeyBindings());
   }
 

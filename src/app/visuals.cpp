@@ -297,7 +297,7 @@ std::vector<glm::vec3> carPaints(const game::Session& session) {
 void addScene(render::Renderer& renderer, const std::vector<const model::CarModel*>& models, const game::Session& session,
               const CarBodies& bodies, const std::vector<glm::vec3>& paints, float maxDepth) {
   for (int car = 0; car < session.carCount() && car < bodies.count(); ++car) {
-    const model::CarModel& model = *models.at(models.size() == 1 ? 0 : size_t(car));
+    const model::CarModel& model = *models.at(size_t(car));
     std::vector<int> pieceOfPart;  // the renderer's piece of each model part: its PartKind, -1 for the body
     for (const auto& kind : detachableKinds(model)) pieceOfPart.push_back(kind ? int(*kind) : -1);
     const physics::VehicleSettings& vehicle = session.world().carSettings(car);

@@ -29,7 +29,7 @@ render::WindowSettings windowSettingsFor(const Options& options);
 std::vector<glm::vec3> carPaints(const game::Session& session);
 // Every car of the session in its paint, its body as drawn now and its wheels, and the session's
 // scenery and trees, into a renderer.
-// models: each car's (one for all when they are the same).
+// models: each car's.
 void addScene(render::Renderer& renderer, const std::vector<const model::CarModel*>& models, const game::Session& session,
               const CarBodies& bodies, const std::vector<glm::vec3>& paints, float maxDepth);
 
