@@ -291,7 +291,9 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
 }
 
 TEST_F(NetRace, ALateJoinerGetsTheFullDamageStateAndEndsEqual) {
-  auto s = server(1, 300);
+  // 10 s of race: the late player joins 2.5 s in, after its own start-up (loading and fitting the
+  // car takes seconds on a sanitizer build of a loaded machine), with the server still racing.
+  auto s = server(1, 600);
   auto a = client("a");
   // After the first crush has happened on the server (the cars meet within 2 s of the start).
   ASSERT_TRUE(s->waitForLog("the race starts", kDeadline)) << s->err();
