@@ -4,6 +4,7 @@ add_library(crumple_render
   static_mesh.cpp
   renderer.cpp
   ogre_scene.cpp
+  shadow_receiver.cpp
   textures.cpp
   hud.cpp
   effects.cpp

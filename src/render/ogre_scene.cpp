@@ -1,8 +1,10 @@
 #include "ogre_scene.hpp"
 
 #include "crumple/render/window.hpp"
+#include "shadow_receiver.hpp"
 #include "textures.hpp"
 
+#include <OgreHighLevelGpuProgramManager.h>
 #include <OgreRTShaderSystem.h>
 
 #include <cmath>
@@ -91,6 +93,7 @@ void OgreScene::shutDown() noexcept {
   overlaySystem_.reset();
   if (shaderListener_) Ogre::MaterialManager::getSingleton().removeListener(shaderListener_.get());
   if (Ogre::RTShader::ShaderGenerator::getSingletonPtr()) Ogre::RTShader::ShaderGenerator::destroy();
+  shadowReceivers_.reset();  // after the RTSS, which destroys its instances through it
   shaderListener_.reset();
   root_.reset();
   logs_.reset();
@@ -131,7 +134,7 @@ void OgreScene::setUpScene() {
   sun->setSpecularColour(1.0f, 1.0f, 1.0f);
   Ogre::SceneNode* sunNode = sceneManager_->getRootSceneNode()->createChildSceneNode();
   sunNode->attachObject(sun);
-  sunNode->setDirection(Ogre::Vector3(-0.55f, -0.75f, -0.35f).normalisedCopy(), Ogre::Node::TS_WORLD);
+  sunNode->setDirection(toOgre(settings_.sunDirection).normalisedCopy(), Ogre::Node::TS_WORLD);
 
   camera_ = sceneManager_->createCamera("camera");
   camera_->setNearClipDistance(0.1f);
@@ -256,15 +259,54 @@ void OgreScene::setUpSky() {
   sceneManager_->setSkyBox(true, sky->getName(), 300.0f);
 }
 
-// Modulative texture shadows from the sun, focused on what the camera sees; the ground and road
-// receive (they do not cast, or they could not receive), cars and walls cast.
+// Depth shadow maps from the sun in two splits (sharp near the camera, coarse to 80 m), applied
+// inside every lit material's own shader by the RTSS (integrated PSSM): under GL3+ there is no
+// fixed-function receiver pass for modulative texture shadows to fall back on. Depth textures need
+// no caster shader, the depth buffer is the map.
 void OgreScene::setUpShadowMaps() {
-  sceneManager_->setShadowTechnique(Ogre::SHADOWTYPE_TEXTURE_MODULATIVE);
-  sceneManager_->setShadowTextureSize(2048);
-  sceneManager_->setShadowTextureCount(1);
-  sceneManager_->setShadowColour(Ogre::ColourValue(0.55f, 0.58f, 0.66f));
-  sceneManager_->setShadowFarDistance(80.0f);
-  sceneManager_->setShadowCameraSetup(Ogre::FocusedShadowCameraSetup::create());
+  constexpr int kSplits = 2;
+  constexpr float kShadowFar = 80.0f;  // metres; beyond it the fog has washed shadows out
+  sceneManager_->setShadowTechnique(Ogre::SHADOWTYPE_TEXTURE_ADDITIVE_INTEGRATED);
+  sceneManager_->setShadowTextureCountPerLightType(Ogre::Light::LT_DIRECTIONAL, kSplits);
+  sceneManager_->setShadowTextureSettings(2048, kSplits, Ogre::PF_DEPTH16);
+  sceneManager_->setShadowTextureSelfShadow(true);
+  sceneManager_->setShadowFarDistance(kShadowFar);
+  auto* splits = new Ogre::PSSMShadowCameraSetup();
+  splits->calculateSplitPoints(kSplits, camera_->getNearClipDistance(), kShadowFar);
+  splits->setSplitPadding(camera_->getNearClipDistance());
+  sceneManager_->setShadowCameraSetup(Ogre::ShadowCameraSetupPtr(splits));
+
+  auto& generator = Ogre::RTShader::ShaderGenerator::getSingleton();
+  shadowReceivers_ = std::make_unique<ShadowReceiverFactory>();
+  generator.addSubRenderStateFactory(shadowReceivers_.get());
+  auto* receiver = static_cast<ShadowReceiver*>(generator.createSubRenderState(ShadowReceiver::Type));
+  const Ogre::PSSMShadowCameraSetup::SplitPointList& points = splits->getSplitPoints();
+  receiver->setSplitPoints(Ogre::RTShader::IntegratedPSSM3::SplitPointList(points.begin(), points.end()));
+  generator.getRenderState(Ogre::RTShader::ShaderGenerator::DEFAULT_SCHEME_NAME)->addTemplateSubRenderState(receiver);
+  sceneManager_->setShadowTextureCasterMaterial(createShadowCasterMaterial());
+}
+
+// Casters only need to reach the depth buffer. The stock caster pass is fixed-function, which GL3+
+// draws nothing with, and the RTSS never sees it (it replaces the pass after the technique is
+// chosen): a two-line shader pair of our own.
+Ogre::MaterialPtr OgreScene::createShadowCasterMaterial() {
+  auto& programs = Ogre::HighLevelGpuProgramManager::getSingleton();
+  Ogre::HighLevelGpuProgramPtr vertex =
+      programs.createProgram("crumple/shadowCaster/vs", Ogre::RGN_DEFAULT, "glsl", Ogre::GPT_VERTEX_PROGRAM);
+  vertex->setSource(
+      "#version 330\nuniform mat4 worldViewProj;\nin vec4 vertex;\n"
+      "void main() { gl_Position = worldViewProj * vertex; }\n");
+  Ogre::HighLevelGpuProgramPtr fragment =
+      programs.createProgram("crumple/shadowCaster/fs", Ogre::RGN_DEFAULT, "glsl", Ogre::GPT_FRAGMENT_PROGRAM);
+  fragment->setSource("#version 330\nout vec4 colour;\nvoid main() { colour = vec4(1.0); }\n");
+  Ogre::MaterialPtr caster = createMaterial("crumple/shadowCaster");
+  Ogre::Pass* pass = caster->getTechnique(0)->getPass(0);
+  pass->setVertexProgram(vertex->getName());
+  pass->setFragmentProgram(fragment->getName());
+  pass->getVertexProgramParameters()->setNamedAutoConstant("worldViewProj",
+                                                           Ogre::GpuProgramParameters::ACT_WORLDVIEWPROJ_MATRIX);
+  caster->load();
+  return caster;
 }
 
 Ogre::HardwareIndexBufferSharedPtr OgreScene::createIndexBuffer(std::span<const uint32_t> indices, size_t vertexCount) {

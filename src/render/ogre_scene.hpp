@@ -6,6 +6,7 @@
 #include <Overlay/OgreOverlay.h>
 #include <Overlay/OgreOverlaySystem.h>
 #include <Overlay/OgreTextAreaOverlayElement.h>
+#include <RTShaderSystem/OgreShaderSubRenderState.h>
 
 #include <memory>
 #include <span>
@@ -106,6 +107,7 @@ class OgreScene {
   void setUpScene();
   void setUpSky();
   void setUpShadowMaps();
+  Ogre::MaterialPtr createShadowCasterMaterial();
   Ogre::MaterialPtr createMaterial(const std::string& name);
   Ogre::TexturePtr createTexture(const std::string& name, const Image& image);
   Ogre::MaterialPtr createGroundMaterial(const std::string& name, const Image& image);
@@ -115,6 +117,7 @@ class OgreScene {
   std::unique_ptr<Ogre::Root> root_;
   std::unique_ptr<Ogre::OverlaySystem> overlaySystem_;
   std::unique_ptr<Ogre::MaterialManager::Listener> shaderListener_;
+  std::unique_ptr<Ogre::RTShader::SubRenderStateFactory> shadowReceivers_;
   Ogre::RenderWindow* renderWindow_ = nullptr;
   Ogre::SceneManager* sceneManager_ = nullptr;
   Ogre::Camera* camera_ = nullptr;

@@ -144,10 +144,18 @@ struct CarBody {
   }
 };
 
-// A window, a renderer, one car on a ground slab and a camera at the car's front left.
+RendererSettings testRendererSettings() {
+  RendererSettings settings;
+  settings.logPath = outputPath("ogre.log");
+  return settings;
+}
+
+// A window, a renderer, one car on a ground slab and a camera (by default at the car's front left).
 class RenderScene {
  public:
-  RenderScene() : window_(windowSettings()), renderer_(window_, rendererSettings()) {
+  explicit RenderScene(const RendererSettings& settings = testRendererSettings(), const CameraView& view = kFrontLeft,
+                       std::span<const BoxVisual> extraBoxes = {})
+      : camera(view), window_(windowSettings()), renderer_(window_, settings) {
     car_ = renderer_.addCar(car.model, car.body->positions(), car.body->normals(), kPaint, WheelShape{},
                             car.body->settings().maxDepth, car.pieceOfPart);
     poses.body.position = kBodyPosition;
@@ -157,6 +165,7 @@ class RenderScene {
     renderer_.setCarPoses(car_, poses);
     StaticMesh ground;
     appendBox(ground, {{0.0f, -0.05f, 0.0f}, {40.0f, 0.05f, 40.0f}, 0.0f, {0.45f, 0.47f, 0.45f, 1.0f}});
+    for (const BoxVisual& box : extraBoxes) appendBox(ground, box);
     renderer_.addStaticMesh(ground);
     renderer_.setCamera(camera);
     renderer_.setHud(HudContent{});
@@ -190,8 +199,9 @@ class RenderScene {
     return {(ndc.x + 1.0f) * 0.5f * float(kWidth), (1.0f - ndc.y) * 0.5f * float(kHeight)};
   }
 
+  inline static const CameraView kFrontLeft{{5.2f, 2.3f, 4.6f}, {0.0f, 0.6f, 0.0f}, 0.75f};
+  const CameraView camera;
   CarBody car;
-  const CameraView camera{{5.2f, 2.3f, 4.6f}, {0.0f, 0.6f, 0.0f}, 0.75f};
   CarPoses poses;  // the car standing still, every piece on
 
  private:
@@ -203,12 +213,6 @@ class RenderScene {
     settings.title = "crumple render tests";
     return settings;
   }
-  static RendererSettings rendererSettings() {
-    RendererSettings settings;
-    settings.logPath = outputPath("ogre.log");
-    return settings;
-  }
-
   Window window_;
   Renderer renderer_;
   int car_ = -1;
@@ -475,6 +479,57 @@ TEST_F(RenderGl, DamageDiagramColoursZonesAndShowsMissingWheels) {
   EXPECT_LT(outline.g, 80) << "the front-right wheel is missing: a red outline";
   EXPECT_EQ(changedPixels(plain, picture, {x0 + 80, y0 + 21, x0 + 85, y0 + 39}), 0) << "with the scene inside it";
   EXPECT_EQ(changedPixels(plain, picture, {0, 0, kWidth, y0}), 0) << "nothing outside the corner";
+}
+
+// Mean colour of a region.
+glm::vec3 meanColour(const Picture& picture, Region region) {
+  glm::vec3 sum(0.0f);
+  int count = 0;
+  forEachPixel(picture, region, [&](int, int, const Rgb& c) {
+    sum += glm::vec3(c.r, c.g, c.b);
+    ++count;
+  });
+  return sum / float(std::max(count, 1));
+}
+
+float brightness(const glm::vec3& rgb) { return rgb.r + rgb.g + rgb.b; }
+
+// Two red strips on the ground beside the car, seen from the side the sun's shadows fall to: one
+// in the car's shadow (by the sun's direction, from the roofline down past the left flank), one in
+// the sun well ahead of the car.
+TEST(RenderShadows, ShadowMapsDarkenWhatTheCarHidesFromTheSunAndKeepItsColour) {
+  ASSERT_TRUE(haveDisplay());
+  const glm::vec3 shadowed{-1.35f, 0.0f, 0.0f}, sunlit{-1.35f, 0.0f, 4.0f};  // world, on the ground
+  const glm::vec4 red{0.80f, 0.12f, 0.10f, 1.0f};
+  const std::vector<BoxVisual> strips = {{shadowed + glm::vec3(0.0f, 0.005f, 0.0f), {0.25f, 0.005f, 0.6f}, 0.0f, red},
+                                         {sunlit + glm::vec3(0.0f, 0.005f, 0.0f), {0.25f, 0.005f, 0.6f}, 0.0f, red}};
+  const CameraView fromLeft{{-7.0f, 2.6f, 2.0f}, {-1.0f, 0.3f, 1.5f}, 0.75f};
+  RendererSettings settings = testRendererSettings();
+  settings.shadows = false;  // no blobs: with maps off, nothing darkens the ground
+  // The ground point of the shadowed strip really is behind the car as the sun sees it: the ray
+  // towards the sun passes under the roofline, through the body's flank.
+  const glm::vec3 towardsSun = -glm::normalize(settings.sunDirection);
+  ASSERT_GT(towardsSun.y, 0.0f);
+  const glm::vec3 atBeltLine = shadowed + towardsSun * ((kBodyPosition.y + 0.2f) / towardsSun.y);
+  ASSERT_LT(std::abs(atBeltLine.x), 0.9f) << "inside the car's width at belt-line height";
+  ASSERT_LT(std::abs(atBeltLine.z), 2.0f) << "inside its length";
+
+  auto shoot = [&](bool shadowMaps, const std::string& name) {
+    settings.shadowMaps = shadowMaps;
+    RenderScene scene(settings, fromLeft, strips);
+    const Picture picture = scene.shoot(name);
+    const Region inShadow = around(scene.project(shadowed - kBodyPosition), 4);
+    const Region inSun = around(scene.project(sunlit - kBodyPosition), 4);
+    for (const Region& r : {inShadow, inSun}) EXPECT_TRUE(r.x0 >= 0 && r.y0 >= 0 && r.x1 <= kWidth && r.y1 <= kHeight);
+    return std::pair{meanColour(picture, inShadow), meanColour(picture, inSun)};
+  };
+  const auto [blobless, blobless_sun] = shoot(false, "no_shadow_maps.png");
+  const auto [inShadow, inSun] = shoot(true, "shadow_maps.png");
+
+  EXPECT_GT(brightness(blobless), 0.85f * brightness(blobless_sun)) << "without maps both strips are in the sun";
+  EXPECT_LT(brightness(inShadow), 0.7f * brightness(inSun)) << "the car's shadow on the near strip";
+  EXPECT_GT(brightness(inSun), 0.9f * brightness(blobless_sun)) << "maps do not darken what the sun reaches";
+  EXPECT_GT(inShadow.r, 1.8f * inShadow.g) << "a red strip in shadow is dark red, not the ambient's grey";
 }
 
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {

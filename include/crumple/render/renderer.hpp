@@ -26,9 +26,10 @@ struct RendererSettings {
   std::string logPath = "ogre.log";  // Ogre's (long) log goes here, never to the terminal
   // Haze at the horizon: the fog and the clear colour, which the sky box meets at the horizon.
   glm::vec3 skyColour{0.80f, 0.86f, 0.92f};
+  glm::vec3 sunDirection{-0.55f, -0.75f, -0.35f};  // the way sunlight travels (any length)
   bool shadows = true;               // dark blobs under the cars (cheap on software GL)
-  // Shadow maps from the sun (texture shadows) for cars and scenery instead of blobs: for GPUs, a
-  // 2048² depth pass per frame costs llvmpipe several times the frame.
+  // Shadow maps from the sun for cars and scenery instead of blobs: for GPUs. Two 2048² depth
+  // passes per frame more than double a frame on llvmpipe.
   bool shadowMaps = false;
   EffectsSettings effects;           // quotas of sparks, smoke and skid marks
 };
