@@ -1,13 +1,14 @@
 // fps_bench: what deformation costs in frames per second. Runs the game (a real window, the 8-car
 // charge arena: some body is hit in most frames) in four arms: deformation on (indexed), off
 // (--no-deform), the naive peer (--warp naive) and a control that is "on" once more. Each round runs
-// every arm once, in an order rotated from round to round, so that drift in the machine's load and
-// any effect of running first or last fall on every arm alike. scripts/bench drives it (and the warp
+// every arm once, all at the same time but drawing in turn, frame by frame (the game's --turns), in
+// an order rotated from round to round: drift in the machine's speed, which on a shared machine is
+// larger than what deformation costs, then falls on every arm's frame i alike. scripts/bench drives it (and the warp
 // micro-benchmarks and the plot); run it alone as
 //
 //   fps_bench --game PATH --out DIR --car NAME=PATH.glb [--car ...] [--rounds N] [--frames N]
 //             [--warmup N] [--fast-forward N] [--seed S] [--width W] [--height H]
-//             [--low-res WxH] [--gl-threads N] [--resamples N] [--block N]
+//             [--low-res WxH] [--gl-threads N] [--cpu N] [--arms LIST] [--resamples N] [--block N]
 //
 // Every run simulates --fast-forward frames undrawn (the approach), then draws --frames frames; the
 // first --warmup drawn frames (shader compilation, first uploads) are left out of every figure. The
@@ -15,14 +16,16 @@
 // shows the same scene in every arm: the arms are compared frame by frame, round by round.
 // --gl-threads sets LP_NUM_THREADS, the software GL's rasteriser threads (default 0: it rasterises
 // in the game's main thread, so that thread's CPU time is the whole frame's work); a GPU driver
-// ignores it. Each run leaves DIR/runs/<car>-<arm>-<round>[-low].{json,csv,log}: the game's report,
-// its per-frame CSV and its output.
+// ignores it. --cpu N runs every game's frame loop on CPU N (the game's --cpu): the cores of a
+// shared machine differ in speed by a third from minute to minute, and an arm must not be timed on
+// the faster one. --arms on,off,naive,control leaves the effects arm (nofx) out. Each run leaves DIR/runs/<car>-<arm>-<round>[-low].{json,csv,log}: the game's report,
+// its per-frame CSV and its output, and DIR/runs/ogre/<run>/ogre.log.
 //
 // DIR/fps.json:
-//   settings: scenario (arena at --speed 40), speed, cars_in_scene, seed, width, height, rounds, frames, warmup, fast_forward, gl_threads
+//   settings: scenario (arena at --speed 40), speed, cars_in_scene, seed, width, height, rounds, frames, warmup, fast_forward, gl_threads, cpu (-1: not pinned)
 //             (LP_NUM_THREADS), renderer (GL_RENDERER, GL_VERSION from Ogre's log), resamples, block
 //   cars[]: name, path, vertices (per car body), state_hash (the same in every run)
-//     arms.{on,off,naive,control,nofx}:  (nofx: deformation on, --no-effects)
+//     arms.{on,off,naive,control,nofx}:  (nofx: deformation on, --no-effects; absent when --arms leaves it out)
 //       args                     the game options that make the arm
 //       fps                      median over rounds of the run's fps: timed frames / their summed wall time
 //       frame_ms.p50, .p99       medians over rounds of the run's frame-time percentiles, ms
@@ -39,7 +42,7 @@
 //                                impacts, vertices_moved, upload_bytes, cpu_ms (deform.cpu_ms, median)
 //       rounds[]                 per round: fps, p50_ms, p99_ms, cpu_ms, order (position in the
 //                                round, 0 = first), csv (the run's frame-times file)
-//     ratios.{fps_on_off, fps_naive_off, fps_on_on, p99_on_off, p99_naive_off, fps_on_nofx, p99_on_nofx}:
+//     ratios.{fps_on_off, fps_naive_off, fps_on_on, p99_on_off, p99_naive_off, fps_on_nofx, p99_on_nofx (with nofx)}:
 //       {median, ci_low, ci_high}
 //       fps_a_b: arm a against arm b frame by frame (b's frame time over a's for the same frame of
 //       the same round): median over every timed frame of every round, > 1 when a is faster;
@@ -58,10 +61,14 @@
 // DIR/fps.gp is the gnuplot script that draws DIR/fps.png from the runs' CSV files.
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sched.h>  // CPU_SETSIZE
+#include <sys/personality.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -83,6 +90,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+struct Arm {
+  const char* name;
+  std::vector<std::string> args;
+};
+// The control is the "on" arm once more: on against it shows what two identical arms differ by.
+const std::vector<Arm> kArms = {
+    {"on", {}}, {"off", {"--no-deform"}}, {"naive", {"--warp", "naive"}}, {"control", {}}, {"nofx", {"--no-effects"}}};
+
 struct Settings {
   std::string game;
   fs::path out;
@@ -96,17 +111,12 @@ struct Settings {
   int height = 720;
   int lowWidth = 0, lowHeight = 0;    // 0: no low-resolution runs
   int glThreads = 0;                  // LP_NUM_THREADS
+  int cpu = -1;                       // the one CPU every game's frame loop runs on; -1: any
+  std::vector<Arm> arms = kArms;      // --arms: nofx may be left out
   int resamples = 4000;               // bootstrap resamples
   int block = 8;                      // frames per bootstrap block
 };
 
-struct Arm {
-  const char* name;
-  std::vector<std::string> args;
-};
-// The control is the "on" arm once more: on against it shows what two identical arms differ by.
-const std::vector<Arm> kArms = {
-    {"on", {}}, {"off", {"--no-deform"}}, {"naive", {"--warp", "naive"}}, {"control", {}}, {"nofx", {"--no-effects"}}};
 
 // The per-frame columns of the game's --frame-times file.
 const char* const kHeader = "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events";
@@ -143,6 +153,23 @@ long integerOption(const std::string& option, const std::string& text, long lo, 
   return value;
 }
 
+// on,off,naive,control[,nofx] in any order: the four the ratios compare, and the effects arm if wanted.
+std::vector<Arm> armsOption(const std::string& list) {
+  std::vector<Arm> arms;
+  std::stringstream stream(list);
+  for (std::string name; std::getline(stream, name, ',');) {
+    const auto known = std::find_if(kArms.begin(), kArms.end(), [&](const Arm& a) { return name == a.name; });
+    if (known == kArms.end()) throw UsageError{"--arms: unknown arm '" + name + "'"};
+    if (std::any_of(arms.begin(), arms.end(), [&](const Arm& a) { return name == a.name; }))
+      throw UsageError{"--arms: '" + name + "' twice"};
+    arms.push_back(*known);
+  }
+  for (const char* needed : {"on", "off", "naive", "control"})
+    if (std::none_of(arms.begin(), arms.end(), [&](const Arm& a) { return std::string(needed) == a.name; }))
+      throw UsageError{std::string("--arms: must include ") + needed};
+  return arms;
+}
+
 Settings parseSettings(int argc, char** argv) {
   Settings s;
   for (int i = 1; i < argc; ++i) {
@@ -168,6 +195,8 @@ Settings parseSettings(int argc, char** argv) {
       s.lowWidth = int(integerOption(option, value.substr(0, x), 320, 7680));
       s.lowHeight = int(integerOption(option, value.substr(x + 1), 240, 4320));
     } else if (option == "--gl-threads") s.glThreads = int(integerOption(option, value, 0, 64));
+    else if (option == "--cpu") s.cpu = int(integerOption(option, value, -1, CPU_SETSIZE - 1));
+    else if (option == "--arms") s.arms = armsOption(value);
     else if (option == "--resamples") s.resamples = int(integerOption(option, value, 100, 1'000'000));
     else if (option == "--block") s.block = int(integerOption(option, value, 1, 10'000));
     else throw UsageError{option + ": unknown option"};
@@ -177,9 +206,11 @@ Settings parseSettings(int argc, char** argv) {
   return s;
 }
 
-// Runs the game in `dir` (its ogre.log lands there), output to `log`, with LP_NUM_THREADS set;
-// returns its exit status.
-int runGame(const Settings& s, const std::vector<std::string>& args, const fs::path& dir, const fs::path& log) {
+// Starts the game in `dir` (its ogre.log lands there), output to `log`, with LP_NUM_THREADS set and
+// the pipe ends `turnRead` and `turnWrite` as its descriptors kTurnRead and kTurnWrite.
+constexpr int kTurnRead = 200, kTurnWrite = 201;  // out of the way of what the game opens itself
+pid_t startGame(const Settings& s, const std::vector<std::string>& args, const fs::path& dir, const fs::path& log,
+                int turnRead, int turnWrite) {
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(s.game.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -194,10 +225,20 @@ int runGame(const Settings& s, const std::vector<std::string>& args, const fs::p
     if (setenv("LP_NUM_THREADS", threads.c_str(), 1) != 0 || setenv("vblank_mode", "0", 1) != 0 ||
         setenv("__GL_SYNC_TO_VBLANK", "0", 1) != 0)
       _exit(127);
+    // The same address-space layout in every run: where the big vertex buffers fall against each
+    // other in the caches otherwise makes one process of the same arm several % slower than another.
+    if (personality(ADDR_NO_RANDOMIZE) < 0) _exit(127);
+    // dup2 clears close-on-exec on the copies only: the game keeps its two ends of the ring.
+    if (dup2(turnRead, kTurnRead) < 0 || dup2(turnWrite, kTurnWrite) < 0) _exit(127);
     if (chdir(dir.c_str()) != 0 || !std::freopen(log.c_str(), "w", stdout) || dup2(fileno(stdout), 2) < 0) _exit(127);
     execv(s.game.c_str(), argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+// The exit status of a started game.
+int waitForGame(pid_t pid) {
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
@@ -340,14 +381,17 @@ json ratios(const std::map<std::string, std::vector<Run>>& arms, const Settings&
     r["whole_run"] = wholeRun(a, b);
     return r;
   };
-  return {{"fps_on_off", fps(on, off)},
-          {"fps_naive_off", fps(naive, off)},
-          {"fps_on_on", fps(on, arms.at("control"))},
-          {"p99_on_off", bootstrap.ratio(on, off, column, p99Ratio)},
-          {"p99_naive_off", bootstrap.ratio(naive, off, column, p99Ratio)},
-          // What the effects (sparks, smoke, skid marks, the damage diagram) cost: on against on without them.
-          {"fps_on_nofx", fps(on, arms.at("nofx"))},
-          {"p99_on_nofx", bootstrap.ratio(on, arms.at("nofx"), column, p99Ratio)}};
+  json result = {{"fps_on_off", fps(on, off)},
+                 {"fps_naive_off", fps(naive, off)},
+                 {"fps_on_on", fps(on, arms.at("control"))},
+                 {"p99_on_off", bootstrap.ratio(on, off, column, p99Ratio)},
+                 {"p99_naive_off", bootstrap.ratio(naive, off, column, p99Ratio)}};
+  // What the effects (sparks, smoke, skid marks, the damage diagram) cost: on against on without them.
+  if (arms.count("nofx")) {
+    result["fps_on_nofx"] = fps(on, arms.at("nofx"));
+    result["p99_on_nofx"] = bootstrap.ratio(on, arms.at("nofx"), column, p99Ratio);
+  }
+  return result;
 }
 
 // Fraction of timed frames in which any of the columns is non-zero.
@@ -416,6 +460,7 @@ void printTable(const json& car) {
   std::printf("  %-8s %6s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s\n", "arm", "fps", "p50 ms", "p99 ms", "cpu ms", "physics",
               "warp", "upload", "scene", "render", "swap", "impact");
   for (const Arm& arm : kArms) {
+    if (!car["arms"].contains(arm.name)) continue;
     const json& a = car["arms"][arm.name];
     const json& b = a["breakdown_ms_per_frame"];
     std::printf("  %-8s %6.2f %7.1f %7.1f %7.1f %7.2f %7.3f %7.3f %7.2f %7.1f %7.1f %5.0f%%\n", arm.name, a["fps"].get<double>(),
@@ -432,36 +477,63 @@ void printTable(const json& car) {
 
 using RunsByCar = std::map<std::string, std::map<std::string, std::vector<Run>>>;  // car, arm, rounds
 
-// All rounds of every arm for the given cars at one resolution; false if a run failed.
+// All rounds of every arm for the given cars at one resolution; false if a run failed. A round's
+// arms run at once and take turns frame by frame (the game's --turns) in a ring of pipes whose
+// order rotates from round to round: arm k draws its frame i after arm k-1's and before arm k+1's.
 bool runAll(const Settings& s, const std::vector<std::pair<std::string, std::string>>& cars, int width, int height,
             const std::string& suffix, RunsByCar& runs, std::string& renderer) {
   const fs::path runsDir = s.out / "runs";
+  const size_t arms = s.arms.size();
   for (int round = 0; round < s.rounds; ++round) {
     for (const auto& [car, model] : cars) {
-      for (size_t k = 0; k < kArms.size(); ++k) {
-        const Arm& arm = kArms[(k + size_t(round)) % kArms.size()];
+      std::vector<std::array<int, 2>> ring(arms);
+      for (auto& link : ring)
+        if (pipe2(link.data(), O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe2: ") + std::strerror(errno));
+      std::vector<pid_t> pids;
+      std::vector<std::string> stems;
+      for (size_t k = 0; k < arms; ++k) {
+        const Arm& arm = s.arms[(k + size_t(round)) % arms];
         const std::string stem = car + "-" + arm.name + "-" + std::to_string(round + 1) + suffix;
         const fs::path report = fs::absolute(runsDir / (stem + ".json")), csv = fs::absolute(runsDir / (stem + ".csv"));
         std::vector<std::string> args = {"--scenario", "arena", "--speed", "40", "--seed", std::to_string(s.seed), "--car", model,
                                          "--frames", std::to_string(s.frames), "--fast-forward", std::to_string(s.fastForward),
                                          "--no-vsync", "--width", std::to_string(width), "--height", std::to_string(height),
-                                         "--report", report.string(), "--frame-times", csv.string()};
+                                         "--report", report.string(), "--frame-times", csv.string(),
+                                         "--turns", std::to_string(kTurnRead) + "," + std::to_string(kTurnWrite)};
+        if (s.cpu >= 0) args.insert(args.end(), {"--cpu", std::to_string(s.cpu)});
         args.insert(args.end(), arm.args.begin(), arm.args.end());
+        const fs::path ogreDir = runsDir / "ogre" / stem;  // the game writes ogre.log where it runs
+        fs::create_directories(ogreDir);
+        pids.push_back(startGame(s, args, ogreDir, runsDir / (stem + ".log"), ring[k][0], ring[(k + 1) % arms][1]));
+        stems.push_back(stem);
+      }
+      // The first arm's first turn; then only the games hold the ring, so a game that dies breaks it
+      // (its peers then read end-of-file and run on alone) instead of hanging them.
+      const char token = 1;
+      if (write(ring[0][1], &token, 1) != 1) throw std::runtime_error(std::string("write: ") + std::strerror(errno));
+      for (const auto& link : ring) {
+        close(link[0]);
+        close(link[1]);
+      }
+      std::vector<int> statuses;
+      for (const pid_t pid : pids) statuses.push_back(waitForGame(pid));
+      for (size_t k = 0; k < arms; ++k) {
+        const Arm& arm = s.arms[(k + size_t(round)) % arms];
+        const fs::path log = runsDir / (stems[k] + ".log");
         std::printf("round %d/%d  %dx%d %-7s %-8s", round + 1, s.rounds, width, height, car.c_str(), arm.name);
-        const int status = runGame(s, args, runsDir, runsDir / (stem + ".log"));
-        if (status != 0) {
+        if (statuses[k] != 0) {
           std::printf("\n");
-          std::cerr << "fps_bench: " << stem << " exited with status " << status << ", see " << (runsDir / (stem + ".log")).string() << '\n';
+          std::cerr << "fps_bench: " << stems[k] << " exited with status " << statuses[k] << ", see " << log.string() << '\n';
           return false;
         }
-        Run run = readFrames(csv, s.warmup, s.frames);
-        run.report = readJson(report);
+        Run run = readFrames(runsDir / (stems[k] + ".csv"), s.warmup, s.frames);
+        run.report = readJson(runsDir / (stems[k] + ".json"));
         run.order = int(k);
         std::printf("  %6.2f fps  cpu %6.1f ms/frame  hash %s\n", run.fps(), sum(run.column[kCpu]) / double(run.column[kCpu].size()),
                     run.report["state_hash"].get<std::string>().c_str());
         runs[car][arm.name].push_back(std::move(run));
-        if (renderer.empty()) renderer = glRenderer(runsDir / "ogre.log");
       }
+      if (renderer.empty()) renderer = glRenderer(runsDir / "ogre" / stems[0] / "ogre.log");
     }
   }
   return true;
@@ -472,7 +544,7 @@ bool summarise(const Settings& s, const std::vector<std::pair<std::string, std::
                const std::string& renderer, RunsByCar& runs, json& result) {
   result = {{"settings",
              {{"scenario", "arena"}, {"speed", 40}, {"seed", s.seed}, {"width", width}, {"height", height}, {"rounds", s.rounds},
-              {"frames", s.frames}, {"warmup", s.warmup}, {"fast_forward", s.fastForward}, {"gl_threads", s.glThreads},
+              {"frames", s.frames}, {"warmup", s.warmup}, {"fast_forward", s.fastForward}, {"gl_threads", s.glThreads}, {"cpu", s.cpu},
               {"renderer", renderer}, {"resamples", s.resamples}, {"block", s.block}}},
             {"cars", json::array()}};
   result["settings"]["cars_in_scene"] = runs.begin()->second["on"].front().report["cars"].size();
@@ -481,7 +553,7 @@ bool summarise(const Settings& s, const std::vector<std::pair<std::string, std::
   for (const auto& [car, model] : cars) {
     auto& arms = runs[car];
     const std::string hash = arms["on"].front().report["state_hash"];
-    for (const Arm& arm : kArms)
+    for (const Arm& arm : s.arms)
       for (size_t i = 0; i < arms[arm.name].size(); ++i)
         if (const std::string h = arms[arm.name][i].report["state_hash"]; h != hash) {
           std::cerr << "fps_bench: " << car << " " << arm.name << " round " << i + 1 << " at " << width << "x" << height
@@ -489,7 +561,7 @@ bool summarise(const Settings& s, const std::vector<std::pair<std::string, std::
           hashesAgree = false;
         }
     json entry = {{"name", car}, {"path", model}, {"vertices", arms["on"].front().report["cars"][0]["vertices"]}, {"state_hash", hash}};
-    for (const Arm& arm : kArms) entry["arms"][arm.name] = armJson(arm, arms[arm.name]);
+    for (const Arm& arm : s.arms) entry["arms"][arm.name] = armJson(arm, arms[arm.name]);
     entry["ratios"] = ratios(arms, s, timed, kMs);
     entry["cpu_ratios"] = ratios(arms, s, timed, kCpu);
     // Plot the round that is typical of the on/off comparison, not the luckiest or the unluckiest.
@@ -524,9 +596,9 @@ std::string gnuplotScript(const json& result, const Settings& s) {
        << "set arrow 1 from " << first << ", graph 0 to " << first << ", graph 1 nohead dashtype 2\n"
        << "plot ";
     const char* colours[] = {"#d62728", "#1f77b4", "#7f7f7f", "#ff9896", "#2ca02c"};
-    for (size_t a = 0; a < kArms.size(); ++a)
-      gp << "'" << csvOf(kArms[a].name) << "' skip 1 using " << x << ":2 with lines lw 1.3 lc rgb '" << colours[a] << "' title '"
-         << kArms[a].name << "'" << (a + 1 < kArms.size() ? ", " : "\n");
+    for (size_t a = 0; a < s.arms.size(); ++a)
+      gp << "'" << csvOf(s.arms[a].name) << "' skip 1 using " << x << ":2 with lines lw 1.3 lc rgb '" << colours[a] << "' title '"
+         << s.arms[a].name << "'" << (a + 1 < s.arms.size() ? ", " : "\n");
     // Stacked: each curve is the sum of its part and every part below it. Columns: 3 warp, 4 upload,
     // 6 physics, 7 scene, 8 render, 9 swap.
     const std::string on = csvOf("on");

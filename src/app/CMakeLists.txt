@@ -11,6 +11,7 @@ add_library(crumple_app
   replay.cpp
   user_settings.cpp
   loop.cpp
+  frame_turns.cpp
   race_screen.cpp
   race_history.cpp
   sound_feed.cpp

@@ -1,8 +1,13 @@
 #include "loop.hpp"
 
 #include "crumple/render/renderer.hpp"
+#include "frame_turns.hpp"
 #include "race_screen.hpp"
 
+#include <sched.h>
+
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 
 namespace crumple::app {
@@ -16,6 +21,15 @@ audio::AudioSettings audioSettings(const Options& options, const UserSettings& s
   a.wavPath = options.audioOutPath;
   a.wavChannels = options.audioChannels;
   return a;
+}
+
+// This thread only (the loop's): the sound and the drivers' own threads stay where the system puts them.
+void runOnCpu(int cpu) {
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  if (sched_setaffinity(0, sizeof one, &one) != 0)
+    std::cerr << "crumple: warning: --cpu " << cpu << ": " << std::strerror(errno) << '\n';
 }
 
 }  // namespace
@@ -112,9 +126,13 @@ int Loop::run(const ScreenFactory& first) {
   // Fixed 1/60 s per frame when a frame count is given (reproducible runs) and in headless replays;
   // real time otherwise.
   const bool fixedStep = options_.frames >= 0 || (options_.headless && !options_.replayPath.empty());
+  std::optional<FrameTurns> turns;
+  if (options_.turns) turns.emplace(options_.turns->first, options_.turns->second);
+  if (options_.cpu) runOnCpu(*options_.cpu);
   Clock::time_point last = Clock::now();
   const Clock::time_point start = last;
   for (long frames = 0; !quit_ && !screens_.empty() && (options_.frames < 0 || frames < options_.frames); ++frames) {
+    if (turns) turns->wait();  // before the frame's clock starts: waiting is not the frame's time
     const Clock::time_point frameStart = Clock::now();
     const double cpuStart = threadCpuMs();
     const double dt = fixedStep ? kFrameSeconds : std::min(0.1, std::chrono::duration<double>(frameStart - last).count());
@@ -146,8 +164,12 @@ int Loop::run(const ScreenFactory& first) {
     }
     applyChange();
     if (window_ && window_->closeRequested()) quit_ = true;
+    // After the last frame the token waits for the outputs below: writing them is no peer's frame.
+    const bool lastFrame = quit_ || screens_.empty() || (options_.frames >= 0 && frames + 1 >= options_.frames);
+    if (turns && !lastFrame) turns->pass();
   }
   finish(std::chrono::duration<double>(Clock::now() - start).count());
+  if (turns) turns->pass();
   return 0;
 }
 

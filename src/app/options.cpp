@@ -3,6 +3,9 @@
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
 
+#include <fcntl.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -46,6 +49,28 @@ long parseInteger(const std::string& option, const std::string& text, long lo, l
   if (value < lo || value > hi)
     fail(option, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + text);
   return value;
+}
+
+// R,W: two different descriptors, both open.
+std::pair<int, int> turnDescriptors(const std::string& option, const std::string& text) {
+  const size_t comma = text.find(',');
+  if (comma == std::string::npos) fail(option, "expected two descriptors R,W, got '" + text + "'");
+  const int readFd = int(parseInteger(option, text.substr(0, comma), 0, 1023));
+  const int writeFd = int(parseInteger(option, text.substr(comma + 1), 0, 1023));
+  if (readFd == writeFd) fail(option, "R and W must differ, got '" + text + "'");
+  for (const int fd : {readFd, writeFd})
+    if (fcntl(fd, F_GETFD) < 0) fail(option, "descriptor " + std::to_string(fd) + " is not open");
+  return {readFd, writeFd};
+}
+
+// A CPU this process may run on.
+int allowedCpu(const std::string& option, const std::string& text) {
+  const int cpu = int(parseInteger(option, text, 0, CPU_SETSIZE - 1));
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0 || !CPU_ISSET(cpu, &allowed))
+    fail(option, "CPU " + text + " is not one this process may run on");
+  return cpu;
 }
 
 glm::vec3 parseTriple(const std::string& option, const std::string& text) {
@@ -126,6 +151,9 @@ std::string usage() {
          "  --warp indexed|naive       how dents are found and uploaded (naive: benchmark peer)\n"
          "  --frames N                 run N frames of 1/60 s each, then exit\n"
          "  --fast-forward N           first simulate N frames without drawing them (benchmarks)\n"
+         "  --turns R,W                draw a frame only on a byte from descriptor R, then write one to W\n"
+         "                             (fps_bench runs its arms in turn)\n"
+         "  --cpu N                    run the frame loop on CPU N (benchmarks)\n"
          "  --headless                 no window, no GL: physics and deformation only\n"
          "  --screenshot PATH.png      save the last rendered frame\n"
          "  --report PATH.json         write the run report\n"
@@ -141,7 +169,7 @@ std::string usage() {
          "  --audio-channels 1|2       of that WAV (default 2)\n"
          "  --record FILE              save the run's set-up and every step's input, to --replay it\n"
          "  --replay FILE              play a recorded run back (its set-up comes from the file)\n"
-         "  --reset-settings           forget the saved settings (window, volume, keys, menu choices)\n";
+         "  --reset-settings           forget the saved settings (window, volume, keys, menu choices)\n"
          "  --serve HOST:PORT --clients N    serve a network race to N players (1-8); --wait S for them (default 60)\n"
          "  --join HOST:PORT           drive in a network race\n";
 }
@@ -208,6 +236,8 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
          o.menuSkipped = true;
        }},
       {"--fast-forward", [&](const std::string& v) { o.fastForward = parseInteger("--fast-forward", v, 0, 100000000); }},
+      {"--turns", [&](const std::string& v) { o.turns = turnDescriptors("--turns", v); }},
+      {"--cpu", [&](const std::string& v) { o.cpu = allowedCpu("--cpu", v); }},
       {"--screenshot", [&](const std::string& v) { o.screenshotPath = outputPath("--screenshot", v, ".png"); }},
       {"--report", [&](const std::string& v) { o.reportPath = outputPath("--report", v, ".json"); }},
       {"--frame-times", [&](const std::string& v) { o.frameTimesPath = outputPath("--frame-times", v, ".csv"); }},

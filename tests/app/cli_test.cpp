@@ -6,6 +6,10 @@
 
 #include <stb_image.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <unistd.h>
+
 namespace {
 
 using namespace crumple::cli;
@@ -367,6 +371,72 @@ TEST_F(Cli, HelpPrintsUsageAndExitsZero) {
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("--scenario"), std::string::npos);
   EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+// A game started in the background with its turn pipes as descriptors 100 (read) and 101 (write);
+// every other copy of the pipes is close-on-exec, so the test's closing an end is the only one.
+pid_t startWithTurns(const fs::path& dir, int turnRead, int turnWrite, const std::vector<std::string>& args) {
+  std::string command = "exec env ALSOFT_DRIVERS=null XDG_CONFIG_HOME=" + quoted((dir / "config").string()) +
+                        " XDG_DATA_HOME=" + quoted((dir / "data").string()) + " timeout 60 " + quoted(CRUMPLE_EXE) +
+                        " --turns 100,101";
+  for (const std::string& a : args) command += " " + quoted(a);
+  command += " >" + quoted((dir / "turns.out").string()) + " 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (dup2(turnRead, 100) < 0 || dup2(turnWrite, 101) < 0) _exit(127);
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+bool readableWithin(int fd, int milliseconds) {
+  pollfd p{fd, POLLIN, 0};
+  return poll(&p, 1, milliseconds) == 1;
+}
+
+int exitStatus(pid_t pid) {
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+// The benchmark's arms take turns (--turns R,W): a frame only after a token, one token out after it.
+TEST_F(Cli, TurnsGiveOneFramePerTokenAndABrokenRingNeverHangs) {
+  int in[2], out[2];
+  ASSERT_EQ(pipe2(in, O_CLOEXEC), 0);
+  ASSERT_EQ(pipe2(out, O_CLOEXEC), 0);
+  const fs::path first = dir / "turns.json";
+  const pid_t game = startWithTurns(dir, in[0], out[1],
+                                    {"--headless", "--scenario", "wall", "--frames", "4", "--report", first.string()});
+  close(in[0]);
+  close(out[1]);
+  const char token = 1;
+  for (int frame = 0; frame < 4; ++frame) {
+    ASSERT_EQ(write(in[1], &token, 1), 1);
+    ASSERT_TRUE(readableWithin(out[0], 30000)) << "no token back after frame " << frame;
+    char back = 0;
+    ASSERT_EQ(read(out[0], &back, 1), 1);
+    // Headless frames take well under a millisecond: one that did not wait would be back by now
+    // (after the last frame the game exits instead, and the pipe reads as closed).
+    if (frame < 3) EXPECT_FALSE(readableWithin(out[0], 500)) << "more than one frame for the token of frame " << frame;
+  }
+  EXPECT_EQ(exitStatus(game), 0) << slurp(dir / "turns.out");
+  char extra = 0;
+  EXPECT_EQ(read(out[0], &extra, 1), 0) << "a token after the last frame";
+  close(in[1]);
+  close(out[0]);
+  EXPECT_EQ(json::parse(slurp(first)).at("frames"), 4);
+
+  // The peer that would write the token is gone (the write end is closed): the game runs alone.
+  ASSERT_EQ(pipe2(in, O_CLOEXEC), 0);
+  ASSERT_EQ(pipe2(out, O_CLOEXEC), 0);
+  const fs::path alone = dir / "alone.json";
+  const pid_t orphan = startWithTurns(dir, in[0], out[1],
+                                      {"--headless", "--scenario", "wall", "--frames", "30", "--report", alone.string()});
+  for (const int fd : {in[0], in[1], out[0], out[1]}) close(fd);
+  EXPECT_EQ(exitStatus(orphan), 0) << slurp(dir / "turns.out");
+  EXPECT_EQ(json::parse(slurp(alone)).at("frames"), 30);
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sched.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -87,7 +90,27 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--serve", "h:4000", "--clients", "0"}, "--clients"}, BadCase{{"--serve", "h:4000", "--clients", "9"}, "--clients"},
         BadCase{{"--serve", "h:4000", "--wait", "0"}, "--wait"}, BadCase{{"--clients", "2"}, "--clients"},
         BadCase{{"--join", "h:4000", "--wait", "5"}, "--wait"}, BadCase{{"--serve", "h:1", "--join", "h:2"}, "--join"},
-        BadCase{{"--join", "h:4000", "--scenario", "race"}, "--scenario"}));
+        BadCase{{"--join", "h:4000", "--scenario", "race"}, "--scenario"},
+        // Benchmark plumbing: two different open descriptors; a CPU this process may use.
+        BadCase{{"--turns", "1"}, "--turns"}, BadCase{{"--turns", "1,1"}, "--turns"},
+        BadCase{{"--turns", "1,x"}, "--turns"}, BadCase{{"--turns", "1,1000"}, "--turns"},
+        BadCase{{"--turns", "-1,2"}, "--turns"}, BadCase{{"--cpu", "-1"}, "--cpu"},
+        BadCase{{"--cpu", std::to_string(CPU_SETSIZE - 1)}, "--cpu"}, BadCase{{"--cpu", "one"}, "--cpu"}));
+
+TEST(Options, TurnsTakeOpenDescriptorsAndCpuAnAllowedOne) {
+  int ends[2];
+  ASSERT_EQ(pipe(ends), 0);
+  const ParseResult turns = parseOptions({"--turns", std::to_string(ends[0]) + "," + std::to_string(ends[1]), "--cpu", "0"});
+  EXPECT_EQ(turns.error, "");
+  ASSERT_TRUE(turns.options.turns);
+  EXPECT_EQ(turns.options.turns->first, ends[0]);
+  EXPECT_EQ(turns.options.turns->second, ends[1]);
+  EXPECT_EQ(turns.options.cpu, 0);
+  close(ends[1]);  // a closed descriptor is refused by its number
+  const ParseResult closed = parseOptions({"--turns", std::to_string(ends[0]) + "," + std::to_string(ends[1])});
+  EXPECT_EQ(closed.error, "--turns: descriptor " + std::to_string(ends[1]) + " is not open");
+  close(ends[0]);
+}
 
 TEST(Options, NetworkRaceOptionsLandInTheirFields) {
   const ParseResult serve = parseOptions({"--serve", "0.0.0.0:4000", "--clients", "8", "--wait", "2.5", "--scenario", "pileup"});

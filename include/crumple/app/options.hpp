@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace crumple::app {
@@ -27,6 +28,9 @@ struct Options {
   WarpPath warpPath = WarpPath::Indexed;
   long frames = -1;                    // -1: run until the window closes
   long fastForward = 0;                // frames simulated (and dented) before the first drawn one
+  // --turns R,W: draw each frame on a token read from descriptor R, then write it to W (fps_bench).
+  std::optional<std::pair<int, int>> turns;
+  std::optional<int> cpu;              // --cpu N: the frame loop runs on CPU N (benchmarks)
   bool headless = false;
   std::string screenshotPath;
   std::string reportPath;
