@@ -57,11 +57,13 @@ crumple_install_gltf_validator() {
     echo "crumple: could not install $CRUMPLE_GLTF_VALIDATOR (see $dir/npm.log); the gltf_validator test will be skipped" >&2
 }
 
-# Runs "$@" under a virtual X display when there is no display.
+# Runs "$@" under a virtual X display when there is no display. -noreset: by default the server
+# resets when its last client leaves, and a test that connects during the reset (ctest runs two at
+# once) fails with "Failed to open display" (it happened once in CI).
 crumple_with_display() {
   if [ -n "${DISPLAY:-}" ]; then
     "$@"
   else
-    xvfb-run -a -s "-screen 0 1280x720x24" "$@"
+    xvfb-run -a -s "-screen 0 1280x720x24 -noreset" "$@"
   fi
 }
