@@ -1,8 +1,12 @@
 #include "crumple/app/car_bodies.hpp"
 
+#include <sched.h>
+
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 static_assert(crumple::warp::kCrushFaces == crumple::physics::kZones && crumple::warp::kCrushSamples == crumple::physics::kCrushBins,
               "the warp draws physics' zones sample for sample");
@@ -34,7 +38,9 @@ void CarBodies::apply(const std::vector<physics::ImpactEvent>& impacts, bool bru
     const warp::Impact impact = toWarpImpact(event);
     count(bruteForce ? target.applyImpactBruteForce(impact) : target.applyImpact(impact));
   }
-  stats_.cpuMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  stats_.cpuMs += ms;
+  stats_.wallMs += ms;
 }
 
 warp::CrushState toWarpCrush(const physics::DamageState& damage) {
@@ -51,19 +57,68 @@ warp::CrushState toWarpCrush(const physics::DamageState& damage) {
   return state;
 }
 
+namespace {
+
+// A thread started by a frame loop held to one CPU (--cpu) inherits that CPU; this one may run on
+// any the process may use.
+void letRunOnAnyCpu() {
+  cpu_set_t any;
+  CPU_ZERO(&any);
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) CPU_SET(cpu, &any);
+  sched_setaffinity(0, sizeof any, &any);  // the kernel keeps what is allowed of it
+}
+
+}  // namespace
+
+// The bodies share nothing, so a frame that redraws several (a pile-up does) splits them between
+// this thread and a helper. They are counted afterwards in car order: the stats and the bodies are
+// the same whichever thread drew what.
 void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
-  for (int car = 0; car < count() && car < world.carCount(); ++car) drawDamage(car, world.damage(car), bruteForce);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Redraw> due;
+  for (int car = 0; car < count() && car < world.carCount(); ++car) {
+    const physics::DamageState& damage = world.damage(car);
+    if (damage.revision == drawnRevision_[size_t(car)]) continue;
+    drawnRevision_[size_t(car)] = damage.revision;
+    due.push_back({car, toWarpCrush(damage), {}, 0.0});
+  }
+  std::atomic<size_t> next{0};
+  const auto drawDue = [&] {
+    for (size_t i = next++; i < due.size(); i = next++) redraw(due[i], bruteForce);
+  };
+  if (due.size() > 1) {
+    std::thread helper([&] {
+      letRunOnAnyCpu();
+      drawDue();
+    });
+    drawDue();
+    helper.join();
+  } else {
+    drawDue();
+  }
+  for (const Redraw& r : due) record(r);
+  stats_.wallMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bruteForce) {
   if (car < 0 || car >= count() || damage.revision == drawnRevision_[size_t(car)]) return;
-  const auto start = std::chrono::steady_clock::now();
   drawnRevision_[size_t(car)] = damage.revision;
-  warp::DeformableBody& body = bodies_[size_t(car)];
-  const warp::CrushState state = toWarpCrush(damage);
-  const warp::ImpactOutcome outcome = bruteForce ? body.applyCrushBruteForce(state) : body.applyCrush(state);
-  if (outcome.status != warp::ImpactStatus::Applied || outcome.verticesMoved > 0) count(outcome);
-  stats_.cpuMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  Redraw r{car, toWarpCrush(damage), {}, 0.0};
+  redraw(r, bruteForce);
+  record(r);
+  stats_.wallMs += r.ms;
+}
+
+void CarBodies::redraw(Redraw& r, bool bruteForce) {
+  const auto start = std::chrono::steady_clock::now();
+  warp::DeformableBody& body = bodies_[size_t(r.car)];
+  r.outcome = bruteForce ? body.applyCrushBruteForce(r.state) : body.applyCrush(r.state);
+  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void CarBodies::record(const Redraw& r) {
+  if (r.outcome.status != warp::ImpactStatus::Applied || r.outcome.verticesMoved > 0) count(r.outcome);
+  stats_.cpuMs += r.ms;
 }
 
 void CarBodies::count(const warp::ImpactOutcome& outcome) {

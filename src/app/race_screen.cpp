@@ -359,7 +359,7 @@ std::string RaceScreen::resultsText() const {
 
 void RaceScreen::noteFrameTime(double ms, double swapMs, double cpuMs) {
   frameMs_.push_back(ms);
-  current_.warpMs = bodies_.stats().cpuMs - statsBefore_.cpuMs;
+  current_.warpMs = bodies_.stats().wallMs - statsBefore_.wallMs;
   current_.uploadMs = uploadMs_ - uploadMsBefore_;
   current_.impacts = bodies_.stats().impacts - statsBefore_.impacts;
   current_.swapMs = swapMs;

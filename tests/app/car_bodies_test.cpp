@@ -1,8 +1,10 @@
 // Physics impact events -> warp impacts -> dented bodies, one body per car.
 #include "crumple/app/car_bodies.hpp"
+#include "crumple/game/session.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -113,6 +115,29 @@ TEST_F(TwoCarBodies, RepairReturnsTheRestPose) {
   bodies.repair(0);
   EXPECT_TRUE(atRest(bodies.body(0)));
   EXPECT_EQ(bodies.body(0).maxDisplacement(), 0.0f);
+}
+
+// A pile-up crushes several cars in the same frames; drawing them all at once (split between two
+// threads) must give bit for bit the bodies that drawing them one by one gives.
+TEST(CarBodiesDrawDamage, ManyCarsAtOnceDrawTheSameBodiesAsOneByOne) {
+  game::ScenarioSettings pileup;
+  pileup.kind = game::ScenarioKind::Pileup;
+  game::Session session(pileup);
+  const int cars = session.carCount();
+  CarBodies together(frontFace(), cars, warp::WarpSettings{}), oneByOne(frontFace(), cars, warp::WarpSettings{});
+  long redrawnInOneCall = 0;
+  for (int frame = 0; frame < 240; ++frame) {
+    session.step();
+    const long before = together.stats().impacts;
+    together.drawDamage(session.world(), false);
+    redrawnInOneCall = std::max(redrawnInOneCall, together.stats().impacts - before);
+    for (int car = 0; car < cars; ++car) oneByOne.drawDamage(car, session.world().damage(car), false);
+  }
+  EXPECT_GE(redrawnInOneCall, 2) << "no frame redrew two cars: the shared path was not exercised";
+  EXPECT_EQ(together.stats().impacts, oneByOne.stats().impacts);
+  EXPECT_GT(together.stats().verticesMoved, 0);
+  EXPECT_EQ(together.stats().verticesMoved, oneByOne.stats().verticesMoved);
+  for (int car = 0; car < cars; ++car) EXPECT_EQ(bodyHash(together.body(car)), bodyHash(oneByOne.body(car))) << "car " << car;
 }
 
 }  // namespace

@@ -17,7 +17,8 @@ struct DeformStats {
   long impacts = 0;          // impacts (paper mode) or crush redraws (smooth mode) that moved vertices
   long verticesMoved = 0;    // summed over those impacts
   long rejected = 0;         // impacts refused for non-finite data
-  double cpuMs = 0.0;        // warp + normals (+ upload, added by the caller)
+  double cpuMs = 0.0;        // warp + normals (+ upload, added by the caller), summed over threads
+  double wallMs = 0.0;       // the same work's wall-clock time: a frame's redraws run on two threads
 };
 
 class CarBodies {
@@ -43,6 +44,14 @@ class CarBodies {
   const DeformStats& stats() const { return stats_; }
 
  private:
+  struct Redraw {
+    int car = 0;
+    warp::CrushState state;
+    warp::ImpactOutcome outcome;
+    double ms = 0.0;  // the redraw's own time, on whichever thread drew it
+  };
+  void redraw(Redraw& r, bool bruteForce);
+  void record(const Redraw& r);
   void count(const warp::ImpactOutcome& outcome);
 
   std::vector<warp::DeformableBody> bodies_;
