@@ -1,10 +1,10 @@
-// fps_bench: what deformation costs in frames per second. Runs the game (a real window, the 8-car
-// charge arena: some body is hit in most frames) in four arms: deformation on (indexed), off
-// (--no-deform), the naive peer (--warp naive) and a control that is "on" once more. Each round runs
-// every arm once, all at the same time but drawing in turn, frame by frame (the game's --turns), in
-// an order rotated from round to round: drift in the machine's speed, which on a shared machine is
-// larger than what deformation costs, then falls on every arm's frame i alike. scripts/bench drives it (and the warp
-// micro-benchmarks and the plot); run it alone as
+// fps_bench: what deformation costs in frames per second. Runs the game (a real window, the 12-car
+// charge arena: some body is hit in most frames) in five arms: deformation on (indexed), off
+// (--no-deform), the naive peer (--warp naive), a control that is "on" once more, and on without
+// effects (nofx). Each round runs every arm once, all at the same time but drawing in turn, frame by
+// frame (the game's --turns), in an order rotated from round to round: drift in the machine's speed,
+// which on a shared machine is larger than what deformation costs, then falls on every arm's frame
+// i alike. scripts/bench drives it (and the warp micro-benchmarks and the plot); run it alone as
 //
 //   fps_bench --game PATH --out DIR --car NAME=PATH.glb [--car ...] [--rounds N] [--frames N]
 //             [--warmup N] [--fast-forward N] [--seed S] [--width W] [--height H]
@@ -17,9 +17,10 @@
 // --gl-threads sets LP_NUM_THREADS, the software GL's rasteriser threads (default 0: it rasterises
 // in the game's main thread, so that thread's CPU time is the whole frame's work); a GPU driver
 // ignores it. --cpu N runs every game's frame loop on CPU N (the game's --cpu): the cores of a
-// shared machine differ in speed by a third from minute to minute, and an arm must not be timed on
-// the faster one. --arms on,off,naive,control leaves the effects arm (nofx) out. Each run leaves DIR/runs/<car>-<arm>-<round>[-low].{json,csv,log}: the game's report,
-// its per-frame CSV and its output, and DIR/runs/ogre/<run>/ogre.log.
+// shared machine differ in speed by up to a quarter, and an arm must not be timed on the faster
+// one. --arms on,off,naive,control leaves the effects arm (nofx) out. Each run leaves
+// DIR/runs/<car>-<arm>-<round>[-low].{json,csv,log}: the game's report, its per-frame CSV and its
+// output, and DIR/runs/ogre/<run>/ogre.log.
 //
 // DIR/fps.json:
 //   settings: scenario (arena at --speed 40), speed, cars_in_scene, seed, width, height, rounds, frames, warmup, fast_forward, gl_threads, cpu (-1: not pinned)
@@ -116,7 +117,6 @@ struct Settings {
   int resamples = 4000;               // bootstrap resamples
   int block = 8;                      // frames per bootstrap block
 };
-
 
 // The per-frame columns of the game's --frame-times file.
 const char* const kHeader = "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events";
@@ -484,6 +484,7 @@ bool runAll(const Settings& s, const std::vector<std::pair<std::string, std::str
             const std::string& suffix, RunsByCar& runs, std::string& renderer) {
   const fs::path runsDir = s.out / "runs";
   const size_t arms = s.arms.size();
+  const auto runFile = [&](const std::string& stem, const char* extension) { return fs::absolute(runsDir / (stem + extension)); };
   for (int round = 0; round < s.rounds; ++round) {
     for (const auto& [car, model] : cars) {
       std::vector<std::array<int, 2>> ring(arms);
@@ -494,17 +495,16 @@ bool runAll(const Settings& s, const std::vector<std::pair<std::string, std::str
       for (size_t k = 0; k < arms; ++k) {
         const Arm& arm = s.arms[(k + size_t(round)) % arms];
         const std::string stem = car + "-" + arm.name + "-" + std::to_string(round + 1) + suffix;
-        const fs::path report = fs::absolute(runsDir / (stem + ".json")), csv = fs::absolute(runsDir / (stem + ".csv"));
         std::vector<std::string> args = {"--scenario", "arena", "--speed", "40", "--seed", std::to_string(s.seed), "--car", model,
                                          "--frames", std::to_string(s.frames), "--fast-forward", std::to_string(s.fastForward),
                                          "--no-vsync", "--width", std::to_string(width), "--height", std::to_string(height),
-                                         "--report", report.string(), "--frame-times", csv.string(),
+                                         "--report", runFile(stem, ".json").string(), "--frame-times", runFile(stem, ".csv").string(),
                                          "--turns", std::to_string(kTurnRead) + "," + std::to_string(kTurnWrite)};
         if (s.cpu >= 0) args.insert(args.end(), {"--cpu", std::to_string(s.cpu)});
         args.insert(args.end(), arm.args.begin(), arm.args.end());
         const fs::path ogreDir = runsDir / "ogre" / stem;  // the game writes ogre.log where it runs
         fs::create_directories(ogreDir);
-        pids.push_back(startGame(s, args, ogreDir, runsDir / (stem + ".log"), ring[k][0], ring[(k + 1) % arms][1]));
+        pids.push_back(startGame(s, args, ogreDir, runFile(stem, ".log"), ring[k][0], ring[(k + 1) % arms][1]));
         stems.push_back(stem);
       }
       // The first arm's first turn; then only the games hold the ring, so a game that dies breaks it
@@ -519,15 +519,14 @@ bool runAll(const Settings& s, const std::vector<std::pair<std::string, std::str
       for (const pid_t pid : pids) statuses.push_back(waitForGame(pid));
       for (size_t k = 0; k < arms; ++k) {
         const Arm& arm = s.arms[(k + size_t(round)) % arms];
-        const fs::path log = runsDir / (stems[k] + ".log");
         std::printf("round %d/%d  %dx%d %-7s %-8s", round + 1, s.rounds, width, height, car.c_str(), arm.name);
         if (statuses[k] != 0) {
           std::printf("\n");
-          std::cerr << "fps_bench: " << stems[k] << " exited with status " << statuses[k] << ", see " << log.string() << '\n';
+          std::cerr << "fps_bench: " << stems[k] << " exited with status " << statuses[k] << ", see " << runFile(stems[k], ".log").string() << '\n';
           return false;
         }
-        Run run = readFrames(runsDir / (stems[k] + ".csv"), s.warmup, s.frames);
-        run.report = readJson(runsDir / (stems[k] + ".json"));
+        Run run = readFrames(runFile(stems[k], ".csv"), s.warmup, s.frames);
+        run.report = readJson(runFile(stems[k], ".json"));
         run.order = int(k);
         std::printf("  %6.2f fps  cpu %6.1f ms/frame  hash %s\n", run.fps(), sum(run.column[kCpu]) / double(run.column[kCpu].size()),
                     run.report["state_hash"].get<std::string>().c_str());

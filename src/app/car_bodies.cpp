@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <thread>
 
 static_assert(crumple::warp::kCrushFaces == crumple::physics::kZones && crumple::warp::kCrushSamples == crumple::physics::kCrushBins,
@@ -76,12 +77,8 @@ void letRunOnAnyCpu() {
 void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<Redraw> due;
-  for (int car = 0; car < count() && car < world.carCount(); ++car) {
-    const physics::DamageState& damage = world.damage(car);
-    if (damage.revision == drawnRevision_[size_t(car)]) continue;
-    drawnRevision_[size_t(car)] = damage.revision;
-    due.push_back({car, toWarpCrush(damage), {}, 0.0});
-  }
+  for (int car = 0; car < count() && car < world.carCount(); ++car)
+    if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car))) due.push_back(*r);
   std::atomic<size_t> next{0};
   const auto drawDue = [&] {
     for (size_t i = next++; i < due.size(); i = next++) redraw(due[i], bruteForce);
@@ -101,12 +98,18 @@ void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
 }
 
 void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bruteForce) {
-  if (car < 0 || car >= count() || damage.revision == drawnRevision_[size_t(car)]) return;
+  if (car < 0 || car >= count()) return;
+  std::optional<Redraw> r = takeIfChanged(car, damage);
+  if (!r) return;
+  redraw(*r, bruteForce);
+  record(*r);
+  stats_.wallMs += r->ms;
+}
+
+std::optional<CarBodies::Redraw> CarBodies::takeIfChanged(int car, const physics::DamageState& damage) {
+  if (damage.revision == drawnRevision_[size_t(car)]) return std::nullopt;
   drawnRevision_[size_t(car)] = damage.revision;
-  Redraw r{car, toWarpCrush(damage), {}, 0.0};
-  redraw(r, bruteForce);
-  record(r);
-  stats_.wallMs += r.ms;
+  return Redraw{car, toWarpCrush(damage), {}, 0.0};
 }
 
 void CarBodies::redraw(Redraw& r, bool bruteForce) {

@@ -20,7 +20,10 @@ namespace {
 std::vector<std::shared_ptr<const PreparedCar>> carsOf(std::shared_ptr<const PreparedCar> car,
                                                        const std::vector<std::shared_ptr<const PreparedCar>>& field, int count) {
   std::vector<std::shared_ptr<const PreparedCar>> cars{car};
-  for (int i = 1; i < count; ++i) cars.push_back(field.empty() ? car : field[size_t(i - 1) % field.size()]);
+  for (int i = 1; i < count; ++i) {
+    const int body = game::fieldBodyOf(i, field.size());
+    cars.push_back(body < 0 ? car : field[size_t(body)]);
+  }
   return cars;
 }
 

@@ -223,11 +223,11 @@ void Session::buildArena(double halfSize) {
   for (const physics::StaticBox& wall : walls_) world_->addWall(wall);
 }
 
+int fieldBodyOf(int car, size_t fieldSize) { return car == 0 || fieldSize == 0 ? -1 : int(size_t(car - 1) % fieldSize); }
+
 void Session::addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver) {
-  const int car = int(starts_.size());
-  const auto& field = settings_.fieldVehicles;
-  world_->addCar(car == 0 || field.empty() ? settings_.vehicle : field[size_t(car - 1) % field.size()], placement.position,
-                 placement.heading);
+  const int body = fieldBodyOf(int(starts_.size()), settings_.fieldVehicles.size());
+  world_->addCar(body < 0 ? settings_.vehicle : settings_.fieldVehicles[size_t(body)], placement.position, placement.heading);
   starts_.push_back(placement);
   names_.push_back(std::move(name));
   drivers_.push_back(std::move(driver));

@@ -45,9 +45,10 @@ inline std::string quoted(const std::string& arg) {
 }
 
 class Cli : public ::testing::Test {
- protected:
-
-  Outcome run(const std::vector<std::string>& args) const {
+ public:
+  // The shell command of a run of the game with `args`, its XDG folders in the test's folder,
+  // under `timeout`; stdout and stderr go to dir/stdout and dir/stderr.
+  std::string command(const std::vector<std::string>& args) const {
     // (Appended piecewise: "literal" + std::string trips a false -Wrestrict in GCC 12.)
     std::string command = "env ";
     command += env;
@@ -65,6 +66,12 @@ class Cli : public ::testing::Test {
     command += quoted((dir / "stdout").string());
     command += " 2>";
     command += quoted((dir / "stderr").string());
+    return command;
+  }
+
+ protected:
+  Outcome run(const std::vector<std::string>& args) const {
+    const std::string command = this->command(args);
     const int raw = std::system(command.c_str());
     Outcome r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

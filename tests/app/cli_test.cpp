@@ -373,14 +373,12 @@ TEST_F(Cli, HelpPrintsUsageAndExitsZero) {
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
-// A game started in the background with its turn pipes as descriptors 100 (read) and 101 (write);
-// every other copy of the pipes is close-on-exec, so the test's closing an end is the only one.
-pid_t startWithTurns(const fs::path& dir, int turnRead, int turnWrite, const std::vector<std::string>& args) {
-  std::string command = "exec env ALSOFT_DRIVERS=null XDG_CONFIG_HOME=" + quoted((dir / "config").string()) +
-                        " XDG_DATA_HOME=" + quoted((dir / "data").string()) + " timeout 60 " + quoted(CRUMPLE_EXE) +
-                        " --turns 100,101";
-  for (const std::string& a : args) command += " " + quoted(a);
-  command += " >" + quoted((dir / "turns.out").string()) + " 2>&1";
+// A game started in the background (Cli::command, exec'd by the shell) with its turn pipes as
+// descriptors 100 (read) and 101 (write); every other copy of the pipes is close-on-exec, so the
+// test's closing an end is the only one.
+pid_t startWithTurns(const Cli& cli, int turnRead, int turnWrite, std::vector<std::string> args) {
+  args.insert(args.begin(), {"--turns", "100,101"});
+  const std::string command = "exec " + cli.command(args);
   const pid_t pid = fork();
   if (pid == 0) {
     if (dup2(turnRead, 100) < 0 || dup2(turnWrite, 101) < 0) _exit(127);
@@ -407,7 +405,7 @@ TEST_F(Cli, TurnsGiveOneFramePerTokenAndABrokenRingNeverHangs) {
   ASSERT_EQ(pipe2(in, O_CLOEXEC), 0);
   ASSERT_EQ(pipe2(out, O_CLOEXEC), 0);
   const fs::path first = dir / "turns.json";
-  const pid_t game = startWithTurns(dir, in[0], out[1],
+  const pid_t game = startWithTurns(*this, in[0], out[1],
                                     {"--headless", "--scenario", "wall", "--frames", "4", "--report", first.string()});
   close(in[0]);
   close(out[1]);
@@ -419,9 +417,11 @@ TEST_F(Cli, TurnsGiveOneFramePerTokenAndABrokenRingNeverHangs) {
     ASSERT_EQ(read(out[0], &back, 1), 1);
     // Headless frames take well under a millisecond: one that did not wait would be back by now
     // (after the last frame the game exits instead, and the pipe reads as closed).
-    if (frame < 3) EXPECT_FALSE(readableWithin(out[0], 500)) << "more than one frame for the token of frame " << frame;
+    if (frame < 3) {
+      EXPECT_FALSE(readableWithin(out[0], 500)) << "more than one frame for the token of frame " << frame;
+    }
   }
-  EXPECT_EQ(exitStatus(game), 0) << slurp(dir / "turns.out");
+  EXPECT_EQ(exitStatus(game), 0) << slurp(dir / "stderr");
   char extra = 0;
   EXPECT_EQ(read(out[0], &extra, 1), 0) << "a token after the last frame";
   close(in[1]);
@@ -432,10 +432,10 @@ TEST_F(Cli, TurnsGiveOneFramePerTokenAndABrokenRingNeverHangs) {
   ASSERT_EQ(pipe2(in, O_CLOEXEC), 0);
   ASSERT_EQ(pipe2(out, O_CLOEXEC), 0);
   const fs::path alone = dir / "alone.json";
-  const pid_t orphan = startWithTurns(dir, in[0], out[1],
+  const pid_t orphan = startWithTurns(*this, in[0], out[1],
                                       {"--headless", "--scenario", "wall", "--frames", "30", "--report", alone.string()});
   for (const int fd : {in[0], in[1], out[0], out[1]}) close(fd);
-  EXPECT_EQ(exitStatus(orphan), 0) << slurp(dir / "turns.out");
+  EXPECT_EQ(exitStatus(orphan), 0) << slurp(dir / "stderr");
   EXPECT_EQ(json::parse(slurp(alone)).at("frames"), 30);
 }
 

@@ -8,6 +8,7 @@
 #include "crumple/warp/warp.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,8 @@ class CarBodies {
     warp::ImpactOutcome outcome;
     double ms = 0.0;  // the redraw's own time, on whichever thread drew it
   };
+  // The redraw car's damage asks for, marked as drawn; none if that revision is drawn already.
+  std::optional<Redraw> takeIfChanged(int car, const physics::DamageState& damage);
   void redraw(Redraw& r, bool bruteForce);
   void record(const Redraw& r);
   void count(const warp::ImpactOutcome& outcome);

@@ -49,6 +49,10 @@ struct ScenarioSettings {
   physics::WorldSettings world;
 };
 
+// The field body car `car` takes of `fieldSize` (see ScenarioSettings::fieldVehicles); -1: the
+// player's body (car 0, or no field).
+int fieldBodyOf(int car, size_t fieldSize);
+
 constexpr double kEasyAiSkill = 0.85;
 constexpr double kHardAiSkill = 1.08;
 
