@@ -261,8 +261,8 @@ void OgreScene::setUpSky() {
 
 // Depth shadow maps from the sun in two splits (sharp near the camera, coarse to 80 m), applied
 // inside every lit material's own shader by the RTSS (integrated PSSM): under GL3+ there is no
-// fixed-function receiver pass for modulative texture shadows to fall back on. Depth textures need
-// no caster shader, the depth buffer is the map.
+// fixed-function receiver pass for modulative texture shadows to fall back on. The maps are depth
+// textures: casters write depth only.
 void OgreScene::setUpShadowMaps() {
   constexpr int kSplits = 2;
   constexpr float kShadowFar = 80.0f;  // metres; beyond it the fog has washed shadows out
@@ -379,7 +379,7 @@ void OgreScene::addStaticMesh(const StaticMesh& mesh) {
   const Ogre::MaterialPtr& material =
       !textured ? vertexColourMaterial_ : mesh.surface == Surface::Grass ? grassMaterial_ : asphaltMaterial_;
   object->begin(material->getName(), Ogre::RenderOperation::OT_TRIANGLE_LIST, Ogre::RGN_DEFAULT);
-  // The ground receives shadow maps; a caster could not.
+  // The ground receives shadow maps; nothing lies under it to cast on, so it stays out of the depth passes.
   object->setCastShadows(!textured);
   object->estimateVertexCount(mesh.positions.size());
   object->estimateIndexCount(mesh.indices.size());
