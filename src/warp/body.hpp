@@ -11,6 +11,7 @@
 #include <glm/vec2.hpp>
 
 #include <array>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -49,12 +50,15 @@ struct DentTally {
   }
 };
 
+// A fold scale not computed yet (a computed one is finite).
+inline constexpr float kFoldUnknown = std::numeric_limits<float>::quiet_NaN();
+
 // For drawing crush, per face: how deep each group's rest position lies behind the face (by group
 // number), and the rest-only part of its fold.
 struct FaceOrder {
-  float extent = 0.0f;               // m, outermost rest coordinate along the face's outward axis
-  std::vector<float> depthBehind;    // m, per group
-  std::vector<glm::vec3> foldVector; // per group; filled when the face first crushes
+  float extent = 0.0f;             // m, outermost rest coordinate along the face's outward axis
+  std::vector<float> depthBehind;  // m, per group
+  std::vector<float> foldScale;    // per group, kFoldUnknown until the face first moves the group
 };
 
 struct DeformableBody::Impl {
@@ -102,8 +106,8 @@ struct DeformableBody::Impl {
 
   // Crush drawing.
   std::array<FaceOrder, kCrushFaces> faceOrders;
-  CrushState shownCrush{};                 // what positions show now
-  float edgeStretch = 1.0f;
+  CrushState shownCrush{};  // what positions show now
+  glm::vec3 restCentre{0.0f};  // of the rest bounds: folds point away from it
 
   Impl(SurfaceMesh&& mesh, const WarpSettings& s);
 
@@ -121,7 +125,7 @@ struct DeformableBody::Impl {
   ImpactOutcome dentEveryVertex(const Dent& dent);
 
   void prepareCrush();
-  void prepareFolds(int face);
+  float foldScaleOf(int face, uint32_t group);
   template <bool everyGroup>
   ImpactOutcome drawCrush(const CrushState& state);
 };

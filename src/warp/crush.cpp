@@ -88,9 +88,18 @@ bool finiteState(const CrushState& state) {
 // linearly less with depth, zero at `length`; the squeezed length comes out as folds (see
 // foldVector), as high as the squeeze needs. `reach` is each face's farthest `length` in this state
 // (0: uncrushed), so most faces cost one comparison.
-glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const CrushState& state,
+// Rest position minus the body's centre, without its component along face f's axis: the way the
+// vertex folds under that face (see foldScale).
+glm::vec3 offAxis(const glm::vec3& rest, const glm::vec3& centre, int f) {
+  glm::vec3 off = rest - centre;
+  off[kFrames[f].axis] = 0.0f;
+  return off;
+}
+
+template <class FoldScaleOf>
+glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const CrushState& state,
                           const std::array<FaceOrder, kCrushFaces>& orders, const float (&reach)[kCrushFaces],
-                          const CrushLook& look) {
+                          const CrushLook& look, FoldScaleOf&& foldScaleOf) {
   glm::vec3 p = rest;
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
@@ -110,25 +119,23 @@ glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const CrushStat
     const float height = look.foldRelief * 0.5f * (look.foldWavelength / squeeze) * std::sqrt(squeeze * squeeze - 1.0f);
     // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
     const float fade = smoothstep01((length - behind) / (0.3f * length)) * smoothstep01(behind / (0.2f * length));
-    p += orders[size_t(f)].foldVector[group] * (height * fade);
+    p += offAxis(rest, centre, f) * foldScaleOf(f) * (height * fade);
   }
   return p;
 }
 
-// The part of a vertex's fold that depends on its rest position only: which way it folds and how
-// strongly its place on the fold pattern rises. Outward from the body's centre line across the
+// The part of a vertex's fold that depends on its rest position only: how strongly its place on
+// the fold pattern rises, as a scale of offAxis. Outward from the body's centre line across the
 // push (the bonnet buckles up, the wings out), so nothing folds into the cabin; by position, not
 // by the surface normal, so that at a sharp edge two vertices a millimetre apart do not fold
 // centimetres apart (a spike).
-glm::vec3 foldVector(const glm::vec3& rest, const glm::vec3& centre, int f, float behind, const CrushLook& look) {
+float foldScale(const glm::vec3& rest, const glm::vec3& centre, int f, float behind, const CrushLook& look) {
   const FaceFrame& frame = kFrames[f];
-  glm::vec3 offAxis = rest - centre;
-  offAxis[frame.axis] = 0.0f;
   // Faded out near the centre line, where "outward" turns round: a panel crossing it (a bulkhead,
   // a windscreen's foot) must not fold up on one side and down on the other.
   constexpr float kCentreFade = 0.4f;  // m
-  const float radius = glm::length(offAxis);
-  if (!(radius > 1e-4f)) return glm::vec3(0.0f);
+  const float radius = glm::length(offAxis(rest, centre, f));
+  if (!(radius > 1e-4f)) return 0.0f;
   // Folds run across the face but wander (their phase drifts along the lateral axis and with
   // depth) and vary in height, as buckles that started at different weak points do. Keyed to the
   // rest depth, not the crushed one: neighbours that crush by different amounts (where the patch
@@ -138,7 +145,7 @@ glm::vec3 foldVector(const glm::vec3& rest, const glm::vec3& centre, int f, floa
   const float restFolds = behind / look.foldWavelength;
   const float phase = 0.5f * kTau * restFolds + kTau * valueNoise(lateral) + 0.25f * kTau * valueNoise(lateral + 0.5f * restFolds);
   const float strength = 0.35f + 0.65f * valueNoise(1.7f * lateral + restFolds + 41.0f);
-  return offAxis * (smoothstep01(radius / kCentreFade) / radius * strength * std::abs(std::sin(phase)));
+  return smoothstep01(radius / kCentreFade) / radius * strength * std::abs(std::sin(phase));
 }
 
 }  // namespace
@@ -154,18 +161,21 @@ void DeformableBody::Impl::prepareCrush() {
     order.depthBehind.resize(groups);
     for (uint32_t g = 0; g < groups; ++g)
       order.depthBehind[g] = order.extent - frame.sign * restPositions[topology.representative[g]][frame.axis];
+    // Allocated (and so paged in) with the body, not in the frame that first crushes the face.
+    order.foldScale.assign(groups, kFoldUnknown);
   }
+  restCentre = 0.5f * (restBounds.min + restBounds.max);
 }
 
-void DeformableBody::Impl::prepareFolds(int f) {
-  FaceOrder& order = faceOrders[size_t(f)];
-  if (!order.foldVector.empty()) return;
-  const glm::vec3 restCentre = 0.5f * (restBounds.min + restBounds.max);  // folds point away from it
-  order.foldVector.resize(topology.groupCount());
-  for (uint32_t g = 0; g < topology.groupCount(); ++g) {
-    const glm::vec3& rest = restPositions[topology.representative[g]];
-    order.foldVector[g] = foldVector(rest, restCentre, f, order.extent - kFrames[f].sign * rest[kFrames[f].axis], settings.crush);
+// Computed the first time the face moves the group: most of a body never folds, and all of a
+// 260k-vertex body took ~25 ms, in the frame its first crash showed.
+float DeformableBody::Impl::foldScaleOf(int f, uint32_t group) {
+  float& scale = faceOrders[size_t(f)].foldScale[group];
+  if (std::isnan(scale)) {
+    const glm::vec3& rest = restPositions[topology.representative[group]];
+    scale = foldScale(rest, restCentre, f, faceOrders[size_t(f)].depthBehind[group], settings.crush);
   }
+  return scale;
 }
 
 template <bool everyGroup>
@@ -176,10 +186,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
   }
   const CrushLook& look = settings.crush;
   float reaches[kCrushFaces];
-  for (int f = 0; f < kCrushFaces; ++f) {
-    reaches[f] = reach(state.faces[f], look);
-    if (reaches[f] > 0.0f) prepareFolds(f);  // once per face and body, when it first crushes
-  }
+  for (int f = 0; f < kCrushFaces; ++f) reaches[f] = reach(state.faces[f], look);
   nextEpoch();
   faceCount = 0;
   normalGroupCount = 0;
@@ -194,7 +201,8 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
       movedStamp[group] = now;
     }
     const uint32_t r = topology.representative[group];
-    const glm::vec3 target = crushedPosition(restPositions[r], group, state, faceOrders, reaches, look);
+    const glm::vec3 target =
+        crushedPosition(restPositions[r], restCentre, state, faceOrders, reaches, look, [&](int f) { return foldScaleOf(f, group); });
     if (target == positions[r]) return;
     for (uint32_t v : topology.members[group]) positions[v] = target;
     *nextDisplaced = group;
@@ -228,22 +236,27 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
   faceCount = uint32_t(nextFace - faces.data());
   normalGroupCount = uint32_t(nextGroup - normalGroups.data());
   displacedCount = uint32_t(nextDisplaced - displacedList.data());
-  float stretch2 = edgeStretch * edgeStretch;  // squared ratios: one square root per redraw
-  for (uint32_t t : std::span(faces.data(), faceCount)) {
-    for (int e = 0; e < 3; ++e) {
-      const uint32_t a = indices[3 * size_t(t) + size_t(e)], b = indices[3 * size_t(t) + size_t((e + 1) % 3)];
-      const glm::vec3 restEdge = restPositions[a] - restPositions[b], edge = positions[a] - positions[b];
-      const float restLength2 = glm::dot(restEdge, restEdge);
-      if (restLength2 > 1e-12f) stretch2 = std::max(stretch2, glm::dot(edge, edge) / restLength2);
-    }
-  }
-  edgeStretch = std::sqrt(stretch2);
   shownCrush = state;
   return finish(tally);
 }
 
 ImpactOutcome DeformableBody::applyCrush(const CrushState& state) { return impl_->drawCrush<false>(state); }
 ImpactOutcome DeformableBody::applyCrushBruteForce(const CrushState& state) { return impl_->drawCrush<true>(state); }
-float DeformableBody::maxEdgeStretch() const { return impl_->edgeStretch; }
+// On demand, not per redraw: reports ask once a run, and it is a pure function of the shape drawn.
+float DeformableBody::maxEdgeStretch() const {
+  const Impl& m = *impl_;
+  float stretch2 = 1.0f;  // squared ratios: one square root per call
+  for (uint32_t g : m.displacedGroups()) {
+    for (uint32_t t : m.topology.triangles[g]) {
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t a = m.indices[3 * size_t(t) + size_t(e)], b = m.indices[3 * size_t(t) + size_t((e + 1) % 3)];
+        const glm::vec3 restEdge = m.restPositions[a] - m.restPositions[b], edge = m.positions[a] - m.positions[b];
+        const float restLength2 = glm::dot(restEdge, restEdge);
+        if (restLength2 > 1e-12f) stretch2 = std::max(stretch2, glm::dot(edge, edge) / restLength2);
+      }
+    }
+  }
+  return std::sqrt(stretch2);
+}
 
 }  // namespace crumple::warp

@@ -504,7 +504,6 @@ void DeformableBody::repair() {
   m.bounds = m.restBounds;
   m.displacementBound = glm::vec3(0.0f);
   m.shownCrush = {};
-  m.edgeStretch = 1.0f;
   m.dirty.markAll();
 }
 

@@ -192,8 +192,9 @@ class DeformableBody {
   ImpactOutcome applyCrush(const CrushState& state);
   // The same result, bit for bit, by recomputing every vertex (the naive peer of benchmarks).
   ImpactOutcome applyCrushBruteForce(const CrushState& state);
-  // Largest deformed / rest length ratio over the edges of triangles moved by applyCrush since the
-  // last repair (1 for an undented body): the check that folds never tear spikes out of the mesh.
+  // Largest deformed / rest length ratio over the edges of triangles with a corner moved since the
+  // last repair, as the body is drawn now (1 for an undented body): the check that folds never tear
+  // spikes out of the mesh. Costs O(vertices moved).
   float maxEdgeStretch() const;
 
   // Back to the rest pose exactly (positions and the normals given at construction); marks
