@@ -11,7 +11,6 @@
 #include <glm/vec2.hpp>
 
 #include <array>
-#include <limits>
 #include <span>
 #include <vector>
 
@@ -50,15 +49,12 @@ struct DentTally {
   }
 };
 
-// A fold scale not computed yet (a computed one is finite).
-inline constexpr float kFoldUnknown = std::numeric_limits<float>::quiet_NaN();
-
 // For drawing crush, per face: how deep each group's rest position lies behind the face (by group
 // number), and the rest-only part of its fold.
 struct FaceOrder {
   float extent = 0.0f;             // m, outermost rest coordinate along the face's outward axis
   std::vector<float> depthBehind;  // m, per group
-  std::vector<float> foldScale;    // per group, kFoldUnknown until the face first moves the group
+  std::vector<float> foldScale;    // per group: the rest-only part of its fold (foldScale())
 };
 
 struct DeformableBody::Impl {
@@ -125,7 +121,6 @@ struct DeformableBody::Impl {
   ImpactOutcome dentEveryVertex(const Dent& dent);
 
   void prepareCrush();
-  float foldScaleOf(int face, uint32_t group);
   template <bool everyGroup>
   ImpactOutcome drawCrush(const CrushState& state);
 };

@@ -45,10 +45,13 @@ float sampleDepth(const FaceCrush& f, float u) {
 
 float deepest(const FaceCrush& f) { return *std::max_element(std::begin(f.depth), std::end(f.depth)); }
 
-// Farthest behind the face a vertex can be and still move under this crush.
+// Farthest behind the face a vertex can be and still move under this crush, with a margin for
+// rounding: a vertex's crush (interpolated, weighted) can exceed the deepest sample by an ulp, and
+// its band with it. Then skipping what lies beyond the reach never changes a position, so the
+// position does not depend on the reach, and a redraw may keep what is the same in both states.
 float reach(const FaceCrush& f, const CrushLook& look) {
   const float c = deepest(f);
-  return c > 0.0f ? c + look.band + look.bandPerCrush * c : 0.0f;
+  return c > 0.0f ? (c + look.band + look.bandPerCrush * c) * 1.0001f : 0.0f;
 }
 
 // 1 across the hits' range (plus margin), fading to 0 beyond it.
@@ -73,6 +76,50 @@ float valueNoise(float x) {
   return hash01(i) + (hash01(i + 1) - hash01(i)) * s;
 }
 
+// The part of a face that draws the same in two crush states of it, so that a redraw can leave it
+// alone: rest positions whose depth sample and weight across are the same in both. Crush changes a
+// few samples per contact (4-9 of 24 in the arena pile-up), so most of what lies within reach of a
+// crushed face is where it was.
+struct SameCrush {
+  int lateral, across;                                   // the face's axes (FaceFrame)
+  float changedLow = INFINITY, changedHigh = -INFINITY;  // lateral range whose depth may differ
+  // Across, acrossWeight's distance outside the hits is the same in both states (or zero in both)
+  // where each edge of the hits is the same or both lie beyond it.
+  bool lowSame, highSame, comparable;  // comparable: the same hits, or hits in both
+  float lowBound = INFINITY, highBound = -INFINITY;
+
+  SameCrush(const FaceCrush& a, const FaceCrush& b, const FaceFrame& frame, const CrushLook& look)
+      : lateral(frame.lateral),
+        across(frame.across),
+        lowSame(a.hitLow == b.hitLow),
+        highSame(a.hitHigh == b.hitHigh),
+        comparable((lowSame && highSame) || (a.hitLow <= a.hitHigh && b.hitLow <= b.hitHigh)) {
+    int first = kCrushSamples, last = -1;
+    for (int i = 0; i < kCrushSamples; ++i)
+      if (a.depth[i] != b.depth[i]) first = std::min(first, i), last = i;
+    const float span = a.spanHigh - a.spanLow;
+    if (a.spanLow != b.spanLow || a.spanHigh != b.spanHigh || !(span > 0.0f)) {
+      changedLow = -INFINITY, changedHigh = INFINITY;
+    } else if (last >= 0) {
+      // Sample i is read between the positions of samples i - 1 and i + 1, the end samples beyond
+      // them too (sampleDepth: sample i sits at spanLow + (i + 0.5) * step); one step more on each
+      // side covers the rounding of that mapping.
+      const float step = span / float(kCrushSamples);
+      changedLow = first == 0 ? -INFINITY : a.spanLow + (float(first) - 1.5f) * step;
+      changedHigh = last == kCrushSamples - 1 ? INFINITY : a.spanLow + (float(last) + 2.5f) * step;
+    }
+    // A millimetre inside the edges, for rounding.
+    lowBound = std::max(a.hitLow, b.hitLow) - look.acrossMargin + 1e-3f;
+    highBound = std::min(a.hitHigh, b.hitHigh) + look.acrossMargin - 1e-3f;
+  }
+
+  bool covers(const glm::vec3& rest) const {
+    const float u = rest[lateral], w = rest[across];
+    if (!(u < changedLow || u > changedHigh)) return false;
+    return comparable && (lowSame || w >= lowBound) && (highSame || w <= highBound);
+  }
+};
+
 bool finiteState(const CrushState& state) {
   for (const FaceCrush& f : state.faces) {
     for (float d : f.depth)
@@ -83,11 +130,6 @@ bool finiteState(const CrushState& state) {
   return true;
 }
 
-// Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
-// face; the material within `length` of the face is squeezed so the face moves in by the crush c,
-// linearly less with depth, zero at `length`; the squeezed length comes out as folds (see
-// foldVector), as high as the squeeze needs. `reach` is each face's farthest `length` in this state
-// (0: uncrushed), so most faces cost one comparison.
 // Rest position minus the body's centre, without its component along face f's axis: the way the
 // vertex folds under that face (see foldScale).
 glm::vec3 offAxis(const glm::vec3& rest, const glm::vec3& centre, int f) {
@@ -96,10 +138,14 @@ glm::vec3 offAxis(const glm::vec3& rest, const glm::vec3& centre, int f) {
   return off;
 }
 
-template <class FoldScaleOf>
-glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const CrushState& state,
+// Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
+// face; the material within `length` of the face is squeezed so the face moves in by the crush c,
+// linearly less with depth, zero at `length`; the squeezed length comes out as folds (see
+// foldScale), as high as the squeeze needs. `reach` is each face's farthest `length` in this state
+// (0: uncrushed), so most faces cost one comparison.
+glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const glm::vec3& centre, const CrushState& state,
                           const std::array<FaceOrder, kCrushFaces>& orders, const float (&reach)[kCrushFaces],
-                          const CrushLook& look, FoldScaleOf&& foldScaleOf) {
+                          const CrushLook& look) {
   glm::vec3 p = rest;
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
@@ -119,7 +165,7 @@ glm::vec3 crushedPosition(const glm::vec3& rest, const glm::vec3& centre, const 
     const float height = look.foldRelief * 0.5f * (look.foldWavelength / squeeze) * std::sqrt(squeeze * squeeze - 1.0f);
     // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
     const float fade = smoothstep01((length - behind) / (0.3f * length)) * smoothstep01(behind / (0.2f * length));
-    p += offAxis(rest, centre, f) * foldScaleOf(f) * (height * fade);
+    p += offAxis(rest, centre, f) * orders[size_t(f)].foldScale[group] * (height * fade);
   }
   return p;
 }
@@ -150,7 +196,10 @@ float foldScale(const glm::vec3& rest, const glm::vec3& centre, int f, float beh
 
 }  // namespace
 
+// With the body, not when a face first crushes: the folds of a 260k-vertex body cost ~20 ms a face
+// (they would stall the frame a crash begins in), and the arrays are paged in at load, not then.
 void DeformableBody::Impl::prepareCrush() {
+  restCentre = 0.5f * (restBounds.min + restBounds.max);
   const uint32_t groups = topology.groupCount();
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
@@ -159,23 +208,13 @@ void DeformableBody::Impl::prepareCrush() {
     for (uint32_t g = 0; g < groups; ++g)
       order.extent = std::max(order.extent, frame.sign * restPositions[topology.representative[g]][frame.axis]);
     order.depthBehind.resize(groups);
-    for (uint32_t g = 0; g < groups; ++g)
-      order.depthBehind[g] = order.extent - frame.sign * restPositions[topology.representative[g]][frame.axis];
-    // Allocated (and so paged in) with the body, not in the frame that first crushes the face.
-    order.foldScale.assign(groups, kFoldUnknown);
+    order.foldScale.resize(groups);
+    for (uint32_t g = 0; g < groups; ++g) {
+      const glm::vec3& rest = restPositions[topology.representative[g]];
+      order.depthBehind[g] = order.extent - frame.sign * rest[frame.axis];
+      order.foldScale[g] = foldScale(rest, restCentre, f, order.depthBehind[g], settings.crush);
+    }
   }
-  restCentre = 0.5f * (restBounds.min + restBounds.max);
-}
-
-// Computed the first time the face moves the group: most of a body never folds, and all of a
-// 260k-vertex body took ~25 ms, in the frame its first crash showed.
-float DeformableBody::Impl::foldScaleOf(int f, uint32_t group) {
-  float& scale = faceOrders[size_t(f)].foldScale[group];
-  if (std::isnan(scale)) {
-    const glm::vec3& rest = restPositions[topology.representative[group]];
-    scale = foldScale(rest, restCentre, f, faceOrders[size_t(f)].depthBehind[group], settings.crush);
-  }
-  return scale;
 }
 
 template <bool everyGroup>
@@ -202,7 +241,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     }
     const uint32_t r = topology.representative[group];
     const glm::vec3 target =
-        crushedPosition(restPositions[r], restCentre, state, faceOrders, reaches, look, [&](int f) { return foldScaleOf(f, group); });
+        crushedPosition(restPositions[r], group, restCentre, state, faceOrders, reaches, look);
     if (target == positions[r]) return;
     for (uint32_t v : topology.members[group]) positions[v] = target;
     *nextDisplaced = group;
@@ -228,9 +267,10 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     for (int f = 0; f < kCrushFaces; ++f) {
       if (std::memcmp(&state.faces[f], &shownCrush.faces[f], sizeof(FaceCrush)) == 0) continue;
       const float within = std::max(reach(state.faces[f], look), reach(shownCrush.faces[f], look));
+      const SameCrush same(state.faces[f], shownCrush.faces[f], kFrames[f], look);
       const std::span<const float> depth = faceOrders[size_t(f)].depthBehind;
       for (uint32_t g = 0; g < uint32_t(depth.size()); ++g)
-        if (depth[g] < within) visit(g);
+        if (depth[g] < within && !same.covers(restPositions[topology.representative[g]])) visit(g);
     }
   }
   faceCount = uint32_t(nextFace - faces.data());

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace crumple::warp {
@@ -117,6 +118,48 @@ TEST(Crush, IndexedAndBruteForceAgreeBitForBit) {
   ASSERT_EQ(ra.size(), rb.size());
   for (size_t i = 0; i < ra.size(); ++i) EXPECT_TRUE(ra[i].first == rb[i].first && ra[i].count == rb[i].count);
   EXPECT_EQ(indexed.maxEdgeStretch(), brute.maxEdgeStretch());
+}
+
+// Redraws after contacts that change a few samples, the hits' range or the span, as physics'
+// contacts do: the indexed path leaves alone what draws the same, so after every step it must still
+// match recomputing every vertex, and drawing the state on an undented body, bit for bit.
+TEST(Crush, RedrawsAfterPartialChangesMatchRecomputingEverything) {
+  DeformableBody indexed(carShell(), WarpSettings{}), brute(carShell(), WarpSettings{});
+  CrushState state;
+  FaceCrush& front = state.faces[int(CrushFace::Front)];
+  front.spanLow = -0.9f;
+  front.spanHigh = 0.9f;
+  front.hitLow = 0.1f;
+  front.hitHigh = 0.3f;
+  const auto patch = [&](int first, int last, float depth) {
+    for (int i = first; i <= last; ++i) front.depth[i] = std::max(front.depth[i], depth);
+  };
+  const std::vector<std::function<void()>> steps = {
+      [&] { patch(5, 8, 0.2f); },                 // a narrow first contact
+      [&] { patch(6, 7, 0.35f); },                // deeper in its middle, same hits
+      [&] { front.hitLow = -0.2f; },              // the hits reach lower, no sample changes
+      [&] { patch(0, 1, 0.3f); },                 // the first samples (read beyond the span too)
+      [&] { patch(22, 23, 0.25f); front.hitHigh = 0.5f; },  // the last ones, and higher hits
+      [&] { patch(12, 12, 0.6f); },               // one sample, deeper than all: a longer reach
+      [&] { front.spanLow = -0.95f; },            // the span itself
+  };
+  for (size_t step = 0; step < steps.size(); ++step) {
+    steps[step]();
+    indexed.applyCrush(state);
+    brute.applyCrushBruteForce(state);
+    DeformableBody direct(carShell(), WarpSettings{});
+    direct.applyCrush(state);
+    for (size_t v = 0; v < indexed.vertexCount(); ++v) {
+      ASSERT_EQ(indexed.positions()[v], brute.positions()[v]) << "step " << step << ", vertex " << v;
+      ASSERT_EQ(indexed.normals()[v], brute.normals()[v]) << "step " << step << ", vertex " << v;
+      ASSERT_EQ(indexed.positions()[v], direct.positions()[v]) << "step " << step << ", vertex " << v;
+    }
+    const std::vector<VertexRange> ra = indexed.takeDirtyRanges(), rb = brute.takeDirtyRanges();
+    ASSERT_EQ(ra.size(), rb.size()) << "step " << step;
+    for (size_t i = 0; i < ra.size(); ++i)
+      EXPECT_TRUE(ra[i].first == rb[i].first && ra[i].count == rb[i].count) << "step " << step;
+  }
+  EXPECT_GT(indexed.movedVertexCount(), 0u);
 }
 
 TEST(Crush, TheBodyDependsOnTheStateNotOnHowItGrew) {

@@ -186,8 +186,9 @@ class DeformableBody {
   // Draws physics' crush: every vertex goes where the crush state puts its rest position (a pure
   // function of rest pose and state, so it never drifts and welded duplicates move together). Only
   // vertices within reach of a face whose crush changed since the last call are recomputed, found
-  // through each face's per-vertex depth behind it, scanned in memory order. The body then shows `state` until the
-  // next call or repair(). Rejected for non-finite or negative depths. Do not mix with applyImpact
+  // through each face's per-vertex depth behind it, scanned in memory order, and of those only the
+  // ones across from changed depth samples or near changed hit edges. The body then shows `state`
+  // until the next call or repair(). Rejected for non-finite or negative depths. Do not mix with applyImpact
   // on one body: the crush recomputes positions from the rest pose.
   ImpactOutcome applyCrush(const CrushState& state);
   // The same result, bit for bit, by recomputing every vertex (the naive peer of benchmarks).
