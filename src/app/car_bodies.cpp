@@ -2,6 +2,7 @@
 
 #include <sched.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -18,8 +19,14 @@ CarBodies::CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSe
     : CarBodies(std::vector<const warp::SurfaceMesh*>(size_t(cars), &mesh), settings) {}
 
 CarBodies::CarBodies(const std::vector<const warp::SurfaceMesh*>& meshes, const warp::WarpSettings& settings) {
-  bodies_.reserve(meshes.size());
-  for (const warp::SurfaceMesh* mesh : meshes) bodies_.emplace_back(*mesh, settings);
+  bodies_.reserve(meshes.size());  // no reallocation: copies below are taken from bodies_ itself
+  for (size_t car = 0; car < meshes.size(); ++car) {
+    // Cars of one model copy the first body built from it (they start at rest alike): building
+    // each again took most of the load time of a 12-car field of 260k-vertex bodies.
+    const size_t first = size_t(std::find(meshes.begin(), meshes.begin() + ptrdiff_t(car), meshes[car]) - meshes.begin());
+    if (first < car) bodies_.push_back(bodies_[first]);
+    else bodies_.emplace_back(*meshes[car], settings);
+  }
   drawnRevision_.assign(meshes.size(), 0);
 }
 

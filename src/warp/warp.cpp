@@ -350,6 +350,7 @@ std::span<const uint32_t> DeformableBody::Impl::collectNearby(const Dent& dent) 
 
 DeformableBody::DeformableBody(SurfaceMesh mesh, const WarpSettings& settings)
     : impl_(std::make_unique<Impl>(std::move(mesh), settings)) {}
+DeformableBody::DeformableBody(const DeformableBody& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 DeformableBody::~DeformableBody() = default;
 DeformableBody::DeformableBody(DeformableBody&&) noexcept = default;
 DeformableBody& DeformableBody::operator=(DeformableBody&&) noexcept = default;

@@ -172,6 +172,33 @@ TEST(Crush, TheBodyDependsOnTheStateNotOnHowItGrew) {
   }
 }
 
+// Cars of one model share a body built once and copied: a copy must draw and dent exactly as a
+// body built from the mesh, and apart from its original.
+TEST(Crush, ACopyDrawsAsABodyBuiltFromTheMeshAndApartFromItsOriginal) {
+  DeformableBody original(carShell(), WarpSettings{});
+  DeformableBody copy(original);
+  DeformableBody built(carShell(), WarpSettings{});
+  copy.applyCrush(frontCrush(0.5f));
+  built.applyCrush(frontCrush(0.5f));
+  ASSERT_EQ(copy.movedVertexCount(), built.movedVertexCount());
+  EXPECT_GT(copy.movedVertexCount(), 0u);
+  for (size_t v = 0; v < copy.vertexCount(); ++v) {
+    ASSERT_EQ(copy.positions()[v], built.positions()[v]) << "vertex " << v;
+    ASSERT_EQ(copy.normals()[v], built.normals()[v]) << "vertex " << v;
+    ASSERT_EQ(original.positions()[v], original.restPositions()[v]) << "the original moved with its copy, vertex " << v;
+  }
+  // A copy of a dented body carries its dents, and what is done to it stays with it.
+  DeformableBody dentedCopy(copy);
+  DeformableBody dentedBuilt(carShell(), WarpSettings{});
+  dentedBuilt.applyCrush(frontCrush(0.5f));
+  ASSERT_GT(dentedCopy.applyCrush(frontCrush(0.8f)).verticesMoved, 0u);
+  dentedBuilt.applyCrush(frontCrush(0.8f));
+  for (size_t v = 0; v < copy.vertexCount(); ++v) {
+    ASSERT_EQ(dentedCopy.positions()[v], dentedBuilt.positions()[v]) << "vertex " << v;
+    ASSERT_EQ(copy.positions()[v], built.positions()[v]) << "the copied body changed, vertex " << v;
+  }
+}
+
 TEST(Crush, WeldedDuplicatesMoveTogether) {
   DeformableBody body(carShell(), WarpSettings{});
   body.applyCrush(frontCrush(0.9f));

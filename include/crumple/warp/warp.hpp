@@ -166,6 +166,9 @@ class DeformableBody {
   // Throws std::invalid_argument naming the problem for non-finite positions, index out of range,
   // an index count that is not a multiple of 3, or settings that fail validate().
   DeformableBody(SurfaceMesh mesh, const WarpSettings& settings);
+  // A copy in every respect: shape, dents, pending dirty ranges. For many cars of one model it is
+  // far cheaper than building each from the mesh (no welds, adjacency, grid or fold tables).
+  DeformableBody(const DeformableBody& other);
   ~DeformableBody();
   DeformableBody(DeformableBody&&) noexcept;
   DeformableBody& operator=(DeformableBody&&) noexcept;
