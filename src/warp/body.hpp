@@ -11,6 +11,7 @@
 #include <glm/vec2.hpp>
 
 #include <array>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -49,13 +50,24 @@ struct DentTally {
   }
 };
 
-// For drawing crush, per face: how deep each group's rest position lies behind the face (by group
-// number), and the rest-only part of its fold.
-struct FaceOrder {
-  float extent = 0.0f;             // m, outermost rest coordinate along the face's outward axis
-  std::vector<float> depthBehind;  // m, per group
-  std::vector<float> foldScale;    // per group: the rest-only part of its fold (foldScale())
+// For drawing crush, per face, from the rest pose alone: built with a body and shared by its
+// copies (a 260k-vertex body's tables are ~20 MB). The groups are listed in strips across the
+// face's lateral axis, each strip in group order, so that a redraw reads only the strips whose
+// crush changed, against the reach of the samples each strip reads, in memory order.
+// Strips per face: four per crush sample, so that a strip's reach is that of the few samples it
+// reads, and a contact's change of 4-9 samples leaves most strips alone.
+inline constexpr int kCrushStrips = 4 * kCrushSamples;
+
+struct FaceTable {
+  float extent = 0.0f;           // m, outermost rest coordinate along the face's outward axis
+  std::vector<float> foldScale;  // per group: the rest-only part of its fold (foldScale())
+  std::vector<uint32_t> stripStart;         // strip s is entries [stripStart[s], stripStart[s + 1])
+  std::vector<float> stripLow, stripHigh;   // m, lateral range of each strip's entries
+  std::vector<uint32_t> group;              // per entry
+  std::vector<float> behind;                // m, per entry: depth of the group's rest position behind the face
+  std::vector<float> lateral, across;       // m, per entry: its rest coordinates on the face's axes
 };
+using CrushTables = std::array<FaceTable, kCrushFaces>;
 
 struct DeformableBody::Impl {
   WarpSettings settings;
@@ -101,7 +113,7 @@ struct DeformableBody::Impl {
   std::vector<glm::uvec2> runs;         // grid runs of candidates
 
   // Crush drawing.
-  std::array<FaceOrder, kCrushFaces> faceOrders;
+  std::shared_ptr<const CrushTables> crushTables;
   CrushState shownCrush{};  // what positions show now
   glm::vec3 restCentre{0.0f};  // of the rest bounds: folds point away from it
 

@@ -45,14 +45,44 @@ float sampleDepth(const FaceCrush& f, float u) {
 
 float deepest(const FaceCrush& f) { return *std::max_element(std::begin(f.depth), std::end(f.depth)); }
 
+// The deepest sample that sampleDepth reads anywhere in [low, high] of the lateral axis, with a
+// sample's margin on each side for the rounding of that mapping.
+float deepestBetween(const FaceCrush& f, float low, float high) {
+  const float span = f.spanHigh - f.spanLow;
+  if (!(span > 0.0f)) return f.depth[0];
+  const auto sampleBelow = [&](float u) { return std::floor((u - f.spanLow) / span * float(kCrushSamples) - 0.5f); };
+  const float first = sampleBelow(low) - 1.0f, last = sampleBelow(high) + 2.0f;
+  if (!(first <= last)) return deepest(f);  // NaN: a span too wide for floats
+  const int from = int(std::clamp(first, 0.0f, float(kCrushSamples - 1)));
+  const int to = int(std::clamp(last, 0.0f, float(kCrushSamples - 1)));
+  return *std::max_element(f.depth + from, f.depth + to + 1);
+}
+
 // Farthest behind the face a vertex can be and still move under this crush, with a margin for
 // rounding: a vertex's crush (interpolated, weighted) can exceed the deepest sample by an ulp, and
 // its band with it. Then skipping what lies beyond the reach never changes a position, so the
 // position does not depend on the reach, and a redraw may keep what is the same in both states.
-float reach(const FaceCrush& f, const CrushLook& look) {
-  const float c = deepest(f);
+float reachOf(float c, const CrushLook& look) {
   return c > 0.0f ? (c + look.band + look.bandPerCrush * c) * 1.0001f : 0.0f;
 }
+float reach(const FaceCrush& f, const CrushLook& look) { return reachOf(deepest(f), look); }
+
+// The across range outside which acrossWeight is 0 for every crush up to c, a millimetre wider
+// for rounding; empty without hits or crush.
+struct AcrossRange {
+  float low = INFINITY, high = -INFINITY;
+
+  AcrossRange(const FaceCrush& f, float c, const CrushLook& look) {
+    if (f.hitLow > f.hitHigh || !(c > 0.0f)) return;
+    const float widest = look.acrossMargin + look.acrossFalloff + look.acrossFalloffPerCrush * c + 1e-3f;
+    low = f.hitLow - widest, high = f.hitHigh + widest;
+  }
+  AcrossRange& operator|=(const AcrossRange& o) {
+    low = std::min(low, o.low), high = std::max(high, o.high);
+    return *this;
+  }
+  bool contains(float w) const { return w > low && w < high; }
+};
 
 // 1 across the hits' range (plus margin), fading to 0 beyond it.
 float acrossWeight(const FaceCrush& f, float w, float crush, const CrushLook& look) {
@@ -81,17 +111,14 @@ float valueNoise(float x) {
 // few samples per contact (4-9 of 24 in the arena pile-up), so most of what lies within reach of a
 // crushed face is where it was.
 struct SameCrush {
-  int lateral, across;                                   // the face's axes (FaceFrame)
   float changedLow = INFINITY, changedHigh = -INFINITY;  // lateral range whose depth may differ
   // Across, acrossWeight's distance outside the hits is the same in both states (or zero in both)
   // where each edge of the hits is the same or both lie beyond it.
   bool lowSame, highSame, comparable;  // comparable: the same hits, or hits in both
   float lowBound = INFINITY, highBound = -INFINITY;
 
-  SameCrush(const FaceCrush& a, const FaceCrush& b, const FaceFrame& frame, const CrushLook& look)
-      : lateral(frame.lateral),
-        across(frame.across),
-        lowSame(a.hitLow == b.hitLow),
+  SameCrush(const FaceCrush& a, const FaceCrush& b, const CrushLook& look)
+      : lowSame(a.hitLow == b.hitLow),
         highSame(a.hitHigh == b.hitHigh),
         comparable((lowSame && highSame) || (a.hitLow <= a.hitHigh && b.hitLow <= b.hitHigh)) {
     int first = kCrushSamples, last = -1;
@@ -113,11 +140,12 @@ struct SameCrush {
     highBound = std::min(a.hitHigh, b.hitHigh) + look.acrossMargin - 1e-3f;
   }
 
-  bool covers(const glm::vec3& rest) const {
-    const float u = rest[lateral], w = rest[across];
+  bool covers(float u, float w) const {
     if (!(u < changedLow || u > changedHigh)) return false;
     return comparable && (lowSame || w >= lowBound) && (highSame || w <= highBound);
   }
+  // Everything in a strip of the lateral axis.
+  bool coversStrip(float low, float high) const { return lowSame && highSame && (high < changedLow || low > changedHigh); }
 };
 
 bool finiteState(const CrushState& state) {
@@ -144,12 +172,12 @@ glm::vec3 offAxis(const glm::vec3& rest, const glm::vec3& centre, int f) {
 // foldScale), as high as the squeeze needs. `reach` is each face's farthest `length` in this state
 // (0: uncrushed), so most faces cost one comparison.
 glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const glm::vec3& centre, const CrushState& state,
-                          const std::array<FaceOrder, kCrushFaces>& orders, const float (&reach)[kCrushFaces],
+                          const CrushTables& tables, const float (&reach)[kCrushFaces],
                           const CrushLook& look) {
   glm::vec3 p = rest;
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
-    const float behind = orders[size_t(f)].extent - frame.sign * rest[frame.axis];
+    const float behind = tables[size_t(f)].extent - frame.sign * rest[frame.axis];
     if (!(behind < reach[f])) continue;
     const FaceCrush& crush = state.faces[f];
     const float full = sampleDepth(crush, rest[frame.lateral]);
@@ -165,7 +193,7 @@ glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const glm::vec3
     const float height = look.foldRelief * 0.5f * (look.foldWavelength / squeeze) * std::sqrt(squeeze * squeeze - 1.0f);
     // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
     const float fade = smoothstep01((length - behind) / (0.3f * length)) * smoothstep01(behind / (0.2f * length));
-    p += offAxis(rest, centre, f) * orders[size_t(f)].foldScale[group] * (height * fade);
+    p += offAxis(rest, centre, f) * tables[size_t(f)].foldScale[group] * (height * fade);
   }
   return p;
 }
@@ -201,20 +229,47 @@ float foldScale(const glm::vec3& rest, const glm::vec3& centre, int f, float beh
 void DeformableBody::Impl::prepareCrush() {
   restCentre = 0.5f * (restBounds.min + restBounds.max);
   const uint32_t groups = topology.groupCount();
+  auto tables = std::make_shared<CrushTables>();
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
-    FaceOrder& order = faceOrders[size_t(f)];
-    order.extent = -INFINITY;
+    FaceTable& table = (*tables)[size_t(f)];
+    table.extent = -INFINITY;
     for (uint32_t g = 0; g < groups; ++g)
-      order.extent = std::max(order.extent, frame.sign * restPositions[topology.representative[g]][frame.axis]);
-    order.depthBehind.resize(groups);
-    order.foldScale.resize(groups);
-    for (uint32_t g = 0; g < groups; ++g) {
-      const glm::vec3& rest = restPositions[topology.representative[g]];
-      order.depthBehind[g] = order.extent - frame.sign * rest[frame.axis];
-      order.foldScale[g] = foldScale(rest, restCentre, f, order.depthBehind[g], settings.crush);
+      table.extent = std::max(table.extent, frame.sign * restPositions[topology.representative[g]][frame.axis]);
+
+    // Strips of equal width over the rest bounds, filled by counting (each in group order).
+    const float low = restBounds.min[frame.lateral], width = (restBounds.max[frame.lateral] - low) / float(kCrushStrips);
+    const auto stripOf = [&](uint32_t g) {
+      const float s = (restPositions[topology.representative[g]][frame.lateral] - low) / width;
+      return s > 0.0f ? std::min(int(s), kCrushStrips - 1) : 0;  // and 0 for NaN (a flat body)
+    };
+    table.stripStart.assign(kCrushStrips + 1, 0);
+    for (uint32_t g = 0; g < groups; ++g) ++table.stripStart[size_t(stripOf(g)) + 1];
+    for (int s = 0; s < kCrushStrips; ++s) table.stripStart[size_t(s) + 1] += table.stripStart[size_t(s)];
+    std::vector<uint32_t> next(table.stripStart.begin(), table.stripStart.end() - 1);
+    table.group.resize(groups);
+    for (uint32_t g = 0; g < groups; ++g) table.group[next[size_t(stripOf(g))]++] = g;
+
+    table.foldScale.resize(groups);
+    table.behind.resize(groups);
+    table.lateral.resize(groups);
+    table.across.resize(groups);
+    table.stripLow.assign(kCrushStrips, INFINITY);
+    table.stripHigh.assign(kCrushStrips, -INFINITY);
+    for (int s = 0; s < kCrushStrips; ++s) {
+      for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i) {
+        const uint32_t g = table.group[i];
+        const glm::vec3& rest = restPositions[topology.representative[g]];
+        table.behind[i] = table.extent - frame.sign * rest[frame.axis];
+        table.lateral[i] = rest[frame.lateral];
+        table.across[i] = rest[frame.across];
+        table.foldScale[g] = foldScale(rest, restCentre, f, table.behind[i], settings.crush);
+        table.stripLow[size_t(s)] = std::min(table.stripLow[size_t(s)], table.lateral[i]);
+        table.stripHigh[size_t(s)] = std::max(table.stripHigh[size_t(s)], table.lateral[i]);
+      }
     }
   }
+  crushTables = std::move(tables);
 }
 
 template <bool everyGroup>
@@ -241,7 +296,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     }
     const uint32_t r = topology.representative[group];
     const glm::vec3 target =
-        crushedPosition(restPositions[r], group, restCentre, state, faceOrders, reaches, look);
+        crushedPosition(restPositions[r], group, restCentre, state, *crushTables, reaches, look);
     if (target == positions[r]) return;
     for (uint32_t v : topology.members[group]) positions[v] = target;
     *nextDisplaced = group;
@@ -261,16 +316,26 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     for (uint32_t g = 0; g < topology.groupCount(); ++g) visit(g);
   } else {
     // Groups within reach of a face whose crush changed: the old crush's reach too, since what it
-    // moved and the new one may not must go back. One pass per such face in group order: the
-    // depths are read sequentially and the groups visited in memory order (a depth-sorted list
-    // visits them scattered, which measured slower than computing every group).
+    // moved and the new one may not must go back. Strip by strip, each against the reach of the
+    // samples it reads (a contact deepens a few of them), each in group order: the table is read
+    // sequentially and the groups visited in memory order (a depth-sorted list visits them
+    // scattered, which measured slower than computing every group).
     for (int f = 0; f < kCrushFaces; ++f) {
-      if (std::memcmp(&state.faces[f], &shownCrush.faces[f], sizeof(FaceCrush)) == 0) continue;
-      const float within = std::max(reach(state.faces[f], look), reach(shownCrush.faces[f], look));
-      const SameCrush same(state.faces[f], shownCrush.faces[f], kFrames[f], look);
-      const std::span<const float> depth = faceOrders[size_t(f)].depthBehind;
-      for (uint32_t g = 0; g < uint32_t(depth.size()); ++g)
-        if (depth[g] < within && !same.covers(restPositions[topology.representative[g]])) visit(g);
+      const FaceCrush &now = state.faces[f], &shown = shownCrush.faces[f];
+      if (std::memcmp(&now, &shown, sizeof(FaceCrush)) == 0) continue;
+      const SameCrush same(now, shown, look);
+      const FaceTable& table = (*crushTables)[size_t(f)];
+      for (int s = 0; s < kCrushStrips; ++s) {
+        const float low = table.stripLow[size_t(s)], high = table.stripHigh[size_t(s)];
+        if (!(low <= high) || same.coversStrip(low, high)) continue;  // empty, or the same
+        const float deepestNow = deepestBetween(now, low, high), deepestShown = deepestBetween(shown, low, high);
+        const float within = std::max(reachOf(deepestNow, look), reachOf(deepestShown, look));
+        AcrossRange across(now, deepestNow, look);
+        across |= AcrossRange(shown, deepestShown, look);
+        for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i)
+          if (table.behind[i] < within && across.contains(table.across[i]) && !same.covers(table.lateral[i], table.across[i]))
+            visit(table.group[i]);
+      }
     }
   }
   faceCount = uint32_t(nextFace - faces.data());

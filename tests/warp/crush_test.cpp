@@ -142,6 +142,12 @@ TEST(Crush, RedrawsAfterPartialChangesMatchRecomputingEverything) {
       [&] { patch(22, 23, 0.25f); front.hitHigh = 0.5f; },  // the last ones, and higher hits
       [&] { patch(12, 12, 0.6f); },               // one sample, deeper than all: a longer reach
       [&] { front.spanLow = -0.95f; },            // the span itself
+      // Shallower again (a state need not grow): what the old crush moved beyond the new reach,
+      // in its strips or across, must go back.
+      [&] { front.depth[12] = 0.05f; },           // one strip's reach shrinks
+      [&] { front.hitHigh = 0.2f; },              // the hits' range, and its falloff, narrow
+      [&] { patch(3, 20, 0.15f); front.hitLow = 0.0f; },  // wide and shallow, hits moved once more
+      [&] { front.hitLow = -0.7f; front.hitHigh = -0.6f; },  // only low hits: the top goes back
   };
   for (size_t step = 0; step < steps.size(); ++step) {
     steps[step]();
