@@ -52,15 +52,21 @@ struct DentTally {
 
 // For drawing crush, per face, from the rest pose alone: built with a body and shared by its
 // copies (a 260k-vertex body's tables are ~20 MB). The groups are listed in strips across the
-// face's lateral axis, each strip in group order, so that a redraw reads only the strips whose
-// crush changed, against the reach of the samples each strip reads, in memory order.
+// face's lateral axis, each strip in slices of depth, each slice in group order, so that a redraw
+// reads only the strips whose crush changed, to the reach of the samples each strip reads, in
+// memory order.
 // Strips per face: four per crush sample, so that a strip's reach is that of the few samples it
 // reads, and a contact's change of 4-9 samples leaves most strips alone.
 inline constexpr int kCrushStrips = 4 * kCrushSamples;
+// Slices of a strip by depth behind the face, so that a redraw stops at the reach: 5 cm (a few
+// rows of a dense mesh, still in memory order within), at most 1024 of them.
+inline constexpr float kCrushSliceDepth = 0.05f;  // m
+inline constexpr int kCrushMaxSlices = 1024;
 
 struct FaceTable {
   float extent = 0.0f;           // m, outermost rest coordinate along the face's outward axis
   std::vector<float> foldScale;  // per group: the rest-only part of its fold (foldScale())
+  float sliceDepth = kCrushSliceDepth;      // m
   std::vector<uint32_t> stripStart;         // strip s is entries [stripStart[s], stripStart[s + 1])
   std::vector<float> stripLow, stripHigh;   // m, lateral range of each strip's entries
   std::vector<uint32_t> group;              // per entry

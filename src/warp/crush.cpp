@@ -32,12 +32,11 @@ float smoothstep01(float t) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-// Linear between sample points, flat beyond the first and last.
-float sampleDepth(const FaceCrush& f, float u) {
-  const float span = f.spanHigh - f.spanLow;
-  if (!(span > 0.0f)) return f.depth[0];
-  const float x = (u - f.spanLow) / span * float(kCrushSamples) - 0.5f;
-  if (x <= 0.0f) return f.depth[0];
+// Linear between sample points, flat beyond the first and last. samplesPerMetre: kCrushSamples
+// over the span, 0 without one (every vertex reads the first sample).
+float sampleDepth(const FaceCrush& f, float samplesPerMetre, float u) {
+  const float x = (u - f.spanLow) * samplesPerMetre - 0.5f;
+  if (!(x > 0.0f)) return f.depth[0];  // also NaN: at spanLow of a span too narrow for floats
   if (x >= float(kCrushSamples - 1)) return f.depth[kCrushSamples - 1];
   const int i = int(x);
   return f.depth[i] + (f.depth[i + 1] - f.depth[i]) * (x - float(i));
@@ -65,7 +64,6 @@ float deepestBetween(const FaceCrush& f, float low, float high) {
 float reachOf(float c, const CrushLook& look) {
   return c > 0.0f ? (c + look.band + look.bandPerCrush * c) * 1.0001f : 0.0f;
 }
-float reach(const FaceCrush& f, const CrushLook& look) { return reachOf(deepest(f), look); }
 
 // The across range outside which acrossWeight is 0 for every crush up to c, a millimetre wider
 // for rounding; empty without hits or crush.
@@ -88,6 +86,7 @@ struct AcrossRange {
 float acrossWeight(const FaceCrush& f, float w, float crush, const CrushLook& look) {
   if (f.hitLow > f.hitHigh) return 0.0f;
   const float outside = std::max({f.hitLow - look.acrossMargin - w, w - f.hitHigh - look.acrossMargin, 0.0f});
+  if (!(outside > 0.0f)) return 1.0f;  // what the fade gives at 0, without its division
   return smoothstep01(1.0f - outside / (look.acrossFalloff + look.acrossFalloffPerCrush * crush));
 }
 
@@ -166,33 +165,44 @@ glm::vec3 offAxis(const glm::vec3& rest, const glm::vec3& centre, int f) {
   return off;
 }
 
+// What drawing one face of a crush state needs of it, worked out before the first vertex.
+struct FaceDrawing {
+  float reach;            // farthest `length` (crushedPosition) of the face; 0: uncrushed
+  float samplesPerMetre;  // for sampleDepth
+
+  FaceDrawing() = default;
+  FaceDrawing(const FaceCrush& f, const CrushLook& look) : reach(reachOf(deepest(f), look)) {
+    const float span = f.spanHigh - f.spanLow;
+    samplesPerMetre = span > 0.0f ? float(kCrushSamples) / span : 0.0f;
+  }
+};
+
 // Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
 // face; the material within `length` of the face is squeezed so the face moves in by the crush c,
 // linearly less with depth, zero at `length`; the squeezed length comes out as folds (see
-// foldScale), as high as the squeeze needs. `reach` is each face's farthest `length` in this state
-// (0: uncrushed), so most faces cost one comparison.
+// foldScale), as high as the squeeze needs. Most faces cost one comparison, against the reach.
 glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const glm::vec3& centre, const CrushState& state,
-                          const CrushTables& tables, const float (&reach)[kCrushFaces],
+                          const CrushTables& tables, const FaceDrawing (&drawing)[kCrushFaces],
                           const CrushLook& look) {
   glm::vec3 p = rest;
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceFrame& frame = kFrames[f];
     const float behind = tables[size_t(f)].extent - frame.sign * rest[frame.axis];
-    if (!(behind < reach[f])) continue;
+    if (!(behind < drawing[f].reach)) continue;
     const FaceCrush& crush = state.faces[f];
-    const float full = sampleDepth(crush, rest[frame.lateral]);
+    const float full = sampleDepth(crush, drawing[f].samplesPerMetre, rest[frame.lateral]);
     if (!(full > 0.0f)) continue;
     const float c = full * acrossWeight(crush, rest[frame.across], full, look);
     const float length = c + look.band + look.bandPerCrush * c;
     if (!(c > 0.0f) || behind >= length) continue;
-    const float push = c * (1.0f - behind / length);
-    p[frame.axis] -= frame.sign * push;
+    const float t = behind / length;  // the vertex's share of the squeezed depth
+    p[frame.axis] -= frame.sign * c * (1.0f - t);
     // Height at which a length `length` of sheet fits in `length - c` as a zigzag: a fold of
-    // foldWavelength of panel is squeezed into foldWavelength / squeeze.
-    const float squeeze = length / (length - c);
-    const float height = look.foldRelief * 0.5f * (look.foldWavelength / squeeze) * std::sqrt(squeeze * squeeze - 1.0f);
+    // foldWavelength of panel squeezed by s = length / (length - c) rises by
+    // foldWavelength / s * sqrt(s^2 - 1) / 2, which is the expression below without its divisions.
+    const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(c * (2.0f * length - c)) / length;
     // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
-    const float fade = smoothstep01((length - behind) / (0.3f * length)) * smoothstep01(behind / (0.2f * length));
+    const float fade = smoothstep01((1.0f - t) * (1.0f / 0.3f)) * smoothstep01(t * 5.0f);
     p += offAxis(rest, centre, f) * tables[size_t(f)].foldScale[group] * (height * fade);
   }
   return p;
@@ -237,18 +247,27 @@ void DeformableBody::Impl::prepareCrush() {
     for (uint32_t g = 0; g < groups; ++g)
       table.extent = std::max(table.extent, frame.sign * restPositions[topology.representative[g]][frame.axis]);
 
-    // Strips of equal width over the rest bounds, filled by counting (each in group order).
+    // Strips of equal width over the rest bounds, each in slices of depth behind the face, each
+    // slice in group order: filled by counting, with key strip * slices + slice.
     const float low = restBounds.min[frame.lateral], width = (restBounds.max[frame.lateral] - low) / float(kCrushStrips);
-    const auto stripOf = [&](uint32_t g) {
-      const float s = (restPositions[topology.representative[g]][frame.lateral] - low) / width;
-      return s > 0.0f ? std::min(int(s), kCrushStrips - 1) : 0;  // and 0 for NaN (a flat body)
+    const float depth = restBounds.max[frame.axis] - restBounds.min[frame.axis];
+    table.sliceDepth = std::max(kCrushSliceDepth, depth / float(kCrushMaxSlices));
+    const int slices = std::min(int(depth / table.sliceDepth) + 1, kCrushMaxSlices);
+    // Both 0 for NaN (a flat body).
+    const auto bin = [](float x, int bins) { return x > 0.0f ? std::min(int(x), bins - 1) : 0; };
+    const auto keyOf = [&](uint32_t g) {
+      const glm::vec3& rest = restPositions[topology.representative[g]];
+      const float behind = table.extent - frame.sign * rest[frame.axis];
+      return size_t(bin((rest[frame.lateral] - low) / width, kCrushStrips)) * size_t(slices) +
+             size_t(bin(behind / table.sliceDepth, slices));
     };
-    table.stripStart.assign(kCrushStrips + 1, 0);
-    for (uint32_t g = 0; g < groups; ++g) ++table.stripStart[size_t(stripOf(g)) + 1];
-    for (int s = 0; s < kCrushStrips; ++s) table.stripStart[size_t(s) + 1] += table.stripStart[size_t(s)];
-    std::vector<uint32_t> next(table.stripStart.begin(), table.stripStart.end() - 1);
+    std::vector<uint32_t> next(size_t(kCrushStrips) * size_t(slices) + 1, 0);
+    for (uint32_t g = 0; g < groups; ++g) ++next[keyOf(g) + 1];
+    for (size_t k = 1; k < next.size(); ++k) next[k] += next[k - 1];
+    table.stripStart.resize(kCrushStrips + 1);
+    for (int s = 0; s <= kCrushStrips; ++s) table.stripStart[size_t(s)] = next[size_t(s) * size_t(slices)];
     table.group.resize(groups);
-    for (uint32_t g = 0; g < groups; ++g) table.group[next[size_t(stripOf(g))]++] = g;
+    for (uint32_t g = 0; g < groups; ++g) table.group[next[keyOf(g)]++] = g;
 
     table.foldScale.resize(groups);
     table.behind.resize(groups);
@@ -279,8 +298,8 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     return {ImpactStatus::Rejected, 0};
   }
   const CrushLook& look = settings.crush;
-  float reaches[kCrushFaces];
-  for (int f = 0; f < kCrushFaces; ++f) reaches[f] = reach(state.faces[f], look);
+  FaceDrawing drawing[kCrushFaces];
+  for (int f = 0; f < kCrushFaces; ++f) drawing[f] = FaceDrawing(state.faces[f], look);
   nextEpoch();
   faceCount = 0;
   normalGroupCount = 0;
@@ -296,7 +315,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     }
     const uint32_t r = topology.representative[group];
     const glm::vec3 target =
-        crushedPosition(restPositions[r], group, restCentre, state, *crushTables, reaches, look);
+        crushedPosition(restPositions[r], group, restCentre, state, *crushTables, drawing, look);
     if (target == positions[r]) return;
     for (uint32_t v : topology.members[group]) positions[v] = target;
     *nextDisplaced = group;
@@ -317,9 +336,10 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
   } else {
     // Groups within reach of a face whose crush changed: the old crush's reach too, since what it
     // moved and the new one may not must go back. Strip by strip, each against the reach of the
-    // samples it reads (a contact deepens a few of them), each in group order: the table is read
-    // sequentially and the groups visited in memory order (a depth-sorted list visits them
-    // scattered, which measured slower than computing every group).
+    // samples it reads (a contact deepens a few of them), slice by slice of depth until beyond
+    // the reach, each slice in group order: the table is read sequentially and the groups of a
+    // slice visited in memory order (a list sorted by depth alone visits them scattered, which
+    // measured slower than computing every group).
     for (int f = 0; f < kCrushFaces; ++f) {
       const FaceCrush &now = state.faces[f], &shown = shownCrush.faces[f];
       if (std::memcmp(&now, &shown, sizeof(FaceCrush)) == 0) continue;
@@ -332,9 +352,14 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
         const float within = std::max(reachOf(deepestNow, look), reachOf(deepestShown, look));
         AcrossRange across(now, deepestNow, look);
         across |= AcrossRange(shown, deepestShown, look);
-        for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i)
+        // Deeper slices follow: an entry two slices beyond the reach ends the strip (one slice
+        // would do, the second is for the rounding of the slicing).
+        const float end = within + 2.0f * table.sliceDepth;
+        for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i) {
+          if (table.behind[i] >= end) break;
           if (table.behind[i] < within && across.contains(table.across[i]) && !same.covers(table.lateral[i], table.across[i]))
             visit(table.group[i]);
+        }
       }
     }
   }

@@ -144,6 +144,22 @@ void checkMesh(const SurfaceMesh& mesh) {
              ", out of range for " + std::to_string(n) + " vertices");
 }
 
+// Triangles in the order of their lowest corner, each keeping its corners: the vertices a dent or
+// a crush moves are a few runs of the vertex numbering (Morton order, reorderForLocality), and
+// their triangles then are too, so the normals it recomputes are read and written in runs. In
+// the order a mesh comes in, a 100k-vertex crush stalled on scattered triangles for a third of
+// its time. A counting sort: O(vertices + triangles), stable.
+std::vector<uint32_t> byLowestCorner(const std::vector<uint32_t>& indices, uint32_t vertexCount) {
+  const size_t triangles = indices.size() / 3;
+  const auto lowest = [&](size_t t) { return std::min({indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]}); };
+  std::vector<uint32_t> start(size_t(vertexCount) + 1, 0);
+  for (size_t t = 0; t < triangles; ++t) ++start[lowest(t) + 1];
+  for (uint32_t v = 0; v < vertexCount; ++v) start[v + 1] += start[v];
+  std::vector<uint32_t> sorted(indices.size());
+  for (size_t t = 0; t < triangles; ++t) std::copy_n(&indices[3 * t], 3, &sorted[3 * size_t(start[lowest(t)]++)]);
+  return sorted;
+}
+
 }  // namespace
 
 DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings(s) {
@@ -153,7 +169,7 @@ DeformableBody::Impl::Impl(SurfaceMesh&& mesh, const WarpSettings& s) : settings
   vertexCount = uint32_t(mesh.positions.size());
   positions = std::move(mesh.positions);
   positions.emplace_back(0.0f);
-  indices = std::move(mesh.indices);
+  indices = byLowestCorner(mesh.indices, vertexCount);
   restPositions = positions;
   topology = detail::Topology(vertexPositions(), indices);
 

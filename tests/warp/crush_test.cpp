@@ -78,7 +78,9 @@ TEST(Crush, AnOffsetCrushLeavesTheOtherHalfAlone) {
   bool leftMoved = false;
   for (size_t v = 0; v < body.vertexCount(); ++v) {
     const glm::vec3 rest = body.restPositions()[v];
-    if (rest.x < -sampleSpacing) EXPECT_EQ(body.positions()[v], rest);
+    if (rest.x < -sampleSpacing) {
+      EXPECT_EQ(body.positions()[v], rest);
+    }
     if (rest.x > 0.3f && body.positions()[v] != rest) leftMoved = true;
   }
   EXPECT_TRUE(leftMoved);
@@ -94,8 +96,11 @@ TEST(Crush, HitsLowDownLeaveTheTopAlone) {
   DeformableBody body(carShell(), settings);
   body.applyCrush(state);
   const float fadeEnd = front.hitHigh + settings.crush.acrossMargin + settings.crush.acrossFalloff + settings.crush.acrossFalloffPerCrush * 0.4f;
-  for (size_t v = 0; v < body.vertexCount(); ++v)
-    if (body.restPositions()[v].y > fadeEnd) EXPECT_EQ(body.positions()[v], body.restPositions()[v]);
+  for (size_t v = 0; v < body.vertexCount(); ++v) {
+    if (body.restPositions()[v].y > fadeEnd) {
+      EXPECT_EQ(body.positions()[v], body.restPositions()[v]);
+    }
+  }
 }
 
 TEST(Crush, IndexedAndBruteForceAgreeBitForBit) {

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 #include <vector>
 
 namespace crumple::warp {
@@ -169,12 +171,42 @@ TEST(SmoothMode, BelowMinimumAndFarAwayLeaveNoTrace) {
   EXPECT_EQ(body.dentCentroid(), glm::vec3(0.0f));
 }
 
+// A mesh's triangles as a sorted list of corner triples, each as given: the same triangles, in
+// any order, compare equal.
+std::vector<std::array<uint32_t, 3>> trianglesOf(std::span<const uint32_t> indices) {
+  std::vector<std::array<uint32_t, 3>> triangles;
+  for (size_t t = 0; t < indices.size() / 3; ++t) triangles.push_back({indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]});
+  std::sort(triangles.begin(), triangles.end());
+  return triangles;
+}
+
 TEST(SmoothMode, TopologyNeverChanges) {
   const SurfaceMesh mesh = test::ellipsoid(40, 80, {0.9f, 0.7f, 2.1f});
   DeformableBody body(mesh, WarpSettings{});
   for (int i = 0; i < 20; ++i) body.applyImpact({{0.0f, 0.0f, 2.1f}, {0.0f, 0.0f, -1.0f}, 8000.0f});
   EXPECT_EQ(body.vertexCount(), mesh.positions.size());
-  EXPECT_TRUE(std::equal(body.indices().begin(), body.indices().end(), mesh.indices.begin(), mesh.indices.end()));
+  EXPECT_EQ(trianglesOf(body.indices()), trianglesOf(mesh.indices));
+}
+
+TEST(SmoothMode, KeepsTheMeshsTrianglesInTheOrderOfTheirLowestCorner) {
+  SurfaceMesh mesh = test::ellipsoid(8, 16, {0.9f, 0.7f, 2.1f});
+  // The triangles shuffled, and each one's corners turned round once: a mesh as an exporter
+  // may write it.
+  std::vector<uint32_t> shuffled;
+  for (size_t t = mesh.indices.size() / 3; t-- > 0;) {
+    const uint32_t* corner = &mesh.indices[3 * t];
+    shuffled.insert(shuffled.end(), {corner[1], corner[2], corner[0]});
+  }
+  mesh.indices = shuffled;
+  const DeformableBody body(mesh, WarpSettings{});
+  const std::span<const uint32_t> kept = body.indices();
+  EXPECT_EQ(trianglesOf(kept), trianglesOf(mesh.indices));  // the same triangles, corners in the same turn
+  uint32_t previous = 0;
+  for (size_t t = 0; t < kept.size() / 3; ++t) {
+    const uint32_t lowest = std::min({kept[3 * t], kept[3 * t + 1], kept[3 * t + 2]});
+    EXPECT_LE(previous, lowest) << "triangle " << t;
+    previous = lowest;
+  }
 }
 
 TEST(SmoothMode, BoundsContainEveryPositionAndGrowOutward) {

@@ -213,7 +213,7 @@ class DeformableBody {
   std::span<const glm::vec3> positions() const;
   std::span<const glm::vec3> normals() const;
   std::span<const glm::vec3> restPositions() const;
-  std::span<const uint32_t> indices() const;
+  std::span<const uint32_t> indices() const;  // the mesh's triangles, by lowest corner (corners as given)
   size_t vertexCount() const;
   Bounds bounds() const;
 
