@@ -55,8 +55,9 @@ struct DentTally {
 // face's lateral axis, each strip in slices of depth, each slice in group order, so that a redraw
 // reads only the strips whose crush changed, to the reach of the samples each strip reads, in
 // memory order.
-// Strips per face: four per crush sample, so that a strip's reach is that of the few samples it
-// reads, and a contact's change of 4-9 samples leaves most strips alone.
+// Strips per face, over the rest bounds: four per crush sample where physics' span is the body's
+// width (it is, for a fitted car), so that a strip's reach is that of the few samples it reads,
+// and a contact's change of 4-9 samples leaves most strips alone.
 inline constexpr int kCrushStrips = 4 * kCrushSamples;
 // Slices of a strip by depth behind the face, so that a redraw stops at the reach: 5 cm (a few
 // rows of a dense mesh, still in memory order within), at most 1024 of them.
@@ -111,7 +112,7 @@ struct DeformableBody::Impl {
   uint32_t epoch = 0;
   std::vector<uint32_t> triangleStamp;  // in faces
   std::vector<uint32_t> groupStamp;     // in normalGroups
-  std::vector<uint32_t> movedStamp;     // group moved (reference path)
+  std::vector<uint32_t> movedStamp;     // group moved (dents, reference path) or visited (crush redraws)
   std::vector<uint32_t> faces;          // [0, faceCount): triangles with a moved corner
   uint32_t faceCount = 0;
   std::vector<uint32_t> normalGroups;   // [0, normalGroupCount): groups whose normal is recomputed

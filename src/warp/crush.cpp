@@ -32,11 +32,29 @@ float smoothstep01(float t) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-// Linear between sample points, flat beyond the first and last. samplesPerMetre: kCrushSamples
-// over the span, 0 without one (every vertex reads the first sample).
-float sampleDepth(const FaceCrush& f, float samplesPerMetre, float u) {
-  const float x = (u - f.spanLow) * samplesPerMetre - 0.5f;
-  if (!(x > 0.0f)) return f.depth[0];  // also NaN: at spanLow of a span too narrow for floats
+// Where a lateral coordinate u falls among a face's samples: sample i sits at x = i, and
+// sampleDepth reads samples floor(x) and floor(x) + 1 (the first alone for x <= 0, the last alone
+// for x >= kCrushSamples - 1). Drawing and culling both map through it, so they agree on which
+// samples a position reads.
+struct SampleMap {
+  float spanLow = 0.0f;
+  float perMetre = 0.0f;  // 0: no span, or one too narrow for floats; every position reads sample 0
+
+  SampleMap() = default;
+  explicit SampleMap(const FaceCrush& f) : spanLow(f.spanLow) {
+    const float span = f.spanHigh - f.spanLow, perMetre24 = float(kCrushSamples) / span;
+    if (span > 0.0f && std::isfinite(perMetre24)) perMetre = perMetre24;
+  }
+  bool spans() const { return perMetre > 0.0f; }
+  // Non-decreasing in u; never NaN when spans() (u and spanLow are finite).
+  float at(float u) const { return (u - spanLow) * perMetre - 0.5f; }
+};
+
+// Linear between sample points, flat beyond the first and last.
+float sampleDepth(const FaceCrush& f, const SampleMap& map, float u) {
+  if (!map.spans()) return f.depth[0];
+  const float x = map.at(u);
+  if (x <= 0.0f) return f.depth[0];
   if (x >= float(kCrushSamples - 1)) return f.depth[kCrushSamples - 1];
   const int i = int(x);
   return f.depth[i] + (f.depth[i + 1] - f.depth[i]) * (x - float(i));
@@ -44,17 +62,14 @@ float sampleDepth(const FaceCrush& f, float samplesPerMetre, float u) {
 
 float deepest(const FaceCrush& f) { return *std::max_element(std::begin(f.depth), std::end(f.depth)); }
 
-// The deepest sample that sampleDepth reads anywhere in [low, high] of the lateral axis, with a
-// sample's margin on each side for the rounding of that mapping.
-float deepestBetween(const FaceCrush& f, float low, float high) {
-  const float span = f.spanHigh - f.spanLow;
-  if (!(span > 0.0f)) return f.depth[0];
-  const auto sampleBelow = [&](float u) { return std::floor((u - f.spanLow) / span * float(kCrushSamples) - 0.5f); };
-  const float first = sampleBelow(low) - 1.0f, last = sampleBelow(high) + 2.0f;
-  if (!(first <= last)) return deepest(f);  // NaN: a span too wide for floats
-  const int from = int(std::clamp(first, 0.0f, float(kCrushSamples - 1)));
-  const int to = int(std::clamp(last, 0.0f, float(kCrushSamples - 1)));
-  return *std::max_element(f.depth + from, f.depth + to + 1);
+// The deepest sample that sampleDepth reads anywhere in [low, high] of the lateral axis: x is
+// non-decreasing in u, so those are the samples from floor(x(low)) to floor(x(high)) + 1; one more
+// on each side in case a compiler rounds two evaluations of x differently (a fused multiply-add).
+float deepestBetween(const FaceCrush& f, const SampleMap& map, float low, float high) {
+  if (!map.spans()) return f.depth[0];
+  const auto clamped = [](float i) { return int(std::clamp(i, 0.0f, float(kCrushSamples - 1))); };
+  const int first = clamped(std::floor(map.at(low)) - 1.0f), last = clamped(std::floor(map.at(high)) + 2.0f);
+  return *std::max_element(f.depth + first, f.depth + last + 1);
 }
 
 // Farthest behind the face a vertex can be and still move under this crush, with a margin for
@@ -65,6 +80,9 @@ float reachOf(float c, const CrushLook& look) {
   return c > 0.0f ? (c + look.band + look.bandPerCrush * c) * 1.0001f : 0.0f;
 }
 
+// Across, how far beyond the hits' range (plus margin) a crush fades out.
+float falloffWidth(float crush, const CrushLook& look) { return look.acrossFalloff + look.acrossFalloffPerCrush * crush; }
+
 // The across range outside which acrossWeight is 0 for every crush up to c, a millimetre wider
 // for rounding; empty without hits or crush.
 struct AcrossRange {
@@ -72,7 +90,7 @@ struct AcrossRange {
 
   AcrossRange(const FaceCrush& f, float c, const CrushLook& look) {
     if (f.hitLow > f.hitHigh || !(c > 0.0f)) return;
-    const float widest = look.acrossMargin + look.acrossFalloff + look.acrossFalloffPerCrush * c + 1e-3f;
+    const float widest = look.acrossMargin + falloffWidth(c, look) + 1e-3f;
     low = f.hitLow - widest, high = f.hitHigh + widest;
   }
   AcrossRange& operator|=(const AcrossRange& o) {
@@ -80,6 +98,7 @@ struct AcrossRange {
     return *this;
   }
   bool contains(float w) const { return w > low && w < high; }
+  bool empty() const { return !(low < high); }
 };
 
 // 1 across the hits' range (plus margin), fading to 0 beyond it.
@@ -87,7 +106,7 @@ float acrossWeight(const FaceCrush& f, float w, float crush, const CrushLook& lo
   if (f.hitLow > f.hitHigh) return 0.0f;
   const float outside = std::max({f.hitLow - look.acrossMargin - w, w - f.hitHigh - look.acrossMargin, 0.0f});
   if (!(outside > 0.0f)) return 1.0f;  // what the fade gives at 0, without its division
-  return smoothstep01(1.0f - outside / (look.acrossFalloff + look.acrossFalloffPerCrush * crush));
+  return smoothstep01(1.0f - outside / falloffWidth(crush, look));
 }
 
 // Smooth value noise in [0, 1), the same on every platform.
@@ -110,29 +129,28 @@ float valueNoise(float x) {
 // few samples per contact (4-9 of 24 in the arena pile-up), so most of what lies within reach of a
 // crushed face is where it was.
 struct SameCrush {
-  float changedLow = INFINITY, changedHigh = -INFINITY;  // lateral range whose depth may differ
+  SampleMap map;                                        // the same in both states where it matters
+  float changedLow = INFINITY, changedHigh = -INFINITY;  // range of map.at(u) whose depth may differ
   // Across, acrossWeight's distance outside the hits is the same in both states (or zero in both)
   // where each edge of the hits is the same or both lie beyond it.
   bool lowSame, highSame, comparable;  // comparable: the same hits, or hits in both
   float lowBound = INFINITY, highBound = -INFINITY;
 
   SameCrush(const FaceCrush& a, const FaceCrush& b, const CrushLook& look)
-      : lowSame(a.hitLow == b.hitLow),
+      : map(a),
+        lowSame(a.hitLow == b.hitLow),
         highSame(a.hitHigh == b.hitHigh),
         comparable((lowSame && highSame) || (a.hitLow <= a.hitHigh && b.hitLow <= b.hitHigh)) {
     int first = kCrushSamples, last = -1;
     for (int i = 0; i < kCrushSamples; ++i)
       if (a.depth[i] != b.depth[i]) first = std::min(first, i), last = i;
-    const float span = a.spanHigh - a.spanLow;
-    if (a.spanLow != b.spanLow || a.spanHigh != b.spanHigh || !(span > 0.0f)) {
+    if (a.spanLow != b.spanLow || a.spanHigh != b.spanHigh || !map.spans()) {
       changedLow = -INFINITY, changedHigh = INFINITY;
     } else if (last >= 0) {
-      // Sample i is read between the positions of samples i - 1 and i + 1, the end samples beyond
-      // them too (sampleDepth: sample i sits at spanLow + (i + 0.5) * step); one step more on each
-      // side covers the rounding of that mapping.
-      const float step = span / float(kCrushSamples);
-      changedLow = first == 0 ? -INFINITY : a.spanLow + (float(first) - 1.5f) * step;
-      changedHigh = last == kCrushSamples - 1 ? INFINITY : a.spanLow + (float(last) + 2.5f) * step;
+      // Sample i is read where i - 1 <= x < i + 1, the end samples beyond too (SampleMap); one
+      // sample more on each side as in deepestBetween.
+      changedLow = first == 0 ? -INFINITY : float(first) - 2.0f;
+      changedHigh = last == kCrushSamples - 1 ? INFINITY : float(last) + 2.0f;
     }
     // A millimetre inside the edges, for rounding.
     lowBound = std::max(a.hitLow, b.hitLow) - look.acrossMargin + 1e-3f;
@@ -140,11 +158,14 @@ struct SameCrush {
   }
 
   bool covers(float u, float w) const {
-    if (!(u < changedLow || u > changedHigh)) return false;
+    const float x = map.at(u);
+    if (!(x < changedLow || x > changedHigh)) return false;
     return comparable && (lowSame || w >= lowBound) && (highSame || w <= highBound);
   }
-  // Everything in a strip of the lateral axis.
-  bool coversStrip(float low, float high) const { return lowSame && highSame && (high < changedLow || low > changedHigh); }
+  // Everything in [low, high] of the lateral axis (x is non-decreasing in u).
+  bool coversStrip(float low, float high) const {
+    return lowSame && highSame && (map.at(high) < changedLow || map.at(low) > changedHigh);
+  }
 };
 
 bool finiteState(const CrushState& state) {
@@ -167,14 +188,11 @@ glm::vec3 offAxis(const glm::vec3& rest, const glm::vec3& centre, int f) {
 
 // What drawing one face of a crush state needs of it, worked out before the first vertex.
 struct FaceDrawing {
-  float reach;            // farthest `length` (crushedPosition) of the face; 0: uncrushed
-  float samplesPerMetre;  // for sampleDepth
+  float reach = 0.0f;  // farthest `length` (crushedPosition) of the face; 0: uncrushed
+  SampleMap map;
 
   FaceDrawing() = default;
-  FaceDrawing(const FaceCrush& f, const CrushLook& look) : reach(reachOf(deepest(f), look)) {
-    const float span = f.spanHigh - f.spanLow;
-    samplesPerMetre = span > 0.0f ? float(kCrushSamples) / span : 0.0f;
-  }
+  FaceDrawing(const FaceCrush& f, const CrushLook& look) : reach(reachOf(deepest(f), look)), map(f) {}
 };
 
 // Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
@@ -190,17 +208,20 @@ glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const glm::vec3
     const float behind = tables[size_t(f)].extent - frame.sign * rest[frame.axis];
     if (!(behind < drawing[f].reach)) continue;
     const FaceCrush& crush = state.faces[f];
-    const float full = sampleDepth(crush, drawing[f].samplesPerMetre, rest[frame.lateral]);
+    const float full = sampleDepth(crush, drawing[f].map, rest[frame.lateral]);
     if (!(full > 0.0f)) continue;
     const float c = full * acrossWeight(crush, rest[frame.across], full, look);
     const float length = c + look.band + look.bandPerCrush * c;
     if (!(c > 0.0f) || behind >= length) continue;
-    const float t = behind / length;  // the vertex's share of the squeezed depth
+    const float perLength = 1.0f / length;
+    const float t = behind * perLength;  // the vertex's share of the squeezed depth
     p[frame.axis] -= frame.sign * c * (1.0f - t);
     // Height at which a length `length` of sheet fits in `length - c` as a zigzag: a fold of
     // foldWavelength of panel squeezed by s = length / (length - c) rises by
-    // foldWavelength / s * sqrt(s^2 - 1) / 2, which is the expression below without its divisions.
-    const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(c * (2.0f * length - c)) / length;
+    // foldWavelength / s * sqrt(s^2 - 1) / 2, which is the expression below with q = c / length
+    // (in (0, 1), so it stays finite for any finite crush).
+    const float q = c * perLength;
+    const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(q * (2.0f - q));
     // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
     const float fade = smoothstep01((1.0f - t) * (1.0f / 0.3f)) * smoothstep01(t * 5.0f);
     p += offAxis(rest, centre, f) * tables[size_t(f)].foldScale[group] * (height * fade);
@@ -252,22 +273,23 @@ void DeformableBody::Impl::prepareCrush() {
     const float low = restBounds.min[frame.lateral], width = (restBounds.max[frame.lateral] - low) / float(kCrushStrips);
     const float depth = restBounds.max[frame.axis] - restBounds.min[frame.axis];
     table.sliceDepth = std::max(kCrushSliceDepth, depth / float(kCrushMaxSlices));
-    const int slices = std::min(int(depth / table.sliceDepth) + 1, kCrushMaxSlices);
-    // Both 0 for NaN (a flat body).
-    const auto bin = [](float x, int bins) { return x > 0.0f ? std::min(int(x), bins - 1) : 0; };
-    const auto keyOf = [&](uint32_t g) {
+    // Clamped before it is converted: x may be infinite (a strip width that underflows) or NaN (a
+    // flat body, or an extent that overflows); NaN goes to bin 0.
+    const auto bin = [](float x, int bins) { return x > 0.0f ? int(std::min(x, float(bins - 1))) : 0; };
+    const int slices = bin(depth / table.sliceDepth, kCrushMaxSlices) + 1;
+    std::vector<uint32_t> key(groups);
+    std::vector<uint32_t> cursor(size_t(kCrushStrips) * size_t(slices) + 1, 0);  // per key: where its next entry goes
+    for (uint32_t g = 0; g < groups; ++g) {
       const glm::vec3& rest = restPositions[topology.representative[g]];
       const float behind = table.extent - frame.sign * rest[frame.axis];
-      return size_t(bin((rest[frame.lateral] - low) / width, kCrushStrips)) * size_t(slices) +
-             size_t(bin(behind / table.sliceDepth, slices));
-    };
-    std::vector<uint32_t> next(size_t(kCrushStrips) * size_t(slices) + 1, 0);
-    for (uint32_t g = 0; g < groups; ++g) ++next[keyOf(g) + 1];
-    for (size_t k = 1; k < next.size(); ++k) next[k] += next[k - 1];
+      key[g] = uint32_t(bin((rest[frame.lateral] - low) / width, kCrushStrips) * slices + bin(behind / table.sliceDepth, slices));
+      ++cursor[key[g] + 1];
+    }
+    for (size_t k = 1; k < cursor.size(); ++k) cursor[k] += cursor[k - 1];
     table.stripStart.resize(kCrushStrips + 1);
-    for (int s = 0; s <= kCrushStrips; ++s) table.stripStart[size_t(s)] = next[size_t(s) * size_t(slices)];
+    for (int s = 0; s <= kCrushStrips; ++s) table.stripStart[size_t(s)] = cursor[size_t(s) * size_t(slices)];
     table.group.resize(groups);
-    for (uint32_t g = 0; g < groups; ++g) table.group[next[keyOf(g)]++] = g;
+    for (uint32_t g = 0; g < groups; ++g) table.group[cursor[key[g]]++] = g;
 
     table.foldScale.resize(groups);
     table.behind.resize(groups);
@@ -344,20 +366,24 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
       const FaceCrush &now = state.faces[f], &shown = shownCrush.faces[f];
       if (std::memcmp(&now, &shown, sizeof(FaceCrush)) == 0) continue;
       const SameCrush same(now, shown, look);
+      const SampleMap mapNow(now), mapShown(shown);
       const FaceTable& table = (*crushTables)[size_t(f)];
       for (int s = 0; s < kCrushStrips; ++s) {
         const float low = table.stripLow[size_t(s)], high = table.stripHigh[size_t(s)];
         if (!(low <= high) || same.coversStrip(low, high)) continue;  // empty, or the same
-        const float deepestNow = deepestBetween(now, low, high), deepestShown = deepestBetween(shown, low, high);
-        const float within = std::max(reachOf(deepestNow, look), reachOf(deepestShown, look));
+        const float deepestNow = deepestBetween(now, mapNow, low, high);
+        const float deepestShown = deepestBetween(shown, mapShown, low, high);
+        const float stripReach = std::max(reachOf(deepestNow, look), reachOf(deepestShown, look));
         AcrossRange across(now, deepestNow, look);
         across |= AcrossRange(shown, deepestShown, look);
+        if (!(stripReach > 0.0f) || across.empty()) continue;  // nothing here moves in either state
         // Deeper slices follow: an entry two slices beyond the reach ends the strip (one slice
         // would do, the second is for the rounding of the slicing).
-        const float end = within + 2.0f * table.sliceDepth;
+        const float end = stripReach + 2.0f * table.sliceDepth;
         for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i) {
           if (table.behind[i] >= end) break;
-          if (table.behind[i] < within && across.contains(table.across[i]) && !same.covers(table.lateral[i], table.across[i]))
+          if (table.behind[i] < stripReach && across.contains(table.across[i]) &&
+              !same.covers(table.lateral[i], table.across[i]))
             visit(table.group[i]);
         }
       }

@@ -128,49 +128,88 @@ TEST(Crush, IndexedAndBruteForceAgreeBitForBit) {
 // Redraws after contacts that change a few samples, the hits' range or the span, as physics'
 // contacts do: the indexed path leaves alone what draws the same, so after every step it must still
 // match recomputing every vertex, and drawing the state on an undented body, bit for bit.
-TEST(Crush, RedrawsAfterPartialChangesMatchRecomputingEverything) {
+// After a redraw, a body must be exactly what recomputing every vertex gives, and what a body
+// built afresh and drawn once gives: positions, normals and the ranges it reports changed.
+void expectAsRecomputed(DeformableBody& indexed, DeformableBody& brute, const CrushState& state, size_t step) {
+  indexed.applyCrush(state);
+  brute.applyCrushBruteForce(state);
+  DeformableBody direct(carShell(), WarpSettings{});
+  direct.applyCrush(state);
+  for (size_t v = 0; v < indexed.vertexCount(); ++v) {
+    ASSERT_EQ(indexed.positions()[v], brute.positions()[v]) << "step " << step << ", vertex " << v;
+    ASSERT_EQ(indexed.normals()[v], brute.normals()[v]) << "step " << step << ", vertex " << v;
+    ASSERT_EQ(indexed.positions()[v], direct.positions()[v]) << "step " << step << ", vertex " << v;
+  }
+  const std::vector<VertexRange> ra = indexed.takeDirtyRanges(), rb = brute.takeDirtyRanges();
+  ASSERT_EQ(ra.size(), rb.size()) << "step " << step;
+  for (size_t i = 0; i < ra.size(); ++i)
+    EXPECT_TRUE(ra[i].first == rb[i].first && ra[i].count == rb[i].count) << "step " << step;
+}
+
+void expectEveryStepAsRecomputed(CrushState& state, const std::vector<std::function<void()>>& steps) {
   DeformableBody indexed(carShell(), WarpSettings{}), brute(carShell(), WarpSettings{});
+  for (size_t step = 0; step < steps.size(); ++step) {
+    steps[step]();
+    expectAsRecomputed(indexed, brute, state, step);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  EXPECT_GT(indexed.movedVertexCount(), 0u);
+}
+
+void patch(FaceCrush& face, int first, int last, float depth) {
+  for (int i = first; i <= last; ++i) face.depth[i] = std::max(face.depth[i], depth);
+}
+
+TEST(Crush, RedrawsAfterPartialChangesMatchRecomputingEverything) {
   CrushState state;
   FaceCrush& front = state.faces[int(CrushFace::Front)];
   front.spanLow = -0.9f;
   front.spanHigh = 0.9f;
   front.hitLow = 0.1f;
   front.hitHigh = 0.3f;
-  const auto patch = [&](int first, int last, float depth) {
-    for (int i = first; i <= last; ++i) front.depth[i] = std::max(front.depth[i], depth);
-  };
-  const std::vector<std::function<void()>> steps = {
-      [&] { patch(5, 8, 0.2f); },                 // a narrow first contact
-      [&] { patch(6, 7, 0.35f); },                // deeper in its middle, same hits
-      [&] { front.hitLow = -0.2f; },              // the hits reach lower, no sample changes
-      [&] { patch(0, 1, 0.3f); },                 // the first samples (read beyond the span too)
-      [&] { patch(22, 23, 0.25f); front.hitHigh = 0.5f; },  // the last ones, and higher hits
-      [&] { patch(12, 12, 0.6f); },               // one sample, deeper than all: a longer reach
-      [&] { front.spanLow = -0.95f; },            // the span itself
+  expectEveryStepAsRecomputed(state, {
+      [&] { patch(front, 5, 8, 0.2f); },                 // a narrow first contact
+      [&] { patch(front, 6, 7, 0.35f); },                // deeper in its middle, same hits
+      [&] { front.hitLow = -0.2f; },                     // the hits reach lower, no sample changes
+      [&] { patch(front, 0, 1, 0.3f); },                 // the first samples (read beyond the span too)
+      [&] { patch(front, 22, 23, 0.25f); front.hitHigh = 0.5f; },  // the last ones, and higher hits
+      [&] { patch(front, 12, 12, 0.6f); },               // one sample, deeper than all: a longer reach
+      [&] { front.spanLow = -0.95f; },                   // the span itself
       // Shallower again (a state need not grow): what the old crush moved beyond the new reach,
       // in its strips or across, must go back.
-      [&] { front.depth[12] = 0.05f; },           // one strip's reach shrinks
-      [&] { front.hitHigh = 0.2f; },              // the hits' range, and its falloff, narrow
-      [&] { patch(3, 20, 0.15f); front.hitLow = 0.0f; },  // wide and shallow, hits moved once more
-      [&] { front.hitLow = -0.7f; front.hitHigh = -0.6f; },  // only low hits: the top goes back
-  };
-  for (size_t step = 0; step < steps.size(); ++step) {
-    steps[step]();
-    indexed.applyCrush(state);
-    brute.applyCrushBruteForce(state);
-    DeformableBody direct(carShell(), WarpSettings{});
-    direct.applyCrush(state);
-    for (size_t v = 0; v < indexed.vertexCount(); ++v) {
-      ASSERT_EQ(indexed.positions()[v], brute.positions()[v]) << "step " << step << ", vertex " << v;
-      ASSERT_EQ(indexed.normals()[v], brute.normals()[v]) << "step " << step << ", vertex " << v;
-      ASSERT_EQ(indexed.positions()[v], direct.positions()[v]) << "step " << step << ", vertex " << v;
-    }
-    const std::vector<VertexRange> ra = indexed.takeDirtyRanges(), rb = brute.takeDirtyRanges();
-    ASSERT_EQ(ra.size(), rb.size()) << "step " << step;
-    for (size_t i = 0; i < ra.size(); ++i)
-      EXPECT_TRUE(ra[i].first == rb[i].first && ra[i].count == rb[i].count) << "step " << step;
-  }
-  EXPECT_GT(indexed.movedVertexCount(), 0u);
+      [&] { front.depth[12] = 0.05f; },                  // one strip's reach shrinks
+      [&] { front.hitHigh = 0.2f; },                     // the hits' range, and its falloff, narrow
+      [&] { patch(front, 3, 20, 0.15f); front.hitLow = 0.0f; },  // wide and shallow, hits moved once more
+      [&] { front.hitLow = -0.7f; front.hitHigh = -0.6f; },      // only low hits: the top goes back
+  });
+}
+
+// The other faces (their own axes and signs), two faces changed in one redraw, and spans that
+// are odd: one moving at its far end, none, and one too narrow for floats.
+TEST(Crush, RedrawsOfEveryFaceOfTwoAtOnceAndOfOddSpansMatchRecomputingEverything) {
+  CrushState state;
+  FaceCrush &rear = state.faces[int(CrushFace::Rear)], &roof = state.faces[int(CrushFace::Roof)];
+  FaceCrush &left = state.faces[int(CrushFace::Left)], &right = state.faces[int(CrushFace::Right)];
+  FaceCrush& front = state.faces[int(CrushFace::Front)];
+  for (FaceCrush* f : {&rear, &front}) *f = {{}, -0.9f, 0.9f, 0.1f, 0.3f};  // across the width, hits by height
+  for (FaceCrush* f : {&left, &right}) *f = {{}, -2.1f, 2.1f, -0.2f, 0.3f};  // along the length
+  roof = {{}, -2.1f, 2.1f, -0.2f, 0.4f};                                      // along the length, hits across x
+  expectEveryStepAsRecomputed(state, {
+      [&] { patch(rear, 5, 8, 0.3f); },
+      [&] { rear.depth[6] = 0.1f; },
+      [&] { patch(roof, 10, 14, 0.25f); },
+      [&] { roof.hitHigh = 0.0f; },
+      [&] { patch(front, 20, 23, 0.3f); patch(left, 19, 23, 0.2f); },  // the front left corner: within reach of both
+      [&] { patch(right, 2, 6, 0.2f); },
+      [&] { right.spanHigh = 2.2f; },                                 // the span's far end moves
+      [&] { front = {{}, -0.5f, 0.5f, -0.7f, 0.7f}; },               // narrower than the body: the end
+      [&] { front.depth[0] = 0.2f; front.depth[23] = 0.3f; },         //   samples are read beyond the span
+      [&] { front.spanLow = front.spanHigh = 0.5f; },                 // no span: every vertex reads sample 0
+      [&] { front.depth[0] = 0.4f; },
+      [&] { roof.spanLow = -1e-38f; roof.spanHigh = 1e-38f; },        // samples per metre overflow
+      [&] { roof.depth[23] = 0.3f; },
+      [&] { std::fill(std::begin(left.depth), std::end(left.depth), 0.0f); left.hitLow = 1.0f; left.hitHigh = -1.0f; },
+  });
 }
 
 TEST(Crush, TheBodyDependsOnTheStateNotOnHowItGrew) {

@@ -199,14 +199,16 @@ TEST(SmoothMode, KeepsTheMeshsTrianglesInTheOrderOfTheirLowestCorner) {
   }
   mesh.indices = shuffled;
   const DeformableBody body(mesh, WarpSettings{});
+  // Expected: the given triangles, stably sorted by lowest corner (ties keep the mesh's order).
+  std::vector<std::array<uint32_t, 3>> expected;
+  for (size_t t = 0; t < shuffled.size() / 3; ++t) expected.push_back({shuffled[3 * t], shuffled[3 * t + 1], shuffled[3 * t + 2]});
+  std::stable_sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) {
+    return std::min({a[0], a[1], a[2]}) < std::min({b[0], b[1], b[2]});
+  });
   const std::span<const uint32_t> kept = body.indices();
-  EXPECT_EQ(trianglesOf(kept), trianglesOf(mesh.indices));  // the same triangles, corners in the same turn
-  uint32_t previous = 0;
-  for (size_t t = 0; t < kept.size() / 3; ++t) {
-    const uint32_t lowest = std::min({kept[3 * t], kept[3 * t + 1], kept[3 * t + 2]});
-    EXPECT_LE(previous, lowest) << "triangle " << t;
-    previous = lowest;
-  }
+  ASSERT_EQ(kept.size(), 3 * expected.size());
+  for (size_t t = 0; t < expected.size(); ++t)
+    EXPECT_TRUE(kept[3 * t] == expected[t][0] && kept[3 * t + 1] == expected[t][1] && kept[3 * t + 2] == expected[t][2]) << "triangle " << t;
 }
 
 TEST(SmoothMode, BoundsContainEveryPositionAndGrowOutward) {
