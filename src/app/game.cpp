@@ -5,11 +5,19 @@
 #include "loop.hpp"
 #include "screens.hpp"
 
+#include <malloc.h>
+
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
 namespace crumple::app {
+
+bool keepFreedMemory() {
+  const bool mmap = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1;
+  const bool trim = mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1;
+  return mmap && trim;
+}
 
 namespace {
 

@@ -7,6 +7,7 @@
 #include <iostream>
 
 int main(int argc, char** argv) {
+  crumple::app::keepFreedMemory();
   const crumple::app::ParseResult parsed = crumple::app::parseOptions({argv + 1, argv + argc});
   if (!parsed.error.empty()) {
     std::cerr << "crumple: " << parsed.error << '\n';
