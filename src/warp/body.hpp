@@ -50,11 +50,6 @@ struct DentTally {
   }
 };
 
-// For drawing crush, per face, from the rest pose alone: built with a body and shared by its
-// copies (a 260k-vertex body's tables are ~20 MB). The groups are listed in strips across the
-// face's lateral axis, each strip in slices of depth, each slice in group order, so that a redraw
-// reads only the strips whose crush changed, to the reach of the samples each strip reads, in
-// memory order.
 // Strips per face, over the rest bounds: four per crush sample where physics' span is the body's
 // width (it is, for a fitted car), so that a strip's reach is that of the few samples it reads,
 // and a contact's change of 4-9 samples leaves most strips alone.
@@ -64,6 +59,11 @@ inline constexpr int kCrushStrips = 4 * kCrushSamples;
 inline constexpr float kCrushSliceDepth = 0.05f;  // m
 inline constexpr int kCrushMaxSlices = 1024;
 
+// For drawing crush, per face, from the rest pose alone: built with a body and shared by its
+// copies (a 260k-vertex body's tables are ~25 MB: 20 bytes per group and face). The groups are
+// listed in strips across the face's lateral axis, each strip in slices of depth, each slice in
+// group order, so that a redraw reads only the strips whose crush changed, to the reach of the
+// samples each strip reads, in memory order.
 struct FaceTable {
   float extent = 0.0f;           // m, outermost rest coordinate along the face's outward axis
   std::vector<float> foldScale;  // per group: the rest-only part of its fold (foldScale())

@@ -15,7 +15,7 @@ int runGame(const Options& options);
 // follows the largest block freed, the heap's top is trimmed beyond twice that) they went back to
 // the kernel and were faulted in again in some stretches of a run and not in others, which doubled
 // or tripled the drawing time of those stretches (the arena's default body: 170, 340 or 510 ms for
-// the same frame in three runs of one build). Fixed thresholds end the sliding: blocks up to 32 MB
+// the same frame, depending on the run, in one build). Fixed thresholds end the sliding: blocks up to 32 MB
 // (glibc's most) come from the heap, and it keeps up to 1 GB free at its top. Returns false if
 // glibc refused either setting.
 bool keepFreedMemory();
