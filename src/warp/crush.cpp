@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <utility>
 
 namespace crumple::warp {
 namespace {
@@ -195,6 +196,34 @@ struct FaceDrawing {
   FaceDrawing(const FaceCrush& f, const CrushLook& look) : reach(reachOf(deepest(f), look)), map(f) {}
 };
 
+// What one face's crush does to a vertex, added to p (see crushedPosition). A template on the face:
+// its axes are then constants, so the vertex's coordinates stay in registers (indexed by a
+// variable, a glm::vec3 goes through memory), and the faces are unrolled.
+template <int f>
+void crushByFace(glm::vec3& p, const glm::vec3& rest, uint32_t group, const glm::vec3& centre, const FaceCrush& crush,
+                 const FaceTable& table, const FaceDrawing& drawing, const CrushLook& look) {
+  constexpr FaceFrame frame = kFrames[f];
+  const float behind = table.extent - frame.sign * rest[frame.axis];
+  if (!(behind < drawing.reach)) return;
+  const float full = sampleDepth(crush, drawing.map, rest[frame.lateral]);
+  if (!(full > 0.0f)) return;
+  const float c = full * acrossWeight(crush, rest[frame.across], full, look);
+  const float length = c + look.band + look.bandPerCrush * c;
+  if (!(c > 0.0f) || behind >= length) return;
+  const float perLength = 1.0f / length;
+  const float t = behind * perLength;  // the vertex's share of the squeezed depth
+  p[frame.axis] -= frame.sign * c * (1.0f - t);
+  // Height at which a length `length` of sheet fits in `length - c` as a zigzag: a fold of
+  // foldWavelength of panel squeezed by s = length / (length - c) rises by
+  // foldWavelength / s * sqrt(s^2 - 1) / 2, which is the expression below with q = c / length
+  // (in (0, 1), so it stays finite for any finite crush).
+  const float q = c * perLength;
+  const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(q * (2.0f - q));
+  // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
+  const float fade = smoothstep01((1.0f - t) * (1.0f / 0.3f)) * smoothstep01(t * 5.0f);
+  p += offAxis(rest, centre, f) * table.foldScale[group] * (height * fade);
+}
+
 // Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
 // face; the material within `length` of the face is squeezed so the face moves in by the crush c,
 // linearly less with depth, zero at `length`; the squeezed length comes out as folds (see
@@ -203,29 +232,9 @@ glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const glm::vec3
                           const CrushTables& tables, const FaceDrawing (&drawing)[kCrushFaces],
                           const CrushLook& look) {
   glm::vec3 p = rest;
-  for (int f = 0; f < kCrushFaces; ++f) {
-    const FaceFrame& frame = kFrames[f];
-    const float behind = tables[size_t(f)].extent - frame.sign * rest[frame.axis];
-    if (!(behind < drawing[f].reach)) continue;
-    const FaceCrush& crush = state.faces[f];
-    const float full = sampleDepth(crush, drawing[f].map, rest[frame.lateral]);
-    if (!(full > 0.0f)) continue;
-    const float c = full * acrossWeight(crush, rest[frame.across], full, look);
-    const float length = c + look.band + look.bandPerCrush * c;
-    if (!(c > 0.0f) || behind >= length) continue;
-    const float perLength = 1.0f / length;
-    const float t = behind * perLength;  // the vertex's share of the squeezed depth
-    p[frame.axis] -= frame.sign * c * (1.0f - t);
-    // Height at which a length `length` of sheet fits in `length - c` as a zigzag: a fold of
-    // foldWavelength of panel squeezed by s = length / (length - c) rises by
-    // foldWavelength / s * sqrt(s^2 - 1) / 2, which is the expression below with q = c / length
-    // (in (0, 1), so it stays finite for any finite crush).
-    const float q = c * perLength;
-    const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(q * (2.0f - q));
-    // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
-    const float fade = smoothstep01((1.0f - t) * (1.0f / 0.3f)) * smoothstep01(t * 5.0f);
-    p += offAxis(rest, centre, f) * tables[size_t(f)].foldScale[group] * (height * fade);
-  }
+  [&]<int... f>(std::integer_sequence<int, f...>) {
+    (crushByFace<f>(p, rest, group, centre, state.faces[f], tables[size_t(f)], drawing[f], look), ...);
+  }(std::make_integer_sequence<int, kCrushFaces>());
   return p;
 }
 
@@ -330,25 +339,38 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
   uint32_t* nextFace = faces.data();
   uint32_t* nextGroup = normalGroups.data();
   uint32_t* nextDisplaced = displacedList.data() + displacedCount;
+  // Arrays through locals, as in the dent loops: the stores of a visit could alias the members,
+  // which would then be re-read on every group.
+  const std::span<glm::vec3> p = positions;
+  const std::span<const glm::vec3> rest = restPositions;
+  const std::span<const uint32_t> representative = topology.representative;
+  const std::span<const uint32_t> memberStart = topology.members.start, member = topology.members.items;
+  const std::span<const uint32_t> aroundStart = topology.triangles.start, around = topology.triangles.items;
+  const std::span<uint32_t> visitStamp = movedStamp, normalStamp = groupStamp, faceStamp = triangleStamp;
+  const std::span<uint8_t> displaced = displacedFlag;
+  const glm::vec3 centre = restCentre;
+  const CrushTables& tables = *crushTables;
   const auto visit = [&](uint32_t group) {
     if constexpr (!everyGroup) {
-      if (movedStamp[group] == now) return;  // reached from two faces
-      movedStamp[group] = now;
+      if (visitStamp[group] == now) return;  // reached from two faces
+      visitStamp[group] = now;
     }
-    const uint32_t r = topology.representative[group];
-    const glm::vec3 target =
-        crushedPosition(restPositions[r], group, restCentre, state, *crushTables, drawing, look);
-    if (target == positions[r]) return;
-    for (uint32_t v : topology.members[group]) positions[v] = target;
+    const uint32_t r = representative[group];
+    const __m128 target = detail::vector3(crushedPosition(rest[r], group, centre, state, tables, drawing, look));
+    if (detail::equal3(target, detail::load3(p[r]))) return;
+    const uint32_t first = memberStart[group], end = memberStart[group + 1];
+    for (uint32_t i = first; i < end; ++i) detail::store3(p[member[i]], target);
     *nextDisplaced = group;
-    nextDisplaced += !displacedFlag[group];
-    displacedFlag[group] = 1;
-    tally.add(detail::vector3(target), restPositions[r], uint32_t(topology.members[group].size()));
-    groupStamp[group] = now;
+    nextDisplaced += !displaced[group];
+    displaced[group] = 1;
+    tally.add(target, rest[r], end - first);
+    normalStamp[group] = now;
     *nextGroup++ = group;
-    for (uint32_t t : topology.triangles[group]) {
-      if (triangleStamp[t] == now) continue;
-      triangleStamp[t] = now;
+    const uint32_t* const last = around.data() + aroundStart[group + 1];
+    for (const uint32_t* it = around.data() + aroundStart[group]; it != last; ++it) {
+      const uint32_t t = *it;  // once: the stamp store could alias *it
+      if (faceStamp[t] == now) continue;
+      faceStamp[t] = now;
       *nextFace++ = t;
     }
   };
