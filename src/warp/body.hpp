@@ -139,10 +139,81 @@ struct DeformableBody::Impl {
   template <Rule rule, bool clamp>
   ImpactOutcome dentEveryVertex(const Dent& dent);
 
+  struct GroupMover;  // below
+
   void prepareCrush();
   template <bool everyGroup>
   ImpactOutcome drawCrush(const CrushState& state);
 };
 
+
+// Records a moved group, on both paths that move groups one at a time (an indexed dent, a crush
+// redraw): its members' positions, the displaced list, the tally, and the lists of groups and
+// triangles whose normals are recomputed. The arrays are held here, a local of the loop: the stores
+// of a move could alias the body's members, which would then be re-read for every group.
+struct DeformableBody::Impl::GroupMover {
+  std::span<glm::vec3> positions;
+  std::span<const glm::vec3> rest;
+  std::span<const uint32_t> memberStart, member, aroundStart, around;
+  std::span<uint32_t> groupStamp, triangleStamp;
+  std::span<uint8_t> displaced;
+  uint32_t now;
+  uint32_t* nextDisplaced;
+  uint32_t* nextGroup;
+  uint32_t* nextFace;
+
+  explicit GroupMover(Impl& body)
+      : positions(body.positions),
+        rest(body.restPositions),
+        memberStart(body.topology.members.start),
+        member(body.topology.members.items),
+        aroundStart(body.topology.triangles.start),
+        around(body.topology.triangles.items),
+        groupStamp(body.groupStamp),
+        triangleStamp(body.triangleStamp),
+        displaced(body.displacedFlag),
+        now(body.epoch),
+        nextDisplaced(body.displacedList.data() + body.displacedCount),
+        nextGroup(body.normalGroups.data()),
+        nextFace(body.faces.data()) {}
+
+  // Group `group`, whose representative is r, now at `moved`.
+  void move(uint32_t group, uint32_t r, __m128 moved, DentTally& tally) {
+    const uint32_t first = memberStart[group], end = memberStart[group + 1];
+    // Most groups are one vertex (the representative): no walk over members for those.
+    if (end - first == 1) {
+      detail::store3(positions[r], moved);
+    } else {
+      for (uint32_t i = first; i < end; ++i) detail::store3(positions[member[i]], moved);
+    }
+    // Branch-free append (store always, advance the cursor only when new; the list has a spare
+    // slot for that store).
+    *nextDisplaced = group;
+    nextDisplaced += !displaced[group];
+    displaced[group] = 1;
+    tally.add(moved, rest[r], end - first);
+    groupStamp[group] = now;
+    *nextGroup++ = group;
+    // The bounds in locals: the stores in the loop could alias aroundStart, so it would be
+    // re-read on every triangle. A third of the triangles are new in a dent, yet neighbouring
+    // groups come one after another along the grid rows, so the test predicts well: it measured
+    // 0.8 us a dent faster than a branch-free append.
+    const uint32_t* const last = around.data() + aroundStart[group + 1];
+#pragma GCC unroll 4
+    for (const uint32_t* it = around.data() + aroundStart[group]; it != last; ++it) {
+      const uint32_t t = *it;  // once: the stamp store could alias *it
+      if (triangleStamp[t] == now) continue;
+      triangleStamp[t] = now;
+      *nextFace++ = t;
+    }
+  }
+
+  // The lists' lengths, into the body.
+  void store(Impl& body) const {
+    body.faceCount = uint32_t(nextFace - body.faces.data());
+    body.normalGroupCount = uint32_t(nextGroup - body.normalGroups.data());
+    body.displacedCount = uint32_t(nextDisplaced - body.displacedList.data());
+  }
+};
 
 }  // namespace crumple::warp

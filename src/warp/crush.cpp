@@ -332,22 +332,12 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
   FaceDrawing drawing[kCrushFaces];
   for (int f = 0; f < kCrushFaces; ++f) drawing[f] = FaceDrawing(state.faces[f], look);
   nextEpoch();
-  faceCount = 0;
-  normalGroupCount = 0;
   DentTally tally(bounds, displacementBound);
-  const uint32_t now = epoch;
-  uint32_t* nextFace = faces.data();
-  uint32_t* nextGroup = normalGroups.data();
-  uint32_t* nextDisplaced = displacedList.data() + displacedCount;
-  // Arrays through locals, as in the dent loops: the stores of a visit could alias the members,
-  // which would then be re-read on every group.
-  const std::span<glm::vec3> p = positions;
-  const std::span<const glm::vec3> rest = restPositions;
+  GroupMover mover(*this);
+  const std::span<const glm::vec3> p = positions, rest = restPositions;
   const std::span<const uint32_t> representative = topology.representative;
-  const std::span<const uint32_t> memberStart = topology.members.start, member = topology.members.items;
-  const std::span<const uint32_t> aroundStart = topology.triangles.start, around = topology.triangles.items;
-  const std::span<uint32_t> visitStamp = movedStamp, normalStamp = groupStamp, faceStamp = triangleStamp;
-  const std::span<uint8_t> displaced = displacedFlag;
+  const std::span<uint32_t> visitStamp = movedStamp;
+  const uint32_t now = epoch;
   const glm::vec3 centre = restCentre;
   const CrushTables& tables = *crushTables;
   const auto visit = [&](uint32_t group) {
@@ -357,22 +347,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     }
     const uint32_t r = representative[group];
     const __m128 target = detail::vector3(crushedPosition(rest[r], group, centre, state, tables, drawing, look));
-    if (detail::equal3(target, detail::load3(p[r]))) return;
-    const uint32_t first = memberStart[group], end = memberStart[group + 1];
-    for (uint32_t i = first; i < end; ++i) detail::store3(p[member[i]], target);
-    *nextDisplaced = group;
-    nextDisplaced += !displaced[group];
-    displaced[group] = 1;
-    tally.add(target, rest[r], end - first);
-    normalStamp[group] = now;
-    *nextGroup++ = group;
-    const uint32_t* const last = around.data() + aroundStart[group + 1];
-    for (const uint32_t* it = around.data() + aroundStart[group]; it != last; ++it) {
-      const uint32_t t = *it;  // once: the stamp store could alias *it
-      if (faceStamp[t] == now) continue;
-      faceStamp[t] = now;
-      *nextFace++ = t;
-    }
+    if (!detail::equal3(target, detail::load3(p[r]))) mover.move(group, r, target, tally);
   };
   tally.anyInside = true;
   if constexpr (everyGroup) {
@@ -411,9 +386,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
       }
     }
   }
-  faceCount = uint32_t(nextFace - faces.data());
-  normalGroupCount = uint32_t(nextGroup - normalGroups.data());
-  displacedCount = uint32_t(nextDisplaced - displacedList.data());
+  mover.store(*this);
   shownCrush = state;
   return finish(tally);
 }

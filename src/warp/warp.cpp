@@ -378,17 +378,9 @@ template <Rule rule, bool clamp>
 ImpactOutcome DeformableBody::Impl::dentIndexed(const Dent& dent) {
   const Kernel<rule, clamp> kernel(settings, dent);
   DentTally tally(bounds, displacementBound);
-  const std::span<glm::vec3> p = positions;
-  const std::span<const glm::vec3> rest = restPositions;
+  GroupMover mover(*this);
+  const std::span<const glm::vec3> p = positions, rest = restPositions;
   const std::span<const uint32_t> groupOf = topology.groupOfVertex;
-  const std::span<const uint32_t> memberStart = topology.members.start, member = topology.members.items;
-  const std::span<const uint32_t> aroundStart = topology.triangles.start, around = topology.triangles.items;
-  const std::span<uint32_t> faceStamp = triangleStamp, normalStamp = groupStamp;
-  const std::span<uint8_t> displaced = displacedFlag;
-  const uint32_t now = epoch;
-  uint32_t* nextFace = faces.data();
-  uint32_t* nextGroup = normalGroups.data();
-  uint32_t* nextDisplaced = displacedList.data() + displacedCount;
   const std::span<const uint32_t> representatives = collectNearby(dent);
   for (const glm::uvec2 run : runs) {
     for (uint32_t candidate = run.x; candidate < run.y; ++candidate) {
@@ -398,39 +390,10 @@ ImpactOutcome DeformableBody::Impl::dentIndexed(const Dent& dent) {
       if (!kernel.displace(old, rest[r], moved)) continue;
       tally.anyInside = true;
       if (detail::equal3(moved, old)) continue;
-      const uint32_t group = groupOf[r];
-      const uint32_t first = memberStart[group], end = memberStart[group + 1];
-      // Most groups are one vertex (the representative): no walk over members for those.
-      if (end - first == 1) {
-        detail::store3(p[r], moved);
-      } else {
-        for (uint32_t i = first; i < end; ++i) detail::store3(p[member[i]], moved);
-      }
-      // Branch-free append (store always, advance the cursor only when new; the list has a spare
-      // slot for that store).
-      *nextDisplaced = group;
-      nextDisplaced += !displaced[group];
-      displaced[group] = 1;
-      tally.add(moved, rest[r], end - first);
-      normalStamp[group] = now;
-      *nextGroup++ = group;
-      // The bounds in locals: the stores in the loop could alias aroundStart, so it would be
-      // re-read on every triangle. A third of the triangles are new here, yet neighbouring groups
-      // come one after another along the grid rows, so the test predicts well: it measured 0.8 us
-      // a dent faster than a branch-free append.
-      const uint32_t* const last = around.data() + aroundStart[group + 1];
-#pragma GCC unroll 4
-      for (const uint32_t* it = around.data() + aroundStart[group]; it != last; ++it) {
-        const uint32_t t = *it;  // once: the stamp store could alias *it
-        if (faceStamp[t] == now) continue;
-        faceStamp[t] = now;
-        *nextFace++ = t;
-      }
+      mover.move(groupOf[r], r, moved, tally);
     }
   }
-  faceCount = uint32_t(nextFace - faces.data());
-  normalGroupCount = uint32_t(nextGroup - normalGroups.data());
-  displacedCount = uint32_t(nextDisplaced - displacedList.data());
+  mover.store(*this);
   return finish(tally);
 }
 
