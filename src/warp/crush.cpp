@@ -360,18 +360,18 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
     // slice visited in memory order (a list sorted by depth alone visits them scattered, which
     // measured slower than computing every group).
     for (int f = 0; f < kCrushFaces; ++f) {
-      const FaceCrush &now = state.faces[f], &shown = shownCrush.faces[f];
-      if (std::memcmp(&now, &shown, sizeof(FaceCrush)) == 0) continue;
-      const SameCrush same(now, shown, look);
-      const SampleMap mapNow(now), mapShown(shown);
-      const FaceTable& table = (*crushTables)[size_t(f)];
+      const FaceCrush &current = state.faces[f], &shown = shownCrush.faces[f];
+      if (std::memcmp(&current, &shown, sizeof(FaceCrush)) == 0) continue;
+      const SameCrush same(current, shown, look);
+      const SampleMap mapNow(current), mapShown(shown);
+      const FaceTable& table = tables[size_t(f)];
       for (int s = 0; s < kCrushStrips; ++s) {
         const float low = table.stripLow[size_t(s)], high = table.stripHigh[size_t(s)];
         if (!(low <= high) || same.coversStrip(low, high)) continue;  // empty, or the same
-        const float deepestNow = deepestBetween(now, mapNow, low, high);
+        const float deepestNow = deepestBetween(current, mapNow, low, high);
         const float deepestShown = deepestBetween(shown, mapShown, low, high);
         const float stripReach = std::max(reachOf(deepestNow, look), reachOf(deepestShown, look));
-        AcrossRange across(now, deepestNow, look);
+        AcrossRange across(current, deepestNow, look);
         across |= AcrossRange(shown, deepestShown, look);
         if (!(stripReach > 0.0f) || across.empty()) continue;  // nothing here moves in either state
         // Deeper slices follow: an entry two slices beyond the reach ends the strip (one slice
