@@ -29,8 +29,6 @@ namespace crumple::app {
 
 namespace {
 
-constexpr double kEndSeconds = 2.0;  // the server waits this long for players to take the End
-
 // User + system CPU time of this process, s.
 double cpuSeconds() {
   rusage usage{};
@@ -284,7 +282,7 @@ int runServer(const Options& options) {
   const double cpu = cpuSeconds() - cpuStart;
   std::vector<bool> remote;  // before the end, when every player leaves
   for (int i = 0; i < session->carCount(); ++i) remote.push_back(server->remote(i));
-  server->end(kEndSeconds);
+  server->end();
   std::cerr << "crumple: server: the session ended after " << step << " steps\n";
   if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
   if (options.reportPath.empty()) return 0;

@@ -142,8 +142,15 @@ void Host::flush() {
 }
 
 void Host::disconnect(PeerId id, DisconnectReason reason) {
-  if (ENetPeer* peer = impl_->peer(id)) enet_peer_disconnect_later(peer, uint32_t(reason));
+  ENetPeer* peer = impl_->peer(id);
+  if (!peer) return;
+  // With timeoutMin, ENet gives up once a resend's backed-off wait reaches its limit: on a lossy
+  // link that can be two seconds after the last message, which nothing follows to carry it.
+  enet_peer_timeout(peer, 0, impl_->timeouts.timeoutMax, impl_->timeouts.timeoutMax);
+  enet_peer_disconnect_later(peer, uint32_t(reason));
 }
+
+uint32_t Host::disconnectTimeoutMs() const { return impl_->timeouts.timeoutMax; }
 
 std::string Host::address(PeerId id) const {
   const ENetPeer* peer = impl_->peer(id);

@@ -161,15 +161,16 @@ void Server::publish() {
   host_.flush();
 }
 
-void Server::end(double seconds) {
+void Server::end() {
   const End end{uint32_t(session_.world().stepCount())};
   for (const Player& p : players_) {
     if (p.car < 0) continue;
     sendTo(p.peer, end, true);
     host_.disconnect(p.peer, DisconnectReason::Ended);
   }
-  // The players acknowledge the End (queued before the disconnect) and then the disconnect itself.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  // The players acknowledge the End (queued before the disconnect) and then the disconnect itself;
+  // ENet reports one it gave up on as Disconnected too, so the deadline is only a backstop.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(host_.disconnectTimeoutMs() + 1000);
   while (!players_.empty() && std::chrono::steady_clock::now() < deadline) {
     std::optional<HostEvent> event = host_.service(10);
     if (event && event->kind == HostEvent::Kind::Disconnected)

@@ -18,12 +18,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <random>
+#include <span>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -127,9 +130,16 @@ class Process {
 // A UDP relay between one client and the server that loses and reorders datagrams: each one is
 // dropped with probability `loss`, and with probability `reorder` held back until the next one in
 // the same direction has gone. Both directions, ENet's acknowledgements and resends included.
+// Server-to-player datagrams that carry `marker` are dropped for `seconds` after the first of them.
+struct Blackout {
+  std::vector<uint8_t> marker;
+  double seconds = 0.0;
+};
+
 class LossyRelay {
  public:
-  LossyRelay(uint16_t serverPort, double loss, double reorder) : loss_(loss), reorder_(reorder) {
+  LossyRelay(uint16_t serverPort, double loss, double reorder, Blackout blackout = {})
+      : loss_(loss), reorder_(reorder), blackout_(std::move(blackout)) {
     front_ = socket(AF_INET, SOCK_DGRAM, 0);
     back_ = socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in a{};
@@ -153,6 +163,7 @@ class LossyRelay {
   uint16_t port() const { return port_; }
   long dropped() const { return dropped_; }
   long reordered() const { return reordered_; }
+  long blackedOut() const { return blackedOut_; }
 
  private:
   struct Direction {
@@ -178,6 +189,14 @@ class LossyRelay {
       dir.holding = false;
     }
   }
+  bool blackedOut(std::span<const uint8_t> datagram) {
+    if (blackout_.marker.empty() || std::ranges::search(datagram, blackout_.marker).empty()) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (!blackoutStart_) blackoutStart_ = now;
+    if (std::chrono::duration<double>(now - *blackoutStart_).count() >= blackout_.seconds) return false;
+    ++blackedOut_;
+    return true;
+  }
   void run() {
     bool haveClient = false;
     sockaddr_in client{};
@@ -193,18 +212,21 @@ class LossyRelay {
       }
       if (fds[1].revents & POLLIN) {
         const ssize_t n = recv(back_, buffer.data(), buffer.size(), 0);
-        if (n > 0 && haveClient) forward(front_, client, down_, {buffer.begin(), buffer.begin() + n});
+        if (n > 0 && haveClient && !blackedOut({buffer.begin(), buffer.begin() + n}))
+          forward(front_, client, down_, {buffer.begin(), buffer.begin() + n});
       }
     }
   }
   double loss_, reorder_;
+  Blackout blackout_;
+  std::optional<std::chrono::steady_clock::time_point> blackoutStart_;
   int front_ = -1, back_ = -1;
   uint16_t port_ = 0;
   sockaddr_in server_{};
   Direction up_, down_;
   std::mt19937 random_{17};
   std::atomic<bool> stop_{false};
-  std::atomic<long> dropped_{0}, reordered_{0};
+  std::atomic<long> dropped_{0}, reordered_{0}, blackedOut_{0};
   std::thread thread_;
 };
 
@@ -352,6 +374,20 @@ TEST_F(NetRace, LossAndReorderingStillEndWithTheServersBodies) {
   // Snapshots are not: a tenth lost, a tenth of the rest overtaken by a newer one (ENet drops those,
   // as it should for sequenced unreliable packets), none resent.
   EXPECT_LT(rl["net"]["snapshots"].get<int>(), rd["net"]["snapshots"].get<int>() * 95 / 100);
+}
+
+TEST_F(NetRace, AnEndLostForSecondsStillReachesThePlayer) {
+  // Every datagram with the End in it is lost for 1.6 s: ENet's resends back off (doubling), so the
+  // one that gets through comes seconds after the race ended. The server must still be there.
+  auto s = server(1, 120);
+  const std::vector<uint8_t> end = net::encode(net::End{});
+  LossyRelay relay(port, 0.0, 0.0, {{end.begin(), end.begin() + net::kHeaderBytes}, 1.6});
+  auto player = client("player", {}, "127.0.0.1:" + std::to_string(relay.port()));
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(player->wait(kDeadline), 0) << player->err();
+  EXPECT_GT(relay.blackedOut(), 0);
+  EXPECT_EQ(countOf(player->err(), "the server ended the session"), 1) << player->err();
+  EXPECT_EQ(hashes(report("player")), hashes(report("server")));
 }
 
 TEST_F(NetRace, BadPacketsAreDroppedWithOneLineAndTheServerGoesOn) {

@@ -63,8 +63,11 @@ class Host {
   std::optional<HostEvent> service(uint32_t timeoutMs);
   void send(PeerId peer, uint8_t channel, std::span<const uint8_t> data, bool reliable);
   void flush();
-  // Graceful: after what is queued has been delivered, the peer gets a Disconnected event.
+  // Graceful: after what is queued has been delivered, the peer gets a Disconnected event. The
+  // peer has the whole timeoutMax for that: the last message (an End) is worth waiting for.
   void disconnect(PeerId peer, DisconnectReason reason = DisconnectReason::None);
+  // How long a peer being disconnected can take before ENet gives up on it (timeoutMax).
+  uint32_t disconnectTimeoutMs() const;
   std::string address(PeerId peer) const;
 
   // Bytes of UDP payload (ENet's headers, acknowledgements and retransmissions included) since the

@@ -45,8 +45,9 @@ class Server {
 
   // After every session step: the damage changes (reliable) and, every snapshotSteps, a snapshot.
   void publish();
-  // Tells every player the session is over and waits up to `seconds` for them to have it.
-  void end(double seconds);
+  // Tells every player the session is over and waits until each has it and has gone, or ENet has
+  // given up on it (the timeouts' timeoutMax).
+  void end();
 
   // A remote player drives the car now (false: the AI, or the local player).
   bool remote(int car) const;
