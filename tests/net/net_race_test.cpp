@@ -129,7 +129,8 @@ class Process {
 
 // A UDP relay between one client and the server that loses and reorders datagrams: each one is
 // dropped with probability `loss`, and with probability `reorder` held back until the next one in
-// the same direction has gone. Both directions, ENet's acknowledgements and resends included.
+// the same direction has gone, or for kMaxHold at most. Both directions, ENet's acknowledgements
+// and resends included.
 // Server-to-player datagrams that carry `marker` are dropped for `seconds` after the first of them.
 struct Blackout {
   std::vector<uint8_t> marker;
@@ -152,6 +153,10 @@ class LossyRelay {
     port_ = ntohs(a.sin_port);
     server_ = a;
     server_.sin_port = htons(serverPort);
+    up_.fd = back_;
+    up_.to = &server_;
+    down_.fd = front_;
+    down_.to = &client_;
     thread_ = std::thread([this] { run(); });
   }
   ~LossyRelay() {
@@ -166,32 +171,49 @@ class LossyRelay {
   long blackedOut() const { return blackedOut_; }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  // A bad link reorders within tens of milliseconds: long enough here for a held snapshot to be
+  // overtaken by the next (50 ms later). Held until the next datagram alone, one sent before a pause
+  // (connecting, waiting for players) would come seconds late; ENet would take that for the link's
+  // round trip and wait seconds before resending anything, and the reliable channel would stall.
+  static constexpr auto kMaxHold = std::chrono::milliseconds(60);
   struct Direction {
+    int fd = -1;
+    const sockaddr_in* to = nullptr;
     std::vector<uint8_t> held;
     bool holding = false;
+    Clock::time_point heldSince;
   };
-  void forward(int fd, const sockaddr_in& to, Direction& dir, const std::vector<uint8_t>& packet) {
+  static void send(const Direction& dir, const std::vector<uint8_t>& p) {
+    sendto(dir.fd, p.data(), p.size(), 0, reinterpret_cast<const sockaddr*>(dir.to), sizeof *dir.to);
+  }
+  void forward(Direction& dir, const std::vector<uint8_t>& packet) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     if (unit(random_) < loss_) {
       ++dropped_;
       return;
     }
-    auto send = [&](const std::vector<uint8_t>& p) { sendto(fd, p.data(), p.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to); };
     if (!dir.holding && unit(random_) < reorder_) {
       dir.held = packet;
       dir.holding = true;
+      dir.heldSince = Clock::now();
       ++reordered_;
       return;
     }
-    send(packet);
+    send(dir, packet);
     if (dir.holding) {
-      send(dir.held);
+      send(dir, dir.held);
       dir.holding = false;
     }
   }
+  static void releaseLate(Direction& dir) {
+    if (!dir.holding || Clock::now() - dir.heldSince < kMaxHold) return;
+    send(dir, dir.held);
+    dir.holding = false;
+  }
   bool blackedOut(std::span<const uint8_t> datagram) {
     if (blackout_.marker.empty() || std::ranges::search(datagram, blackout_.marker).empty()) return false;
-    const auto now = std::chrono::steady_clock::now();
+    const auto now = Clock::now();
     if (!blackoutStart_) blackoutStart_ = now;
     if (std::chrono::duration<double>(now - *blackoutStart_).count() >= blackout_.seconds) return false;
     ++blackedOut_;
@@ -199,30 +221,32 @@ class LossyRelay {
   }
   void run() {
     bool haveClient = false;
-    sockaddr_in client{};
     std::vector<uint8_t> buffer(65536);
     while (!stop_) {
       pollfd fds[2] = {{front_, POLLIN, 0}, {back_, POLLIN, 0}};
-      if (::poll(fds, 2, 20) <= 0) continue;
-      if (fds[0].revents & POLLIN) {
-        socklen_t len = sizeof client;
-        const ssize_t n = recvfrom(front_, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(&client), &len);
-        haveClient = true;
-        if (n > 0) forward(back_, server_, up_, {buffer.begin(), buffer.begin() + n});
+      if (::poll(fds, 2, 5) > 0) {
+        if (fds[0].revents & POLLIN) {
+          socklen_t len = sizeof client_;
+          const ssize_t n = recvfrom(front_, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(&client_), &len);
+          haveClient = true;
+          if (n > 0) forward(up_, {buffer.begin(), buffer.begin() + n});
+        }
+        if (fds[1].revents & POLLIN) {
+          const ssize_t n = recv(back_, buffer.data(), buffer.size(), 0);
+          if (n > 0 && haveClient && !blackedOut({buffer.begin(), buffer.begin() + n}))
+            forward(down_, {buffer.begin(), buffer.begin() + n});
+        }
       }
-      if (fds[1].revents & POLLIN) {
-        const ssize_t n = recv(back_, buffer.data(), buffer.size(), 0);
-        if (n > 0 && haveClient && !blackedOut({buffer.begin(), buffer.begin() + n}))
-          forward(front_, client, down_, {buffer.begin(), buffer.begin() + n});
-      }
+      releaseLate(up_);
+      releaseLate(down_);
     }
   }
   double loss_, reorder_;
   Blackout blackout_;
-  std::optional<std::chrono::steady_clock::time_point> blackoutStart_;
+  std::optional<Clock::time_point> blackoutStart_;
   int front_ = -1, back_ = -1;
   uint16_t port_ = 0;
-  sockaddr_in server_{};
+  sockaddr_in server_{}, client_{};
   Direction up_, down_;
   std::mt19937 random_{17};
   std::atomic<bool> stop_{false};
@@ -362,7 +386,7 @@ TEST_F(NetRace, LossAndReorderingStillEndWithTheServersBodies) {
   auto lossy = client("lossy", {}, "127.0.0.1:" + std::to_string(relay.port()));
   ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
   ASSERT_EQ(direct->wait(kDeadline), 0) << direct->err();
-  ASSERT_EQ(lossy->wait(kDeadline), 0) << lossy->err();
+  ASSERT_EQ(lossy->wait(kDeadline), 0) << lossy->err() << "server:\n" << s->err();
   const json rs = report("server"), rl = report("lossy"), rd = report("direct");
   EXPECT_GT(relay.dropped(), 30);
   EXPECT_GT(relay.reordered(), 10);
