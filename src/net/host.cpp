@@ -150,8 +150,6 @@ void Host::disconnect(PeerId id, DisconnectReason reason) {
   enet_peer_disconnect_later(peer, uint32_t(reason));
 }
 
-uint32_t Host::disconnectTimeoutMs() const { return impl_->timeouts.timeoutMax; }
-
 std::string Host::address(PeerId id) const {
   const ENetPeer* peer = impl_->peer(id);
   if (!peer) return "?";

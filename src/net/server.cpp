@@ -170,7 +170,7 @@ void Server::end() {
   }
   // The players acknowledge the End (queued before the disconnect) and then the disconnect itself;
   // ENet reports one it gave up on as Disconnected too, so the deadline is only a backstop.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(host_.disconnectTimeoutMs() + 1000);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(settings_.timeouts.timeoutMax + 1000);
   while (!players_.empty() && std::chrono::steady_clock::now() < deadline) {
     std::optional<HostEvent> event = host_.service(10);
     if (event && event->kind == HostEvent::Kind::Disconnected)

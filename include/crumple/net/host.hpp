@@ -66,8 +66,6 @@ class Host {
   // Graceful: after what is queued has been delivered, the peer gets a Disconnected event. The
   // peer has the whole timeoutMax for that: the last message (an End) is worth waiting for.
   void disconnect(PeerId peer, DisconnectReason reason = DisconnectReason::None);
-  // How long a peer being disconnected can take before ENet gives up on it (timeoutMax).
-  uint32_t disconnectTimeoutMs() const;
   std::string address(PeerId peer) const;
 
   // Bytes of UDP payload (ENet's headers, acknowledgements and retransmissions included) since the
