@@ -30,11 +30,15 @@
 //       args                     the game options that make the arm
 //       fps                      median over rounds of the run's fps: timed frames / their summed wall time
 //       frame_ms.p50, .p99       medians over rounds of the run's frame-time percentiles, ms
-//       cpu_ms_per_frame         median over rounds of the main thread's CPU ms per timed frame
-//       breakdown_ms_per_frame   medians over rounds of ms per timed frame in physics, warp, upload,
+//       cpu_ms_per_frame         median over rounds of the CPU ms per timed frame of the main thread
+//                                and of the helper that redraws crush beside it
+//       breakdown_ms_per_frame   medians over rounds of ms per timed frame in physics, warp (the
+//                                main thread's part: drawing bodies itself, or waiting for them), upload,
 //                                scene (poses, camera, HUD to Ogre), render (Ogre's renderFrame),
 //                                swap (presenting; software GL finishes rasterising there), other
 //                                (the rest of the frame: input, bookkeeping)
+//       redraw_ms_per_frame      median over rounds of the crush redraws' wall ms per timed frame, from
+//                                handing them to the helper to the last body drawn; it overlaps swap
 //       frames_with_impacts      fraction of timed frames in which physics reported an impact event
 //                                or a body was redrawn because its crush grew (either counts)
 //       frames_with_events, frames_with_redraws   the two parts of that, fractions of timed frames
@@ -55,7 +59,7 @@
 //       (circularly) with replacement; the same rounds and frames are taken from both arms, so a
 //       frame is always compared with itself. Drawing rounds carries the run-to-run changes of the
 //       machine's load into the interval, blocks the frame-to-frame correlation of that load.
-//     cpu_ratios: the same, from the main thread's CPU time per frame instead of wall time
+//     cpu_ratios: the same, from the frame's CPU time (cpu_ms_per_frame's) instead of wall time
 //   low_res: {settings, cars[]} with the same layout, the same runs at --low-res (absent without it)
 //   plot: the round drawn in fps.png for each car (the one whose fps on/off ratio is the median)
 //
@@ -119,8 +123,8 @@ struct Settings {
 };
 
 // The per-frame columns of the game's --frame-times file.
-const char* const kHeader = "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events";
-enum Column { kMs, kWarp, kUpload, kImpacts, kPhysics, kScene, kRender, kSwap, kCpu, kEvents, kColumns };
+const char* const kHeader = "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events,redraw_ms";
+enum Column { kMs, kWarp, kUpload, kImpacts, kPhysics, kScene, kRender, kSwap, kCpu, kEvents, kRedraw, kColumns };
 
 // One run's timed frames (after the warm-up), column by column.
 struct Run {
@@ -404,7 +408,7 @@ double fractionOfFrames(const Run& run, std::initializer_list<Column> columns) {
 }
 
 json armJson(const Arm& arm, const std::vector<Run>& runs) {
-  std::vector<double> fps, p50, p99, cpu, deformCpu;
+  std::vector<double> fps, p50, p99, cpu, redraw, deformCpu;
   std::map<std::string, std::vector<double>> parts;
   const std::pair<const char*, Column> named[] = {{"physics", kPhysics}, {"warp", kWarp},     {"upload", kUpload},
                                                   {"scene", kScene},     {"render", kRender}, {"swap", kSwap}};
@@ -415,6 +419,7 @@ json armJson(const Arm& arm, const std::vector<Run>& runs) {
     p50.push_back(percentile(r.column[kMs], 50.0));
     p99.push_back(percentile(r.column[kMs], 99.0));
     cpu.push_back(sum(r.column[kCpu]) / n);
+    redraw.push_back(sum(r.column[kRedraw]) / n);
     double accounted = 0.0;
     for (const auto& [name, column] : named) {
       parts[name].push_back(sum(r.column[column]) / n);
@@ -434,6 +439,7 @@ json armJson(const Arm& arm, const std::vector<Run>& runs) {
           {"frame_ms", {{"p50", median(p50)}, {"p99", median(p99)}}},
           {"cpu_ms_per_frame", median(cpu)},
           {"breakdown_ms_per_frame", breakdown},
+          {"redraw_ms_per_frame", median(redraw)},
           {"frames_with_impacts", fractionOfFrames(first, {kImpacts, kEvents})},
           {"frames_with_events", fractionOfFrames(first, {kEvents})},
           {"frames_with_redraws", fractionOfFrames(first, {kImpacts})},
@@ -457,16 +463,17 @@ std::string interval(const json& r) {
 void printTable(const json& car) {
   std::printf("\n%s: %ld vertices per body, state hash %s\n", car["name"].get<std::string>().c_str(),
               car["vertices"].get<long>(), car["state_hash"].get<std::string>().c_str());
-  std::printf("  %-8s %6s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s\n", "arm", "fps", "p50 ms", "p99 ms", "cpu ms", "physics",
-              "warp", "upload", "scene", "render", "swap", "impact");
+  std::printf("  %-8s %6s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %7s\n", "arm", "fps", "p50 ms", "p99 ms", "cpu ms", "physics",
+              "warp", "upload", "scene", "render", "swap", "impact", "redraw");
   for (const Arm& arm : kArms) {
     if (!car["arms"].contains(arm.name)) continue;
     const json& a = car["arms"][arm.name];
     const json& b = a["breakdown_ms_per_frame"];
-    std::printf("  %-8s %6.2f %7.1f %7.1f %7.1f %7.2f %7.3f %7.3f %7.2f %7.1f %7.1f %5.0f%%\n", arm.name, a["fps"].get<double>(),
+    std::printf("  %-8s %6.2f %7.1f %7.1f %7.1f %7.2f %7.3f %7.3f %7.2f %7.1f %7.1f %5.0f%% %7.3f\n", arm.name, a["fps"].get<double>(),
                 a["frame_ms"]["p50"].get<double>(), a["frame_ms"]["p99"].get<double>(), a["cpu_ms_per_frame"].get<double>(),
                 b["physics"].get<double>(), b["warp"].get<double>(), b["upload"].get<double>(), b["scene"].get<double>(),
-                b["render"].get<double>(), b["swap"].get<double>(), 100.0 * a["frames_with_impacts"].get<double>());
+                b["render"].get<double>(), b["swap"].get<double>(), 100.0 * a["frames_with_impacts"].get<double>(),
+                a["redraw_ms_per_frame"].get<double>());
   }
   for (const char* kind : {"ratios", "cpu_ratios"}) {
     const json& r = car[kind];
@@ -611,6 +618,7 @@ std::string gnuplotScript(const json& result, const Settings& s) {
       gp << "'" << on << "' skip 1 using " << x << ":" << layers[l].first << " with filledcurves x1 lc rgb '" << layerColours[l]
          << "' title 'on: " << layers[l].second << "', ";
     gp << "'" << on << "' skip 1 using " << x << ":2 with lines lw 1 lc rgb '#000000' title 'on: wall time', "
+       << "'" << on << "' skip 1 using " << x << ":12 with impulses lw 2 lc rgb '#8c564b' title 'on: crush redraws (beside the present)', "
        << "'" << csvOf("naive") << "' skip 1 using " << x << ":($3+$4) with impulses lw 2 lc rgb '#7f7f7f' title 'naive: warp + upload'\n";
   }
   gp << "unset multiplot\n";

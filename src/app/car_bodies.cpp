@@ -1,5 +1,7 @@
 #include "crumple/app/car_bodies.hpp"
 
+#include "frame_clock.hpp"
+
 #include <sched.h>
 
 #include <algorithm>
@@ -49,6 +51,7 @@ void CarBodies::apply(const std::vector<physics::ImpactEvent>& impacts, bool bru
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   stats_.cpuMs += ms;
   stats_.wallMs += ms;
+  stats_.spanMs += ms;
 }
 
 warp::CrushState toWarpCrush(const physics::DamageState& damage) {
@@ -78,30 +81,55 @@ void letRunOnAnyCpu() {
 
 }  // namespace
 
-// The bodies share nothing, so a frame that redraws several (a pile-up does) splits them between
-// this thread and a helper. They are counted afterwards in car order: the stats and the bodies are
-// the same whichever thread drew what.
+// A helper pays here only when there are two bodies to share (the caller waits for the rest anyway).
 void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<Redraw> due;
+  startRedraws(world, bruteForce, 2);
+  finishDrawDamage();
+}
+
+void CarBodies::beginDrawDamage(const physics::World& world, bool bruteForce) { startRedraws(world, bruteForce, 1); }
+
+// The bodies share nothing, so the helper and the caller can each take the next undrawn one. They
+// are counted afterwards in car order: the stats and the bodies are the same whichever thread drew
+// what, and whether the helper had drawn any before the caller came to help.
+void CarBodies::startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom) {
+  finishDrawDamage();
+  auto batch = std::make_unique<RedrawBatch>();
+  batch->start = std::chrono::steady_clock::now();
+  const ScopedMs callerTime(stats_.wallMs);
+  batch->bruteForce = bruteForce;
   for (int car = 0; car < count() && car < world.carCount(); ++car)
-    if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car))) due.push_back(*r);
-  std::atomic<size_t> next{0};
-  const auto drawDue = [&] {
-    for (size_t i = next++; i < due.size(); i = next++) redraw(due[i], bruteForce);
-  };
-  if (due.size() > 1) {
-    std::thread helper([&] {
+    if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car))) batch->due.push_back(*r);
+  if (batch->due.empty()) return;
+  if (batch->due.size() >= helperFrom && std::thread::hardware_concurrency() > 1) {
+    batch->helper = std::thread([&b = *batch, this] {
       letRunOnAnyCpu();
-      drawDue();
+      const double cpuStart = threadCpuMs();
+      drawFrom(b);
+      b.helperCpuMs = threadCpuMs() - cpuStart;
     });
-    drawDue();
-    helper.join();
-  } else {
-    drawDue();
   }
-  for (const Redraw& r : due) record(r);
-  stats_.wallMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  batch_ = std::move(batch);
+}
+
+void CarBodies::finishDrawDamage() {
+  if (!batch_) return;
+  RedrawBatch& batch = *batch_;
+  const ScopedMs callerTime(stats_.wallMs);
+  drawFrom(batch);
+  if (batch.helper.joinable()) batch.helper.join();
+  for (const Redraw& r : batch.due) record(r);
+  auto done = batch.start;
+  for (const Redraw& r : batch.due) done = std::max(done, r.done);
+  stats_.spanMs += std::chrono::duration<double, std::milli>(done - batch.start).count();
+  stats_.helperCpuMs += batch.helperCpuMs;
+  batch_.reset();
+}
+
+CarBodies::~CarBodies() { finishDrawDamage(); }
+
+void CarBodies::drawFrom(RedrawBatch& batch) {
+  for (size_t i = batch.next++; i < batch.due.size(); i = batch.next++) redraw(batch.due[i], batch.bruteForce);
 }
 
 void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bruteForce) {
@@ -111,19 +139,21 @@ void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bru
   redraw(*r, bruteForce);
   record(*r);
   stats_.wallMs += r->ms;
+  stats_.spanMs += r->ms;
 }
 
 std::optional<CarBodies::Redraw> CarBodies::takeIfChanged(int car, const physics::DamageState& damage) {
   if (damage.revision == drawnRevision_[size_t(car)]) return std::nullopt;
   drawnRevision_[size_t(car)] = damage.revision;
-  return Redraw{car, toWarpCrush(damage), {}, 0.0};
+  return Redraw{car, toWarpCrush(damage), {}, 0.0, {}};
 }
 
 void CarBodies::redraw(Redraw& r, bool bruteForce) {
   const auto start = std::chrono::steady_clock::now();
   warp::DeformableBody& body = bodies_[size_t(r.car)];
   r.outcome = bruteForce ? body.applyCrushBruteForce(r.state) : body.applyCrush(r.state);
-  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  r.done = std::chrono::steady_clock::now();
+  r.ms = std::chrono::duration<double, std::milli>(r.done - start).count();
 }
 
 void CarBodies::record(const Redraw& r) {
@@ -140,7 +170,10 @@ void CarBodies::count(const warp::ImpactOutcome& outcome) {
   }
 }
 
-void CarBodies::repair(int car) { bodies_[size_t(car)].repair(); }
+void CarBodies::repair(int car) {
+  finishDrawDamage();
+  bodies_[size_t(car)].repair();
+}
 
 uint64_t bodyHash(const warp::DeformableBody& body) {
   uint64_t hash = 1469598103934665603ull;

@@ -14,6 +14,19 @@ using Clock = std::chrono::steady_clock;
 inline double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 inline double millisecondsSince(Clock::time_point start) { return 1e3 * secondsSince(start); }
 
+// Adds the wall time of its scope to a total, ms.
+class ScopedMs {
+ public:
+  explicit ScopedMs(double& total) : total_(total), start_(Clock::now()) {}
+  ~ScopedMs() { total_ += millisecondsSince(start_); }
+  ScopedMs(const ScopedMs&) = delete;
+  ScopedMs& operator=(const ScopedMs&) = delete;
+
+ private:
+  double& total_;
+  Clock::time_point start_;
+};
+
 // CPU time this thread has used, ms: unlike wall time it does not grow while other processes have
 // the core, so it separates what a frame costs from what the machine's load adds.
 inline double threadCpuMs() {

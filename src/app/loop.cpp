@@ -89,6 +89,7 @@ void Loop::leaveAll() {
 void Loop::applyChange() {
   const Change change = change_;
   change_ = Change::None;
+  if (change != Change::None) presentLastFrame();  // the old screen's frame, before it goes
   switch (change) {
     case Change::None: return;
     case Change::Push: screens_.push_back(next_()); break;
@@ -152,10 +153,11 @@ int Loop::run(const ScreenFactory& first) {
     top.frame(*this, input, dt);
     double swapMs = 0.0;
     if (window_ && top.renderer()) {
+      // The last frame is presented after this one's simulation: what the simulation handed to
+      // another thread (the crush redraws) runs while this one waits on the present.
+      swapMs = presentLastFrame();
       top.draw(dt);
-      const Clock::time_point swapStart = Clock::now();
-      window_->swapBuffers();
-      swapMs = millisecondsSince(swapStart);
+      framePending_ = true;
     }
     if (mixer_) mixer_->advance(dt);
     if (RaceScreen* race = top.race()) {
@@ -173,11 +175,20 @@ int Loop::run(const ScreenFactory& first) {
   return 0;
 }
 
+double Loop::presentLastFrame() {
+  if (!framePending_) return 0.0;
+  framePending_ = false;
+  const Clock::time_point start = Clock::now();
+  window_->swapBuffers();
+  return millisecondsSince(start);
+}
+
 void Loop::finish(double wallSeconds) {
   if (!screens_.empty()) {
     Screen& top = *screens_.back();
     if (render::Renderer* renderer = top.renderer(); renderer && !options_.screenshotPath.empty())
       renderer->saveScreenshot(options_.screenshotPath);
+    presentLastFrame();
     if (RaceScreen* race = top.race()) race->writeOutputs(wallSeconds);
   }
   leaveAll();

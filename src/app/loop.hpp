@@ -52,6 +52,8 @@ class Loop {
   void leaveAll();
   void followWindowSize();
   void finish(double wallSeconds);
+  // Swaps the frame drawn last, if it is not shown yet; returns the time the swap took, ms.
+  double presentLastFrame();
 
   Options options_;
   UserSettings settings_;
@@ -64,6 +66,7 @@ class Loop {
   Change change_ = Change::None;
   ScreenFactory next_;
   bool quit_ = false;
+  bool framePending_ = false;  // a frame is drawn and not yet presented
   int framebufferWidth_ = 0, framebufferHeight_ = 0;  // the size the renderers were made for
   std::optional<std::chrono::steady_clock::time_point> resizedAt_;  // the size last changed; null: settled
 };

@@ -230,8 +230,21 @@ void RaceScreen::simulate(double dt, const game::ControlState* controls) {
 
 void RaceScreen::deform(const std::vector<physics::ImpactEvent>& impacts) {
   const bool naive = options_.warpPath == WarpPath::Naive;
-  if (options_.warp.mode == warp::Mode::Paper) bodies_.apply(impacts, naive);
-  else bodies_.drawDamage(session_.world(), naive);
+  if (options_.warp.mode == warp::Mode::Paper) {
+    bodies_.apply(impacts, naive);
+  } else if (renderer_) {
+    // A frame that is drawn redraws the crush while the loop presents the frame before it; the
+    // draw waits for the bodies and uploads them (settleBodies).
+    bodies_.beginDrawDamage(session_.world(), naive);
+    return;
+  } else {
+    bodies_.drawDamage(session_.world(), naive);
+  }
+  uploadDirty();
+}
+
+void RaceScreen::settleBodies() {
+  bodies_.finishDrawDamage();
   uploadDirty();
 }
 
@@ -257,6 +270,7 @@ void RaceScreen::uploadDirty() {
 }
 
 void RaceScreen::drawMoment(const RaceMoment& moment, const render::CameraView& view, const std::string& banner) {
+  settleBodies();
   for (int car = 0; car < session_.carCount(); ++car) {
     renderer_->setCarPoses(car, moment.poses[size_t(car)]);
     // Paper mode dents from events, not from the damage state: its bodies stay as they are now.
@@ -274,6 +288,7 @@ void RaceScreen::drawMoment(const RaceMoment& moment, const render::CameraView& 
 }
 
 void RaceScreen::restore() {
+  settleBodies();
   if (options_.warp.mode != warp::Mode::Paper && deformEnabled_) {
     for (int car = 0; car < session_.carCount(); ++car) bodies_.drawDamage(car, session_.world().damage(car), false);
     uploadDirty();
@@ -283,6 +298,7 @@ void RaceScreen::restore() {
 void RaceScreen::draw(double) { drawWith({}); }
 
 void RaceScreen::drawWith(const render::HudContent::Menu& menu) {
+  settleBodies();
   Clock::time_point start = Clock::now();
   const std::vector<physics::PartDebris> debris = session_.world().debris();
   for (int car = 0; car < session_.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session_.world(), car, debris));
@@ -363,10 +379,11 @@ std::string RaceScreen::resultsText() const {
 void RaceScreen::noteFrameTime(double ms, double swapMs, double cpuMs) {
   frameMs_.push_back(ms);
   current_.warpMs = bodies_.stats().wallMs - statsBefore_.wallMs;
+  current_.redrawMs = bodies_.stats().spanMs - statsBefore_.spanMs;
   current_.uploadMs = uploadMs_ - uploadMsBefore_;
   current_.impacts = bodies_.stats().impacts - statsBefore_.impacts;
   current_.swapMs = swapMs;
-  current_.cpuMs = cpuMs;
+  current_.cpuMs = cpuMs + bodies_.stats().helperCpuMs - statsBefore_.helperCpuMs;
   frameTimes_.push_back(current_);
   if (renderer_) fps_ = 0.9 * fps_ + 0.1 * (1000.0 / std::max(0.1, ms));
 }
@@ -385,11 +402,12 @@ void RaceScreen::writeOutputs(double wallSeconds) const {
   if (!options_.reportPath.empty()) writeReport(report(wallSeconds), options_.reportPath);
   if (options_.frameTimesPath.empty()) return;
   std::ofstream out(options_.frameTimesPath);
-  out << "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events\n";
+  out << "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events,redraw_ms\n";
   for (size_t i = 0; i < frameMs_.size(); ++i) {
     const FrameTimes& t = frameTimes_[i];
     out << i << ',' << frameMs_[i] << ',' << t.warpMs << ',' << t.uploadMs << ',' << t.impacts << ',' << t.physicsMs << ','
-        << t.sceneMs << ',' << t.renderMs << ',' << t.swapMs << ',' << t.cpuMs << ',' << t.events << '\n';
+        << t.sceneMs << ',' << t.renderMs << ',' << t.swapMs << ',' << t.cpuMs << ',' << t.events << ','
+        << t.redrawMs << '\n';
   }
   if (!out) throw std::runtime_error(options_.frameTimesPath + ": cannot write frame times");
 }

@@ -78,6 +78,8 @@ class RaceScreen : public Screen {
   void beforeStep();
   void deform(const std::vector<physics::ImpactEvent>& impacts);
   void uploadDirty();
+  // Waits for the crush redraws deform() started, and uploads them.
+  void settleBodies();
   void feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt);
   render::RendererSettings rendererSettings() const;
   void handle(Loop& loop, PlayerAction action);
@@ -107,12 +109,13 @@ class RaceScreen : public Screen {
   // Where one drawn frame's time went: the --frame-times columns beside its wall time.
   struct FrameTimes {
     double physicsMs = 0.0;  // drivers, world steps, race rules
-    double warpMs = 0.0;     // finding and moving vertices, normals
+    double warpMs = 0.0;     // finding and moving vertices, normals: what this thread spent on them or waited
+    double redrawMs = 0.0;   // the crush redraws from hand-over to the last body drawn, beside the present
     double uploadMs = 0.0;   // writing them to the vertex buffers
     double sceneMs = 0.0;    // car poses, camera, debug lines and HUD handed to Ogre
     double renderMs = 0.0;   // Ogre's renderFrame: culling, state, draw calls
     double swapMs = 0.0;     // presenting: software GL finishes rasterising here, a GPU driver may wait
-    double cpuMs = 0.0;      // CPU time of the main thread over the whole frame
+    double cpuMs = 0.0;      // CPU time of the main thread over the whole frame, and of the redraws' helper
     long impacts = 0;        // body redraws (smooth) or impacts (paper) that moved vertices
     long events = 0;         // impact events physics reported
   };

@@ -140,5 +140,36 @@ TEST(CarBodiesDrawDamage, ManyCarsAtOnceDrawTheSameBodiesAsOneByOne) {
   for (int car = 0; car < cars; ++car) EXPECT_EQ(bodyHash(together.body(car)), bodyHash(oneByOne.body(car))) << "car " << car;
 }
 
+// The game hands a frame's redraws to a helper and simulates on while they run (beginDrawDamage,
+// then finishDrawDamage before drawing): the bodies must be those that drawing at once gives, and
+// a repair in between must wait for the redraws rather than race them.
+TEST(CarBodiesDrawDamage, RedrawsHandedOverDrawTheSameBodiesWhileTheCallerSimulatesOn) {
+  game::ScenarioSettings pileup;
+  pileup.kind = game::ScenarioKind::Pileup;
+  game::Session session(pileup), same(pileup);
+  const int cars = session.carCount();
+  CarBodies handedOver(frontFace(), cars, warp::WarpSettings{}), atOnce(frontFace(), cars, warp::WarpSettings{});
+  for (int frame = 0; frame < 240; ++frame) {
+    session.step();
+    same.step();
+    handedOver.beginDrawDamage(session.world(), false);
+    if (frame == 200) {
+      handedOver.repair(2);  // waits for the redraws in flight, as the player's repair key does
+      session.world().repairCar(2);
+      atOnce.drawDamage(same.world(), false);
+      atOnce.repair(2);
+      same.world().repairCar(2);
+    }
+    session.step();  // the next frame's physics, while the redraws of this one run
+    same.step();
+    handedOver.finishDrawDamage();
+    atOnce.drawDamage(same.world(), false);
+  }
+  EXPECT_GT(handedOver.stats().verticesMoved, 0);
+  EXPECT_EQ(handedOver.stats().impacts, atOnce.stats().impacts);
+  EXPECT_EQ(handedOver.stats().verticesMoved, atOnce.stats().verticesMoved);
+  for (int car = 0; car < cars; ++car) EXPECT_EQ(bodyHash(handedOver.body(car)), bodyHash(atOnce.body(car))) << "car " << car;
+}
+
 }  // namespace
 }  // namespace crumple::app

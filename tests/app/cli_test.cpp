@@ -183,34 +183,83 @@ TEST_F(Cli, IdenticalRunsGiveTheSameStateHash) {
   EXPECT_EQ(a["cars"].size(), 8u);
 }
 
+// One row of --frame-times.
+struct FrameRow {
+  long frame = 0, impacts = 0, events = 0;
+  double ms = 0, warp = 0, upload = 0, physics = 0, scene = 0, render = 0, swap = 0, cpu = 0, redraw = 0;
+  // The parts timed one after another in the frame's thread (redraw_ms is not one: it may run
+  // beside the present).
+  double sequential() const { return physics + warp + upload + scene + render + swap; }
+};
+
+// The rows of a --frame-times file, its header checked.
+std::vector<FrameRow> frameRows(const fs::path& csv) {
+  std::istringstream in(slurp(csv));
+  std::string line;
+  EXPECT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events,redraw_ms");
+  std::vector<FrameRow> rows;
+  while (std::getline(in, line)) {
+    FrameRow r;
+    const int read = std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%ld,%lf,%lf,%lf,%lf,%lf,%ld,%lf", &r.frame, &r.ms, &r.warp, &r.upload,
+                                 &r.impacts, &r.physics, &r.scene, &r.render, &r.swap, &r.cpu, &r.events, &r.redraw);
+    EXPECT_EQ(read, 12) << line;
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 TEST_F(Cli, FrameTimesBreakDownEveryFrame) {
   const fs::path csv = dir / "frames.csv";
   const json j = report({"--scenario", "headon", "--frames", "120", "--frame-times", csv.string()});
-  std::istringstream in(slurp(csv));
-  std::string line;
-  ASSERT_TRUE(std::getline(in, line));
-  EXPECT_EQ(line, "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events");
-  long rows = 0, events = 0, redraws = 0;
-  while (std::getline(in, line)) {
-    long frame = 0, impacts = 0, frameEvents = 0;
-    double ms = 0, warp = 0, upload = 0, physics = 0, scene = 0, render = 0, swap = 0, cpu = 0;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%ld,%lf,%lf,%lf,%ld,%lf,%lf,%lf,%lf,%lf,%ld", &frame, &ms, &warp, &upload, &impacts, &physics,
-                          &scene, &render, &swap, &cpu, &frameEvents), 11)
-        << line;
-    EXPECT_EQ(frame, rows);
+  long events = 0, redraws = 0;
+  const std::vector<FrameRow> rows = frameRows(csv);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const FrameRow& r = rows[i];
+    EXPECT_EQ(r.frame, long(i));
     // The parts are timed inside the frame, one after another: together no longer than it.
-    EXPECT_LE(physics + warp + upload + scene + render + swap, ms * 1.0001 + 1e-3) << line;
-    EXPECT_EQ(scene + render + swap, 0.0) << "headless: nothing is drawn";
-    EXPECT_GE(cpu, 0.0);
-    events += frameEvents;
-    redraws += impacts;
-    ++rows;
+    EXPECT_LE(r.sequential(), r.ms * 1.0001 + 1e-3) << "frame " << i;
+    EXPECT_EQ(r.scene + r.render + r.swap, 0.0) << "headless: nothing is drawn";
+    // Headless, the redraws run inside the frame's own call: their span is within its time on them.
+    EXPECT_LE(r.redraw, r.warp + 1e-3) << "frame " << i;
+    EXPECT_GE(r.cpu, 0.0);
+    events += r.events;
+    redraws += r.impacts;
   }
-  EXPECT_EQ(rows, 120);
+  EXPECT_EQ(rows.size(), 120u);
   // Every frame was recorded (no fast-forward), so the columns add up to the report's counts.
   EXPECT_EQ(events, j["cars"][0]["impacts"].get<long>() + j["cars"][1]["impacts"].get<long>());
   EXPECT_EQ(redraws, j["deform"]["impacts"].get<long>());
   EXPECT_GT(events, 0);
+}
+
+// With a window, a frame's crush redraws run beside the present of the frame before (on a helper
+// thread): the bodies drawn must still be the headless run's, bit for bit, and every redraw be
+// counted in the frame whose physics asked for it.
+TEST_F(Cli, WindowedRedrawsDrawTheHeadlessBodies) {
+  ASSERT_NE(std::getenv("DISPLAY"), nullptr) << "needs a display: ./scripts/test runs ctest under xvfb-run";
+  const std::vector<std::string> crash = {"--scenario", "headon", "--speed", "30", "--frames", "90", "--mute"};
+  const json headless = report(crash, "headless.json");
+  const fs::path csv = dir / "windowed.csv", windowedReport = dir / "windowed.json";
+  std::vector<std::string> windowed = crash;
+  windowed.insert(windowed.end(), {"--width", "427", "--height", "240", "--no-vsync", "--frame-times", csv.string(), "--report",
+                                   windowedReport.string()});
+  const Outcome r = run(windowed);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json drawn = json::parse(slurp(windowedReport));
+  ASSERT_EQ(drawn["cars"].size(), 2u);
+  for (size_t car = 0; car < 2; ++car)
+    EXPECT_EQ(drawn["cars"][car]["body_hash"], headless["cars"][car]["body_hash"]) << "car " << car;
+  EXPECT_GT(drawn["deform"]["impacts"].get<long>(), 0);
+  EXPECT_EQ(drawn["deform"]["impacts"], headless["deform"]["impacts"]);
+  long redraws = 0, framesWithRedrawTime = 0;
+  for (const FrameRow& row : frameRows(csv)) {
+    EXPECT_LE(row.sequential(), row.ms * 1.0001 + 1e-3) << "frame " << row.frame;
+    redraws += row.impacts;
+    framesWithRedrawTime += row.impacts > 0 && row.redraw > 0.0;
+  }
+  EXPECT_EQ(redraws, drawn["deform"]["impacts"].get<long>());
+  EXPECT_GT(framesWithRedrawTime, 0);
 }
 
 TEST_F(Cli, WallCrashDentsOnlyCarZero) {

@@ -7,9 +7,13 @@
 #include "crumple/physics/world.hpp"
 #include "crumple/warp/warp.hpp"
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace crumple::app {
@@ -19,7 +23,9 @@ struct DeformStats {
   long verticesMoved = 0;    // summed over those impacts
   long rejected = 0;         // impacts refused for non-finite data
   double cpuMs = 0.0;        // warp + normals (+ upload, added by the caller), summed over threads
-  double wallMs = 0.0;       // the same work's wall-clock time: a frame's redraws run on two threads
+  double wallMs = 0.0;       // the caller's wall-clock time on that work: drawing, or waiting for the helper
+  double spanMs = 0.0;       // from handing the redraws over to the last body drawn (whatever the caller did meanwhile)
+  double helperCpuMs = 0.0;  // CPU time of the helper thread that redraws beside the caller
 };
 
 class CarBodies {
@@ -34,9 +40,17 @@ class CarBodies {
   // Smooth mode: redraws every car whose crush changed since the last call. bruteForce: recompute
   // every vertex.
   void drawDamage(const physics::World& world, bool bruteForce);
+  // The same in two halves, so that the redraws run while the caller does other work (the game
+  // presents its previous frame): begin hands them to a helper thread and returns; finish draws
+  // what the helper has not started, waits for it and counts. No body may be touched in between.
+  void beginDrawDamage(const physics::World& world, bool bruteForce);
+  void finishDrawDamage();
   // The same for one car whose damage came from elsewhere (a network snapshot, a replay).
   void drawDamage(int car, const physics::DamageState& damage, bool bruteForce);
   void repair(int car);
+
+  CarBodies(CarBodies&&) = delete;
+  ~CarBodies();
 
   int count() const { return int(bodies_.size()); }
   warp::DeformableBody& body(int car) { return bodies_[size_t(car)]; }
@@ -50,16 +64,30 @@ class CarBodies {
     warp::CrushState state;
     warp::ImpactOutcome outcome;
     double ms = 0.0;  // the redraw's own time, on whichever thread drew it
+    std::chrono::steady_clock::time_point done;
+  };
+  // One frame's redraws, shared by the threads that draw them: each takes the next undrawn one.
+  struct RedrawBatch {
+    std::vector<Redraw> due;
+    bool bruteForce = false;
+    std::atomic<size_t> next{0};
+    std::chrono::steady_clock::time_point start;
+    double helperCpuMs = 0.0;  // written by the helper, read after it is joined
+    std::thread helper;
   };
   // The redraw car's damage asks for, marked as drawn; none if that revision is drawn already.
   std::optional<Redraw> takeIfChanged(int car, const physics::DamageState& damage);
+  // Takes the due redraws; a helper thread starts on them when there are at least helperFrom.
+  void startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom);
   void redraw(Redraw& r, bool bruteForce);
+  void drawFrom(RedrawBatch& batch);
   void record(const Redraw& r);
   void count(const warp::ImpactOutcome& outcome);
 
   std::vector<warp::DeformableBody> bodies_;
   std::vector<uint32_t> drawnRevision_;  // per car, physics::DamageState::revision last drawn
   DeformStats stats_;
+  std::unique_ptr<RedrawBatch> batch_;  // between beginDrawDamage and finishDrawDamage
 };
 
 // FNV-1a (64 bit) over the raw bytes of a body's vertex positions: equal exactly when two bodies are
