@@ -70,13 +70,16 @@ warp::CrushState toWarpCrush(const physics::DamageState& damage) {
 
 namespace {
 
-// A thread started by a frame loop held to one CPU (--cpu) inherits that CPU; this one may run on
-// any the process may use.
-void letRunOnAnyCpu() {
-  cpu_set_t any;
-  CPU_ZERO(&any);
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) CPU_SET(cpu, &any);
-  sched_setaffinity(0, sizeof any, &any);  // the kernel keeps what is allowed of it
+// The helper is there to run beside its caller, so it runs anywhere but on the caller's CPU (left
+// to the scheduler, it started on that CPU in most frames, sharing it with the caller busy
+// presenting). A thread started by a frame loop held to one CPU (--cpu) inherits that CPU; the
+// kernel keeps what is allowed of the set, and with no other CPU the helper stays where it is.
+void runBesides(int callerCpu) {
+  cpu_set_t others;
+  CPU_ZERO(&others);
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (cpu != callerCpu) CPU_SET(cpu, &others);
+  sched_setaffinity(0, sizeof others, &others);
 }
 
 }  // namespace
@@ -102,8 +105,8 @@ void CarBodies::startRedraws(const physics::World& world, bool bruteForce, size_
     if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car))) batch->due.push_back(*r);
   if (batch->due.empty()) return;
   if (batch->due.size() >= helperFrom && std::thread::hardware_concurrency() > 1) {
-    batch->helper = std::thread([&b = *batch, this] {
-      letRunOnAnyCpu();
+    batch->helper = std::thread([&b = *batch, this, callerCpu = sched_getcpu()] {
+      runBesides(callerCpu);
       const double cpuStart = threadCpuMs();
       drawFrom(b);
       b.helperCpuMs = threadCpuMs() - cpuStart;

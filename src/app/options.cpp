@@ -148,7 +148,7 @@ std::string usage() {
          "  --no-effects               no sparks, smoke, skid marks or damage diagram (physics identical)\n"
          "  --mode smooth|paper        deformation mode (default smooth)\n"
          "  --tolerance X,Y,Z --k K    warping parameters (defaults 0.10,0.40,0.15 and 0.7)\n"
-         "  --warp indexed|naive       how dents are found and uploaded (naive: benchmark peer)\n"
+         "  --warp indexed|naive       how dents are drawn and uploaded (naive: benchmark peer, in the frame)\n"
          "  --frames N                 run N frames of 1/60 s each, then exit\n"
          "  --fast-forward N           first simulate N frames without drawing them (benchmarks)\n"
          "  --turns R,W                draw a frame only on a byte from descriptor R, then write one to W\n"

@@ -232,10 +232,10 @@ void RaceScreen::deform(const std::vector<physics::ImpactEvent>& impacts) {
   const bool naive = options_.warpPath == WarpPath::Naive;
   if (options_.warp.mode == warp::Mode::Paper) {
     bodies_.apply(impacts, naive);
-  } else if (renderer_) {
+  } else if (renderer_ && !naive) {
     // A frame that is drawn redraws the crush while the loop presents the frame before it; the
-    // draw waits for the bodies and uploads them (settleBodies).
-    bodies_.beginDrawDamage(session_.world(), naive);
+    // draw waits for the bodies and uploads them (settleBodies). The naive peer draws in the frame.
+    bodies_.beginDrawDamage(session_.world(), false);
     return;
   } else {
     bodies_.drawDamage(session_.world(), naive);
