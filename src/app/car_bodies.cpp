@@ -86,20 +86,28 @@ void runBesides(int callerCpu) {
 
 // A helper pays here only when there are two bodies to share (the caller waits for the rest anyway).
 void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
+  const ScopedMs callerTime(stats_.wallMs);
   startRedraws(world, bruteForce, 2);
-  finishDrawDamage();
+  settleRedraws();
 }
 
-void CarBodies::beginDrawDamage(const physics::World& world, bool bruteForce) { startRedraws(world, bruteForce, 1); }
+void CarBodies::beginDrawDamage(const physics::World& world, bool bruteForce) {
+  const ScopedMs callerTime(stats_.wallMs);
+  startRedraws(world, bruteForce, 1);
+}
+
+void CarBodies::finishDrawDamage() {
+  const ScopedMs callerTime(stats_.wallMs);
+  settleRedraws();
+}
 
 // The bodies share nothing, so the helper and the caller can each take the next undrawn one. They
 // are counted afterwards in car order: the stats and the bodies are the same whichever thread drew
 // what, and whether the helper had drawn any before the caller came to help.
 void CarBodies::startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom) {
-  finishDrawDamage();
+  settleRedraws();
   auto batch = std::make_unique<RedrawBatch>();
   batch->start = std::chrono::steady_clock::now();
-  const ScopedMs callerTime(stats_.wallMs);
   batch->bruteForce = bruteForce;
   for (int car = 0; car < count() && car < world.carCount(); ++car)
     if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car))) batch->due.push_back(*r);
@@ -115,10 +123,9 @@ void CarBodies::startRedraws(const physics::World& world, bool bruteForce, size_
   batch_ = std::move(batch);
 }
 
-void CarBodies::finishDrawDamage() {
+void CarBodies::settleRedraws() {
   if (!batch_) return;
   RedrawBatch& batch = *batch_;
-  const ScopedMs callerTime(stats_.wallMs);
   drawFrom(batch);
   if (batch.helper.joinable()) batch.helper.join();
   for (const Redraw& r : batch.due) record(r);
@@ -129,7 +136,7 @@ void CarBodies::finishDrawDamage() {
   batch_.reset();
 }
 
-CarBodies::~CarBodies() { finishDrawDamage(); }
+CarBodies::~CarBodies() { settleRedraws(); }
 
 void CarBodies::drawFrom(RedrawBatch& batch) {
   for (size_t i = batch.next++; i < batch.due.size(); i = batch.next++) redraw(batch.due[i], batch.bruteForce);
@@ -174,7 +181,7 @@ void CarBodies::count(const warp::ImpactOutcome& outcome) {
 }
 
 void CarBodies::repair(int car) {
-  finishDrawDamage();
+  finishDrawDamage();  // a redraw in flight may be this car's
   bodies_[size_t(car)].repair();
 }
 

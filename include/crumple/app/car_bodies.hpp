@@ -79,6 +79,8 @@ class CarBodies {
   std::optional<Redraw> takeIfChanged(int car, const physics::DamageState& damage);
   // Takes the due redraws; a helper thread starts on them when there are at least helperFrom.
   void startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom);
+  // Draws what the helper has not started, waits for it and counts (finishDrawDamage, untimed).
+  void settleRedraws();
   void redraw(Redraw& r, bool bruteForce);
   void drawFrom(RedrawBatch& batch);
   void record(const Redraw& r);
