@@ -112,7 +112,9 @@ void CarBodies::startRedraws(const physics::World& world, bool bruteForce, size_
   for (int car = 0; car < count() && car < world.carCount(); ++car)
     if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car))) batch->due.push_back(*r);
   if (batch->due.empty()) return;
-  if (batch->due.size() >= helperFrom && std::thread::hardware_concurrency() > 1) {
+  // Asked once: glibc reads the count from /sys on every call (three system calls, ~7 us here).
+  static const bool severalCpus = std::thread::hardware_concurrency() > 1;
+  if (batch->due.size() >= helperFrom && severalCpus) {
     batch->helper = std::thread([&b = *batch, this, callerCpu = sched_getcpu()] {
       runBesides(callerCpu);
       const double cpuStart = threadCpuMs();
