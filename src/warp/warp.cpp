@@ -112,12 +112,18 @@ struct Kernel {
 __m128 sumAround(std::span<const uint32_t> aroundStart, std::span<const uint32_t> around,
                  std::span<const detail::Float4> faceNormals, uint32_t group) {
   __m128 sum = _mm_setzero_ps();
+  const uint32_t* t = around.data() + aroundStart[group];
   const uint32_t* const last = around.data() + aroundStart[group + 1];
-  // Unrolled, one accumulator (the order of the sum stays the adjacency's): most groups have six
-  // triangles, and the loop's own count, compare and jump were a third of its instructions.
+  // One accumulator, so the order of the sum stays the adjacency's. Most groups of a closed surface
+  // have six triangles: those take six adds in a row, which spares the unrolled loop's remainder
+  // dispatch (100k frontal dent: 197k -> 182k instructions of normals). The rest unroll by four:
+  // the loop's own count, compare and jump were a third of its instructions.
+  if (last - t == 6) {
+    for (int i = 0; i < 6; ++i) sum = _mm_add_ps(sum, detail::load(faceNormals[t[i]]));
+    return sum;
+  }
 #pragma GCC unroll 4
-  for (const uint32_t* t = around.data() + aroundStart[group]; t != last; ++t)
-    sum = _mm_add_ps(sum, detail::load(faceNormals[*t]));
+  for (; t != last; ++t) sum = _mm_add_ps(sum, detail::load(faceNormals[*t]));
   return sum;
 }
 
@@ -287,7 +293,10 @@ void DeformableBody::Impl::refreshFacesAndNormals() {
     const uint32_t* g = &cornerGroups[t].x;
     const uint32_t corner[3] = {g[0], g[1], g[2]};  // once: the stores could alias cornerGroups
     for (const uint32_t c : corner) {
-      if (stamp[c] == now) continue;
+      // Likely: a group is new at one of its triangles and seen again at the other five or so.
+      // Without the hint GCC laid that case out of line: two more jumps per corner, 7.4k
+      // instructions of the 100k frontal dent.
+      if (stamp[c] == now) [[likely]] continue;
       stamp[c] = now;
       *nextGroup++ = c;
     }
