@@ -97,6 +97,7 @@ void CarBodies::beginDrawDamage(const physics::World& world, bool bruteForce) {
 }
 
 void CarBodies::finishDrawDamage() {
+  if (!batch_) return;
   const ScopedMs callerTime(stats_.wallMs);
   settleRedraws();
 }
@@ -146,6 +147,7 @@ void CarBodies::drawFrom(RedrawBatch& batch) {
 
 void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bruteForce) {
   if (car < 0 || car >= count()) return;
+  finishDrawDamage();  // a redraw in flight may be this car's
   std::optional<Redraw> r = takeIfChanged(car, damage);
   if (!r) return;
   redraw(*r, bruteForce);

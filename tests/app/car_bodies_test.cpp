@@ -149,10 +149,26 @@ TEST(CarBodiesDrawDamage, RedrawsHandedOverDrawTheSameBodiesWhileTheCallerSimula
   game::Session session(pileup), same(pileup);
   const int cars = session.carCount();
   CarBodies handedOver(frontFace(), cars, warp::WarpSettings{}), atOnce(frontFace(), cars, warp::WarpSettings{});
+  // Each car's damage of frame 150, drawn again mid-flight (as a replay moment is) over the first
+  // car whose crush grows after frame 210: the one-car draw must wait for that car's redraw.
+  std::vector<physics::DamageState> earlier;
+  int drawnOver = -1;
   for (int frame = 0; frame < 240; ++frame) {
+    std::vector<uint32_t> revisions;
+    for (int car = 0; car < cars; ++car) revisions.push_back(session.world().damage(car).revision);
     session.step();
     same.step();
+    if (frame == 150)
+      for (int car = 0; car < cars; ++car) earlier.push_back(session.world().damage(car));
     handedOver.beginDrawDamage(session.world(), false);
+    for (int car = 0; frame > 210 && drawnOver < 0 && car < cars; ++car) {
+      if (car == 2 || session.world().damage(car).revision == revisions[size_t(car)]) continue;
+      drawnOver = car;
+      handedOver.drawDamage(car, earlier[size_t(car)], false);
+      atOnce.drawDamage(same.world(), false);
+      atOnce.drawDamage(car, earlier[size_t(car)], false);
+      EXPECT_EQ(bodyHash(handedOver.body(car)), bodyHash(atOnce.body(car))) << "car " << car;
+    }
     if (frame == 200) {
       handedOver.repair(2);  // waits for the redraws in flight, as the player's repair key does
       session.world().repairCar(2);
@@ -165,6 +181,7 @@ TEST(CarBodiesDrawDamage, RedrawsHandedOverDrawTheSameBodiesWhileTheCallerSimula
     handedOver.finishDrawDamage();
     atOnce.drawDamage(same.world(), false);
   }
+  ASSERT_GE(drawnOver, 0) << "no crush grew after frame 210";
   EXPECT_GT(handedOver.stats().verticesMoved, 0);
   EXPECT_EQ(handedOver.stats().impacts, atOnce.stats().impacts);
   EXPECT_EQ(handedOver.stats().verticesMoved, atOnce.stats().verticesMoved);

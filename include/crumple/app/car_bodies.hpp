@@ -42,7 +42,8 @@ class CarBodies {
   void drawDamage(const physics::World& world, bool bruteForce);
   // The same in two halves, so that the redraws run while the caller does other work (the game
   // presents its previous frame): begin hands them to a helper thread and returns; finish draws
-  // what the helper has not started, waits for it and counts. No body may be touched in between.
+  // what the helper has not started, waits for it and counts. No body may be touched in between
+  // but through the two calls below, which finish first.
   void beginDrawDamage(const physics::World& world, bool bruteForce);
   void finishDrawDamage();
   // The same for one car whose damage came from elsewhere (a network snapshot, a replay).
