@@ -30,6 +30,9 @@ find_package(glfw3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
 set(CRUMPLE_MEDIA_DIR "${CMAKE_SOURCE_DIR}/media")
+# Installed: PREFIX/bin/crumple finds its cars in PREFIX/share/crumple/media (relative to itself).
+include(GNUInstallDirs)
+set(CRUMPLE_INSTALL_MEDIA_DIR "${CMAKE_INSTALL_DATADIR}/crumple/media")
 
 add_subdirectory(tools)
 add_subdirectory(src/warp)
@@ -51,3 +54,14 @@ find_package(benchmark CONFIG)
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()
+
+# cpack -G DEB: a Debian package of the game; its library dependencies come from dpkg-shlibdeps.
+set(CPACK_PACKAGE_NAME crumple)
+set(CPACK_PACKAGE_CONTACT "Crumple developers <crumple@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Racing demo with deformable car bodies")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The HUD's font and the renderer's shader library are read at run time, not linked.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core, libogre1.12.10, libgl1-mesa-dri")
+set(CPACK_DEBIAN_PACKAGE_SECTION games)
+include(CPack)

@@ -37,3 +37,6 @@ foreach(model_style_vertices IN ITEMS "car:hatchback:60000" "car_hi:hatchback:24
   list(APPEND car_model_files ${model_file})
 endforeach()
 add_custom_target(car_models ALL DEPENDS ${car_model_files})
+# The built-in cars are the installed game's media (the benchmark's heavy body stays in the build).
+list(REMOVE_ITEM car_model_files ${CRUMPLE_MEDIA_DIR}/car_hi.glb)
+install(FILES ${car_model_files} DESTINATION ${CRUMPLE_INSTALL_MEDIA_DIR})

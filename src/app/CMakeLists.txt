@@ -24,8 +24,10 @@ add_library(crumple_app
 target_include_directories(crumple_app PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(crumple_app PUBLIC crumple_game crumple_render crumple_warp crumple_audio crumple_net
   PRIVATE glfw nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(crumple_app PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}")
+target_compile_definitions(crumple_app PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}"
+  CRUMPLE_INSTALLED_MEDIA_DIR="${CRUMPLE_INSTALL_MEDIA_DIR}")
 
 add_executable(crumple main.cpp)
 target_link_libraries(crumple PRIVATE crumple_app)
 add_dependencies(crumple car_models)
+install(TARGETS crumple RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -126,16 +126,28 @@ const char* difficultyName(double aiSkill) {
   return "normal";
 }
 
-std::string defaultCarPath() { return std::string(CRUMPLE_MEDIA_DIR) + "/car.glb"; }
+// An installed game keeps its media in PREFIX/share/crumple/media beside PREFIX/bin/crumple; a
+// build tree has none there and uses the media the build generated in the source tree.
+std::string mediaDir() {
+  std::error_code error;
+  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed = executable.parent_path().parent_path() / CRUMPLE_INSTALLED_MEDIA_DIR;
+    if (std::filesystem::is_regular_file(installed / "car.glb", error)) return installed.string();
+  }
+  return CRUMPLE_MEDIA_DIR;
+}
+
+std::string defaultCarPath() { return mediaDir() + "/car.glb"; }
 
 std::vector<std::string> fieldCarPaths() {
-  const std::string media = CRUMPLE_MEDIA_DIR;
+  const std::string media = mediaDir();
   return {media + "/sedan.glb", media + "/pickup.glb", media + "/car.glb"};
 }
 
 std::string usage() {
   return "usage: crumple [options]\n"
-         "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
+         "  --car PATH                 car body model, .glb or .gltf (default: " + defaultCarPath() + ")\n"
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
          "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena   the race, or a scripted crash (default: race)\n"

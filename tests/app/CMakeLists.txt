@@ -21,3 +21,7 @@ target_link_libraries(app_cli_tests PRIVATE crumple_export_cars crumple_app crum
 target_compile_definitions(app_cli_tests PRIVATE CRUMPLE_EXE="$<TARGET_FILE:crumple>")
 add_dependencies(app_cli_tests crumple)
 gtest_discover_tests(app_cli_tests TEST_PREFIX "app.cli." PROPERTIES TIMEOUT 120)
+
+# `cmake --install` gives a game that runs from its prefix (docs/CONTRACT.md, Commands).
+add_test(NAME app.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(app.install PROPERTIES TIMEOUT 120)
