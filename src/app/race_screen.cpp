@@ -167,17 +167,21 @@ void RaceScreen::handle(Loop& loop, PlayerAction action) {
 void RaceScreen::apply(const CarAction& action) {
   if (playback_) return;  // a replay's actions come from the file
   if (recording_) recording_->actions.push_back({session_.world().stepCount(), action.kind, uint8_t(action.car)});
-  if (action.kind == ReplayAction::ResetCar) {
-    session_.resetCar(action.car);
+  perform(action.kind, action.car);
+}
+
+// A reset puts the car back on the track; a repair returns its physics and its body to rest, and the
+// whole body is uploaded (and counted) at once.
+void RaceScreen::perform(ReplayAction::Kind kind, int car) {
+  if (kind == ReplayAction::ResetCar) {
+    session_.resetCar(car);
     return;
   }
-  session_.world().repairCar(action.car);
-  bodies_.repair(action.car);
-  if (renderer_) {
-    const warp::DeformableBody& body = bodies_.body(action.car);
-    uploadBytes_ += static_cast<long long>(renderer_->uploadWholeBody(action.car, body.positions(), body.normals()));
-  }
-  bodies_.body(action.car).takeDirtyRanges();
+  session_.world().repairCar(car);
+  bodies_.repair(car);
+  warp::DeformableBody& body = bodies_.body(car);
+  if (renderer_) uploadBytes_ += static_cast<long long>(renderer_->uploadWholeBody(car, body.positions(), body.normals()));
+  body.takeDirtyRanges();
 }
 
 void RaceScreen::beforeStep() {
@@ -190,15 +194,7 @@ void RaceScreen::beforeStep() {
   const std::vector<ReplayAction>& actions = playback_->actions;
   for (; playbackAction_ < actions.size() && actions[playbackAction_].step == step; ++playbackAction_) {
     const ReplayAction& a = actions[playbackAction_];
-    const int car = a.car;  // checked against the car count when the replay was opened
-    if (a.kind == ReplayAction::ResetCar) {
-      session_.resetCar(car);
-    } else {
-      session_.world().repairCar(car);
-      bodies_.repair(car);
-      if (renderer_) renderer_->uploadWholeBody(car, bodies_.body(car).positions(), bodies_.body(car).normals());
-      bodies_.body(car).takeDirtyRanges();
-    }
+    perform(a.kind, a.car);  // the car was checked against the car count when the replay was opened
   }
   session_.setPlayerInput(step < playback_->inputs.size() ? playback_->inputs[size_t(step)] : physics::VehicleInput{});
 }

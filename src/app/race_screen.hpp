@@ -47,6 +47,7 @@ class RaceScreen : public Screen {
   // Simulated time passes: the player's input (none: AI or replay), physics, dents, sound.
   void simulate(double dt, const game::ControlState* controls);
   void apply(const CarAction& action);
+  void perform(ReplayAction::Kind kind, int car);
   void cycleCamera() { camera_.cycle(); }
   // The cars' voices off while the race stands still (pause, instant replay).
   void silence();
