@@ -1,5 +1,7 @@
 // Runtime faults end to end: physics event -> app::CarBodies -> warp body -> report. Each bad value
-// is counted, ignored or clamped, and none reaches a vertex, a normal or the JSON report as NaN.
+// is counted, ignored or clamped, and none reaches a vertex, a normal or the JSON report as NaN. The
+// whole-crash tests drive the path the game ships (damage state -> crush redraws on the helper
+// thread); the event tests drive the per-contact dent.
 // The warp module's own checks of bad impacts are in tests/warp/bad_input_test.cpp and the
 // physics NaN recovery in tests/physics/world_test.cpp; these tests cover the wiring between them.
 #include "crumple/app/car_bodies.hpp"
@@ -46,6 +48,23 @@ void expectSound(const warp::DeformableBody& body) {
   EXPECT_EQ(bad, 0u) << "vertices non-finite or beyond maxDepth";
   EXPECT_TRUE(std::isfinite(body.maxDisplacement()));
   EXPECT_TRUE(finite(body.dentCentroid()));
+}
+
+// What the game's crush drawing must keep, whatever physics went through: every position and normal
+// finite, and no edge stretched past the contract's bound (deform.max_edge_stretch <= 3).
+void expectSoundCrush(const warp::DeformableBody& body) {
+  size_t bad = 0;
+  for (size_t v = 0; v < body.vertexCount(); ++v) bad += finite(body.positions()[v]) && finite(body.normals()[v]) ? 0 : 1;
+  EXPECT_EQ(bad, 0u) << "vertices non-finite";
+  EXPECT_LE(body.maxEdgeStretch(), 3.0f);
+  EXPECT_TRUE(std::isfinite(body.maxDisplacement()));
+}
+
+// One drawn frame's deformation, as the windowed game does it: the crush redraws handed to the
+// helper thread, then settled.
+void drawFrame(app::CarBodies& bodies, const physics::World& world) {
+  bodies.beginDrawDamage(world, false);
+  bodies.finishDrawDamage();
 }
 
 bool atRest(const warp::DeformableBody& body) {
@@ -135,10 +154,12 @@ TEST(Faults, NaNInThePhysicsNeverReachesAnEventOrABody) {
   app::CarBodies bodies(carMesh(), session.carCount(), warp::WarpSettings{});
   long events = 0;
   int corrupted = 0;
-  for (int frame = 0; frame < 240; ++frame) {
-    // Through the approach and the crash: the solver blowing up at any moment of it.
-    if (frame % 20 == 10) {
-      session.world().debugCorruptCar(frame % 40 == 10 ? 0 : 1);
+  for (int frame = 0; frame < 300; ++frame) {
+    // The solver blowing up on the approach (the car stops and drives on) and among the wrecks
+    // after the crash; a blown-up car stops where it was, so corrupting more often would stop the
+    // crash from happening at all.
+    if (frame == 10 || frame == 30 || frame == 240 || frame == 260) {
+      session.world().debugCorruptCar(frame % 20 == 10 ? 0 : 1);
       ++corrupted;
     }
     session.advance(kFrameSeconds);
@@ -147,14 +168,15 @@ TEST(Faults, NaNInThePhysicsNeverReachesAnEventOrABody) {
       EXPECT_TRUE(finite(e.localPoint) && finite(e.localNormal) && std::isfinite(e.impulse)) << "frame " << frame;
     }
     events += long(impacts.size());
-    bodies.apply(impacts, false);
+    drawFrame(bodies, session.world());
     for (int car = 0; car < session.carCount(); ++car) {
       EXPECT_TRUE(finite(session.world().car(car).chassis.position)) << "frame " << frame;
     }
   }
   EXPECT_EQ(session.world().nanResets(), corrupted);
   EXPECT_EQ(bodies.stats().rejected, 0);
-  for (int car = 0; car < bodies.count(); ++car) expectSound(bodies.body(car));
+  EXPECT_GT(bodies.stats().impacts, 0) << "the crash was never drawn";
+  for (int car = 0; car < bodies.count(); ++car) expectSoundCrush(bodies.body(car));
   expectFiniteReport(bodies);
   RecordProperty("impact_events", int(events));
 }
@@ -231,12 +253,12 @@ TEST(Faults, HeadonAtTheHighestSpeedStaysFiniteAndBounded) {
     session.advance(kFrameSeconds);
     const std::vector<physics::ImpactEvent> impacts = session.takeImpacts();
     for (const physics::ImpactEvent& e : impacts) largest = std::max(largest, e.impulse);
-    bodies.apply(impacts, false);
+    drawFrame(bodies, session.world());
   }
   EXPECT_GT(largest, 1e4) << "the crash did not happen";
   EXPECT_GT(bodies.stats().impacts, 0);
   EXPECT_EQ(bodies.stats().rejected, 0);
-  for (int car = 0; car < bodies.count(); ++car) expectSound(bodies.body(car));
+  for (int car = 0; car < bodies.count(); ++car) expectSoundCrush(bodies.body(car));
   expectFiniteReport(bodies);
 }
 

@@ -1,7 +1,9 @@
-// Soak: the pile-up scenario wired as the headless game wires it (src/app/game.cpp: Session ->
-// takeImpacts -> CarBodies -> dirty ranges), run for a long stretch of simulated carnage. Every
-// body vertex, normal and physics value stays finite, no vertex goes beyond maxDepth from rest,
-// memory stays flat after warm-up, and two runs end in the same state hash.
+// Soak: the pile-up scenario wired as the windowed game wires it (src/app/race_screen.cpp: Session ->
+// damage state -> CarBodies' crush redraws handed to the helper thread, then settled -> dirty
+// ranges), run for a long stretch of simulated carnage. Every body vertex, normal and physics value
+// stays finite, no triangle edge stretches past the contract's bound, every body ends equal to a
+// fresh redraw of its final damage state (the redraws of what changed never drift), memory stays
+// flat after warm-up, and two runs end in the same state and bodies.
 //
 // CI runs 2000 frames (33 s simulated). The long run, about 3 minutes of simulated time:
 //   CRUMPLE_SOAK_FRAMES=10000 build/tests/soak/soak_tests
@@ -76,26 +78,39 @@ std::string physicsProblem(const physics::World& world) {
   return "";
 }
 
-// Empty when the body is finite and within maxDepth of its rest pose everywhere, else the first fault.
+// The contract's bound on spikes: deform.max_edge_stretch <= 3 (docs/CONTRACT.md).
+constexpr float kMaxEdgeStretch = 3.0f;
+
+// Empty when the body is finite and no edge stretched past the bound, else the first fault.
 std::string bodyProblem(const warp::DeformableBody& body) {
-  const float limit = body.settings().maxDepth * (1.0f + 1e-5f);
   const auto positions = body.positions();
   const auto normals = body.normals();
-  const auto rest = body.restPositions();
   for (size_t v = 0; v < positions.size(); ++v) {
     if (!finite(positions[v])) return "position " + std::to_string(v) + " is not finite";
     if (!finite(normals[v])) return "normal " + std::to_string(v) + " is not finite";
-    const float depth = glm::length(positions[v] - rest[v]);
-    if (!(depth <= limit)) return "vertex " + std::to_string(v) + " is " + std::to_string(depth) + " m from rest";
   }
+  const float stretch = body.maxEdgeStretch();
+  if (!(stretch <= kMaxEdgeStretch)) return "an edge stretched " + std::to_string(stretch) + " times its rest length";
   return "";
+}
+
+// Empty when the soaked body equals one drawn at once from the same damage state, else how many
+// vertices differ.
+std::string driftProblem(const warp::SurfaceMesh& mesh, const warp::DeformableBody& soaked,
+                         const physics::DamageState& damage) {
+  app::CarBodies fresh(mesh, 1, warp::WarpSettings{});
+  fresh.drawDamage(0, damage, false);
+  const auto a = soaked.positions();
+  const auto b = fresh.body(0).positions();
+  size_t differ = 0;
+  for (size_t v = 0; v < a.size(); ++v) differ += a[v] == b[v] ? 0 : 1;
+  return differ == 0 ? "" : std::to_string(differ) + " vertices differ from a fresh redraw of the same damage";
 }
 
 struct SoakResult {
   long frames = 0;
   long impactEvents = 0;
-  long dents = 0;
-  long rejected = 0;
+  long redraws = 0;
   float maxDisplacement = 0.0f;
   int nanResets = 0;
   int flipResets = 0;
@@ -103,6 +118,7 @@ struct SoakResult {
   long rssEndKb = -1;
   double seconds = 0.0;
   std::string hash;
+  std::vector<uint64_t> bodyHashes;
 };
 
 
@@ -121,8 +137,10 @@ SoakResult soak(long frames) {
     session.advance(kFrameSeconds);
     const std::vector<physics::ImpactEvent> impacts = session.takeImpacts();
     result.impactEvents += long(impacts.size());
-    bodies.apply(impacts, false);
-    // The renderer takes these every frame; they must not pile up between frames either.
+    // As a drawn frame does it: the redraws go to the helper, the caller settles them after its own
+    // work (here none), then the renderer takes the dirty ranges, which must not pile up either.
+    bodies.beginDrawDamage(session.world(), false);
+    bodies.finishDrawDamage();
     for (int car = 0; car < bodies.count(); ++car) bodies.body(car).takeDirtyRanges();
 
     const std::string physics = physicsProblem(session.world());
@@ -146,10 +164,13 @@ SoakResult soak(long frames) {
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.rssEndKb = residentKb();
-  result.dents = bodies.stats().impacts;
-  result.rejected = bodies.stats().rejected;
+  result.redraws = bodies.stats().impacts;
   for (int car = 0; car < bodies.count(); ++car) {
-    result.maxDisplacement = std::max(result.maxDisplacement, bodies.body(car).maxDisplacement());
+    const warp::DeformableBody& body = bodies.body(car);
+    result.maxDisplacement = std::max(result.maxDisplacement, body.maxDisplacement());
+    result.bodyHashes.push_back(app::bodyHash(body));
+    const std::string drift = driftProblem(model.mesh, body, session.world().damage(car));
+    if (!drift.empty()) ADD_FAILURE() << "car " << car << ": " << drift;
   }
   result.nanResets = session.world().nanResets();
   result.flipResets = session.flipResets();
@@ -158,9 +179,9 @@ SoakResult soak(long frames) {
 }
 
 void print(const char* label, const SoakResult& r) {
-  std::printf("soak %s: %ld frames in %.1f s, %ld impact events, %ld dents, %ld rejected, max displacement %.4f m, "
+  std::printf("soak %s: %ld frames in %.1f s, %ld impact events, %ld crush redraws, max displacement %.4f m, "
               "%d nan resets, %d flip resets, RSS %ld kB at frame %ld -> %ld kB at the end, hash %s\n",
-              label, r.frames, r.seconds, r.impactEvents, r.dents, r.rejected, r.maxDisplacement, r.nanResets,
+              label, r.frames, r.seconds, r.impactEvents, r.redraws, r.maxDisplacement, r.nanResets,
               r.flipResets, r.rssWarmKb, kWarmupFrames, r.rssEndKb, r.hash.c_str());
 }
 
@@ -170,9 +191,8 @@ TEST(Soak, PileupStaysFiniteBoundedFlatAndDeterministic) {
   print("run 1", first);
   ASSERT_EQ(first.frames, frames);
   // A pile-up that never dents would make every check below vacuous.
-  EXPECT_GT(first.dents, 100);
+  EXPECT_GT(first.redraws, 100);
   EXPECT_GT(first.maxDisplacement, 0.05f);
-  EXPECT_EQ(first.rejected, 0) << "physics reported impacts with non-finite data";
   EXPECT_EQ(first.nanResets, 0) << "the solver blew up during an ordinary pile-up";
   if (kMeasureRss) {
     ASSERT_GT(first.rssWarmKb, 0);
@@ -184,8 +204,8 @@ TEST(Soak, PileupStaysFiniteBoundedFlatAndDeterministic) {
   print("run 2", second);
   EXPECT_EQ(first.hash, second.hash);
   EXPECT_EQ(first.impactEvents, second.impactEvents);
-  EXPECT_EQ(first.dents, second.dents);
-  EXPECT_EQ(first.maxDisplacement, second.maxDisplacement);
+  EXPECT_EQ(first.redraws, second.redraws);
+  EXPECT_EQ(first.bodyHashes, second.bodyHashes);
 }
 
 }  // namespace
