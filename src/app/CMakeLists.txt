@@ -1,10 +1,28 @@
-# The app as a library (tests link it), and the crumple executable on top. The run is one loop
-# (loop.cpp) over a stack of screens: menu, race, pause and results, instant replay.
-add_library(crumple_app
+# The app in two libraries (tests link them) and the executables on top.
+# crumple_core: what a run needs without a window or sound (options, cars and their bodies, the
+# report, serving a network race); crumple-server is made of it alone.
+add_library(crumple_core
   options.cpp
   report.cpp
   car_bodies.cpp
   car_setup.cpp
+  net_serve.cpp
+)
+target_include_directories(crumple_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(crumple_core PUBLIC crumple_game crumple_model crumple_warp crumple_net
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(crumple_core PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}")
+
+add_executable(crumple-server server_main.cpp server_options.cpp)
+target_link_libraries(crumple-server PRIVATE crumple_core)
+add_dependencies(crumple-server car_models)
+
+if(CRUMPLE_SERVER_ONLY)
+  return()
+endif()
+
+# The game: one loop (loop.cpp) over a stack of screens: menu, race, pause and results, instant replay.
+add_library(crumple_app
   visuals.cpp
   effects_feed.cpp
   player_input.cpp
@@ -22,7 +40,7 @@ add_library(crumple_app
   net_game.cpp
 )
 target_include_directories(crumple_app PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(crumple_app PUBLIC crumple_game crumple_render crumple_warp crumple_audio crumple_net
+target_link_libraries(crumple_app PUBLIC crumple_core crumple_render crumple_audio
   PRIVATE glfw nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(crumple_app PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}")
 

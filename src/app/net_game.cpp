@@ -11,9 +11,8 @@
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "frame_clock.hpp"
+#include "net_run.hpp"
 #include "player_input.hpp"
-
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <atomic>
@@ -28,32 +27,6 @@
 namespace crumple::app {
 
 namespace {
-
-// User + system CPU time of this process, s.
-double cpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-net::Endpoint endpointOf(const std::string& text) {
-  std::string error;
-  return *net::parseEndpoint(text, error);  // options.cpp has checked it
-}
-
-net::Hello helloFor(const warp::DeformableBody& restBody, bool autopilot) {
-  return {bodyHash(restBody), uint32_t(restBody.vertexCount()), autopilot};
-}
-
-// Calls `serve(ms)` until `until` (at least once), so the network is handled while waiting for the
-// next step or frame instead of sleeping through it.
-template <typename Serve>
-void serveUntil(Clock::time_point until, Serve&& serve) {
-  do {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
-    serve(uint32_t(std::max<long long>(0, left)));
-  } while (Clock::now() < until);
-}
 
 // Runs `work` while another thread keeps answering the network with `poll` (and nothing else touches
 // the host meanwhile): ENet drops a peer that acknowledges nothing for a few seconds, and building
@@ -154,168 +127,50 @@ std::string speedText(const physics::VehicleState& car) {
   return text;
 }
 
-// One car's line of the report, from what this process has: its state and its drawn body.
-CarReport carReport(const game::Session& scene, const PreparedCar& car, const CarBodies& bodies, int index,
-                    const physics::VehicleState& state, const physics::DamageState& damage, std::string driver) {
-  CarReport c = bodyReport(bodies.body(index), car.fit, damage);
-  c.name = scene.carName(index);
-  c.world = state.chassis.position;
-  c.position = index + 1;
-  c.driver = std::move(driver);
-  return c;
-}
-
-// The fields every network run's report has.
-RunReport baseReport(const Options& options, game::ScenarioKind kind, uint32_t seed, long frames, double wallSeconds,
-                     const CarBodies& bodies) {
-  RunReport r;
-  r.frames = frames;
-  r.fps = wallSeconds > 0.0 ? double(frames) / wallSeconds : 0.0;
-  r.scenario = game::scenarioName(kind);
-  r.seed = seed;
-  r.deformEnabled = options.deform;
-  r.deformMode = "smooth";
-  r.warpPath = "indexed";
-  r.deformImpacts = bodies.stats().impacts;
-  r.verticesMoved = bodies.stats().verticesMoved;
-  r.rejectedImpacts = bodies.stats().rejected;
-  r.deformCpuMs = bodies.stats().cpuMs;
-  for (int i = 0; i < bodies.count(); ++i) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies.body(i).maxEdgeStretch()));
-  return r;
-}
-
-void fillTraffic(NetReport& n, double seconds, uint64_t received, uint64_t sent) {
-  n.seconds = seconds;
-  n.receivedBytes = (long long)received;
-  n.sentBytes = (long long)sent;
-  n.kbitPerS = seconds > 0.0 ? double(received) * 8.0 / 1000.0 / seconds : 0.0;
-  n.sentKbitPerS = seconds > 0.0 ? double(sent) * 8.0 / 1000.0 / seconds : 0.0;
-}
-
-// `cpu` s of CPU time over `wallSeconds` of `frames` frames.
-void fillCpu(NetReport& n, double cpu, double wallSeconds, long frames) {
-  n.cpuShare = wallSeconds > 0.0 ? cpu / wallSeconds : 0.0;
-  n.cpuMsPerFrame = frames > 0 ? 1000.0 * cpu / double(frames) : 0.0;
-}
-
-// The car of a network race, or nullopt after one line on stderr. Paper mode dents from each
-// process's own impact events, which a client does not have: only the crush (smooth) is drawn alike.
-std::optional<PreparedCar> networkCar(const Options& options) {
-  if (options.warp.mode == warp::Mode::Paper) {
-    std::cerr << "crumple: --mode: a network race draws the crush (smooth); paper mode needs every impact event\n";
-    return std::nullopt;
+// The window of crumple --serve: watches the race, following --follow.
+class ServerWindow : public ServerWatch {
+ public:
+  ServerWindow(const Options& options, const PreparedCar& car, const game::Session& session, CarBodies& bodies)
+      : view_(options, car, session, bodies, "C camera  Esc end the session"), session_(session), bodies_(bodies),
+        follow_(std::min(options.follow, session.carCount() - 1)), screenshotPath_(options.screenshotPath) {}
+  bool closeRequested() override {
+    view_.handleActions();
+    return view_.closeRequested();
   }
-  return prepareCarOrSay(options.carPath, options.car);
-}
+  void draw(const std::string& status) override {
+    const physics::VehicleState followed = session_.world().car(follow_);
+    view_.draw(sessionPoses(session_), bodies_, followed, speedText(followed) + status, &session_.world().damage(follow_), kFrameSeconds);
+  }
+  void finish() override {
+    if (!screenshotPath_.empty()) view_.screenshot(screenshotPath_);
+  }
+
+ private:
+  NetView view_;
+  const game::Session& session_;
+  CarBodies& bodies_;
+  int follow_;
+  std::string screenshotPath_;
+};
 
 }  // namespace
 
 int runServer(const Options& options) {
-  std::optional<PreparedCar> loaded = networkCar(options);
-  if (!loaded) return 2;
-  const PreparedCar& car = *loaded;
-  std::unique_ptr<game::Session> session;
-  try {
-    game::ScenarioSettings scenario = options.scenario;
-    scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
-    session = std::make_unique<game::Session>(scenario);
-    if (session->carCount() < options.clients) {  // AI fills the grid; the players must fit in it
-      scenario.opponents = options.clients - 1;
-      session = std::make_unique<game::Session>(scenario);
-    }
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "crumple: " << e.what() << '\n';
-    return 2;
-  }
-  CarBodies bodies(car.model.mesh, session->carCount(), options.warp);
-  // The window first: opening it can take longer than a player keeps knocking (10 s) on a loaded
-  // machine, and nobody answers a player while it opens.
-  std::optional<NetView> view;
-  const int follow = std::min(options.follow, session->carCount() - 1);
-  auto draw = [&](const std::string& status) {
-    const physics::VehicleState followed = session->world().car(follow);
-    view->draw(sessionPoses(*session), bodies, followed, speedText(followed) + status, &session->world().damage(follow), kFrameSeconds);
-  };
-  if (!options.headless) {
-    view.emplace(options, car, *session, bodies, "C camera  Esc end the session");
-    draw("waiting for players");  // the first frame compiles the shaders: seconds on software GL
-  }
-  std::optional<net::Server> server;
-  try {
-    server.emplace(*session, endpointOf(options.serve), helloFor(bodies.body(0), false), net::ServerSettings{}, std::cerr);
-  } catch (const net::NetError& e) {
-    std::cerr << "crumple: --serve: " << e.what() << '\n';
-    return 2;
-  }
-  std::cerr << "crumple: server: " << options.serve << ", waiting for " << options.clients << " player(s)\n";
-  const Clock::time_point waitStart = Clock::now();
-  while (server->readyPlayers() < options.clients) {
-    if (secondsSince(waitStart) > options.wait) {
-      std::cerr << "crumple: --wait: " << server->readyPlayers() << " of " << options.clients << " players joined within " << options.wait << " s\n";
-      return 1;
-    }
-    server->poll(20);
-  }
-  server->start();
-  std::cerr << "crumple: server: the race starts\n";
-  const double cpuStart = cpuSeconds();
-  const Clock::time_point start = Clock::now();
-  const double stepSeconds = session->world().stepSeconds();
-  const long steps = options.frames < 0 ? -1 : long(std::lround(double(options.frames) * kFrameSeconds / stepSeconds));
-  std::vector<long> impacts(size_t(session->carCount()), 0);
-  long step = 0;
-  auto stepTime = [&](long k) { return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(k) * stepSeconds)); };
-  for (; steps < 0 || step < steps; ++step) {
-    // Without --frames the session lasts while anyone plays (or the window is open).
-    if (steps < 0 && !view && server->players() == 0) break;
-    if (view && (view->handleActions(), view->closeRequested())) break;
-    serveUntil(stepTime(step), [&](uint32_t ms) { server->poll(ms); });
-    session->step();
-    for (const physics::ImpactEvent& event : session->takeImpacts()) ++impacts[size_t(event.car)];
-    if (options.deform) bodies.drawDamage(session->world(), false);
-    server->publish();
-    // Every other step (60 Hz) while on time; a window slower than that (software GL) is drawn when
-    // the simulation has caught up again, so the players' race keeps real time.
-    if (view && step % 2 == 1 && Clock::now() < stepTime(step + 1)) draw(std::to_string(server->players()) + " player(s)");
-  }
-  const double wallSeconds = secondsSince(start);
-  const double cpu = cpuSeconds() - cpuStart;
-  std::vector<bool> remote;  // before the end, when every player leaves
-  for (int i = 0; i < session->carCount(); ++i) remote.push_back(server->remote(i));
-  server->end();
-  std::cerr << "crumple: server: the session ended after " << step << " steps\n";
-  if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
-  if (options.reportPath.empty()) return 0;
-  const long frames = long(double(step) * stepSeconds / kFrameSeconds);
-  RunReport r = baseReport(options, session->settings().kind, session->settings().seed, frames, wallSeconds, bodies);
-  r.simSeconds = session->simSeconds();
-  r.nanResets = session->world().nanResets();
-  for (int i = 0; i < session->carCount(); ++i) {
-    r.cars.push_back(carReport(*session, car, bodies, i, session->world().car(i), session->world().damage(i), remote[size_t(i)] ? "remote" : "ai"));
-    r.cars.back().impacts = impacts[size_t(i)];
-    if (const game::Race* race = session->race()) {
-      r.cars.back().lap = race->cars()[size_t(i)].lapsCompleted;
-      r.cars.back().position = race->cars()[size_t(i)].position;
-    }
-  }
-  r.stateHash = session->world().stateHash();
-  const net::ServerStats stats = server->stats();
-  NetReport n;
-  n.role = "server";
-  fillTraffic(n, wallSeconds, stats.receivedBytes, stats.sentBytes);
-  fillCpu(n, cpu, wallSeconds, frames);
-  n.players = stats.joins;
-  n.lateJoins = stats.lateJoins;
-  n.disconnects = stats.disconnects;
-  n.droppedPackets = stats.droppedPackets;
-  n.damageSequence = stats.damageSequence;
-  r.net = n;
-  writeReport(r, options.reportPath);
+  std::optional<PreparedCar> car = networkCar(options, "crumple");
+  if (!car) return 2;
+  ServeSettings settings;
+  if (!options.headless)
+    settings.openWatch = [&](const game::Session& session, CarBodies& bodies) {
+      return std::make_unique<ServerWindow>(options, *car, session, bodies);
+    };
+  ServedRace race = serveRace(options, *car, settings, std::cerr);
+  if (race.status != 0) return race.status;
+  if (!options.reportPath.empty()) writeReport(race.report, options.reportPath);
   return 0;
 }
 
 int runClient(const Options& options) {
-  std::optional<PreparedCar> loaded = networkCar(options);
+  std::optional<PreparedCar> loaded = networkCar(options, "crumple");
   if (!loaded) return 2;
   const PreparedCar& car = *loaded;
   const net::Hello hello = helloFor(CarBodies(car.model.mesh, 1, options.warp).body(0), options.headless);
@@ -429,7 +284,8 @@ int runClient(const Options& options) {
   r.simSeconds = std::max(0.0, client->drawStep()) / welcome.stepHz;
   for (int i = 0; i < welcome.cars; ++i) {
     const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
-    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], i == welcome.car ? "me" : ""));
+    const char* driver = i == welcome.car ? "me" : (client->remoteCars() >> i & 1u) ? "remote" : "ai";
+    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
   }
   NetReport n;
   n.role = "client";

@@ -80,6 +80,10 @@ std::string toJson(const RunReport& r) {
       json["net"]["players"] = n.players;
       json["net"]["late_joins"] = n.lateJoins;
       json["net"]["disconnects"] = n.disconnects;
+      json["net"]["refused_connections"] = n.refusedConnections;
+      json["net"]["clients"] = nlohmann::json::array();
+      for (const NetReport::Client& c : n.clients)
+        json["net"]["clients"].push_back({{"car", c.car}, {"address", c.address}, {"kbit_per_s", c.kbitPerS}, {"sent_bytes", c.sentBytes}});
     } else {
       json["net"]["car"] = n.car;
       json["net"]["snapshots"] = n.snapshots;

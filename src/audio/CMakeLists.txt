@@ -1,5 +1,4 @@
 # Sound: synthesized voices mixed by OpenAL Soft, played or rendered into a WAV in simulated time.
-pkg_check_modules(OPENAL REQUIRED IMPORTED_TARGET openal)
 add_library(crumple_audio
   synth.cpp
   wav.cpp

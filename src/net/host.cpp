@@ -4,8 +4,11 @@
 
 #include <enet/enet.h>
 
+#include <chrono>
 #include <cerrno>
 #include <cstdlib>
+#include <deque>
+#include <map>
 #include <mutex>
 
 namespace crumple::net {
@@ -51,10 +54,107 @@ std::optional<Endpoint> parseEndpoint(const std::string& text, std::string& erro
   return Endpoint{text.substr(0, colon), uint16_t(value)};
 }
 
+// Keeps a listening host's peer slots for players (ConnectionGuard).
+class Gatekeeper {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit Gatekeeper(const ConnectionGuard& guard) : guard_(guard) {}
+
+  // After every enet_host_service: new peers pay their address's attempt, and peers not admitted
+  // in time go. A dropped peer the owner knows of (it had its Connected event) gets a Disconnected one.
+  void sweep(ENetHost* host, std::deque<HostEvent>& synthetic) {
+    const auto now = Clock::now();
+    if (peers_.size() != host->peerCount) peers_.resize(host->peerCount);
+    for (size_t i = 0; i < host->peerCount; ++i) {
+      ENetPeer& peer = host->peers[i];
+      Tracked& t = peers_[i];
+      // A disconnected peer has gone; a zombie's Disconnected event is on its way.
+      if (peer.state == ENET_PEER_STATE_DISCONNECTED || peer.state == ENET_PEER_STATE_ZOMBIE) {
+        t.active = false;
+        continue;
+      }
+      if (!t.active || t.connectID != peer.connectID) {
+        // ENet marks a peer connected as it hands out its Connected event.
+        const bool announced = peer.state >= ENET_PEER_STATE_CONNECTED;
+        t = {peer.connectID, now, true, announced, false};
+        if (halfOpenFrom(host, i) || !takeAttempt(peer.address.host, now)) {
+          drop(host, i, synthetic);
+          continue;
+        }
+      }
+      if (!t.admitted && std::chrono::duration<double>(now - t.firstSeen).count() > guard_.handshakeSeconds) drop(host, i, synthetic);
+    }
+    std::erase_if(buckets_, [&](const auto& entry) { return entry.second.tokensAt(now, guard_) >= guard_.attemptBurst; });
+  }
+  void announced(PeerId id) {
+    if (id < peers_.size()) peers_[id].announced = true;
+  }
+  void admit(PeerId id) {
+    if (id < peers_.size()) peers_[id].admitted = true;
+  }
+  int refused() const { return refused_; }
+
+ private:
+  struct Tracked {
+    uint32_t connectID = 0;
+    Clock::time_point firstSeen;
+    bool active = false;
+    bool announced = false;  // the owner has had its Connected event
+    bool admitted = false;
+  };
+  struct Bucket {
+    double tokens = 0.0;
+    Clock::time_point at;
+    double tokensAt(Clock::time_point now, const ConnectionGuard& g) const {
+      return std::min(g.attemptBurst, tokens + g.attemptsPerSecond * std::chrono::duration<double>(now - at).count());
+    }
+  };
+
+  // Another peer from the same IP and port that has not been admitted yet.
+  bool halfOpenFrom(const ENetHost* host, size_t index) const {
+    const ENetAddress& a = host->peers[index].address;
+    for (size_t j = 0; j < peers_.size(); ++j) {
+      const ENetAddress& b = host->peers[j].address;
+      if (j != index && peers_[j].active && !peers_[j].admitted && b.host == a.host && b.port == a.port) return true;
+    }
+    return false;
+  }
+  bool takeAttempt(uint32_t address, Clock::time_point now) {
+    auto [it, added] = buckets_.try_emplace(address, Bucket{guard_.attemptBurst, now});
+    Bucket& bucket = it->second;
+    bucket.tokens = bucket.tokensAt(now, guard_);
+    bucket.at = now;
+    if (bucket.tokens < 1.0) return false;
+    bucket.tokens -= 1.0;
+    return true;
+  }
+  void drop(ENetHost* host, size_t index, std::deque<HostEvent>& synthetic) {
+    ++refused_;
+    Tracked& t = peers_[index];
+    t.active = false;
+    if (t.announced) {
+      enet_peer_disconnect_now(&host->peers[index], 0);
+      HostEvent gone;
+      gone.kind = HostEvent::Kind::Disconnected;
+      gone.peer = PeerId(index);
+      synthetic.push_back(gone);
+    } else {
+      enet_peer_reset(&host->peers[index]);
+    }
+  }
+
+  ConnectionGuard guard_;
+  std::vector<Tracked> peers_;
+  std::map<uint32_t, Bucket> buckets_;  // by IPv4 address; an address whose bucket is full again is forgotten
+  int refused_ = 0;
+};
+
 struct Host::Impl {
   ENetHost* host = nullptr;
   Timeouts timeouts;
   uint64_t received = 0, sent = 0;
+  std::optional<Gatekeeper> gate;      // a listening host's
+  std::deque<HostEvent> synthetic;     // Disconnected events for peers the gate dropped
 
   ~Impl() {
     if (host) enet_host_destroy(host);
@@ -73,7 +173,7 @@ Host::Host(Host&&) noexcept = default;
 Host& Host::operator=(Host&&) noexcept = default;
 Host::~Host() = default;
 
-Host Host::listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts) {
+Host Host::listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts, const ConnectionGuard& guard) {
   initialiseEnet();
   const ENetAddress address = resolve(at);
   auto impl = std::make_unique<Impl>();
@@ -81,6 +181,7 @@ Host Host::listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts)
   impl->host = enet_host_create(&address, maxPeers, kChannels, 0, 0);
   if (!impl->host) throw NetError("cannot listen on " + at.host + ":" + std::to_string(at.port) + " (in use, or not this machine's address)");
   impl->host->maximumPacketSize = kEnetPacketLimit;
+  impl->gate.emplace(guard);
   return Host(std::move(impl));
 }
 
@@ -103,9 +204,16 @@ PeerId Host::connect(const Endpoint& to) {
 }
 
 std::optional<HostEvent> Host::service(uint32_t timeoutMs) {
+  if (!impl_->synthetic.empty()) {
+    HostEvent out = impl_->synthetic.front();
+    impl_->synthetic.pop_front();
+    return out;
+  }
   ENetEvent event;
   const int got = enet_host_service(impl_->host, &event, timeoutMs);
   impl_->count();
+  if (got > 0 && impl_->gate && event.type == ENET_EVENT_TYPE_CONNECT) impl_->gate->announced(PeerId(event.peer - impl_->host->peers));
+  if (impl_->gate) impl_->gate->sweep(impl_->host, impl_->synthetic);
   if (got <= 0) return std::nullopt;
   HostEvent out;
   out.peer = PeerId(event.peer - impl_->host->peers);
@@ -157,6 +265,12 @@ std::string Host::address(PeerId id) const {
   enet_address_get_host_ip(&peer->address, name, sizeof name);
   return std::string(name) + ":" + std::to_string(peer->address.port);
 }
+
+void Host::admit(PeerId peer) {
+  if (impl_->gate) impl_->gate->admit(peer);
+}
+
+int Host::refusedConnections() const { return impl_->gate ? impl_->gate->refused() : 0; }
 
 uint64_t Host::receivedBytes() const { return impl_->received + impl_->host->totalReceivedData; }
 uint64_t Host::sentBytes() const { return impl_->sent + impl_->host->totalSentData; }

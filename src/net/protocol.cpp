@@ -175,6 +175,10 @@ void writeZone(Writer& w, const physics::ZoneCrush& zone) {
   for (double v : {zone.spanLow, zone.spanHigh, zone.hitLow, zone.hitHigh}) w.f32(float(v));
 }
 
+// The scenario enum runs from 0 to its last value without gaps, and scenarioName names every value
+// in it ("?" past the last): so a scenario added to the enum is accepted here without a change.
+bool isScenarioKind(uint8_t value) { return std::strcmp(game::scenarioName(game::ScenarioKind(value)), "?") != 0; }
+
 double finiteWithin(Reader& r, double limit, const char* field) {
   const float v = r.f32();
   if (!std::isfinite(v) || std::abs(v) > limit) throw Malformed{std::string(field) + " out of range in Damage"};
@@ -313,6 +317,7 @@ std::vector<uint8_t> encodeOne(const Snapshot& m) {
   Writer w(MessageType::Snapshot);
   w.u32(m.step);
   w.u8(uint8_t(m.cars.size()));
+  w.u32(m.remoteCars);
   for (const CarSnapshot& car : m.cars) writeCar(w, car);
   return w.take();
 }
@@ -338,7 +343,7 @@ Message decodeBody(MessageType type, Reader& r) {
       m.cars = r.u8();
       if (m.cars < 1 || m.cars > kMaxCars || m.car >= m.cars) throw Malformed{"car out of range in Welcome"};
       const uint8_t kind = r.u8();
-      if (kind > uint8_t(game::ScenarioKind::Rear)) throw Malformed{"unknown scenario in Welcome"};
+      if (!isScenarioKind(kind)) throw Malformed{"unknown scenario " + std::to_string(kind) + " in Welcome"};
       m.scenario = game::ScenarioKind(kind);
       m.speed = r.f64();
       m.overlap = r.f64();
@@ -368,6 +373,8 @@ Message decodeBody(MessageType type, Reader& r) {
       m.step = r.u32();
       const size_t cars = r.u8();
       if (cars < 1 || cars > size_t(kMaxCars)) throw Malformed{"car count out of range in Snapshot"};
+      m.remoteCars = r.u32();
+      if (m.remoteCars >> cars) throw Malformed{"remote car beyond the grid in Snapshot"};
       if (r.left() != cars * kCarSnapshotBytes) throw Malformed{"size does not match the car count in Snapshot"};
       for (size_t i = 0; i < cars; ++i) m.cars.push_back(readCar(r));
       return m;

@@ -11,9 +11,8 @@ constexpr int kEventsPerPoll = 256;
 }  // namespace
 
 Server::Server(game::Session& session, const Endpoint& at, const Hello& mesh, const ServerSettings& settings, std::ostream& log)
-    : session_(session), host_(Host::listen(at, size_t(kMaxPlayers) + 1, settings.timeouts)), mesh_(mesh), settings_(settings),
+    : session_(session), host_(Host::listen(at, kPeerSlots, settings.timeouts, settings.guard)), mesh_(mesh), settings_(settings),
       log_(log) {
-  // One peer slot more than players, so a ninth player is told "full" instead of never answered.
   for (int car = 0; car < session_.carCount(); ++car) sent_.push_back(roundedForWire(session_.world().damage(car)));
 }
 
@@ -49,7 +48,7 @@ Server::Player* Server::player(PeerId peer) {
 
 void Server::dropPacket(PeerId peer, const std::string& why) {
   ++stats_.droppedPackets;
-  log_ << "crumple: server: dropped a packet from " << host_.address(peer) << ": " << why << '\n';
+  log_ << settings_.logPrefix << "dropped a packet from " << host_.address(peer) << ": " << why << '\n';
 }
 
 void Server::onReceive(PeerId peer, std::span<const uint8_t> data) {
@@ -73,7 +72,7 @@ void Server::onReceive(PeerId peer, std::span<const uint8_t> data) {
 
 void Server::welcome(Player& player, const Hello& hello) {
   if (hello.meshHash != mesh_.meshHash || hello.vertices != mesh_.vertices) {
-    log_ << "crumple: server: refused " << host_.address(player.peer) << ": it draws another car model\n";
+    log_ << settings_.logPrefix << "refused " << host_.address(player.peer) << ": it draws another car model\n";
     host_.disconnect(player.peer, DisconnectReason::OtherCar);
     return;
   }
@@ -81,15 +80,18 @@ void Server::welcome(Player& player, const Hello& hello) {
   for (int c = 0; c < session_.carCount() && car < 0; ++c)
     if (!remote(c)) car = c;
   if (car < 0 || players() >= kMaxPlayers) {
-    log_ << "crumple: server: refused " << host_.address(player.peer) << ": every car has a player\n";
+    log_ << settings_.logPrefix << "refused " << host_.address(player.peer) << ": every car has a player\n";
     host_.disconnect(player.peer, DisconnectReason::Full);
     return;
   }
   player.car = car;
+  host_.admit(player.peer);
+  player.traffic = traffic_.size();
+  traffic_.push_back({{car, host_.address(player.peer), 0, 0.0}, Clock::now(), false});
   session_.setHumanDriven(car, !hello.autopilot);
   ++stats_.joins;
   if (started_) ++stats_.lateJoins;
-  log_ << "crumple: server: " << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
+  log_ << settings_.logPrefix << "" << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
        << (started_ ? ", joined late" : "") << '\n';
   const game::ScenarioSettings& s = session_.settings();
   Welcome w;
@@ -116,16 +118,24 @@ void Server::leave(PeerId peer, const char* how) {
   Player* p = player(peer);
   if (!p) return;
   if (p->car >= 0) {
+    TrafficLog& t = traffic_[p->traffic];
+    t.sent.seconds = std::chrono::duration<double>(Clock::now() - t.from).count();
+    t.left = true;
     ++stats_.disconnects;
     session_.setHumanDriven(p->car, false);
-    log_ << "crumple: server: the player of car " << p->car << " " << how << "; the AI drives it\n";
+    log_ << settings_.logPrefix << "the player of car " << p->car << " " << how << "; the AI drives it\n";
   }
   std::erase_if(players_, [peer](const Player& q) { return q.peer == peer; });
 }
 
 void Server::sendTo(PeerId peer, const Message& message, bool reliable) {
   const std::vector<uint8_t> bytes = encode(message);
-  host_.send(peer, reliable ? kReliableChannel : kUnreliableChannel, bytes, reliable);
+  if (const Player* p = player(peer); p && p->car >= 0) sendBytes(*p, reliable ? kReliableChannel : kUnreliableChannel, bytes, reliable);
+}
+
+void Server::sendBytes(const Player& p, uint8_t channel, std::span<const uint8_t> bytes, bool reliable) {
+  traffic_[p.traffic].sent.sentBytes += bytes.size();
+  host_.send(p.peer, channel, bytes, reliable);
 }
 
 void Server::publish() {
@@ -150,19 +160,27 @@ void Server::publish() {
   if (snapshot) {
     Snapshot s;
     s.step = step;
-    for (int car = 0; car < session_.carCount(); ++car) s.cars.push_back(snapshotOf(session_.world().car(car)));
+    for (int car = 0; car < session_.carCount(); ++car) {
+      s.cars.push_back(snapshotOf(session_.world().car(car)));
+      if (remote(car)) s.remoteCars |= 1u << car;
+    }
     snapshotBytes = encode(s);
   }
   for (const Player& p : players_) {
     if (p.car < 0) continue;
-    if (!damageBytes.empty()) host_.send(p.peer, kReliableChannel, damageBytes, true);
-    if (!snapshotBytes.empty()) host_.send(p.peer, kUnreliableChannel, snapshotBytes, false);
+    if (!damageBytes.empty()) sendBytes(p, kReliableChannel, damageBytes, true);
+    if (!snapshotBytes.empty()) sendBytes(p, kUnreliableChannel, snapshotBytes, false);
   }
   host_.flush();
 }
 
 void Server::end() {
   const End end{uint32_t(session_.world().stepCount())};
+  for (TrafficLog& t : traffic_) {
+    if (t.left) continue;
+    t.sent.seconds = std::chrono::duration<double>(Clock::now() - t.from).count();
+    t.left = true;
+  }
   for (const Player& p : players_) {
     if (p.car < 0) continue;
     sendTo(p.peer, end, true);
@@ -188,6 +206,11 @@ ServerStats Server::stats() const {
   ServerStats s = stats_;
   s.sentBytes = host_.sentBytes();
   s.receivedBytes = host_.receivedBytes();
+  s.refusedConnections = host_.refusedConnections();
+  for (const TrafficLog& t : traffic_) {
+    s.players.push_back(t.sent);
+    if (!t.left) s.players.back().seconds = std::chrono::duration<double>(Clock::now() - t.from).count();
+  }
   return s;
 }
 

@@ -2,6 +2,7 @@
 // every one of them under a deadline (a hang fails the test). The bodies must come out bit-identical
 // everywhere (cars[].body_hash), through a late join, a disconnect, a killed peer, packet loss and
 // reordering (a UDP relay in this test between a client and the server), and bad packets.
+#include "crumple/net/client.hpp"
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
 
@@ -68,20 +69,21 @@ uint16_t freePort() {
   return ntohs(a.sin_port);
 }
 
-// One crumple process with its stdout and stderr in files.
+// One crumple (or crumple-server) process with its stdout and stderr in files.
 class Process {
  public:
-  Process(const fs::path& dir, const std::string& name, const std::vector<std::string>& args) : err_(dir / (name + ".err")) {
-    std::vector<std::string> argv{CRUMPLE_EXE};
+  Process(const fs::path& dir, const std::string& name, const std::vector<std::string>& args, const char* exe = CRUMPLE_EXE)
+      : err_(dir / (name + ".err")), out_(dir / (name + ".out")) {
+    std::vector<std::string> argv{exe};
     argv.insert(argv.end(), args.begin(), args.end());
     std::vector<char*> raw;
     for (std::string& a : argv) raw.push_back(a.data());
     raw.push_back(nullptr);
     posix_spawn_file_actions_t files;
     posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, 1, (dir / (name + ".out")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&files, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&files, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (posix_spawn(&pid_, CRUMPLE_EXE, &files, nullptr, raw.data(), environ) != 0) pid_ = -1;
+    if (posix_spawn(&pid_, exe, &files, nullptr, raw.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&files);
   }
   ~Process() {
@@ -110,7 +112,9 @@ class Process {
     return status_;
   }
   void killNow() { kill(pid_, SIGKILL); }
+  void signal(int number) { kill(pid_, number); }
   std::string err() const { return slurp(err_); }
+  std::string out() const { return slurp(out_); }
   // Waits (bounded) until the process has written `what` to stderr.
   bool waitForLog(const std::string& what, double seconds) const {
     const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
@@ -124,7 +128,7 @@ class Process {
  private:
   pid_t pid_ = -1;
   int status_ = -100;
-  fs::path err_;
+  fs::path err_, out_;
 };
 
 // A UDP relay between one client and the server that loses and reorders datagrams: each one is
@@ -498,6 +502,145 @@ TEST_F(NetRace, BadNetworkOptionsExit2WithOneLine) {
     EXPECT_EQ(countOf(p.err(), "\n"), 1) << p.err();
     EXPECT_EQ(p.err().rfind("crumple: --", 0), 0u) << p.err();
   }
+}
+
+// crumple-server: no window or sound; races back to back, a line per join, leave, start and end,
+// and a table of the races at the end.
+TEST_F(NetRace, TheDedicatedServerServesRacesBackToBackAndPrintsTheirTable) {
+  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "120", "--races", "2",
+                            "--wait", "30", "--report", (dir / "server.json").string()},
+            CRUMPLE_SERVER_EXE);
+  auto first = client("first");
+  ASSERT_EQ(first->wait(kDeadline), 0) << first->err() << s.err();
+  auto second = client("second");
+  ASSERT_EQ(second->wait(kDeadline), 0) << second->err() << s.err();
+  ASSERT_EQ(s.wait(kDeadline), 0) << s.err();
+  const std::string log = s.err();
+  EXPECT_EQ(countOf(log, "crumple-server: race "), 2) << log;
+  EXPECT_EQ(countOf(log, "the race starts (pileup, 8 cars, 1 player(s))"), 2) << log;
+  EXPECT_EQ(countOf(log, "the race ended after 240 steps"), 2) << log;
+  EXPECT_EQ(countOf(log, " drives car 0 "), 2) << log;
+  // The table: a header and a line per race.
+  const std::string table = s.out();
+  EXPECT_EQ(countOf(table, "\n"), 3) << table;
+  EXPECT_EQ(countOf(table, " pileup "), 2) << table;
+  // The report is the last race's, and the player of that race drew the server's bodies.
+  const json rs = report("server"), r2 = report("second");
+  EXPECT_EQ(hashes(r2), hashes(rs));
+  ASSERT_EQ(rs["net"]["clients"].size(), 1u);
+  EXPECT_GT(rs["net"]["clients"][0]["kbit_per_s"].get<double>(), 10.0);
+  EXPECT_EQ(rs["net"]["clients"][0]["car"], 0);
+  // The client says who drives every car, not only its own.
+  EXPECT_EQ(r2["cars"][0]["driver"], "me");
+  for (size_t i = 1; i < r2["cars"].size(); ++i) EXPECT_EQ(r2["cars"][i]["driver"], "ai") << i;
+}
+
+TEST_F(NetRace, SigtermEndsTheDedicatedServerWithExit0AndItsTable) {
+  Process s(dir, "server", {"--serve", address, "--clients", "1"}, CRUMPLE_SERVER_EXE);
+  ASSERT_TRUE(s.waitForLog("waiting for 1 player(s)", kDeadline)) << s.err();
+  s.signal(SIGTERM);
+  EXPECT_EQ(s.wait(10.0), 0) << s.err();
+  EXPECT_NE(s.err().find("crumple-server: stopped"), std::string::npos) << s.err();
+  EXPECT_EQ(s.out().rfind("race ", 0), 0u) << s.out();
+}
+
+TEST_F(NetRace, BadDedicatedServerOptionsExit2WithOneLine) {
+  const std::vector<std::vector<std::string>> bad = {
+      {"--clients", "1"}, {"--serve", address, "--races", "0"}, {"--serve", address, "--join", address},
+      {"--serve", address, "--screenshot", "x.png"}, {"--serve", address, "--scenario", "moon"}, {"--serve", address, "--races"},
+  };
+  int i = 0;
+  for (const auto& args : bad) {
+    Process p(dir, "bad" + std::to_string(i++), args, CRUMPLE_SERVER_EXE);
+    EXPECT_EQ(p.wait(20.0), 2) << args[0] << ' ' << args[1];
+    EXPECT_EQ(countOf(p.err(), "\n"), 1) << p.err();
+    EXPECT_EQ(p.err().rfind("crumple-server: --", 0), 0u) << p.err();
+  }
+}
+
+// An ENet CONNECT as a client's first datagram carries it: a 2-byte header (no peer yet, no sent
+// time) and the 48-byte command, big-endian.
+std::vector<uint8_t> connectDatagram(uint32_t connectId) {
+  std::vector<uint8_t> d;
+  auto u8 = [&](uint32_t v) { d.push_back(uint8_t(v)); };
+  auto u16 = [&](uint32_t v) { u8(v >> 8), u8(v); };
+  auto u32 = [&](uint32_t v) { u16(v >> 16), u16(v); };
+  u16(0x0FFF);        // peer id: none yet
+  u8(0x80 | 2);       // CONNECT, to be acknowledged
+  u8(0xFF);           // the connection's own channel
+  u16(1);             // reliable sequence number
+  u16(0);             // outgoing peer id
+  u8(0xFF), u8(0xFF); // session ids: the server's choice
+  for (uint32_t v : {1400u, 32768u, 2u, 0u, 0u, 5000u, 2u, 2u, connectId, 0u}) u32(v);  // mtu, window, channels, ..., data
+  return d;
+}
+
+class UdpSocket {
+ public:
+  UdpSocket() : fd_(socket(AF_INET, SOCK_DGRAM, 0)) {}
+  ~UdpSocket() { close(fd_); }
+  void sendTo(uint16_t port, std::span<const uint8_t> datagram) const {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    to.sin_port = htons(port);
+    sendto(fd_, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  }
+
+ private:
+  int fd_;
+};
+
+// Seconds until a raw client that says hello hears from the game (a Welcome, or "another car
+// model" since it draws none): the connection got through.
+double secondsToBeAnswered(uint16_t port) {
+  const auto begin = Clock::now();
+  std::ostringstream log;
+  net::ClientSettings settings;
+  settings.connectSeconds = 8.0;
+  try {
+    net::Client raw(net::Endpoint{"127.0.0.1", port}, net::Hello{1, 2, true}, settings, log);
+  } catch (const net::ConnectError& e) {
+    if (std::string(e.what()).find("another car model") == std::string::npos) return 1e9;
+  }
+  return std::chrono::duration<double>(Clock::now() - begin).count();
+}
+
+TEST_F(NetRace, AFloodOfConnectDatagramsKeepsNoPlayerOut) {
+  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "120", "--races", "1",
+                            "--wait", "30", "--report", (dir / "server.json").string()},
+            CRUMPLE_SERVER_EXE);
+  ASSERT_TRUE(s.waitForLog("waiting for 1 player(s)", kDeadline)) << s.err();
+  // Twelve from one socket, then one from each of twelve more: more than a server has players.
+  UdpSocket one;
+  for (uint32_t i = 0; i < 12; ++i) one.sendTo(port, connectDatagram(0x1000 + i));
+  std::vector<std::unique_ptr<UdpSocket>> many;
+  for (uint32_t i = 0; i < 12; ++i) {
+    many.push_back(std::make_unique<UdpSocket>());
+    many.back()->sendTo(port, connectDatagram(0x2000 + i));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_LE(secondsToBeAnswered(port), 3.0) << s.err();
+  // A connection that never says hello is dropped after 2 s.
+  {
+    net::Host silent = net::Host::client();
+    silent.connect(net::Endpoint{"127.0.0.1", port});
+    std::optional<double> droppedAfter;
+    const auto begin = Clock::now();
+    while (!droppedAfter && Clock::now() - begin < std::chrono::seconds(6))
+      if (auto e = silent.service(10); e && e->kind == net::HostEvent::Kind::Disconnected)
+        droppedAfter = std::chrono::duration<double>(Clock::now() - begin).count();
+    ASSERT_TRUE(droppedAfter);
+    EXPECT_GT(*droppedAfter, 1.5);
+    EXPECT_LT(*droppedAfter, 4.0);
+  }
+  // And a real player still races, start to end.
+  auto player = client("player");
+  ASSERT_EQ(player->wait(kDeadline), 0) << player->err() << s.err();
+  ASSERT_EQ(s.wait(kDeadline), 0) << s.err();
+  const json rs = report("server");
+  EXPECT_EQ(hashes(report("player")), hashes(rs));
+  EXPECT_GE(rs["net"]["refused_connections"].get<int>(), 24) << s.err();
 }
 
 }  // namespace

@@ -67,13 +67,15 @@ net::Snapshot sampleSnapshot(int cars) {
 double angleBetween(const glm::dquat& a, const glm::dquat& b) { return 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(a, b)))); }
 
 TEST(Protocol, SnapshotRoundTripsWithinTheQuantisation) {
-  const net::Snapshot sent = sampleSnapshot(8);
+  net::Snapshot sent = sampleSnapshot(8);
+  sent.remoteCars = 0b10000101;
   const std::vector<uint8_t> bytes = encode(sent);
-  // Header 7 + step 4 + count 1 + 67 per car: the figure the bandwidth estimate in README uses.
-  EXPECT_EQ(bytes.size(), 7u + 4u + 1u + 8u * 67u);
+  // Header 7 + step 4 + count 1 + drivers 4 + 67 per car: the figure the bandwidth estimate in README uses.
+  EXPECT_EQ(bytes.size(), 7u + 4u + 1u + 4u + 8u * 67u);
   const net::Snapshot got = roundTrip(sent);
   ASSERT_EQ(got.cars.size(), 8u);
   EXPECT_EQ(got.step, 1234u);
+  EXPECT_EQ(got.remoteCars, 0b10000101u);
   for (size_t i = 0; i < 8; ++i) {
     const net::CarSnapshot &a = sent.cars[i], &b = got.cars[i];
     for (int k = 0; k < 3; ++k) {
@@ -191,6 +193,30 @@ TEST(Protocol, OtherMessagesRoundTrip) {
   EXPECT_EQ(roundTrip(net::End{600}).step, 600u);
 }
 
+// Every scenario the game can run crosses the wire: the enum's values from Race to its last one
+// (the first value with no name), including pull and arena, and the value past the last is refused.
+TEST(Protocol, WelcomeCarriesEveryScenario) {
+  int kinds = 0;
+  for (; kinds < 256; ++kinds) {
+    const auto kind = game::ScenarioKind(kinds);
+    const std::string name = game::scenarioName(kind);
+    if (name == "?") break;
+    ASSERT_EQ(game::parseScenarioKind(name), kind) << name;
+    net::Welcome w;
+    w.cars = 12;
+    w.scenario = kind;
+    EXPECT_EQ(roundTrip(w).scenario, kind) << name;
+  }
+  for (const char* name : {"race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena"}) {
+    const std::optional<game::ScenarioKind> kind = game::parseScenarioKind(name);
+    ASSERT_TRUE(kind) << name;
+    EXPECT_LT(int(*kind), kinds) << name << " is not sent";
+  }
+  net::Welcome past;
+  past.scenario = game::ScenarioKind(kinds);
+  EXPECT_EQ(decode(encode(past)).error, "unknown scenario " + std::to_string(kinds) + " in Welcome");
+}
+
 TEST(Protocol, EveryTruncationIsRefused) {
   net::Damage damage;
   damage.cars.push_back({0, sampleDamage()});
@@ -224,9 +250,13 @@ TEST(Protocol, ForeignVersionsOversizedAndOutOfRangeAreRefusedWithAReason) {
   bytes = encode(sampleSnapshot(8));
   bytes[11] = 9;
   EXPECT_FALSE(decode(bytes).ok());
+  // A player's car beyond the grid.
+  net::Snapshot three = sampleSnapshot(3);
+  three.remoteCars = 1u << 3;
+  EXPECT_NE(decode(encode(three)).error.find("remote car beyond the grid"), std::string::npos);
   // A gear that does not exist.
   bytes = encode(sampleSnapshot(1));
-  bytes[7 + 4 + 1 + 12 + 4 + 40 + 6] = 0;
+  bytes[7 + 4 + 1 + 4 + 12 + 4 + 40 + 6] = 0;
   EXPECT_NE(decode(bytes).error.find("gear"), std::string::npos);
   // Welcome giving a car beyond the grid.
   net::Welcome w;

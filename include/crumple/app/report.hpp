@@ -47,6 +47,14 @@ struct NetReport {
   double sentKbitPerS = 0.0;        // kbit/s sent
   long long receivedBytes = 0, sentBytes = 0;
   int players = 0, lateJoins = 0, disconnects = 0;  // server
+  int refusedConnections = 0;       // server: connections dropped before they became players (net::ConnectionGuard)
+  struct Client {                   // server: what it sent each player (game messages, no ENet framing)
+    int car = 0;
+    std::string address;
+    double kbitPerS = 0.0;          // over the player's time in the race
+    long long sentBytes = 0;
+  };
+  std::vector<Client> clients;
   int droppedPackets = 0;           // refused by the decoder
   long snapshots = 0, staleSnapshots = 0, damageMessages = 0, sequenceGaps = 0;  // client
   uint32_t damageSequence = 0;      // the last damage message's number

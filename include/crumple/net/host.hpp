@@ -34,6 +34,19 @@ struct Timeouts {
 
 using PeerId = uint32_t;
 
+// A server's defence against connections that never become players: a flood of ENet CONNECT
+// datagrams would otherwise hold every peer slot half-open for ENet's 30 s timeout.
+struct ConnectionGuard {
+  // A peer the owner has not admitted (the game's hello) this long after its first datagram is
+  // dropped: half-open ones silently, connected ones with a Disconnected event.
+  double handshakeSeconds = 2.0;
+  // New connections one IP address may start: a burst of this many, then this many per second.
+  // Only one at a time may be half-open from one IP and port, so a flood from one socket costs the
+  // address one attempt and a player on the same machine (another port) still gets in.
+  double attemptBurst = 8.0;
+  double attemptsPerSecond = 4.0;
+};
+
 struct HostEvent {
   enum class Kind { Connected, Disconnected, Received };
   Kind kind = Kind::Received;
@@ -49,7 +62,7 @@ enum class DisconnectReason : uint32_t { None = 0, Ended = 1, Full = 2, OtherCar
 class Host {
  public:
   // A server on `at` for up to `maxPeers` peers. Throws NetError (the address cannot be bound).
-  static Host listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts = {});
+  static Host listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts = {}, const ConnectionGuard& guard = {});
   // A client host with one outgoing peer slot.
   static Host client(const Timeouts& timeouts = {});
 
@@ -67,6 +80,10 @@ class Host {
   // peer has the whole timeoutMax for that: the last message (an End) is worth waiting for.
   void disconnect(PeerId peer, DisconnectReason reason = DisconnectReason::None);
   std::string address(PeerId peer) const;
+  // A server's peer has completed the game's hello: the ConnectionGuard leaves it alone from now on.
+  void admit(PeerId peer);
+  // Connections the ConnectionGuard dropped or refused.
+  int refusedConnections() const;
 
   // Bytes of UDP payload (ENet's headers, acknowledgements and retransmissions included) since the
   // host was made.

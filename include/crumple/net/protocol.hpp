@@ -30,12 +30,13 @@
 namespace crumple::net {
 
 inline constexpr uint32_t kMagic = 0x504d5243;  // "CRMP" little-endian
-inline constexpr uint16_t kProtocolVersion = 2;  // 2: damage carries wheels, engine and parts
+inline constexpr uint16_t kProtocolVersion = 3;  // 3: snapshots say which cars players drive
 inline constexpr size_t kHeaderBytes = 7;
 // Larger packets are dropped before decoding: the largest real one (every car's damage at once,
 // uncompressed) is under 8 KiB.
 inline constexpr size_t kMaxPacketBytes = 16384;
 inline constexpr int kMaxCars = game::kMaxOpponents + 1;
+static_assert(kMaxCars <= 32, "Snapshot::remoteCars has a bit per car");
 inline constexpr int kMaxPlayers = 8;
 inline constexpr uint8_t kReliableChannel = 0;
 inline constexpr uint8_t kUnreliableChannel = 1;
@@ -86,6 +87,7 @@ struct CarSnapshot {
 struct Snapshot {
   uint32_t step = 0;                    // server steps since the start
   std::vector<CarSnapshot> cars;        // every car, in the server's order
+  uint32_t remoteCars = 0;              // bit c set: a player drives car c (the report's `driver`)
 };
 
 // Server -> client, reliable: the damage of the cars whose crush changed (or, to a client that

@@ -8,8 +8,10 @@
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <iosfwd>
+#include <string>
 #include <vector>
 
 namespace crumple::net {
@@ -17,6 +19,21 @@ namespace crumple::net {
 struct ServerSettings {
   uint32_t snapshotSteps = 6;  // server steps between snapshots: 20 Hz at 120 Hz (bandwidth, README)
   Timeouts timeouts;
+  ConnectionGuard guard;
+  std::string logPrefix = "crumple: server: ";
+};
+
+// ENet peer slots: more than players, so connections that never become players (half-open, or
+// waiting for their hello) cannot take every slot before the ConnectionGuard drops them, and one
+// player too many is told "full" instead of never answered.
+inline constexpr size_t kPeerSlots = 4 * size_t(kMaxPlayers);
+
+// What one player was sent: the game's messages, without ENet's framing, acknowledgements or resends.
+struct PlayerTraffic {
+  int car = 0;
+  std::string address;
+  uint64_t sentBytes = 0;
+  double seconds = 0.0;        // from its welcome to its leaving (or now)
 };
 
 // What a server's traffic came to (the report's `net` object).
@@ -27,6 +44,8 @@ struct ServerStats {
   int droppedPackets = 0;      // refused by the decoder, or of a kind a server does not take
   uint32_t damageSequence = 0; // Damage messages numbered so far
   uint64_t sentBytes = 0, receivedBytes = 0;
+  int refusedConnections = 0;  // dropped by the ConnectionGuard (half-open, no hello in time, over the rate)
+  std::vector<PlayerTraffic> players;  // every player welcomed, in order
 };
 
 class Server {
@@ -54,16 +73,24 @@ class Server {
   ServerStats stats() const;
 
  private:
+  using Clock = std::chrono::steady_clock;
   struct Player {
     PeerId peer = 0;
     int car = -1;                // -1: connected, no Hello yet
     uint32_t lastInput = 0;      // newest Input sequence applied
+    size_t traffic = 0;          // its entry in traffic_ (once welcomed)
+  };
+  struct TrafficLog {
+    PlayerTraffic sent;
+    Clock::time_point from;
+    bool left = false;
   };
   void onReceive(PeerId peer, std::span<const uint8_t> data);
   void welcome(Player& player, const Hello& hello);
   void leave(PeerId peer, const char* how);
   Player* player(PeerId peer);
   void sendTo(PeerId peer, const Message& message, bool reliable);
+  void sendBytes(const Player& player, uint8_t channel, std::span<const uint8_t> bytes, bool reliable);
   void dropPacket(PeerId peer, const std::string& why);
 
   game::Session& session_;
@@ -80,6 +107,7 @@ class Server {
   bool started_ = false;
   uint32_t publishedStep_ = 0;
   ServerStats stats_;
+  std::vector<TrafficLog> traffic_;
 };
 
 }  // namespace crumple::net
