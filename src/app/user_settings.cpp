@@ -1,5 +1,7 @@
 #include "crumple/app/user_settings.hpp"
 
+#include "crumple/game/session.hpp"
+
 #include "player_input.hpp"
 
 #include <nlohmann/json.hpp>
@@ -108,7 +110,7 @@ UserSettings loadSettings(const std::string& path) {
         if (field == "mode") s.menu.mode = text(path, v, "menu.mode");
         else if (field == "car") s.menu.car = text(path, v, "menu.car");
         else if (field == "colour") s.menu.colour = text(path, v, "menu.colour");
-        else if (field == "opponents") s.menu.opponents = number(path, v, "menu.opponents", 0, 11);
+        else if (field == "opponents") s.menu.opponents = number(path, v, "menu.opponents", 0, game::kMaxOpponents);
         else if (field == "laps") s.menu.laps = number(path, v, "menu.laps", 1, 100);
         else if (field == "difficulty") s.menu.difficulty = text(path, v, "menu.difficulty");
         else bad(path, "menu: unknown field '" + field + "'");

@@ -17,6 +17,8 @@ constexpr Livery kLiveries[kMaxOpponents + 1] = {
     {"green", {0.10f, 0.55f, 0.20f}},  {"orange", {0.95f, 0.40f, 0.05f}}, {"purple", {0.45f, 0.15f, 0.65f}},
     {"white", {0.85f, 0.85f, 0.85f}},  {"cyan", {0.10f, 0.65f, 0.75f}},   {"black", {0.12f, 0.12f, 0.13f}},
     {"pink", {0.90f, 0.40f, 0.60f}},   {"lime", {0.55f, 0.80f, 0.10f}},   {"silver", {0.60f, 0.62f, 0.66f}},
+    {"maroon", {0.45f, 0.06f, 0.10f}}, {"navy", {0.06f, 0.10f, 0.38f}},   {"teal", {0.05f, 0.42f, 0.40f}},
+    {"gold", {0.80f, 0.62f, 0.22f}},
 };
 
 int defaultOpponents(ScenarioKind kind) {

@@ -118,7 +118,7 @@ double Client::serverStep() const {
 
 double Client::drawStep() const {
   if (snapshots_.empty()) return -1.0;
-  return serverStep() - settings_.interpolationSteps;
+  return serverStep() - settings_.interpolationIntervals * double(welcome_.snapshotSteps);
 }
 
 std::vector<CarSnapshot> Client::carsAt(double step) const {

@@ -50,7 +50,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--frames", "-3"}, "--frames"}, BadCase{{"--frames", "0"}, "--frames"},
         BadCase{{"--frames", "1.5"}, "--frames"}, BadCase{{"--frames", "10x"}, "--frames"},
         BadCase{{"--frames", "99999999999999999999"}, "--frames"}, BadCase{{"--frames"}, "--frames"},
-        BadCase{{"--opponents", "12"}, "--opponents"}, BadCase{{"--opponents", "-1"}, "--opponents"},
+        BadCase{{"--opponents", "16"}, "--opponents"}, BadCase{{"--opponents", "-1"}, "--opponents"},
         BadCase{{"--opponents", "two"}, "--opponents"},
         BadCase{{"--laps", "0"}, "--laps"}, BadCase{{"--laps", "3.0"}, "--laps"}, BadCase{{"--laps", "0x3"}, "--laps"},
         BadCase{{"--seed", "-1"}, "--seed"}, BadCase{{"--seed", "4294967296"}, "--seed"}, BadCase{{"--seed", "s"}, "--seed"},

@@ -62,7 +62,7 @@ std::vector<std::string> liveryNames();
 std::optional<glm::vec3> liveryPaint(const std::string& name);
 
 // Largest number of opponents a session accepts.
-constexpr int kMaxOpponents = 11;
+constexpr int kMaxOpponents = 15;
 
 class Session {
  public:

@@ -16,9 +16,9 @@ namespace crumple::net {
 
 struct ClientSettings {
   double connectSeconds = 10.0;     // s of retrying before giving up
-  // Server steps the drawn state trails the newest snapshot: two snapshot intervals at 20 Hz, so
-  // one lost snapshot still leaves two to interpolate between.
-  double interpolationSteps = 12.0;
+  // Snapshot intervals (Welcome::snapshotSteps) the drawn state trails the newest snapshot: with
+  // two, one lost snapshot still leaves two to interpolate between.
+  double interpolationIntervals = 2.0;
   Timeouts timeouts;
 };
 

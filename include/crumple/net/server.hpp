@@ -16,8 +16,12 @@
 
 namespace crumple::net {
 
+// Server steps between snapshots for a grid of `cars`: 20 Hz at 120 Hz up to 12 cars, 15 Hz beyond,
+// so a player's share stays under 160 kbit/s with 16 cars (a snapshot is 67 bytes a car).
+inline uint32_t snapshotStepsFor(int cars) { return cars <= 12 ? 6 : 8; }
+
 struct ServerSettings {
-  uint32_t snapshotSteps = 6;  // server steps between snapshots: 20 Hz at 120 Hz (bandwidth, README)
+  uint32_t snapshotSteps = 6;  // server steps between snapshots (snapshotStepsFor; bandwidth, README)
   Timeouts timeouts;
   ConnectionGuard guard;
   std::string logPrefix = "crumple: server: ";
