@@ -85,8 +85,17 @@ void Client::onReceive(std::span<const uint8_t> data) {
       log_ << "crumple: client: damage message " << d->sequence << " after " << damageSequence_ << '\n';
     }
     damageSequence_ = d->sequence;
-    for (const DamageEntry& e : d->cars)
-      if (e.car < welcome_.cars) damage_.push_back({d->step, d->full, e});
+    received_.resize(size_t(welcome_.cars));
+    for (DamageEntry e : d->cars) {
+      if (e.car >= welcome_.cars) continue;
+      // The zones not sent are as the car's last entry left them.
+      physics::DamageState& last = received_[size_t(e.car)];
+      for (int z = 0; z < physics::kZones; ++z)
+        if (!(e.zones >> z & 1u)) e.state.zones[size_t(z)] = last.zones[size_t(z)];
+      e.zones = kAllZones;
+      last = e.state;
+      damage_.push_back({d->step, d->full, e});
+    }
   } else if (std::holds_alternative<End>(message)) {
     ended_ = true;
   } else {

@@ -23,8 +23,10 @@ constexpr int kRotationBits = 10;
 constexpr double kRotationRange = 0.70710678118654752;  // the three smaller components lie in ±1/√2
 constexpr size_t kCarSnapshotBytes = 12 + 4 + 4 * (6 + 4) + 6 + 1 + 2 + 2;
 constexpr size_t kWheelDamageBytes = 3 * 4 + 1;  // toe, camber, setback, detached
-// car, revision, zones, wheels, engine loss, the parts that are off (a bit each)
-constexpr size_t kDamageEntryBytes = 1 + 4 + physics::kZones * (physics::kCrushBins + 4) * 4 + 4 * kWheelDamageBytes + 4 + 2;
+constexpr size_t kZoneBytes = (physics::kCrushBins + 4) * 4;
+// car, revision, the zones sent (a bit each) and each of them, wheels, engine loss, the parts that
+// are off (a bit each)
+constexpr size_t damageEntryBytes(uint8_t zones) { return 1 + 4 + 1 + size_t(std::popcount(zones)) * kZoneBytes + 4 * kWheelDamageBytes + 4 + 2; }
 constexpr uint32_t kAllParts = (1u << physics::kPartKinds) - 1;
 constexpr double kMaxWheelAngle = 3.2;  // rad; physics bends a wheel far less
 constexpr double kMaxCrush = 50.0;       // m; physics never crushes past a zone's depth and its cabin
@@ -233,7 +235,9 @@ std::vector<uint8_t> encodeDamage(const Damage& d) {
   for (const DamageEntry& e : d.cars) {
     entries.u8(uint8_t(e.car));
     entries.u32(e.state.revision);
-    for (const physics::ZoneCrush& zone : e.state.zones) writeZone(entries, zone);
+    entries.u8(e.zones);
+    for (int z = 0; z < physics::kZones; ++z)
+      if (e.zones >> z & 1u) writeZone(entries, e.state.zones[size_t(z)]);
     writeRunningGear(entries, e.state);
   }
   std::vector<uint8_t> raw = entries.take();
@@ -260,7 +264,8 @@ Damage decodeDamage(Reader& r) {
   const size_t count = r.u8();
   if (count == 0 || count > size_t(kMaxCars)) throw Malformed{"car count out of range in Damage"};
   const uint32_t rawSize = r.u32();
-  if (rawSize != count * kDamageEntryBytes) throw Malformed{"inflated size does not match the car count in Damage"};
+  if (rawSize < count * damageEntryBytes(0) || rawSize > count * damageEntryBytes(kAllZones))
+    throw Malformed{"inflated size does not match the car count in Damage"};
   const std::span<const uint8_t> packed = r.raw(r.left());
   std::vector<uint8_t> raw(rawSize);
   uLongf inflated = rawSize;
@@ -276,7 +281,11 @@ Damage decodeDamage(Reader& r) {
     if (e.car >= kMaxCars || seen[size_t(e.car)]) throw Malformed{"car index out of range or repeated in Damage"};
     seen[size_t(e.car)] = true;
     e.state.revision = entries.u32();
-    for (physics::ZoneCrush& zone : e.state.zones) zone = readZone(entries);
+    e.zones = entries.u8();
+    if (e.zones & ~kAllZones) throw Malformed{"unknown zone bits in Damage"};
+    if (d.full && e.zones != kAllZones) throw Malformed{"a full Damage without every zone"};
+    for (int z = 0; z < physics::kZones; ++z)
+      if (e.zones >> z & 1u) e.state.zones[size_t(z)] = readZone(entries);
     readRunningGear(entries, e.state);
     d.cars.push_back(e);
   }

@@ -8,6 +8,17 @@ namespace crumple::net {
 namespace {
 // Events handled per poll at most, so a flood of packets cannot keep the simulation from stepping.
 constexpr int kEventsPerPoll = 256;
+
+// The zones of `now` whose crush differs from `before` (DamageEntry::zones).
+uint8_t changedZones(const physics::DamageState& before, const physics::DamageState& now) {
+  uint8_t zones = 0;
+  for (int z = 0; z < physics::kZones; ++z) {
+    const physics::ZoneCrush &a = before.zones[size_t(z)], &b = now.zones[size_t(z)];
+    if (a.depth != b.depth || a.spanLow != b.spanLow || a.spanHigh != b.spanHigh || a.hitLow != b.hitLow || a.hitHigh != b.hitHigh)
+      zones |= uint8_t(1u << z);
+  }
+  return zones;
+}
 }  // namespace
 
 Server::Server(game::Session& session, const Endpoint& at, const Hello& mesh, const ServerSettings& settings, std::ostream& log)
@@ -110,7 +121,7 @@ void Server::welcome(Player& player, const Hello& hello) {
   full.sequence = stats_.damageSequence;
   full.step = uint32_t(session_.world().stepCount());
   full.full = true;
-  for (int c = 0; c < session_.carCount(); ++c) full.cars.push_back({c, sent_[size_t(c)]});
+  for (int c = 0; c < session_.carCount(); ++c) full.cars.push_back({c, sent_[size_t(c)], kAllZones});
   sendTo(player.peer, full, true);
 }
 
@@ -147,8 +158,9 @@ void Server::publish() {
   for (int car = 0; car < session_.carCount(); ++car) {
     const physics::DamageState& state = session_.world().damage(car);
     if (state.revision == sent_[size_t(car)].revision) continue;
-    sent_[size_t(car)] = roundedForWire(state);
-    changes.cars.push_back({car, sent_[size_t(car)]});
+    const physics::DamageState now = roundedForWire(state);
+    changes.cars.push_back({car, now, changedZones(sent_[size_t(car)], now)});
+    sent_[size_t(car)] = now;
   }
   const bool snapshot = step % settings_.snapshotSteps == 0;
   if (changes.cars.empty() && !snapshot) return;

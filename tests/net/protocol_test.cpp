@@ -152,14 +152,37 @@ TEST(Protocol, DamageArrivesAsTheFloatsTheWarpDraws) {
   EXPECT_EQ(state.detachedParts, 2);
 }
 
+// A change carries only the zones whose crush changed: the rest stay as the receiver has them.
+TEST(Protocol, DamageChangesCarryOnlyTheirZones) {
+  net::Damage whole, front;
+  whole.cars.push_back({2, net::roundedForWire(sampleDamage())});
+  front.cars.push_back({2, net::roundedForWire(sampleDamage()), uint8_t(1u << int(physics::Zone::Front))});
+  const std::vector<uint8_t> wholeBytes = encode(whole), frontBytes = encode(front);
+  const net::Damage got = roundTrip(front);
+  ASSERT_EQ(got.cars.size(), 1u);
+  EXPECT_EQ(got.cars[0].zones, 1u << int(physics::Zone::Front));
+  EXPECT_EQ(got.cars[0].state.zone(physics::Zone::Front).depth[11], double(0.2f));
+  EXPECT_EQ(got.cars[0].state.zone(physics::Zone::Left).depth[3], 0.0);  // not sent
+  EXPECT_EQ(got.cars[0].state.engineLoss, double(0.3f));                // running gear always is
+  EXPECT_LT(frontBytes.size(), wholeBytes.size());
+  // Zone bits that do not exist, and a full state that leaves zones out, are refused.
+  net::Damage unknown = front;
+  unknown.cars[0].zones = 0x20;
+  EXPECT_NE(decode(encode(unknown)).error.find("unknown zone bits"), std::string::npos);
+  net::Damage partialFull = front;
+  partialFull.full = true;
+  EXPECT_NE(decode(encode(partialFull)).error.find("without every zone"), std::string::npos);
+}
+
 TEST(Protocol, AFullDamageStateIsCompressed) {
-  // A late join gets every car's state: 12 cars x (5 zones x 28 floats, 4 wheels x 13 bytes, engine, parts, car, revision) = 7476 bytes
-  // raw; mostly zeros and repeated spans, so deflate must take it far below that.
+  // A late join gets every car's state: 16 cars x (5 zones x 28 floats, 4 wheels x 13 bytes, engine,
+  // parts, car, revision, zone bits) = 9984 bytes raw; mostly zeros and repeated spans, so deflate
+  // must take it far below that.
   net::Damage full;
   full.full = true;
   for (int car = 0; car < net::kMaxCars; ++car) full.cars.push_back({car, net::roundedForWire(sampleDamage())});
   const std::vector<uint8_t> bytes = encode(full);
-  EXPECT_LT(bytes.size(), 7476u / 4u);
+  EXPECT_LT(bytes.size(), 9984u / 4u);
   const net::Damage got = roundTrip(full);
   EXPECT_TRUE(got.full);
   EXPECT_EQ(got.cars.size(), size_t(net::kMaxCars));

@@ -92,6 +92,7 @@ class Client {
   Clock::time_point newestArrival_;
   std::optional<Clock::time_point> firstSnapshotAt_;
   std::vector<ReceivedDamage> damage_;
+  std::vector<physics::DamageState> received_;  // per car, every zone as the entries so far made it
   uint32_t damageSequence_ = 0;     // the last one applied
   uint32_t inputSequence_ = 0;
   bool ended_ = false;

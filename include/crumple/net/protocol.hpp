@@ -14,7 +14,7 @@
 // in mm (int16), steering in 1e-4 rad, rpm in whole rpm. Damage travels exactly as the warp draws it:
 // every sample and range as float32, with each wheel's toe, camber, setback and whether it is off,
 // the engine loss and the parts lost (the warp turns physics' doubles into floats, so a client that
-// has the floats draws bit-identical bodies), zlib-compressed.
+// has the floats draws bit-identical bodies), zlib-compressed; only the zones whose crush changed.
 //
 // Units: metres, seconds, radians, server steps (1/120 s each by default).
 #include "crumple/game/session.hpp"
@@ -30,10 +30,10 @@
 namespace crumple::net {
 
 inline constexpr uint32_t kMagic = 0x504d5243;  // "CRMP" little-endian
-inline constexpr uint16_t kProtocolVersion = 3;  // 3: snapshots say which cars players drive
+inline constexpr uint16_t kProtocolVersion = 3;  // 3: snapshots say which cars players drive; damage only the zones changed
 inline constexpr size_t kHeaderBytes = 7;
 // Larger packets are dropped before decoding: the largest real one (every car's damage at once,
-// uncompressed) is under 8 KiB.
+// uncompressed) is under 10 KiB.
 inline constexpr size_t kMaxPacketBytes = 16384;
 inline constexpr int kMaxCars = game::kMaxOpponents + 1;
 static_assert(kMaxCars <= 32, "Snapshot::remoteCars has a bit per car");
@@ -92,9 +92,13 @@ struct Snapshot {
 
 // Server -> client, reliable: the damage of the cars whose crush changed (or, to a client that
 // joins late, of every car), numbered so the client can tell one went missing.
+inline constexpr uint8_t kAllZones = (1u << physics::kZones) - 1;
 struct DamageEntry {
   int car = 0;
   physics::DamageState state;           // the floats physics' doubles round to, and the revision
+  // Bit z set: zone z's crush travels; the others did not change since the car's last entry, and
+  // the receiver keeps its own (a crash crushes one or two zones: the rest would be resent as is).
+  uint8_t zones = kAllZones;
 };
 struct Damage {
   uint32_t sequence = 0;                // 1, 2, ... per server; a late join's full state carries the current one
