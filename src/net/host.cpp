@@ -54,14 +54,31 @@ std::optional<Endpoint> parseEndpoint(const std::string& text, std::string& erro
   return Endpoint{text.substr(0, colon), uint16_t(value)};
 }
 
-// Keeps a listening host's peer slots for players (ConnectionGuard).
+// Keeps a listening host's peer slots for players (ConnectionGuard). Connection attempts are judged
+// as their datagram arrives (the intercept below), before ENet answers them: a peer refused after
+// ENet's answer would believe itself connected and wait for a timeout.
 class Gatekeeper {
  public:
   using Clock = std::chrono::steady_clock;
   explicit Gatekeeper(const ConnectionGuard& guard) : guard_(guard) {}
 
-  // After every enet_host_service: new peers pay their address's attempt, and peers not admitted
-  // in time go. A dropped peer the owner knows of (it had its Connected event) gets a Disconnected one.
+  // A datagram has arrived on `host`: false to drop it, for a CONNECT from an address over its
+  // rate, or from an IP and port that already has an unfinished connection.
+  bool letIn(const ENetHost* host) {
+    const std::optional<uint32_t> connectId = connectIdOf(host->receivedData, host->receivedDataLength);
+    if (!connectId) return true;
+    const ENetAddress& from = host->receivedAddress;
+    for (size_t j = 0; j < host->peerCount; ++j) {
+      const ENetPeer& peer = host->peers[j];
+      if (peer.state == ENET_PEER_STATE_DISCONNECTED || peer.address.host != from.host || peer.address.port != from.port) continue;
+      if (peer.connectID == *connectId) return true;  // a resend of an attempt ENet has: it ignores it itself
+      if (!admitted(j, peer)) return refuse();
+    }
+    return takeAttempt(from.host, Clock::now()) ? true : refuse();
+  }
+
+  // After every enet_host_service: peers not admitted in time go. A dropped peer the owner knows of
+  // (it had its Connected event) gets a Disconnected one.
   void sweep(ENetHost* host, std::deque<HostEvent>& synthetic) {
     const auto now = Clock::now();
     if (peers_.size() != host->peerCount) peers_.resize(host->peerCount);
@@ -73,16 +90,12 @@ class Gatekeeper {
         t.active = false;
         continue;
       }
-      if (!t.active || t.connectID != peer.connectID) {
-        // ENet marks a peer connected as it hands out its Connected event.
-        const bool announced = peer.state >= ENET_PEER_STATE_CONNECTED;
-        t = {peer.connectID, now, true, announced, false};
-        if (halfOpenFrom(host, i) || !takeAttempt(peer.address.host, now)) {
-          drop(host, i, synthetic);
-          continue;
-        }
+      // ENet marks a peer connected as it hands out its Connected event.
+      if (!t.active || t.connectID != peer.connectID) t = {peer.connectID, now, true, peer.state >= ENET_PEER_STATE_CONNECTED, false};
+      if (!t.admitted && std::chrono::duration<double>(now - t.firstSeen).count() > guard_.handshakeSeconds) {
+        refuse();
+        drop(host, i, synthetic);
       }
-      if (!t.admitted && std::chrono::duration<double>(now - t.firstSeen).count() > guard_.handshakeSeconds) drop(host, i, synthetic);
     }
     std::erase_if(buckets_, [&](const auto& entry) { return entry.second.tokensAt(now, guard_) >= guard_.attemptBurst; });
   }
@@ -110,13 +123,25 @@ class Gatekeeper {
     }
   };
 
-  // Another peer from the same IP and port that has not been admitted yet.
-  bool halfOpenFrom(const ENetHost* host, size_t index) const {
-    const ENetAddress& a = host->peers[index].address;
-    for (size_t j = 0; j < peers_.size(); ++j) {
-      const ENetAddress& b = host->peers[j].address;
-      if (j != index && peers_[j].active && !peers_[j].admitted && b.host == a.host && b.port == a.port) return true;
-    }
+  // The connect ID of a datagram that starts a connection: no peer in its header, and a CONNECT
+  // command first (ENet's protocol.h; fields big-endian).
+  static std::optional<uint32_t> connectIdOf(const uint8_t* data, size_t size) {
+    if (size < 2) return std::nullopt;
+    const uint16_t header = uint16_t(data[0] << 8 | data[1]);
+    const uint16_t peerId = header & ~(ENET_PROTOCOL_HEADER_FLAG_MASK | ENET_PROTOCOL_HEADER_SESSION_MASK);
+    const size_t headerBytes = header & ENET_PROTOCOL_HEADER_FLAG_SENT_TIME ? 4 : 2;
+    constexpr size_t kConnectIdAt = 40;  // in ENetProtocolConnect
+    if (peerId != ENET_PROTOCOL_MAXIMUM_PEER_ID || size < headerBytes + sizeof(ENetProtocolConnect)) return std::nullopt;
+    const uint8_t* command = data + headerBytes;
+    if ((command[0] & ENET_PROTOCOL_COMMAND_MASK) != ENET_PROTOCOL_COMMAND_CONNECT) return std::nullopt;
+    const uint8_t* id = command + kConnectIdAt;
+    return uint32_t(id[0]) << 24 | uint32_t(id[1]) << 16 | uint32_t(id[2]) << 8 | uint32_t(id[3]);
+  }
+  bool admitted(size_t index, const ENetPeer& peer) const {
+    return index < peers_.size() && peers_[index].active && peers_[index].admitted && peers_[index].connectID == peer.connectID;
+  }
+  bool refuse() {
+    ++refused_;
     return false;
   }
   bool takeAttempt(uint32_t address, Clock::time_point now) {
@@ -129,7 +154,6 @@ class Gatekeeper {
     return true;
   }
   void drop(ENetHost* host, size_t index, std::deque<HostEvent>& synthetic) {
-    ++refused_;
     Tracked& t = peers_[index];
     t.active = false;
     if (t.announced) {
@@ -148,6 +172,11 @@ class Gatekeeper {
   std::map<uint32_t, Bucket> buckets_;  // by IPv4 address; an address whose bucket is full again is forgotten
   int refused_ = 0;
 };
+
+// The gate of the host being serviced on this thread: ENet's intercept callback has no user data.
+thread_local Gatekeeper* servicedGate = nullptr;
+
+int ENET_CALLBACK interceptConnects(ENetHost* host, ENetEvent*) { return servicedGate && !servicedGate->letIn(host) ? 1 : 0; }
 
 struct Host::Impl {
   ENetHost* host = nullptr;
@@ -182,6 +211,7 @@ Host Host::listen(const Endpoint& at, size_t maxPeers, const Timeouts& timeouts,
   if (!impl->host) throw NetError("cannot listen on " + at.host + ":" + std::to_string(at.port) + " (in use, or not this machine's address)");
   impl->host->maximumPacketSize = kEnetPacketLimit;
   impl->gate.emplace(guard);
+  impl->host->intercept = interceptConnects;
   return Host(std::move(impl));
 }
 
@@ -210,7 +240,9 @@ std::optional<HostEvent> Host::service(uint32_t timeoutMs) {
     return out;
   }
   ENetEvent event;
+  servicedGate = impl_->gate ? &*impl_->gate : nullptr;
   const int got = enet_host_service(impl_->host, &event, timeoutMs);
+  servicedGate = nullptr;
   impl_->count();
   if (got > 0 && impl_->gate && event.type == ENET_EVENT_TYPE_CONNECT) impl_->gate->announced(PeerId(event.peer - impl_->host->peers));
   if (impl_->gate) impl_->gate->sweep(impl_->host, impl_->synthetic);

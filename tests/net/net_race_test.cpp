@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -620,7 +621,9 @@ TEST_F(NetRace, AFloodOfConnectDatagramsKeepsNoPlayerOut) {
     many.back()->sendTo(port, connectDatagram(0x2000 + i));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_LE(secondsToBeAnswered(port), 3.0) << s.err();
+  const double answered = secondsToBeAnswered(port);
+  EXPECT_LE(answered, 3.0) << s.err();
+  std::printf("a player was answered %.2f s after the flood\n", answered);
   // A connection that never says hello is dropped after 2 s.
   {
     net::Host silent = net::Host::client();
