@@ -114,6 +114,22 @@ class Process {
   }
   void killNow() { kill(pid_, SIGKILL); }
   void signal(int number) { kill(pid_, number); }
+  // Its resident memory now, kB (0 once it has gone).
+  long rssKb() const {
+    std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+    return 0;
+  }
+  // Waits (bounded) until stderr has `what` at least `count` times.
+  bool waitForCount(const std::string& what, int count, double seconds) const {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    while (Clock::now() < deadline) {
+      if (countOf(err(), what) >= count) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
   std::string err() const { return slurp(err_); }
   std::string out() const { return slurp(out_); }
   // Waits (bounded) until the process has written `what` to stderr.
@@ -644,6 +660,47 @@ TEST_F(NetRace, AFloodOfConnectDatagramsKeepsNoPlayerOut) {
   const json rs = report("server");
   EXPECT_EQ(hashes(report("player")), hashes(rs));
   EXPECT_GE(rs["net"]["refused_connections"].get<int>(), 24) << s.err();
+}
+
+// A soak: races back to back on one dedicated server, 1-4 players a race joining at random moments,
+// some leaving early (seeded). Every player that stays to the end draws the server's bodies, and the
+// server's memory is as flat from the second race to the last. CRUMPLE_NET_SOAK_RACES races (3 by
+// default, for CI; the full soak is 20).
+TEST_F(NetRace, ASoakOfRacesKeepsTheBodiesEqualAndTheMemoryFlat) {
+  const char* given = std::getenv("CRUMPLE_NET_SOAK_RACES");
+  const int races = std::max(2, given ? std::atoi(given) : 3);
+  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "120", "--wait", "30",
+                            "--report", (dir / "server.json").string()},
+            CRUMPLE_SERVER_EXE);
+  std::mt19937 random(31);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<long> rssAfter;  // kB, once each race's successor has built its bodies: the same moment every race
+  ASSERT_TRUE(s.waitForCount("waiting for", 1, kDeadline)) << s.err();
+  for (int race = 1; race <= races; ++race) {
+    const int players = 1 + int(random() % 4);
+    std::vector<std::pair<std::unique_ptr<Process>, bool>> joined;
+    for (int i = 0; i < players; ++i) {
+      if (i > 0) std::this_thread::sleep_for(std::chrono::duration<double>(1.5 * unit(random)));
+      const bool leaves = i > 0 && unit(random) < 0.25;
+      std::vector<std::string> more;
+      if (leaves) more = {"--frames", std::to_string(30 + random() % 90)};
+      joined.emplace_back(client("r" + std::to_string(race) + "p" + std::to_string(i), more), leaves);
+    }
+    for (auto& [player, leaves] : joined) ASSERT_EQ(player->wait(kDeadline), 0) << player->err() << s.err();
+    // The report is written before the next race listens.
+    ASSERT_TRUE(s.waitForCount("waiting for", race + 1, kDeadline)) << s.err();
+    rssAfter.push_back(s.rssKb());
+    const json rs = report("server");
+    for (int i = 0; i < players; ++i)
+      if (!joined[size_t(i)].second)
+        EXPECT_EQ(hashes(report("r" + std::to_string(race) + "p" + std::to_string(i))), hashes(rs)) << "race " << race << " player " << i;
+  }
+  s.signal(SIGINT);
+  EXPECT_EQ(s.wait(kDeadline), 0) << s.err();
+  EXPECT_EQ(countOf(s.out(), " pileup "), races) << s.out();
+  const double growth = double(rssAfter.back() - rssAfter[1]) / double(rssAfter[1]);
+  std::printf("server RSS after race 2: %ld kB, after race %d: %ld kB (%+.1f %%)\n", rssAfter[1], races, rssAfter.back(), 100.0 * growth);
+  EXPECT_LT(growth, 0.10);
 }
 
 }  // namespace
