@@ -4,8 +4,8 @@
 
 #include <enet/enet.h>
 
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <deque>
 #include <map>
@@ -53,6 +53,8 @@ std::optional<Endpoint> parseEndpoint(const std::string& text, std::string& erro
   }
   return Endpoint{text.substr(0, colon), uint16_t(value)};
 }
+
+namespace {
 
 // Keeps a listening host's peer slots for players (ConnectionGuard). Connection attempts are judged
 // as their datagram arrives (the intercept below), before ENet answers them: a peer refused after
@@ -177,6 +179,8 @@ class Gatekeeper {
 thread_local Gatekeeper* servicedGate = nullptr;
 
 int ENET_CALLBACK interceptConnects(ENetHost* host, ENetEvent*) { return servicedGate && !servicedGate->letIn(host) ? 1 : 0; }
+
+}  // namespace
 
 struct Host::Impl {
   ENetHost* host = nullptr;

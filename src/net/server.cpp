@@ -102,7 +102,7 @@ void Server::welcome(Player& player, const Hello& hello) {
   session_.setHumanDriven(car, !hello.autopilot);
   ++stats_.joins;
   if (started_) ++stats_.lateJoins;
-  log_ << settings_.logPrefix << "" << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
+  log_ << settings_.logPrefix << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
        << (started_ ? ", joined late" : "") << '\n';
   const game::ScenarioSettings& s = session_.settings();
   Welcome w;
