@@ -662,6 +662,12 @@ TEST_F(NetRace, AFloodOfConnectDatagramsKeepsNoPlayerOut) {
   EXPECT_GE(rs["net"]["refused_connections"].get<int>(), 24) << s.err();
 }
 
+std::string soakPlayer(int race, int player) {
+  std::ostringstream name;
+  name << "r" << race << "p" << player;
+  return name.str();
+}
+
 // A soak: races back to back on one dedicated server, 1-4 players a race joining at random moments,
 // some leaving early (seeded). Every player that stays to the end draws the server's bodies, and the
 // server's memory is as flat from the second race to the last. CRUMPLE_NET_SOAK_RACES races (3 by
@@ -685,16 +691,17 @@ TEST_F(NetRace, ASoakOfRacesKeepsTheBodiesEqualAndTheMemoryFlat) {
       const bool leaves = i > 0 && unit(random) < 0.25;
       std::vector<std::string> more;
       if (leaves) more = {"--frames", std::to_string(30 + random() % 120)};
-      joined.emplace_back(client("r" + std::to_string(race) + "p" + std::to_string(i), more), leaves);
+      joined.emplace_back(client(soakPlayer(race, i), more), leaves);
     }
     for (auto& [player, leaves] : joined) ASSERT_EQ(player->wait(kDeadline), 0) << player->err() << s.err();
     // The report is written before the next race listens.
     ASSERT_TRUE(s.waitForCount("waiting for", race + 1, kDeadline)) << s.err();
     rssAfter.push_back(s.rssKb());
     const json rs = report("server");
-    for (int i = 0; i < players; ++i)
-      if (!joined[size_t(i)].second)
-        EXPECT_EQ(hashes(report("r" + std::to_string(race) + "p" + std::to_string(i))), hashes(rs)) << "race " << race << " player " << i;
+    for (int i = 0; i < players; ++i) {
+      if (joined[size_t(i)].second) continue;  // left early: its report is of its part of the race
+      EXPECT_EQ(hashes(report(soakPlayer(race, i))), hashes(rs)) << "race " << race << " player " << i;
+    }
   }
   s.signal(SIGINT);
   EXPECT_EQ(s.wait(kDeadline), 0) << s.err();
