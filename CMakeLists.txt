@@ -33,8 +33,9 @@ if(NOT CRUMPLE_SERVER_ONLY)
   find_package(glfw3 3.3 CONFIG)
   pkg_check_modules(OPENAL IMPORTED_TARGET openal)
   if(NOT (OGRE_FOUND AND glfw3_FOUND AND OPENAL_FOUND))
+    # Not into the cache: once the libraries are installed, the next configure builds the game again.
     message(STATUS "Ogre, GLFW or OpenAL not found: building crumple-server only")
-    set(CRUMPLE_SERVER_ONLY ON CACHE BOOL "Build only crumple-server: no Ogre, GLFW or OpenAL" FORCE)
+    set(CRUMPLE_SERVER_ONLY ON)
   endif()
 endif()
 
