@@ -23,8 +23,10 @@ constexpr int kRotationBits = 10;
 constexpr double kRotationRange = 0.70710678118654752;  // the three smaller components lie in ±1/√2
 constexpr size_t kCarSnapshotBytes = 12 + 4 + 4 * (6 + 4) + 6 + 1 + 2 + 2;
 constexpr size_t kWheelDamageBytes = 3 * 4 + 1;  // toe, camber, setback, detached
-// car, revision, zones, wheels, engine loss, the parts that are off (a bit each)
-constexpr size_t kDamageEntryBytes = 1 + 4 + physics::kZones * (physics::kCrushBins + 4) * 4 + 4 * kWheelDamageBytes + 4 + 2;
+constexpr size_t kZoneBytes = (physics::kCrushBins + 4) * 4;
+// car, revision, the zones sent (a bit each) and each of them, wheels, engine loss, the parts that
+// are off (a bit each)
+constexpr size_t damageEntryBytes(uint8_t zones) { return 1 + 4 + 1 + size_t(std::popcount(zones)) * kZoneBytes + 4 * kWheelDamageBytes + 4 + 2; }
 constexpr uint32_t kAllParts = (1u << physics::kPartKinds) - 1;
 constexpr double kMaxWheelAngle = 3.2;  // rad; physics bends a wheel far less
 constexpr double kMaxCrush = 50.0;       // m; physics never crushes past a zone's depth and its cabin
@@ -175,6 +177,10 @@ void writeZone(Writer& w, const physics::ZoneCrush& zone) {
   for (double v : {zone.spanLow, zone.spanHigh, zone.hitLow, zone.hitHigh}) w.f32(float(v));
 }
 
+// The scenario enum runs from 0 to its last value without gaps, and scenarioName names every value
+// in it ("?" past the last): so a scenario added to the enum is accepted here without a change.
+bool isScenarioKind(uint8_t value) { return std::strcmp(game::scenarioName(game::ScenarioKind(value)), "?") != 0; }
+
 double finiteWithin(Reader& r, double limit, const char* field) {
   const float v = r.f32();
   if (!std::isfinite(v) || std::abs(v) > limit) throw Malformed{std::string(field) + " out of range in Damage"};
@@ -229,7 +235,9 @@ std::vector<uint8_t> encodeDamage(const Damage& d) {
   for (const DamageEntry& e : d.cars) {
     entries.u8(uint8_t(e.car));
     entries.u32(e.state.revision);
-    for (const physics::ZoneCrush& zone : e.state.zones) writeZone(entries, zone);
+    entries.u8(e.zones);
+    for (int z = 0; z < physics::kZones; ++z)
+      if (e.zones >> z & 1u) writeZone(entries, e.state.zones[size_t(z)]);
     writeRunningGear(entries, e.state);
   }
   std::vector<uint8_t> raw = entries.take();
@@ -256,7 +264,8 @@ Damage decodeDamage(Reader& r) {
   const size_t count = r.u8();
   if (count == 0 || count > size_t(kMaxCars)) throw Malformed{"car count out of range in Damage"};
   const uint32_t rawSize = r.u32();
-  if (rawSize != count * kDamageEntryBytes) throw Malformed{"inflated size does not match the car count in Damage"};
+  if (rawSize < count * damageEntryBytes(0) || rawSize > count * damageEntryBytes(kAllZones))
+    throw Malformed{"inflated size does not match the car count in Damage"};
   const std::span<const uint8_t> packed = r.raw(r.left());
   std::vector<uint8_t> raw(rawSize);
   uLongf inflated = rawSize;
@@ -272,7 +281,11 @@ Damage decodeDamage(Reader& r) {
     if (e.car >= kMaxCars || seen[size_t(e.car)]) throw Malformed{"car index out of range or repeated in Damage"};
     seen[size_t(e.car)] = true;
     e.state.revision = entries.u32();
-    for (physics::ZoneCrush& zone : e.state.zones) zone = readZone(entries);
+    e.zones = entries.u8();
+    if (e.zones & ~kAllZones) throw Malformed{"unknown zone bits in Damage"};
+    if (d.full && e.zones != kAllZones) throw Malformed{"a full Damage without every zone"};
+    for (int z = 0; z < physics::kZones; ++z)
+      if (e.zones >> z & 1u) e.state.zones[size_t(z)] = readZone(entries);
     readRunningGear(entries, e.state);
     d.cars.push_back(e);
   }
@@ -313,6 +326,7 @@ std::vector<uint8_t> encodeOne(const Snapshot& m) {
   Writer w(MessageType::Snapshot);
   w.u32(m.step);
   w.u8(uint8_t(m.cars.size()));
+  w.u32(m.remoteCars);
   for (const CarSnapshot& car : m.cars) writeCar(w, car);
   return w.take();
 }
@@ -338,7 +352,7 @@ Message decodeBody(MessageType type, Reader& r) {
       m.cars = r.u8();
       if (m.cars < 1 || m.cars > kMaxCars || m.car >= m.cars) throw Malformed{"car out of range in Welcome"};
       const uint8_t kind = r.u8();
-      if (kind > uint8_t(game::ScenarioKind::Rear)) throw Malformed{"unknown scenario in Welcome"};
+      if (!isScenarioKind(kind)) throw Malformed{"unknown scenario " + std::to_string(kind) + " in Welcome"};
       m.scenario = game::ScenarioKind(kind);
       m.speed = r.f64();
       m.overlap = r.f64();
@@ -368,6 +382,8 @@ Message decodeBody(MessageType type, Reader& r) {
       m.step = r.u32();
       const size_t cars = r.u8();
       if (cars < 1 || cars > size_t(kMaxCars)) throw Malformed{"car count out of range in Snapshot"};
+      m.remoteCars = r.u32();
+      if (m.remoteCars >> cars) throw Malformed{"remote car beyond the grid in Snapshot"};
       if (r.left() != cars * kCarSnapshotBytes) throw Malformed{"size does not match the car count in Snapshot"};
       for (size_t i = 0; i < cars; ++i) m.cars.push_back(readCar(r));
       return m;

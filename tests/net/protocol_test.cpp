@@ -67,13 +67,15 @@ net::Snapshot sampleSnapshot(int cars) {
 double angleBetween(const glm::dquat& a, const glm::dquat& b) { return 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(a, b)))); }
 
 TEST(Protocol, SnapshotRoundTripsWithinTheQuantisation) {
-  const net::Snapshot sent = sampleSnapshot(8);
+  net::Snapshot sent = sampleSnapshot(8);
+  sent.remoteCars = 0b10000101;
   const std::vector<uint8_t> bytes = encode(sent);
-  // Header 7 + step 4 + count 1 + 67 per car: the figure the bandwidth estimate in README uses.
-  EXPECT_EQ(bytes.size(), 7u + 4u + 1u + 8u * 67u);
+  // Header 7 + step 4 + count 1 + drivers 4 + 67 per car: the figure the bandwidth estimate in README uses.
+  EXPECT_EQ(bytes.size(), 7u + 4u + 1u + 4u + 8u * 67u);
   const net::Snapshot got = roundTrip(sent);
   ASSERT_EQ(got.cars.size(), 8u);
   EXPECT_EQ(got.step, 1234u);
+  EXPECT_EQ(got.remoteCars, 0b10000101u);
   for (size_t i = 0; i < 8; ++i) {
     const net::CarSnapshot &a = sent.cars[i], &b = got.cars[i];
     for (int k = 0; k < 3; ++k) {
@@ -150,14 +152,37 @@ TEST(Protocol, DamageArrivesAsTheFloatsTheWarpDraws) {
   EXPECT_EQ(state.detachedParts, 2);
 }
 
+// A change carries only the zones whose crush changed: the rest stay as the receiver has them.
+TEST(Protocol, DamageChangesCarryOnlyTheirZones) {
+  net::Damage whole, front;
+  whole.cars.push_back({2, net::roundedForWire(sampleDamage())});
+  front.cars.push_back({2, net::roundedForWire(sampleDamage()), uint8_t(1u << int(physics::Zone::Front))});
+  const std::vector<uint8_t> wholeBytes = encode(whole), frontBytes = encode(front);
+  const net::Damage got = roundTrip(front);
+  ASSERT_EQ(got.cars.size(), 1u);
+  EXPECT_EQ(got.cars[0].zones, 1u << int(physics::Zone::Front));
+  EXPECT_EQ(got.cars[0].state.zone(physics::Zone::Front).depth[11], double(0.2f));
+  EXPECT_EQ(got.cars[0].state.zone(physics::Zone::Left).depth[3], 0.0);  // not sent
+  EXPECT_EQ(got.cars[0].state.engineLoss, double(0.3f));                // running gear always is
+  EXPECT_LT(frontBytes.size(), wholeBytes.size());
+  // Zone bits that do not exist, and a full state that leaves zones out, are refused.
+  net::Damage unknown = front;
+  unknown.cars[0].zones = 0x20;
+  EXPECT_NE(decode(encode(unknown)).error.find("unknown zone bits"), std::string::npos);
+  net::Damage partialFull = front;
+  partialFull.full = true;
+  EXPECT_NE(decode(encode(partialFull)).error.find("without every zone"), std::string::npos);
+}
+
 TEST(Protocol, AFullDamageStateIsCompressed) {
-  // A late join gets every car's state: 12 cars x (5 zones x 28 floats, 4 wheels x 13 bytes, engine, parts, car, revision) = 7476 bytes
-  // raw; mostly zeros and repeated spans, so deflate must take it far below that.
+  // A late join gets every car's state: 16 cars x (5 zones x 28 floats, 4 wheels x 13 bytes, engine,
+  // parts, car, revision, zone bits) = 9984 bytes raw; mostly zeros and repeated spans, so deflate
+  // must take it far below that.
   net::Damage full;
   full.full = true;
   for (int car = 0; car < net::kMaxCars; ++car) full.cars.push_back({car, net::roundedForWire(sampleDamage())});
   const std::vector<uint8_t> bytes = encode(full);
-  EXPECT_LT(bytes.size(), 7476u / 4u);
+  EXPECT_LT(bytes.size(), 9984u / 4u);
   const net::Damage got = roundTrip(full);
   EXPECT_TRUE(got.full);
   EXPECT_EQ(got.cars.size(), size_t(net::kMaxCars));
@@ -189,6 +214,30 @@ TEST(Protocol, OtherMessagesRoundTrip) {
   EXPECT_TRUE(gi.input.handbrake);
   EXPECT_TRUE(gi.reset);
   EXPECT_EQ(roundTrip(net::End{600}).step, 600u);
+}
+
+// Every scenario the game can run crosses the wire: the enum's values from Race to its last one
+// (the first value with no name), including pull and arena, and the value past the last is refused.
+TEST(Protocol, WelcomeCarriesEveryScenario) {
+  int kinds = 0;
+  for (; kinds < 256; ++kinds) {
+    const auto kind = game::ScenarioKind(kinds);
+    const std::string name = game::scenarioName(kind);
+    if (name == "?") break;
+    ASSERT_EQ(game::parseScenarioKind(name), kind) << name;
+    net::Welcome w;
+    w.cars = 12;
+    w.scenario = kind;
+    EXPECT_EQ(roundTrip(w).scenario, kind) << name;
+  }
+  for (const char* name : {"race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena"}) {
+    const std::optional<game::ScenarioKind> kind = game::parseScenarioKind(name);
+    ASSERT_TRUE(kind) << name;
+    EXPECT_LT(int(*kind), kinds) << name << " is not sent";
+  }
+  net::Welcome past;
+  past.scenario = game::ScenarioKind(kinds);
+  EXPECT_EQ(decode(encode(past)).error, "unknown scenario " + std::to_string(kinds) + " in Welcome");
 }
 
 TEST(Protocol, EveryTruncationIsRefused) {
@@ -224,9 +273,13 @@ TEST(Protocol, ForeignVersionsOversizedAndOutOfRangeAreRefusedWithAReason) {
   bytes = encode(sampleSnapshot(8));
   bytes[11] = 9;
   EXPECT_FALSE(decode(bytes).ok());
+  // A player's car beyond the grid.
+  net::Snapshot three = sampleSnapshot(3);
+  three.remoteCars = 1u << 3;
+  EXPECT_NE(decode(encode(three)).error.find("remote car beyond the grid"), std::string::npos);
   // A gear that does not exist.
   bytes = encode(sampleSnapshot(1));
-  bytes[7 + 4 + 1 + 12 + 4 + 40 + 6] = 0;
+  bytes[7 + 4 + 1 + 4 + 12 + 4 + 40 + 6] = 0;
   EXPECT_NE(decode(bytes).error.find("gear"), std::string::npos);
   // Welcome giving a car beyond the grid.
   net::Welcome w;

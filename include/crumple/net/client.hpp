@@ -16,9 +16,9 @@ namespace crumple::net {
 
 struct ClientSettings {
   double connectSeconds = 10.0;     // s of retrying before giving up
-  // Server steps the drawn state trails the newest snapshot: two snapshot intervals at 20 Hz, so
-  // one lost snapshot still leaves two to interpolate between.
-  double interpolationSteps = 12.0;
+  // Snapshot intervals (Welcome::snapshotSteps) the drawn state trails the newest snapshot: with
+  // two, one lost snapshot still leaves two to interpolate between.
+  double interpolationIntervals = 2.0;
   Timeouts timeouts;
 };
 
@@ -72,6 +72,8 @@ class Client {
   // Every car at server step `step`, between the two snapshots around it (the nearest one beyond
   // their range). Empty before the first snapshot.
   std::vector<CarSnapshot> carsAt(double step) const;
+  // The newest snapshot's Snapshot::remoteCars (0 before the first).
+  uint32_t remoteCars() const { return snapshots_.empty() ? 0 : snapshots_.back().remoteCars; }
   // Damage updates received since the last call, in the server's order.
   std::vector<ReceivedDamage> takeDamage();
   ClientStats stats() const;
@@ -90,6 +92,7 @@ class Client {
   Clock::time_point newestArrival_;
   std::optional<Clock::time_point> firstSnapshotAt_;
   std::vector<ReceivedDamage> damage_;
+  std::vector<physics::DamageState> received_;  // per car, every zone as the entries so far made it
   uint32_t damageSequence_ = 0;     // the last one applied
   uint32_t inputSequence_ = 0;
   bool ended_ = false;
