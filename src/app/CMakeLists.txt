@@ -11,11 +11,13 @@ add_library(crumple_core
 target_include_directories(crumple_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(crumple_core PUBLIC crumple_game crumple_model crumple_warp crumple_net
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(crumple_core PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}")
+target_compile_definitions(crumple_core PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}"
+  CRUMPLE_INSTALLED_MEDIA_DIR="${CRUMPLE_INSTALL_MEDIA_DIR}")
 
 add_executable(crumple-server server_main.cpp server_options.cpp)
 target_link_libraries(crumple-server PRIVATE crumple_core)
 add_dependencies(crumple-server car_models)
+install(TARGETS crumple-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CRUMPLE_SERVER_ONLY)
   return()
@@ -42,8 +44,6 @@ add_library(crumple_app
 target_include_directories(crumple_app PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(crumple_app PUBLIC crumple_core crumple_render crumple_audio
   PRIVATE glfw nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(crumple_app PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}"
-  CRUMPLE_INSTALLED_MEDIA_DIR="${CRUMPLE_INSTALL_MEDIA_DIR}")
 
 add_executable(crumple main.cpp)
 target_link_libraries(crumple PRIVATE crumple_app)
