@@ -1,5 +1,7 @@
 #include "crumple/app/car_bodies.hpp"
 
+#include "crumple/physics/glass.hpp"
+
 #include "frame_clock.hpp"
 
 #include <sched.h>
@@ -214,6 +216,12 @@ CarReport bodyReport(const warp::DeformableBody& body, const model::CarFit& fit,
   c.detachedParts = damage.detachedParts;
   for (int kind = 0; kind < physics::kPartKinds; ++kind)
     if (damage.detachedPartMask & physics::partBit(physics::PartKind(kind))) c.partsOff.push_back(physics::partName(physics::PartKind(kind)));
+  for (int kind = 0; kind < physics::kPartKinds; ++kind)
+    if (damage.hangingPartMask & physics::partBit(physics::PartKind(kind)))
+      c.hangingParts.push_back(physics::partName(physics::PartKind(kind)));
+  for (int pane = 0; pane < physics::kPanes; ++pane)
+    if (damage.brokenPanes & physics::paneBit(physics::Pane(pane))) c.broken.push_back(physics::paneName(physics::Pane(pane)));
+  c.scrapedM2 = damage.scrapedArea;
   c.bodyHash = hexHash(bodyHash(body));
   return c;
 }

@@ -33,6 +33,7 @@ void applyReplay(const Replay& r, const std::string& path, Options& o) {
   o.scenario.kind = *kind;
   o.scenario.speed = r.speed;
   o.scenario.overlap = r.overlap;
+  o.scenario.angle = r.angle;
   o.scenario.opponents = r.opponents;
   o.scenario.laps = r.laps;
   o.scenario.seed = r.seed;

@@ -8,6 +8,7 @@
 #include "crumple/app/visuals.hpp"
 #include "crumple/net/client.hpp"
 #include "crumple/net/server.hpp"
+#include "crumple/physics/glass.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "frame_clock.hpp"
@@ -181,6 +182,7 @@ RunReport baseReport(const Options& options, game::ScenarioKind kind, uint32_t s
   r.rejectedImpacts = bodies.stats().rejected;
   r.deformCpuMs = bodies.stats().cpuMs;
   for (int i = 0; i < bodies.count(); ++i) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies.body(i).maxEdgeStretch()));
+  for (int i = 0; i < bodies.count(); ++i) r.maxAreaStretch = std::max(r.maxAreaStretch, double(bodies.body(i).maxAreaStretch()));
   return r;
 }
 
@@ -362,6 +364,8 @@ int runClient(const Options& options) {
   // Draws a damage update now; dents reached in play (not the join's full state) count for latency.
   auto drawDamage = [&](const net::ReceivedDamage& d) {
     damage[size_t(d.entry.car)] = d.entry.state;
+    // Glass follows from the crush; the wire carries the crush only.
+    physics::deriveGlassDamage(scene.world().carSettings(d.entry.car), damage[size_t(d.entry.car)]);
     if (options.deform) bodies.drawDamage(d.entry.car, d.entry.state, false);
     if (d.full) return;
     const double latency = client->serverStep() - double(d.step);

@@ -138,9 +138,10 @@ std::string usage() {
          "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
-         "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena   the race, or a scripted crash (default: race)\n"
+         "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena|swipe   the race, or a scripted crash (default: race)\n"
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
+         "  --angle DEG                swipe: degrees between the car's heading and the wall, (0, 90] (default 15)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
          "  --difficulty easy|normal|hard        the race AI's pace (default normal)\n"
          "  --colour NAME              the player's livery: red|blue|yellow|green|... (default red)\n"
@@ -190,7 +191,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--scenario",
        [&](const std::string& v) {
          const auto kind = game::parseScenarioKind(v);
-         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena, got '" + v + "'");
+         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena|swipe, got '" + v + "'");
          o.scenario.kind = *kind;
          o.scenarioGiven = true;
          o.menuSkipped = true;
@@ -217,6 +218,11 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
        }},
       {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, 0.0, 120.0); }},
       {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, 0.0, 1.0); }},
+      {"--angle",
+       [&](const std::string& v) {
+         o.scenario.angle = parseNumber("--angle", v, 0.0, 90.0);
+         if (!(o.scenario.angle > 0.0)) fail("--angle", "must be more than 0 degrees, got '" + v + "'");
+       }},
       {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, 0, game::kMaxOpponents)); }},
       {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, 1, 100)); }},
       {"--seed", [&](const std::string& v) { o.scenario.seed = uint32_t(parseInteger("--seed", v, 0, 4294967295L)); }},

@@ -48,6 +48,7 @@ Replay replaySetUp(const Options& o, bool playerControl, int playerCar) {
   r.scenario = game::scenarioName(o.scenario.kind);
   r.speed = o.scenario.speed;
   r.overlap = o.scenario.overlap;
+  r.angle = o.scenario.angle;
   r.opponents = o.scenario.opponents;
   r.laps = o.scenario.laps;
   r.seed = o.scenario.seed;
@@ -429,6 +430,7 @@ RunReport RaceScreen::report(double wallSeconds) const {
   r.verticesMoved = stats.verticesMoved;
   r.rejectedImpacts = stats.rejected;
   for (int car = 0; car < bodies_.count(); ++car) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies_.body(car).maxEdgeStretch()));
+  for (int car = 0; car < bodies_.count(); ++car) r.maxAreaStretch = std::max(r.maxAreaStretch, double(bodies_.body(car).maxAreaStretch()));
   r.deformCpuMs = stats.cpuMs + uploadMs_;
   r.uploadBytes = uploadBytes_;
   r.nanResets = session_.world().nanResets();

@@ -83,7 +83,7 @@ nlohmann::json header(const Replay& r) {
           {"laps", r.laps},         {"seed", r.seed},        {"difficulty", r.difficulty}, {"car", r.carPath},
           {"car_hash", r.carHash},  {"car_forward", r.carForward}, {"car_length", r.carLength}, {"deform", r.deform},
           {"mode", r.mode},         {"tolerance", r.tolerance}, {"k", r.k},            {"player_control", r.playerControl},
-          {"player_car", r.playerCar}, {"frames", r.frames}, {"state_hash", r.stateHash}};
+          {"player_car", r.playerCar}, {"frames", r.frames}, {"state_hash", r.stateHash}, {"angle", r.angle}};
 }
 
 // Every field must be there with its type; a range check for the numbers that size things.
@@ -96,6 +96,8 @@ void fromHeader(const nlohmann::json& j, Replay& r, const Reader& in) {
     r.scenario = field("scenario").get<std::string>();
     r.speed = field("speed").get<double>();
     r.overlap = field("overlap").get<double>();
+    // Optional: set-ups recorded before the swipe scenario have none, and need none.
+    if (j.contains("angle")) r.angle = j.at("angle").get<double>();
     r.opponents = field("opponents").get<int>();
     r.laps = field("laps").get<int>();
     r.seed = field("seed").get<uint32_t>();

@@ -32,7 +32,9 @@ std::string toJson(const RunReport& r) {
                     {"retired", c.retired},
                     {"crush",
                      {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}},
-                    {"damage", {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}, {"parts_off", c.partsOff}}},
+                    {"damage", {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}, {"parts_off", c.partsOff},
+                                {"broken", c.broken}, {"hanging_parts", c.hangingParts},
+                                {"scraped_m2", c.scrapedM2}}},
                     {"drift_deg", c.driftDeg ? nlohmann::json(*c.driftDeg) : nlohmann::json(nullptr)},
                     {"body_hash", c.bodyHash}};
     if (!c.driver.empty()) car["driver"] = c.driver;
@@ -54,7 +56,8 @@ std::string toJson(const RunReport& r) {
         {"cpu_ms", r.deformCpuMs},
         {"upload_bytes", r.uploadBytes},
         {"rejected_impacts", r.rejectedImpacts},
-        {"max_edge_stretch", r.maxEdgeStretch}}},
+        {"max_edge_stretch", r.maxEdgeStretch},
+        {"max_area_stretch", r.maxAreaStretch}}},
       {"nan_resets", r.nanResets},
       {"effects",
        {{"enabled", r.effects.enabled},

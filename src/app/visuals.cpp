@@ -269,7 +269,8 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
 
 render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris) {
   render::CarPoses poses = carPoses(world.car(car));
-  poses.piecesOff = world.damage(car).detachedPartMask;
+  // A hanging part is drawn where its body swings on the hinge, as a torn-off one where it lies.
+  poses.piecesOff = world.damage(car).detachedPartMask | world.damage(car).hangingPartMask;
   for (const physics::PartDebris& piece : debris) {
     if (piece.car != car) continue;
     // The piece's vertices are car-local; its body started at localOffset, turned as the car was.
@@ -410,8 +411,64 @@ render::CameraView CameraRig::crash(const game::Session& session) const {
   // Offsets turn with the car's heading only: a car on its side must not roll the camera.
   const glm::dquat yaw = glm::angleAxis(game::carHeading(state), glm::dvec3(0, 1, 0));
   const glm::dvec3 offset = endOn ? out * 1.8 + side * 4.5 : out * 4.5 + side * 1.8;
-  const glm::dvec3 eye = anchor + yaw * (offset * frame) + glm::dvec3(0.0, 3.2 * frame, 0.0);
-  return {glm::vec3(eye), glm::vec3(anchor), 0.75f};
+  // The first of these views the sight line reaches the zone from, swinging round it and then
+  // rising: a wall or the other car must not stand between the camera and the crush.
+  constexpr double kSwings[] = {0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0, 180.0};  // degrees
+  glm::dvec3 eye{0.0};
+  for (double rise : {3.2, 6.0, 10.0}) {
+    for (double swing : kSwings) {
+      const glm::dquat turn = glm::angleAxis(glm::radians(swing), glm::dvec3(0, 1, 0));
+      eye = anchor + turn * (yaw * (offset * frame)) + glm::dvec3(0.0, rise * frame, 0.0);
+      if (!sightBlocked(session, car, eye, anchor)) return {glm::vec3(eye), glm::vec3(anchor), 0.75f};
+    }
+  }
+  return {glm::vec3(eye), glm::vec3(anchor), 0.75f};  // from above, over everything
+}
+
+namespace {
+
+// Whether the segment from a to b (in the box's frame) meets the box of half extents h about the
+// origin: the slab test.
+bool segmentMeetsBox(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& h) {
+  double enter = 0.0, leave = 1.0;
+  const glm::dvec3 d = b - a;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::abs(d[axis]) < 1e-12) {
+      if (std::abs(a[axis]) > h[axis]) return false;
+      continue;
+    }
+    double t0 = (-h[axis] - a[axis]) / d[axis], t1 = (h[axis] - a[axis]) / d[axis];
+    if (t0 > t1) std::swap(t0, t1);
+    enter = std::max(enter, t0), leave = std::min(leave, t1);
+    if (enter > leave) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool sightBlocked(const game::Session& session, int targetCar, const glm::dvec3& eye, const glm::dvec3& target) {
+  constexpr double kUntested = 1.0;  // m before the target
+  const double length = glm::distance(eye, target);
+  if (!(length > kUntested)) return false;
+  const glm::dvec3 end = eye + (target - eye) * ((length - kUntested) / length);
+  for (const physics::StaticBox& wall : session.walls()) {
+    const glm::dquat unturn = glm::angleAxis(-wall.heading, glm::dvec3(0, 1, 0));
+    if (segmentMeetsBox(unturn * (eye - wall.centre), unturn * (end - wall.centre), wall.halfExtents)) return true;
+  }
+  const physics::World& world = session.world();
+  for (int c = 0; c < world.carCount(); ++c) {
+    if (c == targetCar) continue;
+    const physics::VehicleSettings& s = world.carSettings(c);
+    const physics::VehicleState state = world.car(c);
+    // The lower box grown up to the greenhouse's top, about its own centre.
+    const double top = s.cabinOffset.y + s.cabinHalfExtents.y;
+    const glm::dvec3 half(s.chassisHalfExtents.x, 0.5 * (top + s.chassisHalfExtents.y), s.chassisHalfExtents.z);
+    const glm::dvec3 centre = state.chassis.position + state.chassis.rotation * glm::dvec3(0.0, half.y - s.chassisHalfExtents.y, 0.0);
+    const glm::dquat unturn = glm::inverse(state.chassis.rotation);
+    if (segmentMeetsBox(unturn * (eye - centre), unturn * (end - centre), half)) return true;
+  }
+  return false;
 }
 
 render::CameraView CameraRig::update(const game::Session& session, int focusCar, double dt) {

@@ -29,6 +29,7 @@ int defaultOpponents(ScenarioKind kind) {
     case ScenarioKind::Rear: return 1;
     case ScenarioKind::Pull: return 0;
     case ScenarioKind::Arena: return 11;
+    case ScenarioKind::Swipe: return 0;
   }
   return 0;
 }
@@ -52,7 +53,8 @@ std::optional<glm::vec3> liveryPaint(const std::string& name) {
 
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
-                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull, ScenarioKind::Arena})
+                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull, ScenarioKind::Arena,
+                            ScenarioKind::Swipe})
     if (name == scenarioName(kind)) return kind;
   return std::nullopt;
 }
@@ -67,6 +69,7 @@ const char* scenarioName(ScenarioKind kind) {
     case ScenarioKind::Rear: return "rear";
     case ScenarioKind::Pull: return "pull";
     case ScenarioKind::Arena: return "arena";
+    case ScenarioKind::Swipe: return "swipe";
   }
   return "?";
 }
@@ -79,6 +82,7 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
     throw std::invalid_argument(standingStart ? "speed must be in [0, 200] m/s" : "speed must be in (0, 200] m/s");
   if (settings_.laps < 1) throw std::invalid_argument("laps must be at least 1");
   if (!(settings_.overlap >= 0.0 && settings_.overlap <= 1.0)) throw std::invalid_argument("overlap must be in [0, 1]");
+  if (!(settings_.angle > 0.0 && settings_.angle <= 90.0)) throw std::invalid_argument("angle must be in (0, 90] degrees");
   if (!(settings_.aiSkill >= 0.5 && settings_.aiSkill <= 1.5)) throw std::invalid_argument("AI skill must be in [0.5, 1.5]");
   world_ = std::make_unique<physics::World>(settings_.world);
 
@@ -169,6 +173,9 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
     case ScenarioKind::Arena:
       buildSpiralArena();
       break;
+    case ScenarioKind::Swipe:
+      buildSwipe();
+      break;
   }
 }
 
@@ -192,6 +199,23 @@ void Session::buildSpiralArena() {
     addCar({position, heading}, kLiveries[i].name, std::make_unique<RamAutopilot>(settings_.speed / 2.0, jitter));
     world_->setCarSpeed(i, settings_.speed / 2.0);
   }
+}
+
+void Session::buildSwipe() {
+  // The arena's +x wall is the one swiped; the car heads towards it by `angle` (towards +x is to
+  // its left), so its front-left corner reaches the wall after about a second and it slides along
+  // it towards +z with room to spare. Only the car's start depends on the angle, not the walls.
+  const double half = 100.0;
+  buildArena(half);
+  const glm::dvec3 h = settings_.vehicle.chassisHalfExtents;
+  const double heading = settings_.angle * M_PI / 180.0;
+  const double towards = std::max(2.0, settings_.speed * std::sin(heading) * 1.0);  // m to go across
+  const double cornerX = h.x * std::cos(heading) + h.z * std::sin(heading);
+  const glm::dvec3 start(half - towards - cornerX, 0.0, -half + 20.0);
+  addCar({start, heading}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(heading, settings_.speed));
+  for (int i = 1; i < settings_.opponents + 1; ++i)
+    addCar({{-20.0 - 6.0 * i, 0.0, start.z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  world_->setCarSpeed(0, settings_.speed);
 }
 
 void Session::buildRace() {

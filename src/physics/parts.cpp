@@ -47,6 +47,8 @@ std::optional<PartKind> partNamed(std::string_view name) {
 void validate(const PartSettings& p) {
   require(std::isfinite(p.spanLow) && std::isfinite(p.spanHigh) && p.spanLow <= p.spanHigh, "span must be finite, low <= high");
   require(std::isfinite(p.detachCrush) && p.detachCrush > 0.0, "detachCrush must be > 0");
+  require(std::isfinite(p.hangCrush) && p.hangCrush >= 0.0 && p.hangCrush <= p.detachCrush, "hangCrush must be in [0, detachCrush]");
+  require(std::isfinite(p.hingeBreakForce) && p.hingeBreakForce > 0.0, "hingeBreakForce must be > 0");
   require(finite(p.halfExtents) && p.halfExtents.x > 0.0 && p.halfExtents.y > 0.0 && p.halfExtents.z > 0.0,
           "halfExtents must be > 0");
   require(finite(p.offset), "offset must be finite");
@@ -59,6 +61,31 @@ double crushUnder(const PartSettings& part, const DamageState& damage) {
 }
 
 bool tearsOff(const PartSettings& part, const DamageState& damage) { return crushUnder(part, damage) > part.detachCrush; }
+
+bool comesLoose(const PartSettings& part, const DamageState& damage) {
+  return part.hangCrush > 0.0 && crushUnder(part, damage) > part.hangCrush;
+}
+
+Hinge hingeOf(const PartSettings& part, const DamageState& damage) {
+  const glm::dvec3 low = part.offset - part.halfExtents, high = part.offset + part.halfExtents;
+  const bool rearEnd = part.zone == Zone::Rear;
+  Hinge h;
+  if (part.kind == PartKind::Bonnet || part.kind == PartKind::Boot) {
+    // The edge nearest the cabin, on top; the panel's free end lifts (turning about -x lifts +z).
+    h.point = {part.offset.x, high.y, rearEnd ? high.z : low.z};
+    h.axis = rearEnd ? glm::dvec3(1.0, 0.0, 0.0) : glm::dvec3(-1.0, 0.0, 0.0);
+    h.low = -0.05, h.high = 1.2;
+    return h;
+  }
+  // A bumper keeps the end that crushed less; the other drops and drags.
+  const ZoneCrush& crush = damage.zone(part.zone);
+  const double lowEnd = meanCrush(crush, part.spanLow, 0.5 * (part.spanLow + part.spanHigh));
+  const double highEnd = meanCrush(crush, 0.5 * (part.spanLow + part.spanHigh), part.spanHigh);
+  h.point = {lowEnd <= highEnd ? low.x : high.x, part.offset.y, part.offset.z};
+  h.axis = {0.0, 0.0, 1.0};
+  h.low = -1.2, h.high = 1.2;
+  return h;
+}
 
 std::vector<PartSettings> defaultParts(const VehicleSettings& s, std::span<const PartKind> kinds) {
   const glm::dvec3 h = s.chassisHalfExtents;
@@ -82,6 +109,8 @@ std::vector<PartSettings> defaultParts(const VehicleSettings& s, std::span<const
         p.zone = rear ? Zone::Rear : Zone::Front;
         p.spanLow = -0.95 * h.x, p.spanHigh = 0.95 * h.x;
         p.detachCrush = 0.35 * depth(p.zone);
+        p.hangCrush = 0.5 * p.detachCrush;
+        p.hingeBreakForce = 5000.0 * massScale;
         setBox(p, {-0.95 * h.x, -0.8 * h.y, std::min(end * h.z, end * (h.z - bumperDepth))},
                {0.95 * h.x, 0.2 * h.y, std::max(end * h.z, end * (h.z - bumperDepth))});
         p.mass = 8.0 * massScale;
@@ -92,6 +121,8 @@ std::vector<PartSettings> defaultParts(const VehicleSettings& s, std::span<const
         p.zone = rear ? Zone::Rear : Zone::Front;
         p.spanLow = -0.85 * h.x, p.spanHigh = 0.85 * h.x;
         p.detachCrush = 0.6 * depth(p.zone);
+        p.hangCrush = 0.3 * depth(p.zone);  // the bonnet pops at 0.3 m on the default car
+        p.hingeBreakForce = 8000.0 * massScale;
         const double inner = rear ? cabinRear : cabinFront, outer = end * (h.z - bumperDepth);
         setBox(p, {-0.85 * h.x, h.y - panelThickness, std::min(inner, outer)}, {0.85 * h.x, h.y, std::max(inner, outer)});
         p.mass = (rear ? 12.0 : 15.0) * massScale;

@@ -1,5 +1,7 @@
 #include "vehicle.hpp"
 
+#include "crumple/physics/glass.hpp"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -319,22 +321,28 @@ void deriveRunningGearDamage(const VehicleSettings& s, DamageState& d) {
   d.engineLoss = std::clamp((engineCrush - c.engineCrushStart) * c.engineLossPerCrush, 0.0, c.maxEngineLoss);
 }
 
-uint32_t detachParts(const VehicleSettings& s, DamageState& d) {
-  uint32_t torn = 0;
-  for (const PartSettings& part : s.parts)
-    if (!(d.detachedPartMask & partBit(part.kind)) && tearsOff(part, d)) torn |= partBit(part.kind);
-  d.detachedPartMask |= torn;
+PartChanges detachParts(const VehicleSettings& s, DamageState& d) {
+  PartChanges changes;
+  for (const PartSettings& part : s.parts) {
+    const uint32_t bit = partBit(part.kind);
+    if (d.detachedPartMask & bit) continue;
+    if (tearsOff(part, d)) changes.torn |= bit;
+    else if (!(d.hangingPartMask & bit) && comesLoose(part, d)) changes.loose |= bit;
+  }
+  d.detachedPartMask |= changes.torn;
+  d.hangingPartMask = (d.hangingPartMask | changes.loose) & ~d.detachedPartMask;
   d.detachedParts = std::popcount(d.detachedPartMask);
-  return torn;
+  return changes;
 }
 
-uint32_t followDamage(Vehicle& v) {
-  if (v.shapedRevision == v.damage.revision) return 0;
+PartChanges followDamage(Vehicle& v) {
+  if (v.shapedRevision == v.damage.revision) return {};
   std::array<double, kWheels> setbackBefore;
   for (int i = 0; i < kWheels; ++i) setbackBefore[size_t(i)] = v.damage.wheels[size_t(i)].setback;
   deriveRunningGearDamage(v.settings, v.damage);
-  const uint32_t torn = detachParts(v.settings, v.damage);
-  if (torn) ++v.damage.revision;
+  deriveGlassDamage(v.settings, v.damage);
+  const PartChanges parts = detachParts(v.settings, v.damage);
+  if (parts.torn || parts.loose) ++v.damage.revision;
   resizeBlocks(v);
   for (int i = 0; i < kWheels; ++i) {
     if (!wheelAttached(v, i)) continue;
@@ -347,7 +355,7 @@ uint32_t followDamage(Vehicle& v) {
     }
   }
   v.shapedRevision = v.damage.revision;
-  return torn;
+  return parts;
 }
 
 void reattachWheels(Vehicle& v) {

@@ -102,14 +102,20 @@ DamageState undamaged(const VehicleSettings& s);
 // implies; a wheel already off stays off.
 void deriveRunningGearDamage(const VehicleSettings& s, DamageState& damage);
 
-// Marks the parts whose crush has torn them off in the damage state (a part once off stays off);
-// returns the bits of those that came off now.
-uint32_t detachParts(const VehicleSettings& s, DamageState& damage);
+// Parts that changed in one fit to the damage: bits per PartKind.
+struct PartChanges {
+  uint32_t torn = 0;   // came off now
+  uint32_t loose = 0;  // came loose now and hang on their hinge
+};
+
+// Marks the parts whose crush has torn them off (a part once off stays off; a hanging one is off
+// its hinge then) or loosened them in the damage state; returns those that changed now.
+PartChanges detachParts(const VehicleSettings& s, DamageState& damage);
 
 // Fits the car to its current damage (a no-op when it has not changed since): resizes the block
 // geoms, moves bent wheels' mountings, tears off wheels whose mounting gave way and marks parts
-// torn off. Returns the bits of the parts that came off now, for the world to throw as debris.
-uint32_t followDamage(Vehicle& v);
+// torn off or loose. Returns the parts that changed now, for the world to hang or throw as debris.
+PartChanges followDamage(Vehicle& v);
 
 // Puts every wheel back on its mounting (after a repair cleared the damage).
 void reattachWheels(Vehicle& v);

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -88,6 +89,7 @@ struct ImpactCandidate {
   glm::dvec3 normal;    // into this car
   double closingSpeed;  // m/s along the normal, > 0 when approaching
   double reducedMass;   // kg
+  double slideSpeed;    // m/s across the normal: the surfaces slide past each other
   double impulse = 0.0;
 };
 
@@ -148,6 +150,7 @@ struct World::Impl {
   std::vector<char> pairReports;
   std::vector<PairSide> pairSides;
   std::vector<double> pairClosing;
+  std::vector<double> pairSlide;  // per pair, fastest slide of this step (m/s)
 
   explicit Impl(const WorldSettings& s)
       : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))),
@@ -236,14 +239,16 @@ struct World::Impl {
     const int carA = carOfGeom(a);
     const int carB = carOfGeom(b);
     const glm::dvec3 normal = toGlm(c.normal);
-    const double closing = glm::dot(pointVelocity(b, c.pos) - pointVelocity(a, c.pos), normal);
+    const glm::dvec3 relative = pointVelocity(b, c.pos) - pointVelocity(a, c.pos);
+    const double closing = glm::dot(relative, normal);
+    const double slide = glm::length(relative - closing * normal);
     // Perfectly inelastic impulse of the pair; static geometry has infinite mass.
     const double massA = carA >= 0 ? cars[static_cast<size_t>(carA)].totalMass : 0.0;
     const double massB = carB >= 0 ? cars[static_cast<size_t>(carB)].totalMass : 0.0;
     const double reduced = carA < 0 ? massB : carB < 0 ? massA : massA * massB / (massA + massB);
     const glm::dvec3 point = toGlm(c.pos);
-    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced});
-    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced});
+    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced, slide});
+    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced, slide});
   }
 
   // Every chassis contact of this step, pair by pair: the pair's closing kinetic energy (beyond the
@@ -254,6 +259,7 @@ struct World::Impl {
     const size_t pairs = cars.size() * (cars.size() + 1);
     pairSides.assign(pairs, PairSide{});
     pairClosing.assign(pairs, 0.0);
+    scrapeFromContacts(pairs);
     for (const ImpactCandidate& c : candidates) {
       PairSide& side = pairSides[pairKey(c.car, c.other)];
       side.seen = true;
@@ -305,6 +311,22 @@ struct World::Impl {
         }
       }
     }
+  }
+
+  // Bodywork sliding along a wall or another car scrapes its paint off: a band of kScrapeBand along
+  // the track the contact slides, once per pair and step (however many points the collider found).
+  void scrapeFromContacts(size_t pairs) {
+    constexpr double kScrapeBand = 0.08;  // m, height of the scraped strip
+    constexpr double kMinSlide = 0.5;     // m/s: slower is rubbing, not scraping
+    pairSlide.assign(pairs, 0.0);
+    for (const ImpactCandidate& c : candidates) {
+      double& slide = pairSlide[pairKey(c.car, c.other)];
+      slide = std::max(slide, c.slideSpeed);
+    }
+    for (size_t car = 0; car < cars.size(); ++car)
+      for (int other = -1; other < int(cars.size()); ++other)
+        if (const double slide = pairSlide[pairKey(int(car), other)]; slide > kMinSlide)
+          cars[car].damage.scrapedArea += kScrapeBand * slide * stepSeconds;
   }
 
   static void crush(Vehicle& v, const CrushPatch& patch, double energy) {
@@ -372,10 +394,19 @@ struct World::Impl {
     dJointGroupEmpty(contacts.get());
     for (size_t car = 0; car < cars.size(); ++car) {
       Vehicle& v = cars[car];
-      const uint32_t torn = followDamage(v);
-      for (const PartSettings& part : v.settings.parts)
-        if (torn & partBit(part.kind)) debris.tearOff(v, int(car), part);
+      const PartChanges changed = followDamage(v);
+      for (const PartSettings& part : v.settings.parts) {
+        if (changed.loose & partBit(part.kind)) debris.hang(v, int(car), part);
+        if ((changed.torn & partBit(part.kind)) && !debris.release(int(car), part.kind)) debris.tearOff(v, int(car), part);
+      }
       ageDebris(v, stepSeconds);
+    }
+    for (const auto& [car, kind] : debris.breakOverloadedHinges(cars)) {
+      DamageState& d = cars[size_t(car)].damage;
+      d.hangingPartMask &= ~partBit(kind);
+      d.detachedPartMask |= partBit(kind);
+      d.detachedParts = std::popcount(d.detachedPartMask);
+      ++d.revision;
     }
     debris.age(stepSeconds, cars);
     debris.clearBlownUp();

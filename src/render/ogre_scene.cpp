@@ -231,7 +231,20 @@ Ogre::MaterialPtr OgreScene::createSurfaceMaterial(const std::string& name, cons
     reflection->setColourOperationEx(Ogre::LBX_BLEND_MANUAL, Ogre::LBS_TEXTURE, Ogre::LBS_CURRENT, Ogre::ColourValue::White,
                                      Ogre::ColourValue::White, reflectivity);
   }
+  if (look.twoSided) addBareMetalBackPass(*material);
   return material;
+}
+
+// The back faces only (the first pass culls them), after the front ones so that the depth test
+// drops every back face a front face covers. Its normal points away from the eye, so the sun
+// barely lights it: a glow of its own keeps even the shadowed side of a fold grey steel.
+void OgreScene::addBareMetalBackPass(Ogre::Material& material) {
+  Ogre::Pass* back = material.getTechnique(0)->createPass();
+  back->setCullingMode(Ogre::CULL_ANTICLOCKWISE);
+  back->setDiffuse(0.42f, 0.42f, 0.44f, 1.0f);
+  back->setAmbient(0.42f, 0.42f, 0.44f);
+  back->setSpecular(0.0f, 0.0f, 0.0f, 1.0f);
+  back->setSelfIllumination(0.22f, 0.22f, 0.23f);
 }
 
 // Vertex colours (kerbs, lines, tints) modulated x2 by a texture of mean brightness 0.5.

@@ -28,6 +28,9 @@ struct SurfaceLook {
   glm::vec3 emissive{0.0f};      // lamps
   bool clearCoat = false;        // car paint: a tight white highlight and the sky reflected over the colour
   const Image* image = nullptr;  // base-colour texture
+  // Bodywork that crush may fold over: its back faces are drawn too, as bare steel, so a fold
+  // that turns a panel past itself shows metal, not a hole or a black wedge.
+  bool twoSided = false;
 };
 
 // Overlay text and minimap dots.
@@ -111,6 +114,7 @@ class OgreScene {
   Ogre::MaterialPtr createMaterial(const std::string& name);
   Ogre::TexturePtr createTexture(const std::string& name, const Image& image);
   Ogre::MaterialPtr createGroundMaterial(const std::string& name, const Image& image);
+  void addBareMetalBackPass(Ogre::Material& material);
 
   RendererSettings settings_;
   std::unique_ptr<Ogre::LogManager> logs_;

@@ -72,7 +72,7 @@ glm::vec3 stripeColour(const glm::vec3& paint) {
 }
 
 SurfaceLook lookFor(const ModelPart& part, const Image* image, const glm::vec3& paint, bool modelHasPaint) {
-  SurfaceLook look{part.baseColour, part.metallic, part.roughness, part.emissive, false, image};
+  SurfaceLook look{part.baseColour, part.metallic, part.roughness, part.emissive, false, image, true};
   if (modelHasPaint && !isPaint(part)) return look;
   look.colour *= glm::vec4(isStripe(part) ? stripeColour(paint) : paint, 1.0f);
   look.clearCoat = true;

@@ -410,4 +410,21 @@ float DeformableBody::maxEdgeStretch() const {
   return std::sqrt(stretch2);
 }
 
+float DeformableBody::maxAreaStretch() const {
+  const Impl& m = *impl_;
+  float stretch2 = 1.0f;  // squared ratios, as for the edges
+  for (uint32_t g : m.displacedGroups()) {
+    for (uint32_t t : m.topology.triangles[g]) {
+      const uint32_t* corner = &m.indices[3 * size_t(t)];
+      const auto area2 = [&](std::span<const glm::vec3> p) {
+        const glm::vec3 doubled = glm::cross(p[corner[1]] - p[corner[0]], p[corner[2]] - p[corner[0]]);
+        return glm::dot(doubled, doubled);
+      };
+      const float rest2 = area2(m.restPositions);
+      if (rest2 > 1e-16f) stretch2 = std::max(stretch2, area2(m.positions) / rest2);
+    }
+  }
+  return std::sqrt(stretch2);
+}
+
 }  // namespace crumple::warp

@@ -6,6 +6,7 @@ add_executable(app_tests
   car_bodies_test.cpp
   effects_feed_test.cpp
   memory_test.cpp
+  crash_camera_test.cpp
 )
 target_include_directories(app_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(app_tests PRIVATE crumple_app nlohmann_json::nlohmann_json GTest::gtest_main)

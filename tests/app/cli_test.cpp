@@ -78,6 +78,7 @@ TEST_F(Cli, CrashesCrushAsTheCrashModelSays) {
   const json rear = report({"--scenario", "rear", "--speed", "15", "--frames", "240"}, "rear.json");
   EXPECT_GE(crush(rear["cars"][1], "rear"), 0.1);
   for (const json* j : {&wall, &tbone, &rear}) EXPECT_LE((*j)["deform"]["max_edge_stretch"].get<double>(), 3.0);
+  for (const json* j : {&wall, &tbone, &rear}) EXPECT_LE((*j)["deform"]["max_area_stretch"].get<double>(), 3.0);
 }
 
 TEST_F(Cli, ScriptedCrashesHappenWithinThreeSeconds) {

@@ -2,14 +2,18 @@
 // Everything runs on simulated time (Session::step, 1/120 s each); nothing depends on the wall clock.
 #include "crumple/game/session.hpp"
 
+#include "crumple/physics/glass.hpp"
+
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -371,15 +375,94 @@ TEST(SessionSettings, OutOfRangeSettingsThrow) {
   s = scenario(ScenarioKind::Race);
   s.laps = 0;
   EXPECT_THROW(Session{s}, std::invalid_argument);
+  s = scenario(ScenarioKind::Swipe);
+  for (double angle : {0.0, -10.0, 91.0, std::nan("")}) {
+    s.angle = angle;
+    EXPECT_THROW(Session{s}, std::invalid_argument) << angle;
+  }
 }
 
 TEST(SessionSettings, ScenarioNamesRoundTrip) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
-                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Arena})
+                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Arena, ScenarioKind::Swipe})
     EXPECT_EQ(parseScenarioKind(scenarioName(kind)), kind);
   EXPECT_STREQ(scenarioName(ScenarioKind::Arena), "arena");
   EXPECT_FALSE(parseScenarioKind("Race").has_value());
   EXPECT_FALSE(parseScenarioKind("").has_value());
+}
+
+// ---- Side-swipes and glass -----------------------------------------------------------------------
+
+// The scripted crash as `--headless --seed 4 --frames 240` runs it: 4 s of simulated time.
+std::unique_ptr<Session> crashed(ScenarioKind kind, double speed, double angle = 15.0) {
+  ScenarioSettings s = scenario(kind);
+  s.speed = speed;
+  s.angle = angle;
+  s.seed = 4;
+  auto session = std::make_unique<Session>(s);
+  stepFor(*session, 4.0);
+  return session;
+}
+
+double sideCrush(const Session& session) {
+  const physics::DamageState& d = session.world().damage(0);
+  return std::max(d.zone(physics::Zone::Left).deepest(), d.zone(physics::Zone::Right).deepest());
+}
+
+TEST(Swipe, AGlanceCrushesByItsNormalSpeedOnly) {
+  // The normal speed at 15 degrees is 0.37 of that at 45: the crush of the linear model with it.
+  const double glance = sideCrush(*crashed(ScenarioKind::Swipe, 30.0, 15.0));
+  const double square = sideCrush(*crashed(ScenarioKind::Swipe, 30.0, 45.0));
+  std::printf("[ measured ] swipe 30 m/s: side crush %.3f m at 15 deg, %.3f m at 45 deg (ratio %.2f)\n", glance, square,
+              glance / square);
+  EXPECT_GT(square, 0.1);
+  EXPECT_LE(glance, 0.5 * square);
+  EXPECT_GT(glance, 0.0) << "a glance at 30 m/s still dents the corner";
+}
+
+TEST(Glass, AWallCrashBreaksBothHeadlightsAndAHeadOnBothWindscreens) {
+  using physics::Pane, physics::paneBit;
+  const auto wall = crashed(ScenarioKind::Wall, 30.0);
+  const uint32_t lamps = paneBit(Pane::HeadlightLeft) | paneBit(Pane::HeadlightRight);
+  EXPECT_EQ(wall->world().damage(0).brokenPanes & lamps, lamps);
+  EXPECT_EQ(wall->world().damage(0).brokenPanes & paneBit(Pane::TaillightLeft), 0u) << "the rear took nothing";
+  const auto headon = crashed(ScenarioKind::Headon, 30.0);
+  for (int car = 0; car < 2; ++car) EXPECT_TRUE(headon->world().damage(car).brokenPanes & paneBit(Pane::Windscreen)) << car;
+  const auto nudge = crashed(ScenarioKind::Wall, 3.0);
+  EXPECT_EQ(nudge->world().damage(0).brokenPanes, 0u) << "a parking knock breaks nothing";
+}
+
+TEST(HangingParts, AFiftyHeadOnLeavesAPartHangingOrOffOnEachCarAndTheBonnetPopsFirst) {
+  using physics::PartKind;
+  const PartKind kinds[] = {PartKind::FrontBumper, PartKind::RearBumper, PartKind::Bonnet, PartKind::Boot};
+  ScenarioSettings s = scenario(ScenarioKind::Headon);
+  s.speed = 50.0;
+  s.seed = 4;
+  s.vehicle.parts = physics::defaultParts(s.vehicle, kinds);
+  Session session(s);
+  bool sawHanging = false;
+  for (int step = 0; step < 480; ++step) {
+    session.step();
+    for (int car = 0; car < 2; ++car) {
+      const physics::DamageState& d = session.world().damage(car);
+      EXPECT_EQ(d.hangingPartMask & d.detachedPartMask, 0u) << "a part hangs or is off, not both";
+      sawHanging |= d.hangingPartMask != 0;
+    }
+  }
+  EXPECT_TRUE(sawHanging) << "parts hang on their hinge before they tear off";
+  for (int car = 0; car < 2; ++car) {
+    const physics::DamageState& d = session.world().damage(car);
+    EXPECT_TRUE(d.hangingPartMask != 0 || d.detachedParts >= 1) << car;
+  }
+  // A milder crush pops the bonnet (front crush past 0.3 m) and leaves it on its hinge.
+  ScenarioSettings wall = scenario(ScenarioKind::Wall);
+  wall.speed = 20.0;
+  wall.vehicle.parts = physics::defaultParts(wall.vehicle, kinds);
+  Session popped(wall);
+  stepFor(popped, 4.0);
+  const physics::DamageState& d = popped.world().damage(0);
+  ASSERT_GT(d.zone(physics::Zone::Front).deepest(), 0.3);
+  EXPECT_TRUE((d.hangingPartMask | d.detachedPartMask) & physics::partBit(PartKind::Bonnet));
 }
 
 TEST(SessionClock, AdvanceStepsWholeStepsAndKeepsTheRest) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 
@@ -269,6 +270,10 @@ TEST(Crush, FoldsStayWithinTheStretchBound) {
   body.applyCrush(frontCrush(1.1f));
   EXPECT_GT(body.maxEdgeStretch(), 1.0f) << "folds lengthen some edges";
   EXPECT_LE(body.maxEdgeStretch(), 3.0f);
+  EXPECT_EQ(DeformableBody(carShell(), WarpSettings{}).maxAreaStretch(), 1.0f);
+  std::printf("[ measured ] front crush 1.1 m: edge stretch %.3f, area stretch %.3f\n", body.maxEdgeStretch(), body.maxAreaStretch());
+  EXPECT_GT(body.maxAreaStretch(), 1.0f) << "folds stretch some triangles";
+  EXPECT_LE(body.maxAreaStretch(), 3.0f);
 }
 
 TEST(Crush, BadStatesAreRejectedAndLeaveTheBodyAlone) {

@@ -23,6 +23,7 @@ struct Replay {
   std::string scenario = "race";
   double speed = 30.0;                 // m/s
   double overlap = 0.5;
+  double angle = 15.0;  // swipe: degrees to the wall
   int opponents = -1;                  // -1: the scenario's default
   int laps = 3;
   uint32_t seed = 1;

@@ -33,6 +33,9 @@ struct CarReport {
   std::array<WheelReport, 4> wheels;  // FL, FR, RL, RR
   int detachedParts = 0;            // body parts torn off since the last repair
   std::vector<std::string> partsOff;  // their node names, in physics::PartKind order
+  std::vector<std::string> broken;    // windows and lamps shattered, in physics::Pane order
+  std::vector<std::string> hangingParts;  // parts hanging on their hinge now, node names
+  double scrapedM2 = 0.0;                 // m² of paint scraped off
   std::optional<double> driftDeg;   // pull scenario: heading change over its straight-line window
   std::string bodyHash;             // FNV-1a of the deformed body's vertex positions, hex (bodyHash())
   std::string driver;               // network races: "ai", "remote" (a player's) or "me" (this client's); empty elsewhere
@@ -72,6 +75,7 @@ struct RunReport {
   long long uploadBytes = 0;
   long rejectedImpacts = 0;
   double maxEdgeStretch = 1.0;      // largest deformed / rest length over moved edges
+  double maxAreaStretch = 1.0;      // largest deformed / rest area over moved triangles
   int nanResets = 0;
   // What the effects emitted over the run (counted with or without a window; 0 with --no-effects).
   struct Effects {

@@ -36,6 +36,11 @@ void addScene(render::Renderer& renderer, const std::vector<const model::CarMode
 // Minimap dots of the track (empty for arenas) and of every car.
 void fillMinimap(const game::Session& session, render::HudContent& hud);
 
+// Whether the straight sight line from eye to target passes through a wall or a car other than
+// `targetCar` (its lower box and greenhouse). The last metre before the target is not tested: in a
+// crash another car touches the zone looked at.
+bool sightBlocked(const game::Session& session, int targetCar, const glm::dvec3& eye, const glm::dvec3& target);
+
 // Chase, hood, orbit and crash cameras, smoothed where a jump would be jarring.
 class CameraRig {
  public:

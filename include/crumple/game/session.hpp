@@ -27,9 +27,10 @@ enum class ScenarioKind {
   Pull,    // car 0 clips a post with its front-left corner at `speed` (0: passes it), then drives
            // straight with the steering centred: does the damage pull it to one side?
   Arena,   // 12 cars (or opponents + 1) start on a spiral and ram the pile in the middle one by one
+  Swipe,   // car 0 runs into a long wall at `angle` to it, its front-left corner first, and slides along
 };
 
-// "race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena"; nullopt for anything else.
+// "race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena", "swipe"; nullopt for anything else.
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
 const char* scenarioName(ScenarioKind kind);
 
@@ -37,6 +38,7 @@ struct ScenarioSettings {
   ScenarioKind kind = ScenarioKind::Race;
   double speed = 30.0;      // m/s, closing speed of the scripted scenarios (pull: may be 0)
   double overlap = 0.5;     // headon: share of the width the two fronts overlap, 0..1 (0.5: offset test)
+  double angle = 15.0;      // swipe: degrees between car 0's heading and the wall, (0, 90]
   int opponents = -1;       // -1: the scenario's default (race 3, pileup 7, arena 11, headon 1, wall 0)
   int laps = 3;
   uint32_t seed = 1;
@@ -120,6 +122,7 @@ class Session {
   void buildRace();
   void buildArena(double halfSize);
   void buildSpiralArena();
+  void buildSwipe();
   void addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver);
   std::vector<glm::dvec2> groundPositions() const;
 

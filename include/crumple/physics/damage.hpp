@@ -92,6 +92,10 @@ struct DamageState {
   double engineLoss = 0.0;            // share of engine power lost, 0..1 (radiator, engine mounts)
   uint32_t detachedPartMask = 0;      // body parts torn off, a bit per PartKind (parts.hpp)
   int detachedParts = 0;              // how many: the bits set in detachedPartMask
+  double scrapedArea = 0.0;           // m² of paint scraped to bare metal by sliding contacts
+  uint32_t hangingPartMask = 0;       // parts loose on their hinge, not yet torn off (a bit per PartKind)
+  uint32_t crackedPanes = 0;          // windows and lamps cracked (or worse), a bit per Pane (glass.hpp)
+  uint32_t brokenPanes = 0;           // shattered: the glass is gone, a lamp is dark
   uint32_t revision = 0;  // grows whenever any of it changes: a cheap "did anything change"
   const ZoneCrush& zone(Zone z) const { return zones[std::size_t(z)]; }
   ZoneCrush& zone(Zone z) { return zones[std::size_t(z)]; }

@@ -200,6 +200,9 @@ class DeformableBody {
   // last repair, as the body is drawn now (1 for an undented body): the check that folds never tear
   // spikes out of the mesh. Costs O(vertices moved).
   float maxEdgeStretch() const;
+  // The same for triangle areas: largest deformed / rest area over those triangles (a fold that
+  // stretches a panel into a sliver or a spike grows its area too).
+  float maxAreaStretch() const;
 
   // Back to the rest pose exactly (positions and the normals given at construction); marks
   // everything dirty. Costs O(vertices dented since the last repair), not O(vertex count).
