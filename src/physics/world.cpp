@@ -5,6 +5,8 @@
 #include "vehicle.hpp"
 
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -90,6 +92,9 @@ struct ImpactCandidate {
   double closingSpeed;  // m/s along the normal, > 0 when approaching
   double reducedMass;   // kg
   double slideSpeed;    // m/s across the normal: the surfaces slide past each other
+  // kg, the pair's mass as the contact point feels it along the normal: less than reducedMass when
+  // the push does not point through the centres of mass, since part of it turns the cars instead.
+  double effectiveMass;
   double impulse = 0.0;
 };
 
@@ -151,6 +156,7 @@ struct World::Impl {
   std::vector<PairSide> pairSides;
   std::vector<double> pairClosing;
   std::vector<double> pairSlide;  // per pair, fastest slide of this step (m/s)
+  std::vector<double> pairMass;   // per pair, effective mass at its fastest closing point (kg)
 
   explicit Impl(const WorldSettings& s)
       : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))),
@@ -247,8 +253,26 @@ struct World::Impl {
     const double massB = carB >= 0 ? cars[static_cast<size_t>(carB)].totalMass : 0.0;
     const double reduced = carA < 0 ? massB : carB < 0 ? massA : massA * massB / (massA + massB);
     const glm::dvec3 point = toGlm(c.pos);
-    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced, slide});
-    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced, slide});
+    const double inverseA = carA >= 0 ? inverseMassAlong(cars[size_t(carA)], point, normal) : 0.0;
+    const double inverseB = carB >= 0 ? inverseMassAlong(cars[size_t(carB)], point, normal) : 0.0;
+    const double effective = 1.0 / (inverseA + inverseB);
+    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced, slide, effective});
+    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced, slide, effective});
+  }
+
+  // 1/kg: how readily the car's point moves along the normal under a push there, its mass and its
+  // chassis' turning together (n·(1/m + (r×n)·I⁻¹·(r×n))): the effective mass of crash reconstruction's
+  // eccentric impacts, so a corner clipped at a glance crushes as the energy it really takes.
+  static double inverseMassAlong(const Vehicle& v, const glm::dvec3& point, const glm::dvec3& normal) {
+    dBodyID chassis = v.chassis.get();
+    const glm::dvec3 lever = glm::cross(point - toGlm(dBodyGetPosition(chassis)), normal);
+    dVector3 local;
+    dBodyVectorFromWorld(chassis, lever.x, lever.y, lever.z, local);
+    dMass mass;
+    dBodyGetMass(chassis, &mass);
+    const glm::dmat3 inertia(mass.I[0], mass.I[4], mass.I[8], mass.I[1], mass.I[5], mass.I[9], mass.I[2], mass.I[6], mass.I[10]);
+    const glm::dvec3 w(local[0], local[1], local[2]);
+    return 1.0 / v.totalMass + glm::dot(w, glm::inverse(inertia) * w);
   }
 
   // Every chassis contact of this step, pair by pair: the pair's closing kinetic energy (beyond the
@@ -259,6 +283,7 @@ struct World::Impl {
     const size_t pairs = cars.size() * (cars.size() + 1);
     pairSides.assign(pairs, PairSide{});
     pairClosing.assign(pairs, 0.0);
+    pairMass.assign(pairs, 0.0);
     scrapeFromContacts(pairs);
     for (const ImpactCandidate& c : candidates) {
       PairSide& side = pairSides[pairKey(c.car, c.other)];
@@ -266,6 +291,7 @@ struct World::Impl {
       // Weighted by closing speed: faces that only slide past each other (a block's flank grazing
       // the next block in an offset crash) push nothing and do not decide the zone.
       side.pushSum += std::max(0.0, c.closingSpeed) * worldToLocalVector(cars[size_t(c.car)], c.normal);
+      if (c.closingSpeed > pairClosing[pairKey(c.car, c.other)]) pairMass[pairKey(c.car, c.other)] = c.effectiveMass;
       pairClosing[pairKey(c.car, c.other)] = std::max(pairClosing[pairKey(c.car, c.other)], c.closingSpeed);
     }
     for (PairSide& side : pairSides)
@@ -291,9 +317,9 @@ struct World::Impl {
         const bool mineHit = mine.placed, theirsHit = other >= 0 && theirs.placed;
         if (!mineHit && !theirsHit) continue;
         Vehicle& a = cars[size_t(car)];
-        const double closing = std::max(pairClosing[key], other >= 0 ? pairClosing[back] : 0.0);
-        const double reduced = other < 0 ? a.totalMass : a.totalMass * cars[size_t(other)].totalMass /
-                                                             (a.totalMass + cars[size_t(other)].totalMass);
+        const bool backFaster = other >= 0 && pairClosing[back] > pairClosing[key];
+        const double closing = backFaster ? pairClosing[back] : pairClosing[key];
+        const double reduced = backFaster ? pairMass[back] : pairMass[key];  // at the fastest closing point
         double elastic = a.settings.crash.elasticSpeed;
         if (other >= 0) elastic = std::max(elastic, cars[size_t(other)].settings.crash.elasticSpeed);
         if (!(closing > elastic)) continue;
