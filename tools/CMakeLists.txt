@@ -41,4 +41,3 @@ add_custom_target(car_models ALL DEPENDS ${car_model_files})
 # Counts near-black pixels in a screenshot against a reference (inside-out shading checks).
 add_executable(dark_pixels dark_pixels.cpp)
 target_include_directories(dark_pixels PRIVATE ${STB_IMAGE_DIR})
-target_link_libraries(dark_pixels PRIVATE TinyGLTF::TinyGLTF)

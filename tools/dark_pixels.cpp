@@ -3,6 +3,7 @@
 // reference, as a percentage of the picture. Inside-out shading shows as near-black patches that
 // the same frame drawn with --no-deform does not have.
 // Prints "near_black_percent P [reference R excess E]"; exit 2 for a file it cannot read.
+#define STB_IMAGE_IMPLEMENTATION  // stb is header-only; this program is its one user
 #include <stb_image.h>
 
 #include <cstdio>

@@ -411,6 +411,7 @@ int runClient(const Options& options) {
         // Parts that are off are hidden; where their debris lies is the server's alone (not sent).
         poses.push_back(carPoses(cars.back()));
         poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask;
+        poses.back().brokenPanes = damage[poses.size() - 1].brokenPanes;
       }
       const int follow = options.follow != 0 ? std::min(options.follow, welcome.cars - 1) : welcome.car;
       std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";

@@ -92,9 +92,6 @@ struct ImpactCandidate {
   double closingSpeed;  // m/s along the normal, > 0 when approaching
   double reducedMass;   // kg
   double slideSpeed;    // m/s across the normal: the surfaces slide past each other
-  // kg, the pair's mass as the contact point feels it along the normal: less than reducedMass when
-  // the push does not point through the centres of mass, since part of it turns the cars instead.
-  double effectiveMass;
   double impulse = 0.0;
 };
 
@@ -111,6 +108,13 @@ double lateralOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Front ||
 double acrossOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Roof ? p.x : p.y; }
 
 // One car's side of a pair's contacts in a step, as the crush patch they load.
+// One side of a pair's contacts in a step, weighted by closing speed: where and which way it pushes.
+struct PairPush {
+  glm::dvec3 pointSum{0.0};   // m·(m/s), world
+  glm::dvec3 normalSum{0.0};  // into this car
+  double weight = 0.0;        // m/s
+};
+
 struct PairSide {
   glm::dvec3 pushSum{0.0};  // car-local push directions, summed
   std::optional<Zone> zone;
@@ -156,7 +160,7 @@ struct World::Impl {
   std::vector<PairSide> pairSides;
   std::vector<double> pairClosing;
   std::vector<double> pairSlide;  // per pair, fastest slide of this step (m/s)
-  std::vector<double> pairMass;   // per pair, effective mass at its fastest closing point (kg)
+  std::vector<PairPush> pairPush;
 
   explicit Impl(const WorldSettings& s)
       : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))),
@@ -253,11 +257,20 @@ struct World::Impl {
     const double massB = carB >= 0 ? cars[static_cast<size_t>(carB)].totalMass : 0.0;
     const double reduced = carA < 0 ? massB : carB < 0 ? massA : massA * massB / (massA + massB);
     const glm::dvec3 point = toGlm(c.pos);
-    const double inverseA = carA >= 0 ? inverseMassAlong(cars[size_t(carA)], point, normal) : 0.0;
-    const double inverseB = carB >= 0 ? inverseMassAlong(cars[size_t(carB)], point, normal) : 0.0;
-    const double effective = 1.0 / (inverseA + inverseB);
-    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced, slide, effective});
-    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced, slide, effective});
+    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced, slide});
+    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced, slide});
+  }
+
+  // kg, the pair's mass as its contact feels it along the push: less than the cars' reduced mass
+  // when the push does not point through the centres of mass, since part of it turns the cars
+  // instead (crash reconstruction's effective mass of an eccentric impact). At the closing-weighted
+  // centre of the pair's contact points, so a full-width hit is central however the collider
+  // spread its points, and a clipped corner is not.
+  double effectiveMass(int car, int other, const PairPush& push) const {
+    const glm::dvec3 centre = push.pointSum / push.weight, normal = glm::normalize(push.normalSum);
+    double inverse = inverseMassAlong(cars[size_t(car)], centre, normal);
+    if (other >= 0) inverse += inverseMassAlong(cars[size_t(other)], centre, normal);
+    return 1.0 / inverse;
   }
 
   // 1/kg: how readily the car's point moves along the normal under a push there, its mass and its
@@ -283,7 +296,7 @@ struct World::Impl {
     const size_t pairs = cars.size() * (cars.size() + 1);
     pairSides.assign(pairs, PairSide{});
     pairClosing.assign(pairs, 0.0);
-    pairMass.assign(pairs, 0.0);
+    pairPush.assign(pairs, PairPush{});
     scrapeFromContacts(pairs);
     for (const ImpactCandidate& c : candidates) {
       PairSide& side = pairSides[pairKey(c.car, c.other)];
@@ -291,7 +304,12 @@ struct World::Impl {
       // Weighted by closing speed: faces that only slide past each other (a block's flank grazing
       // the next block in an offset crash) push nothing and do not decide the zone.
       side.pushSum += std::max(0.0, c.closingSpeed) * worldToLocalVector(cars[size_t(c.car)], c.normal);
-      if (c.closingSpeed > pairClosing[pairKey(c.car, c.other)]) pairMass[pairKey(c.car, c.other)] = c.effectiveMass;
+      if (c.closingSpeed > 0.0) {
+        PairPush& push = pairPush[pairKey(c.car, c.other)];
+        push.pointSum += c.closingSpeed * c.point;
+        push.normalSum += c.closingSpeed * c.normal;
+        push.weight += c.closingSpeed;
+      }
       pairClosing[pairKey(c.car, c.other)] = std::max(pairClosing[pairKey(c.car, c.other)], c.closingSpeed);
     }
     for (PairSide& side : pairSides)
@@ -319,7 +337,7 @@ struct World::Impl {
         Vehicle& a = cars[size_t(car)];
         const bool backFaster = other >= 0 && pairClosing[back] > pairClosing[key];
         const double closing = backFaster ? pairClosing[back] : pairClosing[key];
-        const double reduced = backFaster ? pairMass[back] : pairMass[key];  // at the fastest closing point
+        const double reduced = effectiveMass(car, other, pairPush[backFaster ? back : key]);
         double elastic = a.settings.crash.elasticSpeed;
         if (other >= 0) elastic = std::max(elastic, cars[size_t(other)].settings.crash.elasticSpeed);
         if (!(closing > elastic)) continue;

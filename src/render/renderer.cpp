@@ -5,9 +5,13 @@
 #include "ogre_scene.hpp"
 
 #include <Ogre.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 
@@ -32,6 +36,8 @@ struct PieceVisual {
   Ogre::SceneNode* node = nullptr;
 };
 
+constexpr size_t kPanes = 8;  // windows and lamps that break (CarPoses::brokenPanes)
+
 // A deformable car body and its wheels in the scene.
 struct CarVisual {
   Ogre::MeshPtr mesh;
@@ -46,6 +52,9 @@ struct CarVisual {
   std::vector<uint32_t> indexCopy;                // what it holds with every piece on
   std::vector<PieceVisual> pieces;
   uint32_t piecesOff = 0;
+  // Per pane (CarPoses::brokenPanes order), where each of its triangles starts in `indices`.
+  std::array<std::vector<size_t>, kPanes> paneTriangles;
+  uint32_t brokenPanes = 0;
   size_t vertexCount = 0;
 
   void checkArrays(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) const {
@@ -229,6 +238,52 @@ PieceVisual makePiece(OgreScene& scene, const std::string& name, const Ogre::Mes
   return piece;
 }
 
+// Which pane (CarPoses::brokenPanes order) a triangle of a part made of this material is, from its
+// rest centroid and normal against the body's centre; -1 for bodywork. Lamps by their side; glass
+// facing sideways by its side, the rest by its end (windscreen ahead of the centre).
+int paneOf(const std::string& material, const glm::vec3& centroid, const glm::vec3& normal, const glm::vec3& centre) {
+  const std::string name = lowerCase(material);
+  const bool left = centroid.x >= centre.x;
+  const auto has = [&name](const char* word) { return name.find(word) != std::string::npos; };
+  if (has("headlight") || has("headlamp")) return left ? 0 : 1;
+  if (has("taillight") || has("taillamp")) return left ? 2 : 3;
+  if (!has("glass") && !has("window")) return -1;
+  const float length = glm::length(normal);
+  if (length > 0.0f && std::abs(normal.x) > 0.55f * length) return normal.x > 0.0f ? 6 : 7;
+  return centroid.z >= centre.z ? 4 : 5;
+}
+
+// Each pane's triangles in the body's index buffer (laid out as `layout` says).
+std::array<std::vector<size_t>, kPanes> paneTriangles(const PartLayout& layout, std::span<const ModelPart> parts,
+                                                     std::span<const glm::vec3> positions) {
+  glm::vec3 low(INFINITY), high(-INFINITY);
+  for (const glm::vec3& p : positions) low = glm::min(low, p), high = glm::max(high, p);
+  const glm::vec3 centre = 0.5f * (low + high);
+  std::array<std::vector<size_t>, kPanes> panes;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    for (size_t i = layout.partStart[p]; i + 2 < layout.partStart[p] + parts[p].indexCount; i += 3) {
+      const glm::vec3 &a = positions[layout.indices[i]], &b = positions[layout.indices[i + 1]], &c = positions[layout.indices[i + 2]];
+      const int pane = paneOf(parts[p].material, (a + b + c) / 3.0f, glm::cross(b - a, c - a), centre);
+      if (pane >= 0) panes[size_t(pane)].push_back(i);
+    }
+  }
+  return panes;
+}
+
+// Shattered panes are not drawn: their triangles degenerate, as a torn-off piece's; whole again
+// (after a repair) they are written back. Runs after showPieces, which may have written them back.
+void showPanes(CarVisual& car, const CarPoses& poses, bool piecesChanged) {
+  constexpr uint32_t kGone[3] = {0u, 0u, 0u};
+  for (size_t pane = 0; pane < kPanes; ++pane) {
+    const uint32_t bit = 1u << unsigned(pane);
+    const bool broken = (poses.brokenPanes & bit) != 0;
+    if (broken == ((car.brokenPanes & bit) != 0) && !(broken && piecesChanged)) continue;
+    for (size_t first : car.paneTriangles[pane])
+      writeIndices(*car.indices, first, broken ? std::span<const uint32_t>(kGone) : std::span<const uint32_t>(car.indexCopy.data() + first, 3));
+  }
+  car.brokenPanes = poses.brokenPanes;
+}
+
 // Hides the pieces that are off on the body and shows them where they lie.
 void showPieces(CarVisual& car, const CarPoses& poses) {
   // A piece that is off leaves degenerate triangles (every index 0) in the body's index buffer, so
@@ -341,6 +396,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
     if (std::find(pieceOfPart.begin(), pieceOfPart.end(), id) != pieceOfPart.end())
       car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, model.parts, pieceOfPart, id,
                                      positions, boundsPadding));
+  car.paneTriangles = paneTriangles(layout, model.parts, positions);
   car.indices = std::move(layout.buffer);
   car.indexCopy = std::move(layout.indices);
 
@@ -373,7 +429,9 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
 
 void Renderer::setCarPoses(int index, const CarPoses& poses) {
   CarVisual& car = impl_->car(index);
+  const bool piecesChanged = car.piecesOff != poses.piecesOff;
   showPieces(car, poses);
+  showPanes(car, poses, piecesChanged);
   car.bodyNode->setPosition(toOgre(poses.body.position));
   car.bodyNode->setOrientation(toOgre(poses.body.rotation));
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {

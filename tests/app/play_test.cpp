@@ -11,6 +11,7 @@
 #include <stb_image.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace {
 
@@ -185,6 +186,36 @@ TEST_F(Cli, MenuScreenshotShowsItsItems) {
   stbi_image_free(pixels);
   EXPECT_GE(lines, 9) << "mode, car, colour, opponents, laps, AI, volume, start, quit";
   EXPECT_GE(orangeRows, 20) << "the selected item's bar";
+}
+
+// Share of a screenshot's pixels that are near-black (every channel below 30), in percent.
+double nearBlackPercent(const fs::path& shot) {
+  int width = 0, height = 0, channels = 0;
+  stbi_uc* pixels = stbi_load(shot.string().c_str(), &width, &height, &channels, 3);
+  if (!pixels) return -1.0;
+  long dark = 0;
+  for (long i = 0; i < long(width) * height; ++i) dark += pixels[3 * i] < 30 && pixels[3 * i + 1] < 30 && pixels[3 * i + 2] < 30;
+  stbi_image_free(pixels);
+  return 100.0 * double(dark) / (double(width) * height);
+}
+
+TEST_F(Cli, CrushedBodiesShowNoBlackWedges) {
+  // A 50 m/s head-on at frame 240, the crash camera (the same view either way): a fold that turns
+  // a panel over must show steel, not near-black patches the undeformed frame does not have.
+  ASSERT_NE(std::getenv("DISPLAY"), nullptr) << "needs a display: ./scripts/test runs ctest under xvfb-run";
+  double share[2];
+  for (int deform = 0; deform < 2; ++deform) {
+    const fs::path shot = dir / (deform ? "on.png" : "off.png");
+    std::vector<std::string> args = {"--scenario", "headon", "--speed", "50", "--seed", "4", "--fast-forward", "234", "--frames", "6",
+                                     "--width", "640", "--height", "360", "--mute", "--screenshot", shot.string()};
+    if (!deform) args.push_back("--no-deform");
+    const Outcome r = run(args);
+    ASSERT_EQ(r.status, 0) << r.err;
+    share[deform] = nearBlackPercent(shot);
+    ASSERT_GE(share[deform], 0.0) << shot;
+  }
+  std::printf("[ measured ] headon 50 at frame 240: near-black %.3f %% deformed, %.3f %% with --no-deform\n", share[1], share[0]);
+  EXPECT_LE(share[1] - share[0], 0.15);
 }
 
 TEST_F(Cli, MalformedSettingsAreRefusedUntilReset) {

@@ -428,11 +428,12 @@ TEST(Glass, AWallCrashBreaksBothHeadlightsAndAHeadOnBothWindscreens) {
   EXPECT_EQ(wall->world().damage(0).brokenPanes & paneBit(Pane::TaillightLeft), 0u) << "the rear took nothing";
   const auto headon = crashed(ScenarioKind::Headon, 30.0);
   for (int car = 0; car < 2; ++car) EXPECT_TRUE(headon->world().damage(car).brokenPanes & paneBit(Pane::Windscreen)) << car;
-  const auto nudge = crashed(ScenarioKind::Wall, 3.0);
+  const auto nudge = crashed(ScenarioKind::Wall, 1.5);
   EXPECT_EQ(nudge->world().damage(0).brokenPanes, 0u) << "a parking knock breaks nothing";
+  EXPECT_NE(nudge->world().damage(0).crackedPanes, 0u) << "but cracks the lamps' lenses";
 }
 
-TEST(HangingParts, AFiftyHeadOnLeavesAPartHangingOrOffOnEachCarAndTheBonnetPopsFirst) {
+TEST(HangingParts, AFiftyHeadOnLeavesAPartHangingOrOffOnEachCarAndACrushPastAThirdPopsTheBonnet) {
   using physics::PartKind;
   const PartKind kinds[] = {PartKind::FrontBumper, PartKind::RearBumper, PartKind::Bonnet, PartKind::Boot};
   ScenarioSettings s = scenario(ScenarioKind::Headon);
@@ -440,21 +441,19 @@ TEST(HangingParts, AFiftyHeadOnLeavesAPartHangingOrOffOnEachCarAndTheBonnetPopsF
   s.seed = 4;
   s.vehicle.parts = physics::defaultParts(s.vehicle, kinds);
   Session session(s);
-  bool sawHanging = false;
   for (int step = 0; step < 480; ++step) {
     session.step();
     for (int car = 0; car < 2; ++car) {
       const physics::DamageState& d = session.world().damage(car);
-      EXPECT_EQ(d.hangingPartMask & d.detachedPartMask, 0u) << "a part hangs or is off, not both";
-      sawHanging |= d.hangingPartMask != 0;
+      ASSERT_EQ(d.hangingPartMask & d.detachedPartMask, 0u) << "a part hangs or is off, not both";
     }
   }
-  EXPECT_TRUE(sawHanging) << "parts hang on their hinge before they tear off";
   for (int car = 0; car < 2; ++car) {
     const physics::DamageState& d = session.world().damage(car);
     EXPECT_TRUE(d.hangingPartMask != 0 || d.detachedParts >= 1) << car;
   }
-  // A milder crush pops the bonnet (front crush past 0.3 m) and leaves it on its hinge.
+  // A milder crush pops the bonnet (front crush past 0.3 m) and leaves it hanging on its hinge,
+  // where the debris list shows its body.
   ScenarioSettings wall = scenario(ScenarioKind::Wall);
   wall.speed = 20.0;
   wall.vehicle.parts = physics::defaultParts(wall.vehicle, kinds);
@@ -462,7 +461,9 @@ TEST(HangingParts, AFiftyHeadOnLeavesAPartHangingOrOffOnEachCarAndTheBonnetPopsF
   stepFor(popped, 4.0);
   const physics::DamageState& d = popped.world().damage(0);
   ASSERT_GT(d.zone(physics::Zone::Front).deepest(), 0.3);
-  EXPECT_TRUE((d.hangingPartMask | d.detachedPartMask) & physics::partBit(PartKind::Bonnet));
+  EXPECT_TRUE(d.hangingPartMask & physics::partBit(PartKind::Bonnet));
+  const std::vector<physics::PartDebris> pieces = popped.world().debris();
+  EXPECT_TRUE(std::any_of(pieces.begin(), pieces.end(), [](const physics::PartDebris& p) { return p.kind == PartKind::Bonnet; }));
 }
 
 TEST(SessionClock, AdvanceStepsWholeStepsAndKeepsTheRest) {

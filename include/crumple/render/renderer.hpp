@@ -53,6 +53,10 @@ struct CarPoses {
   std::array<VisualPose, 4> wheels;
   uint32_t piecesOff = 0;
   std::vector<LoosePiece> loosePieces;
+  // Windows and lamps shattered, a bit each in this order: headlight left (+x), headlight right,
+  // taillight left, taillight right, windscreen, rear window, left window, right window (the
+  // physics module's Pane order). Their glass is not drawn.
+  uint32_t brokenPanes = 0;
 };
 
 struct WheelShape {
