@@ -261,16 +261,16 @@ struct World::Impl {
     if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced, slide});
   }
 
-  // kg, the pair's mass as its contact feels it along the push: less than the cars' reduced mass
-  // when the push does not point through the centres of mass, since part of it turns the cars
-  // instead (crash reconstruction's effective mass of an eccentric impact). At the closing-weighted
-  // centre of the pair's contact points, so a full-width hit is central however the collider
-  // spread its points, and a clipped corner is not.
-  double effectiveMass(int car, int other, const PairPush& push) const {
+  // kg, the car's mass as its contact with a wall feels it along the push: less than its mass when
+  // the push does not point through the centre of mass, since part of it turns the car instead
+  // (crash reconstruction's effective mass of an eccentric impact), so a corner clipped at a glance
+  // crushes by what its normal speed really brings. At the closing-weighted centre of the contact
+  // points, so a full-width hit is central however the collider spread its points. Known limit:
+  // car-to-car hits keep the two cars' reduced mass (the scripted crashes and the benchmark's pile
+  // were measured with it).
+  double effectiveMass(int car, const PairPush& push) const {
     const glm::dvec3 centre = push.pointSum / push.weight, normal = glm::normalize(push.normalSum);
-    double inverse = inverseMassAlong(cars[size_t(car)], centre, normal);
-    if (other >= 0) inverse += inverseMassAlong(cars[size_t(other)], centre, normal);
-    return 1.0 / inverse;
+    return 1.0 / inverseMassAlong(cars[size_t(car)], centre, normal);
   }
 
   // 1/kg: how readily the car's point moves along the normal under a push there, its mass and its
@@ -335,9 +335,9 @@ struct World::Impl {
         const bool mineHit = mine.placed, theirsHit = other >= 0 && theirs.placed;
         if (!mineHit && !theirsHit) continue;
         Vehicle& a = cars[size_t(car)];
-        const bool backFaster = other >= 0 && pairClosing[back] > pairClosing[key];
-        const double closing = backFaster ? pairClosing[back] : pairClosing[key];
-        const double reduced = effectiveMass(car, other, pairPush[backFaster ? back : key]);
+        const double closing = std::max(pairClosing[key], other >= 0 ? pairClosing[back] : 0.0);
+        const double reduced = other < 0 ? effectiveMass(car, pairPush[key])
+                                         : a.totalMass * cars[size_t(other)].totalMass / (a.totalMass + cars[size_t(other)].totalMass);
         double elastic = a.settings.crash.elasticSpeed;
         if (other >= 0) elastic = std::max(elastic, cars[size_t(other)].settings.crash.elasticSpeed);
         if (!(closing > elastic)) continue;

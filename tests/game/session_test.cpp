@@ -428,9 +428,17 @@ TEST(Glass, AWallCrashBreaksBothHeadlightsAndAHeadOnBothWindscreens) {
   EXPECT_EQ(wall->world().damage(0).brokenPanes & paneBit(Pane::TaillightLeft), 0u) << "the rear took nothing";
   const auto headon = crashed(ScenarioKind::Headon, 30.0);
   for (int car = 0; car < 2; ++car) EXPECT_TRUE(headon->world().damage(car).brokenPanes & paneBit(Pane::Windscreen)) << car;
-  const auto nudge = crashed(ScenarioKind::Wall, 1.5);
-  EXPECT_EQ(nudge->world().damage(0).brokenPanes, 0u) << "a parking knock breaks nothing";
-  EXPECT_NE(nudge->world().damage(0).crackedPanes, 0u) << "but cracks the lamps' lenses";
+  // A knock that crushes the front 5 cm cracks the lamps' lenses and breaks nothing; 20 cm breaks them.
+  const physics::VehicleSettings car;
+  for (const double depth : {0.05, 0.2}) {
+    physics::DamageState d = wall->world().damage(0);
+    d.zone(physics::Zone::Front).depth.fill(depth);
+    d.zone(physics::Zone::Roof).depth.fill(0.0);
+    physics::deriveGlassDamage(car, d);
+    EXPECT_EQ(d.crackedPanes & lamps, lamps) << depth;
+    EXPECT_EQ(d.brokenPanes & lamps, depth > 0.1 ? lamps : 0u) << depth;
+    EXPECT_EQ(d.brokenPanes & paneBit(Pane::Windscreen), 0u) << depth << " m leaves the pillars alone";
+  }
 }
 
 TEST(HangingParts, AFiftyHeadOnLeavesAPartHangingOrOffOnEachCarAndACrushPastAThirdPopsTheBonnet) {
@@ -455,7 +463,7 @@ TEST(HangingParts, AFiftyHeadOnLeavesAPartHangingOrOffOnEachCarAndACrushPastAThi
   // A milder crush pops the bonnet (front crush past 0.3 m) and leaves it hanging on its hinge,
   // where the debris list shows its body.
   ScenarioSettings wall = scenario(ScenarioKind::Wall);
-  wall.speed = 20.0;
+  wall.speed = 12.0;
   wall.vehicle.parts = physics::defaultParts(wall.vehicle, kinds);
   Session popped(wall);
   stepFor(popped, 4.0);

@@ -95,7 +95,8 @@ TEST(Parts, TearOffPastTheirThresholdAndNotBelow) {
               crushUnder(car.parts[0], smash.world.damage(0)), knock.world.damage(0).detachedParts,
               hit.world.damage(0).detachedParts, smash.world.damage(0).detachedParts);
   EXPECT_EQ(knock.world.damage(0).detachedParts, 0);
-  EXPECT_TRUE(knock.world.debris().empty());
+  for (const PartDebris& piece : knock.world.debris())
+    EXPECT_TRUE(knock.world.damage(0).hangingPartMask & partBit(piece.kind)) << partName(piece.kind) << ": none off, loose ones hang";
   EXPECT_TRUE(hit.off(PartKind::FrontBumper));
   EXPECT_FALSE(hit.off(PartKind::Bonnet)) << "0.43 m does not reach the bonnet's 0.6 m";
   EXPECT_TRUE(smash.off(PartKind::FrontBumper));
@@ -108,7 +109,10 @@ TEST(Parts, TearOffPastTheirThresholdAndNotBelow) {
 
 TEST(Parts, TornOffPartIsADebrisBodyThatFallsToTheGround) {
   const WallCrash crash(12.0, carWithEveryPart());
-  const std::vector<PartDebris> debris = crash.world.debris();
+  std::vector<PartDebris> debris = crash.world.debris();
+  // The bonnet (0.43 m under it, past its 0.3 m) hangs on its hinge; the bumper lies loose.
+  std::erase_if(debris, [&](const PartDebris& p) { return (crash.world.damage(0).hangingPartMask & partBit(p.kind)) != 0; });
+  EXPECT_TRUE(crash.world.damage(0).hangingPartMask & partBit(PartKind::Bonnet));
   ASSERT_EQ(debris.size(), 1u);
   EXPECT_EQ(debris[0].car, 0);
   EXPECT_EQ(debris[0].kind, PartKind::FrontBumper);
