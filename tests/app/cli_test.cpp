@@ -136,6 +136,36 @@ TEST_F(Cli, BodyPartsComeOffAtTheirThresholds) {
   EXPECT_EQ(off["cars"][0]["damage"], hard["cars"][0]["damage"]);
 }
 
+// Issue 29's targets through the binary: a glance crushes by its normal speed and scrapes; a wall
+// crash breaks the headlights, a head-on the windscreens; glass, scrapes and hanging parts are
+// physics state (the same with --no-deform).
+TEST_F(Cli, GlancesScrapeAndGlassBreaksAsPhysicsState) {
+  const auto side = [](const json& car) { return std::max(crush(car, "left"), crush(car, "right")); };
+  const json glance = report({"--scenario", "swipe", "--speed", "30", "--angle", "15", "--seed", "4", "--frames", "240"}, "s15.json");
+  const json square = report({"--scenario", "swipe", "--speed", "30", "--angle", "45", "--seed", "4", "--frames", "240"}, "s45.json");
+  std::printf("[ measured ] swipe 30 m/s: side crush %.3f m at 15 deg, %.3f m at 45 deg; scraped %.3f m^2 at 15 deg\n",
+              side(glance["cars"][0]), side(square["cars"][0]), glance["cars"][0]["damage"]["scraped_m2"].get<double>());
+  EXPECT_LE(side(glance["cars"][0]), 0.5 * side(square["cars"][0]));
+  EXPECT_GT(side(square["cars"][0]), 0.1);
+  EXPECT_GT(glance["cars"][0]["damage"]["scraped_m2"].get<double>(), 0.0);
+  const auto broken = [](const json& car, const std::string& word) {
+    int count = 0;
+    for (const json& name : car["damage"]["broken"]) count += name.get<std::string>().find(word) != std::string::npos;
+    return count;
+  };
+  const json wall = report({"--scenario", "wall", "--speed", "30", "--seed", "4", "--frames", "240"}, "w30.json");
+  EXPECT_EQ(broken(wall["cars"][0], "headlight"), 2);
+  const json headon = report({"--scenario", "headon", "--speed", "30", "--seed", "4", "--frames", "240"}, "h30.json");
+  for (const json& car : headon["cars"]) EXPECT_EQ(broken(car, "windscreen"), 1);
+  const json hard = report({"--scenario", "headon", "--speed", "50", "--seed", "4", "--frames", "240"}, "h50.json");
+  for (const json& car : hard["cars"])
+    EXPECT_TRUE(!car["damage"]["hanging_parts"].empty() || car["damage"]["detached_parts"].get<int>() >= 1);
+  const json off = report({"--scenario", "swipe", "--speed", "30", "--angle", "15", "--seed", "4", "--frames", "240", "--no-deform"}, "s15-off.json");
+  EXPECT_EQ(off["state_hash"], glance["state_hash"]);
+  EXPECT_EQ(off["cars"][0]["damage"], glance["cars"][0]["damage"]);
+  EXPECT_EQ(run({"--scenario", "swipe", "--angle", "0", "--headless"}).status, 2);
+}
+
 TEST_F(Cli, DeformationDoesNotChangeACrushedCarsPhysics) {
   const json on = report({"--scenario", "pull", "--speed", "20", "--frames", "600"}, "on.json");
   const json off = report({"--scenario", "pull", "--speed", "20", "--frames", "600", "--no-deform"}, "off.json");
