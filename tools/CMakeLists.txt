@@ -40,3 +40,7 @@ add_custom_target(car_models ALL DEPENDS ${car_model_files})
 # The built-in cars are the installed game's media (the benchmark's heavy body stays in the build).
 list(REMOVE_ITEM car_model_files ${CRUMPLE_MEDIA_DIR}/car_hi.glb)
 install(FILES ${car_model_files} DESTINATION ${CRUMPLE_INSTALL_MEDIA_DIR})
+
+# Counts near-black pixels in a screenshot against a reference (inside-out shading checks).
+add_executable(dark_pixels dark_pixels.cpp)
+target_include_directories(dark_pixels PRIVATE ${STB_IMAGE_DIR})

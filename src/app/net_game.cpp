@@ -8,6 +8,7 @@
 #include "crumple/app/visuals.hpp"
 #include "crumple/net/client.hpp"
 #include "crumple/net/server.hpp"
+#include "crumple/physics/glass.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "frame_clock.hpp"
@@ -217,6 +218,8 @@ int runClient(const Options& options) {
   // Draws a damage update now; dents reached in play (not the join's full state) count for latency.
   auto drawDamage = [&](const net::ReceivedDamage& d) {
     damage[size_t(d.entry.car)] = d.entry.state;
+    // Glass follows from the crush; the wire carries the crush only.
+    physics::deriveGlassDamage(scene.world().carSettings(d.entry.car), damage[size_t(d.entry.car)]);
     if (options.deform) bodies.drawDamage(d.entry.car, d.entry.state, false);
     if (d.full) return;
     const double latency = client->serverStep() - double(d.step);
@@ -262,6 +265,7 @@ int runClient(const Options& options) {
         // Parts that are off are hidden; where their debris lies is the server's alone (not sent).
         poses.push_back(carPoses(cars.back()));
         poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask;
+        poses.back().brokenPanes = damage[poses.size() - 1].brokenPanes;
       }
       const int follow = options.follow != 0 ? std::min(options.follow, welcome.cars - 1) : welcome.car;
       std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";

@@ -60,6 +60,7 @@ RunReport baseReport(const Options& options, game::ScenarioKind kind, uint32_t s
   r.rejectedImpacts = bodies.stats().rejected;
   r.deformCpuMs = bodies.stats().cpuMs;
   for (int i = 0; i < bodies.count(); ++i) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies.body(i).maxEdgeStretch()));
+  for (int i = 0; i < bodies.count(); ++i) r.maxAreaStretch = std::max(r.maxAreaStretch, double(bodies.body(i).maxAreaStretch()));
   return r;
 }
 

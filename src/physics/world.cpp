@@ -5,8 +5,11 @@
 #include "vehicle.hpp"
 
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -88,6 +91,7 @@ struct ImpactCandidate {
   glm::dvec3 normal;    // into this car
   double closingSpeed;  // m/s along the normal, > 0 when approaching
   double reducedMass;   // kg
+  double slideSpeed;    // m/s across the normal: the surfaces slide past each other
   double impulse = 0.0;
 };
 
@@ -104,6 +108,13 @@ double lateralOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Front ||
 double acrossOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Roof ? p.x : p.y; }
 
 // One car's side of a pair's contacts in a step, as the crush patch they load.
+// One side of a pair's contacts in a step, weighted by closing speed: where and which way it pushes.
+struct PairPush {
+  glm::dvec3 pointSum{0.0};   // m·(m/s), world
+  glm::dvec3 normalSum{0.0};  // into this car
+  double weight = 0.0;        // m/s
+};
+
 struct PairSide {
   glm::dvec3 pushSum{0.0};  // car-local push directions, summed
   std::optional<Zone> zone;
@@ -148,6 +159,8 @@ struct World::Impl {
   std::vector<char> pairReports;
   std::vector<PairSide> pairSides;
   std::vector<double> pairClosing;
+  std::vector<double> pairSlide;  // per pair, fastest slide of this step (m/s)
+  std::vector<PairPush> pairPush;
 
   explicit Impl(const WorldSettings& s)
       : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))),
@@ -236,14 +249,43 @@ struct World::Impl {
     const int carA = carOfGeom(a);
     const int carB = carOfGeom(b);
     const glm::dvec3 normal = toGlm(c.normal);
-    const double closing = glm::dot(pointVelocity(b, c.pos) - pointVelocity(a, c.pos), normal);
+    const glm::dvec3 relative = pointVelocity(b, c.pos) - pointVelocity(a, c.pos);
+    const double closing = glm::dot(relative, normal);
+    const double slide = glm::length(relative - closing * normal);
     // Perfectly inelastic impulse of the pair; static geometry has infinite mass.
     const double massA = carA >= 0 ? cars[static_cast<size_t>(carA)].totalMass : 0.0;
     const double massB = carB >= 0 ? cars[static_cast<size_t>(carB)].totalMass : 0.0;
     const double reduced = carA < 0 ? massB : carB < 0 ? massA : massA * massB / (massA + massB);
     const glm::dvec3 point = toGlm(c.pos);
-    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced});
-    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced});
+    if (chassisA) candidates.push_back({carA, carB, point, normal, closing, reduced, slide});
+    if (chassisB) candidates.push_back({carB, carA, point, -normal, closing, reduced, slide});
+  }
+
+  // kg, the car's mass as its contact with a wall feels it along the push: less than its mass when
+  // the push does not point through the centre of mass, since part of it turns the car instead
+  // (crash reconstruction's effective mass of an eccentric impact), so a corner clipped at a glance
+  // crushes by what its normal speed really brings. At the closing-weighted centre of the contact
+  // points, so a full-width hit is central however the collider spread its points. Known limit:
+  // car-to-car hits keep the two cars' reduced mass (the scripted crashes and the benchmark's pile
+  // were measured with it).
+  double effectiveMass(int car, const PairPush& push) const {
+    const glm::dvec3 centre = push.pointSum / push.weight, normal = glm::normalize(push.normalSum);
+    return 1.0 / inverseMassAlong(cars[size_t(car)], centre, normal);
+  }
+
+  // 1/kg: how readily the car's point moves along the normal under a push there, its mass and its
+  // chassis' turning together (n·(1/m + (r×n)·I⁻¹·(r×n))): the effective mass of crash reconstruction's
+  // eccentric impacts, so a corner clipped at a glance crushes as the energy it really takes.
+  static double inverseMassAlong(const Vehicle& v, const glm::dvec3& point, const glm::dvec3& normal) {
+    dBodyID chassis = v.chassis.get();
+    const glm::dvec3 lever = glm::cross(point - toGlm(dBodyGetPosition(chassis)), normal);
+    dVector3 local;
+    dBodyVectorFromWorld(chassis, lever.x, lever.y, lever.z, local);
+    dMass mass;
+    dBodyGetMass(chassis, &mass);
+    const glm::dmat3 inertia(mass.I[0], mass.I[4], mass.I[8], mass.I[1], mass.I[5], mass.I[9], mass.I[2], mass.I[6], mass.I[10]);
+    const glm::dvec3 w(local[0], local[1], local[2]);
+    return 1.0 / v.totalMass + glm::dot(w, glm::inverse(inertia) * w);
   }
 
   // Every chassis contact of this step, pair by pair: the pair's closing kinetic energy (beyond the
@@ -254,12 +296,20 @@ struct World::Impl {
     const size_t pairs = cars.size() * (cars.size() + 1);
     pairSides.assign(pairs, PairSide{});
     pairClosing.assign(pairs, 0.0);
+    pairPush.assign(pairs, PairPush{});
+    scrapeFromContacts(pairs);
     for (const ImpactCandidate& c : candidates) {
       PairSide& side = pairSides[pairKey(c.car, c.other)];
       side.seen = true;
       // Weighted by closing speed: faces that only slide past each other (a block's flank grazing
       // the next block in an offset crash) push nothing and do not decide the zone.
       side.pushSum += std::max(0.0, c.closingSpeed) * worldToLocalVector(cars[size_t(c.car)], c.normal);
+      if (c.closingSpeed > 0.0) {
+        PairPush& push = pairPush[pairKey(c.car, c.other)];
+        push.pointSum += c.closingSpeed * c.point;
+        push.normalSum += c.closingSpeed * c.normal;
+        push.weight += c.closingSpeed;
+      }
       pairClosing[pairKey(c.car, c.other)] = std::max(pairClosing[pairKey(c.car, c.other)], c.closingSpeed);
     }
     for (PairSide& side : pairSides)
@@ -286,8 +336,8 @@ struct World::Impl {
         if (!mineHit && !theirsHit) continue;
         Vehicle& a = cars[size_t(car)];
         const double closing = std::max(pairClosing[key], other >= 0 ? pairClosing[back] : 0.0);
-        const double reduced = other < 0 ? a.totalMass : a.totalMass * cars[size_t(other)].totalMass /
-                                                             (a.totalMass + cars[size_t(other)].totalMass);
+        const double reduced = other < 0 ? effectiveMass(car, pairPush[key])
+                                         : a.totalMass * cars[size_t(other)].totalMass / (a.totalMass + cars[size_t(other)].totalMass);
         double elastic = a.settings.crash.elasticSpeed;
         if (other >= 0) elastic = std::max(elastic, cars[size_t(other)].settings.crash.elasticSpeed);
         if (!(closing > elastic)) continue;
@@ -305,6 +355,22 @@ struct World::Impl {
         }
       }
     }
+  }
+
+  // Bodywork sliding along a wall or another car scrapes its paint off: a band of kScrapeBand along
+  // the track the contact slides, once per pair and step (however many points the collider found).
+  void scrapeFromContacts(size_t pairs) {
+    constexpr double kScrapeBand = 0.08;  // m, height of the scraped strip
+    constexpr double kMinSlide = 0.5;     // m/s: slower is rubbing, not scraping
+    pairSlide.assign(pairs, 0.0);
+    for (const ImpactCandidate& c : candidates) {
+      double& slide = pairSlide[pairKey(c.car, c.other)];
+      slide = std::max(slide, c.slideSpeed);
+    }
+    for (size_t car = 0; car < cars.size(); ++car)
+      for (int other = -1; other < int(cars.size()); ++other)
+        if (const double slide = pairSlide[pairKey(int(car), other)]; slide > kMinSlide)
+          cars[car].damage.scrapedArea += kScrapeBand * slide * stepSeconds;
   }
 
   static void crush(Vehicle& v, const CrushPatch& patch, double energy) {
@@ -372,10 +438,19 @@ struct World::Impl {
     dJointGroupEmpty(contacts.get());
     for (size_t car = 0; car < cars.size(); ++car) {
       Vehicle& v = cars[car];
-      const uint32_t torn = followDamage(v);
-      for (const PartSettings& part : v.settings.parts)
-        if (torn & partBit(part.kind)) debris.tearOff(v, int(car), part);
+      const PartChanges changed = followDamage(v);
+      for (const PartSettings& part : v.settings.parts) {
+        if (changed.loose & partBit(part.kind)) debris.hang(v, int(car), part);
+        if ((changed.torn & partBit(part.kind)) && !debris.release(int(car), part.kind)) debris.tearOff(v, int(car), part);
+      }
       ageDebris(v, stepSeconds);
+    }
+    for (const auto& [car, kind] : debris.breakOverloadedHinges(cars)) {
+      DamageState& d = cars[size_t(car)].damage;
+      d.hangingPartMask &= ~partBit(kind);
+      d.detachedPartMask |= partBit(kind);
+      d.detachedParts = std::popcount(d.detachedPartMask);
+      ++d.revision;
     }
     debris.age(stepSeconds, cars);
     debris.clearBlownUp();
