@@ -162,7 +162,7 @@ int Loop::run(const ScreenFactory& first) {
     if (mixer_) mixer_->advance(dt);
     if (RaceScreen* race = top.race()) {
       race->noteFrameTime(millisecondsSince(frameStart), swapMs, threadCpuMs() - cpuStart);
-      if (race->playbackDone()) quit_ = true;
+      if (race->runOver()) quit_ = true;
     }
     applyChange();
     if (window_ && window_->closeRequested()) quit_ = true;

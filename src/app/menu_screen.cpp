@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kModes = {"race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena"};
+const std::vector<std::string> kModes = {"race", "derby", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena"};
 const std::vector<std::string> kDifficulties = {"easy", "normal", "hard"};
 
 // The built-in bodies (media/), then the player's own .glb/.gltf in the user cars folder, by name.
@@ -118,8 +118,10 @@ class MenuScreen : public Screen {
     const MenuChoices& c = loop.settings().menu;
     Options options = loop.options();
     options.scenario.kind = game::parseScenarioKind(c.mode).value_or(game::ScenarioKind::Race);
-    options.scenarioGiven = options.scenario.kind != game::ScenarioKind::Race;  // crash tests drive themselves
-    options.scenario.opponents = options.scenario.kind == game::ScenarioKind::Race ? c.opponents : -1;
+    // Crash tests drive themselves; the player drives in a race and a derby.
+    const bool drives = options.scenario.kind == game::ScenarioKind::Race || options.scenario.kind == game::ScenarioKind::Derby;
+    options.scenarioGiven = !drives;
+    options.scenario.opponents = drives ? std::max(1, c.opponents) : -1;
     options.scenario.laps = c.laps;
     options.scenario.aiSkill = parseDifficulty(c.difficulty).value_or(1.0);
     options.carPath = c.car;
@@ -135,22 +137,25 @@ class MenuScreen : public Screen {
   render::HudContent::Menu menu() const {
     const MenuChoices& c = loop_.settings().menu;
     const bool race = c.mode == "race";
+    const bool derby = c.mode == "derby";
     auto value = [](const std::string& label, const std::string& v) { return label + "   < " + v + " >"; };
     const bool builtIn = fs::path(c.car).parent_path() == fs::path(defaultCarPath()).parent_path();
     render::HudContent::Menu m;
     m.title = "CRUMPLE";
-    m.items = {value("Mode", race ? "race" : c.mode + " crash test"),
+    m.items = {value("Mode", race || derby ? c.mode : c.mode + " crash test"),
                value("Car", fs::path(c.car).stem().string() + (builtIn ? "" : " (yours)")),
                value("Colour", c.colour),
-               value("Opponents", race ? std::to_string(c.opponents) : "-"),
+               value("Opponents", race || derby ? std::to_string(c.opponents) : "-"),
                value("Laps", race ? std::to_string(c.laps) : "-"),
-               value("AI", race ? c.difficulty : "-"),
+               value("AI", race || derby ? c.difficulty : "-"),
                value("Volume", std::to_string(int(std::lround(loop_.settings().volume * 100.0f))) + "%"),
                "Start",
                "Quit"};
     m.selected = cursor_.selected;
     const std::optional<double> best = loop_.records().bestLap(kTrackName);
-    m.footer = "Best lap on the circuit: " + formatLapTime(best.value_or(0.0)) + "\n" +
+    const std::optional<double> bestDerby = loop_.records().bestDerbyScore;
+    m.footer = "Best lap on the circuit: " + formatLapTime(best.value_or(0.0)) + "   Best derby score: " +
+               (bestDerby ? std::to_string(long(std::lround(*bestDerby))) : std::string("-")) + "\n" +
                "Up/Down choose   Left/Right change   Enter start   Esc quit\n" + "Your cars: " + homeShortened(userCarsDir());
     if (!error_.empty()) m.footer = error_ + "\n" + m.footer;
     return m;

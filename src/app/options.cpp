@@ -138,7 +138,7 @@ std::string usage() {
          "  --car PATH                 car body model, .glb or .gltf (default: media/car.glb)\n"
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
-         "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena   the race, or a scripted crash (default: race)\n"
+         "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena|derby   the race, a scripted crash or a derby (default: race)\n"
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
@@ -190,7 +190,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       {"--scenario",
        [&](const std::string& v) {
          const auto kind = game::parseScenarioKind(v);
-         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena, got '" + v + "'");
+         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena|derby, got '" + v + "'");
          o.scenario.kind = *kind;
          o.scenarioGiven = true;
          o.menuSkipped = true;

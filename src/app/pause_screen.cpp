@@ -82,8 +82,7 @@ class ResultsScreen : public Screen {
 
   void draw(double) override {
     render::HudContent::Menu menu;
-    const game::Race* race = race_.session().race();
-    menu.title = "FINISHED - P" + std::to_string(race ? race->cars()[size_t(race_.playerCar())].position : 1);
+    menu.title = race_.resultsTitle();
     menu.items = {"Restart", "Menu"};
     menu.selected = cursor_.selected;
     menu.footer = race_.resultsText();

@@ -102,7 +102,9 @@ void RaceScreen::silence() {
 
 CameraMode RaceScreen::startCamera() const {
   if (options_.camera) return *options_.camera;
-  return options_.scenario.kind == game::ScenarioKind::Race ? CameraMode::Chase : CameraMode::Crash;
+  // The player's own drive is seen from behind; a scripted crash or a derby of autopilots from outside.
+  const bool playerDerby = options_.scenario.kind == game::ScenarioKind::Derby && !options_.scenarioGiven;
+  return options_.scenario.kind == game::ScenarioKind::Race || playerDerby ? CameraMode::Chase : CameraMode::Crash;
 }
 
 void RaceScreen::rebuildScene() {
@@ -140,7 +142,9 @@ void RaceScreen::frame(Loop& loop, const FrameInput& input, double dt) {
   uploadMsBefore_ = uploadMs_;
   simulate(dt, input.device ? &controls : nullptr);
   const game::Race* race = session_.race();
-  if (race && session_.playerControl() && !resultsShown_ && race->cars()[size_t(playerCar())].finished) {
+  const game::Derby* derby = session_.derby();
+  const bool raceDone = race && session_.playerControl() && race->cars()[size_t(playerCar())].finished;
+  if (!resultsShown_ && (raceDone || (derby && derby->over() && renderer_))) {
     resultsShown_ = true;
     loop.push(resultsScreen(*this));
   }
@@ -226,6 +230,8 @@ void RaceScreen::simulate(double dt, const game::ControlState* controls) {
   if (renderer_ && dt > 0.0) history_.record(session_);
   if (const game::Race* race = session_.race(); race && session_.playerControl() && !playback_)
     loop_.records().offerLap(kTrackName, race->cars()[size_t(playerCar())].bestLap);
+  if (const game::Derby* derby = session_.derby(); derby && derby->over() && session_.playerControl() && !playback_)
+    loop_.records().offerDerbyScore(derby->cars()[size_t(playerCar())].score);
 }
 
 void RaceScreen::deform(const std::vector<physics::ImpactEvent>& impacts) {
@@ -350,6 +356,14 @@ render::HudContent RaceScreen::hudContent() const {
     else if (race->raceTime() < 1.0) hud.centre = "GO!";
     if (me.finished) hud.centre = "FINISHED - P" + std::to_string(me.position) + "\n" + resultsText();
   }
+  if (const game::Derby* derby = session_.derby()) {
+    const game::DerbyCar& me = derby->cars()[size_t(focus)];
+    std::snprintf(text, sizeof text, "Derby %s   cars left %d/%d\nScore %.0f   dealt %.0f kJ%s\n", formatLapTime(derby->time()).c_str(),
+                  derby->carsLeft(), session_.carCount(), me.score, me.damageDealt / 1000.0, me.wrecked ? "   WRECKED" : "");
+    hud.topLeft += text;
+    if (derby->over()) hud.centre = resultsTitle() + "\n" + resultsText();
+    else if (derby->time() < 1.5) hud.centre = "WRECK THEM!";
+  }
   std::snprintf(text, sizeof text, "Crush %.2f m %s   engine %.0f%%\n%.0f fps   deform %s (%s)%s", damage.zones[size_t(worst)].deepest(),
                 physics::zoneName(physics::Zone(worst)), 100.0 * (1.0 - damage.engineLoss), fps_, deformEnabled_ ? "ON" : "OFF",
                 options_.warp.mode == warp::Mode::Paper ? "paper" : "smooth", playback_ ? "\nREPLAY" : "");
@@ -360,7 +374,38 @@ render::HudContent RaceScreen::hudContent() const {
   return hud;
 }
 
+std::string RaceScreen::resultsTitle() const {
+  if (const game::Derby* derby = session_.derby()) {
+    const int winner = derby->winner();
+    if (winner < 0) return "DERBY";
+    return winner == playerCar() && session_.playerControl() ? "YOU WIN THE DERBY" : "WINNER: " + session_.carName(winner);
+  }
+  const game::Race* race = session_.race();
+  return "FINISHED - P" + std::to_string(race ? race->cars()[size_t(playerCar())].position : 1);
+}
+
+std::string RaceScreen::derbyResultsText(const game::Derby& derby) const {
+  // The winner, then the cars from the last wrecked back to the first: places in the derby.
+  std::vector<int> places;
+  if (derby.winner() >= 0) places.push_back(derby.winner());
+  for (int i = 0; i < session_.carCount(); ++i)
+    if (!derby.cars()[size_t(i)].wrecked && i != derby.winner()) places.push_back(i);
+  places.insert(places.end(), derby.order().rbegin(), derby.order().rend());
+  std::string out;
+  char line[160];
+  for (size_t place = 0; place < places.size(); ++place) {
+    const int i = places[place];
+    const game::DerbyCar& c = derby.cars()[size_t(i)];
+    const std::string status = c.wrecked ? "wrecked at " + formatLapTime(c.wreckedAt) : i == derby.winner() ? "WINNER" : "driving";
+    std::snprintf(line, sizeof line, "%zu. %-8s%s  score %4.0f  dealt %4.0f kJ  %s\n", place + 1, session_.carName(i).c_str(),
+                  i == playerCar() && session_.playerControl() ? " (you)" : "", c.score, c.damageDealt / 1000.0, status.c_str());
+    out += line;
+  }
+  return out;
+}
+
 std::string RaceScreen::resultsText() const {
+  if (const game::Derby* derby = session_.derby()) return derbyResultsText(*derby);
   const game::Race* race = session_.race();
   if (!race) return "";
   std::vector<int> order(size_t(session_.carCount()));
@@ -386,6 +431,11 @@ void RaceScreen::noteFrameTime(double ms, double swapMs, double cpuMs) {
   current_.cpuMs = cpuMs + bodies_.stats().helperCpuMs - statsBefore_.helperCpuMs;
   frameTimes_.push_back(current_);
   if (renderer_) fps_ = 0.9 * fps_ + 0.1 * (1000.0 / std::max(0.1, ms));
+}
+
+bool RaceScreen::runOver() const {
+  const game::Derby* derby = session_.derby();
+  return playbackDone() || (derby && derby->over() && !renderer_);
 }
 
 bool RaceScreen::playbackDone() const { return playback_ && session_.world().stepCount() >= playback_->inputs.size(); }
@@ -446,6 +496,7 @@ RunReport RaceScreen::report(double wallSeconds) const {
     c.driftDeg = session_.driftDegrees(car);
     r.cars.push_back(c);
   }
+  if (const game::Derby* derby = session_.derby()) addDerby(r, *derby);
   r.stateHash = session_.world().stateHash();
   return r;
 }

@@ -69,11 +69,16 @@ class RaceScreen : public Screen {
   // thread's CPU time (the --frame-times columns the loop measures).
   void noteFrameTime(double ms, double swapMs, double cpuMs);
   bool playbackDone() const;
+  // The run has nothing left to show: the replay ended, or a derby without a window has its winner.
+  bool runOver() const;
+  // The results screen's title: the player's finishing place, or the derby's winner.
+  std::string resultsTitle() const;
   // Report and frame times, as the options ask.
   void writeOutputs(double wallSeconds) const;
 
  private:
   CameraMode startCamera() const;
+  std::string derbyResultsText(const game::Derby& derby) const;
   void addCarsToScene();
   void beforeStep();
   void deform(const std::vector<physics::ImpactEvent>& impacts);

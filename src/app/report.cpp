@@ -13,6 +13,14 @@ namespace {
 nlohmann::json vec3(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
 }  // namespace
 
+void addDerby(RunReport& report, const game::Derby& derby) {
+  report.derby = DerbyReport{derby.winner(), derby.order(), derby.time()};
+  for (size_t i = 0; i < report.cars.size() && i < derby.cars().size(); ++i) {
+    const game::DerbyCar& c = derby.cars()[i];
+    report.cars[i].derby = CarReport::Derby{c.score, c.damageDealt / 1000.0, c.wrecked ? c.wreckedAt : 0.0, c.wrecked};
+  }
+}
+
 std::string toJson(const RunReport& r) {
   nlohmann::json cars = nlohmann::json::array();
   for (const CarReport& c : r.cars) {
@@ -36,6 +44,12 @@ std::string toJson(const RunReport& r) {
                     {"drift_deg", c.driftDeg ? nlohmann::json(*c.driftDeg) : nlohmann::json(nullptr)},
                     {"body_hash", c.bodyHash}};
     if (!c.driver.empty()) car["driver"] = c.driver;
+    if (c.derby) {
+      car["score"] = c.derby->score;
+      car["damage_dealt_kj"] = c.derby->damageDealtKj;
+      car["wrecked"] = c.derby->wrecked;
+      car["wrecked_at_s"] = c.derby->wreckedAtS;
+    }
     cars.push_back(car);
   }
   nlohmann::json json = {
@@ -64,6 +78,7 @@ std::string toJson(const RunReport& r) {
       {"cars", cars},
       {"state_hash", r.stateHash},
   };
+  if (r.derby) json["derby"] = {{"winner", r.derby->winner}, {"order", r.derby->order}, {"duration_s", r.derby->durationS}};
   if (r.net) {
     const NetReport& n = *r.net;
     json["net"] = {{"role", n.role},

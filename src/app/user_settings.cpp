@@ -147,6 +147,12 @@ std::optional<double> Records::bestLap(const std::string& track) const {
   return it->second;
 }
 
+bool Records::offerDerbyScore(double score) {
+  if (!(score > 0.0) || (bestDerbyScore && *bestDerbyScore >= score)) return false;
+  bestDerbyScore = score;
+  return true;
+}
+
 Records loadRecords(const std::string& path) {
   Records r;
   const std::optional<json> file = readObject(path);
@@ -154,9 +160,14 @@ Records loadRecords(const std::string& path) {
   if (!file->contains("best_laps") || !file->at("best_laps").is_object()) bad(path, "best_laps: expected an object");
   for (const auto& [track, seconds] : file->at("best_laps").items())
     r.bestLaps[track] = number(path, seconds, "best_laps", 1e-3, 1e6);
+  if (file->contains("best_derby_score")) r.bestDerbyScore = number(path, file->at("best_derby_score"), "best_derby_score", 0.0, 1e9);
   return r;
 }
 
-void saveRecords(const Records& records, const std::string& path) { writeObject({{"best_laps", records.bestLaps}}, path); }
+void saveRecords(const Records& records, const std::string& path) {
+  json out = {{"best_laps", records.bestLaps}};
+  if (records.bestDerbyScore) out["best_derby_score"] = *records.bestDerbyScore;
+  writeObject(out, path);
+}
 
 }  // namespace crumple::app

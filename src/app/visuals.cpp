@@ -376,6 +376,7 @@ render::CameraView CameraRig::crash(const game::Session& session) const {
   const physics::World& world = session.world();
   if (session.settings().kind == game::ScenarioKind::Pileup) return {{0.0f, 30.0f, -42.0f}, {0.0f, 0.0f, 0.0f}, 0.9f};
   if (session.settings().kind == game::ScenarioKind::Arena) return {{0.0f, 16.0f, -21.0f}, {0.0f, 0.0f, 0.0f}, 0.9f};
+  if (session.settings().kind == game::ScenarioKind::Derby) return {{0.0f, 34.0f, -48.0f}, {0.0f, 0.0f, 0.0f}, 0.9f};
   const bool twoCars = session.settings().kind != game::ScenarioKind::Wall && world.carCount() > 1;
   // Scale of the view, so two cars that have backed apart both stay in it.
   const double frame = twoCars ? std::max(1.0, glm::distance(world.car(0).chassis.position, world.car(1).chassis.position) / 5.5) : 1.0;

@@ -1,6 +1,7 @@
 add_library(crumple_game
   track.cpp
   race.cpp
+  derby.cpp
   drivers.cpp
   session.cpp
   controls.cpp

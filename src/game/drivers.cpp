@@ -240,4 +240,109 @@ physics::VehicleInput RamAutopilot::drive(const DriverView& view) {
   return input;
 }
 
+DerbyProfile derbyProfile(uint32_t seed, int driverIndex, double skill) {
+  const uint64_t base = (uint64_t(seed) << 32) ^ (uint64_t(driverIndex) * 0xD3B7ull + 0x5A17ull);
+  auto vary = [&](int field, double amount) { return 1.0 + amount * (2.0 * unitRandom(base + uint64_t(field)) - 1.0); };
+  DerbyProfile p;
+  p.ramSpeed *= vary(1, 0.10) * skill;
+  p.reaction *= vary(2, 0.20) / skill;
+  p.threatHorizon *= vary(3, 0.15) * skill;
+  p.steerGain *= vary(4, 0.10);
+  p.huntsWeakest = unitRandom(base + 5) < 0.5;
+  return p;
+}
+
+namespace {
+constexpr double kAxleReach = 1.3;  // m from a car's centre to its axles
+}  // namespace
+
+DerbyDriver::DerbyDriver(const DerbyProfile& profile) : profile_(profile) {}
+
+void DerbyDriver::lookAround(const DriverView& view) {
+  const CarView& self = view.cars[size_t(view.selfIndex)];
+  const glm::dvec2 forward(std::sin(self.heading), std::cos(self.heading));
+  constexpr double kContact = 4.5;  // m between centres where two cars meet
+  double soonest = profile_.threatHorizon, cheapest = 1e300;
+  threat_ = -1;
+  int best = -1;
+  for (size_t j = 0; j < view.cars.size(); ++j) {
+    const CarView& other = view.cars[j];
+    if (int(j) == view.selfIndex || !other.active) continue;
+    const glm::dvec2 d = other.position - self.position;
+    const double distance = glm::length(d);
+    if (distance < 1e-6) continue;
+    const glm::dvec2 u = d / distance;
+    // A car whose nose points at us and closes fast, off our own nose: it would hit a flank or the
+    // tail, where the wheels are.
+    const double closing = glm::dot(other.velocity - self.velocity, -u);
+    const bool aimedAtUs = glm::dot(glm::dvec2(std::sin(other.heading), std::cos(other.heading)), -u) > 0.85;
+    const double when = (distance - kContact) / std::max(closing, 1e-6);
+    if (closing > 3.0 && aimedAtUs && glm::dot(forward, u) < 0.7 && when < soonest) {
+      soonest = when;
+      threat_ = int(j);
+    }
+    const double cost = distance * (profile_.huntsWeakest ? 0.4 + other.health : 1.0);
+    if (cost < cheapest) cheapest = cost, best = int(j);
+  }
+  // Keep the target unless it is out or a clearly better one turned up: no dithering between two.
+  if (target_ >= 0 && view.cars[size_t(target_)].active) {
+    const CarView& kept = view.cars[size_t(target_)];
+    const double cost = glm::distance(kept.position, self.position) * (profile_.huntsWeakest ? 0.4 + kept.health : 1.0);
+    if (cost < 1.4 * cheapest) return;
+  }
+  target_ = best;
+}
+
+physics::VehicleInput DerbyDriver::drive(const DriverView& view) {
+  const double speed = view.self.speed;
+  if (!view.raceStarted || view.cars.empty()) return stopping(speed);
+  sinceLook_ += view.dt;
+  if (sinceLook_ >= profile_.reaction) {
+    lookAround(view);
+    sinceLook_ = 0.0;
+  }
+  const bool threatened = threat_ >= 0 && view.cars[size_t(threat_)].active;
+  if (!threatened && (target_ < 0 || !view.cars[size_t(target_)].active)) return stopping(speed);
+  const CarView& self = view.cars[size_t(view.selfIndex)];
+  const double heading = carHeading(view.self);
+  const glm::dvec2 forward(std::sin(heading), std::cos(heading));
+  glm::dvec2 aim;
+  double cruise = profile_.ramSpeed;
+  bool pinning = false;  // the target is against our nose: keep shoving, it cannot get away
+  if (threatened) {
+    // Front towards the charging car; one coming from behind is outrun instead.
+    const glm::dvec2 toThreat = view.cars[size_t(threat_)].position - self.position;
+    const bool behind = glm::dot(forward, toThreat) < -0.5 * glm::length(toThreat);
+    aim = behind ? -toThreat : toThreat;
+    cruise = behind ? profile_.ramSpeed : 8.0;
+  } else {
+    // At the target's nearer axle: a wheel knocked off its mounting is what wrecks a car, and the
+    // crumple zones between the axles only soak the hit up.
+    const CarView& target = view.cars[size_t(target_)];
+    const glm::dvec2 along = glm::dvec2(std::sin(target.heading), std::cos(target.heading)) * kAxleReach;
+    const glm::dvec2 front = target.position + along, rear = target.position - along;
+    const glm::dvec2 axle = glm::distance(front, self.position) <= glm::distance(rear, self.position) ? front : rear;
+    const double distance = glm::distance(axle, self.position);
+    const double lead = std::min(1.2, distance / std::max(speed, 6.0));  // s: where it will be
+    aim = axle + target.velocity * lead - self.position;
+    const glm::dvec2 toTarget = target.position - self.position;
+    pinning = glm::length(toTarget) < 6.0 && glm::dot(forward, toTarget) > 0.7 * glm::length(toTarget);
+  }
+  double angle = 0.0;
+  const double steer = steerTowards(heading, aim, profile_.steerGain, &angle);
+  const double distance = glm::length(aim);
+  // Turn first, charge once lined up: a hit taken far off the nose lands on a front wheel.
+  if (std::abs(angle) > 0.8) cruise = std::min(cruise, 8.0);
+  else if (distance < 9.0 && std::abs(angle) > 0.5) cruise = std::min(cruise, 8.0);
+  physics::VehicleInput input;
+  if (recovery_.update(speed, !pinning, false, view.dt)) {
+    input.brake = 1.0;  // held brake at standstill selects reverse
+    input.steer = -steer;
+    return input;
+  }
+  input.steer = steer;
+  holdSpeed(input, speed, cruise);
+  return input;
+}
+
 }  // namespace crumple::game

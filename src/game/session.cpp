@@ -29,6 +29,7 @@ int defaultOpponents(ScenarioKind kind) {
     case ScenarioKind::Rear: return 1;
     case ScenarioKind::Pull: return 0;
     case ScenarioKind::Arena: return 11;
+    case ScenarioKind::Derby: return 7;
   }
   return 0;
 }
@@ -52,7 +53,8 @@ std::optional<glm::vec3> liveryPaint(const std::string& name) {
 
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
-                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull, ScenarioKind::Arena})
+                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull, ScenarioKind::Arena,
+                            ScenarioKind::Derby})
     if (name == scenarioName(kind)) return kind;
   return std::nullopt;
 }
@@ -67,6 +69,7 @@ const char* scenarioName(ScenarioKind kind) {
     case ScenarioKind::Rear: return "rear";
     case ScenarioKind::Pull: return "pull";
     case ScenarioKind::Arena: return "arena";
+    case ScenarioKind::Derby: return "derby";
   }
   return "?";
 }
@@ -169,6 +172,9 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
     case ScenarioKind::Arena:
       buildSpiralArena();
       break;
+    case ScenarioKind::Derby:
+      buildDerby();
+      break;
   }
 }
 
@@ -192,6 +198,55 @@ void Session::buildSpiralArena() {
     addCar({position, heading}, kLiveries[i].name, std::make_unique<RamAutopilot>(settings_.speed / 2.0, jitter));
     world_->setCarSpeed(i, settings_.speed / 2.0);
   }
+}
+
+void Session::buildDerby() {
+  // A ring of cars around the edge of a walled arena, each turned a little off the centre so the
+  // first hits are glancing and spread out; the arena grows with the field so a car has room to
+  // turn and charge.
+  const int cars = settings_.opponents + 1;
+  if (cars < 2) throw std::invalid_argument("a derby needs at least 1 opponent");
+  const double half = 28.0 + 1.5 * cars, radius = half - 7.0;
+  buildArena(half);
+  for (int i = 0; i < cars; ++i) {
+    const double angle = 2.0 * M_PI * i / cars;
+    const glm::dvec3 position(radius * std::sin(angle), 0.0, radius * std::cos(angle));
+    const double heading = angle + M_PI + 0.5 * signedRandom(settings_.seed, 2 * i);
+    addCar({position, heading}, kLiveries[i].name, std::make_unique<DerbyDriver>(derbyProfile(settings_.seed, i, settings_.aiSkill)));
+  }
+  derby_ = std::make_unique<Derby>(cars);
+}
+
+std::vector<CarView> Session::carViews() const {
+  std::vector<CarView> views(static_cast<size_t>(carCount()));
+  for (int i = 0; i < carCount(); ++i) {
+    const physics::VehicleState state = world_->car(i);
+    const physics::DamageState& damage = world_->damage(i);
+    const auto lost = std::count_if(damage.wheels.begin(), damage.wheels.end(), [](const physics::WheelDamage& w) { return w.detached; });
+    CarView& v = views[size_t(i)];
+    v.position = {state.chassis.position.x, state.chassis.position.z};
+    v.velocity = {state.velocity.x, state.velocity.z};
+    v.heading = carHeading(state);
+    v.health = std::clamp(1.0 - 0.6 * damage.engineLoss / world_->carSettings(i).crash.maxEngineLoss - 0.2 * double(lost), 0.0, 1.0);
+    v.active = !derby_ || !derby_->cars()[size_t(i)].wrecked;
+  }
+  return views;
+}
+
+void Session::updateDerby(const std::vector<physics::VehicleInput>& inputs) {
+  std::vector<DerbyCarInput> cars(static_cast<size_t>(carCount()));
+  for (int i = 0; i < carCount(); ++i) {
+    const glm::dvec3 p = world_->car(i).chassis.position;
+    const physics::DamageState& damage = world_->damage(i);
+    const physics::VehicleInput& input = inputs[size_t(i)];
+    DerbyCarInput& c = cars[size_t(i)];
+    c.position = {p.x, p.z};
+    c.trying = std::max(input.throttle, input.brake) >= derby_->settings().tryingInput;
+    c.engineDead = engineDead(damage, world_->carSettings(i).crash);
+    c.axleLost = axleLost(damage);
+    c.crushEnergyCaused = world_->crushEnergyCaused(i);
+  }
+  derby_->update(world_->stepSeconds(), cars);
 }
 
 void Session::buildRace() {
@@ -261,16 +316,19 @@ void Session::step() {
   const double dt = world_->stepSeconds();
   const std::vector<glm::dvec2> positions = groundPositions();
   const bool started = !race_ || race_->started();
+  const std::vector<CarView> views = derby_ ? carViews() : std::vector<CarView>{};
+  std::vector<physics::VehicleInput> inputs(static_cast<size_t>(carCount()));
   for (int i = 0; i < carCount(); ++i) {
     const physics::VehicleState state = world_->car(i);
-    physics::VehicleInput input;
-    const bool done = race_ && (race_->cars()[size_t(i)].finished || race_->cars()[size_t(i)].retired);
+    physics::VehicleInput& input = inputs[size_t(i)];
+    const bool done = (race_ && (race_->cars()[size_t(i)].finished || race_->cars()[size_t(i)].retired)) ||
+                      (derby_ && (derby_->over() || derby_->cars()[size_t(i)].wrecked));
     if (!started || done) {
-      input = stopping(state.speed);  // on the grid, and after the flag
+      input = stopping(state.speed);  // on the grid, after the flag, and wrecked
     } else if (human_[size_t(i)]) {
       input = humanInput_[size_t(i)];
     } else {
-      input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt});
+      input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt, nullptr, views});
     }
     world_->setInput(i, input);
   }
@@ -283,7 +341,8 @@ void Session::step() {
     race_->update(dt, groundPositions());
     retireWrecks();
   }
-  recoverFlippedCars(dt);
+  if (derby_) updateDerby(inputs);
+  else recoverFlippedCars(dt);  // in a derby a car on its roof is wrecked by the stuck rule
 }
 
 // A car with two wheels gone cannot drive on: it retires (the results say DNF). One missing wheel

@@ -148,6 +148,7 @@ struct World::Impl {
   std::vector<char> pairReports;
   std::vector<PairSide> pairSides;
   std::vector<double> pairClosing;
+  std::vector<double> crushCaused;  // per car: J of crush its contacts put into other cars
 
   explicit Impl(const WorldSettings& s)
       : settings(s), stepSeconds(1.0 / s.stepHz), cooldownSteps(static_cast<uint64_t>(std::ceil(s.pairCooldown * s.stepHz - 1e-9))),
@@ -298,10 +299,14 @@ struct World::Impl {
                                             b.damage.zone(theirs.patch.zone), theirs.patch, energy);
           crush(a, mine.patch, ea);
           crush(b, theirs.patch, eb);
+          crushCaused[size_t(other)] += ea;
+          crushCaused[size_t(car)] += eb;
         } else if (mineHit) {
           crush(a, mine.patch, energy);
+          if (other >= 0) crushCaused[size_t(other)] += energy;
         } else {
           crush(cars[size_t(other)], theirs.patch, energy);
+          crushCaused[size_t(car)] += energy;
         }
       }
     }
@@ -416,6 +421,7 @@ int World::addCar(const VehicleSettings& settings, glm::dvec3 groundPosition, do
     for (size_t other = 0; other < oldStride; ++other) table[car * (oldStride + 1) + other] = m.lastReport[car * oldStride + other];
   m.lastReport = std::move(table);
   m.cars.push_back(std::move(v));
+  m.crushCaused.push_back(0.0);
   return index;
 }
 
@@ -463,6 +469,11 @@ const VehicleSettings& World::carSettings(int index) const { return impl_->check
 int World::nanResets() const { return impl_->nanResets; }
 
 const DamageState& World::damage(int car) const { return impl_->checked(car).damage; }
+
+double World::crushEnergyCaused(int car) const {
+  impl_->checked(car);
+  return impl_->crushCaused[size_t(car)];
+}
 
 void World::repairCar(int car) {
   Vehicle& v = impl_->checked(car);

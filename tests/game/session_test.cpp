@@ -358,6 +358,7 @@ TEST(SessionSettings, DefaultCarCountsPerScenario) {
   EXPECT_EQ(Session(scenario(ScenarioKind::Pileup)).carCount(), 8);
   EXPECT_EQ(Session(scenario(ScenarioKind::Wall)).carCount(), 1);
   EXPECT_EQ(Session(scenario(ScenarioKind::Arena)).carCount(), 12);
+  EXPECT_EQ(Session(scenario(ScenarioKind::Derby)).carCount(), 8);
   EXPECT_EQ(Session(scenario(ScenarioKind::Race, kMaxOpponents)).carCount(), kMaxOpponents + 1);
 }
 
@@ -375,7 +376,7 @@ TEST(SessionSettings, OutOfRangeSettingsThrow) {
 
 TEST(SessionSettings, ScenarioNamesRoundTrip) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
-                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Arena})
+                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Arena, ScenarioKind::Derby})
     EXPECT_EQ(parseScenarioKind(scenarioName(kind)), kind);
   EXPECT_STREQ(scenarioName(ScenarioKind::Arena), "arena");
   EXPECT_FALSE(parseScenarioKind("Race").has_value());

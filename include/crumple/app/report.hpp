@@ -1,5 +1,7 @@
 #pragma once
 // The run report (--report), JSON; field names are the contract of docs/CONTRACT.md.
+#include "crumple/game/derby.hpp"
+
 #include <glm/vec3.hpp>
 
 #include <array>
@@ -36,6 +38,19 @@ struct CarReport {
   std::optional<double> driftDeg;   // pull scenario: heading change over its straight-line window
   std::string bodyHash;             // FNV-1a of the deformed body's vertex positions, hex (bodyHash())
   std::string driver;               // network races: "ai", "remote" (a player's) or "me" (this client's); empty elsewhere
+  // Derby only: score, crush dealt to others, wrecked and when (s of derby time; 0 while driving).
+  struct Derby {
+    double score = 0.0, damageDealtKj = 0.0, wreckedAtS = 0.0;
+    bool wrecked = false;
+  };
+  std::optional<Derby> derby;
+};
+
+// A derby's outcome: the same in every report of the same derby.
+struct DerbyReport {
+  int winner = -1;           // car index; -1 while the derby is undecided
+  std::vector<int> order;    // car indices in the order wrecked
+  double durationS = 0.0;    // s of derby time, to the end (or to now while undecided)
 };
 
 // A network race's traffic and timing, as this process saw it (--serve or --join).
@@ -81,9 +96,13 @@ struct RunReport {
     long skidPoints = 0;
   } effects;
   std::vector<CarReport> cars;
+  std::optional<DerbyReport> derby;
   std::string stateHash;            // empty on a network client (it runs no physics)
   std::optional<NetReport> net;
 };
+
+// Fills the report's derby object and its cars' derby fields (cars already listed, in car order).
+void addDerby(RunReport& report, const game::Derby& derby);
 
 std::string toJson(const RunReport& report);
 // Throws std::runtime_error naming the path when it cannot be written.

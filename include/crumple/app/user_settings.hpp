@@ -51,6 +51,9 @@ struct Records {
   // Keeps the lap if it beats the record (or there is none); true when it did.
   bool offerLap(const std::string& track, double seconds);
   std::optional<double> bestLap(const std::string& track) const;
+  std::optional<double> bestDerbyScore;  // the player's best derby score
+  // Keeps the score if it beats the record (or there is none); true when it did.
+  bool offerDerbyScore(double score);
 };
 Records loadRecords(const std::string& path);
 void saveRecords(const Records& records, const std::string& path);

@@ -7,9 +7,19 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace crumple::game {
+
+// Another car as a derby driver sees it.
+struct CarView {
+  glm::dvec2 position{0.0};  // m, ground (x, z)
+  glm::dvec2 velocity{0.0};  // m/s, ground
+  double heading = 0.0;      // rad (carHeading)
+  double health = 1.0;       // 1 undamaged .. 0 wrecked: what a hunter of the weakest goes by
+  bool active = true;        // still in the game (a wreck is only an obstacle)
+};
 
 // What a driver sees each step.
 struct DriverView {
@@ -18,6 +28,8 @@ struct DriverView {
   int selfIndex = 0;
   bool raceStarted = true;
   double dt = 0.0;  // s since the last call
+  const physics::DamageState* damage = nullptr;  // its own car's, when the driver may know it
+  std::span<const CarView> cars = {};             // every car, self included; derby only
 };
 
 class Driver {
@@ -126,6 +138,38 @@ class RamAutopilot : public Driver {
   double speed_;
   double aimJitter_;  // m, sideways offset of the aim point, so the cars don't all meet dead centre
   StuckRecovery recovery_;
+};
+
+// A demolition derby driver. It hunts a target (the nearest, or the weakest when it has the taste
+// for it), aims its front at the target's nearer axle (the wheels are what wrecks a car), slows to line up rather than hit with a corner (its
+// wheels sit there), turns its front towards a car about to hit its side (or runs from one behind),
+// and backs out when stuck. `aggression` scales its ramming speed, `reaction` (s) how often it looks
+// around for threats and targets.
+struct DerbyProfile {
+  double ramSpeed = 21.0;       // m/s it charges at
+  double reaction = 0.3;        // s between looks around
+  double threatHorizon = 1.4;   // s of closing time within which a charging car is a threat
+  double steerGain = 2.4;       // steering input per rad of aim angle
+  bool huntsWeakest = false;    // picks the weakest car within reach rather than the nearest
+};
+
+// Varied deterministically per seed and driver; skill (the difficulty) scales speed and reaction.
+DerbyProfile derbyProfile(uint32_t seed, int driverIndex, double skill);
+
+class DerbyDriver : public Driver {
+ public:
+  explicit DerbyDriver(const DerbyProfile& profile);
+  physics::VehicleInput drive(const DriverView& view) override;
+  int target() const { return target_; }
+
+ private:
+  void lookAround(const DriverView& view);
+
+  DerbyProfile profile_;
+  StuckRecovery recovery_;
+  int target_ = -1;
+  int threat_ = -1;
+  double sinceLook_ = 1e9;  // s since the last look around
 };
 
 // Brings a car to rest and holds it there. The foot brake is released near standstill, where

@@ -1,6 +1,7 @@
 #pragma once
 // A running game: world, track or arena, drivers, race. The same scenes serve the demo, the tests
 // and the benchmarks, so a crash measured in bench/ is the crash a player sees.
+#include "crumple/game/derby.hpp"
 #include "crumple/game/drivers.hpp"
 #include "crumple/game/race.hpp"
 #include "crumple/game/track.hpp"
@@ -27,9 +28,10 @@ enum class ScenarioKind {
   Pull,    // car 0 clips a post with its front-left corner at `speed` (0: passes it), then drives
            // straight with the steering centred: does the damage pull it to one side?
   Arena,   // 12 cars (or opponents + 1) start on a spiral and ram the pile in the middle one by one
+  Derby,   // a demolition derby: 8 cars (or opponents + 1) in a walled arena, the last one driving wins
 };
 
-// "race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena"; nullopt for anything else.
+// "race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena", "derby"; nullopt for anything else.
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
 const char* scenarioName(ScenarioKind kind);
 
@@ -77,6 +79,7 @@ class Session {
   const physics::World& world() const { return *world_; }
   const Track* track() const { return track_.get(); }
   const Race* race() const { return race_.get(); }
+  const Derby* derby() const { return derby_.get(); }
   const std::vector<physics::StaticBox>& walls() const { return walls_; }
 
   int carCount() const { return world_->carCount(); }
@@ -120,6 +123,9 @@ class Session {
   void buildRace();
   void buildArena(double halfSize);
   void buildSpiralArena();
+  void buildDerby();
+  void updateDerby(const std::vector<physics::VehicleInput>& inputs);
+  std::vector<CarView> carViews() const;
   void addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver);
   std::vector<glm::dvec2> groundPositions() const;
 
@@ -127,6 +133,7 @@ class Session {
   std::unique_ptr<physics::World> world_;
   std::unique_ptr<Track> track_;
   std::unique_ptr<Race> race_;
+  std::unique_ptr<Derby> derby_;
   std::vector<physics::StaticBox> walls_;
   std::vector<std::unique_ptr<Driver>> drivers_;
   std::vector<std::string> names_;

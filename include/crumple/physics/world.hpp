@@ -204,6 +204,9 @@ class World {
 
   // The car's crush per zone, grown by every impact since the last repair.
   const DamageState& damage(int car) const;
+  // J of crush this car's contacts have put into other cars' bodies since it was added (its share of
+  // every car-car crash's energy that the other car absorbed; walls count for nobody). Repairs keep it.
+  double crushEnergyCaused(int car) const;
   // Torn-off parts still lying about, oldest first.
   std::vector<PartDebris> debris() const;
   // Undoes all crush: the body's blocks return to their undamaged size, wheels and parts go back on
