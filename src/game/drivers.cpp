@@ -309,7 +309,12 @@ physics::VehicleInput DerbyDriver::drive(const DriverView& view) {
   glm::dvec2 aim;
   double cruise = profile_.ramSpeed;
   bool pinning = false;  // the target is against our nose: keep shoving, it cannot get away
-  if (threatened) {
+  if (regroup_ > 0.0 && !threatened) {
+    // Just backed out of a jam: drive out into the open for a run-up before hunting again.
+    regroup_ -= view.dt;
+    aim = profile_.arenaCentre - self.position;
+    cruise = 12.0;
+  } else if (threatened) {
     // Front towards the charging car; one coming from behind is outrun instead.
     const glm::dvec2 toThreat = view.cars[size_t(threat_)].position - self.position;
     const bool behind = glm::dot(forward, toThreat) < -0.5 * glm::length(toThreat);
@@ -335,7 +340,20 @@ physics::VehicleInput DerbyDriver::drive(const DriverView& view) {
   if (std::abs(angle) > 0.8) cruise = std::min(cruise, 8.0);
   else if (distance < 9.0 && std::abs(angle) > 0.5) cruise = std::min(cruise, 8.0);
   physics::VehicleInput input;
+  // A pin against a wall or a wreck holds the target until it is wrecked; one that only shoves the
+  // pair about the arena is broken off for another charge.
+  constexpr double kPinFor = 3.0, kBackOffFor = 1.2;  // s
+  constexpr double kShoving = 0.5;                    // m/s
+  pinTime_ = pinning ? pinTime_ + (std::abs(speed) > kShoving ? view.dt : 0.0) : 0.0;
+  if (pinTime_ > kPinFor) pinTime_ = 0.0, backOff_ = kBackOffFor;
+  if (backOff_ > 0.0) {
+    backOff_ -= view.dt;
+    input.brake = 1.0;  // held brake at standstill selects reverse
+    return input;
+  }
   if (recovery_.update(speed, !pinning, false, view.dt)) {
+    constexpr double kRegroupFor = 2.5;  // s
+    regroup_ = kRegroupFor;
     input.brake = 1.0;  // held brake at standstill selects reverse
     input.steer = -steer;
     return input;

@@ -141,16 +141,19 @@ class RamAutopilot : public Driver {
 };
 
 // A demolition derby driver. It hunts a target (the nearest, or the weakest when it has the taste
-// for it), aims its front at the target's nearer axle (the wheels are what wrecks a car), slows to line up rather than hit with a corner (its
-// wheels sit there), turns its front towards a car about to hit its side (or runs from one behind),
-// and backs out when stuck. `aggression` scales its ramming speed, `reaction` (s) how often it looks
-// around for threats and targets.
+// for it) and charges the target's nearer axle with its own front (a wheel knocked off is what
+// wrecks a car; its own wheels sit at its corners, so it slows to line up rather than hit off its
+// nose). It pins the target against whatever holds it (a pin that only shoves the pair along is
+// broken off for another charge), turns its front towards a car about to hit its side (or outruns
+// one from behind), backs out when stuck and drives into the open for a run-up. Difficulty scales
+// its ramming speed (aggression) and how often it looks around (reaction).
 struct DerbyProfile {
   double ramSpeed = 21.0;       // m/s it charges at
   double reaction = 0.3;        // s between looks around
   double threatHorizon = 1.4;   // s of closing time within which a charging car is a threat
   double steerGain = 2.4;       // steering input per rad of aim angle
   bool huntsWeakest = false;    // picks the weakest car within reach rather than the nearest
+  glm::dvec2 arenaCentre{0.0};  // m, where the open space is
 };
 
 // Varied deterministically per seed and driver; skill (the difficulty) scales speed and reaction.
@@ -170,6 +173,9 @@ class DerbyDriver : public Driver {
   int target_ = -1;
   int threat_ = -1;
   double sinceLook_ = 1e9;  // s since the last look around
+  double pinTime_ = 0.0;    // s the target has been shoved along on our nose
+  double backOff_ = 0.0;    // s of reversing left before the next charge
+  double regroup_ = 0.0;    // s left of driving into the open after backing out of a jam
 };
 
 // Brings a car to rest and holds it there. The foot brake is released near standstill, where
