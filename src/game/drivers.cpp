@@ -68,6 +68,35 @@ bool StuckRecovery::update(double speed, bool wantsToMove, bool turnedAround, do
   return false;
 }
 
+DamageSense senseDamage(const physics::DamageState& damage) {
+  DamageSense sense;
+  double front = 0.0, rear = 0.0;
+  int fronts = 0, rears = 0, lost = 0;
+  for (size_t i = 0; i < damage.wheels.size(); ++i) {
+    const physics::WheelDamage& w = damage.wheels[i];
+    if (w.detached) {
+      ++lost;
+      continue;
+    }
+    if (i < 2) front += w.toe, ++fronts;
+    else rear += w.toe, ++rears;
+  }
+  // Rear toe steers the tail the way it points, so the car turns the other way.
+  sense.toe = (fronts ? front / fronts : 0.0) - (rears ? rear / rears : 0.0);
+  sense.grip = 1.0 - 0.25 * lost;
+  // A toe below a few tenths of a degree pulls less than the steering's own slack: left alone.
+  constexpr double kToeFelt = 0.005;  // rad
+  if (std::abs(sense.toe) < kToeFelt) sense.toe = 0.0;
+  sense.damaged = sense.toe != 0.0 || lost > 0;
+  return sense;
+}
+
+double correctedSteer(double steer, const DriverView& view, const DamageSense& sense) {
+  if (!sense.damaged || !view.vehicle) return steer;
+  const double limit = physics::steerLimit(*view.vehicle, view.self.speed);
+  return limit > 0.0 ? std::clamp(steer - sense.toe / limit, -1.0, 1.0) : steer;
+}
+
 DriverProfile variedProfile(uint32_t seed, int driverIndex) {
   const uint64_t base = (uint64_t(seed) << 32) ^ uint64_t(driverIndex) * 0x51ED27ull;
   auto vary = [&](int field, double amount) { return 1.0 + amount * (2.0 * unitRandom(base + uint64_t(field)) - 1.0); };
@@ -84,14 +113,16 @@ DriverProfile variedProfile(uint32_t seed, int driverIndex) {
 
 AiDriver::AiDriver(const Track& track, const DriverProfile& profile) : track_(track), profile_(profile) {}
 
-double AiDriver::targetSpeed(double distance, double speed) const {
-  // The fastest speed from which every bend ahead can still be taken after braking for it.
+double AiDriver::targetSpeed(double distance, double speed, double grip) const {
+  // The fastest speed from which every bend ahead can still be taken after braking for it; with
+  // grip lost it plans to corner slower and brake earlier.
+  const double braking = profile_.braking * grip, cornerGrip = profile_.cornerGrip * grip;
   double target = profile_.topSpeed;
-  const double horizon = speed * speed / (2.0 * profile_.braking) + 20.0;
+  const double horizon = speed * speed / (2.0 * braking) + 20.0;
   for (double d = 0.0; d <= horizon; d += 4.0) {
     const double curvature = std::abs(track_.sampleAt(distance + d).curvature);
-    const double cornerSpeed = std::sqrt(profile_.cornerGrip / std::max(curvature, 1e-4));
-    target = std::min(target, std::sqrt(cornerSpeed * cornerSpeed + 2.0 * profile_.braking * d));
+    const double cornerSpeed = std::sqrt(cornerGrip / std::max(curvature, 1e-4));
+    target = std::min(target, std::sqrt(cornerSpeed * cornerSpeed + 2.0 * braking * d));
   }
   return target;
 }
@@ -143,8 +174,9 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
     input.steer = -steer;
     return input;
   }
-  input.steer = steer;
-  holdSpeed(input, speed, std::min(traffic, targetSpeed(here.distance, speed)));
+  const DamageSense sense = view.damage ? senseDamage(*view.damage) : DamageSense{};
+  input.steer = correctedSteer(steer, view, sense);
+  holdSpeed(input, speed, std::min(traffic, targetSpeed(here.distance, speed, sense.grip)));
   return input;
 }
 
@@ -358,7 +390,7 @@ physics::VehicleInput DerbyDriver::drive(const DriverView& view) {
     input.steer = -steer;
     return input;
   }
-  input.steer = steer;
+  input.steer = correctedSteer(steer, view, view.damage ? senseDamage(*view.damage) : DamageSense{});
   holdSpeed(input, speed, cruise);
   return input;
 }

@@ -328,7 +328,9 @@ void Session::step() {
     } else if (human_[size_t(i)]) {
       input = humanInput_[size_t(i)];
     } else {
-      input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt, nullptr, views});
+      const bool knows = settings_.aiKnowsDamage;
+      input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt, knows ? &world_->damage(i) : nullptr, views,
+                                                    knows ? &world_->carSettings(i) : nullptr});
     }
     world_->setInput(i, input);
   }
@@ -339,20 +341,27 @@ void Session::step() {
   }
   if (race_) {
     race_->update(dt, groundPositions());
-    retireWrecks();
+    retireWrecks(inputs);
   }
   if (derby_) updateDerby(inputs);
   else recoverFlippedCars(dt);  // in a derby a car on its roof is wrecked by the stuck rule
 }
 
-// A car with two wheels gone cannot drive on: it retires (the results say DNF). One missing wheel
-// leaves a limping car that still tries, with whatever grip and power it has left.
-void Session::retireWrecks() {
+// A car with two wheels gone, a dead engine, or one that has tried for 10 s and not got a metre
+// (the derby's rules) cannot drive on: it retires (the results say DNF) rather than circling. One
+// missing wheel leaves a limping car that still tries, with whatever grip and power it has left.
+void Session::retireWrecks(const std::vector<physics::VehicleInput>& inputs) {
   constexpr int kWheelsToRetire = 2;
+  const DerbySettings rules;
+  stuck_.resize(size_t(carCount()), StuckWatch(rules.stuckDistance, rules.stuckTime));
   for (int i = 0; i < carCount(); ++i) {
     const physics::DamageState& damage = world_->damage(i);
     const auto lost = std::count_if(damage.wheels.begin(), damage.wheels.end(), [](const physics::WheelDamage& w) { return w.detached; });
-    if (lost >= kWheelsToRetire) race_->retire(i);
+    const physics::VehicleInput& input = inputs[size_t(i)];
+    const glm::dvec3 p = world_->car(i).chassis.position;
+    const bool trying = !human_[size_t(i)] && std::max(input.throttle, input.brake) >= rules.tryingInput;
+    const bool stuck = stuck_[size_t(i)].update({p.x, p.z}, trying, world_->stepSeconds());
+    if (lost >= kWheelsToRetire || engineDead(damage, world_->carSettings(i).crash) || stuck) race_->retire(i);
   }
 }
 

@@ -294,6 +294,11 @@ glm::dvec3 wheelOffset(const Vehicle& v, int wheel) {
   return v.wheelOffsets[size_t(wheel)] + glm::dvec3(0.0, 0.0, isRearWheel(wheel) ? setback : -setback);
 }
 
+double steerLimit(const VehicleSettings& s, double speed) {
+  const double t = std::clamp(std::abs(speed) / s.highSpeed, 0.0, 1.0);
+  return s.maxSteer + t * (s.steerAtSpeed - s.maxSteer);
+}
+
 void deriveRunningGearDamage(const VehicleSettings& s, DamageState& d) {
   const CrashSettings& c = s.crash;
   const glm::dvec3 h = s.chassisHalfExtents;
@@ -462,8 +467,7 @@ void driveVehicle(Vehicle& v, double h) {
 
   // Steering: the reachable angle shrinks with speed (a full lock at 50 m/s would spin the car),
   // and the wheels turn towards the target at a limited rate (keyboard input is all-or-nothing).
-  const double t = std::clamp(std::abs(speed) / s.highSpeed, 0.0, 1.0);
-  const double target = in.steer * (s.maxSteer + t * (s.steerAtSpeed - s.maxSteer));
+  const double target = in.steer * steerLimit(s, speed);
   v.steerAngle += std::clamp(target - v.steerAngle, -s.steerRate * h, s.steerRate * h);
   // ODE measures hinge2 angle 1 as the chassis turning relative to the wheel, so a wheel turned
   // left (positive about the car's +Y) is a negative joint angle.

@@ -475,6 +475,14 @@ double World::crushEnergyCaused(int car) const {
   return impl_->crushCaused[size_t(car)];
 }
 
+void World::setDamage(int car, const DamageState& damage) {
+  Vehicle& v = impl_->checked(car);
+  const uint32_t revision = v.damage.revision;
+  v.damage = damage;
+  v.damage.revision = revision + 1;
+  followDamage(v);
+}
+
 void World::repairCar(int car) {
   Vehicle& v = impl_->checked(car);
   const uint32_t revision = v.damage.revision;

@@ -30,7 +30,20 @@ struct DriverView {
   double dt = 0.0;  // s since the last call
   const physics::DamageState* damage = nullptr;  // its own car's, when the driver may know it
   std::span<const CarView> cars = {};             // every car, self included; derby only
+  const physics::VehicleSettings* vehicle = nullptr;  // its own car's, with `damage`
 };
+
+// What a driver makes of its car's damage.
+struct DamageSense {
+  bool damaged = false;  // anything to correct for; false leaves an undamaged car's driving bit for bit
+  double toe = 0.0;      // rad the car turns by itself: the front wheels' mean toe less the rear's
+  double grip = 1.0;     // share of the tyre grip left (a torn-off wheel takes its quarter)
+};
+DamageSense senseDamage(const physics::DamageState& damage);
+
+// The steering input that cancels the car's own toe, for a driver that knows its damage.
+double correctedSteer(double steer, const DriverView& view, const DamageSense& sense);
+
 
 class Driver {
  public:
@@ -73,7 +86,7 @@ class AiDriver : public Driver {
   physics::VehicleInput drive(const DriverView& view) override;
 
  private:
-  double targetSpeed(double distance, double speed) const;
+  double targetSpeed(double distance, double speed, double grip) const;
 
   const Track& track_;
   DriverProfile profile_;

@@ -49,6 +49,9 @@ struct ScenarioSettings {
   // size] (a race field of several body styles); empty: every car is `vehicle`.
   std::vector<physics::VehicleSettings> fieldVehicles;
   physics::WorldSettings world;
+  // The AI corrects for its car's damage (toe, lost grip). A test switch: off, it drives a damaged
+  // car as if it were whole.
+  bool aiKnowsDamage = true;
 };
 
 // The field body car `car` takes of `fieldSize` (see ScenarioSettings::fieldVehicles); -1: the
@@ -119,7 +122,7 @@ class Session {
 
  private:
   void recoverFlippedCars(double dt);
-  void retireWrecks();
+  void retireWrecks(const std::vector<physics::VehicleInput>& inputs);
   void buildRace();
   void buildArena(double halfSize);
   void buildSpiralArena();
@@ -134,6 +137,7 @@ class Session {
   std::unique_ptr<Track> track_;
   std::unique_ptr<Race> race_;
   std::unique_ptr<Derby> derby_;
+  std::vector<StuckWatch> stuck_;  // race: per car, for retiring a car that cannot get anywhere
   std::vector<physics::StaticBox> walls_;
   std::vector<std::unique_ptr<Driver>> drivers_;
   std::vector<std::string> names_;

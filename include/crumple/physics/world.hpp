@@ -82,6 +82,9 @@ struct VehicleSettings {
   std::vector<PartSettings> parts;
 };
 
+// rad, the front wheels' steering angle at full lock at this speed (m/s): it shrinks with speed.
+double steerLimit(const VehicleSettings& s, double speed);
+
 // Parts of the given kinds for a car of these settings, sized from its lower box and cabin (so they
 // scale with the car) and torn off by crush in proportion to their zone's depth: bumpers at 0.35 of
 // the front or rear zone (0.35 m on the default 1 m), bonnet and boot lid at 0.6, doors at 0.83 of
@@ -207,6 +210,10 @@ class World {
   // J of crush this car's contacts have put into other cars' bodies since it was added (its share of
   // every car-car crash's energy that the other car absorbed; walls count for nobody). Repairs keep it.
   double crushEnergyCaused(int car) const;
+  // Puts the car in this damage state (crush, wheels, engine, parts), as if its crashes had happened:
+  // the body's blocks, wheel mountings and torn-off wheels follow. For tests and tools that need a
+  // known damage without staging the crash.
+  void setDamage(int car, const DamageState& damage);
   // Torn-off parts still lying about, oldest first.
   std::vector<PartDebris> debris() const;
   // Undoes all crush: the body's blocks return to their undamaged size, wheels and parts go back on
