@@ -34,6 +34,21 @@ TEST_F(Cli, ADerbyEndsWithItsWinnerAndReportsTheSameWithoutDeformation) {
   for (size_t i = 0; i < j["cars"].size(); ++i) EXPECT_EQ(k["cars"][i]["score"], j["cars"][i]["score"]);
 }
 
+TEST_F(Cli, AReplayedDerbyHasTheRecordedResultsAndBodies) {
+  const std::string replay = (dir / "derby.replay").string();
+  const json recorded = report({"--scenario", "derby", "--opponents", "2", "--seed", "1", "--frames", "18000", "--record", replay}, "rec.json");
+  const json replayed = report({"--replay", replay}, "play.json");
+  ASSERT_TRUE(recorded.contains("derby"));
+  EXPECT_GE(recorded["derby"]["winner"].get<int>(), 0);
+  EXPECT_EQ(replayed["derby"], recorded["derby"]);
+  EXPECT_EQ(replayed["state_hash"], recorded["state_hash"]);
+  ASSERT_EQ(replayed["cars"].size(), recorded["cars"].size());
+  for (size_t i = 0; i < recorded["cars"].size(); ++i) {
+    EXPECT_EQ(replayed["cars"][i]["body_hash"], recorded["cars"][i]["body_hash"]) << i;
+    EXPECT_EQ(replayed["cars"][i]["score"], recorded["cars"][i]["score"]) << i;
+  }
+}
+
 TEST_F(Cli, ADerbyNeedsAnOpponent) { expectRefused({"--scenario", "derby", "--opponents", "0"}, "opponent"); }
 
 }  // namespace
