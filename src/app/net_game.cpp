@@ -274,6 +274,7 @@ int runServer(const Options& options) {
     for (const physics::ImpactEvent& event : session->takeImpacts()) ++impacts[size_t(event.car)];
     if (options.deform) bodies.drawDamage(session->world(), false);
     server->publish();
+    if (session->derby() && session->derby()->over()) break;  // the derby has its winner: the session ends
     // Every other step (60 Hz) while on time; a window slower than that (software GL) is drawn when
     // the simulation has caught up again, so the players' race keeps real time.
     if (view && step % 2 == 1 && Clock::now() < stepTime(step + 1)) draw(std::to_string(server->players()) + " player(s)");
@@ -298,6 +299,7 @@ int runServer(const Options& options) {
       r.cars.back().position = race->cars()[size_t(i)].position;
     }
   }
+  if (const game::Derby* derby = session->derby()) addDerby(r, derby->result());
   r.stateHash = session->world().stateHash();
   const net::ServerStats stats = server->stats();
   NetReport n;
@@ -431,6 +433,7 @@ int runClient(const Options& options) {
     const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
     r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], i == welcome.car ? "me" : ""));
   }
+  if (client->derby()) addDerby(r, *client->derby());
   NetReport n;
   n.role = "client";
   n.car = welcome.car;

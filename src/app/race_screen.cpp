@@ -496,7 +496,7 @@ RunReport RaceScreen::report(double wallSeconds) const {
     c.driftDeg = session_.driftDegrees(car);
     r.cars.push_back(c);
   }
-  if (const game::Derby* derby = session_.derby()) addDerby(r, *derby);
+  if (const game::Derby* derby = session_.derby()) addDerby(r, derby->result());
   r.stateHash = session_.world().stateHash();
   return r;
 }

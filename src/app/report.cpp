@@ -13,10 +13,10 @@ namespace {
 nlohmann::json vec3(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
 }  // namespace
 
-void addDerby(RunReport& report, const game::Derby& derby) {
-  report.derby = DerbyReport{derby.winner(), derby.order(), derby.time()};
-  for (size_t i = 0; i < report.cars.size() && i < derby.cars().size(); ++i) {
-    const game::DerbyCar& c = derby.cars()[i];
+void addDerby(RunReport& report, const game::DerbyResult& derby) {
+  report.derby = DerbyReport{derby.winner, derby.order, derby.duration};
+  for (size_t i = 0; i < report.cars.size() && i < derby.cars.size(); ++i) {
+    const game::DerbyCar& c = derby.cars[i];
     report.cars[i].derby = CarReport::Derby{c.score, c.damageDealt / 1000.0, c.wrecked ? c.wreckedAt : 0.0, c.wrecked};
   }
 }

@@ -87,8 +87,9 @@ void Client::onReceive(std::span<const uint8_t> data) {
     damageSequence_ = d->sequence;
     for (const DamageEntry& e : d->cars)
       if (e.car < welcome_.cars) damage_.push_back({d->step, d->full, e});
-  } else if (std::holds_alternative<End>(message)) {
+  } else if (const End* end = std::get_if<End>(&message)) {
     ended_ = true;
+    derby_ = end->derby;
   } else {
     ++stats_.droppedPackets;
     log_ << "crumple: client: dropped a packet a server does not send\n";

@@ -320,6 +320,21 @@ std::vector<uint8_t> encodeOne(const Damage& m) { return encodeDamage(m); }
 std::vector<uint8_t> encodeOne(const End& m) {
   Writer w(MessageType::End);
   w.u32(m.step);
+  w.u8(m.derby ? 1 : 0);
+  if (!m.derby) return w.take();
+  const game::DerbyResult& d = *m.derby;
+  w.i32(d.winner);
+  w.f64(d.duration);
+  w.u8(uint8_t(d.order.size()));
+  for (const int car : d.order) w.u8(uint8_t(car));
+  w.u8(uint8_t(d.cars.size()));
+  for (const game::DerbyCar& c : d.cars) {
+    w.u8(c.wrecked ? 1 : 0);
+    w.f64(c.wreckedAt);
+    w.f64(c.damageDealt);
+    w.f64(c.survived);
+    w.f64(c.score);
+  }
   return w.take();
 }
 
@@ -338,7 +353,7 @@ Message decodeBody(MessageType type, Reader& r) {
       m.cars = r.u8();
       if (m.cars < 1 || m.cars > kMaxCars || m.car >= m.cars) throw Malformed{"car out of range in Welcome"};
       const uint8_t kind = r.u8();
-      if (kind > uint8_t(game::ScenarioKind::Rear)) throw Malformed{"unknown scenario in Welcome"};
+      if (kind > uint8_t(game::ScenarioKind::Derby)) throw Malformed{"unknown scenario in Welcome"};
       m.scenario = game::ScenarioKind(kind);
       m.speed = r.f64();
       m.overlap = r.f64();
@@ -376,6 +391,27 @@ Message decodeBody(MessageType type, Reader& r) {
     case MessageType::End: {
       End m;
       m.step = r.u32();
+      if (!readFlag(r, "derby")) return m;
+      game::DerbyResult d;
+      d.winner = r.i32();
+      d.duration = r.f64();
+      const size_t wrecked = r.u8();
+      for (size_t i = 0; i < wrecked; ++i) d.order.push_back(r.u8());
+      const size_t cars = r.u8();
+      if (cars > size_t(kMaxCars) || wrecked > cars || d.winner < -1 || d.winner >= int(cars) || !std::isfinite(d.duration))
+        throw Malformed{"derby out of range in End"};
+      for (const int car : d.order)
+        if (car >= int(cars)) throw Malformed{"derby out of range in End"};
+      for (size_t i = 0; i < cars; ++i) {
+        game::DerbyCar c;
+        c.wrecked = readFlag(r, "wrecked");
+        c.wreckedAt = r.f64();
+        c.damageDealt = r.f64();
+        c.survived = r.f64();
+        c.score = r.f64();
+        d.cars.push_back(c);
+      }
+      m.derby = d;
       return m;
     }
   }

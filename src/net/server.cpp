@@ -162,7 +162,8 @@ void Server::publish() {
 }
 
 void Server::end() {
-  const End end{uint32_t(session_.world().stepCount())};
+  End end{uint32_t(session_.world().stepCount()), std::nullopt};
+  if (const game::Derby* derby = session_.derby()) end.derby = derby->result();
   for (const Player& p : players_) {
     if (p.car < 0) continue;
     sendTo(p.peer, end, true);

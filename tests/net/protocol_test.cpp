@@ -285,3 +285,30 @@ TEST(Endpoint, ParsesHostAndPortAndNamesWhatIsWrong) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Protocol, AnEndCarriesTheDerbyWhole) {
+  net::End end{900, game::DerbyResult{2, {0, 1}, 7.5, {}}};
+  end.derby->cars.resize(3);
+  end.derby->cars[0] = {true, 3.25, 41000.0, 3.25, 44.25};
+  end.derby->cars[1] = {true, 7.5, 0.0, 7.5, 7.5};
+  end.derby->cars[2] = {false, 0.0, 12500.5, 7.5, 20.0005};
+  const net::End got = roundTrip(end);
+  ASSERT_TRUE(got.derby);
+  EXPECT_EQ(got.derby->winner, 2);
+  EXPECT_EQ(got.derby->order, (std::vector<int>{0, 1}));
+  EXPECT_EQ(got.derby->duration, 7.5);
+  ASSERT_EQ(got.derby->cars.size(), 3u);
+  EXPECT_TRUE(got.derby->cars[0].wrecked);
+  EXPECT_EQ(got.derby->cars[0].damageDealt, 41000.0);
+  EXPECT_EQ(got.derby->cars[2].score, 20.0005);
+  EXPECT_FALSE(roundTrip(net::End{1}).derby.has_value());
+  // Truncated anywhere, or naming a car beyond the field: refused.
+  const std::vector<uint8_t> bytes = net::encode(end);
+  for (size_t n = 0; n < bytes.size(); ++n) EXPECT_FALSE(net::decode(std::span(bytes).first(n)).ok()) << n;
+  end.derby->order = {0, 5};
+  EXPECT_FALSE(net::decode(net::encode(end)).ok());
+}
+
+}  // namespace

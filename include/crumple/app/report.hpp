@@ -102,7 +102,7 @@ struct RunReport {
 };
 
 // Fills the report's derby object and its cars' derby fields (cars already listed, in car order).
-void addDerby(RunReport& report, const game::Derby& derby);
+void addDerby(RunReport& report, const game::DerbyResult& derby);
 
 std::string toJson(const RunReport& report);
 // Throws std::runtime_error naming the path when it cannot be written.

@@ -57,6 +57,14 @@ struct DerbyCar {
   double score = 0.0;
 };
 
+// A derby's outcome as plain data: what reports print and a server sends its players.
+struct DerbyResult {
+  int winner = -1;          // -1 while undecided
+  std::vector<int> order;   // cars in the order they were wrecked
+  double duration = 0.0;    // s of derby time
+  std::vector<DerbyCar> cars;
+};
+
 class Derby {
  public:
   // Throws std::invalid_argument for fewer than 2 cars.
@@ -72,6 +80,7 @@ class Derby {
   int carsLeft() const;
   const std::vector<DerbyCar>& cars() const { return cars_; }
   const DerbySettings& settings() const { return settings_; }
+  DerbyResult result() const { return {winner_, order_, time_, cars_}; }
 
  private:
   void finish();

@@ -62,6 +62,8 @@ class Client {
   void leave(double seconds);
   // The server said the session is over; or it vanished (timed out, or dropped us).
   bool ended() const { return ended_; }
+  // A derby's outcome, as the server's End told it; empty before the end and in other scenarios.
+  const std::optional<game::DerbyResult>& derby() const { return derby_; }
   bool lost() const { return lost_; }
 
   // The server step being drawn now: the newest snapshot's step, advanced by the time since it
@@ -93,6 +95,7 @@ class Client {
   uint32_t damageSequence_ = 0;     // the last one applied
   uint32_t inputSequence_ = 0;
   bool ended_ = false;
+  std::optional<game::DerbyResult> derby_;
   bool lost_ = false;
   ClientStats stats_;
 };

@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <variant>
@@ -104,6 +105,7 @@ struct Damage {
 // Server -> client, reliable: the session is over after `step` steps.
 struct End {
   uint32_t step = 0;
+  std::optional<game::DerbyResult> derby;  // a derby's outcome, the same for every process
 };
 
 using Message = std::variant<Hello, Welcome, Input, Snapshot, Damage, End>;
