@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace crumple::game {
 namespace {
@@ -86,6 +87,44 @@ TEST(DerbyRules, CarsWreckedTogetherLastLeaveTheBestScoreTheWinner) {
   EXPECT_FALSE(derby.cars()[2].wrecked);
   EXPECT_EQ(derby.order(), (std::vector<int>{0, 1}));
   EXPECT_THROW(Derby(1), std::invalid_argument);
+}
+
+// Car 0 at the origin facing +Z (its left is +X) at 5 m/s; the others as given.
+physics::VehicleInput derbyDecision(DerbyDriver& driver, const std::vector<CarView>& others) {
+  physics::VehicleState self;
+  self.speed = 5.0;
+  self.velocity = {0.0, 0.0, 5.0};
+  std::vector<CarView> cars{{{0.0, 0.0}, {0.0, 5.0}, 0.0, 1.0, true}};
+  cars.insert(cars.end(), others.begin(), others.end());
+  std::vector<glm::dvec2> positions;
+  for (const CarView& c : cars) positions.push_back(c.position);
+  return driver.drive(DriverView{self, positions, 0, true, 1.0 / 120.0, nullptr, cars, nullptr});
+}
+
+TEST(DerbyDriving, TurnsItsFrontToACarChargingItsSide) {
+  DerbyProfile profile;
+  const CarView ahead{{0.0, 30.0}, {0.0, 0.0}, M_PI, 1.0, true};  // the target, straight ahead
+  const CarView charging{{10.0, 0.0}, {-14.0, 0.0}, -M_PI / 2.0, 1.0, true};  // from the left, nose on
+  const CarView parked{{10.0, 0.0}, {0.0, 0.0}, -M_PI / 2.0, 1.0, true};
+  DerbyDriver calm(profile), threatened(profile);
+  derbyDecision(calm, {ahead, parked});
+  EXPECT_EQ(calm.target(), 2) << "the parked car is the nearer";
+  DerbyDriver hunter(profile);
+  EXPECT_LT(std::abs(derbyDecision(hunter, {ahead}).steer), 0.05) << "a target dead ahead needs no steering";
+  EXPECT_GT(derbyDecision(threatened, {ahead, charging}).steer, 0.5) << "it should turn left, into the charge";
+}
+
+TEST(DerbyDriving, AHunterOfTheWeakPicksTheWreckToBeOverTheNearest) {
+  DerbyProfile profile;
+  profile.huntsWeakest = true;
+  DerbyDriver driver(profile);
+  const CarView nearWhole{{0.0, 12.0}, {0.0, 0.0}, 0.0, 1.0, true};
+  const CarView farWeak{{0.0, -16.0}, {0.0, 0.0}, 0.0, 0.1, true};
+  derbyDecision(driver, {nearWhole, farWeak});
+  EXPECT_EQ(driver.target(), 2);
+  DerbyDriver nearest{DerbyProfile{}};
+  derbyDecision(nearest, {nearWhole, farWeak});
+  EXPECT_EQ(nearest.target(), 1);
 }
 
 ScenarioSettings derbySettings(int opponents, uint32_t seed) {
