@@ -291,6 +291,7 @@ int runClient(const Options& options) {
     const char* driver = i == welcome.car ? "me" : (client->remoteCars() >> i & 1u) ? "remote" : "ai";
     r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
   }
+  if (client->derby()) addDerby(r, *client->derby());
   NetReport n;
   n.role = "client";
   n.car = welcome.car;

@@ -109,6 +109,7 @@ RunReport serverReport(const Options& options, const PreparedCar& car, const gam
       r.cars.back().position = race->cars()[size_t(i)].position;
     }
   }
+  if (const game::Derby* derby = session.derby()) addDerby(r, derby->result());
   r.stateHash = session.world().stateHash();
   const net::ServerStats stats = server.stats();
   NetReport n;
@@ -185,6 +186,7 @@ ServedRace serveRace(const Options& options, const PreparedCar& car, const Serve
     for (const physics::ImpactEvent& event : session->takeImpacts()) ++impacts[size_t(event.car)];
     if (options.deform) bodies.drawDamage(session->world(), false);
     server->publish();
+    if (session->derby() && session->derby()->over()) break;  // the derby has its winner: the race ends
     // Every other step (60 Hz) while on time; a window slower than that (software GL) is drawn when
     // the simulation has caught up again, so the players' race keeps real time.
     if (watch && step % 2 == 1 && Clock::now() < stepTime(step + 1)) watch->draw(std::to_string(server->players()) + " player(s)");

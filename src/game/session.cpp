@@ -32,6 +32,7 @@ int defaultOpponents(ScenarioKind kind) {
     case ScenarioKind::Pull: return 0;
     case ScenarioKind::Arena: return 11;
     case ScenarioKind::Swipe: return 0;
+    case ScenarioKind::Derby: return 7;
   }
   return 0;
 }
@@ -56,7 +57,7 @@ std::optional<glm::vec3> liveryPaint(const std::string& name) {
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
   for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
                             ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull, ScenarioKind::Arena,
-                            ScenarioKind::Swipe})
+                            ScenarioKind::Swipe, ScenarioKind::Derby})
     if (name == scenarioName(kind)) return kind;
   return std::nullopt;
 }
@@ -72,6 +73,7 @@ const char* scenarioName(ScenarioKind kind) {
     case ScenarioKind::Pull: return "pull";
     case ScenarioKind::Arena: return "arena";
     case ScenarioKind::Swipe: return "swipe";
+    case ScenarioKind::Derby: return "derby";
   }
   return "?";
 }
@@ -178,6 +180,9 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
     case ScenarioKind::Swipe:
       buildSwipe();
       break;
+    case ScenarioKind::Derby:
+      buildDerby();
+      break;
   }
 }
 
@@ -218,6 +223,55 @@ void Session::buildSwipe() {
   for (int i = 1; i < settings_.opponents + 1; ++i)
     addCar({{-20.0 - 6.0 * i, 0.0, start.z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
   world_->setCarSpeed(0, settings_.speed);
+}
+
+void Session::buildDerby() {
+  // A ring of cars around the edge of a walled arena, each turned a little off the centre so the
+  // first hits are glancing and spread out; the arena grows with the field so a car has room to
+  // turn and charge.
+  const int cars = settings_.opponents + 1;
+  if (cars < 2) throw std::invalid_argument("a derby needs at least 1 opponent");
+  const double half = 28.0 + 1.5 * cars, radius = half - 7.0;
+  buildArena(half);
+  for (int i = 0; i < cars; ++i) {
+    const double angle = 2.0 * M_PI * i / cars;
+    const glm::dvec3 position(radius * std::sin(angle), 0.0, radius * std::cos(angle));
+    const double heading = angle + M_PI + 0.5 * signedRandom(settings_.seed, 2 * i);
+    addCar({position, heading}, kLiveries[i].name, std::make_unique<DerbyDriver>(derbyProfile(settings_.seed, i, settings_.aiSkill)));
+  }
+  derby_ = std::make_unique<Derby>(cars);
+}
+
+std::vector<CarView> Session::carViews() const {
+  std::vector<CarView> views(static_cast<size_t>(carCount()));
+  for (int i = 0; i < carCount(); ++i) {
+    const physics::VehicleState state = world_->car(i);
+    const physics::DamageState& damage = world_->damage(i);
+    const auto lost = std::count_if(damage.wheels.begin(), damage.wheels.end(), [](const physics::WheelDamage& w) { return w.detached; });
+    CarView& v = views[size_t(i)];
+    v.position = {state.chassis.position.x, state.chassis.position.z};
+    v.velocity = {state.velocity.x, state.velocity.z};
+    v.heading = carHeading(state);
+    v.health = std::clamp(1.0 - 0.6 * damage.engineLoss / world_->carSettings(i).crash.maxEngineLoss - 0.2 * double(lost), 0.0, 1.0);
+    v.active = !derby_ || !derby_->cars()[size_t(i)].wrecked;
+  }
+  return views;
+}
+
+void Session::updateDerby(const std::vector<physics::VehicleInput>& inputs) {
+  std::vector<DerbyCarInput> cars(static_cast<size_t>(carCount()));
+  for (int i = 0; i < carCount(); ++i) {
+    const glm::dvec3 p = world_->car(i).chassis.position;
+    const physics::DamageState& damage = world_->damage(i);
+    const physics::VehicleInput& input = inputs[size_t(i)];
+    DerbyCarInput& c = cars[size_t(i)];
+    c.position = {p.x, p.z};
+    c.trying = std::max(input.throttle, input.brake) >= derby_->settings().tryingInput;
+    c.engineDead = engineDead(damage, world_->carSettings(i).crash);
+    c.axleLost = axleLost(damage);
+    c.crushEnergyCaused = world_->crushEnergyCaused(i);
+  }
+  derby_->update(world_->stepSeconds(), cars);
 }
 
 void Session::buildRace() {
@@ -287,16 +341,21 @@ void Session::step() {
   const double dt = world_->stepSeconds();
   const std::vector<glm::dvec2> positions = groundPositions();
   const bool started = !race_ || race_->started();
+  const std::vector<CarView> views = derby_ ? carViews() : std::vector<CarView>{};
+  std::vector<physics::VehicleInput> inputs(static_cast<size_t>(carCount()));
   for (int i = 0; i < carCount(); ++i) {
     const physics::VehicleState state = world_->car(i);
-    physics::VehicleInput input;
-    const bool done = race_ && (race_->cars()[size_t(i)].finished || race_->cars()[size_t(i)].retired);
+    physics::VehicleInput& input = inputs[size_t(i)];
+    const bool done = (race_ && (race_->cars()[size_t(i)].finished || race_->cars()[size_t(i)].retired)) ||
+                      (derby_ && (derby_->over() || derby_->cars()[size_t(i)].wrecked));
     if (!started || done) {
-      input = stopping(state.speed);  // on the grid, and after the flag
+      input = stopping(state.speed);  // on the grid, after the flag, and wrecked
     } else if (human_[size_t(i)]) {
       input = humanInput_[size_t(i)];
     } else {
-      input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt});
+      const bool knows = settings_.aiKnowsDamage;
+      input = drivers_[size_t(i)]->drive(DriverView{state, positions, i, started, dt, knows ? &world_->damage(i) : nullptr, views,
+                                                    knows ? &world_->carSettings(i) : nullptr});
     }
     world_->setInput(i, input);
   }
@@ -307,19 +366,27 @@ void Session::step() {
   }
   if (race_) {
     race_->update(dt, groundPositions());
-    retireWrecks();
+    retireWrecks(inputs);
   }
-  recoverFlippedCars(dt);
+  if (derby_) updateDerby(inputs);
+  else recoverFlippedCars(dt);  // in a derby a car on its roof is wrecked by the stuck rule
 }
 
-// A car with two wheels gone cannot drive on: it retires (the results say DNF). One missing wheel
-// leaves a limping car that still tries, with whatever grip and power it has left.
-void Session::retireWrecks() {
+// A car with two wheels gone, a dead engine, or one that has tried for 10 s and not got a metre
+// (the derby's rules) cannot drive on: it retires (the results say DNF) rather than circling. One
+// missing wheel leaves a limping car that still tries, with whatever grip and power it has left.
+void Session::retireWrecks(const std::vector<physics::VehicleInput>& inputs) {
   constexpr int kWheelsToRetire = 2;
+  const DerbySettings rules;
+  stuck_.resize(size_t(carCount()), StuckWatch(rules.stuckDistance, rules.stuckTime));
   for (int i = 0; i < carCount(); ++i) {
     const physics::DamageState& damage = world_->damage(i);
     const auto lost = std::count_if(damage.wheels.begin(), damage.wheels.end(), [](const physics::WheelDamage& w) { return w.detached; });
-    if (lost >= kWheelsToRetire) race_->retire(i);
+    const physics::VehicleInput& input = inputs[size_t(i)];
+    const glm::dvec3 p = world_->car(i).chassis.position;
+    const bool trying = !human_[size_t(i)] && std::max(input.throttle, input.brake) >= rules.tryingInput;
+    const bool stuck = stuck_[size_t(i)].update({p.x, p.z}, trying, world_->stepSeconds());
+    if (lost >= kWheelsToRetire || engineDead(damage, world_->carSettings(i).crash) || stuck) race_->retire(i);
   }
 }
 

@@ -96,8 +96,9 @@ void Client::onReceive(std::span<const uint8_t> data) {
       last = e.state;
       damage_.push_back({d->step, d->full, e});
     }
-  } else if (std::holds_alternative<End>(message)) {
+  } else if (const End* end = std::get_if<End>(&message)) {
     ended_ = true;
+    derby_ = end->derby;
   } else {
     ++stats_.droppedPackets;
     log_ << "crumple: client: dropped a packet a server does not send\n";

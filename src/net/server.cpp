@@ -187,7 +187,8 @@ void Server::publish() {
 }
 
 void Server::end() {
-  const End end{uint32_t(session_.world().stepCount())};
+  End end{uint32_t(session_.world().stepCount()), std::nullopt};
+  if (const game::Derby* derby = session_.derby()) end.derby = derby->result();
   for (TrafficLog& t : traffic_) {
     if (t.left) continue;
     t.sent.seconds = std::chrono::duration<double>(Clock::now() - t.from).count();

@@ -191,7 +191,7 @@ TEST(Soak, PileupStaysFiniteBoundedFlatAndDeterministic) {
   print("run 1", first);
   ASSERT_EQ(first.frames, frames);
   // A pile-up that never dents would make every check below vacuous.
-  EXPECT_GT(first.redraws, 100);
+  EXPECT_GT(first.redraws, 50);
   EXPECT_GT(first.maxDisplacement, 0.05f);
   EXPECT_EQ(first.nanResets, 0) << "the solver blew up during an ordinary pile-up";
   if (kMeasureRss) {

@@ -7,9 +7,19 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace crumple::game {
+
+// Another car as a derby driver sees it.
+struct CarView {
+  glm::dvec2 position{0.0};  // m, ground (x, z)
+  glm::dvec2 velocity{0.0};  // m/s, ground
+  double heading = 0.0;      // rad (carHeading)
+  double health = 1.0;       // 1 undamaged .. 0 wrecked: what a hunter of the weakest goes by
+  bool active = true;        // still in the game (a wreck is only an obstacle)
+};
 
 // What a driver sees each step.
 struct DriverView {
@@ -18,7 +28,22 @@ struct DriverView {
   int selfIndex = 0;
   bool raceStarted = true;
   double dt = 0.0;  // s since the last call
+  const physics::DamageState* damage = nullptr;  // its own car's, when the driver may know it
+  std::span<const CarView> cars = {};             // every car, self included; derby only
+  const physics::VehicleSettings* vehicle = nullptr;  // its own car's, with `damage`
 };
+
+// What a driver makes of its car's damage.
+struct DamageSense {
+  bool damaged = false;  // anything to correct for; false leaves an undamaged car's driving bit for bit
+  double toe = 0.0;      // rad the car turns by itself: the front wheels' mean toe less the rear's
+  double grip = 1.0;     // share of the tyre grip left (a torn-off wheel takes its quarter)
+};
+DamageSense senseDamage(const physics::DamageState& damage);
+
+// The steering input that cancels the car's own toe, for a driver that knows its damage.
+double correctedSteer(double steer, const DriverView& view, const DamageSense& sense);
+
 
 class Driver {
  public:
@@ -61,7 +86,7 @@ class AiDriver : public Driver {
   physics::VehicleInput drive(const DriverView& view) override;
 
  private:
-  double targetSpeed(double distance, double speed) const;
+  double targetSpeed(double distance, double speed, double grip) const;
 
   const Track& track_;
   DriverProfile profile_;
@@ -126,6 +151,44 @@ class RamAutopilot : public Driver {
   double speed_;
   double aimJitter_;  // m, sideways offset of the aim point, so the cars don't all meet dead centre
   StuckRecovery recovery_;
+};
+
+// A demolition derby driver. It hunts a target (the nearest, or the weakest when it has the taste
+// for it) and charges the target's nearer axle with its own front (a wheel knocked off is what
+// wrecks a car; its own wheels sit at its corners, so it slows to line up rather than hit off its
+// nose). It pins the target against whatever holds it (a pin that only shoves the pair along is
+// broken off for another charge), turns its front towards a car about to hit its side (or outruns
+// one from behind), backs out when stuck and drives into the open for a run-up. Difficulty scales
+// its ramming speed (aggression) and how often it looks around (reaction).
+struct DerbyProfile {
+  double ramSpeed = 21.0;       // m/s it charges at
+  double reaction = 0.3;        // s between looks around
+  double threatHorizon = 1.4;   // s of closing time within which a charging car is a threat
+  double steerGain = 2.4;       // steering input per rad of aim angle
+  bool huntsWeakest = false;    // picks the weakest car within reach rather than the nearest
+  glm::dvec2 arenaCentre{0.0};  // m, where the open space is
+};
+
+// Varied deterministically per seed and driver; skill (the difficulty) scales speed and reaction.
+DerbyProfile derbyProfile(uint32_t seed, int driverIndex, double skill);
+
+class DerbyDriver : public Driver {
+ public:
+  explicit DerbyDriver(const DerbyProfile& profile);
+  physics::VehicleInput drive(const DriverView& view) override;
+  int target() const { return target_; }
+
+ private:
+  void lookAround(const DriverView& view);
+
+  DerbyProfile profile_;
+  StuckRecovery recovery_;
+  int target_ = -1;
+  int threat_ = -1;
+  double sinceLook_ = 1e9;  // s since the last look around
+  double pinTime_ = 0.0;    // s the target has been shoved along on our nose
+  double backOff_ = 0.0;    // s of reversing left before the next charge
+  double regroup_ = 0.0;    // s left of driving into the open after backing out of a jam
 };
 
 // Brings a car to rest and holds it there. The foot brake is released near standstill, where

@@ -1,6 +1,7 @@
 #pragma once
 // A running game: world, track or arena, drivers, race. The same scenes serve the demo, the tests
 // and the benchmarks, so a crash measured in bench/ is the crash a player sees.
+#include "crumple/game/derby.hpp"
 #include "crumple/game/drivers.hpp"
 #include "crumple/game/race.hpp"
 #include "crumple/game/track.hpp"
@@ -28,9 +29,11 @@ enum class ScenarioKind {
            // straight with the steering centred: does the damage pull it to one side?
   Arena,   // 12 cars (or opponents + 1) start on a spiral and ram the pile in the middle one by one
   Swipe,   // car 0 runs into a long wall at `angle` to it, its front-left corner first, and slides along
+  Derby,   // a demolition derby: 8 cars (or opponents + 1) in a walled arena, the last one driving wins
 };
 
-// "race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena", "swipe"; nullopt for anything else.
+// "race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena", "swipe", "derby"; nullopt for
+// anything else.
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
 const char* scenarioName(ScenarioKind kind);
 
@@ -49,6 +52,9 @@ struct ScenarioSettings {
   // size] (a race field of several body styles); empty: every car is `vehicle`.
   std::vector<physics::VehicleSettings> fieldVehicles;
   physics::WorldSettings world;
+  // The AI corrects for its car's damage (toe, lost grip). A test switch: off, it drives a damaged
+  // car as if it were whole.
+  bool aiKnowsDamage = true;
 };
 
 // The field body car `car` takes of `fieldSize` (see ScenarioSettings::fieldVehicles); -1: the
@@ -79,6 +85,7 @@ class Session {
   const physics::World& world() const { return *world_; }
   const Track* track() const { return track_.get(); }
   const Race* race() const { return race_.get(); }
+  const Derby* derby() const { return derby_.get(); }
   const std::vector<physics::StaticBox>& walls() const { return walls_; }
 
   int carCount() const { return world_->carCount(); }
@@ -118,11 +125,14 @@ class Session {
 
  private:
   void recoverFlippedCars(double dt);
-  void retireWrecks();
+  void retireWrecks(const std::vector<physics::VehicleInput>& inputs);
   void buildRace();
   void buildArena(double halfSize);
   void buildSpiralArena();
   void buildSwipe();
+  void buildDerby();
+  void updateDerby(const std::vector<physics::VehicleInput>& inputs);
+  std::vector<CarView> carViews() const;
   void addCar(const Placement& placement, std::string name, std::unique_ptr<Driver> driver);
   std::vector<glm::dvec2> groundPositions() const;
 
@@ -130,6 +140,8 @@ class Session {
   std::unique_ptr<physics::World> world_;
   std::unique_ptr<Track> track_;
   std::unique_ptr<Race> race_;
+  std::unique_ptr<Derby> derby_;
+  std::vector<StuckWatch> stuck_;  // race: per car, for retiring a car that cannot get anywhere
   std::vector<physics::StaticBox> walls_;
   std::vector<std::unique_ptr<Driver>> drivers_;
   std::vector<std::string> names_;
