@@ -44,6 +44,7 @@ set(CRUMPLE_MEDIA_DIR "${CMAKE_SOURCE_DIR}/media")
 include(GNUInstallDirs)
 set(CRUMPLE_INSTALL_MEDIA_DIR "${CMAKE_INSTALL_DATADIR}/crumple/media")
 
+add_subdirectory(src/files)
 add_subdirectory(tools)
 add_subdirectory(src/warp)
 add_subdirectory(src/physics)

@@ -328,6 +328,23 @@ void lowPoly(Writer& w) {
   for (int i = 0; i < 4; ++i) w.node("Object.00" + std::to_string(4 + i), wheel, -1, to.map(kWheelCentres[i]));
 }
 
+// A low, flat toy of about 200 vertices, 1.8 x 0.8 x 0.4 units: a slab of a body, a low cabin
+// and four small wheels, nothing named.
+void lowFlat(Writer& w) {
+  const Transform to{glm::mat3(1.0f), 1.0f};
+  const int material = w.material("Material", kPaint), dark = w.material("Material.001", kRubber);
+  std::vector<Section> slab;
+  for (int k = 0; k <= 8; ++k) {
+    const float z = -0.9f + 1.8f * float(k) / 8.0f;
+    slab.push_back({z, 0.4f, 0.38f, 0.06f, std::abs(z) > 0.6f ? 0.24f : 0.28f, 0.03f});
+  }
+  w.node("Cube", w.mesh("Cube", {{loft(slab, 1), material}}, to));
+  w.node("Cube.001", w.mesh("Cube.001", {{box({-0.3f, 0.28f, -0.45f}, {0.3f, 0.4f, 0.2f}), material}}, to));
+  const int wheel = w.mesh("Cylinder", {{cylinder(0.09f, 0.08f, 8), dark}}, to);
+  const glm::vec3 corners[4] = {{0.36f, 0.09f, 0.6f}, {-0.36f, 0.09f, 0.6f}, {0.36f, 0.09f, -0.6f}, {-0.36f, 0.09f, -0.6f}};
+  for (int i = 0; i < 4; ++i) w.node("Cylinder.00" + std::to_string(i + 1), wheel, -1, corners[i]);
+}
+
 void detailed(Writer& w) {
   const Transform to{kFaceMinusX, 4.5f};  // about 8 units wide
   const int paint = w.material("Body_Paint", kPaint), glass = w.material("Window_Glass", kGlass);
@@ -379,7 +396,8 @@ const std::vector<ExportCar>& exportCars() {
                                            {ExportKind::Centimetres, "centimetres"},
                                            {ExportKind::LowPoly, "low_poly"},
                                            {ExportKind::Detailed, "detailed"},
-                                           {ExportKind::Mirrored, "mirrored"}};
+                                           {ExportKind::Mirrored, "mirrored"},
+                                           {ExportKind::LowFlat, "low_flat"}};
   return cars;
 }
 
@@ -391,6 +409,7 @@ bool writeExportCar(ExportKind kind, const std::string& path) {
     case ExportKind::LowPoly: lowPoly(writer); break;
     case ExportKind::Detailed: detailed(writer); break;
     case ExportKind::Mirrored: mirrored(writer); break;
+    case ExportKind::LowFlat: lowFlat(writer); break;
   }
   return writer.write(path);
 }

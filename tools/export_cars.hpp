@@ -15,6 +15,7 @@ enum class ExportKind {
   Detailed,     // ~8 units wide, front towards -X, seats, number plates, separate window meshes, all four
                 // tyres in one primitive of material "Tyre", rims in meshes of their own
   Mirrored,     // +Z forward, the right half drawn by the left half's nodes with scale (-1, 1, 1), textured
+  LowFlat,      // a low, flat toy of about 200 vertices, 1.8 x 0.8 x 0.4 units, +Z forward, nothing named
 };
 
 struct ExportCar {

@@ -1,5 +1,5 @@
 // make_export_car KIND OUT.glb|OUT.gltf — writes one of the export-like test cars (export_cars.hpp):
-// facing_plus_x, centimetres, low_poly, detailed or mirrored.
+// facing_plus_x, centimetres, low_poly, detailed, mirrored or low_flat.
 #include "export_cars.hpp"
 
 #include <cstdio>

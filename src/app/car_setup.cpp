@@ -55,7 +55,15 @@ physics::VehicleSettings vehicleSettingsFor(const model::CarFit& fit, physics::V
   // The defaults put the centre of mass 0.40 m up on a 1.45 m tall car; any car keeps that share
   // of its height (the engine, floor and axles are low, the roof is light).
   constexpr double kMassHeightShare = 0.40 / 1.45;
-  base.centreOfMassDrop = std::max(0.0, base.chassisCentreHeight - kMassHeightShare * fit.bodySize.y);
+  // Within the chassis box whatever the body's shape: a low, flat body on tall wheels would put the
+  // share's height below the box, where no mass of the car can be.
+  constexpr double kLowestMassShare = 0.9;  // of the box's half height, below its centre
+  base.centreOfMassDrop = std::clamp(base.chassisCentreHeight - kMassHeightShare * fit.bodySize.y, 0.0,
+                                     kLowestMassShare * base.chassisHalfExtents.y);
+  // The wheels hang below the box centre: a wheel whose top reaches above it is drawn as it is, but
+  // its suspension is mounted no higher than the box centre allows.
+  constexpr double kLargestWheelShare = 0.95;  // of the ride height
+  base.wheelRadius = std::min(base.wheelRadius, kLargestWheelShare * base.chassisCentreHeight);
   return base;
 }
 

@@ -2,6 +2,7 @@
 
 #include "crumple/app/replay.hpp"
 #include "crumple/app/user_settings.hpp"
+#include "crumple/files/bounded_read.hpp"
 #include "loop.hpp"
 #include "screens.hpp"
 
@@ -24,12 +25,12 @@ namespace {
 // The options a replay file decides: the set-up it was recorded with. Throws std::runtime_error
 // "<file>: <reason>" for a set-up this game cannot run or a car model that is not the recorded one.
 void applyReplay(const Replay& r, const std::string& path, Options& o) {
-  auto bad = [&](const std::string& reason) { return std::runtime_error(path + ": " + reason); };
+  auto bad = [&](const std::string& reason) { return std::runtime_error(files::escapeControl(path) + ": " + reason); };
   const auto kind = game::parseScenarioKind(r.scenario);
   const auto skill = parseDifficulty(r.difficulty);
-  if (!kind) throw bad("unknown scenario '" + r.scenario + "'");
-  if (!skill) throw bad("unknown difficulty '" + r.difficulty + "'");
-  if (r.mode != "smooth" && r.mode != "paper") throw bad("unknown deformation mode '" + r.mode + "'");
+  if (!kind) throw bad("unknown scenario '" + files::escapeControl(r.scenario) + "'");
+  if (!skill) throw bad("unknown difficulty '" + files::escapeControl(r.difficulty) + "'");
+  if (r.mode != "smooth" && r.mode != "paper") throw bad("unknown deformation mode '" + files::escapeControl(r.mode) + "'");
   o.scenario.kind = *kind;
   o.scenario.speed = r.speed;
   o.scenario.overlap = r.overlap;
@@ -48,15 +49,15 @@ void applyReplay(const Replay& r, const std::string& path, Options& o) {
   o.car.forward.reset();
   if (!r.carForward.empty()) {
     o.car.forward = model::parseAxis(r.carForward);
-    if (!o.car.forward) throw bad("unknown car axis '" + r.carForward + "'");
+    if (!o.car.forward) throw bad("unknown car axis '" + files::escapeControl(r.carForward) + "'");
   }
   o.car.length.reset();
   if (r.carLength > 0.0) o.car.length = r.carLength;
   std::string hash;
   try {
     hash = carContentHash(r.carPath);
-  } catch (const std::runtime_error&) {
-    throw bad("its car model " + r.carPath + " cannot be read");
+  } catch (const std::runtime_error& e) {
+    throw bad(std::string("its car model cannot be read: ") + e.what());
   }
   if (hash != r.carHash) throw bad("recorded with another car model (" + r.carPath + " has changed)");
 }

@@ -1,5 +1,8 @@
 #include "crumple/app/options.hpp"
 
+#include "crumple/app/set_up_ranges.hpp"
+#include "crumple/files/bounded_read.hpp"
+
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
 
@@ -26,12 +29,33 @@ struct OptionError {
 
 [[noreturn]] void fail(const std::string& option, const std::string& reason) { throw OptionError{option + ": " + reason}; }
 
+// Plain decimal digits as the contract writes numbers: no sign, no spaces, no hex, no "inf".
+bool isDecimal(const std::string& text, bool fraction) {
+  size_t at = 0;
+  const auto digits = [&] {
+    const size_t start = at;
+    while (at < text.size() && text[at] >= '0' && text[at] <= '9') ++at;
+    return at - start;
+  };
+  size_t whole = digits();
+  if (fraction && at < text.size() && text[at] == '.') {
+    ++at;
+    whole += digits();
+  }
+  if (whole == 0) return false;
+  if (fraction && at < text.size() && (text[at] == 'e' || text[at] == 'E')) {
+    ++at;
+    if (at < text.size() && (text[at] == '+' || text[at] == '-')) ++at;
+    if (digits() == 0) return false;
+  }
+  return at == text.size();
+}
+
 double parseNumber(const std::string& option, const std::string& text, double lo, double hi) {
+  if (!isDecimal(text, true)) fail(option, "expected a decimal number, got '" + text + "'");
   errno = 0;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value))
-    fail(option, "expected a number, got '" + text + "'");
+  const double value = std::strtod(text.c_str(), nullptr);
+  if (errno == ERANGE || !std::isfinite(value)) fail(option, "expected a decimal number, got '" + text + "'");
   if (value < lo || value > hi) {
     std::ostringstream reason;
     reason << "must be between " << lo << " and " << hi << ", got " << text;
@@ -41,11 +65,10 @@ double parseNumber(const std::string& option, const std::string& text, double lo
 }
 
 long parseInteger(const std::string& option, const std::string& text, long lo, long hi) {
+  if (!isDecimal(text, false)) fail(option, "expected a whole number, got '" + text + "'");
   errno = 0;
-  char* end = nullptr;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
-    fail(option, "expected a whole number, got '" + text + "'");
+  const long value = std::strtol(text.c_str(), nullptr, 10);
+  if (errno == ERANGE) fail(option, "expected a whole number, got '" + text + "'");
   if (value < lo || value > hi)
     fail(option, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + text);
   return value;
@@ -79,7 +102,7 @@ glm::vec3 parseTriple(const std::string& option, const std::string& text) {
   for (std::string part; std::getline(stream, part, ',');) parts.push_back(part);
   if (parts.size() != 3 || text.back() == ',') fail(option, "expected three numbers X,Y,Z, got '" + text + "'");
   glm::vec3 out;
-  for (int i = 0; i < 3; ++i) out[i] = float(parseNumber(option, parts[size_t(i)], 1e-4, 10.0));
+  for (int i = 0; i < 3; ++i) out[i] = float(parseNumber(option, parts[size_t(i)], ranges::kMinTolerance, ranges::kMaxTolerance));
   return out;
 }
 
@@ -199,7 +222,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
          o.car.forward = model::parseAxis(v);
          if (!o.car.forward) fail("--car-forward", "expected +x|-x|+z|-z, got '" + v + "'");
        }},
-      {"--car-length", [&](const std::string& v) { o.car.length = parseNumber("--car-length", v, 0.5, 30.0); }},
+      {"--car-length", [&](const std::string& v) { o.car.length = parseNumber("--car-length", v, ranges::kMinCarLength, ranges::kMaxCarLength); }},
       {"--scenario",
        [&](const std::string& v) {
          const auto kind = game::parseScenarioKind(v);
@@ -228,29 +251,29 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
          o.replayPath = v;
          o.menuSkipped = true;
        }},
-      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, 0.0, 120.0); }},
-      {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, 0.0, 1.0); }},
+      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, ranges::kMinSpeed, ranges::kMaxSpeed); }},
+      {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, ranges::kMinOverlap, ranges::kMaxOverlap); }},
       {"--angle",
        [&](const std::string& v) {
-         o.scenario.angle = parseNumber("--angle", v, 0.0, 90.0);
+         o.scenario.angle = parseNumber("--angle", v, ranges::kMinAngle, ranges::kMaxAngle);
          if (!(o.scenario.angle > 0.0)) fail("--angle", "must be more than 0 degrees, got '" + v + "'");
        }},
-      {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, 0, game::kMaxOpponents)); }},
-      {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, 1, 100)); }},
-      {"--seed", [&](const std::string& v) { o.scenario.seed = uint32_t(parseInteger("--seed", v, 0, 4294967295L)); }},
+      {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, ranges::kMinOpponents, ranges::kMaxOpponents)); }},
+      {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, ranges::kMinLaps, ranges::kMaxLaps)); }},
+      {"--seed", [&](const std::string& v) { o.scenario.seed = uint32_t(parseInteger("--seed", v, ranges::kMinSeed, ranges::kMaxSeed)); }},
       {"--mode",
        [&](const std::string& v) {
          o.warp.mode = parseChoice<warp::Mode>("--mode", v, {{"smooth", warp::Mode::Smooth}, {"paper", warp::Mode::Paper}});
        }},
       {"--tolerance", [&](const std::string& v) { o.warp.tolerance = parseTriple("--tolerance", v); }},
-      {"--k", [&](const std::string& v) { o.warp.k = float(parseNumber("--k", v, 0.01, 100.0)); }},
+      {"--k", [&](const std::string& v) { o.warp.k = float(parseNumber("--k", v, ranges::kMinK, ranges::kMaxK)); }},
       {"--warp",
        [&](const std::string& v) {
          o.warpPath = parseChoice<WarpPath>("--warp", v, {{"indexed", WarpPath::Indexed}, {"naive", WarpPath::Naive}});
        }},
       {"--frames",
        [&](const std::string& v) {
-         o.frames = parseInteger("--frames", v, 1, 100000000);
+         o.frames = parseInteger("--frames", v, ranges::kMinFrames, ranges::kMaxFrames);
          o.menuSkipped = true;
        }},
       {"--fast-forward", [&](const std::string& v) { o.fastForward = parseInteger("--fast-forward", v, 0, 100000000); }},
@@ -318,7 +341,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
     if (!o.recordPath.empty() && !o.replayPath.empty()) fail("--record", "cannot record while replaying (--replay)");
     if (const std::string problem = warp::validate(o.warp); !problem.empty()) fail("--tolerance/--k", problem);
   } catch (const OptionError& e) {
-    result.error = e.message;
+    result.error = files::escapeControl(e.message);  // a value with a newline stays on the message's line
   }
   return result;
 }

@@ -1,6 +1,7 @@
 #include "race_screen.hpp"
 
 #include "crumple/app/report.hpp"
+#include "crumple/files/atomic_output.hpp"
 #include "loop.hpp"
 #include "screens.hpp"
 
@@ -9,8 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <numeric>
+#include <sstream>
 
 namespace crumple::app {
 
@@ -398,7 +399,7 @@ void RaceScreen::leave() {
 void RaceScreen::writeOutputs(double wallSeconds) const {
   if (!options_.reportPath.empty()) writeReport(report(wallSeconds), options_.reportPath);
   if (options_.frameTimesPath.empty()) return;
-  std::ofstream out(options_.frameTimesPath);
+  std::ostringstream out;
   out << "frame,ms,warp_ms,upload_ms,impacts,physics_ms,scene_ms,render_ms,swap_ms,cpu_ms,events,redraw_ms\n";
   for (size_t i = 0; i < frameMs_.size(); ++i) {
     const FrameTimes& t = frameTimes_[i];
@@ -406,7 +407,7 @@ void RaceScreen::writeOutputs(double wallSeconds) const {
         << t.sceneMs << ',' << t.renderMs << ',' << t.swapMs << ',' << t.cpuMs << ',' << t.events << ','
         << t.redrawMs << '\n';
   }
-  if (!out) throw std::runtime_error(options_.frameTimesPath + ": cannot write frame times");
+  files::writeFileAtomically(options_.frameTimesPath, out.str(), "the frame times");
 }
 
 RunReport RaceScreen::report(double wallSeconds) const {

@@ -1,13 +1,15 @@
 #include "crumple/app/replay.hpp"
 
+#include "crumple/app/set_up_ranges.hpp"
+#include "crumple/files/atomic_output.hpp"
+#include "crumple/files/bounded_read.hpp"
 #include "crumple/model/sidecar.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace crumple::app {
@@ -19,6 +21,8 @@ constexpr uint32_t kVersion = 1;
 constexpr size_t kStepBytes = 3 * 8 + 1;     // throttle, brake, steer (f64), handbrake (u8)
 constexpr size_t kActionBytes = 8 + 1 + 1;   // step (u64), kind, car (u8)
 constexpr uint32_t kMaxHeaderBytes = 1 << 16;
+// 256 MiB: about 10 million steps, a day of driving at 120 steps a second.
+constexpr size_t kMaxReplayBytes = size_t(256) << 20;
 
 uint64_t fnv1a(const unsigned char* data, size_t size, uint64_t hash = 1469598103934665603ULL) {
   for (size_t i = 0; i < size; ++i) hash = (hash ^ data[i]) * 1099511628211ULL;
@@ -38,7 +42,7 @@ struct Bytes {
 
 class Reader {
  public:
-  Reader(const std::vector<unsigned char>& data, const std::string& path) : data_(data), path_(path) {}
+  Reader(const std::vector<unsigned char>& data, const std::string& path) : data_(data), path_(files::escapeControl(path)) {}
   template <typename T>
   T get(const char* what) {
     need(sizeof(T), what);
@@ -62,9 +66,15 @@ class Reader {
 
  private:
   const std::vector<unsigned char>& data_;
-  const std::string& path_;
+  std::string path_;
   size_t at_ = 0;
 };
+
+std::string fmt(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
 
 std::string hex(uint64_t value) {
   char text[17];
@@ -72,11 +82,6 @@ std::string hex(uint64_t value) {
   return text;
 }
 
-std::vector<unsigned char> slurp(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read " + what);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 nlohmann::json header(const Replay& r) {
   return {{"scenario", r.scenario}, {"speed", r.speed},      {"overlap", r.overlap},     {"opponents", r.opponents},
@@ -86,40 +91,67 @@ nlohmann::json header(const Replay& r) {
           {"player_car", r.playerCar}, {"frames", r.frames}, {"state_hash", r.stateHash}, {"angle", r.angle}};
 }
 
-// Every field must be there with its type; a range check for the numbers that size things.
+// Every field must be there with its type, and in the range the command line allows for it: a
+// recorded set-up is held to the same rules as a typed one (set_up_ranges.hpp).
 void fromHeader(const nlohmann::json& j, Replay& r, const Reader& in) {
   auto field = [&](const char* name) -> const nlohmann::json& {
     if (!j.contains(name)) in.fail(std::string("set-up lacks '") + name + "'");
     return j.at(name);
   };
+  auto outOfRange = [&](const char* name, const std::string& range) {
+    in.fail(std::string("set-up out of range: ") + name + " " + files::escapeControl(j.at(name).dump()) + " (allowed " + range + ")");
+  };
+  // Compared as a double before any conversion, so 2^40 or 3.7 cannot wrap or round into range.
+  auto number = [&](const char* name, double lo, double hi) {
+    const nlohmann::json& v = field(name);
+    if (!v.is_number()) in.fail(std::string("set-up field '") + name + "' is not a number");
+    const double value = v.get<double>();
+    if (!(value >= lo && value <= hi)) outOfRange(name, fmt(lo) + " to " + fmt(hi));
+    return value;
+  };
+  auto whole = [&](const char* name, long lo, long hi) {
+    const nlohmann::json& v = field(name);
+    if (!v.is_number_integer()) in.fail(std::string("set-up field '") + name + "' is not a whole number");
+    const double value = v.get<double>();
+    if (!(value >= double(lo) && value <= double(hi))) outOfRange(name, std::to_string(lo) + " to " + std::to_string(hi));
+    return v.get<long>();
+  };
   try {
     r.scenario = field("scenario").get<std::string>();
-    r.speed = field("speed").get<double>();
-    r.overlap = field("overlap").get<double>();
+    r.speed = number("speed", ranges::kMinSpeed, ranges::kMaxSpeed);
+    r.overlap = number("overlap", ranges::kMinOverlap, ranges::kMaxOverlap);
     // Optional: set-ups recorded before the swipe scenario have none, and need none.
-    if (j.contains("angle")) r.angle = j.at("angle").get<double>();
-    r.opponents = field("opponents").get<int>();
-    r.laps = field("laps").get<int>();
-    r.seed = field("seed").get<uint32_t>();
+    if (j.contains("angle")) r.angle = number("angle", ranges::kMinAngle, ranges::kMaxAngle);
+    // -1: the scenario's own number of opponents (no --opponents given).
+    r.opponents = int(field("opponents") == -1 ? -1 : whole("opponents", ranges::kMinOpponents, ranges::kMaxOpponents));
+    r.laps = int(whole("laps", ranges::kMinLaps, ranges::kMaxLaps));
+    r.seed = uint32_t(whole("seed", ranges::kMinSeed, ranges::kMaxSeed));
     r.difficulty = field("difficulty").get<std::string>();
     r.carPath = field("car").get<std::string>();
     r.carHash = field("car_hash").get<std::string>();
     r.carForward = field("car_forward").get<std::string>();
-    r.carLength = field("car_length").get<double>();
+    // 0: no --car-length given.
+    r.carLength = field("car_length") == 0 ? 0.0 : number("car_length", ranges::kMinCarLength, ranges::kMaxCarLength);
     r.deform = field("deform").get<bool>();
     r.mode = field("mode").get<std::string>();
-    r.tolerance = field("tolerance").get<std::array<double, 3>>();
-    r.k = field("k").get<double>();
+    const nlohmann::json& tolerance = field("tolerance");
+    if (!tolerance.is_array() || tolerance.size() != 3) in.fail("set-up field 'tolerance' is not three numbers");
+    for (size_t i = 0; i < 3; ++i) {
+      if (!tolerance[i].is_number()) in.fail("set-up field 'tolerance' is not three numbers");
+      r.tolerance[i] = tolerance[i].get<double>();
+      if (!(r.tolerance[i] >= ranges::kMinTolerance && r.tolerance[i] <= ranges::kMaxTolerance))
+        outOfRange("tolerance", fmt(ranges::kMinTolerance) + " to " + fmt(ranges::kMaxTolerance) + " each");
+    }
+    r.k = number("k", ranges::kMinK, ranges::kMaxK);
     r.playerControl = field("player_control").get<bool>();
-    r.playerCar = field("player_car").get<int>();
-    r.frames = field("frames").get<long>();
+    r.playerCar = int(whole("player_car", 0, ranges::kMaxOpponents));
+    r.frames = whole("frames", 0, ranges::kMaxFrames);
     r.stateHash = field("state_hash").get<std::string>();
   } catch (const nlohmann::json::exception&) {
     in.fail("set-up field of the wrong type");
   }
-  if (r.frames < 0 || r.playerCar < 0 || r.playerCar > 11) in.fail("set-up out of range (frames or player_car)");
+  if (r.speed < 1.0 && r.scenario != "pull") outOfRange("speed", "at least 1 m/s except in pull");
 }
-
 }  // namespace
 
 void writeReplay(const Replay& replay, const std::string& path) {
@@ -143,14 +175,11 @@ void writeReplay(const Replay& replay, const std::string& path) {
     b.put<uint8_t>(action.car);
   }
   b.put<uint64_t>(fnv1a(b.data.data(), b.data.size()));
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(b.data.data()), std::streamsize(b.data.size()));
-  out.close();
-  if (!out) throw std::runtime_error(path + ": cannot write the replay");
+  files::writeFileAtomically(path, std::string(b.data.begin(), b.data.end()), "the replay");
 }
 
 Replay readReplay(const std::string& path) {
-  const std::vector<unsigned char> data = slurp(path, "the replay");
+  const std::vector<unsigned char> data = files::readBounded(path, kMaxReplayBytes, "replay");
   Reader in(data, path);
   if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
     in.fail("not a Crumple replay (bad magic)");
@@ -170,7 +199,7 @@ Replay readReplay(const std::string& path) {
   if (set.is_discarded() || !set.is_object()) in.fail("set-up is not a JSON object");
   fromHeader(set, r, in);
   const uint64_t steps = in.get<uint64_t>("step count");
-  if (steps > (in.left() - 8) / kStepBytes) in.fail("step count " + std::to_string(steps) + " larger than the file holds");
+  if (in.left() < 8 || steps > (in.left() - 8) / kStepBytes) in.fail("step count " + std::to_string(steps) + " larger than the file holds");
   r.inputs.resize(size_t(steps));
   for (physics::VehicleInput& input : r.inputs) {
     input.throttle = in.get<double>("input");
@@ -200,12 +229,11 @@ Replay readReplay(const std::string& path) {
 }
 
 std::string carContentHash(const std::string& modelPath) {
-  const std::vector<unsigned char> model = slurp(modelPath, "the car model");
+  const std::vector<unsigned char> model = files::readBounded(modelPath, model::kMaxModelFileBytes, "car model");
   uint64_t hash = fnv1a(model.data(), model.size());
   const std::string sidecar = model::sidecarPath(modelPath);
-  std::error_code ec;
-  if (std::filesystem::exists(sidecar, ec)) {
-    const std::vector<unsigned char> extra = slurp(sidecar, "the sidecar");
+  if (files::pathExists(sidecar)) {
+    const std::vector<unsigned char> extra = files::readBounded(sidecar, model::kMaxSidecarBytes, "sidecar");
     hash = fnv1a(extra.data(), extra.size(), hash);
   }
   return hex(hash);

@@ -1,10 +1,11 @@
 #include "crumple/app/report.hpp"
 
+#include "crumple/files/atomic_output.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 
 namespace crumple::app {
@@ -101,9 +102,7 @@ std::string toJson(const RunReport& r) {
 }
 
 void writeReport(const RunReport& report, const std::string& path) {
-  std::ofstream out(path);
-  out << toJson(report);
-  if (!out) throw std::runtime_error(path + ": cannot write the report");
+  files::writeFileAtomically(path, toJson(report), "the report");
 }
 
 double percentile(std::vector<double> values, double p) {

@@ -1,15 +1,18 @@
 #include "crumple/app/user_settings.hpp"
 
+#include "crumple/app/options.hpp"
+#include "crumple/files/atomic_output.hpp"
+#include "crumple/files/bounded_read.hpp"
 #include "crumple/game/session.hpp"
-
 #include "player_input.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace crumple::app {
 
@@ -25,15 +28,16 @@ std::string xdgDir(const char* variable, const char* fallbackUnderHome) {
   return std::string(home && home[0] ? home : ".") + "/" + fallbackUnderHome + "/crumple";
 }
 
-[[noreturn]] void bad(const std::string& path, const std::string& reason) { throw std::runtime_error(path + ": " + reason); }
+constexpr size_t kMaxSettingsBytes = 1 << 20;
+
+[[noreturn]] void bad(const std::string& path, const std::string& reason) {
+  throw std::runtime_error(files::escapeControl(path) + ": " + reason);
+}
 
 // The file's JSON object, or nullopt when there is no file.
 std::optional<json> readObject(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return std::nullopt;
-  std::ifstream in(path);
-  if (!in) bad(path, "cannot read");
-  json j = json::parse(in, nullptr, false);
+  if (!files::pathExists(path)) return std::nullopt;
+  json j = json::parse(files::readTextBounded(path, kMaxSettingsBytes, "settings file"), nullptr, false);
   if (j.is_discarded() || !j.is_object()) bad(path, "not a JSON object");
   return j;
 }
@@ -41,27 +45,38 @@ std::optional<json> readObject(const std::string& path) {
 void writeObject(const json& j, const std::string& path) {
   std::error_code ec;
   fs::create_directories(fs::path(path).parent_path(), ec);
-  // Written beside and renamed, so a crash mid-write never leaves half a file.
-  const std::string temporary = path + ".tmp";
-  std::ofstream out(temporary, std::ios::trunc);
-  out << j.dump(2) << '\n';
-  out.close();
-  if (!out) bad(path, "cannot write");
-  fs::rename(temporary, path, ec);
-  if (ec) bad(path, "cannot write: " + ec.message());
+  files::writeFileAtomically(path, j.dump(2) + "\n", "the settings");
 }
 
+// Checked as a double before it is converted: a width of 4294968296 must not wrap into range.
 template <typename T>
 T number(const std::string& path, const json& j, const char* name, T lo, T hi) {
   if (!j.is_number()) bad(path, std::string(name) + ": expected a number");
-  const T value = j.get<T>();
-  if (!(value >= lo && value <= hi)) bad(path, std::string(name) + ": out of range");
-  return value;
+  if (std::is_integral_v<T> && !j.is_number_integer()) bad(path, std::string(name) + ": expected a whole number");
+  const double value = j.get<double>();
+  if (!(value >= double(lo) && value <= double(hi)))
+    bad(path, std::string(name) + ": out of range (" + std::to_string(lo) + " to " + std::to_string(hi) + ")");
+  return std::is_integral_v<T> ? T(j.get<int64_t>()) : T(value);
 }
 
 std::string text(const std::string& path, const json& j, const char* name) {
   if (!j.is_string()) bad(path, std::string(name) + ": expected a string");
   return j.get<std::string>();
+}
+
+// A menu choice must be one the menu offers.
+std::string choice(const std::string& path, const json& j, const char* name, bool (*known)(const std::string&)) {
+  const std::string value = text(path, j, name);
+  if (!known(value)) bad(path, std::string(name) + ": unknown value '" + files::escapeControl(value) + "'");
+  return value;
+}
+
+bool knownMode(const std::string& v) { return game::parseScenarioKind(v).has_value(); }
+bool knownColour(const std::string& v) { return game::liveryPaint(v).has_value(); }
+bool knownDifficulty(const std::string& v) { return parseDifficulty(v).has_value(); }
+// A model path: printable and of a length a file system takes.
+bool plausibleCarPath(const std::string& v) {
+  return v.size() <= 4096 && std::none_of(v.begin(), v.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
 }
 
 }  // namespace
@@ -94,12 +109,12 @@ UserSettings loadSettings(const std::string& path) {
     else if (name == "keys") {
       if (!value.is_object()) bad(path, "keys: expected an object of action: [key names]");
       for (const auto& [action, keys] : value.items()) {
-        if (!s.keys.contains(action)) bad(path, "keys: unknown action '" + action + "'");
+        if (!s.keys.contains(action)) bad(path, "keys: unknown action '" + files::escapeControl(action) + "'");
         if (!keys.is_array() || keys.empty()) bad(path, "keys." + action + ": expected a list of key names");
         std::vector<std::string> names;
         for (const json& key : keys) {
           const std::string keyName = text(path, key, "keys");
-          if (keyCode(keyName) < 0) bad(path, "keys." + action + ": unknown key '" + keyName + "'");
+          if (keyCode(keyName) < 0) bad(path, "keys." + action + ": unknown key '" + files::escapeControl(keyName) + "'");
           names.push_back(keyName);
         }
         s.keys[action] = names;
@@ -107,16 +122,16 @@ UserSettings loadSettings(const std::string& path) {
     } else if (name == "menu") {
       if (!value.is_object()) bad(path, "menu: expected an object");
       for (const auto& [field, v] : value.items()) {
-        if (field == "mode") s.menu.mode = text(path, v, "menu.mode");
-        else if (field == "car") s.menu.car = text(path, v, "menu.car");
-        else if (field == "colour") s.menu.colour = text(path, v, "menu.colour");
+        if (field == "mode") s.menu.mode = choice(path, v, "menu.mode", knownMode);
+        else if (field == "car") s.menu.car = choice(path, v, "menu.car", plausibleCarPath);
+        else if (field == "colour") s.menu.colour = choice(path, v, "menu.colour", knownColour);
         else if (field == "opponents") s.menu.opponents = number(path, v, "menu.opponents", 0, game::kMaxOpponents);
         else if (field == "laps") s.menu.laps = number(path, v, "menu.laps", 1, 100);
-        else if (field == "difficulty") s.menu.difficulty = text(path, v, "menu.difficulty");
-        else bad(path, "menu: unknown field '" + field + "'");
+        else if (field == "difficulty") s.menu.difficulty = choice(path, v, "menu.difficulty", knownDifficulty);
+        else bad(path, "menu: unknown field '" + files::escapeControl(field) + "'");
       }
     } else {
-      bad(path, "unknown field '" + name + "'");
+      bad(path, "unknown field '" + files::escapeControl(name) + "'");
     }
   }
   return s;

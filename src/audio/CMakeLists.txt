@@ -5,4 +5,4 @@ add_library(crumple_audio
   mixer.cpp
 )
 target_include_directories(crumple_audio PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(crumple_audio PUBLIC glm::glm PRIVATE PkgConfig::OPENAL)
+target_link_libraries(crumple_audio PUBLIC crumple_files glm::glm PRIVATE PkgConfig::OPENAL)

@@ -1,5 +1,7 @@
 #include "crumple/audio/wav.hpp"
 
+#include "crumple/files/bounded_read.hpp"
+
 #include <cstring>
 #include <stdexcept>
 
@@ -7,23 +9,17 @@ namespace crumple::audio {
 
 namespace {
 
-void put16(std::ofstream& out, uint16_t v) {
-  const char b[2] = {char(v & 0xFF), char(v >> 8)};
-  out.write(b, 2);
-}
-void put32(std::ofstream& out, uint32_t v) {
-  const char b[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF), char(v >> 24)};
-  out.write(b, 4);
-}
+void put16(std::string& out, uint16_t v) { out += {char(v & 0xFF), char(v >> 8)}; }
+void put32(std::string& out, uint32_t v) { out += {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF), char(v >> 24)}; }
 uint32_t get32(const unsigned char* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
 uint16_t get16(const unsigned char* p) { return uint16_t(p[0] | p[1] << 8); }
 
 // The canonical 44-byte header of a PCM WAV of `frames` frames.
-void writeHeader(std::ofstream& out, int channels, int sampleRate, size_t frames) {
+std::string header(int channels, int sampleRate, size_t frames) {
   const uint32_t dataBytes = uint32_t(frames * size_t(channels) * 2);
-  out.write("RIFF", 4);
+  std::string out = "RIFF";
   put32(out, 36 + dataBytes);
-  out.write("WAVEfmt ", 8);
+  out += "WAVEfmt ";
   put32(out, 16);                                  // fmt chunk size
   put16(out, 1);                                   // PCM
   put16(out, uint16_t(channels));
@@ -31,44 +27,38 @@ void writeHeader(std::ofstream& out, int channels, int sampleRate, size_t frames
   put32(out, uint32_t(sampleRate * channels * 2)); // bytes per second
   put16(out, uint16_t(channels * 2));              // bytes per frame
   put16(out, 16);                                  // bits per sample
-  out.write("data", 4);
+  out += "data";
   put32(out, dataBytes);
+  return out;
 }
+
+// A WAV to read back: a test's, of minutes of sound at most.
+constexpr size_t kMaxWavBytes = size_t(1) << 30;
 
 }  // namespace
 
 WavWriter::WavWriter(const std::string& path, int channels, int sampleRate)
-    : path_(path), out_(path, std::ios::binary | std::ios::trunc), channels_(channels), sampleRate_(sampleRate) {
-  if (!out_) throw std::runtime_error(path + ": cannot write the audio file");
-  writeHeader(out_, channels_, sampleRate_, 0);  // sizes patched by finish()
-}
-
-WavWriter::~WavWriter() {
-  try {
-    finish();
-  } catch (const std::exception&) {  // a destructor cannot report it; finish() called explicitly does
-  }
+    : out_(path, "the audio file"), channels_(channels), sampleRate_(sampleRate) {
+  const std::string h = header(channels_, sampleRate_, 0);  // sizes patched by finish()
+  out_.write(h.data(), h.size());
 }
 
 void WavWriter::write(const int16_t* samples, size_t frames) {
   // WAV is little-endian, as is every platform Crumple builds for (x86-64).
-  out_.write(reinterpret_cast<const char*>(samples), std::streamsize(frames * size_t(channels_) * 2));
+  out_.write(samples, frames * size_t(channels_) * 2);
   frames_ += frames;
 }
 
 void WavWriter::finish() {
   if (finished_) return;
   finished_ = true;
-  out_.seekp(0);
-  writeHeader(out_, channels_, sampleRate_, frames_);
-  out_.close();
-  if (!out_) throw std::runtime_error(path_ + ": cannot write the audio file");
+  const std::string h = header(channels_, sampleRate_, frames_);
+  out_.writeAt(0, h.data(), h.size());
+  out_.commit();
 }
 
 WavData readWav(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<unsigned char> bytes = files::readBounded(path, kMaxWavBytes, "WAV file");
   auto bad = [&](const char* why) { return std::runtime_error(path + ": not a 16-bit PCM WAV (" + why + ")"); };
   if (bytes.size() < 12 || std::memcmp(bytes.data(), "RIFF", 4) != 0 || std::memcmp(bytes.data() + 8, "WAVE", 4) != 0)
     throw bad("no RIFF/WAVE header");

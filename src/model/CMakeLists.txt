@@ -10,5 +10,5 @@ add_library(crumple_model
 target_include_directories(crumple_model PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${STB_IMAGE_DIR})
 # libstb (which libtinygltf itself links) for stbi_info_from_memory: image sizes are checked before decoding.
 find_library(STB_LIBRARY stb REQUIRED)
-target_link_libraries(crumple_model PUBLIC crumple_warp glm::glm
+target_link_libraries(crumple_model PUBLIC crumple_warp crumple_files glm::glm
   PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY})

@@ -2,9 +2,11 @@
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -399,12 +401,52 @@ std::array<FittedWheel, 4> generatedWheels(const Box& lower) {
   throw ModelError(model.path + ": " + reason);
 }
 
+std::string metres(double value, int decimals = 2) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+// The lengths (m) at which a body of these proportions would be a car's size; empty (lo > hi)
+// when no scale makes it one.
+std::pair<double, double> lengthsThatFit(double width, double height, double length) {
+  const double lo = std::max({kMinFittedSize.z, kMinFittedSize.x * length / width, kMinFittedSize.y * length / height});
+  const double hi = std::min({kMaxFittedSize.z, kMaxFittedSize.x * length / width, kMaxFittedSize.y * length / height});
+  return {lo, hi};
+}
+
+// A fitted body outside the sizes a car can be is refused in the user's terms: its size, the
+// limits, and the option that fixes it (a length that fits, or the other axis as the front).
+void checkFittedSize(const CarModel& model, const CarFit& fit) {
+  const glm::dvec3 size = fit.bodySize;  // width, height, length
+  if (glm::all(glm::greaterThanEqual(size, kMinFittedSize)) && glm::all(glm::lessThanEqual(size, kMaxFittedSize))) return;
+  std::string reason = "the car is fitted to " + metres(size.z) + " m long, " + metres(size.x) + " m wide and " +
+                       metres(size.y) + " m high; a car must be " + metres(kMinFittedSize.z, 1) + "-" +
+                       metres(kMaxFittedSize.z, 1) + " m long, " + metres(kMinFittedSize.x, 1) + "-" +
+                       metres(kMaxFittedSize.x, 1) + " m wide and " + metres(kMinFittedSize.y, 1) + "-" +
+                       metres(kMaxFittedSize.y, 1) + " m high: ";
+  const auto lengthFix = [](std::pair<double, double> fits) {
+    const double pick = std::clamp(kDefaultLength, fits.first, fits.second);
+    return "--car-length " + metres(pick, 1) + " (or \"length\" in the sidecar)";
+  };
+  const bool alongZ = fit.forward == Axis::PlusZ || fit.forward == Axis::MinusZ;
+  if (const auto fits = lengthsThatFit(size.x, size.y, size.z); fits.first <= fits.second) {
+    reason += lengthFix(fits) + " fits it";
+  } else if (const auto turned = lengthsThatFit(size.z, size.y, size.x); turned.first <= turned.second) {
+    reason += "it may face another way: --car-forward " + std::string(alongZ ? "+x or -x" : "+z or -z") +
+              " (or \"forward\" in the sidecar) with " + lengthFix(turned);
+  } else {
+    reason += "no length makes these proportions a car's; check the model's units and up axis";
+  }
+  failFit(model, reason);
+}
+
 }  // namespace
 
 std::optional<Axis> parseAxis(const std::string& text) {
-  if (text == "+x" || text == "x") return Axis::PlusX;
+  if (text == "+x") return Axis::PlusX;
   if (text == "-x") return Axis::MinusX;
-  if (text == "+z" || text == "z") return Axis::PlusZ;
+  if (text == "+z") return Axis::PlusZ;
   if (text == "-z") return Axis::MinusZ;
   return std::nullopt;
 }
@@ -522,6 +564,8 @@ CarFit fitCar(CarModel& model, const FitSettings& settings) {
   const double volumeShare =
       (fit.bodySize.x * overallHeight * fit.bodySize.z) / (kReferenceSize.x * kReferenceSize.y * kReferenceSize.z);
   fit.mass = settings.mass ? *settings.mass : std::clamp(kReferenceMass * volumeShare, kMinMass, kMaxMass);
+
+  checkFittedSize(model, fit);
 
   mesh = std::move(body);
   model.parts = std::move(bodyParts);

@@ -1,5 +1,7 @@
 #include "crumple/model/model.hpp"
 
+#include "crumple/files/bounded_read.hpp"
+
 #include <stb_image.h>
 #include <tiny_gltf.h>
 
@@ -14,7 +16,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <map>
 
@@ -24,7 +25,6 @@ namespace {
 // Limits that keep any input, however hostile, to a bounded load time (well under a second) and
 // memory: a file of a few kilobytes can instance one large accessor from thousands of nodes, or
 // hold a PNG that decodes to gigabytes.
-constexpr std::uintmax_t kMaxFileBytes = 1u << 30;
 constexpr size_t kMaxVertices = 4'000'000;
 constexpr size_t kMaxIndices = 24'000'000;
 constexpr int kMaxImageSide = 8192;
@@ -87,30 +87,41 @@ bool loadImageWithinLimits(tinygltf::Image* image, const int imageIndex, std::st
   return tinygltf::LoadImageData(image, imageIndex, err, warn, requiredWidth, requiredHeight, bytes, size, nullptr);
 }
 
-std::vector<unsigned char> readFileBytes(const std::string& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    fail(path, std::filesystem::exists(path, error) ? "not a regular file" : "no such file");
+std::vector<unsigned char> readFileBytes(const std::string& path, const std::string& what) {
+  try {
+    return files::readBounded(path, kMaxModelFileBytes, what);
+  } catch (const files::FileError& e) {
+    throw ModelError(e.what());
   }
-  const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (error) fail(path, "cannot read the file size: " + error.message());
-  if (size == 0) fail(path, "empty file, not glTF");
-  if (size > kMaxFileBytes) fail(path, "file too large for a car model (" + std::to_string(size) + " bytes)");
-  std::vector<unsigned char> bytes(size);
-  std::ifstream file(path, std::ios::binary);
-  if (!file.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
-    fail(path, "cannot read the file");
+}
+
+// Buffer and image URIs are read like the model itself: regular files only, bounded; and a URI
+// is a plain path (tinygltf's default expands it with wordexp, as a shell would).
+bool fileExists(const std::string& path, void*) { return files::pathExists(path); }
+std::string samePath(const std::string& path, void*) { return path; }
+bool readReferencedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  try {
+    *out = files::readBounded(path, kMaxModelFileBytes, "file the model refers to");
+    return true;
+  } catch (const files::FileError& e) {
+    *err += e.what();
+    return false;
   }
-  return bytes;
+}
+bool refuseWriting(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  *err += "loading a car model writes no files";
+  return false;
 }
 
 // tinygltf parses JSON, decodes buffers (data URIs, the .glb BIN chunk, .bin files relative to the
 // model) and images. It checks little of what it returns; the Loader below does.
 tinygltf::Model parseGltf(const std::string& path) {
-  const std::vector<unsigned char> bytes = readFileBytes(path);
+  const std::vector<unsigned char> bytes = readFileBytes(path, "car model");
+  if (bytes.empty()) fail(path, "empty file, not glTF");
   const std::string baseDir = std::filesystem::path(path).parent_path().string();
   tinygltf::TinyGLTF parser;
   parser.SetImageLoader(loadImageWithinLimits, nullptr);
+  parser.SetFsCallbacks({fileExists, samePath, readReferencedFile, refuseWriting, nullptr});
   tinygltf::Model model;
   std::string error, warning;
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
@@ -223,38 +234,62 @@ class Loader {
     return roots;
   }
 
-  // Depth-first walk with an explicit stack (a deep chain of nodes cannot overflow ours). Nodes
-  // must form trees: a node reached twice is either its own ancestor (a cycle) or has two
-  // parents, and both would multiply the work without end.
+  // Depth-first walk with an explicit stack, each node's transform to the car computed once from its
+  // parent's. Nodes must form trees: a node reached twice is either its own ancestor (a cycle) or has
+  // two parents, and both would multiply the work without end. Nesting and instancing are bounded
+  // (kMaxNodeDepth, kMaxMeshInstances) so the work stays linear in the file.
   std::vector<DrawnMesh> drawnMeshes() const {
     struct Visit {
       int node;
       int parent;
-      glm::dmat4 parentToCar;
-      std::string parentPath;
+      int depth;
     };
     std::vector<Visit> pending;
     const std::vector<int> roots = sceneRoots();
-    for (auto root = roots.rbegin(); root != roots.rend(); ++root) pending.push_back({*root, -1, glm::dmat4(1.0), ""});
+    for (auto root = roots.rbegin(); root != roots.rend(); ++root) pending.push_back({*root, -1, 1});
     std::vector<int> parentOf(gltf_.nodes.size(), -1);
     std::vector<bool> visited(gltf_.nodes.size(), false);
+    std::vector<glm::dmat4> toCar(gltf_.nodes.size(), glm::dmat4(1.0));
     std::vector<DrawnMesh> drawn;
     while (!pending.empty()) {
       const Visit visit = pending.back();
       pending.pop_back();
       checkNodeReference(visit.node, visit.parent);
       if (visited[visit.node]) failRevisit(visit.node, visit.parent, parentOf);
+      if (visit.depth > kMaxNodeDepth) {
+        fail("node " + std::to_string(visit.node) + " is nested " + std::to_string(visit.depth) + " deep (limit " +
+             std::to_string(kMaxNodeDepth) + ")");
+      }
       visited[visit.node] = true;
       parentOf[visit.node] = visit.parent;
       const tinygltf::Node& node = gltf_.nodes[visit.node];
-      const glm::dmat4 toCar = visit.parentToCar * checkedLocalTransform(visit.node);
-      const std::string path = visit.parentPath.empty() ? node.name : visit.parentPath + "/" + node.name;
-      if (node.mesh >= 0) drawn.push_back({node.mesh, toCar, path});
+      toCar[visit.node] = (visit.parent < 0 ? glm::dmat4(1.0) : toCar[visit.parent]) * checkedLocalTransform(visit.node);
+      if (node.mesh >= 0) {
+        if (drawn.size() == kMaxMeshInstances) {
+          fail("more than " + std::to_string(kMaxMeshInstances) + " nodes draw a mesh (limit " +
+               std::to_string(kMaxMeshInstances) + ")");
+        }
+        drawn.push_back({node.mesh, toCar[visit.node], nodePath(visit.node, parentOf)});
+      }
       for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) {
-        pending.push_back({*child, visit.node, toCar, path});
+        pending.push_back({*child, visit.node, visit.depth + 1});
       }
     }
     return drawn;
+  }
+
+  // Names of the node and its ancestors, root first, '/'-separated; a name longer than any a part
+  // is known by is cut, so a path stays a few kilobytes however long the file's names are.
+  std::string nodePath(int node, const std::vector<int>& parentOf) const {
+    constexpr size_t kLongestName = 256;
+    std::vector<int> chain;
+    for (int at = node; at >= 0; at = parentOf[at]) chain.push_back(at);
+    std::string path;
+    for (auto at = chain.rbegin(); at != chain.rend(); ++at) {
+      if (!path.empty()) path += '/';
+      path += gltf_.nodes[*at].name.substr(0, kLongestName);
+    }
+    return path;
   }
 
   void checkNodeReference(int node, int parent) const {

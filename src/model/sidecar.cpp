@@ -1,10 +1,11 @@
 #include "crumple/model/sidecar.hpp"
 
+#include "crumple/files/bounded_read.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 namespace crumple::model {
@@ -26,9 +27,9 @@ class SidecarReader {
         settings.forward = parseAxis(value.get<std::string>());
         if (!settings.forward) fail(key, "expected one of \"+x\", \"-x\", \"+z\", \"-z\", got \"" + value.get<std::string>() + "\"");
       } else if (key == "length") {
-        settings.length = positive(key, value, 0.5, 30.0);
+        settings.length = positive(key, value, kMinCarLengthOption, kMaxCarLengthOption);
       } else if (key == "mass") {
-        settings.mass = positive(key, value, 50.0, 50000.0);
+        settings.mass = positive(key, value, kMinCarMass, kMaxCarMass);
       } else if (key == "wheels") {
         settings.wheelNodes = wheelNames(value);
       } else if (key == "stiffness") {
@@ -46,14 +47,16 @@ class SidecarReader {
   }
 
   json parse() const {
-    std::ifstream in(path_);
-    if (!in) fail("(file)", "cannot be read");
-    std::stringstream text;
-    text << in.rdbuf();
+    std::string text;
     try {
-      return json::parse(text.str());
-    } catch (const json::parse_error& e) {
-      // nlohmann's message is one line: "[json.exception.parse_error.101] parse error at line 1, ...".
+      text = files::readTextBounded(path_, kMaxSidecarBytes, "sidecar");
+    } catch (const files::FileError& e) {
+      throw ModelError(e.what());
+    }
+    try {
+      return json::parse(text);
+    } catch (const json::exception& e) {
+      // A parse error, or a number too large for a double (1e309): nlohmann's message is one line.
       fail("(file)", std::string("not valid JSON: ") + e.what());
     }
   }
@@ -98,7 +101,7 @@ class SidecarReader {
     for (size_t z = 0; z < kZoneNames.size(); ++z) {
       const std::string field = std::string("stiffness.") + kZoneNames[z];
       if (!value.contains(kZoneNames[z])) fail(field, "missing (every zone needs a stiffness, N/m)");
-      zones[z] = positive(field, value[kZoneNames[z]], 1e3, 1e9);
+      zones[z] = positive(field, value[kZoneNames[z]], kMinZoneStiffness, kMaxZoneStiffness);
     }
     for (const auto& [zone, unused] : value.items()) {
       if (std::find(kZoneNames.begin(), kZoneNames.end(), zone) == kZoneNames.end())
@@ -118,8 +121,7 @@ std::string sidecarPath(const std::string& modelPath) {
 
 FitSettings readSidecar(const std::string& modelPath) {
   const std::string path = sidecarPath(modelPath);
-  std::error_code error;
-  if (!std::filesystem::exists(path, error)) return {};
+  if (!files::pathExists(path)) return {};
   return SidecarReader(path).read();
 }
 

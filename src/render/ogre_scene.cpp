@@ -1,5 +1,7 @@
 #include "ogre_scene.hpp"
 
+#include "crumple/files/atomic_output.hpp"
+#include "crumple/files/bounded_read.hpp"
 #include "crumple/render/window.hpp"
 #include "shadow_receiver.hpp"
 #include "textures.hpp"
@@ -439,9 +441,14 @@ void OgreScene::saveScreenshot(const std::string& path) {
   try {
     // Read the back buffer while it holds a frame: after the caller's swap its contents are undefined.
     renderFrame();
-    renderWindow_->writeContentsToFile(path);
+    Ogre::Image image(renderWindow_->suggestPixelFormat(), renderWindow_->getWidth(), renderWindow_->getHeight());
+    const Ogre::PixelBox pixels = image.getPixelBox();
+    renderWindow_->copyContentsToMemory(pixels, pixels);
+    // Encoded in memory and written whole: a failed write leaves the old picture, never half a PNG.
+    const Ogre::DataStreamPtr png = image.encode("png");
+    files::writeFileAtomically(path, png->getAsString(), "the screenshot");
   } catch (const Ogre::Exception& e) {
-    throw std::runtime_error(path + ": cannot write screenshot: " + e.getDescription());
+    throw files::OutputError(files::escapeControl(path) + ": cannot write the screenshot: " + e.getDescription());
   }
 }
 

@@ -15,7 +15,7 @@ gtest_discover_tests(app_tests TEST_PREFIX "app.")
 
 # The command line is part of the contract: these run the real binary (headless, but for one
 # windowed race under the display scripts/test provides).
-add_executable(app_cli_tests cli_test.cpp play_test.cpp)
+add_executable(app_cli_tests cli_test.cpp play_test.cpp hostile_input_test.cpp)
 target_include_directories(app_cli_tests PRIVATE ${STB_IMAGE_DIR} ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(app_cli_tests PRIVATE crumple_export_cars crumple_app crumple_audio nlohmann_json::nlohmann_json ${STB_LIBRARY}
   GTest::gtest_main)

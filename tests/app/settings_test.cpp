@@ -73,7 +73,16 @@ TEST_F(SettingsFiles, BadSettingsAreRefusedNamingFileAndField) {
            {"{\"keys\": {\"fly\": [\"F\"]}}", "fly"},
            {"{\"keys\": {\"brake\": []}}", "keys.brake"},
            {"{\"keys\": {\"brake\": [\"Hyper\"]}}", "Hyper"},
-           {"{\"menu\": {\"laps\": 0}}", "menu.laps"}}) {
+           {"{\"menu\": {\"laps\": 0}}", "menu.laps"},
+           {"{\"width\": 4294968296}", "width"},  // would wrap to 1000 as a 32-bit int
+           {"{\"width\": 1280.5}", "width"},
+           {"{\"height\": -4294966576}", "height"},
+           {"{\"menu\": {\"opponents\": 4294967299}}", "menu.opponents"},
+           {"{\"menu\": {\"colour\": \"ultraviolet\"}}", "menu.colour"},
+           {"{\"menu\": {\"mode\": \"demolition\"}}", "menu.mode"},
+           {"{\"menu\": {\"difficulty\": \"insane\"}}", "menu.difficulty"},
+           {"{\"menu\": {\"car\": \"a\\nb.glb\"}}", "menu.car"},
+           {"{\"keys\": {\"brake\": [\"B\\u001b[2J\"]}}", "\\x1b[2J"}}) {
     const std::string path = write(text);
     try {
       loadSettings(path);

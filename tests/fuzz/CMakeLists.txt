@@ -1,5 +1,6 @@
-# The glTF-to-body fuzz target, a project of its own: it needs clang's libFuzzer, and compiles only
-# the model loader and the warp module (no Ogre, no ODE). Built and run by scripts/fuzz.
+# The fuzz targets, a project of its own: it needs clang's libFuzzer, and compiles the game's
+# modules without Ogre (glTF to body, the replay reader, the sidecar and settings parsers, the
+# network message decoder). Built and run by scripts/fuzz.
 cmake_minimum_required(VERSION 3.20)
 project(CrumpleFuzz LANGUAGES CXX)
 
@@ -18,15 +19,40 @@ find_package(glm REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_path(STB_IMAGE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
+find_package(PkgConfig REQUIRED)
 
-file(GLOB WARP_SOURCES CONFIGURE_DEPENDS ${CRUMPLE_ROOT}/src/warp/*.cpp)
-file(GLOB MODEL_SOURCES CONFIGURE_DEPENDS ${CRUMPLE_ROOT}/src/model/*.cpp)
-add_executable(gltf_body_fuzzer gltf_body_fuzzer.cpp tinygltf_impl.cpp ${MODEL_SOURCES} ${WARP_SOURCES})
-target_include_directories(gltf_body_fuzzer PRIVATE ${CRUMPLE_ROOT}/include ${STB_IMAGE_DIR})
-target_compile_options(gltf_body_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-  -fno-omit-frame-pointer)
-target_link_options(gltf_body_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(gltf_body_fuzzer PRIVATE glm::glm nlohmann_json::nlohmann_json ${STB_LIBRARY})
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
+find_package(ZLIB REQUIRED)
+find_package(glfw3 3.3 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+set(FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+# The game's code under test, instrumented for coverage once and shared by every target.
+foreach(module files warp model physics game net)
+  file(GLOB sources CONFIGURE_DEPENDS ${CRUMPLE_ROOT}/src/${module}/*.cpp)
+  list(APPEND CORE_SOURCES ${sources})
+endforeach()
+list(APPEND CORE_SOURCES tinygltf_impl.cpp ${CRUMPLE_ROOT}/src/app/replay.cpp ${CRUMPLE_ROOT}/src/app/user_settings.cpp
+  ${CRUMPLE_ROOT}/src/app/player_input.cpp ${CRUMPLE_ROOT}/src/app/options.cpp)
+add_library(crumple_fuzz_core STATIC ${CORE_SOURCES})
+target_include_directories(crumple_fuzz_core PUBLIC ${CRUMPLE_ROOT}/include PRIVATE ${CRUMPLE_ROOT}/src/app ${STB_IMAGE_DIR})
+target_compile_options(crumple_fuzz_core PRIVATE -fsanitize=fuzzer-no-link ${FUZZ_FLAGS})
+target_compile_definitions(crumple_fuzz_core PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_ROOT}/media")
+target_link_libraries(crumple_fuzz_core PUBLIC glm::glm nlohmann_json::nlohmann_json ${STB_LIBRARY} PkgConfig::ODE
+  PkgConfig::ENET ZLIB::ZLIB glfw Threads::Threads)
+
+# One target per decoder: bytes in, a refusal or a value within the contract's ranges out.
+foreach(target gltf_body_fuzzer replay_fuzzer sidecar_fuzzer settings_fuzzer net_message_fuzzer)
+  add_executable(${target} ${target}.cpp)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${FUZZ_FLAGS})
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer ${FUZZ_FLAGS})
+  target_link_libraries(${target} PRIVATE crumple_fuzz_core)
+endforeach()
+
+add_executable(make_decoder_seeds make_decoder_seeds.cpp)
+target_link_options(make_decoder_seeds PRIVATE -fsanitize=fuzzer-no-link ${FUZZ_FLAGS})
+target_link_libraries(make_decoder_seeds PRIVATE crumple_fuzz_core)
 
 add_executable(make_seeds make_seeds.cpp)
 target_include_directories(make_seeds PRIVATE ${STB_IMAGE_DIR})

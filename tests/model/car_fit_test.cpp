@@ -55,6 +55,7 @@ const std::map<tools::ExportKind, Expected> kExpected{
 
 TEST_F(CarFitTest, EveryExportIsTurnedScaledAndKeepsItsOwnWheels) {
   for (const tools::ExportCar& car : tools::exportCars()) {
+    if (car.kind == tools::ExportKind::LowFlat) continue;  // not a sedan's proportions: its own test
     SCOPED_TRACE(car.name);
     model::CarModel m = model::loadCarModel(write(car));
     const model::CarFit fit = model::fitCar(m, {});
@@ -235,6 +236,8 @@ TEST(ParseAxis, KnowsTheFourHorizontalAxes) {
   EXPECT_EQ(model::parseAxis("-z"), model::Axis::MinusZ);
   EXPECT_FALSE(model::parseAxis("+y"));
   EXPECT_FALSE(model::parseAxis(""));
+  EXPECT_FALSE(model::parseAxis("x")) << "the sign is required";
+  EXPECT_FALSE(model::parseAxis("z"));
 }
 
 }  // namespace

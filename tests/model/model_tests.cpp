@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace {
@@ -346,6 +348,69 @@ TEST_F(ModelTest, NoMeshes) {
   const std::string path = (dir_ / "empty_scene.gltf").string();
   std::ofstream(path) << file.doc.dump();
   expectModelError(path, "no triangles");
+}
+
+// A cube drawn by a chain of `depth` nodes, each inside the one before, each drawing the cube and
+// named with 70 characters.
+GltfFile nodeChain(int depth) {
+  GltfFile file;
+  const int positions = file.addPositions(kCubeCorners);
+  const int indices = file.addAccessor(bytesOf(kCubeTriangles), kUnsignedShort, "SCALAR", kCubeTriangles.size());
+  file.doc["meshes"].push_back({{"primitives", json::array({{{"attributes", {{"POSITION", positions}}}, {"indices", indices}}})}});
+  for (int n = 0; n < depth; ++n) {
+    json node = {{"mesh", 0}, {"name", "a_node_name_as_long_as_exporters_write_them_with_their_paths_" + std::to_string(1000000 + n)}};
+    if (n + 1 < depth) node["children"] = {n + 1};
+    file.doc["nodes"].push_back(node);
+  }
+  file.doc["scenes"] = json::array({{{"nodes", {0}}}});
+  file.doc["scene"] = 0;
+  return file;
+}
+
+double secondsToLoad(const std::string& path) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    loadCarModel(path);
+  } catch (const ModelError&) {
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TEST_F(ModelTest, NodesNestedDeeperThanTheLimitAreRefusedAtOnce) {
+  const std::string deep = nodeChain(3000).write(dir_ / "deep.gltf");
+  expectModelError(deep, "nested 65 deep (limit 64)");
+  EXPECT_LT(secondsToLoad(deep), 0.5);
+  // At the limit it loads: every node draws its cube, each path of names kept short.
+  const CarModel atLimit = loadCarModel(nodeChain(crumple::model::kMaxNodeDepth).write(dir_ / "limit.gltf"));
+  EXPECT_EQ(atLimit.parts.size(), size_t(crumple::model::kMaxNodeDepth));
+  EXPECT_EQ(atLimit.mesh.positions.size(), 8u * crumple::model::kMaxNodeDepth);
+  EXPECT_LT(atLimit.parts.back().node.size(), 64u * 80u);
+}
+
+TEST_F(ModelTest, MoreMeshInstancesThanTheLimitAreRefused) {
+  GltfFile file = triangleFile();
+  for (size_t n = 0; n < crumple::model::kMaxMeshInstances; ++n) {
+    file.doc["nodes"].push_back({{"mesh", 0}});
+    file.doc["scenes"][0]["nodes"].push_back(file.doc["nodes"].size() - 1);
+  }
+  expectModelError(file.write(dir_ / "many.gltf"), "more than 4096 nodes draw a mesh");
+}
+
+TEST_F(ModelTest, ABufferThatIsAFifoIsRefusedAtOnce) {
+  GltfFile file = triangleFile();
+  const std::string path = file.write(dir_ / "fifo.gltf");
+  fs::remove(dir_ / "fifo.bin");
+  ASSERT_EQ(::mkfifo((dir_ / "fifo.bin").c_str(), 0600), 0);
+  expectModelError(path, "fifo.bin: the file the model refers to is a FIFO");
+  EXPECT_LT(secondsToLoad(path), 0.5);
+}
+
+TEST_F(ModelTest, ABufferUriIsAPathNotAShellWord) {
+  GltfFile file = triangleFile();
+  const std::string path = file.write(dir_ / "word.gltf");
+  file.doc["buffers"][0]["uri"] = "~/word.bin";
+  std::ofstream(path, std::ios::trunc) << file.doc.dump();
+  expectModelError(path, "not found : ~/word.bin");  // as written: a shell would have made it $HOME/word.bin
 }
 
 }  // namespace

@@ -1,29 +1,28 @@
 #pragma once
 // 16-bit PCM WAV files: written by the mixer's --audio-out, read back by tests.
+#include "crumple/files/atomic_output.hpp"
+
 #include <cstdint>
-#include <fstream>
 #include <string>
 #include <vector>
 
 namespace crumple::audio {
 
-// Streams interleaved 16-bit samples; the header's sizes are filled in by finish().
+// Streams interleaved 16-bit samples into a temporary file; finish() fills in the header's sizes
+// and puts the file in place. Without finish() (a refused or failed run) an existing file at the
+// path stays as it was, and a killed run leaves no half-written WAV.
 class WavWriter {
  public:
-  // Throws std::runtime_error naming the path when it cannot be opened.
+  // Throws files::OutputError naming the path when it cannot be written.
   WavWriter(const std::string& path, int channels, int sampleRate);
-  ~WavWriter();
-  WavWriter(const WavWriter&) = delete;
-  WavWriter& operator=(const WavWriter&) = delete;
 
+  // Throw files::OutputError naming the path on a write error (a full disk).
   void write(const int16_t* samples, size_t frames);
-  // Throws std::runtime_error naming the path when the file could not be completed.
   void finish();
   size_t frames() const { return frames_; }
 
  private:
-  std::string path_;
-  std::ofstream out_;
+  files::AtomicOutput out_;
   int channels_;
   int sampleRate_;
   size_t frames_ = 0;

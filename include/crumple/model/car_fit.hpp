@@ -21,7 +21,7 @@ namespace crumple::model {
 // A horizontal axis of the model file.
 enum class Axis { PlusX, MinusX, PlusZ, MinusZ };
 
-// "+x", "-x", "+z", "-z" (also "x", "z" for the plus sign); nullopt for anything else.
+// "+x", "-x", "+z", "-z"; nullopt for anything else (a bare "x" too: the sign is the point).
 std::optional<Axis> parseAxis(const std::string& text);
 const char* axisName(Axis axis);
 
@@ -39,6 +39,16 @@ struct FitSettings {
   double refineEdge = 0.06;             // m, edges of the body longer than this are split at load
   size_t refineBudget = 120000;         // vertices the refined body may have at most
 };
+
+// What a car can be, for values a user gives (--car-length, a sidecar): docs/CONTRACT.md lists them.
+inline constexpr double kMinCarLengthOption = 0.5, kMaxCarLengthOption = 30.0;  // m, before the fitted-size check
+inline constexpr double kMinCarMass = 100.0, kMaxCarMass = 20000.0;             // kg
+// N/m per crush zone: below 1e5 a 25 m/s crash would crush a 1.5 t car by more than its length.
+inline constexpr double kMinZoneStiffness = 1e5, kMaxZoneStiffness = 1e8;
+
+// A fitted body (CarFit::bodySize: width, height, length) must lie within these, m; outside them
+// fitCar refuses it, naming the option that would fix it.
+inline constexpr glm::dvec3 kMinFittedSize{1.2, 0.7, 2.5}, kMaxFittedSize{3.2, 2.8, 7.0};
 
 inline constexpr double kDefaultLength = 4.2;  // m, a body outside 3-6 m is scaled to this
 inline constexpr double kMinPlausibleLength = 3.0, kMaxPlausibleLength = 6.0;  // m
@@ -78,7 +88,8 @@ struct CarFit {
 // Fits the model in place: afterwards model.mesh is the body alone in the car-local frame,
 // refined where its edges were long, and model.wheels holds the model's four wheels (or nothing).
 // Throws ModelError naming the model's file for a body with no extent to fit (flat, a line or a
-// point) or a sidecar-given wheel node the model does not have.
+// point), a body fitted outside kMinFittedSize..kMaxFittedSize, or a sidecar-given wheel node the
+// model does not have.
 CarFit fitCar(CarModel& model, const FitSettings& settings);
 
 // Splits every edge longer than maxEdge (m) at its midpoint, interpolating normals and UVs, until

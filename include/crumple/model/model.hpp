@@ -7,6 +7,7 @@
 #include <glm/vec4.hpp>
 
 #include <cstdint>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,6 +19,11 @@ class ModelError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Limits of what a car model may be, checked before the work they bound is done (docs/CONTRACT.md).
+inline constexpr size_t kMaxModelFileBytes = size_t(1) << 30;  // the model file, and each file it refers to
+inline constexpr int kMaxNodeDepth = 64;                       // nodes nested in one another
+inline constexpr size_t kMaxMeshInstances = 4096;              // nodes drawing a mesh
 
 // Decoded RGBA8 image of a material's base-colour texture.
 struct Image {
@@ -61,7 +67,8 @@ struct CarModel {
 
 // Loads and validates; throws ModelError naming the file and the reason for a missing file, a file
 // that is not glTF, missing buffers, accessors of the wrong type or count, indices out of range,
-// non-finite positions, recursive or missing nodes, or no triangles. Normals are generated when absent.
+// non-finite positions, recursive or missing nodes, nodes nested deeper than kMaxNodeDepth or more
+// than kMaxMeshInstances nodes drawing meshes, or no triangles. Normals are generated when absent.
 CarModel loadCarModel(const std::string& path);
 
 }  // namespace crumple::model

@@ -7,6 +7,8 @@
 
 namespace crumple::model {
 
+inline constexpr size_t kMaxSidecarBytes = 1 << 20;  // a larger sidecar is refused unread
+
 // mycar.glb -> mycar.car.json (any model extension is replaced).
 std::string sidecarPath(const std::string& modelPath);
 

@@ -1,0 +1,26 @@
+// libFuzzer target for the network message decoder (src/net/protocol.cpp): any datagram decodes
+// to a message or to a refusal phrase, never a crash; a message that decodes encodes to bytes
+// that decode again to the same encoding (what a peer sends on is what it received).
+#include "crumple/net/protocol.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  namespace net = crumple::net;
+  const net::Decoded decoded = net::decode({data, size});
+  if (!decoded.ok()) {
+    if (decoded.error.find('\n') != std::string::npos) {
+      std::fprintf(stderr, "net_message_fuzzer: refusal of two lines: %s\n", decoded.error.c_str());
+      std::abort();
+    }
+    return 0;
+  }
+  const std::vector<uint8_t> encoded = net::encode(std::get<net::Message>(decoded.message));
+  const net::Decoded again = net::decode(encoded);
+  if (!again.ok() || net::encode(std::get<net::Message>(again.message)) != encoded) {
+    std::fprintf(stderr, "net_message_fuzzer: a decoded message does not survive encoding: %s\n", again.error.c_str());
+    std::abort();
+  }
+  return 0;
+}
