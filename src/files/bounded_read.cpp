@@ -54,7 +54,7 @@ std::vector<unsigned char> readBounded(const std::string& path, size_t maxBytes,
   // O_NONBLOCK: opening a FIFO must not wait for a writer; a regular file ignores the flag.
   Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
   if (file.fd < 0) {
-    if (errno == ENOENT) throw fail("no such file (" + what + ")");
+    if (errno == ENOENT) throw fail("cannot read the " + what + ": no such file");
     throw fail("cannot open the " + what + ": " + std::strerror(errno));
   }
   struct stat info{};
