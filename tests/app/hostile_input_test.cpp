@@ -5,6 +5,7 @@
 #include "cli_fixture.hpp"
 #include "export_cars.hpp"
 #include "gltf_buffers.hpp"
+#include "replay_bytes.hpp"
 
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -12,7 +13,6 @@
 
 #include <chrono>
 #include <csignal>
-#include <cstring>
 #include <thread>
 
 namespace {
@@ -87,17 +87,7 @@ TEST_F(Hostile, AReplaysRecordedCarMustBeARegularFile) {
   const std::string bytes = slurp(replay);
   const fs::path link = dir / "car.glb";
   fs::create_symlink("/dev/zero", link);
-  uint32_t size = 0;
-  std::memcpy(&size, bytes.data() + 12, 4);
-  json setUp = json::parse(bytes.substr(16, size));
-  setUp["car"] = link.string();
-  const std::string setUpText = setUp.dump();
-  const auto newSize = uint32_t(setUpText.size());
-  std::string body = bytes.substr(0, 12) + std::string(reinterpret_cast<const char*>(&newSize), 4) + setUpText +
-                     bytes.substr(16 + size, bytes.size() - 16 - size - 8);
-  uint64_t hash = 1469598103934665603ULL;
-  for (const char c : body) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
-  std::ofstream(replay, std::ios::binary | std::ios::trunc) << body << std::string(reinterpret_cast<const char*>(&hash), 8);
+  std::ofstream(replay, std::ios::binary | std::ios::trunc) << crumple::testing_support::withSetUpField(bytes, "car", link.string());
   expectQuickRefusal({"--replay", replay.string(), "--headless"}, 2, link.string() + ": the car model is a character device");
 }
 

@@ -1,6 +1,7 @@
 // Replay files: what is written is read back field for field, and each kind of damage is refused
 // with one line naming the file.
 #include "crumple/app/replay.hpp"
+#include "replay_bytes.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace crumple::app;
+using namespace crumple::testing_support;
 
 class ReplayFiles : public ::testing::Test {
  protected:
@@ -128,31 +130,6 @@ TEST_F(ReplayFiles, ContentOutOfRangeIsRefusedEvenWithAGoodChecksum) {
   EXPECT_NE(refusal(path).find("out of range"), std::string::npos);
 }
 
-// FNV-1a 64, the replay's checksum, so a test can damage a file and make its checksum right again.
-uint64_t fnv1a(const std::string& bytes) {
-  uint64_t hash = 1469598103934665603ULL;
-  for (const char c : bytes) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
-  return hash;
-}
-
-std::string withChecksum(const std::string& body) {
-  const uint64_t hash = fnv1a(body);
-  return body + std::string(reinterpret_cast<const char*>(&hash), 8);
-}
-
-// The file with one set-up field replaced by `value` (JSON text) and a checksum that matches.
-std::string withSetUpField(const std::string& bytes, const std::string& field, const std::string& value) {
-  uint32_t size = 0;
-  std::memcpy(&size, bytes.data() + 12, 4);
-  nlohmann::json setUp = nlohmann::json::parse(bytes.substr(16, size));
-  setUp[field] = nlohmann::json::parse(value);
-  const std::string text = setUp.dump();
-  const auto newSize = uint32_t(text.size());
-  const std::string body = bytes.substr(0, 12) + std::string(reinterpret_cast<const char*>(&newSize), 4) + text +
-                           bytes.substr(16 + size, bytes.size() - 16 - size - 8);
-  return withChecksum(body);
-}
-
 TEST_F(ReplayFiles, ASetUpOutOfTheCommandLinesRangesIsRefusedWithAGoodChecksum) {
   const std::string path = (dir / "good.replay").string();
   writeReplay(replay, path);
@@ -164,13 +141,13 @@ TEST_F(ReplayFiles, ASetUpOutOfTheCommandLinesRangesIsRefusedWithAGoodChecksum) 
     std::ofstream(bad, std::ios::binary | std::ios::trunc) << file;
     return refusal(bad);
   };
-  EXPECT_EQ(refusalOf(withSetUpField(bytes, "seed", "7")), "") << "the rewriting itself keeps a good file";
+  EXPECT_EQ(refusalOf(withSetUpField(bytes, "seed", 7)), "") << "the rewriting itself keeps a good file";
   for (const auto& [field, value] : std::vector<std::pair<std::string, std::string>>{
            {"opponents", "1099511627776"}, {"opponents", "3.7"}, {"opponents", "12"}, {"seed", "-1"},
            {"seed", "4294967296"}, {"tolerance", "[0.1, 1e30, 0.1]"}, {"car_length", "-1"}, {"car_length", "31"},
            {"speed", "1e300"}, {"speed", "-5"}, {"overlap", "2"}, {"laps", "0"}, {"k", "0"}, {"frames", "-1"},
            {"player_car", "12"}, {"tolerance", "[0.1, 0.1]"}}) {
-    const std::string why = refusalOf(withSetUpField(bytes, field, value));
+    const std::string why = refusalOf(withSetUpField(bytes, field, nlohmann::json::parse(value)));
     EXPECT_NE(why.find(field), std::string::npos) << field << " = " << value << ": " << why;
     EXPECT_EQ(why.rfind(bad + ": ", 0), 0u) << "names the file: " << why;
   }
@@ -183,8 +160,7 @@ TEST_F(ReplayFiles, AFileEndingAtItsStepCountIsTruncatedNotAnAllocation) {
   writeReplay(replay, path);
   std::stringstream content;
   content << std::ifstream(path, std::ios::binary).rdbuf();
-  uint32_t size = 0;
-  std::memcpy(&size, content.str().data() + 12, 4);
+  const uint32_t size = setUpSize(content.str());
   const std::string bad = (dir / "short.replay").string();
   std::ofstream(bad, std::ios::binary | std::ios::trunc) << withChecksum(content.str().substr(0, 16 + size));
   const std::string why = refusal(bad);
