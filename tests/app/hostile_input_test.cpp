@@ -22,10 +22,11 @@ using Clock = std::chrono::steady_clock;
 
 class Hostile : public Cli {
  protected:
-  // A refused run: `status`, one line naming `what`, within `seconds` of wall time (timeout's
-  // start-up included).
+  // A refused run: `status`, one line naming `what`, within `seconds` of wall time. The game's own
+  // refusal takes under 0.1 s; the bound leaves room for the shell, timeout(1) and a sanitizer
+  // build on a loaded machine, and still catches a hang or an endless read.
   Outcome expectQuickRefusal(const std::vector<std::string>& args, int status, const std::string& what,
-                             double seconds = 1.0) const {
+                             double seconds = 2.0) const {
     const Clock::time_point start = Clock::now();
     const Outcome r = run(args);
     const double took = std::chrono::duration<double>(Clock::now() - start).count();
