@@ -63,9 +63,12 @@ void checkOutputPath(const std::string& path, const std::string& what) {
   } else if (errno != ENOENT) {
     throw fail("cannot write " + what + ": " + std::strerror(errno));
   }
+  // The new file is made in the folder of the file itself (a link's target), so that folder must take files.
+  const std::string folderPath = folderOf(finalPath(path));
   struct stat folder{};
-  if (::stat(folderOf(path).c_str(), &folder) != 0 || !S_ISDIR(folder.st_mode))
-    throw fail("cannot write " + what + ": the folder " + escapeControl(folderOf(path)) + " does not exist");
+  if (::stat(folderPath.c_str(), &folder) != 0 || !S_ISDIR(folder.st_mode))
+    throw fail("cannot write " + what + ": the folder " + escapeControl(folderPath) + " does not exist");
+  if (::access(folderPath.c_str(), W_OK | X_OK) != 0) throw fail("cannot write " + what + ": " + std::strerror(errno));
 }
 
 AtomicOutput::AtomicOutput(const std::string& path, const std::string& what) : path_(finalPath(path)), what_(what) {
