@@ -401,6 +401,13 @@ const std::vector<ExportCar>& exportCars() {
   return cars;
 }
 
+bool writeBoxCar(const glm::vec3& size, const std::string& path) {
+  Writer writer;
+  const glm::vec3 h = 0.5f * size;
+  writer.node("Box", writer.mesh("Box", {{box({-h.x, 0.0f, -h.z}, {h.x, size.y, h.z}), writer.material("Material", kPaint)}}, {}));
+  return writer.write(path);
+}
+
 bool writeExportCar(ExportKind kind, const std::string& path) {
   Writer writer;
   switch (kind) {

@@ -3,6 +3,8 @@
 // with seats and windows, built from mirrored halves), generated here so tests and the README use
 // them without shipping anyone else's model. Each is a small sedan in a design frame (metres, +X
 // left, +Y up, +Z forward) written the way its kind of export writes it.
+#include <glm/vec3.hpp>
+
 #include <string>
 #include <vector>
 
@@ -29,5 +31,9 @@ const std::vector<ExportCar>& exportCars();
 // Writes the kind as binary glTF (.glb) or JSON glTF (.gltf, buffers embedded), chosen by the
 // extension. False when the file cannot be written.
 bool writeExportCar(ExportKind kind, const std::string& path);
+
+// A plain box of `size` (m: width, height, length) on the ground, +Z forward, no wheels and no
+// names: the simplest car a user can make. False when the file cannot be written.
+bool writeBoxCar(const glm::vec3& size, const std::string& path);
 
 }  // namespace crumple::tools

@@ -7,9 +7,10 @@ add_executable(app_tests
   effects_feed_test.cpp
   memory_test.cpp
   crash_camera_test.cpp
+  car_setup_test.cpp
 )
 target_include_directories(app_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-target_link_libraries(app_tests PRIVATE crumple_app nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(app_tests PRIVATE crumple_app crumple_export_cars nlohmann_json::nlohmann_json GTest::gtest_main)
 # Prefixed so that `ctest -R app` selects this module.
 gtest_discover_tests(app_tests TEST_PREFIX "app.")
 

@@ -4,7 +4,6 @@
 // leaves every existing output as it was.
 #include "cli_fixture.hpp"
 #include "export_cars.hpp"
-#include "gltf_buffers.hpp"
 #include "replay_bytes.hpp"
 
 #include <sys/stat.h>
@@ -164,36 +163,11 @@ TEST_F(Hostile, AKilledRunLeavesTheOldWav) {
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
-// A plain box of the given size (m; +Z the length), no wheels, no names: the simplest car a user can make.
-void writeBox(const fs::path& path, const glm::vec3& size) {
-  tinygltf::Model model;
-  model.asset.version = "2.0";
-  model.buffers.emplace_back();
-  const glm::vec3 h = 0.5f * size;
-  std::vector<glm::vec3> corners;
-  for (int i = 0; i < 8; ++i) corners.push_back({i & 1 ? h.x : -h.x, (i & 2 ? h.y : -h.y) + h.y, i & 4 ? h.z : -h.z});
-  const std::vector<uint32_t> triangles{0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
-                                        2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
-  tinygltf::Primitive primitive;
-  primitive.mode = TINYGLTF_MODE_TRIANGLES;
-  primitive.attributes["POSITION"] = crumple::tools::appendAccessor(model, corners, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3,
-                                                                    TINYGLTF_TARGET_ARRAY_BUFFER);
-  crumple::tools::setPositionBounds(model.accessors.back(), corners);
-  primitive.indices = crumple::tools::appendAccessor(model, triangles, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                                                     TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  model.meshes.emplace_back().primitives.push_back(primitive);
-  model.nodes.emplace_back().mesh = 0;
-  model.scenes.emplace_back().nodes.push_back(0);
-  model.defaultScene = 0;
-  tinygltf::TinyGLTF writer;
-  ASSERT_TRUE(writer.WriteGltfSceneToFile(&model, path.string(), true, true, false, true));
-}
-
 // Any body fitted to a car's size drives and dents; outside those sizes the refusal says the size
 // and what fixes it, never a physics settings message.
 TEST_F(Hostile, AnyCarThatFitsDrivesAndDentsAndOthersAreToldWhatFixesThem) {
   const fs::path box = dir / "box.glb";
-  writeBox(box, {1.68f, 1.26f, 4.2f});
+  ASSERT_TRUE(crumple::tools::writeBoxCar({1.68f, 1.26f, 4.2f}, box.string()));
   const json j = report({"--car", box.string(), "--scenario", "wall", "--speed", "25", "--frames", "240"});
   ASSERT_EQ(j.value("cars", json::array()).size(), 1u);
   EXPECT_EQ(j["cars"][0]["model_wheels"], 0);
@@ -210,7 +184,7 @@ TEST_F(Hostile, AnyCarThatFitsDrivesAndDentsAndOthersAreToldWhatFixesThem) {
     EXPECT_EQ(r.err.find("VehicleSettings"), std::string::npos) << r.err;
   }
   // A plate wider than a car and thinner than one cannot be a car at any length or facing.
-  writeBox(dir / "plate.glb", {4.0f, 0.1f, 4.2f});
+  ASSERT_TRUE(crumple::tools::writeBoxCar({4.0f, 0.1f, 4.2f}, (dir / "plate.glb").string()));
   expectQuickRefusal({"--car", (dir / "plate.glb").string(), "--headless", "--frames", "1"}, 2, "no length makes these proportions", 5.0);
 }
 
