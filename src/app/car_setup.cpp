@@ -60,8 +60,8 @@ physics::VehicleSettings vehicleSettingsFor(const model::CarFit& fit, physics::V
   constexpr double kLowestMassShare = 0.9;  // of the box's half height, below its centre
   base.centreOfMassDrop = std::clamp(base.chassisCentreHeight - kMassHeightShare * fit.bodySize.y, 0.0,
                                      kLowestMassShare * base.chassisHalfExtents.y);
-  // The wheels hang below the box centre: a wheel whose top reaches above it is drawn as it is, but
-  // its suspension is mounted no higher than the box centre allows.
+  // The suspension mounts at the box centre: a wheel as tall as the ride height (a low body on big
+  // wheels) is simulated a little smaller, so its axle hangs below the mount.
   constexpr double kLargestWheelShare = 0.95;  // of the ride height
   base.wheelRadius = std::min(base.wheelRadius, kLargestWheelShare * base.chassisCentreHeight);
   return base;
