@@ -87,9 +87,9 @@ bool loadImageWithinLimits(tinygltf::Image* image, const int imageIndex, std::st
   return tinygltf::LoadImageData(image, imageIndex, err, warn, requiredWidth, requiredHeight, bytes, size, nullptr);
 }
 
-std::vector<unsigned char> readFileBytes(const std::string& path, const std::string& what) {
+std::vector<unsigned char> readModelFile(const std::string& path) {
   try {
-    return files::readBounded(path, kMaxModelFileBytes, what);
+    return files::readBounded(path, kMaxModelFileBytes, "car model");
   } catch (const files::FileError& e) {
     throw ModelError(e.what());
   }
@@ -116,7 +116,7 @@ bool refuseWriting(std::string* err, const std::string&, const std::vector<unsig
 // tinygltf parses JSON, decodes buffers (data URIs, the .glb BIN chunk, .bin files relative to the
 // model) and images. It checks little of what it returns; the Loader below does.
 tinygltf::Model parseGltf(const std::string& path) {
-  const std::vector<unsigned char> bytes = readFileBytes(path, "car model");
+  const std::vector<unsigned char> bytes = readModelFile(path);
   if (bytes.empty()) fail(path, "empty file, not glTF");
   const std::string baseDir = std::filesystem::path(path).parent_path().string();
   tinygltf::TinyGLTF parser;
