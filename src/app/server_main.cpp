@@ -2,6 +2,7 @@
 // game, model, warp and net alone: no window, no GPU, no sound. Serves races back to back until
 // --races are done or SIGINT/SIGTERM, then prints a table of the races.
 #include "crumple/app/report.hpp"
+#include "crumple/files/atomic_output.hpp"
 #include "net_run.hpp"
 #include "server_options.hpp"
 
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
   }
   catchStopSignals();
   try {
+    crumple::files::checkOutputPath(parsed.options.reportPath, "the report");  // before any race, not after one
     return serve(parsed);
   } catch (const std::exception& e) {
     std::cerr << "crumple-server: " << e.what() << '\n';

@@ -38,7 +38,8 @@ list(APPEND CORE_SOURCES tinygltf_impl.cpp ${CRUMPLE_ROOT}/src/app/replay.cpp ${
 add_library(crumple_fuzz_core STATIC ${CORE_SOURCES})
 target_include_directories(crumple_fuzz_core PUBLIC ${CRUMPLE_ROOT}/include PRIVATE ${CRUMPLE_ROOT}/src/app ${STB_IMAGE_DIR})
 target_compile_options(crumple_fuzz_core PRIVATE -fsanitize=fuzzer-no-link ${FUZZ_FLAGS})
-target_compile_definitions(crumple_fuzz_core PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_ROOT}/media")
+target_compile_definitions(crumple_fuzz_core PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_ROOT}/media"
+  CRUMPLE_INSTALLED_MEDIA_DIR="share/crumple/media")
 target_link_libraries(crumple_fuzz_core PUBLIC glm::glm nlohmann_json::nlohmann_json ${STB_LIBRARY} PkgConfig::ODE
   PkgConfig::ENET ZLIB::ZLIB glfw Threads::Threads)
 
