@@ -1,6 +1,7 @@
 // Replay files: what is written is read back field for field, and each kind of damage is refused
 // with one line naming the file.
 #include "crumple/app/replay.hpp"
+#include "crumple/game/session.hpp"
 #include "replay_bytes.hpp"
 #include "temp_dir.hpp"
 
@@ -142,11 +143,12 @@ TEST_F(ReplayFiles, ASetUpOutOfTheCommandLinesRangesIsRefusedWithAGoodChecksum) 
     return refusal(bad);
   };
   EXPECT_EQ(refusalOf(withSetUpField(bytes, "seed", 7)), "") << "the rewriting itself keeps a good file";
+  const std::string kOneTooMany = std::to_string(crumple::game::kMaxOpponents + 1);
   for (const auto& [field, value] : std::vector<std::pair<std::string, std::string>>{
-           {"opponents", "1099511627776"}, {"opponents", "3.7"}, {"opponents", "12"}, {"seed", "-1"},
+           {"opponents", "1099511627776"}, {"opponents", "3.7"}, {"opponents", kOneTooMany}, {"seed", "-1"},
            {"seed", "4294967296"}, {"tolerance", "[0.1, 1e30, 0.1]"}, {"car_length", "-1"}, {"car_length", "31"},
            {"speed", "1e300"}, {"speed", "-5"}, {"overlap", "2"}, {"laps", "0"}, {"k", "0"}, {"frames", "-1"},
-           {"player_car", "12"}, {"tolerance", "[0.1, 0.1]"}}) {
+           {"player_car", kOneTooMany}, {"tolerance", "[0.1, 0.1]"}}) {
     const std::string why = refusalOf(withSetUpField(bytes, field, nlohmann::json::parse(value)));
     EXPECT_NE(why.find(field), std::string::npos) << field << " = " << value << ": " << why;
     EXPECT_EQ(why.rfind(bad + ": ", 0), 0u) << "names the file: " << why;
