@@ -55,7 +55,15 @@ physics::VehicleSettings vehicleSettingsFor(const model::CarFit& fit, physics::V
   // The defaults put the centre of mass 0.40 m up on a 1.45 m tall car; any car keeps that share
   // of its height (the engine, floor and axles are low, the roof is light).
   constexpr double kMassHeightShare = 0.40 / 1.45;
-  base.centreOfMassDrop = std::max(0.0, base.chassisCentreHeight - kMassHeightShare * fit.bodySize.y);
+  // Within the chassis box whatever the body's shape: a low, flat body on tall wheels would put the
+  // share's height below the box, where no mass of the car can be.
+  constexpr double kLowestMassShare = 0.9;  // of the box's half height, below its centre
+  base.centreOfMassDrop = std::clamp(base.chassisCentreHeight - kMassHeightShare * fit.bodySize.y, 0.0,
+                                     kLowestMassShare * base.chassisHalfExtents.y);
+  // The suspension mounts at the box centre: a wheel as tall as the ride height (a low body on big
+  // wheels) is simulated a little smaller, so its axle hangs below the mount.
+  constexpr double kLargestWheelShare = 0.95;  // of the ride height
+  base.wheelRadius = std::min(base.wheelRadius, kLargestWheelShare * base.chassisCentreHeight);
   return base;
 }
 

@@ -1,9 +1,12 @@
 // Replay files: what is written is read back field for field, and each kind of damage is refused
 // with one line naming the file.
 #include "crumple/app/replay.hpp"
+#include "crumple/game/session.hpp"
+#include "replay_bytes.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -15,6 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace crumple::app;
+using namespace crumple::testing_support;
 
 class ReplayFiles : public ::testing::Test {
  protected:
@@ -125,6 +129,51 @@ TEST_F(ReplayFiles, ContentOutOfRangeIsRefusedEvenWithAGoodChecksum) {
   bad.frames = -1;
   writeReplay(bad, path);
   EXPECT_NE(refusal(path).find("out of range"), std::string::npos);
+}
+
+TEST_F(ReplayFiles, ASetUpOutOfTheCommandLinesRangesIsRefusedWithAGoodChecksum) {
+  const std::string path = (dir / "good.replay").string();
+  writeReplay(replay, path);
+  std::stringstream content;
+  content << std::ifstream(path, std::ios::binary).rdbuf();
+  const std::string bytes = content.str();
+  const std::string bad = (dir / "bad.replay").string();
+  const auto refusalOf = [&](const std::string& file) {
+    std::ofstream(bad, std::ios::binary | std::ios::trunc) << file;
+    return refusal(bad);
+  };
+  EXPECT_EQ(refusalOf(withSetUpField(bytes, "seed", 7)), "") << "the rewriting itself keeps a good file";
+  const std::string kOneTooMany = std::to_string(crumple::game::kMaxOpponents + 1);
+  for (const auto& [field, value] : std::vector<std::pair<std::string, std::string>>{
+           {"opponents", "1099511627776"}, {"opponents", "3.7"}, {"opponents", kOneTooMany}, {"seed", "-1"},
+           {"seed", "4294967296"}, {"tolerance", "[0.1, 1e30, 0.1]"}, {"car_length", "-1"}, {"car_length", "31"},
+           {"speed", "1e300"}, {"speed", "-5"}, {"overlap", "2"}, {"laps", "0"}, {"k", "0"}, {"frames", "-1"},
+           {"player_car", kOneTooMany}, {"tolerance", "[0.1, 0.1]"}}) {
+    const std::string why = refusalOf(withSetUpField(bytes, field, nlohmann::json::parse(value)));
+    EXPECT_NE(why.find(field), std::string::npos) << field << " = " << value << ": " << why;
+    EXPECT_EQ(why.rfind(bad + ": ", 0), 0u) << "names the file: " << why;
+  }
+}
+
+// A file that ends right after its step count, with a checksum that matches: the step count is
+// the checksum's 8 bytes, and nothing is left for the steps.
+TEST_F(ReplayFiles, AFileEndingAtItsStepCountIsTruncatedNotAnAllocation) {
+  const std::string path = (dir / "good.replay").string();
+  writeReplay(replay, path);
+  std::stringstream content;
+  content << std::ifstream(path, std::ios::binary).rdbuf();
+  const uint32_t size = setUpSize(content.str());
+  const std::string bad = (dir / "short.replay").string();
+  std::ofstream(bad, std::ios::binary | std::ios::trunc) << withChecksum(content.str().substr(0, 16 + size));
+  const std::string why = refusal(bad);
+  EXPECT_EQ(why.rfind(bad + ": ", 0), 0u) << why;
+  EXPECT_NE(why.find("larger than the file holds"), std::string::npos) << why;
+}
+
+TEST_F(ReplayFiles, OnlyARegularFileIsRead) {
+  fs::create_directory(dir / "folder.replay");
+  EXPECT_NE(refusal((dir / "folder.replay").string()).find("is a directory"), std::string::npos);
+  EXPECT_NE(refusal("/dev/zero").find("/dev/zero: the replay is a character device"), std::string::npos);
 }
 
 TEST_F(ReplayFiles, CarContentHashFollowsTheModelAndItsSidecar) {
