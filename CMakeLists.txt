@@ -10,12 +10,17 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CRUMPLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CRUMPLE_TSAN "Build with ThreadSanitizer (scripts/tsan)" OFF)
 option(CRUMPLE_BUILD_RENDER "Build the Ogre renderer and the windowed game" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CRUMPLE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(CRUMPLE_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # Dependencies: all from Debian packages, nothing downloaded.

@@ -15,3 +15,9 @@ add_dependencies(fps_bench crumple)
 add_executable(net_bench net_bench.cpp)
 target_link_libraries(net_bench PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(net_bench crumple)
+
+# budget: the deformation's per-frame cost headless (the game's deform.frame_ms and frame_cpu_ms),
+# body by body, and the 100k dent over its floor; added to fps.json (see the top of budget_bench.cpp).
+add_executable(budget_bench budget_bench.cpp)
+target_link_libraries(budget_bench PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(budget_bench crumple)

@@ -7,6 +7,11 @@
 //                                         the 50k body, so a dent moves the same vertices at every N
 //                                         and only the cost of finding them can grow
 //   BM_WarpImpactColdCache/<path>/100000  as BM_WarpImpact, with the L2 cache flushed before each dent
+//   BM_WarpFloor/100000                   the floor of BM_WarpImpact/indexed/100000: reads and writes
+//                                         the positions and normals that dent changes, through the
+//                                         lists of their indices, with no search and no arithmetic
+//                                         beyond a move; the dent's time over it is fps.json's
+//                                         micro.floor_ratio
 //   BM_WarpTimingOverhead                 PauseTiming + ResumeTiming alone: what the pause that keeps
 //                                         repair() out of the figures adds to each timed iteration
 //   BM_WarpCrush/<crush>/<path>/100000    the product's path: drawing physics' crush (applyCrush, or
@@ -102,6 +107,35 @@ void warpImpact(benchmark::State& state, int vertices, bool indexed, bool fixedD
   state.counters["upload_fraction"] = double(uploadedVertices) / double(body.vertexCount());
 }
 
+// What the 100k frontal dent costs at the least: the same vertices' positions and the same
+// normals read and written (each moved by a constant, so no store is dead), in the order of their
+// indices, as the timer runs round BM_WarpImpact's dent (repair outside).
+void warpFloor(benchmark::State& state) {
+  DeformableBody body(carBody(100'000, 1.0f), WarpSettings{});
+  const Impact impact{{0.0f, 0.0f, body.bounds().max.z}, {0.0f, 0.0f, -1.0f}, 8000.0f};
+  const std::vector<glm::vec3> restNormals(body.normals().begin(), body.normals().end());
+  body.applyImpact(impact);
+  std::vector<uint32_t> moved, turned;
+  for (uint32_t v = 0; v < body.vertexCount(); ++v) {
+    if (body.positions()[v] != body.restPositions()[v]) moved.push_back(v);
+    if (body.normals()[v] != restNormals[v]) turned.push_back(v);
+  }
+  if (moved.empty()) state.SkipWithError("the benchmark impact did not dent the body");
+  std::vector<glm::vec3> positions(body.positions().begin(), body.positions().end());
+  std::vector<glm::vec3> normals(body.normals().begin(), body.normals().end());
+  glm::vec3 step(1e-6f);
+  for (auto _ : state) {
+    for (uint32_t v : moved) positions[v] += step;
+    for (uint32_t v : turned) normals[v] += step;
+    benchmark::DoNotOptimize(positions.data());
+    benchmark::DoNotOptimize(normals.data());
+    benchmark::ClobberMemory();
+    step = -step;  // back and forth: the values stay where they are
+  }
+  state.counters["vertices_moved"] = double(moved.size());
+  state.counters["normals_changed"] = double(turned.size());
+}
+
 // One crush case: the front face's depth per sample, for each successive redraw.
 struct CrushCase {
   const char* name;
@@ -173,6 +207,7 @@ std::string name(const char* family, bool indexed, int vertices) {
 
 int registerAll() {
   benchmark::RegisterBenchmark("BM_WarpTimingOverhead", timingOverhead);
+  benchmark::RegisterBenchmark("BM_WarpFloor/100000", warpFloor)->Unit(benchmark::kMicrosecond);
   for (const bool fixedDensity : {false, true}) {
     for (const bool indexed : {true, false}) {
       for (const int n : {10'000, 50'000, 100'000, 200'000, 400'000}) {

@@ -8,7 +8,7 @@ CRUMPLE_BUILD_DIR="${CRUMPLE_BUILD_DIR:-$CRUMPLE_ROOT/build}"
 CRUMPLE_PACKAGES=(
   build-essential cmake pkg-config
   libogre-1.12-dev libode-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libglfw3-dev
-  libenet-dev zlib1g-dev
+  libenet-dev zlib1g-dev libmeshoptimizer-dev
   libgtest-dev libbenchmark-dev libopenal-dev
   xvfb xauth libgl1-mesa-dri fonts-dejavu-core gnuplot-nox
 )

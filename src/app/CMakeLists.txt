@@ -4,6 +4,7 @@ add_library(crumple_app
   options.cpp
   report.cpp
   car_bodies.cpp
+  worker_pool.cpp
   car_setup.cpp
   visuals.cpp
   effects_feed.cpp

@@ -1,6 +1,7 @@
 #include "crumple/app/car_bodies.hpp"
 
 #include "frame_clock.hpp"
+#include "worker_pool.hpp"
 
 #include <sched.h>
 
@@ -30,6 +31,9 @@ CarBodies::CarBodies(const std::vector<const warp::SurfaceMesh*>& meshes, const 
     else bodies_.emplace_back(*meshes[car], settings);
   }
   drawnRevision_.assign(meshes.size(), 0);
+  changedAt_.assign(meshes.size(), -1);
+  // All CPUs but the caller's: more threads than CPUs would only take turns.
+  if (const int cpus = int(std::thread::hardware_concurrency()); cpus > 1) pool_ = std::make_unique<WorkerPool>(cpus - 1);
 }
 
 warp::Impact toWarpImpact(const physics::ImpactEvent& event) {
@@ -68,32 +72,16 @@ warp::CrushState toWarpCrush(const physics::DamageState& damage) {
   return state;
 }
 
-namespace {
-
-// The helper is there to run beside its caller, so it runs anywhere but on the caller's CPU (left
-// to the scheduler, it started on that CPU in most frames, sharing it with the caller busy
-// presenting). A thread started by a frame loop held to one CPU (--cpu) inherits that CPU; the
-// kernel keeps what is allowed of the set, and with no other CPU the helper stays where it is.
-void runBesides(int callerCpu) {
-  cpu_set_t others;
-  CPU_ZERO(&others);
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
-    if (cpu != callerCpu) CPU_SET(cpu, &others);
-  sched_setaffinity(0, sizeof others, &others);
-}
-
-}  // namespace
-
 // A helper pays here only when there are two bodies to share (the caller waits for the rest anyway).
 void CarBodies::drawDamage(const physics::World& world, bool bruteForce) {
   const ScopedMs callerTime(stats_.wallMs);
-  startRedraws(world, bruteForce, 2);
+  startRedraws(world, bruteForce, 2, false);
   settleRedraws();
 }
 
 void CarBodies::beginDrawDamage(const physics::World& world, bool bruteForce) {
   const ScopedMs callerTime(stats_.wallMs);
-  startRedraws(world, bruteForce, 1);
+  startRedraws(world, bruteForce, 1, true);
 }
 
 void CarBodies::finishDrawDamage() {
@@ -105,23 +93,18 @@ void CarBodies::finishDrawDamage() {
 // The bodies share nothing, so the helper and the caller can each take the next undrawn one. They
 // are counted afterwards in car order: the stats and the bodies are the same whichever thread drew
 // what, and whether the helper had drawn any before the caller came to help.
-void CarBodies::startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom) {
+void CarBodies::startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom, bool waitAFrame) {
+  ++frame_;
   settleRedraws();
   auto batch = std::make_unique<RedrawBatch>();
   batch->start = std::chrono::steady_clock::now();
   batch->bruteForce = bruteForce;
   for (int car = 0; car < count() && car < world.carCount(); ++car)
-    if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car))) batch->due.push_back(*r);
+    if (std::optional<Redraw> r = takeIfChanged(car, world.damage(car), waitAFrame)) batch->due.push_back(*r);
   if (batch->due.empty()) return;
-  // Asked once: glibc reads the count from /sys on every call (three system calls, ~7 us here).
-  static const bool severalCpus = std::thread::hardware_concurrency() > 1;
-  if (batch->due.size() >= helperFrom && severalCpus) {
-    batch->helper = std::thread([&b = *batch, this, callerCpu = sched_getcpu()] {
-      runBesides(callerCpu);
-      const double cpuStart = threadCpuMs();
-      drawFrom(b);
-      b.helperCpuMs = threadCpuMs() - cpuStart;
-    });
+  if (batch->due.size() >= helperFrom && pool_) {
+    pool_->run([&b = *batch, this] { drawFrom(b); }, sched_getcpu());
+    batch->helped = true;
   }
   batch_ = std::move(batch);
 }
@@ -130,12 +113,11 @@ void CarBodies::settleRedraws() {
   if (!batch_) return;
   RedrawBatch& batch = *batch_;
   drawFrom(batch);
-  if (batch.helper.joinable()) batch.helper.join();
+  if (batch.helped) stats_.helperCpuMs += pool_->wait();
   for (const Redraw& r : batch.due) record(r);
   auto done = batch.start;
   for (const Redraw& r : batch.due) done = std::max(done, r.done);
   stats_.spanMs += std::chrono::duration<double, std::milli>(done - batch.start).count();
-  stats_.helperCpuMs += batch.helperCpuMs;
   batch_.reset();
 }
 
@@ -148,7 +130,7 @@ void CarBodies::drawFrom(RedrawBatch& batch) {
 void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bruteForce) {
   if (car < 0 || car >= count()) return;
   finishDrawDamage();  // a redraw in flight may be this car's
-  std::optional<Redraw> r = takeIfChanged(car, damage);
+  std::optional<Redraw> r = takeIfChanged(car, damage, false);
   if (!r) return;
   redraw(*r, bruteForce);
   record(*r);
@@ -156,16 +138,23 @@ void CarBodies::drawDamage(int car, const physics::DamageState& damage, bool bru
   stats_.spanMs += r->ms;
 }
 
-std::optional<CarBodies::Redraw> CarBodies::takeIfChanged(int car, const physics::DamageState& damage) {
+std::optional<CarBodies::Redraw> CarBodies::takeIfChanged(int car, const physics::DamageState& damage, bool waitAFrame) {
   if (damage.revision == drawnRevision_[size_t(car)]) return std::nullopt;
+  long& changedAt = changedAt_[size_t(car)];
+  if (changedAt < 0) changedAt = frame_;
+  if (waitAFrame && changedAt == frame_) return std::nullopt;
   drawnRevision_[size_t(car)] = damage.revision;
-  return Redraw{car, toWarpCrush(damage), {}, 0.0, {}};
+  Redraw r{car, toWarpCrush(damage), {}, 0.0, 0.0, changedAt, {}};
+  changedAt = -1;
+  return r;
 }
 
 void CarBodies::redraw(Redraw& r, bool bruteForce) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpuStart = threadCpuMs();
   warp::DeformableBody& body = bodies_[size_t(r.car)];
   r.outcome = bruteForce ? body.applyCrushBruteForce(r.state) : body.applyCrush(r.state);
+  r.cpuMs = threadCpuMs() - cpuStart;
   r.done = std::chrono::steady_clock::now();
   r.ms = std::chrono::duration<double, std::milli>(r.done - start).count();
 }
@@ -173,6 +162,8 @@ void CarBodies::redraw(Redraw& r, bool bruteForce) {
 void CarBodies::record(const Redraw& r) {
   if (r.outcome.status != warp::ImpactStatus::Applied || r.outcome.verticesMoved > 0) count(r.outcome);
   stats_.cpuMs += r.ms;
+  stats_.redrawCpuMs += r.cpuMs;
+  stats_.lagFramesMax = std::max(stats_.lagFramesMax, int(frame_ - r.changedAt));
 }
 
 void CarBodies::count(const warp::ImpactOutcome& outcome) {

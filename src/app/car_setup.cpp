@@ -1,5 +1,7 @@
 #include "crumple/app/car_setup.hpp"
 
+#include "crumple/model/lod.hpp"
+
 #include "crumple/model/sidecar.hpp"
 
 #include <glm/common.hpp>
@@ -19,6 +21,7 @@ PreparedCar prepareCar(const std::string& path, const CarOverrides& overrides) {
   if (overrides.length) settings.length = overrides.length;
   car.fit = model::fitCar(car.model, settings);
   warp::reorderForLocality(car.model.mesh);
+  car.model.levels = model::makeLodLevels(car.model.mesh, car.model.parts);  // on the final vertex order
   return car;
 }
 

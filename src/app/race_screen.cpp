@@ -232,9 +232,10 @@ void RaceScreen::deform(const std::vector<physics::ImpactEvent>& impacts) {
   const bool naive = options_.warpPath == WarpPath::Naive;
   if (options_.warp.mode == warp::Mode::Paper) {
     bodies_.apply(impacts, naive);
-  } else if (renderer_ && !naive) {
+  } else if (!naive) {
     // A frame that is drawn redraws the crush while the loop presents the frame before it; the
-    // draw waits for the bodies and uploads them (settleBodies). The naive peer draws in the frame.
+    // draw waits for the bodies and uploads them (settleBodies). Headless, the redraws run while
+    // the next frame steps physics. The naive peer draws in the frame.
     bodies_.beginDrawDamage(session_.world(), false);
     return;
   } else {
@@ -323,6 +324,11 @@ void RaceScreen::drawWith(const render::HudContent::Menu& menu) {
   start = Clock::now();
   renderer_->renderFrame();
   current_.renderMs = millisecondsSince(start);
+  for (int car = 0; car < session_.carCount(); ++car) {
+    const size_t level = size_t(renderer_->drawnLevel(car));
+    if (framesAtLevel_.size() <= level) framesAtLevel_.resize(level + 1, 0);
+    ++framesAtLevel_[level];
+  }
 }
 
 render::HudContent RaceScreen::hudContent() const {
@@ -384,6 +390,7 @@ void RaceScreen::noteFrameTime(double ms, double swapMs, double cpuMs) {
   current_.impacts = bodies_.stats().impacts - statsBefore_.impacts;
   current_.swapMs = swapMs;
   current_.cpuMs = cpuMs + bodies_.stats().helperCpuMs - statsBefore_.helperCpuMs;
+  current_.deformCpuMs = bodies_.stats().redrawCpuMs - statsBefore_.redrawCpuMs + current_.uploadMs;
   frameTimes_.push_back(current_);
   if (renderer_) fps_ = 0.9 * fps_ + 0.1 * (1000.0 / std::max(0.1, ms));
 }
@@ -398,7 +405,13 @@ void RaceScreen::leave() {
   recording_.reset();
 }
 
-void RaceScreen::writeOutputs(double wallSeconds) const {
+void RaceScreen::writeOutputs(double wallSeconds) {
+  // The bodies as physics left them: the last frames' crush is still due or in flight.
+  settleBodies();
+  if (deformEnabled_ && options_.warp.mode != warp::Mode::Paper) {
+    bodies_.drawDamage(session_.world(), false);
+    uploadDirty();
+  }
   if (!options_.reportPath.empty()) writeReport(report(wallSeconds), options_.reportPath);
   if (options_.frameTimesPath.empty()) return;
   std::ofstream out(options_.frameTimesPath);
@@ -430,6 +443,18 @@ RunReport RaceScreen::report(double wallSeconds) const {
   r.rejectedImpacts = stats.rejected;
   for (int car = 0; car < bodies_.count(); ++car) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies_.body(car).maxEdgeStretch()));
   r.deformCpuMs = stats.cpuMs + uploadMs_;
+  std::vector<double> deformMs, deformCpuMs;
+  for (const FrameTimes& t : frameTimes_) {
+    deformMs.push_back(t.warpMs + t.uploadMs);
+    deformCpuMs.push_back(t.deformCpuMs);
+  }
+  r.deformFrameMs = spreadOf(deformMs);
+  r.deformFrameCpuMs = spreadOf(deformCpuMs);
+  r.lagFramesMax = stats.lagFramesMax;
+  r.lod.vertices = {long(bodies_.body(0).vertexCount())};
+  for (const model::LodLevel& level : cars_[0]->model.levels) r.lod.vertices.push_back(level.vertices);
+  r.lod.frames = framesAtLevel_;
+  r.lod.frames.resize(r.lod.vertices.size(), 0);
   r.uploadBytes = uploadBytes_;
   r.nanResets = session_.world().nanResets();
   r.effects = effectsEmitted_;

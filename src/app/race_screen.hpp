@@ -70,7 +70,7 @@ class RaceScreen : public Screen {
   void noteFrameTime(double ms, double swapMs, double cpuMs);
   bool playbackDone() const;
   // Report and frame times, as the options ask.
-  void writeOutputs(double wallSeconds) const;
+  void writeOutputs(double wallSeconds);
 
  private:
   CameraMode startCamera() const;
@@ -115,10 +115,12 @@ class RaceScreen : public Screen {
     double sceneMs = 0.0;    // car poses, camera, debug lines and HUD handed to Ogre
     double renderMs = 0.0;   // Ogre's renderFrame: culling, state, draw calls
     double swapMs = 0.0;     // presenting: software GL finishes rasterising here, a GPU driver may wait
-    double cpuMs = 0.0;      // CPU time of the main thread over the whole frame, and of the redraws' helper
+    double cpuMs = 0.0;      // CPU time of the main thread over the whole frame, and of the redraws' helpers
+    double deformCpuMs = 0.0;  // CPU time of the redraws on all threads, and of the upload
     long impacts = 0;        // body redraws (smooth) or impacts (paper) that moved vertices
     long events = 0;         // impact events physics reported
   };
+  std::vector<long> framesAtLevel_;  // cars drawn at each level of detail, over the drawn frames
   std::vector<double> frameMs_;
   std::vector<FrameTimes> frameTimes_;
   FrameTimes current_;  // the frame being timed

@@ -11,6 +11,7 @@ namespace crumple::app {
 
 namespace {
 nlohmann::json vec3(const glm::dvec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+nlohmann::json spread(const FrameSpread& s) { return {{"p50", s.p50}, {"p99", s.p99}, {"max", s.max}}; }
 }  // namespace
 
 std::string toJson(const RunReport& r) {
@@ -54,7 +55,11 @@ std::string toJson(const RunReport& r) {
         {"cpu_ms", r.deformCpuMs},
         {"upload_bytes", r.uploadBytes},
         {"rejected_impacts", r.rejectedImpacts},
-        {"max_edge_stretch", r.maxEdgeStretch}}},
+        {"max_edge_stretch", r.maxEdgeStretch},
+        {"frame_ms", spread(r.deformFrameMs)},
+        {"frame_cpu_ms", spread(r.deformFrameCpuMs)},
+        {"lag_frames_max", r.lagFramesMax}}},
+      {"lod", {{"levels", r.lod.vertices.size()}, {"vertices", r.lod.vertices}, {"frames", r.lod.frames}}},
       {"nan_resets", r.nanResets},
       {"effects",
        {{"enabled", r.effects.enabled},
@@ -105,6 +110,11 @@ double percentile(std::vector<double> values, double p) {
   const double rank = std::ceil(p / 100.0 * double(values.size()));
   const size_t index = size_t(std::clamp(rank, 1.0, double(values.size()))) - 1;
   return values[index];
+}
+
+FrameSpread spreadOf(const std::vector<double>& values) {
+  if (values.empty()) return {};
+  return {percentile(values, 50.0), percentile(values, 99.0), *std::max_element(values.begin(), values.end())};
 }
 
 }  // namespace crumple::app

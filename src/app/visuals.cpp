@@ -303,7 +303,7 @@ void addScene(render::Renderer& renderer, const std::vector<const model::CarMode
     const physics::VehicleSettings& vehicle = session.world().carSettings(car);
     const warp::DeformableBody& body = bodies.body(car);
     renderer.addCar(model, body.positions(), body.normals(), paints.at(size_t(car)),
-                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, maxDepth, pieceOfPart);
+                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, maxDepth, pieceOfPart, model.levels);
   }
   for (const render::StaticMesh& mesh : sceneryFor(session)) renderer.addStaticMesh(mesh);
   renderer.addTrees(treesFor(session));

@@ -6,9 +6,11 @@ add_library(crumple_model
   car_fit.cpp
   refine.cpp
   sidecar.cpp
+  lod.cpp
 )
 target_include_directories(crumple_model PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${STB_IMAGE_DIR})
 # libstb (which libtinygltf itself links) for stbi_info_from_memory: image sizes are checked before decoding.
 find_library(STB_LIBRARY stb REQUIRED)
+find_package(meshoptimizer REQUIRED)
 target_link_libraries(crumple_model PUBLIC crumple_warp glm::glm
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY})
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY} meshoptimizer::meshoptimizer)

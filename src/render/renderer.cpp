@@ -47,6 +47,19 @@ struct CarVisual {
   std::vector<PieceVisual> pieces;
   uint32_t piecesOff = 0;
   size_t vertexCount = 0;
+  // Levels of detail: each submesh's run in `indices` per level, and the level drawn.
+  std::vector<Ogre::SubMesh*> submeshes;
+  std::vector<std::vector<std::pair<size_t, size_t>>> levelRuns;
+  int level = 0;
+  float radius = 0.0f;  // m, of the body's bounding sphere around its origin
+
+  void drawAtLevel(int l) {
+    level = l;
+    for (size_t g = 0; g < submeshes.size(); ++g) {
+      submeshes[g]->indexData->indexStart = levelRuns[size_t(l)][g].first;
+      submeshes[g]->indexData->indexCount = levelRuns[size_t(l)][g].second;
+    }
+  }
 
   void checkArrays(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) const {
     if (positions.size() != vertexCount || normals.size() != vertexCount)
@@ -111,22 +124,32 @@ Ogre::HardwareVertexBufferSharedPtr bindUvs(Ogre::VertexData& data, const std::v
   return buffer;
 }
 
-// Where addPartSubmeshes put the parts: the index buffer, what it holds, where each part's run
-// begins in it and the material each part is drawn with.
+// One level of detail of a body's triangles: its indices, and the run of them each part draws.
+struct IndexLevel {
+  std::span<const uint32_t> indices;
+  std::span<const ModelPart> parts;
+};
+
+// Where addPartSubmeshes put the parts: the index buffer, what it holds (every level, one after
+// another), where each part's run begins in it and each submesh's run, per level, and the material
+// each part is drawn with.
 struct PartLayout {
   Ogre::HardwareIndexBufferSharedPtr buffer;
   std::vector<uint32_t> indices;
-  std::vector<size_t> partStart;
+  std::vector<std::vector<size_t>> partStart;                       // per level, per part
+  std::vector<std::vector<std::pair<size_t, size_t>>> groupRanges;  // per level, per submesh: first index, count
   std::vector<Ogre::MaterialPtr> partMaterial;
+  std::vector<Ogre::SubMesh*> submeshes;
 };
 
 // Submeshes by look: parts that share a material draw as one, since a car of many named nodes would
 // otherwise cost a draw call per glTF primitive, and software GL pays for each. Their index runs are
 // laid out group after group in a new index buffer. With a livery, paint parts take it (every part
 // does in a model that names no paint); without one, parts keep their colours.
-PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const uint32_t> indices, size_t vertexCount,
-                            std::span<const ModelPart> parts, const std::vector<Image>& images,
-                            const std::optional<glm::vec3>& livery, const std::string& name) {
+// Every level lays its parts out in the same groups, so a level switch only moves each submesh's run.
+PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const IndexLevel> levels, size_t vertexCount,
+                            const std::vector<Image>& images, const std::optional<glm::vec3>& livery, const std::string& name) {
+  const std::span<const ModelPart> parts = levels[0].parts;
   std::vector<std::vector<size_t>> groups;
   for (size_t p = 0; p < parts.size(); ++p) {
     auto group = std::find_if(groups.begin(), groups.end(), [&](const std::vector<size_t>& g) { return sameLook(parts[g[0]], parts[p]); });
@@ -135,19 +158,22 @@ PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const 
   }
   PartLayout layout;
   std::vector<uint32_t>& ordered = layout.indices;
-  ordered.reserve(indices.size());
-  layout.partStart.resize(parts.size());
   layout.partMaterial.resize(parts.size());
-  std::vector<std::pair<size_t, size_t>> groupRanges;  // first index, index count
-  for (const std::vector<size_t>& group : groups) {
-    const size_t first = ordered.size();
-    for (size_t p : group) {
-      layout.partStart[p] = ordered.size();
-      ordered.insert(ordered.end(), indices.begin() + parts[p].firstIndex, indices.begin() + parts[p].firstIndex + parts[p].indexCount);
+  for (const IndexLevel& level : levels) {
+    std::vector<size_t>& partStart = layout.partStart.emplace_back(parts.size());
+    std::vector<std::pair<size_t, size_t>>& groupRanges = layout.groupRanges.emplace_back();
+    for (const std::vector<size_t>& group : groups) {
+      const size_t first = ordered.size();
+      for (size_t p : group) {
+        partStart[p] = ordered.size();
+        const auto run = level.indices.begin() + level.parts[p].firstIndex;
+        ordered.insert(ordered.end(), run, run + level.parts[p].indexCount);
+      }
+      groupRanges.emplace_back(first, ordered.size() - first);
     }
-    groupRanges.emplace_back(first, ordered.size() - first);
   }
   layout.buffer = scene.createIndexBuffer(ordered, vertexCount);
+  const std::vector<std::pair<size_t, size_t>>& groupRanges = layout.groupRanges[0];
   const bool namesPaint = !livery || std::any_of(parts.begin(), parts.end(), [](const ModelPart& part) { return isPaint(part); });
   for (size_t g = 0; g < groups.size(); ++g) {
     const ModelPart& part = parts[groups[g][0]];
@@ -160,6 +186,7 @@ PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const 
     const Ogre::MaterialPtr material =
         scene.createSurfaceMaterial(name + "/part" + std::to_string(g), lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint));
     sub->setMaterial(material);
+    layout.submeshes.push_back(sub);
     for (size_t p : groups[g]) layout.partMaterial[p] = material;
   }
   return layout;
@@ -194,9 +221,11 @@ void writeIndices(Ogre::HardwareIndexBuffer& buffer, size_t first, std::span<con
 // Piece `id` of a body: its parts' runs in the body's index buffer, and their triangles as a mesh of
 // their own on the body's vertex buffers (so the piece is drawn as crushed as the body is), with the
 // body's materials. The node is hidden until the piece comes off.
+// Hidden on the body, a piece is hidden at every level.
 PieceVisual makePiece(OgreScene& scene, const std::string& name, const Ogre::Mesh& body, const PartLayout& layout,
-                      std::span<const ModelPart> parts, std::span<const int> pieceOfPart, int id,
+                      std::span<const IndexLevel> levels, std::span<const int> pieceOfPart, int id,
                       std::span<const glm::vec3> positions, float boundsPadding) {
+  const std::span<const ModelPart> parts = levels[0].parts;
   PieceVisual piece;
   piece.id = id;
   piece.mesh = Ogre::MeshManager::getSingleton().createManual(name, Ogre::RGN_DEFAULT);
@@ -205,14 +234,14 @@ PieceVisual makePiece(OgreScene& scene, const std::string& name, const Ogre::Mes
   std::vector<Ogre::SubMesh*> submeshes;
   for (size_t p = 0; p < parts.size(); ++p) {
     if (pieceOfPart[p] != id) continue;
-    piece.runs.emplace_back(layout.partStart[p], parts[p].indexCount);
+    for (size_t l = 0; l < levels.size(); ++l) piece.runs.emplace_back(layout.partStart[l][p], levels[l].parts[p].indexCount);
     Ogre::SubMesh* sub = piece.mesh->createSubMesh();
     sub->useSharedVertices = true;
     sub->indexData->indexStart = indices.size();
     sub->indexData->indexCount = parts[p].indexCount;
     sub->setMaterial(layout.partMaterial[p]);
     submeshes.push_back(sub);
-    const auto run = layout.indices.begin() + std::ptrdiff_t(layout.partStart[p]);
+    const auto run = layout.indices.begin() + std::ptrdiff_t(layout.partStart[0][p]);
     indices.insert(indices.end(), run, run + parts[p].indexCount);
   }
   const Ogre::HardwareIndexBufferSharedPtr buffer = scene.createIndexBuffer(indices, positions.size());
@@ -263,7 +292,8 @@ Ogre::MeshPtr wheelMesh(OgreScene& scene, const std::string& name, const model::
   bindSource(*data, 0, Ogre::VES_POSITION, wheel.mesh.positions, Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
   bindSource(*data, 1, Ogre::VES_NORMAL, wheel.mesh.normals, Ogre::HardwareBuffer::HBU_STATIC_WRITE_ONLY);
   bindUvs(*data, wheel.mesh.uvs);
-  addPartSubmeshes(scene, *mesh, wheel.mesh.indices, data->vertexCount, wheel.parts, images, std::nullopt, name);
+  const IndexLevel level{wheel.mesh.indices, wheel.parts};
+  addPartSubmeshes(scene, *mesh, {&level, 1}, data->vertexCount, images, std::nullopt, name);
   setBounds(*mesh, wheel.mesh.positions, 0.0f);
   mesh->load();
   return mesh;
@@ -311,7 +341,8 @@ Renderer::Renderer(Window& window, const RendererSettings& settings)
 Renderer::~Renderer() = default;
 
 int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
-                     const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart) {
+                     const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart,
+                     std::span<const model::LodLevel> lods) {
   const int index = static_cast<int>(impl_->cars.size());
   const std::string name = "crumple/car" + std::to_string(index);
   if (model.mesh.positions.size() != positions.size())
@@ -333,14 +364,24 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   car.positions = bindSource(*vertexData, 0, Ogre::VES_POSITION, positions, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.normals = bindSource(*vertexData, 1, Ogre::VES_NORMAL, normals, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.uvs = bindUvs(*vertexData, model.mesh.uvs);
-  PartLayout layout = addPartSubmeshes(impl_->scene, *car.mesh, model.mesh.indices, car.vertexCount, model.parts, model.images, paint, name);
+  std::vector<IndexLevel> levels = {{model.mesh.indices, model.parts}};
+  for (const model::LodLevel& lod : lods) {
+    if (lod.parts.size() != model.parts.size())
+      throw std::invalid_argument("a level of detail of " + std::to_string(lod.parts.size()) + " parts for a model of " +
+                                  std::to_string(model.parts.size()));
+    levels.push_back({lod.indices, lod.parts});
+  }
+  PartLayout layout = addPartSubmeshes(impl_->scene, *car.mesh, levels, car.vertexCount, model.images, paint, name);
+  car.submeshes = layout.submeshes;
+  car.levelRuns = layout.groupRanges;
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.
   const Ogre::AxisAlignedBox bounds = setBounds(*car.mesh, positions, boundsPadding);
   car.mesh->load();
   for (int id = 0; id < 32; ++id)
     if (std::find(pieceOfPart.begin(), pieceOfPart.end(), id) != pieceOfPart.end())
-      car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, model.parts, pieceOfPart, id,
+      car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, levels, pieceOfPart, id,
                                      positions, boundsPadding));
+  car.radius = car.mesh->getBoundingSphereRadius();
   car.indices = std::move(layout.buffer);
   car.indexCopy = std::move(layout.indices);
 
@@ -434,7 +475,23 @@ void Renderer::setDebugLines(std::span<const LineSegment> lines) { impl_->scene.
 void Renderer::setHud(const HudContent& hud) { impl_->scene.hud().update(hud); }
 void Renderer::setHudVisible(bool visible) { impl_->scene.hud().setVisible(visible); }
 void Renderer::setEffects(const EffectsFrame& frame, double dt) { impl_->effects.update(frame, float(dt)); }
-void Renderer::renderFrame() { impl_->scene.renderFrame(); }
+// The level of each car by the radius its bounding sphere shows on screen, in pixels.
+void Renderer::renderFrame() {
+  Ogre::Camera* camera = impl_->scene.camera();
+  const Ogre::Vector3 eye = camera->getDerivedPosition();
+  const float pixelsPerUnit = 0.5f * float(camera->getViewport()->getActualHeight()) / std::tan(0.5f * camera->getFOVy().valueRadians());
+  for (CarVisual& car : impl_->cars) {
+    const float distance = std::max(1e-3f, car.bodyNode->_getDerivedPosition().distance(eye));
+    const float pixels = car.radius / distance * pixelsPerUnit;
+    int level = 0;
+    while (level + 1 < int(car.levelRuns.size()) && pixels < kLodPixelRadius[level]) ++level;
+    if (level != car.level) car.drawAtLevel(level);
+  }
+  impl_->scene.renderFrame();
+}
+
+int Renderer::drawnLevel(int car) { return impl_->car(car).level; }
+int Renderer::levelCount(int car) { return int(impl_->car(car).levelRuns.size()); }
 void Renderer::saveScreenshot(const std::string& path) { impl_->scene.saveScreenshot(path); }
 
 }  // namespace crumple::render

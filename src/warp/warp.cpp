@@ -109,6 +109,19 @@ struct Kernel {
 // adjacency, so the result does not depend on the order in which an impact visited vertices or
 // triangles (both paths of an impact, and the constructor, get the same bits).
 // Takes the adjacency as spans, not as Rows: loops calling it then keep the arrays in registers.
+bool equalsRest(std::span<const glm::vec3> positions, std::span<const glm::vec3> rest, uint32_t v) {
+  return detail::equal3(detail::load3(positions[v]), detail::load3(rest[v]));
+}
+
+// Every corner of every triangle around `group` at its rest position.
+bool trianglesAtRest(std::span<const glm::vec3> positions, std::span<const glm::vec3> rest, std::span<const uint32_t> corners,
+                     std::span<const uint32_t> aroundStart, std::span<const uint32_t> around, uint32_t group) {
+  for (uint32_t i = aroundStart[group]; i < aroundStart[group + 1]; ++i)
+    for (size_t c = 0; c < 3; ++c)
+      if (!equalsRest(positions, rest, corners[3 * size_t(around[i]) + c])) return false;
+  return true;
+}
+
 __m128 sumAround(std::span<const uint32_t> aroundStart, std::span<const uint32_t> around,
                  std::span<const detail::Float4> faceNormals, uint32_t group) {
   __m128 sum = _mm_setzero_ps();
@@ -306,8 +319,21 @@ void DeformableBody::Impl::refreshFacesAndNormals() {
   const std::span<const uint32_t> memberStart = topology.members.start, member = topology.members.items;
   const std::span<const uint32_t> representative = topology.representative;
   const std::span<glm::vec3> n = normals;
+  const std::span<const glm::vec3> rest = restPositions;
+  const std::span<const glm::vec3> givenNormals = restNormals;
   detail::DirtyVertexSet::Marker marks = dirty.marker();
   for (uint32_t g : std::span(normalGroups.data(), nextGroup)) {
+    // A group whose triangles are all back at rest takes its rest normal again (the one the mesh
+    // gave), as a body that never moved them has: else a crush that grew and shrank again would
+    // leave recomputed normals behind, and the body would not be what drawing its state afresh
+    // gives. A group that is itself displaced is not at rest, which spares the test for most.
+    if (equalsRest(p, rest, representative[g]) && trianglesAtRest(p, rest, corners, aroundStart, around, g)) {
+      for (uint32_t i = memberStart[g]; i < memberStart[g + 1]; ++i) {
+        marks.mark(member[i]);
+        n[member[i]] = givenNormals[member[i]];
+      }
+      continue;
+    }
     const __m128 sum = sumAround(aroundStart, around, face, g);
     const float length2 = detail::length2(sum);
     // One normalisation per group. A group whose triangles all collapsed, or that is on none,

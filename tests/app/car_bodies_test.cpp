@@ -141,8 +141,9 @@ TEST(CarBodiesDrawDamage, ManyCarsAtOnceDrawTheSameBodiesAsOneByOne) {
 }
 
 // The game hands a frame's redraws to a helper and simulates on while they run (beginDrawDamage,
-// then finishDrawDamage before drawing): the bodies must be those that drawing at once gives, and
-// a repair in between must wait for the redraws rather than race them.
+// then finishDrawDamage before drawing): the bodies must be those that drawing at once gives, with
+// no more redraws (a crush changed in frames in a row is drawn once for two), and a repair in
+// between must wait for the redraws rather than race them.
 TEST(CarBodiesDrawDamage, RedrawsHandedOverDrawTheSameBodiesWhileTheCallerSimulatesOn) {
   game::ScenarioSettings pileup;
   pileup.kind = game::ScenarioKind::Pileup;
@@ -182,10 +183,43 @@ TEST(CarBodiesDrawDamage, RedrawsHandedOverDrawTheSameBodiesWhileTheCallerSimula
     atOnce.drawDamage(same.world(), false);
   }
   ASSERT_GE(drawnOver, 0) << "no crush grew after frame 210";
+  handedOver.drawDamage(session.world(), false);  // the crush of the last frame, due in the next
   EXPECT_GT(handedOver.stats().verticesMoved, 0);
-  EXPECT_EQ(handedOver.stats().impacts, atOnce.stats().impacts);
-  EXPECT_EQ(handedOver.stats().verticesMoved, atOnce.stats().verticesMoved);
+  EXPECT_LT(handedOver.stats().impacts, atOnce.stats().impacts);
+  EXPECT_LE(handedOver.stats().lagFramesMax, 1) << "finished in the frame: one frame late at most";
   for (int car = 0; car < cars; ++car) EXPECT_EQ(bodyHash(handedOver.body(car)), bodyHash(atOnce.body(car))) << "car " << car;
+}
+
+// Headless, each frame hands its redraws over and the next frame's begin waits for them, a crush
+// drawn a frame after it changed, with a repair now and then: at the end every body, positions and
+// normals, is what a fresh body drawn once in full from the car's last damage gives, and no crush
+// showed more than two frames late.
+TEST(CarBodiesDrawDamage, RedrawsInFlightFrameAfterFrameEndAsAFreshFullRedraw) {
+  game::ScenarioSettings pileup;
+  pileup.kind = game::ScenarioKind::Pileup;
+  game::Session session(pileup);
+  const int cars = session.carCount();
+  const warp::SurfaceMesh mesh = frontFace();
+  CarBodies pipelined(mesh, cars, warp::WarpSettings{});
+  for (int frame = 0; frame < 240; ++frame) {
+    session.step();
+    pipelined.beginDrawDamage(session.world(), false);
+    if (frame % 70 == 69) {
+      const int car = (frame / 70) % cars;
+      session.world().repairCar(car);
+      pipelined.repair(car);
+    }
+  }
+  EXPECT_EQ(pipelined.stats().lagFramesMax, 2);
+  pipelined.drawDamage(session.world(), false);  // what the last frames changed
+  EXPECT_GT(pipelined.stats().redrawCpuMs, 0.0);
+  for (int car = 0; car < cars; ++car) {
+    warp::DeformableBody fresh(mesh, warp::WarpSettings{});
+    fresh.applyCrushBruteForce(toWarpCrush(session.world().damage(car)));
+    const warp::DeformableBody& drawn = pipelined.body(car);
+    EXPECT_EQ(bodyHash(drawn), bodyHash(fresh)) << "car " << car;
+    for (size_t v = 0; v < fresh.vertexCount(); ++v) ASSERT_EQ(drawn.normals()[v], fresh.normals()[v]) << "car " << car << " vertex " << v;
+  }
 }
 
 }  // namespace

@@ -220,8 +220,9 @@ TEST_F(Cli, FrameTimesBreakDownEveryFrame) {
     // The parts are timed inside the frame, one after another: together no longer than it.
     EXPECT_LE(r.sequential(), r.ms * 1.0001 + 1e-3) << "frame " << i;
     EXPECT_EQ(r.scene + r.render + r.swap, 0.0) << "headless: nothing is drawn";
-    // Headless, the redraws run inside the frame's own call: their span is within its time on them.
-    EXPECT_LE(r.redraw, r.warp + 1e-3) << "frame " << i;
+    // Headless, a frame's redraws run beside the next frame's physics and are counted in the frame
+    // that waits for them: their span is within those two frames.
+    EXPECT_LE(r.redraw, r.ms + (i > 0 ? rows[i - 1].ms : 0.0) + 1e-3) << "frame " << i;
     EXPECT_GE(r.cpu, 0.0);
     events += r.events;
     redraws += r.impacts;
@@ -231,6 +232,35 @@ TEST_F(Cli, FrameTimesBreakDownEveryFrame) {
   EXPECT_EQ(events, j["cars"][0]["impacts"].get<long>() + j["cars"][1]["impacts"].get<long>());
   EXPECT_EQ(redraws, j["deform"]["impacts"].get<long>());
   EXPECT_GT(events, 0);
+}
+
+// Every report has the deformation's per-frame budget (the frame-times' warp + upload), the lag of
+// the drawn crush behind physics and the levels of detail, headless too.
+TEST_F(Cli, HeadlessReportHasTheDeformationBudgetLagAndLevels) {
+  const fs::path csv = dir / "frames.csv";
+  const json j = report({"--scenario", "headon", "--speed", "30", "--frames", "90", "--frame-times", csv.string()});
+  const json& deform = j.at("deform");
+  double slowest = 0.0;
+  for (const FrameRow& r : frameRows(csv)) slowest = std::max(slowest, r.warp + r.upload);
+  for (const char* key : {"frame_ms", "frame_cpu_ms"}) {
+    const json& s = deform.at(key);
+    for (const char* p : {"p50", "p99", "max"}) EXPECT_TRUE(s.at(p).is_number_float()) << key << "." << p;
+    EXPECT_LE(s["p50"].get<double>(), s["p99"].get<double>()) << key;
+    EXPECT_LE(s["p99"].get<double>(), s["max"].get<double>()) << key;
+  }
+  EXPECT_GT(deform["frame_cpu_ms"]["max"].get<double>(), 0.0) << "the crash redrew the bodies";
+  EXPECT_NEAR(deform["frame_ms"]["max"].get<double>(), slowest, 1e-3 * slowest + 1e-4);
+  // Headless, a crush is drawn with the next frame's change, beside the frame after: two frames late.
+  EXPECT_EQ(deform.at("lag_frames_max"), 2);
+  const json& lod = j.at("lod");
+  ASSERT_TRUE(lod.at("levels").is_number_integer());
+  ASSERT_GE(lod["levels"].get<int>(), 1);
+  ASSERT_EQ(lod.at("vertices").size(), lod["levels"].get<size_t>());
+  ASSERT_EQ(lod.at("frames").size(), lod["levels"].get<size_t>());
+  EXPECT_EQ(lod["vertices"][0], j["cars"][0]["vertices"]) << "level 0 is full detail";
+  for (size_t level = 1; level < lod["vertices"].size(); ++level)
+    EXPECT_LT(lod["vertices"][level].get<long>(), lod["vertices"][level - 1].get<long>()) << "level " << level;
+  for (const json& frames : lod["frames"]) EXPECT_EQ(frames, 0) << "headless: nothing is drawn";
 }
 
 // With a window, a frame's crush redraws run beside the present of the frame before (on a helper

@@ -30,6 +30,11 @@ class Report : public ::testing::Test {
     report.verticesMoved = 1792;
     report.deformCpuMs = 0.35;
     report.uploadBytes = 43008;
+    report.deformFrameMs = {0.25, 0.75, 1.5};
+    report.deformFrameCpuMs = {0.5, 1.25, 3.0};
+    report.lagFramesMax = 2;
+    report.lod.vertices = {77608, 19000, 4000};
+    report.lod.frames = {100, 0, 20};
     CarReport red;
     red.name = "red";
     red.vertices = 59987;
@@ -67,6 +72,15 @@ TEST_F(Report, HasEveryContractFieldWithItsType) {
   EXPECT_TRUE(deform.at("vertices_moved").is_number_integer());
   EXPECT_TRUE(deform.at("cpu_ms").is_number_float());
   EXPECT_TRUE(deform.at("upload_bytes").is_number_integer());
+  for (const char* key : {"frame_ms", "frame_cpu_ms"})
+    for (const char* p : {"p50", "p99", "max"}) EXPECT_TRUE(deform.at(key).at(p).is_number_float()) << key << "." << p;
+  EXPECT_TRUE(deform.at("lag_frames_max").is_number_integer());
+  const json& lod = j.at("lod");
+  EXPECT_TRUE(lod.at("levels").is_number_integer());
+  for (const char* key : {"vertices", "frames"}) {
+    ASSERT_TRUE(lod.at(key).is_array()) << key;
+    for (const json& v : lod.at(key)) EXPECT_TRUE(v.is_number_integer()) << key;
+  }
   ASSERT_TRUE(j.at("cars").is_array());
   ASSERT_EQ(j.at("cars").size(), 2u);
   for (const json& car : j.at("cars")) {
@@ -97,6 +111,13 @@ TEST_F(Report, CarriesTheValues) {
   EXPECT_EQ(j["deform"]["impacts"], 8);
   EXPECT_EQ(j["deform"]["vertices_moved"], 1792);
   EXPECT_EQ(j["deform"]["upload_bytes"], 43008);
+  EXPECT_DOUBLE_EQ(j["deform"]["frame_ms"]["p99"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(j["deform"]["frame_ms"]["max"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(j["deform"]["frame_cpu_ms"]["p50"].get<double>(), 0.5);
+  EXPECT_EQ(j["deform"]["lag_frames_max"], 2);
+  EXPECT_EQ(j["lod"]["levels"], 3);
+  EXPECT_EQ(j["lod"]["vertices"][1], 19000);
+  EXPECT_EQ(j["lod"]["frames"][2], 20);
   EXPECT_EQ(j["cars"][0]["name"], "red");
   EXPECT_EQ(j["cars"][1]["name"], "blue");
   EXPECT_EQ(j["cars"][1]["position"], 2);
@@ -127,6 +148,19 @@ TEST_F(Report, WritesTheFileOrThrowsNamingThePath) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
   }
+}
+
+TEST(SpreadOf, MedianP99AndLargest) {
+  std::vector<double> frames(200, 0.5);
+  frames[7] = 9.0;  // one slow frame in 200: max, not p99
+  frames[8] = 2.0;
+  frames[9] = 2.0;
+  const FrameSpread s = spreadOf(frames);
+  EXPECT_EQ(s.p50, 0.5);
+  EXPECT_EQ(s.p99, 2.0);
+  EXPECT_EQ(s.max, 9.0);
+  const FrameSpread none = spreadOf({});
+  EXPECT_EQ(none.max, 0.0);
 }
 
 TEST(Percentile, NearestRank) {

@@ -222,6 +222,51 @@ TEST(Crush, TheBodyDependsOnTheStateNotOnHowItGrew) {
   }
 }
 
+// However a body's crush changed, redraw after redraw (random sample patches on every face, deeper
+// and shallower, hits and spans moving, a repair now and then), it shows what a fresh body drawn
+// once from the last state shows, bit for bit: an incremental redraw that leaves one vertex or
+// normal behind fails here.
+TEST(Crush, RandomSequencesOfRedrawsEndAsAFreshFullRedraw) {
+  const SurfaceMesh shell = carShell();
+  DeformableBody incremental(shell, WarpSettings{});
+  uint32_t seed = 12345;
+  const auto random = [&seed] {  // xorshift: the same sequence on every platform
+    seed ^= seed << 13;
+    seed ^= seed >> 17;
+    seed ^= seed << 5;
+    return float(seed % 100000u) / 100000.0f;
+  };
+  CrushState state;
+  for (int f = 0; f < kCrushFaces; ++f) {
+    const bool acrossWidth = f == int(CrushFace::Front) || f == int(CrushFace::Rear);
+    state.faces[f] = {{}, acrossWidth ? -0.9f : -2.1f, acrossWidth ? 0.9f : 2.1f, 1.0f, -1.0f};
+  }
+  for (int step = 0; step < 60; ++step) {
+    FaceCrush& face = state.faces[int(random() * kCrushFaces) % kCrushFaces];
+    const int first = int(random() * kCrushSamples) % kCrushSamples;
+    const int last = std::min(kCrushSamples - 1, first + int(random() * 6.0f));
+    const float depth = random() < 0.8f ? 0.6f * random() : 0.0f;  // now and then shallower again
+    for (int i = first; i <= last; ++i) face.depth[i] = depth;
+    const float across = 1.4f * random() - 0.7f;
+    face.hitLow = face.hitLow > face.hitHigh ? across : std::min(face.hitLow, across);
+    face.hitHigh = std::max(face.hitHigh, across + 0.1f);
+    if (random() < 0.1f) face.spanHigh += 0.05f;
+    if (random() < 0.05f) {
+      incremental.repair();
+      continue;
+    }
+    ASSERT_EQ(incremental.applyCrush(state).status, ImpactStatus::Applied) << "step " << step;
+  }
+  incremental.applyCrush(state);  // after a repair, too
+  DeformableBody fresh(shell, WarpSettings{});
+  fresh.applyCrushBruteForce(state);
+  ASSERT_GT(fresh.movedVertexCount(), 1000u);
+  for (size_t v = 0; v < fresh.vertexCount(); ++v) {
+    ASSERT_EQ(incremental.positions()[v], fresh.positions()[v]) << "vertex " << v;
+    ASSERT_EQ(incremental.normals()[v], fresh.normals()[v]) << "vertex " << v;
+  }
+}
+
 // Cars of one model share a body built once and copied: a copy must draw and dent exactly as a
 // body built from the mesh, and apart from its original.
 TEST(Crush, ACopyDrawsAsABodyBuiltFromTheMeshAndApartFromItsOriginal) {

@@ -25,8 +25,12 @@ struct DeformStats {
   double cpuMs = 0.0;        // warp + normals (+ upload, added by the caller), summed over threads
   double wallMs = 0.0;       // the caller's wall-clock time on that work: drawing, or waiting for the helper
   double spanMs = 0.0;       // from handing the redraws over to the last body drawn (whatever the caller did meanwhile)
-  double helperCpuMs = 0.0;  // CPU time of the helper thread that redraws beside the caller
+  double helperCpuMs = 0.0;  // CPU time of the helper threads that redraw beside the caller
+  double redrawCpuMs = 0.0;  // CPU time of the redraws themselves, on whichever thread drew them
+  int lagFramesMax = 0;      // most frames (beginDrawDamage / drawDamage calls) from a crush change to its drawing
 };
+
+class WorkerPool;
 
 class CarBodies {
  public:
@@ -41,9 +45,13 @@ class CarBodies {
   // every vertex.
   void drawDamage(const physics::World& world, bool bruteForce);
   // The same in two halves, so that the redraws run while the caller does other work (the game
-  // presents its previous frame): begin hands them to a helper thread and returns; finish draws
-  // what the helper has not started, waits for it and counts. No body may be touched in between
-  // but through the two calls below, which finish first.
+  // presents its previous frame, or steps the next one): begin finishes the redraws still in
+  // flight, hands the due ones to the helper threads and returns; finish draws what the helpers
+  // have not started, waits for them and counts. No body may be touched in between but through the
+  // calls below, which finish first. Each drawDamage / beginDrawDamage call is a frame. A crush
+  // that changed in this frame is drawn by the next begin, as that frame's physics left it: a crash
+  // changes a car in frames in a row, and two changes then cost one redraw (drawDamage draws every
+  // change at once).
   void beginDrawDamage(const physics::World& world, bool bruteForce);
   void finishDrawDamage();
   // The same for one car whose damage came from elsewhere (a network snapshot, a replay).
@@ -64,7 +72,9 @@ class CarBodies {
     int car = 0;
     warp::CrushState state;
     warp::ImpactOutcome outcome;
-    double ms = 0.0;  // the redraw's own time, on whichever thread drew it
+    double ms = 0.0;     // the redraw's own time, on whichever thread drew it
+    double cpuMs = 0.0;  // and that thread's CPU time on it
+    long changedAt = 0;  // the frame its crush first changed since the last redraw
     std::chrono::steady_clock::time_point done;
   };
   // One frame's redraws, shared by the threads that draw them: each takes the next undrawn one.
@@ -73,13 +83,13 @@ class CarBodies {
     bool bruteForce = false;
     std::atomic<size_t> next{0};
     std::chrono::steady_clock::time_point start;
-    double helperCpuMs = 0.0;  // written by the helper, read after it is joined
-    std::thread helper;
+    bool helped = false;  // handed to the pool
   };
-  // The redraw car's damage asks for, marked as drawn; none if that revision is drawn already.
-  std::optional<Redraw> takeIfChanged(int car, const physics::DamageState& damage);
-  // Takes the due redraws; a helper thread starts on them when there are at least helperFrom.
-  void startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom);
+  // The redraw car's damage asks for, marked as drawn; none if that revision is drawn already, or
+  // with waitAFrame if it changed in this frame (it is due in the next).
+  std::optional<Redraw> takeIfChanged(int car, const physics::DamageState& damage, bool waitAFrame);
+  // Takes the due redraws; the helpers start on them when there are at least helperFrom.
+  void startRedraws(const physics::World& world, bool bruteForce, size_t helperFrom, bool waitAFrame);
   // Draws what the helper has not started, waits for it and counts (finishDrawDamage, untimed).
   void settleRedraws();
   void redraw(Redraw& r, bool bruteForce);
@@ -89,6 +99,9 @@ class CarBodies {
 
   std::vector<warp::DeformableBody> bodies_;
   std::vector<uint32_t> drawnRevision_;  // per car, physics::DamageState::revision last drawn
+  long frame_ = 0;                       // drawDamage / beginDrawDamage calls so far
+  std::vector<long> changedAt_;          // per car, the frame its undrawn change was first seen; -1: none
+  std::unique_ptr<WorkerPool> pool_;     // null on one CPU
   DeformStats stats_;
   std::unique_ptr<RedrawBatch> batch_;  // between beginDrawDamage and finishDrawDamage
 };

@@ -56,6 +56,19 @@ struct NetReport {
   double cpuShare = 0.0;            // process CPU time / wall time
 };
 
+// p50, p99 and largest value of a per-frame sample, ms.
+struct FrameSpread {
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+
+// Levels of detail of the bodies: vertices of each level (full detail first) of car 0's body, and
+// how many times a car was drawn at each level over the run (every car, every drawn frame; all 0
+// headless).
+struct LodReport {
+  std::vector<long> vertices;
+  std::vector<long> frames;
+};
+
 struct RunReport {
   long frames = 0;
   double simSeconds = 0.0;
@@ -69,6 +82,10 @@ struct RunReport {
   long deformImpacts = 0;           // impacts that moved vertices
   long verticesMoved = 0;           // sum over those impacts
   double deformCpuMs = 0.0;         // warp + normals + upload
+  FrameSpread deformFrameMs;        // per frame: the caller's time on redraws (drawing or waiting) + upload
+  FrameSpread deformFrameCpuMs;     // per frame: CPU time of the redraws on all threads + upload
+  int lagFramesMax = 0;             // most frames from a crush change to the frame that shows it
+  LodReport lod;
   long long uploadBytes = 0;
   long rejectedImpacts = 0;
   double maxEdgeStretch = 1.0;      // largest deformed / rest length over moved edges
@@ -91,5 +108,7 @@ void writeReport(const RunReport& report, const std::string& path);
 
 // Percentile (0..100) of a sample by nearest rank; 0 for an empty one.
 double percentile(std::vector<double> values, double p);
+// p50, p99 and max of a sample; all 0 for an empty one.
+FrameSpread spreadOf(const std::vector<double>& values);
 
 }  // namespace crumple::app

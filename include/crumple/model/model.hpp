@@ -48,6 +48,14 @@ struct WheelModel {
   std::vector<ModelPart> parts;
 };
 
+// A level of detail of the body (model/lod.hpp): a simplified copy of its triangles on the body's
+// own vertices, so that whatever is drawn on the body (a dent, a crush) shows on it as it is.
+struct LodLevel {
+  std::vector<uint32_t> indices;  // triangle list into the body's vertices
+  std::vector<ModelPart> parts;   // the model's parts, in its order, each with its run of `indices`
+  uint32_t vertices = 0;          // distinct vertices the level's triangles use
+};
+
 // One body: every triangle primitive of the scene, node transforms baked into car-local space,
 // in a single vertex array (so one deformable body covers the whole shell).
 // After fitCar (car_fit.hpp) the body is in the fitted car's frame and the wheels are apart.
@@ -57,6 +65,7 @@ struct CarModel {
   std::vector<ModelPart> parts;
   std::vector<Image> images;
   std::vector<WheelModel> wheels;  // front-left, front-right, rear-left, rear-right; empty: none of its own
+  std::vector<LodLevel> levels;    // simplified levels, coarser one by one (full detail is `mesh`); made last
 };
 
 // Loads and validates; throws ModelError naming the file and the reason for a missing file, a file

@@ -22,6 +22,12 @@ namespace crumple::render {
 
 class Window;
 
+// A car is drawn at level l + 1 once the radius of its bounding sphere on screen falls below
+// kLodPixelRadius[l] pixels: a 4.2 m car at 720 lines keeps full detail to about 30 m (the chase
+// camera's car is always nearer) and takes the coarsest level beyond about 90 m, where the
+// simplification's error (model/lod.cpp) is under a pixel.
+inline constexpr float kLodPixelRadius[] = {60.0f, 20.0f};
+
 struct RendererSettings {
   std::string logPath = "ogre.log";  // Ogre's (long) log goes here, never to the terminal
   // Haze at the horizon: the fog and the clear colour, which the sky box meets at the horizon.
@@ -139,9 +145,12 @@ class Renderer {
   // drawn at the wheel poses; otherwise discs of the given shape. pieceOfPart gives, per model part,
   // the detachable piece (0..31) it belongs to or -1; empty: none. A piece that comes off
   // (CarPoses) is drawn on its own from the same vertex buffers, crushed as the body is.
+  // lods: the body's simplified levels (CarModel::levels), drawn from the same vertex buffers, so each
+  // shows the dents; renderFrame picks each car's level by its size on screen (kLodPixelRadius).
   // Returns the car's index.
   int addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
-             const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart = {});
+             const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart = {},
+             std::span<const model::LodLevel> lods = {});
   void setCarPoses(int car, const CarPoses& poses);
 
   // Uploads only the given vertex ranges (glBufferSubData, no orphaning). Returns the bytes written:
@@ -167,6 +176,9 @@ class Renderer {
 
   // Renders one frame into the window's back buffer (the caller swaps).
   void renderFrame();
+  // The level of detail the car was drawn at in the last frame (0: full detail), and how many it has.
+  int drawnLevel(int car);
+  int levelCount(int car);
   // Renders the scene as it stands and writes that frame as PNG, read from the back buffer before any
   // swap (after a swap its contents are undefined). Throws std::runtime_error naming the path on failure.
   void saveScreenshot(const std::string& path);
