@@ -14,9 +14,10 @@
 //   micro: dent_us, floor_us (cpu_time of BM_WarpImpact/indexed/100000 and BM_WarpFloor/100000),
 //          floor_ratio (dent_us / floor_us); absent without --warp-json
 // Each run leaves DIR/runs/budget-<name>.{json,log}.
+#include "bench_cli.hpp"
+
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -30,6 +31,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using bench::integerOption;
+using bench::readJson;
+using bench::UsageError;
 
 struct Settings {
   std::string game;
@@ -39,19 +43,6 @@ struct Settings {
   long seed = 1;
   fs::path warpJson;  // empty: no micro section
 };
-
-struct UsageError {
-  std::string message;
-};
-
-long wholeNumber(const std::string& option, const std::string& text, long lo, long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE || value < lo || value > hi)
-    throw UsageError{option + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + text + "'"};
-  return value;
-}
 
 Settings parse(int argc, char** argv) {
   Settings s;
@@ -65,8 +56,8 @@ Settings parse(int argc, char** argv) {
       const size_t eq = value.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) throw UsageError{"--car: expected NAME=PATH, got '" + value + "'"};
       s.cars.emplace_back(value.substr(0, eq), fs::absolute(value.substr(eq + 1)).string());
-    } else if (option == "--frames") s.frames = wholeNumber(option, value, 1, 1'000'000);
-    else if (option == "--seed") s.seed = wholeNumber(option, value, 0, 4294967295L);
+    } else if (option == "--frames") s.frames = integerOption(option, value, 1, 1'000'000);
+    else if (option == "--seed") s.seed = integerOption(option, value, 0, 4294967295L);
     else if (option == "--warp-json") s.warpJson = value;
     else throw UsageError{"unknown option '" + option + "'"};
   }
@@ -81,12 +72,6 @@ std::string quoted(const std::string& arg) {
     else q.push_back(c);
   }
   return q + "'";
-}
-
-json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot read");
-  return json::parse(in);
 }
 
 // One body's headless arena run; its budget entry.
@@ -146,13 +131,5 @@ int run(const Settings& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(parse(argc, argv));
-  } catch (const UsageError& e) {
-    std::cerr << "budget_bench: " << e.message << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "budget_bench: " << e.what() << '\n';
-    return 1;
-  }
+  return bench::runOrSay("budget_bench", [&] { return run(parse(argc, argv)); });
 }

@@ -64,6 +64,8 @@
 //   plot: the round drawn in fps.png for each car (the one whose fps on/off ratio is the median)
 //
 // DIR/fps.gp is the gnuplot script that draws DIR/fps.png from the runs' CSV files.
+#include "bench_cli.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -94,6 +96,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using bench::integerOption;
+using bench::readJson;
+using bench::UsageError;
 
 struct Arm {
   const char* name;
@@ -142,20 +147,6 @@ double sum(const std::vector<double>& values) {
 }
 
 double Run::fps() const { return 1000.0 * double(column[kMs].size()) / sum(column[kMs]); }
-
-struct UsageError {
-  std::string message;
-};
-
-long integerOption(const std::string& option, const std::string& text, long lo, long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE || value < lo || value > hi)
-    throw UsageError{option + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                     ", got '" + text + "'"};
-  return value;
-}
 
 // on,off,naive,control[,nofx] in any order: the four the ratios compare, and the effects arm if wanted.
 std::vector<Arm> armsOption(const std::string& list) {
@@ -287,12 +278,6 @@ Run readFrames(const fs::path& csv, long warmup, long frames) {
   }
   if (rows != frames) throw std::runtime_error(csv.string() + ": " + std::to_string(rows) + " frames, expected " + std::to_string(frames));
   return run;
-}
-
-json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot read");
-  return json::parse(in);
 }
 
 std::string glRenderer(const fs::path& ogreLog) {
@@ -660,17 +645,5 @@ int benchmark(const Settings& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Settings settings;
-  try {
-    settings = parseSettings(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "fps_bench: " << e.message << '\n';
-    return 2;
-  }
-  try {
-    return benchmark(settings);
-  } catch (const std::exception& e) {
-    std::cerr << "fps_bench: " << e.what() << '\n';
-    return 1;
-  }
+  return bench::runOrSay("fps_bench", [&] { return benchmark(parseSettings(argc, argv)); });
 }

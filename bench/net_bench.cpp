@@ -21,6 +21,8 @@
 //            included)
 //   ratios: headless_client_cpu_per_offline, windowed_client_cpu_per_offline, server_cpu_per_offline
 // DIR/net-runs/ keeps every process's report and log.
+#include "bench_cli.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
@@ -43,6 +45,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using bench::integerOption;
+using bench::readJson;
+using bench::UsageError;
 
 struct Settings {
   std::string game;
@@ -54,19 +59,6 @@ struct Settings {
   std::string scenario = "pileup";
   int opponents = 7;
 };
-
-struct UsageError {
-  std::string message;
-};
-
-long number(const std::string& option, const std::string& text, long lo, long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
-    throw UsageError{option + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi)};
-  return v;
-}
 
 Settings parse(int argc, char** argv) {
   Settings s;
@@ -80,11 +72,11 @@ Settings parse(int argc, char** argv) {
     const std::string v = argv[++i];
     if (o == "--game") s.game = v;
     else if (o == "--out") s.out = v;
-    else if (o == "--clients") s.clients = int(number(o, v, 0, 7));
-    else if (o == "--frames") s.frames = number(o, v, 60, 100000);
-    else if (o == "--port") s.port = int(number(o, v, 1024, 65535));
+    else if (o == "--clients") s.clients = int(integerOption(o, v, 0, 7));
+    else if (o == "--frames") s.frames = integerOption(o, v, 60, 100000);
+    else if (o == "--port") s.port = int(integerOption(o, v, 1024, 65535));
     else if (o == "--scenario") s.scenario = v;
-    else if (o == "--opponents") s.opponents = int(number(o, v, 0, 11));
+    else if (o == "--opponents") s.opponents = int(integerOption(o, v, 0, 11));
     else throw UsageError{o + ": unknown option"};
   }
   if (s.game.empty() || s.out.empty()) throw UsageError{"--game and --out are required"};
@@ -122,12 +114,6 @@ double finish(const Child& child) {
   if (wait4(child.pid, &status, 0, &usage) != child.pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error(child.name + " failed (see its log in net-runs/)");
   return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": missing");
-  return json::parse(in);
 }
 
 std::vector<std::string> bodyHashes(const json& report) {
@@ -201,13 +187,5 @@ int run(const Settings& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(parse(argc, argv));
-  } catch (const UsageError& e) {
-    std::cerr << "net_bench: " << e.message << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "net_bench: " << e.what() << '\n';
-    return 1;
-  }
+  return bench::runOrSay("net_bench", [&] { return run(parse(argc, argv)); });
 }

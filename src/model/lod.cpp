@@ -21,8 +21,9 @@ std::vector<LodLevel> makeLodLevels(const warp::SurfaceMesh& mesh, std::span<con
   const float* positions = &mesh.positions.data()->x;
   const size_t vertexCount = mesh.positions.size();
   uint32_t previous = usedVertexCount(mesh.indices, vertexCount);
-  // Error bound relative to the body's size (meshoptimizer's unit): 1 % of a 4.2 m car is 4 cm,
-  // which a car far enough away to take the coarsest level draws within a pixel or two.
+  const float scale = meshopt_simplifyScale(positions, vertexCount, sizeof(glm::vec3));  // m per unit of error
+  // Error bound relative to the body's size (meshoptimizer's unit): 1 % of a 4.2 m car is 4 cm.
+  // The renderer takes a level where its error (LodLevel::error) shows as less than a pixel.
   constexpr float kMaxError[] = {0.004f, 0.01f};
   for (size_t l = 0; l < std::size(kLodTriangleShares); ++l) {
     LodLevel level;
@@ -32,9 +33,11 @@ std::vector<LodLevel> makeLodLevels(const warp::SurfaceMesh& mesh, std::span<con
       const std::span<const uint32_t> source(mesh.indices.data() + part.firstIndex, part.indexCount);
       simplified.resize(source.size());
       const size_t target = size_t(float(source.size() / 3) * kLodTriangleShares[l]) * 3;
+      float error = 0.0f;
       const size_t count = meshopt_simplify(simplified.data(), source.data(), source.size(), positions, vertexCount,
                                             sizeof(glm::vec3), std::max<size_t>(target, 3), kMaxError[l], meshopt_SimplifyLockBorder,
-                                            nullptr);
+                                            &error);
+      level.error = std::max(level.error, error * scale);
       part.firstIndex = uint32_t(level.indices.size());
       part.indexCount = uint32_t(count);
       level.indices.insert(level.indices.end(), simplified.begin(), simplified.begin() + ptrdiff_t(count));

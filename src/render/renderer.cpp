@@ -50,8 +50,8 @@ struct CarVisual {
   // Levels of detail: each submesh's run in `indices` per level, and the level drawn.
   std::vector<Ogre::SubMesh*> submeshes;
   std::vector<std::vector<std::pair<size_t, size_t>>> levelRuns;
+  std::vector<float> levelError;  // m, per level (0 for full detail)
   int level = 0;
-  float radius = 0.0f;  // m, of the body's bounding sphere around its origin
 
   void drawAtLevel(int l) {
     level = l;
@@ -374,6 +374,8 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   PartLayout layout = addPartSubmeshes(impl_->scene, *car.mesh, levels, car.vertexCount, model.images, paint, name);
   car.submeshes = layout.submeshes;
   car.levelRuns = layout.groupRanges;
+  car.levelError = {0.0f};
+  for (const model::LodLevel& lod : lods) car.levelError.push_back(lod.error);
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.
   const Ogre::AxisAlignedBox bounds = setBounds(*car.mesh, positions, boundsPadding);
   car.mesh->load();
@@ -381,7 +383,6 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
     if (std::find(pieceOfPart.begin(), pieceOfPart.end(), id) != pieceOfPart.end())
       car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, levels, pieceOfPart, id,
                                      positions, boundsPadding));
-  car.radius = car.mesh->getBoundingSphereRadius();
   car.indices = std::move(layout.buffer);
   car.indexCopy = std::move(layout.indices);
 
@@ -475,16 +476,19 @@ void Renderer::setDebugLines(std::span<const LineSegment> lines) { impl_->scene.
 void Renderer::setHud(const HudContent& hud) { impl_->scene.hud().update(hud); }
 void Renderer::setHudVisible(bool visible) { impl_->scene.hud().setVisible(visible); }
 void Renderer::setEffects(const EffectsFrame& frame, double dt) { impl_->effects.update(frame, float(dt)); }
-// The level of each car by the radius its bounding sphere shows on screen, in pixels.
+// Each car at the coarsest level whose error spans at most kLodMaxPixelError pixels where it is
+// (measured to the nearest point of its bounds as last drawn, so a long car seen end-on is as near
+// as its nose).
 void Renderer::renderFrame() {
   Ogre::Camera* camera = impl_->scene.camera();
   const Ogre::Vector3 eye = camera->getDerivedPosition();
-  const float pixelsPerUnit = 0.5f * float(camera->getViewport()->getActualHeight()) / std::tan(0.5f * camera->getFOVy().valueRadians());
+  const float pixelsPerRadian = 0.5f * float(camera->getViewport()->getActualHeight()) / std::tan(0.5f * camera->getFOVy().valueRadians());
   for (CarVisual& car : impl_->cars) {
-    const float distance = std::max(1e-3f, car.bodyNode->_getDerivedPosition().distance(eye));
-    const float pixels = car.radius / distance * pixelsPerUnit;
+    const Ogre::AxisAlignedBox& bounds = car.bodyNode->_getWorldAABB();  // null before its first frame
+    const float distance = std::max(1e-3f, bounds.isFinite() ? bounds.distance(eye) : car.bodyNode->_getDerivedPosition().distance(eye));
     int level = 0;
-    while (level + 1 < int(car.levelRuns.size()) && pixels < kLodPixelRadius[level]) ++level;
+    while (level + 1 < int(car.levelError.size()) && car.levelError[size_t(level) + 1] / distance * pixelsPerRadian <= kLodMaxPixelError)
+      ++level;
     if (level != car.level) car.drawAtLevel(level);
   }
   impl_->scene.renderFrame();

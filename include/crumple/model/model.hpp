@@ -54,6 +54,7 @@ struct LodLevel {
   std::vector<uint32_t> indices;  // triangle list into the body's vertices
   std::vector<ModelPart> parts;   // the model's parts, in its order, each with its run of `indices`
   uint32_t vertices = 0;          // distinct vertices the level's triangles use
+  float error = 0.0f;             // m, how far its surface may lie from the full detail's (the simplifier's bound)
 };
 
 // One body: every triangle primitive of the scene, node transforms baked into car-local space,

@@ -22,11 +22,10 @@ namespace crumple::render {
 
 class Window;
 
-// A car is drawn at level l + 1 once the radius of its bounding sphere on screen falls below
-// kLodPixelRadius[l] pixels: a 4.2 m car at 720 lines keeps full detail to about 30 m (the chase
-// camera's car is always nearer) and takes the coarsest level beyond about 90 m, where the
-// simplification's error (model/lod.cpp) is under a pixel.
-inline constexpr float kLodPixelRadius[] = {60.0f, 20.0f};
+// A car is drawn at the coarsest level whose error (model::LodLevel::error) spans at most this
+// many pixels on screen at the car's distance: a generated 4.2 m car at 720 lines keeps full
+// detail to about 12 m (the chase camera's car is nearer) and takes the coarsest beyond about 30 m.
+inline constexpr float kLodMaxPixelError = 1.0f;
 
 struct RendererSettings {
   std::string logPath = "ogre.log";  // Ogre's (long) log goes here, never to the terminal
@@ -146,7 +145,7 @@ class Renderer {
   // the detachable piece (0..31) it belongs to or -1; empty: none. A piece that comes off
   // (CarPoses) is drawn on its own from the same vertex buffers, crushed as the body is.
   // lods: the body's simplified levels (CarModel::levels), drawn from the same vertex buffers, so each
-  // shows the dents; renderFrame picks each car's level by its size on screen (kLodPixelRadius).
+  // shows the dents; renderFrame picks each car's level by its error's size on screen (kLodMaxPixelError).
   // Returns the car's index.
   int addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
              const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart = {},
