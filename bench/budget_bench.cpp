@@ -80,9 +80,14 @@ json budgetOf(const Settings& s, const std::string& name, const std::string& mod
   std::string command = quoted(s.game);
   for (const std::string& a : {std::string("--headless"), std::string("--scenario"), std::string("arena"), std::string("--car"), model,
                                std::string("--seed"), std::to_string(s.seed), std::string("--frames"), std::to_string(s.frames),
-                               std::string("--report"), report.string()})
-    command += " " + quoted(a);
-  command += " >" + quoted(log.string()) + " 2>&1";
+                               std::string("--report"), report.string()}) {
+    // Appended piecewise: "literal" + std::string trips a false -Wrestrict in GCC 12.
+    command += ' ';
+    command += quoted(a);
+  }
+  command += " >";
+  command += quoted(log.string());
+  command += " 2>&1";
   if (std::system(command.c_str()) != 0) throw std::runtime_error(name + ": the game failed (see " + log.string() + ")");
   const json r = readJson(report);
   const json& ms = r.at("deform").at("frame_ms");
