@@ -13,11 +13,16 @@ option(CRUMPLE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # The dedicated server (crumple-server) needs no graphics or sound: with this ON, or when Ogre, GLFW
 # or OpenAL is missing, only it, the modules it is made of and their tests are built.
 option(CRUMPLE_SERVER_ONLY "Build only crumple-server: no Ogre, GLFW or OpenAL" OFF)
+option(CRUMPLE_TSAN "Build with ThreadSanitizer (scripts/tsan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CRUMPLE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(CRUMPLE_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # Dependencies: all from Debian packages, nothing downloaded.

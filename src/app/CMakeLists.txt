@@ -5,6 +5,7 @@ add_library(crumple_core
   options.cpp
   report.cpp
   car_bodies.cpp
+  worker_pool.cpp
   car_setup.cpp
   net_serve.cpp
 )

@@ -22,6 +22,11 @@ namespace crumple::render {
 
 class Window;
 
+// A car is drawn at the coarsest level whose error (model::LodLevel::error) spans at most this
+// many pixels on screen at the car's distance: a generated 4.2 m car at 720 lines keeps full
+// detail to about 12 m (the chase camera's car is nearer) and takes the coarsest beyond about 30 m.
+inline constexpr float kLodMaxPixelError = 1.0f;
+
 struct RendererSettings {
   std::string logPath = "ogre.log";  // Ogre's (long) log goes here, never to the terminal
   // Haze at the horizon: the fog and the clear colour, which the sky box meets at the horizon.
@@ -143,9 +148,12 @@ class Renderer {
   // drawn at the wheel poses; otherwise discs of the given shape. pieceOfPart gives, per model part,
   // the detachable piece (0..31) it belongs to or -1; empty: none. A piece that comes off
   // (CarPoses) is drawn on its own from the same vertex buffers, crushed as the body is.
+  // lods: the body's simplified levels (CarModel::levels), drawn from the same vertex buffers, so each
+  // shows the dents; renderFrame picks each car's level by its error's size on screen (kLodMaxPixelError).
   // Returns the car's index.
   int addCar(const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
-             const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart = {});
+             const glm::vec3& paint, const WheelShape& wheel, float boundsPadding, std::span<const int> pieceOfPart = {},
+             std::span<const model::LodLevel> lods = {});
   void setCarPoses(int car, const CarPoses& poses);
 
   // Uploads only the given vertex ranges (glBufferSubData, no orphaning). Returns the bytes written:
@@ -171,6 +179,9 @@ class Renderer {
 
   // Renders one frame into the window's back buffer (the caller swaps).
   void renderFrame();
+  // The level of detail the car was drawn at in the last frame (0: full detail), and how many it has.
+  int drawnLevel(int car);
+  int levelCount(int car);
   // Renders the scene as it stands and writes that frame as PNG, read from the back buffer before any
   // swap (after a swap its contents are undefined). Throws std::runtime_error naming the path on failure.
   void saveScreenshot(const std::string& path);
