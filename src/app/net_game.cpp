@@ -7,6 +7,7 @@
 #include "crumple/app/user_settings.hpp"
 #include "crumple/app/visuals.hpp"
 #include "crumple/net/client.hpp"
+#include "crumple/net/prediction.hpp"
 #include "crumple/net/server.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
@@ -121,6 +122,100 @@ std::vector<render::CarPoses> sessionPoses(const game::Session& session) {
   return poses;
 }
 
+// The same command to the car: inputs beyond their range (a driver may ask for more than full lock)
+// are the range's end.
+bool sameInput(const physics::VehicleInput& a, const physics::VehicleInput& b) {
+  auto same = [](double x, double y, double low) { return std::clamp(x, low, 1.0) == std::clamp(y, low, 1.0); };
+  return same(a.throttle, b.throttle, 0.0) && same(a.brake, b.brake, 0.0) && same(a.steer, b.steer, -1.0) && a.handbrake == b.handbrake;
+}
+
+// The client's own car: its input (the keys, or with no one at the wheel its driver run here on the
+// predicted car), drawn predicted from the newest snapshot, with how late it answers and how far the
+// server corrects it.
+class OwnCar {
+ public:
+  OwnCar(game::Session& scene, int car, double stepHz)
+      : scene_(scene), car_(car), stepSeconds_(1.0 / stepHz), prediction_(scene.settings().vehicle, stepSeconds_) {}
+
+  bool started(double serverStep) const {
+    return !scene_.race() || serverStep * stepSeconds_ >= scene_.race()->settings().countdown;
+  }
+
+  // The input of this frame when no one is at the wheel: the car's driver sees the predicted car
+  // and the others where they are drawn.
+  physics::VehicleInput driverInput(const std::vector<net::CarSnapshot>& drawn, double serverStep) {
+    if (drawn.empty()) return {};
+    std::vector<glm::dvec2> positions;
+    for (size_t i = 0; i < drawn.size(); ++i) {
+      const glm::dvec3 p = int(i) == car_ ? predicted_.chassis.position : drawn[i].chassis.position;
+      positions.push_back({p.x, p.z});
+    }
+    const physics::VehicleState self = net::vehicleStateOf(havePrediction_ ? predicted_ : drawn[size_t(car_)]);
+    return scene_.driver(car_).drive(game::DriverView{self, positions, car_, started(serverStep), kFrameSeconds});
+  }
+
+  // This frame's input, applied from server step `serverStep`; returns the car as drawn now (the
+  // pose after the step this input drives), from `newest`.
+  net::CarSnapshot update(const net::Snapshot& newest, double serverStep, physics::VehicleInput input, long frame) {
+    if (!started(serverStep)) input = game::stopping(net::vehicleStateOf(newest.cars[size_t(car_)]).speed);  // the server holds it so
+    const net::CarSnapshot& from = newest.cars[size_t(car_)];
+    if (newest.step != newestStep_) {
+      newestStep_ = newest.step;
+      corrections_.authoritative(double(newest.step), from.chassis.position);
+      prediction_.forgetBefore(double(newest.step));
+    }
+    prediction_.record(serverStep, input);
+    const double at = serverStep + 1.0;
+    predicted_ = prediction_.predict(from, double(newest.step), at);
+    havePrediction_ = true;
+    corrections_.predicted(at, predicted_.chassis.position);
+    // A change of input is timed until the drawn car differs from the car the old input would give.
+    if (started(serverStep) && !change_ && haveLast_ && !sameInput(input, last_)) change_ = Change{frame, serverStep, last_};
+    if (change_) {
+      const net::CarSnapshot unchanged = prediction_.predictWith(from, double(newest.step), at, change_->step, change_->before);
+      const bool responded = unchanged.chassis.position != predicted_.chassis.position || unchanged.chassis.rotation != predicted_.chassis.rotation;
+      if (responded || frame - change_->frame >= kGiveUpFrames) {
+        delays_.push_back(int(frame - change_->frame));
+        change_.reset();
+      }
+    }
+    last_ = input;
+    haveLast_ = true;
+    return predicted_;
+  }
+
+  void fill(NetReport& n) const {
+    std::vector<int> d = delays_;
+    std::sort(d.begin(), d.end());
+    n.inputDelayFrames = d.empty() ? 0 : d[d.size() / 2];
+    n.inputDelayFramesMax = d.empty() ? 0 : d.back();
+    n.inputChanges = long(d.size());
+    const std::vector<double> p = corrections_.percentiles();
+    n.correctionP50 = p[0];
+    n.correctionP99 = p[1];
+  }
+
+ private:
+  static constexpr long kGiveUpFrames = 120;  // a change not answered in 2 s counts as that late
+  struct Change {
+    long frame;
+    double step;
+    physics::VehicleInput before;
+  };
+  game::Session& scene_;
+  int car_;
+  double stepSeconds_;
+  net::OwnCarPrediction prediction_;
+  net::CorrectionLog corrections_;
+  net::CarSnapshot predicted_;
+  bool havePrediction_ = false;
+  uint32_t newestStep_ = UINT32_MAX;
+  physics::VehicleInput last_;
+  bool haveLast_ = false;
+  std::optional<Change> change_;
+  std::vector<int> delays_;  // frames, per change timed
+};
+
 std::string speedText(const physics::VehicleState& car) {
   char text[64];
   std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, car.gear < 0 ? "R" : std::to_string(car.gear).c_str());
@@ -173,7 +268,7 @@ int runClient(const Options& options) {
   std::optional<PreparedCar> loaded = networkCar(options, "crumple");
   if (!loaded) return 2;
   const PreparedCar& car = *loaded;
-  const net::Hello hello = helloFor(CarBodies(car.model.mesh, 1, options.warp).body(0), options.headless);
+  const net::Hello hello = helloFor(CarBodies(car.model.mesh, 1, options.warp).body(0), false);
   std::optional<net::Client> client;
   try {
     client.emplace(endpointOf(options.join), hello, net::ClientSettings{}, std::cerr);
@@ -206,7 +301,8 @@ int runClient(const Options& options) {
                               kFrameSeconds);
                  }
                });
-  const game::Session& scene = *sceneSlot;
+  game::Session& scene = *sceneSlot;
+  OwnCar own(scene, welcome.car, welcome.stepHz);
   CarBodies& bodies = *bodySlot;
   std::vector<physics::DamageState> damage(size_t(welcome.cars));
   game::InputMapper mapper;
@@ -237,15 +333,19 @@ int runClient(const Options& options) {
       std::cerr << "crumple: --join " << options.join << ": the server stopped answering\n";
       return 1;
     }
-    // Every frame, so the server knows we are ready and alive; with no one at the wheel (headless)
-    // the server's AI drives and the input is ignored.
+    // Every frame, so the server knows we are ready and alive. With no one at the wheel (headless)
+    // the car's driver runs here and its input is sent, so this client knows it as a player's own.
+    const double serverStep = client->serverStep();
+    physics::VehicleInput input;
+    bool reset = false;
     if (view) {
-      const bool reset = view->handleActions();
+      reset = view->handleActions();
       if (view->closeRequested()) break;
-      client->sendInput({0, mapper.update(view->input().controls(), kFrameSeconds), reset});
+      input = mapper.update(view->input().controls(), kFrameSeconds);
     } else {
-      client->sendInput({});
+      input = own.driverInput(drawn, serverStep);
     }
+    client->sendInput({0, input, reset});
     // A dent is drawn when the interpolated poses reach the step it happened in, so the crash and
     // the crumple are seen together.
     for (net::ReceivedDamage& d : client->takeDamage()) pending.push_back(d);
@@ -254,6 +354,7 @@ int runClient(const Options& options) {
     std::for_each(pending.begin(), due, drawDamage);
     pending.erase(pending.begin(), due);
     drawn = client->carsAt(drawStep);
+    if (const net::Snapshot* newest = client->newest()) drawn[size_t(welcome.car)] = own.update(*newest, serverStep, input, frame);
     if (view && !drawn.empty()) {
       std::vector<physics::VehicleState> cars;
       std::vector<render::CarPoses> poses;
@@ -301,6 +402,7 @@ int runClient(const Options& options) {
   n.dents = dents;
   n.dentLatencyMean = dents > 0 ? latencySum / double(dents) : 0.0;
   n.dentLatencyMax = latencyMax;
+  own.fill(n);
   r.net = n;
   writeReport(r, options.reportPath);
   return 0;

@@ -92,6 +92,10 @@ std::string toJson(const RunReport& r) {
       json["net"]["sequence_gaps"] = n.sequenceGaps;
       json["net"]["dents"] = n.dents;
       json["net"]["dent_latency_steps"] = {{"mean", n.dentLatencyMean}, {"max", n.dentLatencyMax}};
+      json["net"]["input_delay_frames"] = n.inputDelayFrames;
+      json["net"]["input_delay_frames_max"] = n.inputDelayFramesMax;
+      json["net"]["input_changes"] = n.inputChanges;
+      json["net"]["correction_m"] = {{"p50", n.correctionP50}, {"p99", n.correctionP99}};
     }
   }
   return json.dump(2) + "\n";

@@ -7,6 +7,7 @@ add_library(crumple_net
   host.cpp
   server.cpp
   client.cpp
+  prediction.cpp
 )
 target_include_directories(crumple_net PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(crumple_net PUBLIC crumple_game PRIVATE PkgConfig::ENET ZLIB::ZLIB)

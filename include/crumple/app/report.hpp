@@ -60,6 +60,10 @@ struct NetReport {
   uint32_t damageSequence = 0;      // the last damage message's number
   long dents = 0;                   // client: damage changes drawn
   double dentLatencyMean = 0.0, dentLatencyMax = 0.0;  // steps from the server's crush to this client's dent
+  // client: frames from a change of its input until its drawn car responded, the median and the most
+  int inputDelayFrames = 0, inputDelayFramesMax = 0;
+  long inputChanges = 0;            // client: the input changes that delay was measured on
+  double correctionP50 = 0.0, correctionP99 = 0.0;  // client: m, own car's prediction against the server's state
   double cpuMsPerFrame = 0.0;       // process CPU time (user + system) per 1/60 s frame
   double cpuShare = 0.0;            // process CPU time / wall time
 };

@@ -89,6 +89,9 @@ class Session {
   bool humanDriven(int car) const { return human_[size_t(car)]; }
   void setCarInput(int car, const physics::VehicleInput& input) { humanInput_[size_t(car)] = input; }
 
+  // The driver of a car when no one drives it (a network client runs its own car's locally).
+  Driver& driver(int car) { return *drivers_[size_t(car)]; }
+
   // The local player: car 0 unless told.
   void setPlayerControl(bool on, int playerCar = 0);
   bool playerControl() const { return humanDriven(playerCar_); }

@@ -72,6 +72,8 @@ class Client {
   // Every car at server step `step`, between the two snapshots around it (the nearest one beyond
   // their range). Empty before the first snapshot.
   std::vector<CarSnapshot> carsAt(double step) const;
+  // The newest snapshot (nullptr before the first).
+  const Snapshot* newest() const { return snapshots_.empty() ? nullptr : &snapshots_.back(); }
   // The newest snapshot's Snapshot::remoteCars (0 before the first).
   uint32_t remoteCars() const { return snapshots_.empty() ? 0 : snapshots_.back().remoteCars; }
   // Damage updates received since the last call, in the server's order.
