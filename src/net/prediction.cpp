@@ -12,6 +12,7 @@ namespace {
 constexpr double kThrottleAccel = 6.0;   // m/s^2 at full throttle, low gears (torque and ratios give ~5-7)
 constexpr double kBrakeAccel = 10.0;     // m/s^2 at full brake (tyre-limited)
 constexpr double kHandbrakeShare = 0.4;  // of full braking: the rear wheels alone
+constexpr double kUpright = 0.7;         // cos of the tilt beyond which the wheels are off the ground
 constexpr size_t kPredictionsKept = 240; // 2 s of frames: more than any snapshot's delay
 }  // namespace
 
@@ -46,6 +47,12 @@ CarSnapshot OwnCarPrediction::predictWith(const CarSnapshot& from, double fromSt
     glm::dvec3 forward = car.chassis.rotation * glm::dvec3(0.0, 0.0, 1.0);
     forward = glm::normalize(glm::dvec3(forward.x, 0.0, forward.z));
     double speed = glm::dot(car.velocity, forward);
+    // A car on its side or roof goes where it was going: its wheels have no grip to answer with.
+    if ((car.chassis.rotation * up).y < kUpright) {
+      car.chassis.position += car.velocity * dt;
+      t = until;
+      continue;
+    }
     const double limit = vehicle_.maxSteer + (vehicle_.steerAtSpeed - vehicle_.maxSteer) * std::min(1.0, std::abs(speed) / vehicle_.highSpeed);
     const double target = std::clamp(applied.steer, -1.0, 1.0) * limit;
     car.steerAngle += std::clamp(target - car.steerAngle, -vehicle_.steerRate * dt, vehicle_.steerRate * dt);

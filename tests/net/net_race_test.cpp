@@ -23,9 +23,11 @@
 #include <atomic>
 #include <cstdio>
 #include <chrono>
+#include <deque>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <random>
 #include <span>
@@ -158,10 +160,13 @@ struct Blackout {
   double seconds = 0.0;
 };
 
+// `oneWaySeconds`: each datagram is delivered that long after it came (both ways: the round trip is
+// twice it).
 class LossyRelay {
  public:
-  LossyRelay(uint16_t serverPort, double loss, double reorder, Blackout blackout = {})
-      : loss_(loss), reorder_(reorder), blackout_(std::move(blackout)) {
+  LossyRelay(uint16_t serverPort, double loss, double reorder, Blackout blackout = {}, double oneWaySeconds = 0.0)
+      : loss_(loss), reorder_(reorder), blackout_(std::move(blackout)),
+        delay_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(oneWaySeconds))) {
     front_ = socket(AF_INET, SOCK_DGRAM, 0);
     back_ = socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in a{};
@@ -204,9 +209,15 @@ class LossyRelay {
     std::vector<uint8_t> held;
     bool holding = false;
     Clock::time_point heldSince;
+    std::deque<std::pair<Clock::time_point, std::vector<uint8_t>>> inFlight;  // (due, datagram)
   };
-  static void send(const Direction& dir, const std::vector<uint8_t>& p) {
-    sendto(dir.fd, p.data(), p.size(), 0, reinterpret_cast<const sockaddr*>(dir.to), sizeof *dir.to);
+  void send(Direction& dir, const std::vector<uint8_t>& p) const { dir.inFlight.push_back({Clock::now() + delay_, p}); }
+  static void deliverDue(Direction& dir) {
+    while (!dir.inFlight.empty() && dir.inFlight.front().first <= Clock::now()) {
+      const std::vector<uint8_t>& p = dir.inFlight.front().second;
+      sendto(dir.fd, p.data(), p.size(), 0, reinterpret_cast<const sockaddr*>(dir.to), sizeof *dir.to);
+      dir.inFlight.pop_front();
+    }
   }
   void forward(Direction& dir, const std::vector<uint8_t>& packet) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -227,7 +238,7 @@ class LossyRelay {
       dir.holding = false;
     }
   }
-  static void releaseLate(Direction& dir) {
+  void releaseLate(Direction& dir) const {
     if (!dir.holding || Clock::now() - dir.heldSince < kMaxHold) return;
     send(dir, dir.held);
     dir.holding = false;
@@ -245,7 +256,7 @@ class LossyRelay {
     std::vector<uint8_t> buffer(65536);
     while (!stop_) {
       pollfd fds[2] = {{front_, POLLIN, 0}, {back_, POLLIN, 0}};
-      if (::poll(fds, 2, 5) > 0) {
+      if (::poll(fds, 2, 1) > 0) {
         if (fds[0].revents & POLLIN) {
           socklen_t len = sizeof client_;
           const ssize_t n = recvfrom(front_, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(&client_), &len);
@@ -260,10 +271,13 @@ class LossyRelay {
       }
       releaseLate(up_);
       releaseLate(down_);
+      deliverDue(up_);
+      deliverDue(down_);
     }
   }
   double loss_, reorder_;
   Blackout blackout_;
+  Clock::duration delay_;
   std::optional<Clock::time_point> blackoutStart_;
   int front_ = -1, back_ = -1;
   uint16_t port_ = 0;
@@ -419,6 +433,26 @@ TEST_F(NetRace, LossAndReorderingStillEndWithTheServersBodies) {
   // Snapshots are not: a tenth lost, a tenth of the rest overtaken by a newer one (ENet drops those,
   // as it should for sequenced unreliable packets), none resent.
   EXPECT_LT(rl["net"]["snapshots"].get<int>(), rd["net"]["snapshots"].get<int>() * 95 / 100);
+}
+
+TEST_F(NetRace, OwnCarAnswersAtOnceThrough100MsRoundTripAnd2PercentLoss) {
+  // A race (the cars drive, steer and brake on the circuit): the headless client's car is driven by
+  // its driver run on the client, so the client knows each input as it changes.
+  auto s = server(1, 600, {"--scenario", "race", "--opponents", "3"});
+  LossyRelay relay(port, 0.02, 0.0, {}, 0.05);
+  auto player = client("player", {}, "127.0.0.1:" + std::to_string(relay.port()));
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(player->wait(kDeadline), 0) << player->err() << "server:\n" << s->err();
+  const json rs = report("server"), rp = report("player");
+  EXPECT_GT(relay.dropped(), 5);
+  EXPECT_EQ(hashes(rp), hashes(rs));
+  const json& n = rp["net"];
+  std::cout << "input_delay_frames " << n["input_delay_frames"] << " (max " << n["input_delay_frames_max"] << ", "
+            << n["input_changes"] << " changes), correction_m " << n["correction_m"].dump() << '\n';
+  EXPECT_GT(n["input_changes"].get<int>(), 100);
+  EXPECT_LE(n["input_delay_frames"].get<int>(), 1);
+  EXPECT_LE(n["correction_m"]["p99"].get<double>(), 0.25) << n.dump();
+  EXPECT_GT(n["correction_m"]["p99"].get<double>(), 0.0);
 }
 
 TEST_F(NetRace, AnEndLostForSecondsStillReachesThePlayer) {
