@@ -154,7 +154,7 @@ class OwnCar {
     return scene_.driver(car_).drive(game::DriverView{self, positions, car_, started(serverStep), kFrameSeconds});
   }
 
-  // This frame's input, applied from server step `serverStep`; returns the car as drawn now (the
+  // This frame's input, applied from server step `serverStep` (when it reaches the server); returns the car as drawn now (the
   // pose after the step this input drives), from `newest`.
   net::CarSnapshot update(const net::Snapshot& newest, double serverStep, physics::VehicleInput input, long frame) {
     if (!started(serverStep)) input = game::stopping(net::vehicleStateOf(newest.cars[size_t(car_)]).speed);  // the server holds it so
@@ -335,7 +335,7 @@ int runClient(const Options& options) {
     }
     // Every frame, so the server knows we are ready and alive. With no one at the wheel (headless)
     // the car's driver runs here and its input is sent, so this client knows it as a player's own.
-    const double serverStep = client->serverStep();
+    const double arrival = client->arrivalStep();
     physics::VehicleInput input;
     bool reset = false;
     if (view) {
@@ -343,7 +343,7 @@ int runClient(const Options& options) {
       if (view->closeRequested()) break;
       input = mapper.update(view->input().controls(), kFrameSeconds);
     } else {
-      input = own.driverInput(drawn, serverStep);
+      input = own.driverInput(drawn, arrival);
     }
     client->sendInput({0, input, reset});
     // A dent is drawn when the interpolated poses reach the step it happened in, so the crash and
@@ -354,7 +354,7 @@ int runClient(const Options& options) {
     std::for_each(pending.begin(), due, drawDamage);
     pending.erase(pending.begin(), due);
     drawn = client->carsAt(drawStep);
-    if (const net::Snapshot* newest = client->newest()) drawn[size_t(welcome.car)] = own.update(*newest, serverStep, input, frame);
+    if (const net::Snapshot* newest = client->newest()) drawn[size_t(welcome.car)] = own.update(*newest, arrival, input, frame);
     if (view && !drawn.empty()) {
       std::vector<physics::VehicleState> cars;
       std::vector<render::CarPoses> poses;

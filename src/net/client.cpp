@@ -125,6 +125,11 @@ double Client::serverStep() const {
   return double(snapshots_.back().step) + since * welcome_.stepHz;
 }
 
+double Client::arrivalStep() const {
+  if (snapshots_.empty()) return -1.0;
+  return serverStep() + host_.roundTripSeconds(server_) * welcome_.stepHz;
+}
+
 double Client::drawStep() const {
   if (snapshots_.empty()) return -1.0;
   return serverStep() - settings_.interpolationIntervals * double(welcome_.snapshotSteps);

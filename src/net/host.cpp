@@ -294,6 +294,11 @@ void Host::disconnect(PeerId id, DisconnectReason reason) {
   enet_peer_disconnect_later(peer, uint32_t(reason));
 }
 
+double Host::roundTripSeconds(PeerId id) const {
+  const ENetPeer* peer = impl_->peer(id);
+  return peer ? double(peer->roundTripTime) / 1000.0 : 0.0;
+}
+
 std::string Host::address(PeerId id) const {
   const ENetPeer* peer = impl_->peer(id);
   if (!peer) return "?";

@@ -69,6 +69,9 @@ class Client {
   double drawStep() const;
   // The newest snapshot's step advanced by the time since it arrived (the server's "now").
   double serverStep() const;
+  // The step the server will be at when an input sent now reaches it: serverStep() (which trails
+  // the server by the way here) plus the round trip.
+  double arrivalStep() const;
   // Every car at server step `step`, between the two snapshots around it (the nearest one beyond
   // their range). Empty before the first snapshot.
   std::vector<CarSnapshot> carsAt(double step) const;

@@ -80,6 +80,8 @@ class Host {
   // peer has the whole timeoutMax for that: the last message (an End) is worth waiting for.
   void disconnect(PeerId peer, DisconnectReason reason = DisconnectReason::None);
   std::string address(PeerId peer) const;
+  // ENet's smoothed round trip to a peer, s (0 for no such peer).
+  double roundTripSeconds(PeerId peer) const;
   // A server's peer has completed the game's hello: the ConnectionGuard leaves it alone from now on.
   void admit(PeerId peer);
   // Connections the ConnectionGuard dropped or refused.
