@@ -353,8 +353,8 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
   EXPECT_EQ(ra["net"]["damage_sequence"], rs["net"]["damage_sequence"]);
   EXPECT_EQ(ra["net"]["sequence_gaps"], 0);
   EXPECT_GT(ra["net"]["dents"].get<int>(), 0);
-  // The server simulated exactly 240 frames of 1/60 s, and every car is AI-driven (headless
-  // players), so its physics is the scenario's own: the same state as a pile-up run on one machine.
+  // The server simulated exactly 240 frames of 1/60 s; the headless players' cars are driven by
+  // their drivers run on the players' machines.
   EXPECT_EQ(rs["frames"], 240);
   EXPECT_EQ(rs["cars"][0]["driver"], "remote");
   EXPECT_EQ(rs["cars"][2]["driver"], "ai");
