@@ -277,7 +277,12 @@ int runClient(const Options& options) {
     return 2;
   }
   const net::Welcome& welcome = client->welcome();
-  std::cerr << "crumple: client: driving car " << welcome.car << " of " << welcome.cars << '\n';
+  const bool watching = welcome.car == net::kWatching;
+  if (watching) std::cerr << "crumple: client: the race has started: watching it (the next race gives a car)\n";
+  else std::cerr << "crumple: client: driving car " << welcome.car << " of " << welcome.cars << '\n';
+  const int mine = watching ? -1 : welcome.car;
+  // The camera's car: --follow, else one's own (a watcher: car 0).
+  const int follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
   // The same scenario as the server's, never stepped: the scenery, the names and the paint.
   game::ScenarioSettings scenario;
   scenario.kind = welcome.scenario;
@@ -297,12 +302,12 @@ int runClient(const Options& options) {
                  if (!options.headless) {
                    view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit");
                    // The first frame compiles the shaders (seconds on software GL): the cars where they start.
-                   view->draw(sessionPoses(*sceneSlot), *bodySlot, sceneSlot->world().car(welcome.car), "connected", nullptr,
+                   view->draw(sessionPoses(*sceneSlot), *bodySlot, sceneSlot->world().car(follow), "connected", nullptr,
                               kFrameSeconds);
                  }
                });
   game::Session& scene = *sceneSlot;
-  OwnCar own(scene, welcome.car, welcome.stepHz);
+  OwnCar own(scene, std::max(mine, 0), welcome.stepHz);
   CarBodies& bodies = *bodySlot;
   std::vector<physics::DamageState> damage(size_t(welcome.cars));
   game::InputMapper mapper;
@@ -342,7 +347,7 @@ int runClient(const Options& options) {
       reset = view->handleActions();
       if (view->closeRequested()) break;
       input = mapper.update(view->input().controls(), kFrameSeconds);
-    } else {
+    } else if (!watching) {
       input = own.driverInput(drawn, arrival);
     }
     client->sendInput({0, input, reset});
@@ -354,7 +359,7 @@ int runClient(const Options& options) {
     std::for_each(pending.begin(), due, drawDamage);
     pending.erase(pending.begin(), due);
     drawn = client->carsAt(drawStep);
-    if (const net::Snapshot* newest = client->newest()) drawn[size_t(welcome.car)] = own.update(*newest, arrival, input, frame);
+    if (const net::Snapshot* newest = client->newest(); newest && !watching) drawn[size_t(welcome.car)] = own.update(*newest, arrival, input, frame);
     if (view && !drawn.empty()) {
       std::vector<physics::VehicleState> cars;
       std::vector<render::CarPoses> poses;
@@ -364,9 +369,9 @@ int runClient(const Options& options) {
         poses.push_back(carPoses(cars.back()));
         poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask;
       }
-      const int follow = options.follow != 0 ? std::min(options.follow, welcome.cars - 1) : welcome.car;
       std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
-      if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
+      if (watching) hud += ", watching";
+      else if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
       view->draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
     }
   }
@@ -390,7 +395,7 @@ int runClient(const Options& options) {
   }
   NetReport n;
   n.role = "client";
-  n.car = welcome.car;
+  n.car = mine;
   fillTraffic(n, stats.seconds, stats.receivedBytes, stats.sentBytes);
   fillCpu(n, cpu, wallSeconds, frame);
   n.damageSequence = stats.damageSequence;

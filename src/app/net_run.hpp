@@ -67,6 +67,7 @@ struct ServeSettings {
   std::string eventPrefix = "crumple: server: ";  // the lines per join, leave, start and end
   OpenWatch openWatch;                        // empty: no window
   const std::atomic<bool>* stop = nullptr;    // set (by a signal) to end the race now, or not start it
+  bool lateJoinersWatch = false;              // races back to back: a late joiner watches (net::ServerSettings)
 };
 
 struct ServedRace {

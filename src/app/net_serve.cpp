@@ -146,6 +146,7 @@ ServedRace serveRace(const Options& options, const PreparedCar& car, const Serve
   try {
     net::ServerSettings serverSettings;
     serverSettings.logPrefix = settings.eventPrefix;
+    serverSettings.lateJoinersWatch = settings.lateJoinersWatch;
     serverSettings.snapshotSteps = net::snapshotStepsFor(session->carCount());
     server.emplace(*session, endpointOf(options.serve), helloFor(bodies.body(0), false), serverSettings, log);
   } catch (const net::NetError& e) {

@@ -66,6 +66,7 @@ int serve(const ServerOptions& parsed) {
   int status = 0;
   for (long race = 1; (parsed.races < 0 || race <= parsed.races) && !stopRequested; ++race) {
     std::cerr << "crumple-server: race " << race << (parsed.races > 0 ? " of " + std::to_string(parsed.races) : std::string()) << '\n';
+    settings.lateJoinersWatch = parsed.races < 0 || race < parsed.races;  // a next race to drive in
     ServedRace served = serveRace(options, *car, settings, std::cerr);
     if (served.status == 2) return 2;
     if (served.status == 1) {  // nobody came: the end of the server (a failure if it never raced)

@@ -350,7 +350,7 @@ Message decodeBody(MessageType type, Reader& r) {
       Welcome m;
       m.car = r.u8();
       m.cars = r.u8();
-      if (m.cars < 1 || m.cars > kMaxCars || m.car >= m.cars) throw Malformed{"car out of range in Welcome"};
+      if (m.cars < 1 || m.cars > kMaxCars || (m.car >= m.cars && m.car != kWatching)) throw Malformed{"car out of range in Welcome"};
       const uint8_t kind = r.u8();
       if (!isScenarioKind(kind)) throw Malformed{"unknown scenario " + std::to_string(kind) + " in Welcome"};
       m.scenario = game::ScenarioKind(kind);

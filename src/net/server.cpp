@@ -41,13 +41,13 @@ void Server::poll(uint32_t timeoutMs) {
 
 int Server::players() const {
   int n = 0;
-  for (const Player& p : players_) n += p.car >= 0 ? 1 : 0;
+  for (const Player& p : players_) n += p.car >= 0 && p.car != kWatching ? 1 : 0;
   return n;
 }
 
 int Server::readyPlayers() const {
   int n = 0;
-  for (const Player& p : players_) n += p.car >= 0 && p.lastInput > 0 ? 1 : 0;
+  for (const Player& p : players_) n += p.car >= 0 && p.car != kWatching && p.lastInput > 0 ? 1 : 0;
   return n;
 }
 
@@ -75,6 +75,7 @@ void Server::onReceive(PeerId peer, std::span<const uint8_t> data) {
   const Input* input = std::get_if<Input>(&message);
   if (!input) return dropPacket(peer, "a server takes only Hello and Input");
   if (from->car < 0) return dropPacket(peer, "Input before Hello");
+  if (from->car == kWatching) return;  // alive, and drives nothing
   if (input->sequence <= from->lastInput) return;  // older than one already applied (reordered)
   from->lastInput = input->sequence;
   if (session_.humanDriven(from->car)) session_.setCarInput(from->car, input->input);
@@ -87,7 +88,7 @@ void Server::welcome(Player& player, const Hello& hello) {
     host_.disconnect(player.peer, DisconnectReason::OtherCar);
     return;
   }
-  int car = -1;
+  int car = started_ && settings_.lateJoinersWatch ? kWatching : -1;
   for (int c = 0; c < session_.carCount() && car < 0; ++c)
     if (!remote(c)) car = c;
   if (car < 0 || players() >= kMaxPlayers) {
@@ -99,11 +100,16 @@ void Server::welcome(Player& player, const Hello& hello) {
   host_.admit(player.peer);
   player.traffic = traffic_.size();
   traffic_.push_back({{car, host_.address(player.peer), 0, 0.0}, Clock::now(), false});
-  session_.setHumanDriven(car, !hello.autopilot);
-  ++stats_.joins;
-  if (started_) ++stats_.lateJoins;
-  log_ << settings_.logPrefix << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
-       << (started_ ? ", joined late" : "") << '\n';
+  if (car == kWatching) {
+    ++stats_.watchers;
+    log_ << settings_.logPrefix << host_.address(player.peer) << " joined late: watches this race, drives in the next\n";
+  } else {
+    session_.setHumanDriven(car, !hello.autopilot);
+    ++stats_.joins;
+    if (started_) ++stats_.lateJoins;
+    log_ << settings_.logPrefix << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
+         << (started_ ? ", joined late" : "") << '\n';
+  }
   const game::ScenarioSettings& s = session_.settings();
   Welcome w;
   w.car = car;
@@ -128,7 +134,7 @@ void Server::welcome(Player& player, const Hello& hello) {
 void Server::leave(PeerId peer, const char* how) {
   Player* p = player(peer);
   if (!p) return;
-  if (p->car >= 0) {
+  if (p->car >= 0 && p->car != kWatching) {
     TrafficLog& t = traffic_[p->traffic];
     t.sent.seconds = std::chrono::duration<double>(Clock::now() - t.from).count();
     t.left = true;

@@ -54,8 +54,11 @@ struct Hello {
 
 // Server -> client, reliable: the scenario (so the client builds the same scenery and names) and
 // the car the client drives.
+// Welcome::car of a client that joined a race in progress on a server that serves races back to
+// back: it watches this race (no car) and takes a car at the next.
+inline constexpr int kWatching = 255;
 struct Welcome {
-  int car = 0;                   // the client's car, 0..cars-1
+  int car = 0;                   // the client's car, 0..cars-1, or kWatching
   int cars = 1;
   game::ScenarioKind scenario = game::ScenarioKind::Race;
   double speed = 30.0;           // m/s, as ScenarioSettings

@@ -25,6 +25,9 @@ struct ServerSettings {
   Timeouts timeouts;
   ConnectionGuard guard;
   std::string logPrefix = "crumple: server: ";
+  // A client that joins after the start watches the race (Welcome::car kWatching) instead of taking
+  // a car: for a server with a next race to give it one in.
+  bool lateJoinersWatch = false;
 };
 
 // ENet peer slots: more than players, so connections that never become players (half-open, or
@@ -44,6 +47,7 @@ struct PlayerTraffic {
 struct ServerStats {
   int joins = 0;               // players welcomed, late ones included
   int lateJoins = 0;           // welcomed after the start
+  int watchers = 0;            // welcomed after the start to watch (ServerSettings::lateJoinersWatch)
   int disconnects = 0;         // players that left or timed out
   int droppedPackets = 0;      // refused by the decoder, or of a kind a server does not take
   uint32_t damageSequence = 0; // Damage messages numbered so far
@@ -80,7 +84,7 @@ class Server {
   using Clock = std::chrono::steady_clock;
   struct Player {
     PeerId peer = 0;
-    int car = -1;                // -1: connected, no Hello yet
+    int car = -1;                // -1: connected, no Hello yet; kWatching: welcomed to watch
     uint32_t lastInput = 0;      // newest Input sequence applied
     size_t traffic = 0;          // its entry in traffic_ (once welcomed)
   };
