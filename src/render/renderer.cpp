@@ -282,18 +282,23 @@ int paneOf(const std::string& material, const glm::vec3& centroid, const glm::ve
   return centroid.z >= centre.z ? 4 : 5;
 }
 
-// Each pane's triangles in the body's index buffer (laid out as `layout` says).
-std::array<std::vector<size_t>, kPanes> paneTriangles(const PartLayout& layout, std::span<const ModelPart> parts,
+// Each pane's triangles in the body's index buffer (laid out as `layout` says), at every level of
+// detail, so a shattered pane is gone at whichever level the car is drawn.
+std::array<std::vector<size_t>, kPanes> paneTriangles(const PartLayout& layout, std::span<const IndexLevel> levels,
                                                      std::span<const glm::vec3> positions) {
   glm::vec3 low(INFINITY), high(-INFINITY);
   for (const glm::vec3& p : positions) low = glm::min(low, p), high = glm::max(high, p);
   const glm::vec3 centre = 0.5f * (low + high);
   std::array<std::vector<size_t>, kPanes> panes;
-  for (size_t p = 0; p < parts.size(); ++p) {
-    for (size_t i = layout.partStart[p]; i + 2 < layout.partStart[p] + parts[p].indexCount; i += 3) {
-      const glm::vec3 &a = positions[layout.indices[i]], &b = positions[layout.indices[i + 1]], &c = positions[layout.indices[i + 2]];
-      const int pane = paneOf(parts[p].material, (a + b + c) / 3.0f, glm::cross(b - a, c - a), centre);
-      if (pane >= 0) panes[size_t(pane)].push_back(i);
+  for (size_t l = 0; l < levels.size(); ++l) {
+    const std::span<const ModelPart> parts = levels[l].parts;
+    for (size_t p = 0; p < parts.size(); ++p) {
+      const size_t start = layout.partStart[l][p];
+      for (size_t i = start; i + 2 < start + parts[p].indexCount; i += 3) {
+        const glm::vec3 &a = positions[layout.indices[i]], &b = positions[layout.indices[i + 1]], &c = positions[layout.indices[i + 2]];
+        const int pane = paneOf(parts[p].material, (a + b + c) / 3.0f, glm::cross(b - a, c - a), centre);
+        if (pane >= 0) panes[size_t(pane)].push_back(i);
+      }
     }
   }
   return panes;
@@ -438,7 +443,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
     if (std::find(pieceOfPart.begin(), pieceOfPart.end(), id) != pieceOfPart.end())
       car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, levels, pieceOfPart, id,
                                      positions, boundsPadding));
-  car.paneTriangles = paneTriangles(layout, model.parts, positions);
+  car.paneTriangles = paneTriangles(layout, levels, positions);
   car.indices = std::move(layout.buffer);
   car.indexCopy = std::move(layout.indices);
 
