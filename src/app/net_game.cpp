@@ -8,7 +8,6 @@
 #include "crumple/app/visuals.hpp"
 #include "crumple/net/client.hpp"
 #include "crumple/net/server.hpp"
-#include "crumple/physics/glass.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "frame_clock.hpp"
@@ -218,8 +217,6 @@ int runClient(const Options& options) {
   // Draws a damage update now; dents reached in play (not the join's full state) count for latency.
   auto drawDamage = [&](const net::ReceivedDamage& d) {
     damage[size_t(d.entry.car)] = d.entry.state;
-    // Glass follows from the crush; the wire carries the crush only.
-    physics::deriveGlassDamage(scene.world().carSettings(d.entry.car), damage[size_t(d.entry.car)]);
     if (options.deform) bodies.drawDamage(d.entry.car, d.entry.state, false);
     if (d.full) return;
     const double latency = client->serverStep() - double(d.step);
@@ -262,9 +259,10 @@ int runClient(const Options& options) {
       std::vector<render::CarPoses> poses;
       for (const net::CarSnapshot& c : drawn) {
         cars.push_back(net::vehicleStateOf(c));
-        // Parts that are off are hidden; where their debris lies is the server's alone (not sent).
+        // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
+        // alone (not sent).
         poses.push_back(carPoses(cars.back()));
-        poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask;
+        poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask | damage[poses.size() - 1].hangingPartMask;
         poses.back().brokenPanes = damage[poses.size() - 1].brokenPanes;
       }
       const int follow = options.follow != 0 ? std::min(options.follow, welcome.cars - 1) : welcome.car;

@@ -1,5 +1,6 @@
 #include "crumple/net/protocol.hpp"
 
+#include "crumple/physics/glass.hpp"
 #include "crumple/physics/parts.hpp"
 
 #include <glm/gtc/quaternion.hpp>
@@ -25,9 +26,13 @@ constexpr size_t kCarSnapshotBytes = 12 + 4 + 4 * (6 + 4) + 6 + 1 + 2 + 2;
 constexpr size_t kWheelDamageBytes = 3 * 4 + 1;  // toe, camber, setback, detached
 constexpr size_t kZoneBytes = (physics::kCrushBins + 4) * 4;
 // car, revision, the zones sent (a bit each) and each of them, wheels, engine loss, the parts that
-// are off (a bit each)
-constexpr size_t damageEntryBytes(uint8_t zones) { return 1 + 4 + 1 + size_t(std::popcount(zones)) * kZoneBytes + 4 * kWheelDamageBytes + 4 + 2; }
+// are off and those hanging (a bit each), the panes cracked and broken (a bit each), scraped area
+constexpr size_t damageEntryBytes(uint8_t zones) {
+  return 1 + 4 + 1 + size_t(std::popcount(zones)) * kZoneBytes + 4 * kWheelDamageBytes + 4 + 2 + 2 + 1 + 1 + 8;
+}
+static_assert(physics::kPanes <= 8, "a Damage entry carries the panes in a byte");
 constexpr uint32_t kAllParts = (1u << physics::kPartKinds) - 1;
+constexpr double kMaxScrapedArea = 1e6;  // m²; a car's whole skin is under 30
 constexpr double kMaxWheelAngle = 3.2;  // rad; physics bends a wheel far less
 constexpr double kMaxCrush = 50.0;       // m; physics never crushes past a zone's depth and its cabin
 constexpr double kMaxCoordinate = 1000.0;  // m, any car-local span
@@ -194,6 +199,11 @@ void writeRunningGear(Writer& w, const physics::DamageState& state) {
   }
   w.f32(float(state.engineLoss));
   w.u16(uint16_t(state.detachedPartMask));
+  w.u16(uint16_t(state.hangingPartMask));
+  w.u8(uint8_t(state.crackedPanes));
+  w.u8(uint8_t(state.brokenPanes));
+  // As physics has it: the area only grows and is reported, and nothing draws it from floats.
+  w.f64(state.scrapedArea);
 }
 
 // A byte that must be 0 or 1.
@@ -215,6 +225,15 @@ void readRunningGear(Reader& r, physics::DamageState& state) {
   state.detachedPartMask = r.u16();
   if (state.detachedPartMask & ~kAllParts) throw Malformed{"unknown part bits in Damage"};
   state.detachedParts = std::popcount(state.detachedPartMask);
+  state.hangingPartMask = r.u16();
+  if (state.hangingPartMask & ~kAllParts) throw Malformed{"unknown hanging part bits in Damage"};
+  if (state.hangingPartMask & state.detachedPartMask) throw Malformed{"a part both hanging and off in Damage"};
+  state.crackedPanes = r.u8();
+  state.brokenPanes = r.u8();
+  if (state.brokenPanes & ~state.crackedPanes) throw Malformed{"a broken pane not cracked in Damage"};
+  state.scrapedArea = r.f64();
+  if (!std::isfinite(state.scrapedArea) || state.scrapedArea < 0.0 || state.scrapedArea > kMaxScrapedArea)
+    throw Malformed{"scraped area out of range in Damage"};
 }
 
 physics::ZoneCrush readZone(Reader& r) {

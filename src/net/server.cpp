@@ -149,26 +149,30 @@ void Server::sendBytes(const Player& p, uint8_t channel, std::span<const uint8_t
   host_.send(p.peer, channel, bytes, reliable);
 }
 
-void Server::publish() {
-  const uint32_t step = uint32_t(session_.world().stepCount());
-  if (step == publishedStep_) return;
-  publishedStep_ = step;
+std::vector<uint8_t> Server::encodeDamageChanges(bool withScrapes) {
   Damage changes;
-  changes.step = step;
+  changes.step = uint32_t(session_.world().stepCount());
   for (int car = 0; car < session_.carCount(); ++car) {
     const physics::DamageState& state = session_.world().damage(car);
-    if (state.revision == sent_[size_t(car)].revision) continue;
+    const bool scraped = withScrapes && state.scrapedArea != sent_[size_t(car)].scrapedArea;
+    if (state.revision == sent_[size_t(car)].revision && !scraped) continue;
     const physics::DamageState now = roundedForWire(state);
     changes.cars.push_back({car, now, changedZones(sent_[size_t(car)], now)});
     sent_[size_t(car)] = now;
   }
+  if (changes.cars.empty()) return {};
+  changes.sequence = ++stats_.damageSequence;
+  return encode(changes);
+}
+
+void Server::publish() {
+  const uint32_t step = uint32_t(session_.world().stepCount());
+  if (step == publishedStep_) return;
+  publishedStep_ = step;
   const bool snapshot = step % settings_.snapshotSteps == 0;
-  if (changes.cars.empty() && !snapshot) return;
-  std::vector<uint8_t> damageBytes, snapshotBytes;
-  if (!changes.cars.empty()) {
-    changes.sequence = ++stats_.damageSequence;
-    damageBytes = encode(changes);
-  }
+  const std::vector<uint8_t> damageBytes = encodeDamageChanges(snapshot);
+  if (damageBytes.empty() && !snapshot) return;
+  std::vector<uint8_t> snapshotBytes;
   if (snapshot) {
     Snapshot s;
     s.step = step;
@@ -187,6 +191,8 @@ void Server::publish() {
 }
 
 void Server::end() {
+  // Paint scraped since the last snapshot: the players' reports end with the server's area.
+  const std::vector<uint8_t> damageBytes = encodeDamageChanges(true);
   const End end{uint32_t(session_.world().stepCount())};
   for (TrafficLog& t : traffic_) {
     if (t.left) continue;
@@ -195,6 +201,7 @@ void Server::end() {
   }
   for (const Player& p : players_) {
     if (p.car < 0) continue;
+    if (!damageBytes.empty()) sendBytes(p, kReliableChannel, damageBytes, true);
     sendTo(p.peer, end, true);
     host_.disconnect(p.peer, DisconnectReason::Ended);
   }

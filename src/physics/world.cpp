@@ -572,6 +572,9 @@ std::string World::stateHash() const {
     for (int i = 0; i < kBodies; ++i) mixBody(v.body(i));
     for (const ZoneCrush& zone : v.damage.zones) mix(zone.depth.data(), kCrushBins);
     mixBytes(&v.damage.detachedPartMask, sizeof v.damage.detachedPartMask);
+    // Scraped paint is the one damage not drawn from the crush, the bodies and the parts (glass and
+    // hanging parts are): a car with none hashes as its motion and crush alone.
+    if (v.damage.scrapedArea > 0.0) mixBytes(&v.damage.scrapedArea, sizeof v.damage.scrapedArea);
   }
   for (dBodyID piece : impl_->debris.bodies()) mixBody(piece);
   char text[17];
@@ -583,5 +586,7 @@ void World::debugCorruptCar(int car) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   dBodySetLinearVel(impl_->checked(car).chassis.get(), nan, nan, nan);
 }
+
+void World::debugScrape(int car, double area) { impl_->checked(car).damage.scrapedArea += area; }
 
 }  // namespace crumple::physics

@@ -331,6 +331,14 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
   ASSERT_EQ(rs["cars"].size(), 8u);
   EXPECT_EQ(hashes(ra), hashes(rs));
   EXPECT_EQ(hashes(rb), hashes(rs));
+  // The rest of the damage is the server's too: paint scraped (to the bit), glass broken, parts hanging.
+  double scraped = 0.0;
+  for (const json* r : {&ra, &rb})
+    for (size_t c = 0; c < rs["cars"].size(); ++c)
+      for (const char* field : {"scraped_m2", "broken", "hanging_parts", "parts_off"})
+        EXPECT_EQ((*r)["cars"][c]["damage"][field], rs["cars"][c]["damage"][field]) << "car " << c << " " << field;
+  for (const json& car : rs["cars"]) scraped += car["damage"]["scraped_m2"].get<double>();
+  EXPECT_GT(scraped, 0.0);
   // Something was dented, and the changes came as numbered messages without a gap.
   int dented = 0;
   for (const json& car : rs["cars"]) dented += car["max_displacement"].get<double>() > 0.01 ? 1 : 0;

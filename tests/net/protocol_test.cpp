@@ -3,6 +3,7 @@
 // a reason instead of being half-applied.
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
+#include "crumple/physics/glass.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
@@ -39,6 +40,10 @@ physics::DamageState sampleDamage() {
   s.engineLoss = 0.3;
   s.detachedPartMask = physics::partBit(physics::PartKind::FrontBumper) | physics::partBit(physics::PartKind::Bonnet);
   s.detachedParts = 2;
+  s.hangingPartMask = physics::partBit(physics::PartKind::Boot);
+  s.crackedPanes = physics::paneBit(physics::Pane::Windscreen) | physics::paneBit(physics::Pane::HeadlightLeft);
+  s.brokenPanes = physics::paneBit(physics::Pane::HeadlightLeft);
+  s.scrapedArea = 0.123456789;  // a double: the report's scraped_m2 must match the server's to the bit
   s.revision = 7;
   return s;
 }
@@ -150,6 +155,10 @@ TEST(Protocol, DamageArrivesAsTheFloatsTheWarpDraws) {
   EXPECT_EQ(state.engineLoss, double(0.3f));
   EXPECT_EQ(state.detachedPartMask, sampleDamage().detachedPartMask);
   EXPECT_EQ(state.detachedParts, 2);
+  EXPECT_EQ(state.hangingPartMask, sampleDamage().hangingPartMask);
+  EXPECT_EQ(state.crackedPanes, sampleDamage().crackedPanes);
+  EXPECT_EQ(state.brokenPanes, sampleDamage().brokenPanes);
+  EXPECT_EQ(state.scrapedArea, 0.123456789);
 }
 
 // A change carries only the zones whose crush changed: the rest stay as the receiver has them.
@@ -313,6 +322,18 @@ TEST(Protocol, DamageWithNonFiniteOrNegativeCrushOrACorruptStreamIsRefused) {
   net::Damage unknown;
   unknown.cars.push_back({1, unknownPart});
   EXPECT_EQ(decode(encode(unknown)).error, "unknown part bits in Damage");
+  const auto refusal = [](auto change) {
+    physics::DamageState s = sampleDamage();
+    change(s);
+    net::Damage d;
+    d.cars.push_back({1, s});
+    return decode(encode(d)).error;
+  };
+  EXPECT_EQ(refusal([](physics::DamageState& s) { s.hangingPartMask = 1u << physics::kPartKinds; }), "unknown hanging part bits in Damage");
+  EXPECT_EQ(refusal([](physics::DamageState& s) { s.hangingPartMask = s.detachedPartMask; }), "a part both hanging and off in Damage");
+  EXPECT_EQ(refusal([](physics::DamageState& s) { s.brokenPanes = physics::paneBit(physics::Pane::RearWindow); }), "a broken pane not cracked in Damage");
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), -0.1, 1e9})
+    EXPECT_EQ(refusal([bad](physics::DamageState& s) { s.scrapedArea = bad; }), "scraped area out of range in Damage") << bad;
   net::Damage twice;
   twice.cars.push_back({1, sampleDamage()});
   twice.cars.push_back({1, sampleDamage()});

@@ -374,6 +374,22 @@ TEST(Determinism, StateHashIsFnv1aOfTheStateAsDocumented) {
   EXPECT_EQ(world.stateHash(), expected.hex());
 }
 
+// Scraped paint moves nothing, yet a replay or a client that lost some would end with other damage:
+// the hash sees it, and a car with none hashes as documented above.
+TEST(Determinism, ScrapedPaintAloneChangesTheHash) {
+  World a, b;
+  scriptedScene(a, 0.1);
+  scriptedScene(b, 0.1);
+  run(a, 0.5);
+  run(b, 0.5);
+  ASSERT_EQ(a.damage(0).scrapedArea, 0.0);
+  ASSERT_EQ(a.stateHash(), b.stateHash());
+  b.debugScrape(0, 1e-9);
+  EXPECT_NE(a.stateHash(), b.stateHash());
+  a.debugScrape(0, 1e-9);
+  EXPECT_EQ(a.stateHash(), b.stateHash());
+}
+
 TEST(Determinism, DifferentInputsHashDifferently) {
   World a, b;
   scriptedScene(a, 0.1);

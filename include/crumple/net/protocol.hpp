@@ -13,8 +13,9 @@
 // component, 10 bits for each other one: ≤ 0.002 per component), wheel centres in the chassis frame
 // in mm (int16), steering in 1e-4 rad, rpm in whole rpm. Damage travels exactly as the warp draws it:
 // every sample and range as float32, with each wheel's toe, camber, setback and whether it is off,
-// the engine loss and the parts lost (the warp turns physics' doubles into floats, so a client that
-// has the floats draws bit-identical bodies), zlib-compressed; only the zones whose crush changed.
+// the engine loss, the parts lost and hanging, the windows and lamps cracked and broken (the warp turns
+// physics' doubles into floats, so a client that has the floats draws bit-identical bodies) and the
+// scraped area as a double, zlib-compressed; only the zones whose crush changed.
 //
 // Units: metres, seconds, radians, server steps (1/120 s each by default).
 #include "crumple/game/session.hpp"
@@ -30,7 +31,7 @@
 namespace crumple::net {
 
 inline constexpr uint32_t kMagic = 0x504d5243;  // "CRMP" little-endian
-inline constexpr uint16_t kProtocolVersion = 3;  // 3: snapshots say which cars players drive; damage only the zones changed
+inline constexpr uint16_t kProtocolVersion = 4;  // 4: damage carries hanging parts, panes and scraped area
 inline constexpr size_t kHeaderBytes = 7;
 // Larger packets are dropped before decoding: the largest real one (every car's damage at once,
 // uncompressed) is under 10 KiB.

@@ -96,6 +96,10 @@ class Server {
   void sendTo(PeerId peer, const Message& message, bool reliable);
   void sendBytes(const Player& player, uint8_t channel, std::span<const uint8_t> bytes, bool reliable);
   void dropPacket(PeerId peer, const std::string& why);
+  // The Damage message of the cars with a new revision, and with withScrapes of those whose scraped
+  // area alone grew (it grows a little every step of a slide, with no revision: it rides along at the
+  // snapshot rate); empty when none changed. Updates sent_ and the sequence number.
+  std::vector<uint8_t> encodeDamageChanges(bool withScrapes);
 
   game::Session& session_;
   Host host_;

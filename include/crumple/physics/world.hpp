@@ -211,12 +211,16 @@ class World {
   void repairCar(int car);
 
   // FNV-1a over position, rotation, linear and angular velocity of every body, every car's crush
-  // and detached-part mask, then every part debris body, as hex.
+  // and detached-part mask and (once it has any) scraped area, then every part debris body (hanging or
+  // loose), as hex.
   std::string stateHash() const;
 
   // Test hook only: writes NaN into the car's chassis velocity, as a solver blow-up would,
   // so tests can check that the next step() puts the car back and counts it in nanResets().
   void debugCorruptCar(int car);
+  // Test hook only: adds to the car's scraped area as a slide would, moving nothing, so tests can
+  // check that the hash sees paint damage alone.
+  void debugScrape(int car, double area);
 
  private:
   struct Impl;
