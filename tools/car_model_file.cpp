@@ -21,6 +21,9 @@ const std::array<CarMaterialLook, kCarMaterialCount> kCarMaterialLooks{{
     {"plastic", {0.02f, 0.02f, 0.025f, 1.0f}, 0.0f, 0.60f, {0.0f, 0.0f, 0.0f}},
     {"headlight", {0.90f, 0.92f, 0.95f, 1.0f}, 0.0f, 0.05f, {0.55f, 0.55f, 0.50f}},
     {"taillight", {0.60f, 0.02f, 0.02f, 1.0f}, 0.0f, 0.10f, {0.45f, 0.0f, 0.0f}},
+    // Dark, but light enough that the shapes under a torn-off bonnet show.
+    {"engine", {0.30f, 0.30f, 0.31f, 1.0f}, 0.7f, 0.45f, {0.0f, 0.0f, 0.0f}},
+    {"underbody", {0.12f, 0.12f, 0.13f, 1.0f}, 0.0f, 0.55f, {0.0f, 0.0f, 0.0f}},
 }};
 
 namespace {

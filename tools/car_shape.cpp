@@ -639,6 +639,74 @@ std::vector<CarPrimitive> mirrorPrimitives() {
           {CarMaterial::Plastic, ellipsoid({0.07f, 0.01f, 0.0f}, {0.09f, 0.025f, 0.04f}, 10)}};
 }
 
+// ---- Under the panels ------------------------------------------------------------------------------
+
+// A box between two corners, each face a grid of cells about `cell` wide with flat outward normals,
+// so that it dents with the body around it.
+void addBox(warp::SurfaceMesh& mesh, const glm::vec3& low, const glm::vec3& high, float cell) {
+  const glm::vec3 size = high - low;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const float side : {-1.0f, 1.0f}) {
+      // u and v span the face so that u x v points along the outward normal.
+      const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+      glm::vec3 normal(0.0f), origin = low, u(0.0f), v(0.0f);
+      normal[axis] = side;
+      if (side > 0.0f) origin[axis] = high[axis];
+      u[ua] = size[ua];
+      v[va] = size[va];
+      if (side < 0.0f) std::swap(u, v);
+      const int nu = std::max(1, int(std::ceil(glm::length(u) / cell))), nv = std::max(1, int(std::ceil(glm::length(v) / cell)));
+      const auto first = static_cast<uint32_t>(mesh.positions.size());
+      for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) {
+          const float fu = float(i) / float(nu), fv = float(j) / float(nv);
+          mesh.positions.push_back(origin + fu * u + fv * v);
+          mesh.normals.push_back(normal);
+          mesh.uvs.push_back({fu, fv});
+        }
+      const auto at = [&](int i, int j) { return first + uint32_t(j * (nu + 1) + i); };
+      for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) mesh.indices.insert(mesh.indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+}
+
+// What a car missing its bonnet or windscreen shows: the engine block, the radiator behind the grille,
+// the bulkhead, inner wings over both axles' wheel wells and the floor. All clear of the shell (the
+// bonnet's underside is the deck less its crown), in the body node, so they dent with it.
+std::vector<CarPrimitive> underPanelPrimitives(const Shape& shape) {
+  constexpr float kCell = 0.16f;                 // m: a few rows per face, enough to follow a crush
+  const StyleProfile& p = shape.profile();
+  const WheelLayout& w = shape.wheels();
+  const float bayFront = 1.86f, bulkheadZ = p.screenBaseZ - 0.06f;
+  const float bonnetUnder = std::min(shape.deck(bulkheadZ), shape.deck(bayFront)) - 0.05f;  // the lowest the bonnet comes
+  const float innerFloorY = p.floorY + 0.06f;
+  const float archTop = w.centreY + w.radius + kArchClearance;
+  warp::SurfaceMesh engine, underbody;
+  // Block and its rocker cover, on the centre line between the front wheels.
+  addBox(engine, {-0.30f, innerFloorY + 0.10f, bulkheadZ + 0.12f}, {0.30f, bonnetUnder - 0.12f, bayFront - 0.16f}, kCell);
+  addBox(engine, {-0.22f, bonnetUnder - 0.12f, bulkheadZ + 0.20f}, {0.22f, bonnetUnder - 0.05f, bayFront - 0.26f}, kCell);
+  addBox(underbody, {-0.52f, innerFloorY + 0.16f, bayFront}, {0.52f, bonnetUnder - 0.02f, bayFront + 0.05f}, kCell);  // radiator
+  addBox(underbody, {-kWellInnerX + 0.02f, innerFloorY, bulkheadZ - 0.03f}, {kWellInnerX - 0.02f, bonnetUnder, bulkheadZ}, kCell);
+  // Inner floor, from the rear axle's well to the bay's front.
+  addBox(underbody, {-kWellInnerX + 0.02f, innerFloorY - 0.03f, w.rearZ - 0.35f}, {kWellInnerX - 0.02f, innerFloorY, bayFront}, kCell);
+  // Inner wings: the well walls carried up to under the deck, over each wheel.
+  for (const float wheelZ : {w.frontZ, w.rearZ}) {
+    const float archRadius = w.radius + kArchClearance;
+    const float top = wheelZ > 0.0f ? bonnetUnder : std::min(shape.deck(wheelZ - archRadius), shape.deck(wheelZ + archRadius)) - 0.05f;
+    for (const float side : {-1.0f, 1.0f}) {
+      const float inner = side * (kWellInnerX - 0.05f), outer = side * (kWellInnerX - 0.02f);
+      addBox(underbody, {std::min(inner, outer), archTop - 0.35f, wheelZ - archRadius}, {std::max(inner, outer), top, wheelZ + archRadius}, kCell);
+    }
+  }
+  return {{CarMaterial::Engine, std::move(engine)}, {CarMaterial::Underbody, std::move(underbody)}};
+}
+
+size_t vertexCount(const std::vector<CarPrimitive>& primitives) {
+  size_t count = 0;
+  for (const CarPrimitive& primitive : primitives) count += primitive.mesh.positions.size();
+  return count;
+}
+
 }  // namespace
 
 size_t CarAsset::vertexCount() const {
@@ -660,18 +728,22 @@ size_t CarAsset::bodyVertexCount() const {
 CarAsset makeCar(BodyStyle style, int targetVertices, const WheelLayout& wheels) {
   if (targetVertices < 2000) throw std::invalid_argument("makeCar: at least 2000 vertices");
   const Shape shape(style, wheels);
-  // The grid's spacing for the target: start from the surface area (~25 m²), then refine on counts.
-  float spacing = std::sqrt(25.0f / float(targetVertices));
+  // The grid's spacing for the shell's share of the target (what is under the panels takes the rest):
+  // start from the surface area (~25 m²), then refine on counts.
+  const int shellTarget = targetVertices - int(vertexCount(underPanelPrimitives(shape)));
+  float spacing = std::sqrt(25.0f / float(shellTarget));
   Grid grid = gridFor(shape, spacing);
   for (int pass = 0; pass < 4; ++pass) {
-    spacing *= std::sqrt(float(grid.vertexCount()) / float(targetVertices));
+    spacing *= std::sqrt(float(grid.vertexCount()) / float(shellTarget));
     grid = gridFor(shape, spacing);
   }
-  while (grid.vertexCount() < size_t(targetVertices)) grid = gridFor(shape, spacing *= 0.99f);
+  while (grid.vertexCount() < size_t(shellTarget)) grid = gridFor(shape, spacing *= 0.99f);
 
   CarAsset car;
   for (const char* name : kCarNodeNames) car.nodes.push_back({name, glm::vec3(0.0f), {}});
   addBodyParts(shape, grid, car.nodes);
+  std::vector<CarPrimitive> underPanels = underPanelPrimitives(shape);
+  for (CarPrimitive& primitive : underPanels) car.nodes[0].primitives.push_back(std::move(primitive));
 
   // Mirrors at the front of the front doors' windows, on the belt line.
   const float mirrorZ = kFrontDoorZ - 0.03f;

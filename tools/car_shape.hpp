@@ -21,8 +21,10 @@ enum class BodyStyle { Hatchback, Sedan, Pickup };
 
 // The car's materials, in the order the .glb lists them (car_model_file.cpp gives each its
 // metallic-roughness values). Stripe is the livery's second colour.
-enum class CarMaterial { Paint, Stripe, Glass, Chrome, Rubber, Plastic, Headlight, Taillight };
-inline constexpr int kCarMaterialCount = 8;
+// Engine and Underbody are what lies under the panels: the cast engine block, and the dark-painted
+// radiator, bulkhead, inner wings and floor.
+enum class CarMaterial { Paint, Stripe, Glass, Chrome, Rubber, Plastic, Headlight, Taillight, Engine, Underbody };
+inline constexpr int kCarMaterialCount = 10;
 
 // Where the wheels are (car-local, m): the physics vehicle's hinge anchors at rest.
 struct WheelLayout {

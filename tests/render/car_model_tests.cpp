@@ -67,7 +67,8 @@ TEST(GeneratedCar, RoundTripsThroughGlbWithItsMaterials) {
     EXPECT_FLOAT_EQ(part.baseColour.r, look->baseColour[0]) << part.material;
     EXPECT_FLOAT_EQ(part.emissive.r, look->emissive[0]) << part.material;
   }
-  for (const char* name : {"paint", "glass", "chrome", "rubber", "headlight", "taillight"}) EXPECT_GT(partsPerMaterial[name], 0) << name;
+  for (const char* name : {"paint", "glass", "chrome", "rubber", "headlight", "taillight", "engine", "underbody"})
+    EXPECT_GT(partsPerMaterial[name], 0) << name;
   EXPECT_EQ(partsPerMaterial["rubber"], 4) << "one tyre per wheel";
   fs::remove_all(dir);
 }
@@ -127,6 +128,42 @@ TEST(GeneratedCar, EveryStyleFitsThePhysicsCar) {
       EXPECT_NEAR(radius, wheels.radius, 1e-3f) << node.name;
     }
     EXPECT_EQ(wheelCount, 4);
+  }
+}
+
+// Under the bonnet of every style: an engine block and the dark radiator, bulkhead, inner wings and
+// floor, in the body node (they stay when panels come off, and dent with the body), between the
+// wheel wells, under the bonnet and above the underside, so none pokes through the shell.
+TEST(GeneratedCar, HasAnEngineBayAndFloorUnderThePanels) {
+  using crumple::tools::CarMaterial;
+  for (const BodyStyle style : {BodyStyle::Hatchback, BodyStyle::Sedan, BodyStyle::Pickup}) {
+    const CarAsset car = crumple::tools::makeCar(style, 8000);
+    Bounds hood, shell, inside;
+    std::vector<glm::vec3> hoodPoints, insidePoints;
+    size_t engine = 0, underbody = 0;
+    for (const CarNode& node : car.nodes)
+      for (const CarPrimitive& primitive : node.primitives) {
+        const bool under = primitive.material == CarMaterial::Engine || primitive.material == CarMaterial::Underbody;
+        EXPECT_TRUE(!under || node.name == "body") << node.name;
+        for (const glm::vec3& p : primitive.mesh.positions) {
+          if (under) inside.add(p), insidePoints.push_back(p);
+          else if (node.name == "hood") hood.add(p), hoodPoints.push_back(p);
+          else if (!isWheel(node) && !isMirror(node)) shell.add(p);
+        }
+        (primitive.material == CarMaterial::Engine ? engine : underbody) += under ? primitive.mesh.positions.size() : 0;
+      }
+    EXPECT_GT(engine, 50u);
+    EXPECT_GT(underbody, 200u);
+    EXPECT_LT(engine + underbody, 2500u) << "a small share of the vertices";
+    EXPECT_LT(inside.high.x, 0.60f) << "inside the wheel wells";
+    EXPECT_GT(inside.low.x, -0.60f);
+    float clearance = 1.0f;  // of the bonnet above what lies under it
+    for (const glm::vec3& p : insidePoints)
+      for (const glm::vec3& h : hoodPoints)
+        if (std::abs(h.x - p.x) < 0.05f && std::abs(h.z - p.z) < 0.05f) clearance = std::min(clearance, h.y - p.y);
+    EXPECT_GT(clearance, 0.02f) << "under the bonnet";
+    EXPECT_GT(inside.low.y, shell.low.y + 0.02f) << "above the underside";
+    EXPECT_GT(inside.high.z, hood.low.z + 0.5f) << "reaching into the bay";
   }
 }
 
