@@ -18,8 +18,7 @@ const std::array<CarMaterialLook, kCarMaterialCount> kCarMaterialLooks{{
     {"glass", {0.05f, 0.07f, 0.09f, 1.0f}, 0.0f, 0.05f, {0.0f, 0.0f, 0.0f}},
     {"chrome", {0.80f, 0.80f, 0.82f, 1.0f}, 1.0f, 0.15f, {0.0f, 0.0f, 0.0f}},
     {"rubber", {0.035f, 0.035f, 0.035f, 1.0f}, 0.0f, 0.90f, {0.0f, 0.0f, 0.0f}},
-    // Black trim, but not so black that a grille or arch liner turned to the light loses its shape.
-    {"plastic", {0.06f, 0.06f, 0.065f, 1.0f}, 0.0f, 0.60f, {0.0f, 0.0f, 0.0f}},
+    {"plastic", {0.02f, 0.02f, 0.025f, 1.0f}, 0.0f, 0.60f, {0.0f, 0.0f, 0.0f}},
     {"headlight", {0.90f, 0.92f, 0.95f, 1.0f}, 0.0f, 0.05f, {0.55f, 0.55f, 0.50f}},
     {"taillight", {0.60f, 0.02f, 0.02f, 1.0f}, 0.0f, 0.10f, {0.45f, 0.0f, 0.0f}},
     // Dark, but light enough that the shapes under a torn-off bonnet show.
