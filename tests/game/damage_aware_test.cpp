@@ -1,5 +1,6 @@
-// The AI drives the car it has: with the front-left wheel bent as the pull scenario leaves it, it
-// corrects the toe and holds its line; told nothing of the damage (the test switch), it does not.
+// The AI drives the car it has: with the front-left wheel bent by the pull scenario's post, it
+// corrects the toe and holds its line; with the wheel torn off, it plans for the grip left; told
+// nothing of the damage (the test switch), it does neither.
 #include "crumple/game/session.hpp"
 
 #include <gtest/gtest.h>
@@ -10,10 +11,13 @@
 namespace crumple::game {
 namespace {
 
-// Car 0's damage after it clipped the pull scenario's post at the default 30 m/s.
-physics::DamageState pullDamage() {
+// Car 0's damage after it clipped the pull scenario's post at `speed`. At the default 30 m/s the
+// post tears the front-left wheel off (its mounting bends past detachBend) and takes a third of the
+// engine; at 20 m/s it leaves the wheel on, bent, with little engine loss: the toe alone.
+physics::DamageState pullDamage(double speed) {
   ScenarioSettings s;
   s.kind = ScenarioKind::Pull;
+  s.speed = speed;
   Session pull(s);
   while (pull.simSeconds() < 3.0) pull.step();
   return pull.world().damage(0);
@@ -45,22 +49,51 @@ Lap driveOneLap(const physics::DamageState* damage, bool knowsDamage) {
   return {samples ? sum / double(samples) : 0.0, race.cars()[0].finished ? race.cars()[0].finishTime : 0.0};
 }
 
+// Both damage tests measure against the same undamaged lap.
+const Lap& undamagedLap() {
+  static const Lap lap = driveOneLap(nullptr, true);
+  return lap;
+}
+
+void print(const char* what, const Lap& whole, const Lap& corrected, const Lap& uncorrected) {
+  std::cout << what << ": mean distance from the line, m: undamaged " << whole.meanOffLine << ", corrected "
+            << corrected.meanOffLine << ", uncorrected " << uncorrected.meanOffLine << "; lap s: " << whole.time << ", "
+            << corrected.time << ", " << uncorrected.time << "\n";
+}
+
 TEST(DamageAwareAi, CorrectsABentFrontLeftWheelAndHoldsItsLine) {
-  const physics::DamageState bent = pullDamage();
-  ASSERT_GT(bent.wheels[0].toe, 0.005) << "the post should bend the front-left wheel";
-  const Lap whole = driveOneLap(nullptr, true);
+  const physics::DamageState bent = pullDamage(20.0);
+  ASSERT_GT(bent.wheels[0].toe, 0.03) << "the post should bend the front-left wheel";
+  ASSERT_FALSE(bent.wheels[0].detached);
+  ASSERT_LT(bent.engineLoss, 0.1) << "the toe should be what the lap measures, not the engine";
+  const Lap& whole = undamagedLap();
   const Lap corrected = driveOneLap(&bent, true);
   const Lap uncorrected = driveOneLap(&bent, false);
-  std::cout << "mean distance from the line, m: undamaged " << whole.meanOffLine << ", bent and corrected "
-            << corrected.meanOffLine << ", bent uncorrected " << uncorrected.meanOffLine << "; lap s: " << whole.time << ", "
-            << corrected.time << ", " << uncorrected.time << " (toe " << bent.wheels[0].toe * 180.0 / M_PI << " deg)\n";
+  print("bent front-left wheel", whole, corrected, uncorrected);
+  std::cout << "toe " << bent.wheels[0].toe * 180.0 / M_PI << " deg, engine loss " << bent.engineLoss << "\n";
   ASSERT_GT(whole.time, 0.0);
   ASSERT_GT(corrected.time, 0.0);
+  ASSERT_GT(uncorrected.time, 0.0);
+  // Measured (seed 1, toe 2.2 degrees): 0.69 m undamaged, 0.79 m corrected, 1.18 m uncorrected; laps
+  // 58.2 s, 58.7 s and 60.8 s. Uncorrected, the steering's own feedback takes up part of the pull.
   EXPECT_LT(corrected.meanOffLine, 1.5 * whole.meanOffLine);
-  // Uncorrected, the steering's own feedback takes up part of the pull, not all: measured 1.5x the
-  // undamaged figure (seed 1), against 1.25x corrected.
-  EXPECT_GT(uncorrected.meanOffLine, 1.15 * corrected.meanOffLine);
-  EXPECT_GT(uncorrected.meanOffLine, 1.3 * whole.meanOffLine);
+  EXPECT_GT(uncorrected.meanOffLine, 1.3 * corrected.meanOffLine);
+  EXPECT_GT(uncorrected.meanOffLine, 1.5 * whole.meanOffLine);
+  EXPECT_LT(corrected.time - whole.time, 0.5 * (uncorrected.time - whole.time));
+}
+
+TEST(DamageAwareAi, PlansForTheGripOfATornOffWheel) {
+  const physics::DamageState torn = pullDamage(30.0);
+  ASSERT_TRUE(torn.wheels[0].detached) << "the post should tear the front-left wheel off";
+  const Lap& whole = undamagedLap();
+  const Lap planned = driveOneLap(&torn, true);
+  const Lap unplanned = driveOneLap(&torn, false);
+  print("front-left wheel torn off", whole, planned, unplanned);
+  ASSERT_GT(planned.time, 0.0);
+  // Measured (seed 1): 0.69 m undamaged, 0.72 m planning for three wheels' grip, 1.09 m not. The lap
+  // times (84 s and 85 s against 58 s) are the engine's lost third, which no driving wins back.
+  EXPECT_LT(planned.meanOffLine, 1.5 * whole.meanOffLine);
+  EXPECT_GT(unplanned.meanOffLine, 1.3 * planned.meanOffLine);
 }
 
 TEST(DamageAwareAi, SenseOfDamageIsNothingForAWholeCar) {
