@@ -83,7 +83,11 @@ DamageSense senseDamage(const physics::DamageState& damage) {
   }
   // Rear toe steers the tail the way it points, so the car turns the other way.
   sense.toe = (fronts ? front / fronts : 0.0) - (rears ? rear / rears : 0.0);
-  sense.grip = 1.0 - 0.25 * lost;
+  // Tyre friction follows the load, and a torn-off wheel's share of the weight moves onto the other
+  // three (and the dragging corner): the car loses balance more than grip. Planning for a quarter
+  // less per wheel cost a three-wheeled car more lap time than not planning at all.
+  constexpr double kGripPerLostWheel = 0.15;
+  sense.grip = 1.0 - kGripPerLostWheel * lost;
   // A toe below a few tenths of a degree pulls less than the steering's own slack: left alone.
   constexpr double kToeFelt = 0.005;  // rad
   if (std::abs(sense.toe) < kToeFelt) sense.toe = 0.0;

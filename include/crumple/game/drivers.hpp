@@ -37,7 +37,7 @@ struct DriverView {
 struct DamageSense {
   bool damaged = false;  // anything to correct for; false leaves an undamaged car's driving bit for bit
   double toe = 0.0;      // rad the car turns by itself: the front wheels' mean toe less the rear's
-  double grip = 1.0;     // share of the tyre grip left (a torn-off wheel takes its quarter)
+  double grip = 1.0;     // share of the tyre grip left (a torn-off wheel takes some)
 };
 DamageSense senseDamage(const physics::DamageState& damage);
 
