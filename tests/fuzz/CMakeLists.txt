@@ -26,6 +26,7 @@ pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
 find_package(ZLIB REQUIRED)
 find_package(glfw3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(meshoptimizer REQUIRED)  # model's levels of detail
 
 set(FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 # The game's code under test, instrumented for coverage once and shared by every target.
@@ -41,7 +42,7 @@ target_compile_options(crumple_fuzz_core PRIVATE -fsanitize=fuzzer-no-link ${FUZ
 target_compile_definitions(crumple_fuzz_core PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_ROOT}/media"
   CRUMPLE_INSTALLED_MEDIA_DIR="share/crumple/media")
 target_link_libraries(crumple_fuzz_core PUBLIC glm::glm nlohmann_json::nlohmann_json ${STB_LIBRARY} PkgConfig::ODE
-  PkgConfig::ENET ZLIB::ZLIB glfw Threads::Threads)
+  PkgConfig::ENET ZLIB::ZLIB glfw Threads::Threads meshoptimizer::meshoptimizer)
 
 # One target per decoder: bytes in, a refusal or a value within the contract's ranges out.
 foreach(target gltf_body_fuzzer replay_fuzzer sidecar_fuzzer settings_fuzzer net_message_fuzzer)
