@@ -1,5 +1,7 @@
 #include "crumple/model/car_fit.hpp"
 
+#include "crumple/files/bounded_read.hpp"
+
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vector_relational.hpp>
@@ -398,7 +400,7 @@ std::array<FittedWheel, 4> generatedWheels(const Box& lower) {
 }
 
 [[noreturn]] void failFit(const CarModel& model, const std::string& reason) {
-  throw ModelError(model.path + ": " + reason);
+  throw ModelError(files::escapeControl(model.path + ": " + reason));
 }
 
 std::string metres(double value, int decimals = 2) {

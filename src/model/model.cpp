@@ -29,15 +29,6 @@ constexpr size_t kMaxVertices = 4'000'000;
 constexpr size_t kMaxIndices = 24'000'000;
 constexpr int kMaxImageSide = 8192;
 
-// Control characters (a newline in a file name, bytes of a binary file quoted by a parser) would
-// break the one-line message.
-std::string printable(std::string text) {
-  for (char& c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  }
-  return text;
-}
-
 // tinygltf's errors run over several lines, the first non-blank one says what went wrong.
 std::string firstLine(const std::string& text) {
   size_t start = 0;
@@ -61,7 +52,7 @@ std::string asciiOnly(std::string text) {
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& reason) {
-  throw ModelError(printable(path) + ": " + printable(reason));
+  throw ModelError(files::escapeControl(path) + ": " + files::escapeControl(reason));
 }
 
 template <int N>

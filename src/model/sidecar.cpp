@@ -43,7 +43,8 @@ class SidecarReader {
 
  private:
   [[noreturn]] void fail(const std::string& field, const std::string& reason) const {
-    throw ModelError(path_ + ": " + field + ": " + reason);
+    // A field name or value quoted from the file may hold control characters: the message stays one line.
+    throw ModelError(files::escapeControl(path_ + ": " + field + ": " + reason));
   }
 
   json parse() const {

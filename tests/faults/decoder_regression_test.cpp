@@ -1,5 +1,5 @@
 // The kept hostile files of the decoders' fuzz targets (scripts/fuzz), in tests/data/fuzz/replay,
-// sidecar and settings: each must be refused in one line that names the file first.
+// sidecar and settings: each must be refused in one printable line that names the file first.
 #include "crumple/app/replay.hpp"
 #include "crumple/app/user_settings.hpp"
 #include "crumple/model/sidecar.hpp"
@@ -39,7 +39,8 @@ void expectEachRefused(const std::string& kind, const std::function<void(const f
     } catch (const std::runtime_error& e) {
       const std::string message = e.what();
       EXPECT_EQ(message.rfind(named(file) + ": ", 0), 0u) << message;
-      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      const bool oneLine = std::none_of(message.begin(), message.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+      EXPECT_TRUE(oneLine) << "a control character in: " << message;
     }
   }
 }
