@@ -30,6 +30,9 @@ crumple_install_deps() {
     $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 }
 
+# Optimisation of the sanitizer builds (scripts/sanitize, scripts/tsan): see scripts/sanitize.
+CRUMPLE_SANITIZER_OPT_FLAGS="-O1 -g1 -DNDEBUG"
+
 crumple_build() {
   local jobs log
   jobs="$(nproc 2>/dev/null || echo 2)"
