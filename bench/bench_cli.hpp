@@ -1,5 +1,5 @@
 #pragma once
-// What the benchmark programs share: a bad command line, whole-number options, the JSON files the
+// What the benchmark programs share: a bad command line, options and their values, the JSON files the
 // game writes, and main's way of ending on an error.
 #include <nlohmann/json.hpp>
 
@@ -11,6 +11,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace bench {
 
@@ -27,6 +28,21 @@ inline long integerOption(const std::string& option, const std::string& text, lo
     throw UsageError{option + ": expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
                      ", got '" + text + "'"};
   return value;
+}
+
+// The value that follows option argv[i], moving i onto it.
+inline std::string optionValue(int argc, char** argv, int& i) {
+  const std::string option = argv[i];
+  if (i + 1 >= argc) throw UsageError{option + ": needs a value (or unknown option)"};
+  return argv[++i];
+}
+
+// --car NAME=PATH: the name the tables show, and the model's absolute path (the runs start in
+// another directory).
+inline std::pair<std::string, std::string> carOption(const std::string& value) {
+  const size_t eq = value.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) throw UsageError{"--car: expected NAME=PATH, got '" + value + "'"};
+  return {value.substr(0, eq), std::filesystem::absolute(value.substr(eq + 1)).string()};
 }
 
 inline nlohmann::json readJson(const std::filesystem::path& path) {

@@ -48,15 +48,11 @@ Settings parse(int argc, char** argv) {
   Settings s;
   for (int i = 1; i < argc; ++i) {
     const std::string option = argv[i];
-    if (i + 1 >= argc) throw UsageError{option + ": needs a value (or unknown option)"};
-    const std::string value = argv[++i];
+    const std::string value = bench::optionValue(argc, argv, i);
     if (option == "--game") s.game = fs::absolute(value).string();
     else if (option == "--out") s.out = value;
-    else if (option == "--car") {
-      const size_t eq = value.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) throw UsageError{"--car: expected NAME=PATH, got '" + value + "'"};
-      s.cars.emplace_back(value.substr(0, eq), fs::absolute(value.substr(eq + 1)).string());
-    } else if (option == "--frames") s.frames = integerOption(option, value, 1, 1'000'000);
+    else if (option == "--car") s.cars.push_back(bench::carOption(value));
+    else if (option == "--frames") s.frames = integerOption(option, value, 1, 1'000'000);
     else if (option == "--seed") s.seed = integerOption(option, value, 0, 4294967295L);
     else if (option == "--warp-json") s.warpJson = value;
     else throw UsageError{"unknown option '" + option + "'"};

@@ -169,15 +169,11 @@ Settings parseSettings(int argc, char** argv) {
   Settings s;
   for (int i = 1; i < argc; ++i) {
     const std::string option = argv[i];
-    if (i + 1 >= argc) throw UsageError{option + ": needs a value (or unknown option)"};
-    const std::string value = argv[++i];
+    const std::string value = bench::optionValue(argc, argv, i);
     if (option == "--game") s.game = fs::absolute(value).string();  // the runs start in DIR/runs
     else if (option == "--out") s.out = value;
-    else if (option == "--car") {
-      const size_t eq = value.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) throw UsageError{"--car: expected NAME=PATH, got '" + value + "'"};
-      s.cars.emplace_back(value.substr(0, eq), fs::absolute(value.substr(eq + 1)).string());
-    } else if (option == "--rounds") s.rounds = int(integerOption(option, value, 1, 100));
+    else if (option == "--car") s.cars.push_back(bench::carOption(value));
+    else if (option == "--rounds") s.rounds = int(integerOption(option, value, 1, 100));
     else if (option == "--frames") s.frames = integerOption(option, value, 1, 1'000'000);
     else if (option == "--warmup") s.warmup = integerOption(option, value, 0, 1'000'000);
     else if (option == "--fast-forward") s.fastForward = integerOption(option, value, 0, 1'000'000);

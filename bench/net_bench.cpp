@@ -68,8 +68,7 @@ Settings parse(int argc, char** argv) {
       s.windowed = true;
       continue;
     }
-    if (i + 1 >= argc) throw UsageError{o + ": needs a value (or unknown option)"};
-    const std::string v = argv[++i];
+    const std::string v = bench::optionValue(argc, argv, i);
     if (o == "--game") s.game = v;
     else if (o == "--out") s.out = v;
     else if (o == "--clients") s.clients = int(integerOption(o, v, 0, 7));

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <unistd.h>
@@ -36,6 +37,20 @@ inline void checkRefusal(const char* target, const std::string& path, const std:
   if (message.rfind(path + ": ", 0) != 0) finding(target, "refusal does not name the file first: " + message);
   for (const char c : message) {
     if (static_cast<unsigned char>(c) < 0x20) finding(target, "refusal is not one printable line: " + message);
+  }
+}
+
+// Writes the input to `path` and decodes it with `read`: what was read, or nothing when `read`
+// refused it with an Error, whose message checkRefusal has then checked.
+template <class Error, class Read>
+auto readOrRefuse(const char* target, const std::string& path, const uint8_t* data, size_t size, Read read)
+    -> std::optional<decltype(read())> {
+  writeInput(target, path, data, size);
+  try {
+    return read();
+  } catch (const Error& e) {
+    checkRefusal(target, path, e.what());
+    return std::nullopt;
   }
 }
 

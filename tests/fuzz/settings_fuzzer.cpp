@@ -17,14 +17,9 @@ constexpr const char* kTarget = "settings_fuzzer";
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace app = crumple::app;
   const std::string& path = crumple::fuzz::inputFile("settings.json");
-  crumple::fuzz::writeInput(kTarget, path, data, size);
-  app::UserSettings s;
-  try {
-    s = app::loadSettings(path);
-  } catch (const std::runtime_error& e) {
-    crumple::fuzz::checkRefusal(kTarget, path, e.what());
-    return 0;
-  }
+  const auto read = crumple::fuzz::readOrRefuse<std::runtime_error>(kTarget, path, data, size, [&] { return app::loadSettings(path); });
+  if (!read) return 0;
+  const app::UserSettings& s = *read;
   const bool inRange = s.width >= 320 && s.width <= 7680 && s.height >= 240 && s.height <= 4320 && s.volume >= 0.0f &&
                        s.volume <= 1.0f && s.menu.opponents >= 0 && s.menu.opponents <= crumple::game::kMaxOpponents &&
                        s.menu.laps >= 1 && s.menu.laps <= 100;

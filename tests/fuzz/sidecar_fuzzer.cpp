@@ -18,14 +18,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace model = crumple::model;
   const std::string& modelPath = crumple::fuzz::inputFile("car.glb");
   const std::string sidecar = model::sidecarPath(modelPath);
-  crumple::fuzz::writeInput(kTarget, sidecar, data, size);
-  model::FitSettings settings;
-  try {
-    settings = model::readSidecar(modelPath);
-  } catch (const model::ModelError& e) {
-    crumple::fuzz::checkRefusal(kTarget, sidecar, e.what());
-    return 0;
-  }
+  const auto read = crumple::fuzz::readOrRefuse<model::ModelError>(kTarget, sidecar, data, size, [&] { return model::readSidecar(modelPath); });
+  if (!read) return 0;
+  const model::FitSettings& settings = *read;
   if (settings.length && !within(*settings.length, model::kMinCarLengthOption, model::kMaxCarLengthOption))
     crumple::fuzz::finding(kTarget, "a length out of range was read");
   if (settings.mass && !within(*settings.mass, model::kMinCarMass, model::kMaxCarMass))
