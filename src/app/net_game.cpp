@@ -54,8 +54,11 @@ void keepingAlive(Poll&& poll, Work&& work) {
 class NetView {
  public:
   // `help`: the key line at the bottom (a server's window only watches).
-  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies, std::string help)
-      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)), help_(std::move(help)), effects_(options.effects) {
+  // `naive`: whole bodies uploaded (--warp naive), not their changed ranges.
+  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies, std::string help,
+          bool naive)
+      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)), help_(std::move(help)), effects_(options.effects),
+        naive_(naive) {
     window_.emplace(windowSettingsFor(options));
     render::RendererSettings rendererSettings;
     rendererSettings.shadowMaps = options.shadowMaps;
@@ -88,7 +91,8 @@ class NetView {
     for (int i = 0; i < bodies.count() && i < int(poses.size()); ++i) {
       warp::DeformableBody& body = bodies.body(i);
       const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
-      if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
+      if (!ranges.empty() && naive_) renderer_->uploadWholeBody(i, body.positions(), body.normals());
+      else if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
       renderer_->setCarPoses(i, poses[size_t(i)]);
     }
     renderer_->setCamera(camera_.update(scene_, followed, dt));
@@ -108,6 +112,7 @@ class NetView {
   CameraRig camera_;
   std::string help_;
   bool effects_ = true;  // the damage diagram (the rest of the effects need the world's contacts)
+  bool naive_ = false;
   std::optional<render::Window> window_;
   std::optional<render::Renderer> renderer_;
   std::optional<PlayerInput> input_;
@@ -226,7 +231,7 @@ std::string speedText(const physics::VehicleState& car) {
 class ServerWindow : public ServerWatch {
  public:
   ServerWindow(const Options& options, const PreparedCar& car, const game::Session& session, CarBodies& bodies)
-      : view_(options, car, session, bodies, "C camera  Esc end the session"), session_(session), bodies_(bodies),
+      : view_(options, car, session, bodies, "C camera  Esc end the session", drawingOf(options).naive), session_(session), bodies_(bodies),
         follow_(std::min(options.follow, session.carCount() - 1)), screenshotPath_(options.screenshotPath) {}
   bool closeRequested() override {
     view_.handleActions();
@@ -264,17 +269,64 @@ int runServer(const Options& options) {
   return 0;
 }
 
-int runClient(const Options& options) {
-  std::optional<PreparedCar> loaded = networkCar(options, "crumple");
-  if (!loaded) return 2;
-  const PreparedCar& car = *loaded;
-  const net::Hello hello = helloFor(CarBodies(car.model.mesh, 1, options.warp).body(0), false);
+namespace {
+
+// Seconds a watcher keeps knocking for the next race: the server builds its session and bodies
+// before it listens again, which can take a while on a loaded machine.
+constexpr double kNextRaceSeconds = 30.0;
+
+// The dents a client drew in play (not a join's full state), and how late after the crush.
+struct DentLog {
+  long dents = 0;
+  double latencySum = 0.0, latencyMax = 0.0;  // server steps
+};
+
+struct ClientRace {
+  int status = 0;
+  bool watched = false;  // it watched a race to its end: the next race has a car for it
+};
+
+void writeClientReport(const Options& options, const PreparedCar& car, net::Client& client, const game::Session& scene,
+                       const CarBodies& bodies, const std::vector<physics::DamageState>& damage,
+                       const std::vector<net::CarSnapshot>& drawn, long frames, double wallSeconds, double cpu,
+                       const DentLog& dentLog, const OwnCar& own) {
+  const net::Welcome& welcome = client.welcome();
+  const net::ClientStats stats = client.stats();
+  RunReport r = baseReport(options, {welcome.deform, welcome.naiveWarp}, welcome.scenario, welcome.seed, frames, wallSeconds, bodies);
+  r.simSeconds = std::max(0.0, client.drawStep()) / welcome.stepHz;
+  for (int i = 0; i < welcome.cars; ++i) {
+    const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
+    const char* driver = i == welcome.car ? "me" : (client.remoteCars() >> i & 1u) ? "remote" : "ai";
+    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
+  }
+  if (client.derby()) addDerby(r, *client.derby());
+  NetReport n;
+  n.role = "client";
+  if (welcome.car != net::kWatching) n.car = welcome.car;
+  fillTraffic(n, stats.seconds, stats.receivedBytes, stats.sentBytes);
+  fillCpu(n, cpu, wallSeconds, frames);
+  n.damageSequence = stats.damageSequence;
+  n.droppedPackets = stats.droppedPackets;
+  n.snapshots = stats.snapshots;
+  n.staleSnapshots = stats.staleSnapshots;
+  n.damageMessages = stats.damageMessages;
+  n.sequenceGaps = stats.sequenceGaps;
+  n.dents = dentLog.dents;
+  n.dentLatencyMean = dentLog.dents > 0 ? dentLog.latencySum / double(dentLog.dents) : 0.0;
+  n.dentLatencyMax = dentLog.latencyMax;
+  own.fill(n);
+  r.net = n;
+  writeReport(r, options.reportPath);
+}
+
+// One race as a player (or a watcher), from connecting to the report.
+ClientRace playRace(const Options& options, const PreparedCar& car, const net::Hello& hello, const net::ClientSettings& settings) {
   std::optional<net::Client> client;
   try {
-    client.emplace(endpointOf(options.join), hello, net::ClientSettings{}, std::cerr);
+    client.emplace(endpointOf(options.join), hello, settings, std::cerr);
   } catch (const net::NetError& e) {
     std::cerr << "crumple: --join " << options.join << ": " << e.what() << '\n';
-    return 2;
+    return {2};
   }
   const net::Welcome& welcome = client->welcome();
   const bool watching = welcome.car == net::kWatching;
@@ -300,7 +352,8 @@ int runClient(const Options& options) {
                  sceneSlot.emplace(scenario);
                  bodySlot.emplace(car.model.mesh, welcome.cars, options.warp);
                  if (!options.headless) {
-                   view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit");
+                   view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit",
+                                welcome.naiveWarp);
                    // The first frame compiles the shaders (seconds on software GL): the cars where they start.
                    view->draw(sessionPoses(*sceneSlot), *bodySlot, sceneSlot->world().car(follow), "connected", nullptr,
                               kFrameSeconds);
@@ -313,17 +366,17 @@ int runClient(const Options& options) {
   game::InputMapper mapper;
 
   std::vector<net::ReceivedDamage> pending;
-  long dents = 0;
-  double latencySum = 0.0, latencyMax = 0.0;
-  // Draws a damage update now; dents reached in play (not the join's full state) count for latency.
+  DentLog dentLog;
+  // Draws a damage update now (as the server draws its bodies); dents reached in play (not the
+  // join's full state) count for latency.
   auto drawDamage = [&](const net::ReceivedDamage& d) {
     damage[size_t(d.entry.car)] = d.entry.state;
-    if (options.deform) bodies.drawDamage(d.entry.car, d.entry.state, false);
+    if (welcome.deform) bodies.drawDamage(d.entry.car, d.entry.state, welcome.naiveWarp);
     if (d.full) return;
     const double latency = client->serverStep() - double(d.step);
-    ++dents;
-    latencySum += latency;
-    latencyMax = std::max(latencyMax, latency);
+    ++dentLog.dents;
+    dentLog.latencySum += latency;
+    dentLog.latencyMax = std::max(dentLog.latencyMax, latency);
   };
   const double cpuStart = cpuSeconds();
   const Clock::time_point start = Clock::now();
@@ -336,7 +389,7 @@ int runClient(const Options& options) {
     if (client->ended()) break;
     if (client->lost()) {
       std::cerr << "crumple: --join " << options.join << ": the server stopped answering\n";
-      return 1;
+      return {1};
     }
     // Every frame, so the server knows we are ready and alive. With no one at the wheel (headless)
     // the car's driver runs here and its input is sent, so this client knows it as a player's own.
@@ -383,37 +436,29 @@ int runClient(const Options& options) {
   std::for_each(pending.begin(), pending.end(), drawDamage);
   const double wallSeconds = secondsSince(start);
   const double cpu = cpuSeconds() - cpuStart;
-  const net::ClientStats stats = client->stats();
   if (!ended) client->leave(1.0);
   std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
   if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
-  if (options.reportPath.empty()) return 0;
-  RunReport r = baseReport(options, welcome.scenario, welcome.seed, frame, wallSeconds, bodies);
-  r.simSeconds = std::max(0.0, client->drawStep()) / welcome.stepHz;
-  for (int i = 0; i < welcome.cars; ++i) {
-    const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
-    const char* driver = i == welcome.car ? "me" : (client->remoteCars() >> i & 1u) ? "remote" : "ai";
-    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
+  if (!options.reportPath.empty())
+    writeClientReport(options, car, *client, scene, bodies, damage, drawn, frame, wallSeconds, cpu, dentLog, own);
+  return {0, watching && ended};
+}
+
+}  // namespace
+
+// A watcher stays for the next race: once the server has ended the race it watched, it joins again
+// and takes a car (its report is each race's in turn).
+int runClient(const Options& options) {
+  std::optional<PreparedCar> loaded = networkCar(options, "crumple");
+  if (!loaded) return 2;
+  const net::Hello hello = helloFor(CarBodies(loaded->model.mesh, 1, options.warp).body(0), options.headless);
+  net::ClientSettings settings;
+  for (;;) {
+    const ClientRace race = playRace(options, *loaded, hello, settings);
+    if (race.status != 0 || !race.watched) return race.status;
+    std::cerr << "crumple: client: joining the next race\n";
+    settings.connectSeconds = kNextRaceSeconds;
   }
-  if (client->derby()) addDerby(r, *client->derby());
-  NetReport n;
-  n.role = "client";
-  n.car = mine;
-  fillTraffic(n, stats.seconds, stats.receivedBytes, stats.sentBytes);
-  fillCpu(n, cpu, wallSeconds, frame);
-  n.damageSequence = stats.damageSequence;
-  n.droppedPackets = stats.droppedPackets;
-  n.snapshots = stats.snapshots;
-  n.staleSnapshots = stats.staleSnapshots;
-  n.damageMessages = stats.damageMessages;
-  n.sequenceGaps = stats.sequenceGaps;
-  n.dents = dents;
-  n.dentLatencyMean = dents > 0 ? latencySum / double(dents) : 0.0;
-  n.dentLatencyMax = latencyMax;
-  own.fill(n);
-  r.net = n;
-  writeReport(r, options.reportPath);
-  return 0;
 }
 
 }  // namespace crumple::app

@@ -21,8 +21,8 @@ net::Endpoint endpointOf(const std::string& text) {
   return *net::parseEndpoint(text, error);
 }
 
-net::Hello helloFor(const warp::DeformableBody& restBody, bool autopilot) {
-  return {bodyHash(restBody), uint32_t(restBody.vertexCount()), autopilot};
+net::Hello helloFor(const warp::DeformableBody& restBody, bool unattended) {
+  return {bodyHash(restBody), uint32_t(restBody.vertexCount()), unattended};
 }
 
 // Paper mode dents from each process's own impact events, which a client does not have: only the
@@ -45,16 +45,18 @@ CarReport carReport(const game::Session& scene, const PreparedCar& car, const Ca
   return c;
 }
 
-RunReport baseReport(const Options& options, game::ScenarioKind kind, uint32_t seed, long frames, double wallSeconds,
-                     const CarBodies& bodies) {
+BodyDrawing drawingOf(const Options& options) { return {options.deform, options.warpPath == WarpPath::Naive}; }
+
+RunReport baseReport(const Options& options, const BodyDrawing& drawing, game::ScenarioKind kind, uint32_t seed, long frames,
+                     double wallSeconds, const CarBodies& bodies) {
   RunReport r;
   r.frames = frames;
   r.fps = wallSeconds > 0.0 ? double(frames) / wallSeconds : 0.0;
   r.scenario = game::scenarioName(kind);
   r.seed = seed;
-  r.deformEnabled = options.deform;
-  r.deformMode = "smooth";
-  r.warpPath = "indexed";
+  r.deformEnabled = drawing.deform;
+  r.deformMode = warpModeName(options.warp.mode);
+  r.warpPath = warpPathName(drawing.naive ? WarpPath::Naive : WarpPath::Indexed);
   r.deformImpacts = bodies.stats().impacts;
   r.verticesMoved = bodies.stats().verticesMoved;
   r.rejectedImpacts = bodies.stats().rejected;
@@ -98,7 +100,7 @@ RunReport serverReport(const Options& options, const PreparedCar& car, const gam
                        double wallSeconds, double cpu) {
   const double stepSeconds = session.world().stepSeconds();
   const long frames = long(double(step) * stepSeconds / kFrameSeconds);
-  RunReport r = baseReport(options, session.settings().kind, session.settings().seed, frames, wallSeconds, bodies);
+  RunReport r = baseReport(options, drawingOf(options), session.settings().kind, session.settings().seed, frames, wallSeconds, bodies);
   r.simSeconds = session.simSeconds();
   r.nanResets = session.world().nanResets();
   for (int i = 0; i < session.carCount(); ++i) {
@@ -123,7 +125,8 @@ RunReport serverReport(const Options& options, const PreparedCar& car, const gam
   n.damageSequence = stats.damageSequence;
   n.refusedConnections = stats.refusedConnections;
   for (const net::PlayerTraffic& p : stats.players)
-    n.clients.push_back({p.car, p.address, p.seconds > 0.0 ? double(p.sentBytes) * 8.0 / 1000.0 / p.seconds : 0.0, (long long)p.sentBytes});
+    n.clients.push_back({p.car == net::kWatching ? std::nullopt : std::optional<int>(p.car), p.address,
+                         p.seconds > 0.0 ? double(p.sentBytes) * 8.0 / 1000.0 / p.seconds : 0.0, (long long)p.sentBytes});
   r.net = n;
   return r;
 }
@@ -150,6 +153,8 @@ ServedRace serveRace(const Options& options, const PreparedCar& car, const Serve
     serverSettings.logPrefix = settings.eventPrefix;
     serverSettings.lateJoinersWatch = settings.lateJoinersWatch;
     serverSettings.snapshotSteps = net::snapshotStepsFor(session->carCount());
+    serverSettings.deform = options.deform;
+    serverSettings.naiveWarp = drawingOf(options).naive;
     server.emplace(*session, endpointOf(options.serve), helloFor(bodies.body(0), false), serverSettings, log);
   } catch (const net::NetError& e) {
     log << say << "--serve: " << e.what() << '\n';
@@ -185,7 +190,7 @@ ServedRace serveRace(const Options& options, const PreparedCar& car, const Serve
     serveUntil(stepTime(step), [&](uint32_t ms) { server->poll(ms); });
     session->step();
     for (const physics::ImpactEvent& event : session->takeImpacts()) ++impacts[size_t(event.car)];
-    if (options.deform) bodies.drawDamage(session->world(), false);
+    if (options.deform) bodies.drawDamage(session->world(), drawingOf(options).naive);
     server->publish();
     if (session->derby() && session->derby()->over()) break;  // the derby has its winner: the race ends
     // Every other step (60 Hz) while on time; a window slower than that (software GL) is drawn when

@@ -168,6 +168,9 @@ std::vector<std::string> fieldCarPaths() {
   return {media + "/sedan.glb", media + "/pickup.glb", media + "/car.glb"};
 }
 
+const char* warpModeName(warp::Mode mode) { return mode == warp::Mode::Paper ? "paper" : "smooth"; }
+const char* warpPathName(WarpPath path) { return path == WarpPath::Naive ? "naive" : "indexed"; }
+
 std::string usage() {
   return "usage: crumple [options]\n"
          "  --car PATH                 car body model, .glb or .gltf (default: " + defaultCarPath() + ")\n"
@@ -333,6 +336,8 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
     for (const char* serverOnly : {"--clients", "--wait"})
       if (given(serverOnly) && o.serve.empty()) fail(serverOnly, "only with --serve");
     if (!o.join.empty() && o.scenarioGiven) fail("--scenario", "the server chooses the scenario; give it to --serve");
+    for (const char* drawing : {"--warp", "--mode", "--no-deform"})
+      if (given(drawing) && !o.join.empty()) fail(drawing, "the server chooses how the bodies are drawn; give it to --serve");
     if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
     // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
     if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)

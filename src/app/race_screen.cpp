@@ -59,7 +59,7 @@ Replay replaySetUp(const Options& o, bool playerControl, int playerCar) {
   r.carForward = o.car.forward ? model::axisName(*o.car.forward) : "";
   r.carLength = o.car.length.value_or(0.0);
   r.deform = o.deform;
-  r.mode = o.warp.mode == warp::Mode::Paper ? "paper" : "smooth";
+  r.mode = warpModeName(o.warp.mode);
   r.tolerance = {o.warp.tolerance.x, o.warp.tolerance.y, o.warp.tolerance.z};
   r.k = o.warp.k;
   r.playerControl = playerControl;
@@ -370,7 +370,7 @@ render::HudContent RaceScreen::hudContent() const {
   }
   std::snprintf(text, sizeof text, "Crush %.2f m %s   engine %.0f%%\n%.0f fps   deform %s (%s)%s", damage.zones[size_t(worst)].deepest(),
                 physics::zoneName(physics::Zone(worst)), 100.0 * (1.0 - damage.engineLoss), fps_, deformEnabled_ ? "ON" : "OFF",
-                options_.warp.mode == warp::Mode::Paper ? "paper" : "smooth", playback_ ? "\nREPLAY" : "");
+                warpModeName(options_.warp.mode), playback_ ? "\nREPLAY" : "");
   hud.topLeft += text;
   hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  Backspace replay  Esc/P pause";
   fillMinimap(session_, hud);
@@ -483,8 +483,8 @@ RunReport RaceScreen::report(double wallSeconds) const {
   r.scenario = game::scenarioName(options_.scenario.kind);
   r.seed = options_.scenario.seed;
   r.deformEnabled = options_.deform;
-  r.deformMode = options_.warp.mode == warp::Mode::Paper ? "paper" : "smooth";
-  r.warpPath = options_.warpPath == WarpPath::Naive ? "naive" : "indexed";
+  r.deformMode = warpModeName(options_.warp.mode);
+  r.warpPath = warpPathName(options_.warpPath);
   const DeformStats& stats = bodies_.stats();
   r.deformImpacts = stats.impacts;
   r.verticesMoved = stats.verticesMoved;

@@ -107,9 +107,11 @@ std::string toJson(const RunReport& r) {
       json["net"]["refused_connections"] = n.refusedConnections;
       json["net"]["clients"] = nlohmann::json::array();
       for (const NetReport::Client& c : n.clients)
-        json["net"]["clients"].push_back({{"car", c.car}, {"address", c.address}, {"kbit_per_s", c.kbitPerS}, {"sent_bytes", c.sentBytes}});
+        json["net"]["clients"].push_back({{"car", c.car ? nlohmann::json(*c.car) : nlohmann::json()}, {"watching", !c.car},
+                                          {"address", c.address}, {"kbit_per_s", c.kbitPerS}, {"sent_bytes", c.sentBytes}});
     } else {
-      json["net"]["car"] = n.car;
+      json["net"]["car"] = n.car ? nlohmann::json(*n.car) : nlohmann::json();
+      json["net"]["watching"] = !n.car;
       json["net"]["snapshots"] = n.snapshots;
       json["net"]["stale_snapshots"] = n.staleSnapshots;
       json["net"]["damage_messages"] = n.damageMessages;

@@ -12,10 +12,15 @@ namespace {
 // The options of crumple that a server has, each with its value.
 constexpr const char* kServerOptions[] = {"--serve", "--clients", "--wait",  "--scenario", "--opponents", "--laps",
                                           "--speed", "--seed",    "--frames", "--report", "--overlap",   "--difficulty",
-                                          "--car",   "--car-forward", "--car-length"};
+                                          "--car",   "--car-forward", "--car-length", "--warp", "--mode"};
+// ... and those without a value.
+constexpr const char* kServerFlags[] = {"--no-deform"};
 
 bool isServerOption(const std::string& arg) {
   return std::any_of(std::begin(kServerOptions), std::end(kServerOptions), [&](const char* name) { return arg == name; });
+}
+bool isServerFlag(const std::string& arg) {
+  return std::any_of(std::begin(kServerFlags), std::end(kServerFlags), [&](const char* name) { return arg == name; });
 }
 
 }  // namespace
@@ -31,7 +36,8 @@ std::string serverUsage() {
          "  --opponents N --laps N --speed M/S --overlap F --seed N --difficulty easy|normal|hard\n"
          "  --frames N                 each race lasts N frames of 1/60 s (default: while anyone plays)\n"
          "  --report FILE.json         the last race's report (as crumple --serve --report)\n"
-         "  --car FILE.glb --car-forward AXIS --car-length M   the car every player must draw\n";
+         "  --car FILE.glb --car-forward AXIS --car-length M   the car every player must draw\n"
+         "  --warp indexed|naive --no-deform   how every process draws the bodies (as crumple; --mode smooth only)\n";
 }
 
 ServerOptions parseServerOptions(const std::vector<std::string>& args) {
@@ -42,6 +48,10 @@ ServerOptions parseServerOptions(const std::vector<std::string>& args) {
     if (arg == "--help" || arg == "-h") {
       out.help = true;
       return out;
+    }
+    if (isServerFlag(arg)) {
+      forwarded.push_back(arg);
+      continue;
     }
     const bool races = arg == "--races";
     if (!races && !isServerOption(arg)) {

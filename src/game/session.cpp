@@ -313,11 +313,17 @@ void Session::addCar(const Placement& placement, std::string name, std::unique_p
   drivers_.push_back(std::move(driver));
   humanInput_.emplace_back();
   human_.push_back(false);
+  unattended_.push_back(false);
 }
 
 void Session::setHumanDriven(int car, bool on) {
   if (car < 0 || car >= carCount()) throw std::out_of_range("no car " + std::to_string(car));
   human_[size_t(car)] = on;
+}
+
+void Session::setUnattended(int car, bool on) {
+  if (car < 0 || car >= carCount()) throw std::out_of_range("no car " + std::to_string(car));
+  unattended_[size_t(car)] = on;
 }
 
 void Session::setPlayerControl(bool on, int playerCar) {
@@ -395,7 +401,7 @@ void Session::recoverFlippedCars(double dt) {
   constexpr double kPatience = 2.5;  // s on its side or roof before the reset
   flippedFor_.resize(size_t(carCount()), 0.0);
   for (int i = 0; i < carCount(); ++i) {
-    if (human_[size_t(i)]) continue;  // the player has the reset key
+    if (human_[size_t(i)] && !unattended_[size_t(i)]) continue;  // the player has the reset key
     const physics::VehicleState state = world_->car(i);
     const double upright = (state.chassis.rotation * glm::dvec3(0.0, 1.0, 0.0)).y;
     flippedFor_[size_t(i)] = upright < 0.3 ? flippedFor_[size_t(i)] + dt : 0.0;

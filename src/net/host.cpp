@@ -190,7 +190,12 @@ struct Host::Impl {
   std::deque<HostEvent> synthetic;     // Disconnected events for peers the gate dropped
 
   ~Impl() {
-    if (host) enet_host_destroy(host);
+    if (!host) return;
+    // Peers still connected hear of it now, instead of timing out seconds later (a player that
+    // joins the next race of a server that has just served one, for instance).
+    for (size_t i = 0; i < host->peerCount; ++i)
+      if (host->peers[i].state == ENET_PEER_STATE_CONNECTED) enet_peer_disconnect_now(&host->peers[i], 0);
+    enet_host_destroy(host);
   }
   ENetPeer* peer(PeerId id) const { return id < host->peerCount ? &host->peers[id] : nullptr; }
   void count() {

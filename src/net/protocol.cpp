@@ -36,6 +36,9 @@ constexpr double kMaxScrapedArea = 1e6;  // m²; a car's whole skin is under 30
 constexpr double kMaxWheelAngle = 3.2;  // rad; physics bends a wheel far less
 constexpr double kMaxCrush = 50.0;       // m; physics never crushes past a zone's depth and its cabin
 constexpr double kMaxCoordinate = 1000.0;  // m, any car-local span
+// Welcome's drawing byte
+constexpr uint8_t kDrawDeform = 1;
+constexpr uint8_t kDrawNaive = 2;
 
 struct Malformed {
   std::string reason;
@@ -316,7 +319,7 @@ std::vector<uint8_t> encodeOne(const Hello& m) {
   Writer w(MessageType::Hello);
   w.u64(m.meshHash);
   w.u32(m.vertices);
-  w.u8(m.autopilot ? 1 : 0);
+  w.u8(m.unattended ? 1 : 0);
   return w.take();
 }
 std::vector<uint8_t> encodeOne(const Welcome& m) {
@@ -330,6 +333,7 @@ std::vector<uint8_t> encodeOne(const Welcome& m) {
   w.u32(m.seed);
   w.f64(m.stepHz);
   w.u32(m.snapshotSteps);
+  w.u8(uint8_t((m.deform ? kDrawDeform : 0) | (m.naiveWarp ? kDrawNaive : 0)));
   return w.take();
 }
 std::vector<uint8_t> encodeOne(const Input& m) {
@@ -377,7 +381,7 @@ Message decodeBody(MessageType type, Reader& r) {
       Hello m;
       m.meshHash = r.u64();
       m.vertices = r.u32();
-      m.autopilot = readFlag(r, "autopilot");
+      m.unattended = readFlag(r, "unattended");
       return m;
     }
     case MessageType::Welcome: {
@@ -394,7 +398,11 @@ Message decodeBody(MessageType type, Reader& r) {
       m.seed = r.u32();
       m.stepHz = r.f64();
       m.snapshotSteps = r.u32();
-      if (!(m.speed > 0.0 && m.speed <= 200.0) || !(m.overlap >= 0.0 && m.overlap <= 1.0) || m.laps < 1 ||
+      const uint8_t drawing = r.u8();
+      if (drawing & ~(kDrawDeform | kDrawNaive)) throw Malformed{"unknown drawing bits in Welcome"};
+      m.deform = drawing & kDrawDeform;
+      m.naiveWarp = drawing & kDrawNaive;
+      if (!(m.speed >= 0.0 && m.speed <= 200.0) || !(m.overlap >= 0.0 && m.overlap <= 1.0) || m.laps < 1 ||
           !(m.stepHz >= 10.0 && m.stepHz <= 10000.0) || m.snapshotSteps < 1 || m.snapshotSteps > 10000)
         throw Malformed{"setting out of range in Welcome"};
       return m;

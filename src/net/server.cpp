@@ -104,11 +104,12 @@ void Server::welcome(Player& player, const Hello& hello) {
     ++stats_.watchers;
     log_ << settings_.logPrefix << host_.address(player.peer) << " joined late: watches this race, drives in the next\n";
   } else {
-    session_.setHumanDriven(car, !hello.autopilot);
+    session_.setHumanDriven(car, true);
+    session_.setUnattended(car, hello.unattended);
     ++stats_.joins;
     if (started_) ++stats_.lateJoins;
     log_ << settings_.logPrefix << host_.address(player.peer) << " drives car " << car << " (" << session_.carName(car) << ")"
-         << (started_ ? ", joined late" : "") << '\n';
+         << (hello.unattended ? ", no one at the wheel" : "") << (started_ ? ", joined late" : "") << '\n';
   }
   const game::ScenarioSettings& s = session_.settings();
   Welcome w;
@@ -121,6 +122,8 @@ void Server::welcome(Player& player, const Hello& hello) {
   w.seed = s.seed;
   w.stepHz = 1.0 / session_.world().stepSeconds();
   w.snapshotSteps = settings_.snapshotSteps;
+  w.deform = settings_.deform;
+  w.naiveWarp = settings_.naiveWarp;
   sendTo(player.peer, w, true);
   // Everything the client's bodies need, compressed: from here on the numbered changes continue it.
   Damage full;
@@ -140,6 +143,7 @@ void Server::leave(PeerId peer, const char* how) {
     t.left = true;
     ++stats_.disconnects;
     session_.setHumanDriven(p->car, false);
+    session_.setUnattended(p->car, false);
     log_ << settings_.logPrefix << "the player of car " << p->car << " " << how << "; the AI drives it\n";
   }
   std::erase_if(players_, [peer](const Player& q) { return q.peer == peer; });

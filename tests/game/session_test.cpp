@@ -171,6 +171,20 @@ TEST_F(RaceSession, FlippedPlayerCarIsLeftToThePlayer) {
   EXPECT_LT(uprightness(session.world().car(0)), 0.3);
 }
 
+TEST_F(RaceSession, FlippedUnattendedPlayerCarIsPutBackLikeAnAiCar) {
+  // A headless network player: its input comes from outside, but no one is there to press reset.
+  session.setHumanDriven(0, true);
+  session.setUnattended(0, true);
+  physics::Pose upsideDown = session.world().car(0).chassis;
+  upsideDown.position.y = 1.0;
+  upsideDown.rotation = glm::angleAxis(M_PI, glm::dvec3(0, 0, 1)) * upsideDown.rotation;
+  session.world().setCarPose(0, upsideDown);
+  const bool reset = stepUntil(session, 6.0, [&] { return session.flipResets() > 0; });
+  ASSERT_TRUE(reset) << "still on its roof after 6 s";
+  EXPECT_TRUE(session.humanDriven(0)) << "it still takes its player's input";
+  expectPutBackOnTrack(0);
+}
+
 TEST(HumanDriven, AnyCarTakesItsOwnInputAndOnlyWhileHumanDriven) {
   // Head-on with three opponents: cars 2 and 3 wait at the side, their autopilots holding 0 m/s,
   // both facing +Z.

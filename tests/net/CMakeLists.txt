@@ -1,4 +1,4 @@
-add_executable(net_tests protocol_test.cpp)
+add_executable(net_tests protocol_test.cpp server_test.cpp)
 target_link_libraries(net_tests PRIVATE crumple_net GTest::gtest_main)
 # Prefixed so that `ctest -R net` selects this module.
 gtest_discover_tests(net_tests TEST_PREFIX "net.")

@@ -5,6 +5,7 @@
 #include "crumple/net/client.hpp"
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
+#include "loopback.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -58,19 +59,7 @@ int countOf(const std::string& text, const std::string& what) {
   return n;
 }
 
-// A free UDP port on loopback (bound and released; nothing else on this machine races for it in
-// the moment between).
-uint16_t freePort() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  close(fd);
-  return ntohs(a.sin_port);
-}
+using net_test::freePort;
 
 // One crumple (or crumple-server) process with its stdout and stderr in files.
 class Process {

@@ -201,7 +201,7 @@ TEST(Protocol, OtherMessagesRoundTrip) {
   const net::Hello hello = roundTrip(net::Hello{0x0123456789abcdefull, 60000, true});
   EXPECT_EQ(hello.meshHash, 0x0123456789abcdefull);
   EXPECT_EQ(hello.vertices, 60000u);
-  EXPECT_TRUE(hello.autopilot);
+  EXPECT_TRUE(hello.unattended);
   net::Welcome w;
   w.car = 5;
   w.cars = 8;
@@ -212,6 +212,8 @@ TEST(Protocol, OtherMessagesRoundTrip) {
   EXPECT_EQ(gw.cars, 8);
   EXPECT_EQ(gw.scenario, game::ScenarioKind::Pileup);
   EXPECT_EQ(gw.seed, 77u);
+  EXPECT_TRUE(gw.deform);
+  EXPECT_FALSE(gw.naiveWarp);
   net::Input in;
   in.sequence = 9;
   in.input = {1.0, 0.0, -1.0, true};
@@ -223,6 +225,32 @@ TEST(Protocol, OtherMessagesRoundTrip) {
   EXPECT_TRUE(gi.input.handbrake);
   EXPECT_TRUE(gi.reset);
   EXPECT_EQ(roundTrip(net::End{600}).step, 600u);
+}
+
+// How the server draws the bodies reaches its players: every combination, and nothing else.
+TEST(Protocol, WelcomeCarriesHowTheBodiesAreDrawn) {
+  for (const bool deform : {false, true})
+    for (const bool naive : {false, true}) {
+      net::Welcome w;
+      w.deform = deform;
+      w.naiveWarp = naive;
+      const net::Welcome got = roundTrip(w);
+      EXPECT_EQ(got.deform, deform);
+      EXPECT_EQ(got.naiveWarp, naive);
+    }
+  std::vector<uint8_t> bytes = encode(net::Welcome{});
+  bytes.back() |= 4;
+  EXPECT_EQ(decode(bytes).error, "unknown drawing bits in Welcome");
+}
+
+// The pull test may be served standing (--speed 0): a player must not drop its Welcome.
+TEST(Protocol, WelcomeCarriesASpeedOfZero) {
+  net::Welcome w;
+  w.scenario = game::ScenarioKind::Pull;
+  w.speed = 0.0;
+  EXPECT_EQ(roundTrip(w).speed, 0.0);
+  w.speed = -1.0;
+  EXPECT_EQ(decode(encode(w)).error, "setting out of range in Welcome");
 }
 
 // Every scenario the game can run crosses the wire: the enum's values from Race to its last one

@@ -17,6 +17,10 @@ enum class WarpPath {
   Naive,    // every vertex tested, whole buffer re-uploaded with discard (a benchmark peer)
 };
 
+// The reports' names: "smooth"|"paper", "indexed"|"naive".
+const char* warpModeName(warp::Mode mode);
+const char* warpPathName(WarpPath path);
+
 struct Options {
   std::string carPath;                 // empty: the default model in media/
   CarOverrides car;                    // --car-forward, --car-length

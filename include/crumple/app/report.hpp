@@ -59,7 +59,7 @@ struct DerbyReport {
 // A network race's traffic and timing, as this process saw it (--serve or --join).
 struct NetReport {
   std::string role;                 // "server" or "client"
-  int car = -1;                     // client: the car it drives
+  std::optional<int> car;           // client: the car it drives; none while it watches a race
   double seconds = 0.0;             // wall time from the start (server) or the first snapshot (client) to the end
   double kbitPerS = 0.0;            // kbit/s received, averaged over `seconds` (UDP payload, ENet's headers included)
   double sentKbitPerS = 0.0;        // kbit/s sent
@@ -67,7 +67,7 @@ struct NetReport {
   int players = 0, lateJoins = 0, disconnects = 0;  // server
   int refusedConnections = 0;       // server: connections dropped before they became players (net::ConnectionGuard)
   struct Client {                   // server: what it sent each player (game messages, no ENet framing)
-    int car = 0;
+    std::optional<int> car;         // none: it watched the race (joined late, drives in the next)
     std::string address;
     double kbitPerS = 0.0;          // over the player's time in the race
     long long sentBytes = 0;

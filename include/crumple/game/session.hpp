@@ -96,6 +96,10 @@ class Session {
   // roof for its driver to reset. Any car can be: the local player's, remote players' cars.
   void setHumanDriven(int car, bool on);
   bool humanDriven(int car) const { return human_[size_t(car)]; }
+  // A human-driven car with no one at the wheel (a headless network player, its input its own
+  // driver's) is put back on its wheels as an AI car is: nobody is there to press reset.
+  void setUnattended(int car, bool on);
+  bool unattended(int car) const { return unattended_[size_t(car)]; }
   void setCarInput(int car, const physics::VehicleInput& input) { humanInput_[size_t(car)] = input; }
 
   // The driver of a car when no one drives it (a network client runs its own car's locally).
@@ -152,6 +156,7 @@ class Session {
   std::vector<physics::ImpactEvent> pending_;
   std::vector<physics::VehicleInput> humanInput_;  // per car
   std::vector<bool> human_;                        // per car
+  std::vector<bool> unattended_;                   // per car (setUnattended)
   int playerCar_ = 0;
   double leftover_ = 0.0;
   std::vector<double> flippedFor_;  // s each car has been lying on its side or roof

@@ -32,7 +32,7 @@
 namespace crumple::net {
 
 inline constexpr uint32_t kMagic = 0x504d5243;  // "CRMP" little-endian
-inline constexpr uint16_t kProtocolVersion = 4;  // 4: damage carries hanging parts, panes and scraped area
+inline constexpr uint16_t kProtocolVersion = 5;  // 5: Welcome says how bodies are drawn; Hello says unattended
 inline constexpr size_t kHeaderBytes = 7;
 // Larger packets are dropped before decoding: the largest real one (every car's damage at once,
 // uncompressed) is under 10 KiB.
@@ -51,11 +51,14 @@ enum class MessageType : uint8_t { Hello = 1, Welcome = 2, Input = 3, Snapshot =
 struct Hello {
   uint64_t meshHash = 0;   // bodyHash of the rest pose (app::CarBodies)
   uint32_t vertices = 0;
-  bool autopilot = false;  // no one at the wheel (a headless client): the server's AI drives its car
+  // No one at the wheel (a headless client): its input is its own driver's, and the server puts the
+  // car back on its wheels when it lies on its side or roof, as it does the AI's (no one presses R).
+  bool unattended = false;
 };
 
-// Server -> client, reliable: the scenario (so the client builds the same scenery and names) and
-// the car the client drives.
+// Server -> client, reliable: the scenario (so the client builds the same scenery and names), how
+// the bodies are drawn (so every process draws them alike and reports the same) and the car the
+// client drives.
 // Welcome::car of a client that joined a race in progress on a server that serves races back to
 // back: it watches this race (no car) and takes a car at the next.
 inline constexpr int kWatching = 255;
@@ -69,6 +72,8 @@ struct Welcome {
   uint32_t seed = 1;
   double stepHz = 120.0;
   uint32_t snapshotSteps = 6;    // server steps between snapshots
+  bool deform = true;            // false: the server's --no-deform, no dent is drawn anywhere
+  bool naiveWarp = false;        // the server's --warp naive: every vertex tested, whole bodies uploaded
 };
 
 // Client -> server, unreliable, every frame; the server keeps the newest by sequence number.

@@ -28,6 +28,9 @@ struct ServerSettings {
   // A client that joins after the start watches the race (Welcome::car kWatching) instead of taking
   // a car: for a server with a next race to give it one in.
   bool lateJoinersWatch = false;
+  // How the bodies are drawn here, told to every player (Welcome) so that each draws them alike.
+  bool deform = true;
+  bool naiveWarp = false;
 };
 
 // ENet peer slots: more than players, so connections that never become players (half-open, or
