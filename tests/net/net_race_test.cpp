@@ -356,6 +356,7 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
   EXPECT_EQ(rs["cars"][0]["driver"], "remote");
   EXPECT_EQ(rs["cars"][2]["driver"], "ai");
   EXPECT_EQ(rs["net"]["players"], 2);
+  EXPECT_EQ(countOf(s->err(), ", no one at the wheel"), 2) << s->err();  // headless: put back on its wheels when flipped
   // 8 cars' snapshots at 20 Hz: 559 bytes of message + ENet's framing, about 90-100 kbit/s of
   // simulated time. Per simulated second, not over the wall time `kbit_per_s` divides by: on a loaded
   // machine the race runs late and the same bytes spread over more seconds.
@@ -581,6 +582,105 @@ TEST_F(NetRace, TheDedicatedServerServesRacesBackToBackAndPrintsTheirTable) {
   // The client says who drives every car, not only its own.
   EXPECT_EQ(r2["cars"][0]["driver"], "me");
   for (size_t i = 1; i < r2["cars"].size(); ++i) EXPECT_EQ(r2["cars"][i]["driver"], "ai") << i;
+}
+
+// A player that joins during a race watches it to the end (every body the server's), then joins the
+// next race by itself and drives in it.
+TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
+  // 8 s races: the watcher joins 2 s in, after the first crush, with room for its own start-up.
+  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "480", "--races", "2",
+                            "--wait", "30", "--report", (dir / "server.json").string()},
+            CRUMPLE_SERVER_EXE);
+  auto first = client("first");
+  ASSERT_TRUE(s.waitForLog("the race starts", kDeadline)) << s.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  auto watcher = client("watcher");
+  ASSERT_TRUE(watcher->waitForLog("watching it", kDeadline)) << watcher->err() << s.err();
+  ASSERT_EQ(first->wait(kDeadline), 0) << first->err() << s.err();
+  // Each process writes its report of race 1 before the next race can start: the server before it
+  // listens again, the watcher before it joins again.
+  ASSERT_TRUE(s.waitForCount("waiting for", 2, kDeadline)) << s.err();
+  ASSERT_TRUE(watcher->waitForLog("joining the next race", kDeadline)) << watcher->err();
+  const json watched = report("watcher"), served = report("server");
+  EXPECT_EQ(hashes(watched), hashes(served));
+  EXPECT_EQ(hashes(report("first")), hashes(served));
+  EXPECT_TRUE(watched["net"]["car"].is_null());
+  EXPECT_EQ(watched["net"]["watching"], true);
+  for (const json& car : watched["cars"]) EXPECT_NE(car["driver"], "me");
+  ASSERT_EQ(served["net"]["clients"].size(), 2u) << served["net"].dump();
+  EXPECT_EQ(served["net"]["clients"][0]["car"], 0);
+  EXPECT_EQ(served["net"]["clients"][0]["watching"], false);
+  EXPECT_TRUE(served["net"]["clients"][1]["car"].is_null());
+  EXPECT_EQ(served["net"]["clients"][1]["watching"], true);
+  int dented = 0;
+  for (const json& car : served["cars"]) dented += car["max_displacement"].get<double>() > 0.01 ? 1 : 0;
+  EXPECT_GE(dented, 2);
+  // Race 2: the watcher drives car 0 to the end.
+  ASSERT_EQ(watcher->wait(kDeadline), 0) << watcher->err() << s.err();
+  ASSERT_EQ(s.wait(kDeadline), 0) << s.err();
+  const json drove = report("watcher"), race2 = report("server");
+  EXPECT_EQ(hashes(drove), hashes(race2));
+  EXPECT_NE(hashes(drove), hashes(watched));
+  EXPECT_EQ(drove["net"]["car"], 0);
+  EXPECT_EQ(drove["net"]["watching"], false);
+  EXPECT_EQ(drove["cars"][0]["driver"], "me");
+  EXPECT_EQ(race2["cars"][0]["driver"], "remote");
+  EXPECT_EQ(countOf(s.err(), "the race ended after 960 steps"), 2) << s.err();
+}
+
+// Every scenario crumple --help lists, served with --warp naive and joined by a headless player:
+// every process exits 0 with the server's bodies, and the player draws them as the server does
+// (its report says so). A server with --no-deform has its players draw no dent either.
+TEST_F(NetRace, EveryScenarioIsServedAndJoinedAndThePlayerDrawsAsTheServer) {
+  Process help(dir, "help", {"--help"});
+  ASSERT_EQ(help.wait(20.0), 0);
+  const std::string usage = help.out();
+  const size_t at = usage.find("--scenario ");
+  ASSERT_NE(at, std::string::npos) << usage;
+  std::vector<std::string> scenarios;
+  std::istringstream list(usage.substr(at + 11, usage.find(' ', at + 11) - at - 11));
+  for (std::string name; std::getline(list, name, '|');) scenarios.push_back(name);
+  ASSERT_GE(scenarios.size(), 10u) << usage;
+  struct Run {
+    std::string name;
+    std::vector<std::string> drawing;
+    std::unique_ptr<Process> server, player;
+  };
+  std::vector<Run> runs;
+  for (const std::string& scenario : scenarios) runs.push_back({scenario, {"--warp", "naive"}, nullptr, nullptr});
+  runs.push_back({"pileup", {"--no-deform"}, nullptr, nullptr});
+  // All at once (each is mostly waiting for real time); a player starts once its server listens.
+  std::vector<uint16_t> ports;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    uint16_t port = freePort();
+    while (std::find(ports.begin(), ports.end(), port) != ports.end()) port = freePort();
+    ports.push_back(port);
+    std::vector<std::string> args{"--serve", "127.0.0.1:" + std::to_string(port), "--clients", "1", "--scenario", runs[i].name,
+                                  "--frames", "300", "--wait", "60"};
+    args.insert(args.end(), runs[i].drawing.begin(), runs[i].drawing.end());
+    runs[i].server = start("server" + std::to_string(i), args);
+  }
+  for (size_t i = 0; i < runs.size(); ++i) {
+    ASSERT_TRUE(runs[i].server->waitForLog("waiting for", kDeadline)) << runs[i].name << '\n' << runs[i].server->err();
+    runs[i].player = client("player" + std::to_string(i), {}, "127.0.0.1:" + std::to_string(ports[i]));
+  }
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Run& run = runs[i];
+    EXPECT_EQ(run.server->wait(kDeadline), 0) << run.name << '\n' << run.server->err();
+    EXPECT_EQ(run.player->wait(kDeadline), 0) << run.name << '\n' << run.player->err();
+    const json rs = report("server" + std::to_string(i)), rp = report("player" + std::to_string(i));
+    ASSERT_FALSE(rs.is_null() || rp.is_null()) << run.name;
+    EXPECT_EQ(hashes(rp), hashes(rs)) << run.name;
+    const bool naive = run.drawing[0] == "--warp";
+    for (const json* r : {&rs, &rp}) {
+      EXPECT_EQ((*r)["scenario"], run.name);
+      EXPECT_EQ((*r)["deform"]["warp"], naive ? "naive" : "indexed") << run.name;
+      EXPECT_EQ((*r)["deform"]["mode"], "smooth") << run.name;
+      EXPECT_EQ((*r)["deform"]["enabled"], naive) << run.name;
+    }
+    if (!naive)
+      for (const json& car : rp["cars"]) EXPECT_EQ(car["max_displacement"], 0.0) << run.name;
+  }
 }
 
 TEST_F(NetRace, SigtermEndsTheDedicatedServerWithExit0AndItsTable) {
