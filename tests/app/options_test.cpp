@@ -91,6 +91,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"--serve", "h:4000", "--wait", "0"}, "--wait"}, BadCase{{"--clients", "2"}, "--clients"},
         BadCase{{"--join", "h:4000", "--wait", "5"}, "--wait"}, BadCase{{"--serve", "h:1", "--join", "h:2"}, "--join"},
         BadCase{{"--join", "h:4000", "--scenario", "race"}, "--scenario"},
+        BadCase{{"--join", "h:4000", "--warp", "naive"}, "--warp"}, BadCase{{"--join", "h:4000", "--mode", "smooth"}, "--mode"},
+        BadCase{{"--join", "h:4000", "--no-deform"}, "--no-deform"},
         // Benchmark plumbing: two different open descriptors; a CPU this process may use.
         BadCase{{"--turns", "1"}, "--turns"}, BadCase{{"--turns", "1,1"}, "--turns"},
         BadCase{{"--turns", "1,x"}, "--turns"}, BadCase{{"--turns", "1,1000"}, "--turns"},

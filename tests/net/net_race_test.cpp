@@ -696,6 +696,7 @@ TEST_F(NetRace, BadDedicatedServerOptionsExit2WithOneLine) {
   const std::vector<std::vector<std::string>> bad = {
       {"--clients", "1"}, {"--serve", address, "--races", "0"}, {"--serve", address, "--join", address},
       {"--serve", address, "--screenshot", "x.png"}, {"--serve", address, "--scenario", "moon"}, {"--serve", address, "--races"},
+      {"--serve", address, "--warp", "fast"}, {"--serve", address, "--mode", "paper"},
   };
   int i = 0;
   for (const auto& args : bad) {
