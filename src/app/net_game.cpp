@@ -281,15 +281,86 @@ struct DentLog {
   double latencySum = 0.0, latencyMax = 0.0;  // server steps
 };
 
+// The server's damage as a client draws it: each change when the interpolated poses reach the
+// step it happened in, so the crash and the crumple are seen together, and as the server draws
+// its bodies (Welcome).
+class DamageFeed {
+ public:
+  DamageFeed(net::Client& client, CarBodies& bodies) : client_(client), bodies_(bodies), damage_(size_t(client.welcome().cars)) {}
+
+  // What has arrived and is due at server step `drawStep`; `all`: everything that has arrived (the
+  // end: the reliable channel keeps order, so nothing is missing).
+  void drawDue(double drawStep, bool all = false) {
+    for (net::ReceivedDamage& d : client_.takeDamage()) pending_.push_back(d);
+    auto due = std::stable_partition(pending_.begin(), pending_.end(),
+                                     [&](const net::ReceivedDamage& d) { return all || d.full || double(d.step) <= drawStep; });
+    std::for_each(pending_.begin(), due, [&](const net::ReceivedDamage& d) { draw(d); });
+    pending_.erase(pending_.begin(), due);
+  }
+  const std::vector<physics::DamageState>& damage() const { return damage_; }
+  const DentLog& dents() const { return dents_; }
+
+ private:
+  void draw(const net::ReceivedDamage& d) {
+    const net::Welcome& welcome = client_.welcome();
+    damage_[size_t(d.entry.car)] = d.entry.state;
+    if (welcome.deform) bodies_.drawDamage(d.entry.car, d.entry.state, welcome.naiveWarp);
+    if (d.full) return;  // a join's full state is no dent of the race
+    const double latency = client_.serverStep() - double(d.step);
+    ++dents_.dents;
+    dents_.latencySum += latency;
+    dents_.latencyMax = std::max(dents_.latencyMax, latency);
+  }
+
+  net::Client& client_;
+  CarBodies& bodies_;
+  std::vector<physics::DamageState> damage_;  // per car, as drawn
+  std::vector<net::ReceivedDamage> pending_;
+  DentLog dents_;
+};
+
+// The same scenario as the server's, never stepped: the scenery, the names and the paint.
+game::ScenarioSettings scenarioOf(const net::Welcome& welcome, const PreparedCar& car) {
+  game::ScenarioSettings scenario;
+  scenario.kind = welcome.scenario;
+  scenario.speed = welcome.speed;
+  scenario.overlap = welcome.overlap;
+  scenario.laps = welcome.laps;
+  scenario.seed = welcome.seed;
+  scenario.opponents = welcome.cars - 1;
+  scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
+  return scenario;
+}
+
+// A frame of the client's window: the cars as drawn, following car `follow`.
+void drawFrame(NetView& view, CarBodies& bodies, const game::Session& scene, const net::Welcome& welcome,
+               const std::vector<net::CarSnapshot>& drawn, const std::vector<physics::DamageState>& damage, int follow) {
+  std::vector<physics::VehicleState> cars;
+  std::vector<render::CarPoses> poses;
+  for (size_t i = 0; i < drawn.size(); ++i) {
+    cars.push_back(net::vehicleStateOf(drawn[i]));
+    // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
+    // alone (not sent).
+    poses.push_back(carPoses(cars.back()));
+    poses.back().piecesOff = damage[i].detachedPartMask | damage[i].hangingPartMask;
+    poses.back().brokenPanes = damage[i].brokenPanes;
+  }
+  std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
+  if (welcome.car == net::kWatching) hud += ", watching";
+  else if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
+  view.draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
+}
+
 struct ClientRace {
   int status = 0;
   bool watched = false;  // it watched a race to its end: the next race has a car for it
 };
 
 void writeClientReport(const Options& options, const PreparedCar& car, net::Client& client, const game::Session& scene,
-                       const CarBodies& bodies, const std::vector<physics::DamageState>& damage,
-                       const std::vector<net::CarSnapshot>& drawn, long frames, double wallSeconds, double cpu,
-                       const DentLog& dentLog, const OwnCar& own) {
+                       const CarBodies& bodies, const DamageFeed& feed, const std::vector<net::CarSnapshot>& drawn, long frames,
+                       double wallSeconds, double cpu, const OwnCar& own) {
+  const std::vector<physics::DamageState>& damage = feed.damage();
+  const DentLog& dentLog = feed.dents();
   const net::Welcome& welcome = client.welcome();
   const net::ClientStats stats = client.stats();
   RunReport r = baseReport(options, {welcome.deform, welcome.naiveWarp}, welcome.scenario, welcome.seed, frames, wallSeconds, bodies);
@@ -335,15 +406,7 @@ ClientRace playRace(const Options& options, const PreparedCar& car, const net::H
   const int mine = watching ? -1 : welcome.car;
   // The camera's car: --follow, else one's own (a watcher: car 0).
   const int follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
-  // The same scenario as the server's, never stepped: the scenery, the names and the paint.
-  game::ScenarioSettings scenario;
-  scenario.kind = welcome.scenario;
-  scenario.speed = welcome.speed;
-  scenario.overlap = welcome.overlap;
-  scenario.laps = welcome.laps;
-  scenario.seed = welcome.seed;
-  scenario.opponents = welcome.cars - 1;
-  scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
+  const game::ScenarioSettings scenario = scenarioOf(welcome, car);
   std::optional<game::Session> sceneSlot;
   std::optional<CarBodies> bodySlot;
   std::optional<NetView> view;
@@ -362,22 +425,8 @@ ClientRace playRace(const Options& options, const PreparedCar& car, const net::H
   game::Session& scene = *sceneSlot;
   OwnCar own(scene, std::max(mine, 0), welcome.stepHz);
   CarBodies& bodies = *bodySlot;
-  std::vector<physics::DamageState> damage(size_t(welcome.cars));
+  DamageFeed feed(*client, bodies);
   game::InputMapper mapper;
-
-  std::vector<net::ReceivedDamage> pending;
-  DentLog dentLog;
-  // Draws a damage update now (as the server draws its bodies); dents reached in play (not the
-  // join's full state) count for latency.
-  auto drawDamage = [&](const net::ReceivedDamage& d) {
-    damage[size_t(d.entry.car)] = d.entry.state;
-    if (welcome.deform) bodies.drawDamage(d.entry.car, d.entry.state, welcome.naiveWarp);
-    if (d.full) return;
-    const double latency = client->serverStep() - double(d.step);
-    ++dentLog.dents;
-    dentLog.latencySum += latency;
-    dentLog.latencyMax = std::max(dentLog.latencyMax, latency);
-  };
   const double cpuStart = cpuSeconds();
   const Clock::time_point start = Clock::now();
   long frame = 0, raceFrames = 0;  // frames since the loop began, and since the first snapshot (--frames)
@@ -404,43 +453,21 @@ ClientRace playRace(const Options& options, const PreparedCar& car, const net::H
       input = own.driverInput(drawn, arrival);
     }
     client->sendInput({0, input, reset});
-    // A dent is drawn when the interpolated poses reach the step it happened in, so the crash and
-    // the crumple are seen together.
-    for (net::ReceivedDamage& d : client->takeDamage()) pending.push_back(d);
     const double drawStep = client->drawStep();
-    auto due = std::stable_partition(pending.begin(), pending.end(), [&](const net::ReceivedDamage& d) { return d.full || double(d.step) <= drawStep; });
-    std::for_each(pending.begin(), due, drawDamage);
-    pending.erase(pending.begin(), due);
+    feed.drawDue(drawStep);
     drawn = client->carsAt(drawStep);
     if (const net::Snapshot* newest = client->newest(); newest && !watching) drawn[size_t(welcome.car)] = own.update(*newest, arrival, input, frame);
-    if (view && !drawn.empty()) {
-      std::vector<physics::VehicleState> cars;
-      std::vector<render::CarPoses> poses;
-      for (const net::CarSnapshot& c : drawn) {
-        cars.push_back(net::vehicleStateOf(c));
-        // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
-        // alone (not sent).
-        poses.push_back(carPoses(cars.back()));
-        poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask | damage[poses.size() - 1].hangingPartMask;
-        poses.back().brokenPanes = damage[poses.size() - 1].brokenPanes;
-      }
-      std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
-      if (watching) hud += ", watching";
-      else if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
-      view->draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
-    }
+    if (view && !drawn.empty()) drawFrame(*view, bodies, scene, welcome, drawn, feed.damage(), follow);
   }
   const bool ended = client->ended();
-  // The end: every damage change has arrived (the reliable channel keeps order), so draw what is left.
-  for (net::ReceivedDamage& d : client->takeDamage()) pending.push_back(d);
-  std::for_each(pending.begin(), pending.end(), drawDamage);
+  feed.drawDue(client->drawStep(), true);
   const double wallSeconds = secondsSince(start);
   const double cpu = cpuSeconds() - cpuStart;
   if (!ended) client->leave(1.0);
   std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
   if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
   if (!options.reportPath.empty())
-    writeClientReport(options, car, *client, scene, bodies, damage, drawn, frame, wallSeconds, cpu, dentLog, own);
+    writeClientReport(options, car, *client, scene, bodies, feed, drawn, frame, wallSeconds, cpu, own);
   return {0, watching && ended};
 }
 

@@ -103,6 +103,12 @@ class Process {
     }
     return status_;
   }
+  // Whether it has exited (or been killed) by now; it is left running.
+  bool exited() {
+    int raw = 0;
+    if (status_ == -100 && waitpid(pid_, &raw, WNOHANG) == pid_) status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    return status_ != -100;
+  }
   void killNow() { kill(pid_, SIGKILL); }
   void signal(int number) { kill(pid_, number); }
   // Its resident memory now, kB (0 once it has gone).
@@ -678,8 +684,9 @@ TEST_F(NetRace, EveryScenarioIsServedAndJoinedAndThePlayerDrawsAsTheServer) {
       EXPECT_EQ((*r)["deform"]["mode"], "smooth") << run.name;
       EXPECT_EQ((*r)["deform"]["enabled"], naive) << run.name;
     }
-    if (!naive)
+    if (!naive) {
       for (const json& car : rp["cars"]) EXPECT_EQ(car["max_displacement"], 0.0) << run.name;
+    }
   }
 }
 
@@ -801,9 +808,10 @@ std::string soakPlayer(int race, int player) {
 }
 
 // A soak: races back to back on one dedicated server, 1-4 players a race joining at random moments,
-// some leaving early (seeded). Every player that stays to the end draws the server's bodies, and the
-// server's memory is as flat from the second race to the last. CRUMPLE_NET_SOAK_RACES races (3 by
-// default, for CI; the full soak is 20).
+// some leaving early (seeded). A player that comes in during a race watches it and drives in the
+// next. Every report a player writes at the end of a race (one that stays to the end) has the
+// bodies of a race the server served, and the server's memory is as flat from the second race to
+// the last. CRUMPLE_NET_SOAK_RACES races (3 by default, for CI; the full soak is 20).
 TEST_F(NetRace, ASoakOfRacesKeepsTheBodiesEqualAndTheMemoryFlat) {
   const char* given = std::getenv("CRUMPLE_NET_SOAK_RACES");
   const int races = std::max(2, given ? std::atoi(given) : 3);
@@ -813,34 +821,64 @@ TEST_F(NetRace, ASoakOfRacesKeepsTheBodiesEqualAndTheMemoryFlat) {
             CRUMPLE_SERVER_EXE);
   std::mt19937 random(31);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  struct SoakPlayer {
+    std::string name;
+    std::unique_ptr<Process> process;
+    bool leaves = false;
+    int reports = 0;  // races it has written its report for and joined the next
+    bool done = false;
+  };
+  std::vector<SoakPlayer> players;
+  std::vector<std::vector<std::string>> served;  // each race's bodies, from the server's report
+  std::vector<std::pair<std::string, std::vector<std::string>>> drawn;  // (player, bodies) per race it ended
   std::vector<long> rssAfter;  // kB, once each race's successor has built its bodies: the same moment every race
+  // Watches every process for a while: the server's report as it listens for the next race, a
+  // player's as it joins the next race (a watcher) or exits.
+  auto watch = [&](double seconds) {
+    const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+    do {
+      if (countOf(s.err(), "waiting for") > int(served.size()) + 1) {
+        served.push_back(hashes(report("server")));
+        rssAfter.push_back(s.rssKb());
+      }
+      for (SoakPlayer& p : players) {
+        if (p.done) continue;
+        if (countOf(p.process->err(), "joining the next race") > p.reports) {
+          ++p.reports;
+          drawn.push_back({p.name, hashes(report(p.name))});
+        } else if (p.process->exited()) {
+          p.done = true;
+          EXPECT_EQ(p.process->wait(0.0), 0) << p.name << '\n' << p.process->err();
+          if (!p.leaves) drawn.push_back({p.name, hashes(report(p.name))});  // one that left reports its part of a race
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    } while (Clock::now() < until);
+  };
   ASSERT_TRUE(s.waitForCount("waiting for", 1, kDeadline)) << s.err();
+  const auto deadline = Clock::now() + std::chrono::duration<double>(kDeadline * races);
   for (int race = 1; race <= races; ++race) {
-    const int players = 1 + int(random() % 4);
-    std::vector<std::pair<std::unique_ptr<Process>, bool>> joined;
-    for (int i = 0; i < players; ++i) {
-      if (i > 0) std::this_thread::sleep_for(std::chrono::duration<double>(0.6 * unit(random)));
+    while (int(served.size()) < race - 1 && Clock::now() < deadline) watch(0.02);
+    const int newcomers = 1 + int(random() % 4);
+    for (int i = 0; i < newcomers; ++i) {
+      if (i > 0) watch(0.6 * unit(random));
       const bool leaves = i > 0 && unit(random) < 0.25;
       std::vector<std::string> more;
       if (leaves) more = {"--frames", std::to_string(30 + random() % 120)};
-      joined.emplace_back(client(soakPlayer(race, i), more), leaves);
-    }
-    for (auto& [player, leaves] : joined) ASSERT_EQ(player->wait(kDeadline), 0) << player->err() << s.err();
-    // The report is written before the next race listens.
-    ASSERT_TRUE(s.waitForCount("waiting for", race + 1, kDeadline)) << s.err();
-    rssAfter.push_back(s.rssKb());
-    const json rs = report("server");
-    for (int i = 0; i < players; ++i) {
-      if (joined[size_t(i)].second) continue;  // left early: its report is of its part of the race
-      EXPECT_EQ(hashes(report(soakPlayer(race, i))), hashes(rs)) << "race " << race << " player " << i;
+      players.push_back({soakPlayer(race, i), client(soakPlayer(race, i), more), leaves});
     }
   }
+  while (int(served.size()) < races && Clock::now() < deadline) watch(0.02);
+  ASSERT_GE(int(served.size()), races) << s.err();
   s.signal(SIGINT);
   EXPECT_EQ(s.wait(kDeadline), 0) << s.err();
-  // A player that started up too slowly for its race takes a car in the next one.
+  watch(0.1);
   EXPECT_GE(countOf(s.out(), " pileup "), races) << s.out();
+  EXPECT_GE(int(drawn.size()), races);
+  for (const auto& [name, bodies] : drawn) EXPECT_NE(std::find(served.begin(), served.end(), bodies), served.end()) << name;
   const double growth = double(rssAfter.back() - rssAfter[1]) / double(rssAfter[1]);
-  std::printf("server RSS after race 2: %ld kB, after race %d: %ld kB (%+.1f %%)\n", rssAfter[1], races, rssAfter.back(), 100.0 * growth);
+  std::printf("%d races, %zu race reports of players; server RSS after race 2: %ld kB, after race %zu: %ld kB (%+.1f %%)\n", races,
+              drawn.size(), rssAfter[1], rssAfter.size(), rssAfter.back(), 100.0 * growth);
   EXPECT_LT(growth, 0.10);
 }
 
