@@ -54,8 +54,11 @@ void keepingAlive(Poll&& poll, Work&& work) {
 class NetView {
  public:
   // `help`: the key line at the bottom (a server's window only watches).
-  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies, std::string help)
-      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)), help_(std::move(help)), effects_(options.effects) {
+  // `naive`: whole bodies uploaded (--warp naive), not their changed ranges.
+  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies, std::string help,
+          bool naive)
+      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)), help_(std::move(help)), effects_(options.effects),
+        naive_(naive) {
     window_.emplace(windowSettingsFor(options));
     render::RendererSettings rendererSettings;
     rendererSettings.shadowMaps = options.shadowMaps;
@@ -88,7 +91,8 @@ class NetView {
     for (int i = 0; i < bodies.count() && i < int(poses.size()); ++i) {
       warp::DeformableBody& body = bodies.body(i);
       const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
-      if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
+      if (!ranges.empty() && naive_) renderer_->uploadWholeBody(i, body.positions(), body.normals());
+      else if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
       renderer_->setCarPoses(i, poses[size_t(i)]);
     }
     renderer_->setCamera(camera_.update(scene_, followed, dt));
@@ -108,6 +112,7 @@ class NetView {
   CameraRig camera_;
   std::string help_;
   bool effects_ = true;  // the damage diagram (the rest of the effects need the world's contacts)
+  bool naive_ = false;
   std::optional<render::Window> window_;
   std::optional<render::Renderer> renderer_;
   std::optional<PlayerInput> input_;
@@ -226,7 +231,7 @@ std::string speedText(const physics::VehicleState& car) {
 class ServerWindow : public ServerWatch {
  public:
   ServerWindow(const Options& options, const PreparedCar& car, const game::Session& session, CarBodies& bodies)
-      : view_(options, car, session, bodies, "C camera  Esc end the session"), session_(session), bodies_(bodies),
+      : view_(options, car, session, bodies, "C camera  Esc end the session", drawingOf(options).naive), session_(session), bodies_(bodies),
         follow_(std::min(options.follow, session.carCount() - 1)), screenshotPath_(options.screenshotPath) {}
   bool closeRequested() override {
     view_.handleActions();
@@ -264,26 +269,58 @@ int runServer(const Options& options) {
   return 0;
 }
 
-int runClient(const Options& options) {
-  std::optional<PreparedCar> loaded = networkCar(options, "crumple");
-  if (!loaded) return 2;
-  const PreparedCar& car = *loaded;
-  const net::Hello hello = helloFor(CarBodies(car.model.mesh, 1, options.warp).body(0), false);
-  std::optional<net::Client> client;
-  try {
-    client.emplace(endpointOf(options.join), hello, net::ClientSettings{}, std::cerr);
-  } catch (const net::NetError& e) {
-    std::cerr << "crumple: --join " << options.join << ": " << e.what() << '\n';
-    return 2;
+namespace {
+
+// Seconds a watcher keeps knocking for the next race: the server builds its session and bodies
+// before it listens again, which can take a while on a loaded machine.
+constexpr double kNextRaceSeconds = 30.0;
+
+// The dents a client drew in play (not a join's full state), and how late after the crush.
+struct DentLog {
+  long dents = 0;
+  double latencySum = 0.0, latencyMax = 0.0;  // server steps
+};
+
+// The server's damage as a client draws it: each change when the interpolated poses reach the
+// step it happened in, so the crash and the crumple are seen together, and as the server draws
+// its bodies (Welcome).
+class DamageFeed {
+ public:
+  DamageFeed(net::Client& client, CarBodies& bodies) : client_(client), bodies_(bodies), damage_(size_t(client.welcome().cars)) {}
+
+  // What has arrived and is due at server step `drawStep`; `all`: everything that has arrived (the
+  // end: the reliable channel keeps order, so nothing is missing).
+  void drawDue(double drawStep, bool all = false) {
+    for (net::ReceivedDamage& d : client_.takeDamage()) pending_.push_back(d);
+    auto due = std::stable_partition(pending_.begin(), pending_.end(),
+                                     [&](const net::ReceivedDamage& d) { return all || d.full || double(d.step) <= drawStep; });
+    std::for_each(pending_.begin(), due, [&](const net::ReceivedDamage& d) { draw(d); });
+    pending_.erase(pending_.begin(), due);
   }
-  const net::Welcome& welcome = client->welcome();
-  const bool watching = welcome.car == net::kWatching;
-  if (watching) std::cerr << "crumple: client: the race has started: watching it (the next race gives a car)\n";
-  else std::cerr << "crumple: client: driving car " << welcome.car << " of " << welcome.cars << '\n';
-  const int mine = watching ? -1 : welcome.car;
-  // The camera's car: --follow, else one's own (a watcher: car 0).
-  const int follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
-  // The same scenario as the server's, never stepped: the scenery, the names and the paint.
+  const std::vector<physics::DamageState>& damage() const { return damage_; }
+  const DentLog& dents() const { return dents_; }
+
+ private:
+  void draw(const net::ReceivedDamage& d) {
+    const net::Welcome& welcome = client_.welcome();
+    damage_[size_t(d.entry.car)] = d.entry.state;
+    if (welcome.deform) bodies_.drawDamage(d.entry.car, d.entry.state, welcome.naiveWarp);
+    if (d.full) return;  // a join's full state is no dent of the race
+    const double latency = client_.serverStep() - double(d.step);
+    ++dents_.dents;
+    dents_.latencySum += latency;
+    dents_.latencyMax = std::max(dents_.latencyMax, latency);
+  }
+
+  net::Client& client_;
+  CarBodies& bodies_;
+  std::vector<physics::DamageState> damage_;  // per car, as drawn
+  std::vector<net::ReceivedDamage> pending_;
+  DentLog dents_;
+};
+
+// The same scenario as the server's, never stepped: the scenery, the names and the paint.
+game::ScenarioSettings scenarioOf(const net::Welcome& welcome, const PreparedCar& car) {
   game::ScenarioSettings scenario;
   scenario.kind = welcome.scenario;
   scenario.speed = welcome.speed;
@@ -292,6 +329,84 @@ int runClient(const Options& options) {
   scenario.seed = welcome.seed;
   scenario.opponents = welcome.cars - 1;
   scenario.vehicle = vehicleSettingsFor(car, scenario.vehicle);
+  return scenario;
+}
+
+// A frame of the client's window: the cars as drawn, following car `follow`.
+void drawFrame(NetView& view, CarBodies& bodies, const game::Session& scene, const net::Welcome& welcome,
+               const std::vector<net::CarSnapshot>& drawn, const std::vector<physics::DamageState>& damage, int follow) {
+  std::vector<physics::VehicleState> cars;
+  std::vector<render::CarPoses> poses;
+  for (size_t i = 0; i < drawn.size(); ++i) {
+    cars.push_back(net::vehicleStateOf(drawn[i]));
+    // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
+    // alone (not sent).
+    poses.push_back(carPoses(cars.back()));
+    poses.back().piecesOff = damage[i].detachedPartMask | damage[i].hangingPartMask;
+    poses.back().brokenPanes = damage[i].brokenPanes;
+  }
+  std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
+  if (welcome.car == net::kWatching) hud += ", watching";
+  else if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
+  view.draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
+}
+
+struct ClientRace {
+  int status = 0;
+  bool watched = false;  // it watched a race to its end: the next race has a car for it
+};
+
+void writeClientReport(const Options& options, const PreparedCar& car, net::Client& client, const game::Session& scene,
+                       const CarBodies& bodies, const DamageFeed& feed, const std::vector<net::CarSnapshot>& drawn, long frames,
+                       double wallSeconds, double cpu, const OwnCar& own) {
+  const std::vector<physics::DamageState>& damage = feed.damage();
+  const DentLog& dentLog = feed.dents();
+  const net::Welcome& welcome = client.welcome();
+  const net::ClientStats stats = client.stats();
+  RunReport r = baseReport(options, {welcome.deform, welcome.naiveWarp}, welcome.scenario, welcome.seed, frames, wallSeconds, bodies);
+  r.simSeconds = std::max(0.0, client.drawStep()) / welcome.stepHz;
+  for (int i = 0; i < welcome.cars; ++i) {
+    const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
+    const char* driver = i == welcome.car ? "me" : (client.remoteCars() >> i & 1u) ? "remote" : "ai";
+    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
+  }
+  if (client.derby()) addDerby(r, *client.derby());
+  NetReport n;
+  n.role = "client";
+  if (welcome.car != net::kWatching) n.car = welcome.car;
+  fillTraffic(n, stats.seconds, stats.receivedBytes, stats.sentBytes);
+  fillCpu(n, cpu, wallSeconds, frames);
+  n.damageSequence = stats.damageSequence;
+  n.droppedPackets = stats.droppedPackets;
+  n.snapshots = stats.snapshots;
+  n.staleSnapshots = stats.staleSnapshots;
+  n.damageMessages = stats.damageMessages;
+  n.sequenceGaps = stats.sequenceGaps;
+  n.dents = dentLog.dents;
+  n.dentLatencyMean = dentLog.dents > 0 ? dentLog.latencySum / double(dentLog.dents) : 0.0;
+  n.dentLatencyMax = dentLog.latencyMax;
+  own.fill(n);
+  r.net = n;
+  writeReport(r, options.reportPath);
+}
+
+// One race as a player (or a watcher), from connecting to the report.
+ClientRace playRace(const Options& options, const PreparedCar& car, const net::Hello& hello, const net::ClientSettings& settings) {
+  std::optional<net::Client> client;
+  try {
+    client.emplace(endpointOf(options.join), hello, settings, std::cerr);
+  } catch (const net::NetError& e) {
+    std::cerr << "crumple: --join " << options.join << ": " << e.what() << '\n';
+    return {2};
+  }
+  const net::Welcome& welcome = client->welcome();
+  const bool watching = welcome.car == net::kWatching;
+  if (watching) std::cerr << "crumple: client: the race has started: watching it (the next race gives a car)\n";
+  else std::cerr << "crumple: client: driving car " << welcome.car << " of " << welcome.cars << '\n';
+  const int mine = watching ? -1 : welcome.car;
+  // The camera's car: --follow, else one's own (a watcher: car 0).
+  const int follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
+  const game::ScenarioSettings scenario = scenarioOf(welcome, car);
   std::optional<game::Session> sceneSlot;
   std::optional<CarBodies> bodySlot;
   std::optional<NetView> view;
@@ -300,7 +415,8 @@ int runClient(const Options& options) {
                  sceneSlot.emplace(scenario);
                  bodySlot.emplace(car.model.mesh, welcome.cars, options.warp);
                  if (!options.headless) {
-                   view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit");
+                   view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit",
+                                welcome.naiveWarp);
                    // The first frame compiles the shaders (seconds on software GL): the cars where they start.
                    view->draw(sessionPoses(*sceneSlot), *bodySlot, sceneSlot->world().car(follow), "connected", nullptr,
                               kFrameSeconds);
@@ -309,22 +425,8 @@ int runClient(const Options& options) {
   game::Session& scene = *sceneSlot;
   OwnCar own(scene, std::max(mine, 0), welcome.stepHz);
   CarBodies& bodies = *bodySlot;
-  std::vector<physics::DamageState> damage(size_t(welcome.cars));
+  DamageFeed feed(*client, bodies);
   game::InputMapper mapper;
-
-  std::vector<net::ReceivedDamage> pending;
-  long dents = 0;
-  double latencySum = 0.0, latencyMax = 0.0;
-  // Draws a damage update now; dents reached in play (not the join's full state) count for latency.
-  auto drawDamage = [&](const net::ReceivedDamage& d) {
-    damage[size_t(d.entry.car)] = d.entry.state;
-    if (options.deform) bodies.drawDamage(d.entry.car, d.entry.state, false);
-    if (d.full) return;
-    const double latency = client->serverStep() - double(d.step);
-    ++dents;
-    latencySum += latency;
-    latencyMax = std::max(latencyMax, latency);
-  };
   const double cpuStart = cpuSeconds();
   const Clock::time_point start = Clock::now();
   long frame = 0, raceFrames = 0;  // frames since the loop began, and since the first snapshot (--frames)
@@ -336,7 +438,7 @@ int runClient(const Options& options) {
     if (client->ended()) break;
     if (client->lost()) {
       std::cerr << "crumple: --join " << options.join << ": the server stopped answering\n";
-      return 1;
+      return {1};
     }
     // Every frame, so the server knows we are ready and alive. With no one at the wheel (headless)
     // the car's driver runs here and its input is sent, so this client knows it as a player's own.
@@ -351,69 +453,39 @@ int runClient(const Options& options) {
       input = own.driverInput(drawn, arrival);
     }
     client->sendInput({0, input, reset});
-    // A dent is drawn when the interpolated poses reach the step it happened in, so the crash and
-    // the crumple are seen together.
-    for (net::ReceivedDamage& d : client->takeDamage()) pending.push_back(d);
     const double drawStep = client->drawStep();
-    auto due = std::stable_partition(pending.begin(), pending.end(), [&](const net::ReceivedDamage& d) { return d.full || double(d.step) <= drawStep; });
-    std::for_each(pending.begin(), due, drawDamage);
-    pending.erase(pending.begin(), due);
+    feed.drawDue(drawStep);
     drawn = client->carsAt(drawStep);
     if (const net::Snapshot* newest = client->newest(); newest && !watching) drawn[size_t(welcome.car)] = own.update(*newest, arrival, input, frame);
-    if (view && !drawn.empty()) {
-      std::vector<physics::VehicleState> cars;
-      std::vector<render::CarPoses> poses;
-      for (const net::CarSnapshot& c : drawn) {
-        cars.push_back(net::vehicleStateOf(c));
-        // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
-        // alone (not sent).
-        poses.push_back(carPoses(cars.back()));
-        poses.back().piecesOff = damage[poses.size() - 1].detachedPartMask | damage[poses.size() - 1].hangingPartMask;
-        poses.back().brokenPanes = damage[poses.size() - 1].brokenPanes;
-      }
-      std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
-      if (watching) hud += ", watching";
-      else if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
-      view->draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
-    }
+    if (view && !drawn.empty()) drawFrame(*view, bodies, scene, welcome, drawn, feed.damage(), follow);
   }
   const bool ended = client->ended();
-  // The end: every damage change has arrived (the reliable channel keeps order), so draw what is left.
-  for (net::ReceivedDamage& d : client->takeDamage()) pending.push_back(d);
-  std::for_each(pending.begin(), pending.end(), drawDamage);
+  feed.drawDue(client->drawStep(), true);
   const double wallSeconds = secondsSince(start);
   const double cpu = cpuSeconds() - cpuStart;
-  const net::ClientStats stats = client->stats();
   if (!ended) client->leave(1.0);
   std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
   if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
-  if (options.reportPath.empty()) return 0;
-  RunReport r = baseReport(options, welcome.scenario, welcome.seed, frame, wallSeconds, bodies);
-  r.simSeconds = std::max(0.0, client->drawStep()) / welcome.stepHz;
-  for (int i = 0; i < welcome.cars; ++i) {
-    const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
-    const char* driver = i == welcome.car ? "me" : (client->remoteCars() >> i & 1u) ? "remote" : "ai";
-    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
+  if (!options.reportPath.empty())
+    writeClientReport(options, car, *client, scene, bodies, feed, drawn, frame, wallSeconds, cpu, own);
+  return {0, watching && ended};
+}
+
+}  // namespace
+
+// A watcher stays for the next race: once the server has ended the race it watched, it joins again
+// and takes a car (its report is each race's in turn).
+int runClient(const Options& options) {
+  std::optional<PreparedCar> loaded = networkCar(options, "crumple");
+  if (!loaded) return 2;
+  const net::Hello hello = helloFor(CarBodies(loaded->model.mesh, 1, options.warp).body(0), options.headless);
+  net::ClientSettings settings;
+  for (;;) {
+    const ClientRace race = playRace(options, *loaded, hello, settings);
+    if (race.status != 0 || !race.watched) return race.status;
+    std::cerr << "crumple: client: joining the next race\n";
+    settings.connectSeconds = kNextRaceSeconds;
   }
-  if (client->derby()) addDerby(r, *client->derby());
-  NetReport n;
-  n.role = "client";
-  n.car = mine;
-  fillTraffic(n, stats.seconds, stats.receivedBytes, stats.sentBytes);
-  fillCpu(n, cpu, wallSeconds, frame);
-  n.damageSequence = stats.damageSequence;
-  n.droppedPackets = stats.droppedPackets;
-  n.snapshots = stats.snapshots;
-  n.staleSnapshots = stats.staleSnapshots;
-  n.damageMessages = stats.damageMessages;
-  n.sequenceGaps = stats.sequenceGaps;
-  n.dents = dents;
-  n.dentLatencyMean = dents > 0 ? latencySum / double(dents) : 0.0;
-  n.dentLatencyMax = latencyMax;
-  own.fill(n);
-  r.net = n;
-  writeReport(r, options.reportPath);
-  return 0;
 }
 
 }  // namespace crumple::app

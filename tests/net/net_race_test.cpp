@@ -5,6 +5,7 @@
 #include "crumple/net/client.hpp"
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
+#include "loopback.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -58,19 +59,7 @@ int countOf(const std::string& text, const std::string& what) {
   return n;
 }
 
-// A free UDP port on loopback (bound and released; nothing else on this machine races for it in
-// the moment between).
-uint16_t freePort() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  close(fd);
-  return ntohs(a.sin_port);
-}
+using net_test::freePort;
 
 // One crumple (or crumple-server) process with its stdout and stderr in files.
 class Process {
@@ -113,6 +102,12 @@ class Process {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return status_;
+  }
+  // Whether it has exited (or been killed) by now; it is left running.
+  bool exited() {
+    int raw = 0;
+    if (status_ == -100 && waitpid(pid_, &raw, WNOHANG) == pid_) status_ = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    return status_ != -100;
   }
   void killNow() { kill(pid_, SIGKILL); }
   void signal(int number) { kill(pid_, number); }
@@ -367,6 +362,7 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
   EXPECT_EQ(rs["cars"][0]["driver"], "remote");
   EXPECT_EQ(rs["cars"][2]["driver"], "ai");
   EXPECT_EQ(rs["net"]["players"], 2);
+  EXPECT_EQ(countOf(s->err(), ", no one at the wheel"), 2) << s->err();  // headless: put back on its wheels when flipped
   // 8 cars' snapshots at 20 Hz: 559 bytes of message + ENet's framing, about 90-100 kbit/s of
   // simulated time. Per simulated second, not over the wall time `kbit_per_s` divides by: on a loaded
   // machine the race runs late and the same bytes spread over more seconds.
@@ -594,6 +590,106 @@ TEST_F(NetRace, TheDedicatedServerServesRacesBackToBackAndPrintsTheirTable) {
   for (size_t i = 1; i < r2["cars"].size(); ++i) EXPECT_EQ(r2["cars"][i]["driver"], "ai") << i;
 }
 
+// A player that joins during a race watches it to the end (every body the server's), then joins the
+// next race by itself and drives in it.
+TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
+  // 8 s races: the watcher joins 2 s in, after the first crush, with room for its own start-up.
+  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "480", "--races", "2",
+                            "--wait", "30", "--report", (dir / "server.json").string()},
+            CRUMPLE_SERVER_EXE);
+  auto first = client("first");
+  ASSERT_TRUE(s.waitForLog("the race starts", kDeadline)) << s.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  auto watcher = client("watcher");
+  ASSERT_TRUE(watcher->waitForLog("watching it", kDeadline)) << watcher->err() << s.err();
+  ASSERT_EQ(first->wait(kDeadline), 0) << first->err() << s.err();
+  // Each process writes its report of race 1 before the next race can start: the server before it
+  // listens again, the watcher before it joins again.
+  ASSERT_TRUE(s.waitForCount("waiting for", 2, kDeadline)) << s.err();
+  ASSERT_TRUE(watcher->waitForLog("joining the next race", kDeadline)) << watcher->err();
+  const json watched = report("watcher"), served = report("server");
+  EXPECT_EQ(hashes(watched), hashes(served));
+  EXPECT_EQ(hashes(report("first")), hashes(served));
+  EXPECT_TRUE(watched["net"]["car"].is_null());
+  EXPECT_EQ(watched["net"]["watching"], true);
+  for (const json& car : watched["cars"]) EXPECT_NE(car["driver"], "me");
+  ASSERT_EQ(served["net"]["clients"].size(), 2u) << served["net"].dump();
+  EXPECT_EQ(served["net"]["clients"][0]["car"], 0);
+  EXPECT_EQ(served["net"]["clients"][0]["watching"], false);
+  EXPECT_TRUE(served["net"]["clients"][1]["car"].is_null());
+  EXPECT_EQ(served["net"]["clients"][1]["watching"], true);
+  int dented = 0;
+  for (const json& car : served["cars"]) dented += car["max_displacement"].get<double>() > 0.01 ? 1 : 0;
+  EXPECT_GE(dented, 2);
+  // Race 2: the watcher drives car 0 to the end.
+  ASSERT_EQ(watcher->wait(kDeadline), 0) << watcher->err() << s.err();
+  ASSERT_EQ(s.wait(kDeadline), 0) << s.err();
+  const json drove = report("watcher"), race2 = report("server");
+  EXPECT_EQ(hashes(drove), hashes(race2));
+  EXPECT_NE(hashes(drove), hashes(watched));
+  EXPECT_EQ(drove["net"]["car"], 0);
+  EXPECT_EQ(drove["net"]["watching"], false);
+  EXPECT_EQ(drove["cars"][0]["driver"], "me");
+  EXPECT_EQ(race2["cars"][0]["driver"], "remote");
+  EXPECT_EQ(countOf(s.err(), "the race ended after 960 steps"), 2) << s.err();
+}
+
+// Every scenario crumple --help lists, served with --warp naive and joined by a headless player:
+// every process exits 0 with the server's bodies, and the player draws them as the server does
+// (its report says so). A server with --no-deform has its players draw no dent either.
+TEST_F(NetRace, EveryScenarioIsServedAndJoinedAndThePlayerDrawsAsTheServer) {
+  Process help(dir, "help", {"--help"});
+  ASSERT_EQ(help.wait(20.0), 0);
+  const std::string usage = help.out();
+  const size_t at = usage.find("--scenario ");
+  ASSERT_NE(at, std::string::npos) << usage;
+  std::vector<std::string> scenarios;
+  std::istringstream list(usage.substr(at + 11, usage.find(' ', at + 11) - at - 11));
+  for (std::string name; std::getline(list, name, '|');) scenarios.push_back(name);
+  ASSERT_GE(scenarios.size(), 10u) << usage;
+  struct Run {
+    std::string name;
+    std::vector<std::string> drawing;
+    std::unique_ptr<Process> server, player;
+  };
+  std::vector<Run> runs;
+  for (const std::string& scenario : scenarios) runs.push_back({scenario, {"--warp", "naive"}, nullptr, nullptr});
+  runs.push_back({"pileup", {"--no-deform"}, nullptr, nullptr});
+  // All at once (each is mostly waiting for real time); a player starts once its server listens.
+  std::vector<uint16_t> ports;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    uint16_t port = freePort();
+    while (std::find(ports.begin(), ports.end(), port) != ports.end()) port = freePort();
+    ports.push_back(port);
+    std::vector<std::string> args{"--serve", "127.0.0.1:" + std::to_string(port), "--clients", "1", "--scenario", runs[i].name,
+                                  "--frames", "300", "--wait", "60"};
+    args.insert(args.end(), runs[i].drawing.begin(), runs[i].drawing.end());
+    runs[i].server = start("server" + std::to_string(i), args);
+  }
+  for (size_t i = 0; i < runs.size(); ++i) {
+    ASSERT_TRUE(runs[i].server->waitForLog("waiting for", kDeadline)) << runs[i].name << '\n' << runs[i].server->err();
+    runs[i].player = client("player" + std::to_string(i), {}, "127.0.0.1:" + std::to_string(ports[i]));
+  }
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Run& run = runs[i];
+    EXPECT_EQ(run.server->wait(kDeadline), 0) << run.name << '\n' << run.server->err();
+    EXPECT_EQ(run.player->wait(kDeadline), 0) << run.name << '\n' << run.player->err();
+    const json rs = report("server" + std::to_string(i)), rp = report("player" + std::to_string(i));
+    ASSERT_FALSE(rs.is_null() || rp.is_null()) << run.name;
+    EXPECT_EQ(hashes(rp), hashes(rs)) << run.name;
+    const bool naive = run.drawing[0] == "--warp";
+    for (const json* r : {&rs, &rp}) {
+      EXPECT_EQ((*r)["scenario"], run.name);
+      EXPECT_EQ((*r)["deform"]["warp"], naive ? "naive" : "indexed") << run.name;
+      EXPECT_EQ((*r)["deform"]["mode"], "smooth") << run.name;
+      EXPECT_EQ((*r)["deform"]["enabled"], naive) << run.name;
+    }
+    if (!naive) {
+      for (const json& car : rp["cars"]) EXPECT_EQ(car["max_displacement"], 0.0) << run.name;
+    }
+  }
+}
+
 TEST_F(NetRace, SigtermEndsTheDedicatedServerWithExit0AndItsTable) {
   Process s(dir, "server", {"--serve", address, "--clients", "1"}, CRUMPLE_SERVER_EXE);
   ASSERT_TRUE(s.waitForLog("waiting for 1 player(s)", kDeadline)) << s.err();
@@ -607,6 +703,7 @@ TEST_F(NetRace, BadDedicatedServerOptionsExit2WithOneLine) {
   const std::vector<std::vector<std::string>> bad = {
       {"--clients", "1"}, {"--serve", address, "--races", "0"}, {"--serve", address, "--join", address},
       {"--serve", address, "--screenshot", "x.png"}, {"--serve", address, "--scenario", "moon"}, {"--serve", address, "--races"},
+      {"--serve", address, "--warp", "fast"}, {"--serve", address, "--mode", "paper"},
   };
   int i = 0;
   for (const auto& args : bad) {
@@ -711,9 +808,10 @@ std::string soakPlayer(int race, int player) {
 }
 
 // A soak: races back to back on one dedicated server, 1-4 players a race joining at random moments,
-// some leaving early (seeded). Every player that stays to the end draws the server's bodies, and the
-// server's memory is as flat from the second race to the last. CRUMPLE_NET_SOAK_RACES races (3 by
-// default, for CI; the full soak is 20).
+// some leaving early (seeded). A player that comes in during a race watches it and drives in the
+// next. Every report a player writes at the end of a race (one that stays to the end) has the
+// bodies of a race the server served, and the server's memory is as flat from the second race to
+// the last. CRUMPLE_NET_SOAK_RACES races (3 by default, for CI; the full soak is 20).
 TEST_F(NetRace, ASoakOfRacesKeepsTheBodiesEqualAndTheMemoryFlat) {
   const char* given = std::getenv("CRUMPLE_NET_SOAK_RACES");
   const int races = std::max(2, given ? std::atoi(given) : 3);
@@ -723,34 +821,64 @@ TEST_F(NetRace, ASoakOfRacesKeepsTheBodiesEqualAndTheMemoryFlat) {
             CRUMPLE_SERVER_EXE);
   std::mt19937 random(31);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  struct SoakPlayer {
+    std::string name;
+    std::unique_ptr<Process> process;
+    bool leaves = false;
+    int reports = 0;  // races it has written its report for and joined the next
+    bool done = false;
+  };
+  std::vector<SoakPlayer> players;
+  std::vector<std::vector<std::string>> served;  // each race's bodies, from the server's report
+  std::vector<std::pair<std::string, std::vector<std::string>>> drawn;  // (player, bodies) per race it ended
   std::vector<long> rssAfter;  // kB, once each race's successor has built its bodies: the same moment every race
+  // Watches every process for a while: the server's report as it listens for the next race, a
+  // player's as it joins the next race (a watcher) or exits.
+  auto watch = [&](double seconds) {
+    const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+    do {
+      if (countOf(s.err(), "waiting for") > int(served.size()) + 1) {
+        served.push_back(hashes(report("server")));
+        rssAfter.push_back(s.rssKb());
+      }
+      for (SoakPlayer& p : players) {
+        if (p.done) continue;
+        if (countOf(p.process->err(), "joining the next race") > p.reports) {
+          ++p.reports;
+          drawn.push_back({p.name, hashes(report(p.name))});
+        } else if (p.process->exited()) {
+          p.done = true;
+          EXPECT_EQ(p.process->wait(0.0), 0) << p.name << '\n' << p.process->err();
+          if (!p.leaves) drawn.push_back({p.name, hashes(report(p.name))});  // one that left reports its part of a race
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    } while (Clock::now() < until);
+  };
   ASSERT_TRUE(s.waitForCount("waiting for", 1, kDeadline)) << s.err();
+  const auto deadline = Clock::now() + std::chrono::duration<double>(kDeadline * races);
   for (int race = 1; race <= races; ++race) {
-    const int players = 1 + int(random() % 4);
-    std::vector<std::pair<std::unique_ptr<Process>, bool>> joined;
-    for (int i = 0; i < players; ++i) {
-      if (i > 0) std::this_thread::sleep_for(std::chrono::duration<double>(0.6 * unit(random)));
+    while (int(served.size()) < race - 1 && Clock::now() < deadline) watch(0.02);
+    const int newcomers = 1 + int(random() % 4);
+    for (int i = 0; i < newcomers; ++i) {
+      if (i > 0) watch(0.6 * unit(random));
       const bool leaves = i > 0 && unit(random) < 0.25;
       std::vector<std::string> more;
       if (leaves) more = {"--frames", std::to_string(30 + random() % 120)};
-      joined.emplace_back(client(soakPlayer(race, i), more), leaves);
-    }
-    for (auto& [player, leaves] : joined) ASSERT_EQ(player->wait(kDeadline), 0) << player->err() << s.err();
-    // The report is written before the next race listens.
-    ASSERT_TRUE(s.waitForCount("waiting for", race + 1, kDeadline)) << s.err();
-    rssAfter.push_back(s.rssKb());
-    const json rs = report("server");
-    for (int i = 0; i < players; ++i) {
-      if (joined[size_t(i)].second) continue;  // left early: its report is of its part of the race
-      EXPECT_EQ(hashes(report(soakPlayer(race, i))), hashes(rs)) << "race " << race << " player " << i;
+      players.push_back({soakPlayer(race, i), client(soakPlayer(race, i), more), leaves});
     }
   }
+  while (int(served.size()) < races && Clock::now() < deadline) watch(0.02);
+  ASSERT_GE(int(served.size()), races) << s.err();
   s.signal(SIGINT);
   EXPECT_EQ(s.wait(kDeadline), 0) << s.err();
-  // A player that started up too slowly for its race takes a car in the next one.
+  watch(0.1);
   EXPECT_GE(countOf(s.out(), " pileup "), races) << s.out();
+  EXPECT_GE(int(drawn.size()), races);
+  for (const auto& [name, bodies] : drawn) EXPECT_NE(std::find(served.begin(), served.end(), bodies), served.end()) << name;
   const double growth = double(rssAfter.back() - rssAfter[1]) / double(rssAfter[1]);
-  std::printf("server RSS after race 2: %ld kB, after race %d: %ld kB (%+.1f %%)\n", rssAfter[1], races, rssAfter.back(), 100.0 * growth);
+  std::printf("%d races, %zu race reports of players; server RSS after race 2: %ld kB, after race %zu: %ld kB (%+.1f %%)\n", races,
+              drawn.size(), rssAfter[1], rssAfter.size(), rssAfter.back(), 100.0 * growth);
   EXPECT_LT(growth, 0.10);
 }
 
