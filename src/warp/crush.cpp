@@ -34,9 +34,8 @@ float smoothstep01(float t) {
 }
 
 // Where a lateral coordinate u falls among a face's samples: sample i sits at x = i, and
-// sampleDepth reads samples floor(x) and floor(x) + 1 (the first alone for x <= 0, the last alone
-// for x >= kCrushSamples - 1). Drawing and culling both map through it, so they agree on which
-// samples a position reads.
+// sampleDepth reads samples floor(x) - 1 to floor(x) + 2 (indices clamped to the samples). Drawing
+// and culling both map through it, so they agree on which samples a position reads.
 struct SampleMap {
   float spanLow = 0.0f;
   float perMetre = 0.0f;  // 0: no span, or one too narrow for floats; every position reads sample 0
@@ -47,29 +46,34 @@ struct SampleMap {
     if (span > 0.0f && std::isfinite(perMetre24)) perMetre = perMetre24;
   }
   bool spans() const { return perMetre > 0.0f; }
-  // Non-decreasing in u; never NaN when spans() (u and spanLow are finite).
-  float at(float u) const { return (u - spanLow) * perMetre - 0.5f; }
+  // In [0, kCrushSamples - 1] (beyond, the profile is flat); non-decreasing in u; never NaN when
+  // spans() (u and spanLow are finite).
+  float at(float u) const { return std::clamp((u - spanLow) * perMetre - 0.5f, 0.0f, float(kCrushSamples - 1)); }
 };
 
-// Linear between sample points, flat beyond the first and last.
+// A uniform cubic B-spline through the samples, flat beyond the first and last: smooth across the
+// face (a profile with kinks at the samples opens sliver triangles of a flat panel into spikes), and
+// a weighted mean of four samples, so never deeper than the deepest nor negative.
 float sampleDepth(const FaceCrush& f, const SampleMap& map, float u) {
   if (!map.spans()) return f.depth[0];
   const float x = map.at(u);
-  if (x <= 0.0f) return f.depth[0];
-  if (x >= float(kCrushSamples - 1)) return f.depth[kCrushSamples - 1];
-  const int i = int(x);
-  return f.depth[i] + (f.depth[i + 1] - f.depth[i]) * (x - float(i));
+  const int i = std::min(int(x), kCrushSamples - 2);
+  const float s = x - float(i), s2 = s * s, s3 = s2 * s;
+  const float before = f.depth[std::max(i - 1, 0)], after = f.depth[std::min(i + 2, kCrushSamples - 1)];
+  return ((1.0f - s) * (1.0f - s) * (1.0f - s) * before + (3.0f * s3 - 6.0f * s2 + 4.0f) * f.depth[i] +
+          (-3.0f * s3 + 3.0f * s2 + 3.0f * s + 1.0f) * f.depth[i + 1] + s3 * after) *
+         (1.0f / 6.0f);
 }
 
 float deepest(const FaceCrush& f) { return *std::max_element(std::begin(f.depth), std::end(f.depth)); }
 
 // The deepest sample that sampleDepth reads anywhere in [low, high] of the lateral axis: x is
-// non-decreasing in u, so those are the samples from floor(x(low)) to floor(x(high)) + 1; one more
-// on each side in case a compiler rounds two evaluations of x differently (a fused multiply-add).
+// non-decreasing in u, so those are the samples from floor(x(low)) - 1 to floor(x(high)) + 2; one
+// more on each side in case a compiler rounds two evaluations of x differently (a fused multiply-add).
 float deepestBetween(const FaceCrush& f, const SampleMap& map, float low, float high) {
   if (!map.spans()) return f.depth[0];
   const auto clamped = [](float i) { return int(std::clamp(i, 0.0f, float(kCrushSamples - 1))); };
-  const int first = clamped(std::floor(map.at(low)) - 1.0f), last = clamped(std::floor(map.at(high)) + 2.0f);
+  const int first = clamped(std::floor(map.at(low)) - 2.0f), last = clamped(std::floor(map.at(high)) + 3.0f);
   return *std::max_element(f.depth + first, f.depth + last + 1);
 }
 
@@ -148,10 +152,10 @@ struct SameCrush {
     if (a.spanLow != b.spanLow || a.spanHigh != b.spanHigh || !map.spans()) {
       changedLow = -INFINITY, changedHigh = INFINITY;
     } else if (last >= 0) {
-      // Sample i is read where i - 1 <= x < i + 1, the end samples beyond too (SampleMap); one
+      // Sample i is read where i - 2 <= x < i + 2, the end samples beyond too (sampleDepth); one
       // sample more on each side as in deepestBetween.
-      changedLow = first == 0 ? -INFINITY : float(first) - 2.0f;
-      changedHigh = last == kCrushSamples - 1 ? INFINITY : float(last) + 2.0f;
+      changedLow = first == 0 ? -INFINITY : float(first) - 3.0f;
+      changedHigh = last == kCrushSamples - 1 ? INFINITY : float(last) + 3.0f;
     }
     // A millimetre inside the edges, for rounding.
     lowBound = std::max(a.hitLow, b.hitLow) - look.acrossMargin + 1e-3f;

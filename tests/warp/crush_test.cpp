@@ -74,12 +74,14 @@ TEST(Crush, AnOffsetCrushLeavesTheOtherHalfAlone) {
   for (int i = kCrushSamples / 2; i < kCrushSamples; ++i) front.depth[i] = 0.5f;  // x > 0: the left half
   DeformableBody body(carShell(), WarpSettings{});
   body.applyCrush(state);
-  // Samples are linear between their points, so the crush ends one sample spacing (0.075 m) below x = 0.
+  // The profile is a cubic B-spline of the samples (each reaches two sample spacings of 0.075 m
+  // either side of its point), so the crush ends two spacings below the first crushed sample's point
+  // at x = 0.0375 m.
   const float sampleSpacing = 1.8f / kCrushSamples;
   bool leftMoved = false;
   for (size_t v = 0; v < body.vertexCount(); ++v) {
     const glm::vec3 rest = body.restPositions()[v];
-    if (rest.x < -sampleSpacing) {
+    if (rest.x < 0.5f * sampleSpacing - 2.0f * sampleSpacing) {
       EXPECT_EQ(body.positions()[v], rest);
     }
     if (rest.x > 0.3f && body.positions()[v] != rest) leftMoved = true;
