@@ -1,6 +1,7 @@
 add_library(crumple_warp
   warp.cpp
   crush.cpp
+  folds.cpp
   settings.cpp
   grid.cpp
   topology.cpp

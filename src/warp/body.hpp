@@ -60,13 +60,13 @@ inline constexpr float kCrushSliceDepth = 0.05f;  // m
 inline constexpr int kCrushMaxSlices = 1024;
 
 // For drawing crush, per face, from the rest pose alone: built with a body and shared by its
-// copies (a 260k-vertex body's tables are ~25 MB: 20 bytes per group and face). The groups are
+// copies (a 260k-vertex body's tables are ~35 MB: 28 bytes per group and face). The groups are
 // listed in strips across the face's lateral axis, each strip in slices of depth, each slice in
 // group order, so that a redraw reads only the strips whose crush changed, to the reach of the
 // samples each strip reads, in memory order.
 struct FaceTable {
   float extent = 0.0f;           // m, outermost rest coordinate along the face's outward axis
-  std::vector<float> foldScale;  // per group: the rest-only part of its fold (foldScale())
+  std::vector<glm::vec3> fold;   // per group: its fold at full squeeze (FoldField::at)
   float sliceDepth = kCrushSliceDepth;      // m
   std::vector<uint32_t> stripStart;         // strip s is entries [stripStart[s], stripStart[s + 1])
   std::vector<float> stripLow, stripHigh;   // m, lateral range of each strip's entries
@@ -122,7 +122,6 @@ struct DeformableBody::Impl {
   // Crush drawing.
   std::shared_ptr<const CrushTables> crushTables;
   CrushState shownCrush{};  // what positions show now
-  glm::vec3 restCentre{0.0f};  // of the rest bounds: folds point away from it
 
   Impl(SurfaceMesh&& mesh, const WarpSettings& s);
 

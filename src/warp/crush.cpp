@@ -2,6 +2,8 @@
 // its rest normal and the crush state (see CrushLook in warp.hpp for the shape of the map).
 #include "body.hpp"
 
+#include "crumple/warp/folds.hpp"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -27,11 +29,6 @@ constexpr FaceFrame kFrames[kCrushFaces] = {
     {0, -1.0f, 2, 1},  // right
     {1, +1.0f, 2, 0},  // roof: +y; samples along the length, hits across the width
 };
-
-float smoothstep01(float t) {
-  t = std::clamp(t, 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
 
 // Where a lateral coordinate u falls among a face's samples: sample i sits at x = i, and
 // sampleDepth reads samples floor(x) - 1 to floor(x) + 2 (indices clamped to the samples). Drawing
@@ -114,21 +111,6 @@ float acrossWeight(const FaceCrush& f, float w, float crush, const CrushLook& lo
   return smoothstep01(1.0f - outside / falloffWidth(crush, look));
 }
 
-// Smooth value noise in [0, 1), the same on every platform.
-float hash01(int32_t i) {
-  uint32_t x = uint32_t(i) * 0x9E3779B1u;
-  x ^= x >> 15;
-  x *= 0x85EBCA77u;
-  x ^= x >> 13;
-  return float(x & 0xFFFFFFu) / float(1u << 24);
-}
-float valueNoise(float x) {
-  const float cell = std::floor(x);
-  const int32_t i = int32_t(cell);
-  const float s = smoothstep01(x - cell);
-  return hash01(i) + (hash01(i + 1) - hash01(i)) * s;
-}
-
 // The part of a face that draws the same in two crush states of it, so that a redraw can leave it
 // alone: rest positions whose depth sample and weight across are the same in both. Crush changes a
 // few samples per contact (4-9 of 24 in the arena pile-up), so most of what lies within reach of a
@@ -183,14 +165,6 @@ bool finiteState(const CrushState& state) {
   return true;
 }
 
-// Rest position minus the body's centre, without its component along face f's axis: the way the
-// vertex folds under that face (see foldScale).
-glm::vec3 offAxis(const glm::vec3& rest, const glm::vec3& centre, int f) {
-  glm::vec3 off = rest - centre;
-  off[kFrames[f].axis] = 0.0f;
-  return off;
-}
-
 // What drawing one face of a crush state needs of it, worked out before the first vertex.
 struct FaceDrawing {
   float reach = 0.0f;  // farthest `length` (crushedPosition) of the face; 0: uncrushed
@@ -204,7 +178,7 @@ struct FaceDrawing {
 // its axes are then constants, so the vertex's coordinates stay in registers (indexed by a
 // variable, a glm::vec3 goes through memory), and the faces are unrolled.
 template <int f>
-void crushByFace(glm::vec3& p, const glm::vec3& rest, uint32_t group, const glm::vec3& centre, const FaceCrush& crush,
+void crushByFace(glm::vec3& p, const glm::vec3& rest, uint32_t group, const FaceCrush& crush,
                  const FaceTable& table, const FaceDrawing& drawing, const CrushLook& look) {
   constexpr FaceFrame frame = kFrames[f];
   const float behind = table.extent - frame.sign * rest[frame.axis];
@@ -217,53 +191,21 @@ void crushByFace(glm::vec3& p, const glm::vec3& rest, uint32_t group, const glm:
   const float perLength = 1.0f / length;
   const float t = behind * perLength;  // the vertex's share of the squeezed depth
   p[frame.axis] -= frame.sign * c * (1.0f - t);
-  // Height at which a length `length` of sheet fits in `length - c` as a zigzag: a fold of
-  // foldWavelength of panel squeezed by s = length / (length - c) rises by
-  // foldWavelength / s * sqrt(s^2 - 1) / 2, which is the expression below with q = c / length
-  // (in (0, 1), so it stays finite for any finite crush).
-  const float q = c * perLength;
-  const float height = look.foldRelief * 0.5f * look.foldWavelength * std::sqrt(q * (2.0f - q));
-  // No folds at the very face (a bumper pushed flat) nor where the squeeze ends.
-  const float fade = smoothstep01((1.0f - t) * (1.0f / 0.3f)) * smoothstep01(t * 5.0f);
-  p += offAxis(rest, centre, f) * table.foldScale[group] * (height * fade);
+  p += table.fold[group] * foldRise(c * perLength, t);
 }
 
 // Where the crush puts a vertex. For each crushed face: the vertex lies `behind` metres behind the
 // face; the material within `length` of the face is squeezed so the face moves in by the crush c,
 // linearly less with depth, zero at `length`; the squeezed length comes out as folds (see
-// foldScale), as high as the squeeze needs. Most faces cost one comparison, against the reach.
-glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const glm::vec3& centre, const CrushState& state,
+// FoldField), as high as the squeeze needs. Most faces cost one comparison, against the reach.
+glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const CrushState& state,
                           const CrushTables& tables, const FaceDrawing (&drawing)[kCrushFaces],
                           const CrushLook& look) {
   glm::vec3 p = rest;
   [&]<int... f>(std::integer_sequence<int, f...>) {
-    (crushByFace<f>(p, rest, group, centre, state.faces[f], tables[size_t(f)], drawing[f], look), ...);
+    (crushByFace<f>(p, rest, group, state.faces[f], tables[size_t(f)], drawing[f], look), ...);
   }(std::make_integer_sequence<int, kCrushFaces>());
   return p;
-}
-
-// The part of a vertex's fold that depends on its rest position only: how strongly its place on
-// the fold pattern rises, as a scale of offAxis. Outward from the body's centre line across the
-// push (the bonnet buckles up, the wings out), so nothing folds into the cabin; by position, not
-// by the surface normal, so that at a sharp edge two vertices a millimetre apart do not fold
-// centimetres apart (a spike).
-float foldScale(const glm::vec3& rest, const glm::vec3& centre, int f, float behind, const CrushLook& look) {
-  const FaceFrame& frame = kFrames[f];
-  // Faded out near the centre line, where "outward" turns round: a panel crossing it (a bulkhead,
-  // a windscreen's foot) must not fold up on one side and down on the other.
-  constexpr float kCentreFade = 0.4f;  // m
-  const float radius = glm::length(offAxis(rest, centre, f));
-  if (!(radius > 1e-4f)) return 0.0f;
-  // Folds run across the face but wander (their phase drifts along the lateral axis and with
-  // depth) and vary in height, as buckles that started at different weak points do. Keyed to the
-  // rest depth, not the crushed one: neighbours that crush by different amounts (where the patch
-  // tapers off) still fold together instead of tearing apart.
-  constexpr float kTau = 2.0f * std::numbers::pi_v<float>;
-  const float lateral = rest[frame.lateral] / look.foldNoiseScale + 17.0f * float(f);
-  const float restFolds = behind / look.foldWavelength;
-  const float phase = 0.5f * kTau * restFolds + kTau * valueNoise(lateral) + 0.25f * kTau * valueNoise(lateral + 0.5f * restFolds);
-  const float strength = 0.35f + 0.65f * valueNoise(1.7f * lateral + restFolds + 41.0f);
-  return smoothstep01(radius / kCentreFade) / radius * strength * std::abs(std::sin(phase));
 }
 
 }  // namespace
@@ -271,7 +213,6 @@ float foldScale(const glm::vec3& rest, const glm::vec3& centre, int f, float beh
 // With the body, not when a face first crushes: the folds of a 260k-vertex body cost ~20 ms a face
 // (they would stall the frame a crash begins in), and the arrays are paged in at load, not then.
 void DeformableBody::Impl::prepareCrush() {
-  restCentre = 0.5f * (restBounds.min + restBounds.max);
   const uint32_t groups = topology.groupCount();
   auto tables = std::make_shared<CrushTables>();
   for (int f = 0; f < kCrushFaces; ++f) {
@@ -304,7 +245,6 @@ void DeformableBody::Impl::prepareCrush() {
     table.group.resize(groups);
     for (uint32_t g = 0; g < groups; ++g) table.group[cursor[key[g]]++] = g;
 
-    table.foldScale.resize(groups);
     table.behind.resize(groups);
     table.lateral.resize(groups);
     table.across.resize(groups);
@@ -317,11 +257,15 @@ void DeformableBody::Impl::prepareCrush() {
         table.behind[i] = table.extent - frame.sign * rest[frame.axis];
         table.lateral[i] = rest[frame.lateral];
         table.across[i] = rest[frame.across];
-        table.foldScale[g] = foldScale(rest, restCentre, f, table.behind[i], settings.crush);
         table.stripLow[size_t(s)] = std::min(table.stripLow[size_t(s)], table.lateral[i]);
         table.stripHigh[size_t(s)] = std::max(table.stripHigh[size_t(s)], table.lateral[i]);
       }
     }
+    std::vector<glm::vec3> entryRest(groups);
+    for (uint32_t i = 0; i < groups; ++i) entryRest[i] = restPositions[topology.representative[table.group[i]]];
+    const FoldField folds({frame.axis, frame.lateral, frame.across}, f, entryRest, table.behind, settings.crush);
+    table.fold.resize(groups);
+    for (uint32_t i = 0; i < groups; ++i) table.fold[table.group[i]] = folds.at(entryRest[i], table.behind[i]);
   }
   crushTables = std::move(tables);
 }
@@ -342,7 +286,6 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
   const std::span<const uint32_t> representative = topology.representative;
   const std::span<uint32_t> visitStamp = movedStamp;
   const uint32_t now = epoch;
-  const glm::vec3 centre = restCentre;
   const CrushTables& tables = *crushTables;
   const auto visit = [&](uint32_t group) {
     if constexpr (!everyGroup) {
@@ -350,7 +293,7 @@ ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
       visitStamp[group] = now;
     }
     const uint32_t r = representative[group];
-    const __m128 target = detail::vector3(crushedPosition(rest[r], group, centre, state, tables, drawing, look));
+    const __m128 target = detail::vector3(crushedPosition(rest[r], group, state, tables, drawing, look));
     if (!detail::equal3(target, detail::load3(p[r]))) mover.move(group, r, target, tally);
   };
   tally.anyInside = true;

@@ -7,6 +7,7 @@ add_executable(warp_tests
   dirty_reorder_test.cpp
   bad_input_test.cpp
   crush_test.cpp
+  folds_test.cpp
 )
 # src/warp for the internal DirtyVertexSet, whose coalescing rule is tested directly.
 target_include_directories(warp_tests PRIVATE ${CMAKE_SOURCE_DIR}/src/warp)
