@@ -187,8 +187,8 @@ glm::vec3 FoldField::at(const glm::vec3& rest, float behind) const {
     // The wing's large fold just behind the wheel arch.
     const float wingLength = 1.3f * wavelength, wingStart = archEnd_ + 0.05f;
     const float wing = hump(d, wingStart, wingLength, 0.5f) + (1.0f - window(d, wingStart, wingStart + wingLength, 0.05f)) * rise;
-    const float top = smoothstep01((direction[axes_.across] - 0.5f) / 0.4f);
-    const float side = (1.0f - top) * smoothstep01((std::abs(direction[axes_.lateral]) - 0.5f) / 0.4f);
+    const float top = smoothstep01((direction[axes_.across] - 0.2f) / 0.7f);
+    const float side = (1.0f - top) * smoothstep01((std::abs(direction[axes_.lateral]) - 0.2f) / 0.7f);
     rise = top * bonnet + side * wing + (1.0f - top - side) * 2.0f * rise;
   }
   return direction * (skin * rise);
