@@ -1,9 +1,6 @@
 #include "crumple/warp/folds.hpp"
 
-#include <glm/geometric.hpp>
-
 #include <cstdint>
-#include <limits>
 #include <numbers>
 
 namespace crumple::warp {

@@ -67,6 +67,7 @@ TEST_F(Cli, CrashesCrushAsTheCrashModelSays) {
     }
     previous = crush(j["cars"][0], "front");
     EXPECT_LE(j["deform"]["max_edge_stretch"].get<double>(), 3.0);
+    EXPECT_LE(j["deform"]["max_area_stretch"].get<double>(), 3.0) << "head-on " << speed;
   }
   const json wall = report({"--scenario", "wall", "--speed", "30", "--frames", "240"}, "wall.json");
   EXPECT_GE(crush(wall["cars"][0], "front"), 0.6);

@@ -3,7 +3,8 @@
 // the surface. What depends on the rest pose only (which fold a vertex sits on, how long and how
 // high that fold is, which way it rises) is worked out once per body and face; drawing scales it by
 // how hard the vertex's band is squeezed (foldRise). Deterministic: no state but the rest pose, the
-// face and the look.
+// face and the look. Keyed to the rest depth, not the crushed one: neighbours that crush by
+// different amounts (where the patch tapers off) still fold together instead of tearing apart.
 //
 // The folds follow the structure of a car (+Y up, front towards +Z):
 //   - irregular in spacing (each fold's length is its own) and height (each its own relief, which
