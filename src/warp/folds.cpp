@@ -179,7 +179,7 @@ glm::vec3 FoldField::at(const glm::vec3& rest, float behind) const {
     // The bonnet's (boot lid's) weak line: one large fold, highest on the centre line.
     const float bonnetLength = 1.6f * wavelength, bonnetStart = weakLine_ - 0.5f * bonnetLength;
     const float peak = 0.55f + 0.45f * std::max(0.0f, 1.0f - nl * nl);
-    const float bonnet = hump(d, bonnetStart, bonnetLength, 0.45f * peak) +
+    const float bonnet = hump(d, bonnetStart, bonnetLength, 0.4f * peak) +
                          (1.0f - window(d, bonnetStart, bonnetStart + bonnetLength, 0.05f)) * rise;
     // The wing's large fold just behind the wheel arch.
     const float wingLength = 1.3f * wavelength, wingStart = archEnd_ + 0.05f;
