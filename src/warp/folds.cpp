@@ -115,9 +115,11 @@ FoldField::FoldField(const FoldAxes& axes, int face, std::span<const glm::vec3> 
 
   // The irregular folds, from ahead of the face (the wander below may move a vertex's place
   // forward) to beyond the far end: each its own length, long and short by turns (a large lobe, then
-  // a tight crease), so that no run of them comes out evenly spaced.
+  // a tight crease), so that no run of them comes out evenly spaced. At most kMaxFolds (1.2 km of
+  // body at the default wavelength): past them a body of any finite size stays unfolded.
+  constexpr size_t kMaxFolds = 4096;
   const uint32_t seed = uint32_t(face) + 1u;
-  for (float d = -0.6f; d < depth + 1.0f;) {
+  for (float d = -0.6f; d < depth + 1.0f && foldStart_.size() < kMaxFolds;) {
     const int32_t k = int32_t(foldStart_.size());
     foldStart_.push_back(d);
     d += look.foldWavelength * (k % 2 ? 0.5f + 0.35f * hash01(seed, k) : 1.0f + 0.6f * hash01(seed, k));

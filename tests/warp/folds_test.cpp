@@ -129,6 +129,26 @@ TEST(Folds, TheSameRestPoseAndFaceGiveTheSameFoldsAndFacesDiffer) {
   EXPECT_GT(differ, mesh.positions.size() / 4) << "each face folds its own way";
 }
 
+// Bodies no car is: one 2e30 m long, one flat, one a single point. Built in bounded time, and
+// every fold finite.
+TEST(Folds, BodiesOfAnySizeGetFiniteFolds) {
+  const std::vector<std::vector<glm::vec3>> bodies = {
+      {{0.0f, 0.0f, 1e30f}, {1.0f, 1.0f, -1e30f}, {-1.0f, 0.5f, 0.0f}},
+      {{-1.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}},
+      {{0.5f, 0.5f, 0.5f}},
+  };
+  for (const std::vector<glm::vec3>& rest : bodies) {
+    const float front = std::max_element(rest.begin(), rest.end(), [](const glm::vec3& a, const glm::vec3& b) { return a.z < b.z; })->z;
+    std::vector<float> behind;
+    for (const glm::vec3& p : rest) behind.push_back(front - p.z);
+    const FoldField field({2, 0, 1}, int(CrushFace::Front), rest, behind, CrushLook{});
+    for (size_t i = 0; i < rest.size(); ++i) {
+      const glm::vec3 fold = field.at(rest[i], behind[i]);
+      EXPECT_TRUE(std::isfinite(fold.x) && std::isfinite(fold.y) && std::isfinite(fold.z)) << i;
+    }
+  }
+}
+
 // An offset crush: 0.9 m over the left 0.6 m, falling to none over the next 0.6 m (as steep as
 // the edge of a head-on's patch: 1.5 m of crush per metre across); neither edges nor triangle
 // areas stretch past the contract's bound of 3.
