@@ -18,8 +18,10 @@ float hash01(uint32_t x) {
 }
 float hash01(uint32_t seed, int32_t i) { return hash01(uint32_t(i) * 0x27D4EB2Fu + seed * 0x165667B1u); }
 
-// Smooth value noise in [0, 1).
+// Smooth value noise in [0, 1). Repeats every 2^20 (fmod is exact, so x within that is unchanged),
+// so that the cell of any finite x fits an int.
 float valueNoise(float x, uint32_t seed) {
+  x = std::fmod(x, 1048576.0f);
   const float cell = std::floor(x);
   const int32_t i = int32_t(cell);
   const float a = hash01(seed, i), b = hash01(seed, i + 1);

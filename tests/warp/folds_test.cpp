@@ -129,11 +129,12 @@ TEST(Folds, TheSameRestPoseAndFaceGiveTheSameFoldsAndFacesDiffer) {
   EXPECT_GT(differ, mesh.positions.size() / 4) << "each face folds its own way";
 }
 
-// Bodies no car is: one 2e30 m long, one flat, one a single point. Built in bounded time, and
+// Bodies no car is: one 2e30 m long, one as wide and high, one flat, one a single point. Built in bounded time, and
 // every fold finite.
 TEST(Folds, BodiesOfAnySizeGetFiniteFolds) {
   const std::vector<std::vector<glm::vec3>> bodies = {
       {{0.0f, 0.0f, 1e30f}, {1.0f, 1.0f, -1e30f}, {-1.0f, 0.5f, 0.0f}},
+      {{-1e30f, -1e30f, 1.0f}, {1e30f, 1e30f, 0.0f}, {0.0f, 0.0f, 0.5f}},
       {{-1.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}},
       {{0.5f, 0.5f, 0.5f}},
   };
