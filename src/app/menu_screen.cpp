@@ -118,6 +118,7 @@ class MenuScreen : public Screen {
     const MenuChoices& c = loop.settings().menu;
     Options options = loop.options();
     options.scenario.kind = game::parseScenarioKind(c.mode).value_or(game::ScenarioKind::Race);
+    if (!options.speedGiven) options.scenario.speed = game::defaultSpeed(options.scenario.kind);
     // Crash tests drive themselves; the player drives in a race and a derby.
     const bool drives = options.scenario.kind == game::ScenarioKind::Race || options.scenario.kind == game::ScenarioKind::Derby;
     options.scenarioGiven = !drives;

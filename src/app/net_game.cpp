@@ -142,16 +142,24 @@ class OwnCar {
   }
 
   // The input of this frame when no one is at the wheel: the car's driver sees the predicted car
-  // and the others where they are drawn.
-  physics::VehicleInput driverInput(const std::vector<net::CarSnapshot>& drawn, double serverStep) {
+  // and the others where they are drawn, with the damage the server sent. To a derby driver here a
+  // car is out when its damage wrecks it (a car wrecked for standing still looks in: only the server
+  // knows the drivers' inputs).
+  physics::VehicleInput driverInput(const std::vector<net::CarSnapshot>& drawn, const std::vector<physics::DamageState>& damage,
+                                    double serverStep) {
     if (drawn.empty()) return {};
     std::vector<glm::dvec2> positions;
+    std::vector<game::CarView> views;
     for (size_t i = 0; i < drawn.size(); ++i) {
-      const glm::dvec3 p = int(i) == car_ ? predicted_.chassis.position : drawn[i].chassis.position;
-      positions.push_back({p.x, p.z});
+      const physics::VehicleState state = net::vehicleStateOf(int(i) == car_ && havePrediction_ ? predicted_ : drawn[i]);
+      positions.push_back({state.chassis.position.x, state.chassis.position.z});
+      const physics::CrashSettings& crash = scene_.world().carSettings(int(i)).crash;
+      const bool out = game::engineDead(damage[i], crash) || game::axleLost(damage[i]);
+      if (scene_.derby()) views.push_back(game::carViewOf(state, damage[i], crash, !out));
     }
     const physics::VehicleState self = net::vehicleStateOf(havePrediction_ ? predicted_ : drawn[size_t(car_)]);
-    return scene_.driver(car_).drive(game::DriverView{self, positions, car_, started(serverStep), kFrameSeconds});
+    return scene_.driver(car_).drive(game::DriverView{self, positions, car_, started(serverStep), kFrameSeconds, &damage[size_t(car_)],
+                                                      views, &scene_.world().carSettings(car_)});
   }
 
   // This frame's input, applied from server step `serverStep` (when it reaches the server); returns the car as drawn now (the
@@ -348,7 +356,7 @@ int runClient(const Options& options) {
       if (view->closeRequested()) break;
       input = mapper.update(view->input().controls(), kFrameSeconds);
     } else if (!watching) {
-      input = own.driverInput(drawn, arrival);
+      input = own.driverInput(drawn, damage, arrival);
     }
     client->sendInput({0, input, reset});
     // A dent is drawn when the interpolated poses reach the step it happened in, so the crash and

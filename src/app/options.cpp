@@ -251,7 +251,11 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
          o.replayPath = v;
          o.menuSkipped = true;
        }},
-      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, ranges::kMinSpeed, ranges::kMaxSpeed); }},
+      {"--speed",
+       [&](const std::string& v) {
+         o.scenario.speed = parseNumber("--speed", v, ranges::kMinSpeed, ranges::kMaxSpeed);
+         o.speedGiven = true;
+       }},
       {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, ranges::kMinOverlap, ranges::kMaxOverlap); }},
       {"--angle",
        [&](const std::string& v) {
@@ -334,6 +338,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
       if (given(serverOnly) && o.serve.empty()) fail(serverOnly, "only with --serve");
     if (!o.join.empty() && o.scenarioGiven) fail("--scenario", "the server chooses the scenario; give it to --serve");
     if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
+    if (!o.speedGiven) o.scenario.speed = game::defaultSpeed(o.scenario.kind);
     // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
     if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)
       fail("--speed", "must be at least 1 m/s (0 is valid for --scenario pull only)");

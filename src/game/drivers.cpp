@@ -68,6 +68,18 @@ bool StuckRecovery::update(double speed, bool wantsToMove, bool turnedAround, do
   return false;
 }
 
+CarView carViewOf(const physics::VehicleState& state, const physics::DamageState& damage, const physics::CrashSettings& crash,
+                  bool active) {
+  const auto lost = std::count_if(damage.wheels.begin(), damage.wheels.end(), [](const physics::WheelDamage& w) { return w.detached; });
+  CarView v;
+  v.position = {state.chassis.position.x, state.chassis.position.z};
+  v.velocity = {state.velocity.x, state.velocity.z};
+  v.heading = carHeading(state);
+  v.health = std::clamp(1.0 - 0.6 * damage.engineLoss / crash.maxEngineLoss - 0.2 * double(lost), 0.0, 1.0);
+  v.active = active;
+  return v;
+}
+
 DamageSense senseDamage(const physics::DamageState& damage) {
   DamageSense sense;
   double front = 0.0, rear = 0.0;

@@ -78,6 +78,8 @@ const char* scenarioName(ScenarioKind kind) {
   return "?";
 }
 
+double defaultSpeed(ScenarioKind kind) { return kind == ScenarioKind::Pull ? 23.0 : 30.0; }
+
 Session::Session(const ScenarioSettings& settings) : settings_(settings) {
   if (settings_.opponents < 0) settings_.opponents = defaultOpponents(settings_.kind);
   if (settings_.opponents > kMaxOpponents) throw std::invalid_argument("at most " + std::to_string(kMaxOpponents) + " opponents");
@@ -243,18 +245,9 @@ void Session::buildDerby() {
 }
 
 std::vector<CarView> Session::carViews() const {
-  std::vector<CarView> views(static_cast<size_t>(carCount()));
-  for (int i = 0; i < carCount(); ++i) {
-    const physics::VehicleState state = world_->car(i);
-    const physics::DamageState& damage = world_->damage(i);
-    const auto lost = std::count_if(damage.wheels.begin(), damage.wheels.end(), [](const physics::WheelDamage& w) { return w.detached; });
-    CarView& v = views[size_t(i)];
-    v.position = {state.chassis.position.x, state.chassis.position.z};
-    v.velocity = {state.velocity.x, state.velocity.z};
-    v.heading = carHeading(state);
-    v.health = std::clamp(1.0 - 0.6 * damage.engineLoss / world_->carSettings(i).crash.maxEngineLoss - 0.2 * double(lost), 0.0, 1.0);
-    v.active = !derby_ || !derby_->cars()[size_t(i)].wrecked;
-  }
+  std::vector<CarView> views;
+  for (int i = 0; i < carCount(); ++i)
+    views.push_back(carViewOf(world_->car(i), world_->damage(i), world_->carSettings(i).crash, !derby_ || !derby_->cars()[size_t(i)].wrecked));
   return views;
 }
 

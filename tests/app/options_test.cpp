@@ -188,6 +188,16 @@ TEST(Options, EveryOptionLandsInItsField) {
   EXPECT_FALSE(o.vsync);
 }
 
+TEST(Options, ThePullTestHitsItsPostAtASpeedThatBendsTheWheelUnlessToldOtherwise) {
+  EXPECT_DOUBLE_EQ(parseOptions({"--scenario", "pull"}).options.scenario.speed, 23.0);
+  EXPECT_DOUBLE_EQ(parseOptions({"--scenario", "pull"}).options.scenario.speed, game::defaultSpeed(game::ScenarioKind::Pull));
+  EXPECT_DOUBLE_EQ(parseOptions({"--scenario", "pull", "--speed", "30"}).options.scenario.speed, 30.0);
+  EXPECT_DOUBLE_EQ(parseOptions({"--speed", "0", "--scenario", "pull"}).options.scenario.speed, 0.0);
+  EXPECT_DOUBLE_EQ(parseOptions({"--scenario", "wall"}).options.scenario.speed, 30.0);
+  EXPECT_FALSE(parseOptions({"--scenario", "pull"}).options.speedGiven);
+  EXPECT_TRUE(parseOptions({"--speed", "12"}).options.speedGiven);
+}
+
 TEST(Options, WindowedRunWithScreenshotAndEveryScenario) {
   ParseResult result = parseOptions({"--screenshot", "shot.png", "--frames", "1"});
   ASSERT_EQ(result.error, "");

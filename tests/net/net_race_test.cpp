@@ -463,6 +463,35 @@ TEST_F(NetRace, OwnCarAnswersAtOnceThrough100MsRoundTripAnd2PercentLoss) {
   EXPECT_GT(n["correction_m"]["p99"].get<double>(), 0.0);
 }
 
+TEST_F(NetRace, AServedDerbyEndsAtItsWinnerWithTheSameDerbyAndBodiesEverywhere) {
+  // Both cars are the players', their derby drivers run on the headless clients: they meet within
+  // 3 s and the derby has its winner by about 15 s (measured 12.6-13.5 s on seeds 1, 3 and 4), long
+  // before --frames runs out. The network runs in real time, so the bound is the derby's length.
+  auto s = server(2, 3600, {"--scenario", "derby", "--opponents", "1", "--seed", "1"});
+  auto a = client("a");
+  auto b = client("b");
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
+  ASSERT_EQ(a->wait(kDeadline), 0) << a->err();
+  ASSERT_EQ(b->wait(kDeadline), 0) << b->err();
+  const json rs = report("server"), ra = report("a"), rb = report("b");
+  ASSERT_TRUE(rs.contains("derby")) << rs.dump();
+  const json& derby = rs["derby"];
+  const int winner = derby["winner"].get<int>();
+  std::cout << "served derby: " << derby.dump() << '\n';
+  ASSERT_GE(winner, 0);
+  EXPECT_LT(rs["frames"].get<long>(), 3600) << "the derby ends the session at its winner";
+  EXPECT_EQ(ra["derby"], derby);
+  EXPECT_EQ(rb["derby"], derby);
+  EXPECT_EQ(hashes(ra), hashes(rs));
+  EXPECT_EQ(hashes(rb), hashes(rs));
+  ASSERT_EQ(rs["cars"].size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(rs["cars"][i]["driver"], "remote") << i;
+    EXPECT_EQ(rs["cars"][i]["wrecked"].get<bool>(), int(i) != winner) << i;
+    EXPECT_GT(rs["cars"][i]["damage_dealt_kj"].get<double>(), 0.0) << "they met: " << i;
+  }
+}
+
 TEST_F(NetRace, AnEndLostForSecondsStillReachesThePlayer) {
   // Every datagram with the End in it is lost for 1.6 s: ENet's resends back off (doubling), so the
   // one that gets through comes seconds after the race ended. The server must still be there.

@@ -22,6 +22,7 @@ struct Options {
   CarOverrides car;                    // --car-forward, --car-length
   game::ScenarioSettings scenario;
   bool scenarioGiven = false;          // --scenario on the command line: every car drives itself
+  bool speedGiven = false;             // --speed on the command line; else the scenario's default speed
   bool deform = true;
   bool effects = true;                 // sparks, smoke, skid marks and the HUD's damage diagram
   warp::WarpSettings warp;

@@ -21,6 +21,10 @@ struct CarView {
   bool active = true;        // still in the game (a wreck is only an obstacle)
 };
 
+// How a car with this state and damage looks to a derby driver; `active` as the caller knows it.
+CarView carViewOf(const physics::VehicleState& state, const physics::DamageState& damage, const physics::CrashSettings& crash,
+                  bool active);
+
 // What a driver sees each step.
 struct DriverView {
   const physics::VehicleState& self;

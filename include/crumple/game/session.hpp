@@ -37,9 +37,13 @@ enum class ScenarioKind {
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
 const char* scenarioName(ScenarioKind kind);
 
+// m/s, the closing speed a scenario runs at unless one is asked for: 30, and 23 for the pull test,
+// whose post tears the front-left wheel off from about 26 m/s instead of bending it.
+double defaultSpeed(ScenarioKind kind);
+
 struct ScenarioSettings {
   ScenarioKind kind = ScenarioKind::Race;
-  double speed = 30.0;      // m/s, closing speed of the scripted scenarios (pull: may be 0)
+  double speed = 30.0;      // m/s, closing speed of the scripted scenarios (pull: may be 0; see defaultSpeed)
   double overlap = 0.5;     // headon: share of the width the two fronts overlap, 0..1 (0.5: offset test)
   double angle = 15.0;      // swipe: degrees between car 0's heading and the wall, (0, 90]
   int opponents = -1;       // -1: the scenario's default (race 3, pileup 7, arena 11, headon 1, wall 0)
