@@ -174,7 +174,7 @@ std::string usage() {
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
          "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena|swipe|derby   the race, a scripted crash or a derby (default: race)\n"
-         "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
+         "  --speed V                  closing speed of scripted scenarios, m/s (default 30, pull 23)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --angle DEG                swipe: degrees between the car's heading and the wall, (0, 90] (default 15)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"

@@ -90,14 +90,16 @@ TEST_F(Cli, ScriptedCrashesHappenWithinThreeSeconds) {
 
 TEST_F(Cli, DamageChangesHandlingAndBreaksThings) {
   const json clean = report({"--scenario", "pull", "--speed", "0", "--frames", "900"}, "pull0.json");
-  const json bent = report({"--scenario", "pull", "--speed", "20", "--frames", "900"}, "pull20.json");
+  // At its own speed (23 m/s) the post bends the wheel: measured toe 2.7 degrees, drift +23.7.
+  const json bent = report({"--scenario", "pull", "--frames", "900"}, "pull.json");
   ASSERT_TRUE(clean["cars"][0]["drift_deg"].is_number());
   ASSERT_TRUE(bent["cars"][0]["drift_deg"].is_number());
-  std::printf("[ measured ] pull drift: %.2f deg undamaged, %.2f deg after a 20 m/s post\n",
+  std::printf("[ measured ] pull drift: %.2f deg undamaged, %.2f deg after the post\n",
               clean["cars"][0]["drift_deg"].get<double>(), bent["cars"][0]["drift_deg"].get<double>());
   EXPECT_LT(std::abs(clean["cars"][0]["drift_deg"].get<double>()), 1.0);
-  EXPECT_GE(bent["cars"][0]["drift_deg"].get<double>(), 5.0) << "pulled towards the damaged front-left";
-  EXPECT_GT(bent["cars"][0]["damage"]["wheels"][0]["toe_deg"].get<double>(), 0.0);
+  EXPECT_GE(bent["cars"][0]["drift_deg"].get<double>(), 15.0) << "pulled towards the damaged front-left";
+  EXPECT_GT(bent["cars"][0]["damage"]["wheels"][0]["toe_deg"].get<double>(), 1.0);
+  EXPECT_FALSE(bent["cars"][0]["damage"]["wheels"][0]["detached"].get<bool>()) << "bent, not torn off";
   // Until the window is over there is no figure.
   const json early = report({"--scenario", "pull", "--speed", "20", "--frames", "300"}, "pull-early.json");
   EXPECT_TRUE(early["cars"][0]["drift_deg"].is_null());

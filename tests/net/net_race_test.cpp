@@ -463,33 +463,38 @@ TEST_F(NetRace, OwnCarAnswersAtOnceThrough100MsRoundTripAnd2PercentLoss) {
   EXPECT_GT(n["correction_m"]["p99"].get<double>(), 0.0);
 }
 
-TEST_F(NetRace, AServedDerbyEndsAtItsWinnerWithTheSameDerbyAndBodiesEverywhere) {
+TEST_F(NetRace, AServedDerbyGivesEveryProcessTheSameDerbyAndBodies) {
   // Both cars are the players', their derby drivers run on the headless clients: they meet within
-  // 3 s and the derby has its winner by about 15 s (measured 12.6-13.5 s on seeds 1, 3 and 4), long
-  // before --frames runs out. The network runs in real time, so the bound is the derby's length.
+  // 3 s. How soon the derby has its winner depends on the players' timing: measured on seed 1,
+  // 12.6-13.4 s in 6 of 10 runs, 27.6 and 41.5 s in two, and in one the two cars shoved each other
+  // about for all 60 s of --frames without either being wrecked. The network runs in real time, so
+  // the deadline leaves room for the whole 60 s.
   auto s = server(2, 3600, {"--scenario", "derby", "--opponents", "1", "--seed", "1"});
   auto a = client("a");
   auto b = client("b");
-  ASSERT_EQ(s->wait(kDeadline), 0) << s->err();
-  ASSERT_EQ(a->wait(kDeadline), 0) << a->err();
-  ASSERT_EQ(b->wait(kDeadline), 0) << b->err();
+  constexpr double kDerbyDeadline = 90.0;  // s: the whole 60 s of --frames and a loaded machine's start-up
+  ASSERT_EQ(s->wait(kDerbyDeadline), 0) << s->err();
+  ASSERT_EQ(a->wait(kDerbyDeadline), 0) << a->err();
+  ASSERT_EQ(b->wait(kDerbyDeadline), 0) << b->err();
   const json rs = report("server"), ra = report("a"), rb = report("b");
   ASSERT_TRUE(rs.contains("derby")) << rs.dump();
   const json& derby = rs["derby"];
-  const int winner = derby["winner"].get<int>();
   std::cout << "served derby: " << derby.dump() << '\n';
-  ASSERT_GE(winner, 0);
-  EXPECT_LT(rs["frames"].get<long>(), 3600) << "the derby ends the session at its winner";
+  // Won or not, every process has the server's derby and bodies.
   EXPECT_EQ(ra["derby"], derby);
   EXPECT_EQ(rb["derby"], derby);
   EXPECT_EQ(hashes(ra), hashes(rs));
   EXPECT_EQ(hashes(rb), hashes(rs));
   ASSERT_EQ(rs["cars"].size(), 2u);
+  const int winner = derby["winner"].get<int>();
   for (size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(rs["cars"][i]["driver"], "remote") << i;
-    EXPECT_EQ(rs["cars"][i]["wrecked"].get<bool>(), int(i) != winner) << i;
+    EXPECT_EQ(rs["cars"][i]["wrecked"].get<bool>(), winner >= 0 && int(i) != winner) << i;
     EXPECT_GT(rs["cars"][i]["damage_dealt_kj"].get<double>(), 0.0) << "they met: " << i;
   }
+  // The winner ends the session, before --frames runs out; without one it lasts all of them.
+  if (winner >= 0) EXPECT_LT(rs["frames"].get<long>(), 3600);
+  else EXPECT_EQ(rs["frames"].get<long>(), 3600);
 }
 
 TEST_F(NetRace, AnEndLostForSecondsStillReachesThePlayer) {
