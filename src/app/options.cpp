@@ -177,7 +177,7 @@ std::string usage() {
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
          "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena|swipe|derby   the race, a scripted crash or a derby (default: race)\n"
-         "  --speed V                  closing speed of scripted scenarios, m/s (default 30)\n"
+         "  --speed V                  closing speed of scripted scenarios, m/s (default 30, pull 23)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --angle DEG                swipe: degrees between the car's heading and the wall, (0, 90] (default 15)\n"
          "  --opponents N --laps N --seed S      race set-up (defaults 3, 3, 1)\n"
@@ -254,7 +254,11 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
          o.replayPath = v;
          o.menuSkipped = true;
        }},
-      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, ranges::kMinSpeed, ranges::kMaxSpeed); }},
+      {"--speed",
+       [&](const std::string& v) {
+         o.scenario.speed = parseNumber("--speed", v, ranges::kMinSpeed, ranges::kMaxSpeed);
+         o.speedGiven = true;
+       }},
       {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, ranges::kMinOverlap, ranges::kMaxOverlap); }},
       {"--angle",
        [&](const std::string& v) {
@@ -339,6 +343,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
     for (const char* drawing : {"--warp", "--mode", "--no-deform"})
       if (given(drawing) && !o.join.empty()) fail(drawing, "the server chooses how the bodies are drawn; give it to --serve");
     if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
+    if (!o.speedGiven) o.scenario.speed = game::defaultSpeed(o.scenario.kind);
     // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
     if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)
       fail("--speed", "must be at least 1 m/s (0 is valid for --scenario pull only)");
