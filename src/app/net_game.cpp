@@ -458,7 +458,7 @@ ClientRace playRace(const Options& options, const PreparedCar& car, const net::H
       if (view->closeRequested()) break;
       input = mapper.update(view->input().controls(), kFrameSeconds);
     } else if (!watching) {
-      input = own.driverInput(drawn, damage, arrival);
+      input = own.driverInput(drawn, feed.damage(), arrival);
     }
     client->sendInput({0, input, reset});
     const double drawStep = client->drawStep();

@@ -526,7 +526,7 @@ TEST_F(NetRace, BadPacketsAreDroppedWithOneLineAndTheServerGoesOn) {
         std::vector<uint8_t>(hello.begin(), hello.end() - 3),      // truncated
         std::vector<uint8_t>(net::kMaxPacketBytes + 4000, 0x43),   // oversized
         net::encode(net::Input{}),                                 // Input before Hello
-        net::encode(net::End{3}),                                  // a server's message
+        net::encode(net::End{3, std::nullopt}),                    // a server's message
     };
     for (const auto& packet : bad) raw.send(peer, net::kReliableChannel, packet, true);
     for (int i = 0; i < 50; ++i) raw.service(10);  // deliver them

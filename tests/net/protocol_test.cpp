@@ -224,7 +224,7 @@ TEST(Protocol, OtherMessagesRoundTrip) {
   EXPECT_EQ(gi.input.steer, -1.0);
   EXPECT_TRUE(gi.input.handbrake);
   EXPECT_TRUE(gi.reset);
-  EXPECT_EQ(roundTrip(net::End{600}).step, 600u);
+  EXPECT_EQ(roundTrip(net::End{600, std::nullopt}).step, 600u);
 }
 
 // How the server draws the bodies reaches its players: every combination, and nothing else.
@@ -294,14 +294,14 @@ TEST(Protocol, EveryTruncationIsRefused) {
 }
 
 TEST(Protocol, ForeignVersionsOversizedAndOutOfRangeAreRefusedWithAReason) {
-  std::vector<uint8_t> bytes = encode(net::End{1});
+  std::vector<uint8_t> bytes = encode(net::End{1, std::nullopt});
   bytes[4] = uint8_t(net::kProtocolVersion + 1);
   const std::string foreign = "wrong protocol version " + std::to_string(net::kProtocolVersion + 1);
   EXPECT_NE(decode(bytes).error.find(foreign), std::string::npos) << decode(bytes).error;
-  bytes = encode(net::End{1});
+  bytes = encode(net::End{1, std::nullopt});
   bytes[0] = 'X';
   EXPECT_EQ(decode(bytes).error, "not a Crumple packet");
-  bytes = encode(net::End{1});
+  bytes = encode(net::End{1, std::nullopt});
   bytes[6] = 99;
   EXPECT_EQ(decode(bytes).error, "unknown message type 99");
   EXPECT_NE(decode(std::vector<uint8_t>(net::kMaxPacketBytes + 1, 0)).error.find("oversized"), std::string::npos);
@@ -405,7 +405,7 @@ TEST(Protocol, AnEndCarriesTheDerbyWhole) {
   EXPECT_TRUE(got.derby->cars[0].wrecked);
   EXPECT_EQ(got.derby->cars[0].damageDealt, 41000.0);
   EXPECT_EQ(got.derby->cars[2].score, 20.0005);
-  EXPECT_FALSE(roundTrip(net::End{1}).derby.has_value());
+  EXPECT_FALSE(roundTrip(net::End{1, std::nullopt}).derby.has_value());
   // Truncated anywhere, or naming a car beyond the field: refused.
   const std::vector<uint8_t> bytes = net::encode(end);
   for (size_t n = 0; n < bytes.size(); ++n) EXPECT_FALSE(net::decode(std::span(bytes).first(n)).ok()) << n;
