@@ -37,7 +37,7 @@ std::optional<PreparedCar> prepareCarOrSay(const std::string& path, const CarOve
 physics::VehicleSettings vehicleSettingsFor(const model::CarFit& fit, physics::VehicleSettings base) {
   const physics::VehicleSettings defaults;
   const auto& w = fit.wheels;  // FL, FR, RL, RR
-  base.suspensionStiffness = defaults.suspensionStiffness * fit.mass / defaults.mass;
+  base.suspension.stiffness = defaults.suspension.stiffness * fit.mass / defaults.mass;
   base.mass = fit.mass;
   base.chassisHalfExtents = fit.lowerBody.halfExtents;
   // The greenhouse; a body with none (a flatbed, a toy) gets a thin one on its top, where a roof hit

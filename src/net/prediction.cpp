@@ -53,9 +53,9 @@ CarSnapshot OwnCarPrediction::predictWith(const CarSnapshot& from, double fromSt
       t = until;
       continue;
     }
-    const double limit = vehicle_.maxSteer + (vehicle_.steerAtSpeed - vehicle_.maxSteer) * std::min(1.0, std::abs(speed) / vehicle_.highSpeed);
+    const double limit = vehicle_.steering.maxAngle + (vehicle_.steering.angleAtSpeed - vehicle_.steering.maxAngle) * std::min(1.0, std::abs(speed) / vehicle_.steering.highSpeed);
     const double target = std::clamp(applied.steer, -1.0, 1.0) * limit;
-    car.steerAngle += std::clamp(target - car.steerAngle, -vehicle_.steerRate * dt, vehicle_.steerRate * dt);
+    car.steerAngle += std::clamp(target - car.steerAngle, -vehicle_.steering.rate * dt, vehicle_.steering.rate * dt);
     const double braking = std::min(1.0, applied.brake + (applied.handbrake ? kHandbrakeShare : 0.0));
     double accel = applied.throttle * kThrottleAccel - braking * kBrakeAccel * (speed > 0.0 ? 1.0 : -1.0);
     if (car.gear < 0) accel = -accel;

@@ -1,6 +1,8 @@
 add_library(crumple_physics
   world.cpp
   vehicle.cpp
+  vehicle_drive.cpp
+  vehicle_settings.cpp
   damage.cpp
   parts.cpp
   debris.cpp

@@ -1,5 +1,7 @@
 #include "debris.hpp"
 
+#include "ode_math.hpp"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -33,8 +35,6 @@ glm::dvec3 flingDirection(const PartSettings& part, const ZoneCrush& crush) {
   const glm::dvec3 along = acrossTheEnd ? glm::dvec3(side, 0.0, 0.0) : glm::dvec3(0.0, 0.0, side);
   return glm::normalize(glm::dvec3(0.0, 1.0, 0.0) + along);
 }
-
-glm::dvec3 toGlm(const dReal* v) { return {v[0], v[1], v[2]}; }
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "vehicle.hpp"
 
+#include "ode_math.hpp"
+
 #include "crumple/physics/glass.hpp"
 
 #include <glm/geometric.hpp>
@@ -7,9 +9,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <numbers>
-#include <stdexcept>
-#include <string>
 #include <utility>
 
 namespace crumple::physics {
@@ -17,74 +16,10 @@ namespace {
 
 // Wheels need ~240 rad/s at 80 m/s, plus room for wheelspin (the chassis: kMaxBodySpin).
 constexpr double kMaxWheelSpin = 450.0;    // rad/s
-constexpr double kPedalOn = 0.1;           // pedal travel that counts as pressed for gear selection
 // Beyond these a body has blown up even if its numbers are still finite.
 constexpr double kMaxSanePosition = 1e6;   // m
 constexpr double kMaxSaneSpeed = 1e3;      // m/s
 constexpr double kMaxSaneSpin = 1e4;       // rad/s
-
-glm::dvec3 toGlm(const dReal* v) { return {v[0], v[1], v[2]}; }
-
-glm::dvec3 bodyAxis(dBodyID b, double x, double y, double z) {
-  dVector3 r;
-  dBodyVectorToWorld(b, x, y, z, r);
-  return toGlm(r);
-}
-
-glm::dvec3 hingeAxle(dJointID j) {
-  dVector3 a;
-  dJointGetHinge2Axis2(j, a);
-  return toGlm(a);
-}
-
-bool isRearWheel(int wheel) { return wheel >= 2; }
-
-// Spring/damper (kp N/m, kd N·s/m) as the ERP/CFM pair that makes ODE's soft constraint behave
-// like it over one step of h seconds (ODE manual, "How to use ERP and CFM").
-struct SoftConstraint {
-  double erp;
-  double cfm;
-};
-SoftConstraint springDamper(double kp, double kd, double h) {
-  return {h * kp / (h * kp + kd), 1.0 / (h * kp + kd)};
-}
-
-// ODE ignores a low stop above the high stop (some versions) so the stop on the side the angle
-// moves towards is set first; lo == hi pins the steering angle exactly.
-void setSteerStops(dJointID j, double angle) {
-  if (angle > dJointGetHinge2Param(j, dParamHiStop)) {
-    dJointSetHinge2Param(j, dParamHiStop, angle);
-    dJointSetHinge2Param(j, dParamLoStop, angle);
-  } else {
-    dJointSetHinge2Param(j, dParamLoStop, angle);
-    dJointSetHinge2Param(j, dParamHiStop, angle);
-  }
-}
-
-// N·m at full throttle; flat below the first point, zero above the last (rev limiter).
-double engineTorque(const VehicleSettings& s, double rpm) {
-  const auto& c = s.torqueCurve;
-  if (rpm <= c.front()[0]) return c.front()[1];
-  if (rpm > c.back()[0]) return 0.0;
-  const auto hi = std::find_if(c.begin(), c.end(), [rpm](const auto& p) { return p[0] >= rpm; });
-  const auto lo = hi - 1;
-  const double t = (rpm - (*lo)[0]) / ((*hi)[0] - (*lo)[0]);
-  return (*lo)[1] + t * ((*hi)[1] - (*lo)[1]);
-}
-
-double overallRatio(const VehicleSettings& s, int gear) {
-  return (gear > 0 ? s.gearRatios[static_cast<size_t>(gear - 1)] : s.reverseRatio) * s.finalDrive;
-}
-
-double rpmFromSpin(double wheelSpin, double ratio) { return std::abs(wheelSpin) * ratio * 60.0 / (2.0 * std::numbers::pi); }
-
-// The lowest forward gear that is not past the up-shift point at this speed (most torque).
-int gearForSpeed(const VehicleSettings& s, double speed) {
-  const int top = static_cast<int>(s.gearRatios.size());
-  for (int g = 1; g < top; ++g)
-    if (rpmFromSpin(speed / s.wheelRadius, overallRatio(s, g)) < s.shiftUpRpm) return g;
-  return top;
-}
 
 void setBodyAtRest(dBodyID b, const BodyPose& p) {
   dBodySetPosition(b, p.position[0], p.position[1], p.position[2]);
@@ -95,78 +30,15 @@ void setBodyAtRest(dBodyID b, const BodyPose& p) {
   dBodySetTorque(b, 0, 0, 0);
 }
 
-void resetControls(Vehicle& v) {
-  v.steerAngle = 0.0;
-  v.gear = 1;
-  v.rpm = v.settings.idleRpm;
-  v.shiftTimer = 0.0;
-  for (const auto& j : v.suspension)
-    if (j) setSteerStops(j.get(), 0.0);
-}
-
 bool finite(const dReal* v, int n) {
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) return false;
   return true;
 }
 
-double length3(const dReal* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
-void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("VehicleSettings: ") + what);
-}
-
 constexpr double kThinnestBlock = 0.05;  // m; a crushed block keeps this much so ODE's box stays valid
 
 }  // namespace
-
-void validate(const VehicleSettings& s) {
-  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  const auto nonNegative = [](double x) { return std::isfinite(x) && x >= 0.0; };
-  require(positive(s.mass), "mass must be > 0");
-  require(positive(s.chassisHalfExtents.x) && positive(s.chassisHalfExtents.y) && positive(s.chassisHalfExtents.z),
-          "chassisHalfExtents must be > 0");
-  require(positive(s.chassisCentreHeight), "chassisCentreHeight must be > 0");
-  require(nonNegative(s.centreOfMassDrop) && s.centreOfMassDrop < s.chassisHalfExtents.y,
-          "centreOfMassDrop must be in [0, chassisHalfExtents.y)");
-  require(positive(s.wheelRadius) && s.wheelRadius < s.chassisCentreHeight, "wheelRadius must be in (0, chassisCentreHeight)");
-  require(positive(s.wheelWidth) && positive(s.wheelMass), "wheelWidth and wheelMass must be > 0");
-  require(positive(s.wheelTrackHalf) && positive(s.wheelBaseFront) && positive(s.wheelBaseRear),
-          "wheelTrackHalf, wheelBaseFront and wheelBaseRear must be > 0");
-  require(positive(s.suspensionStiffness) && nonNegative(s.suspensionDamping), "suspension stiffness must be > 0, damping >= 0");
-  require(nonNegative(s.maxSteer) && nonNegative(s.steerAtSpeed) && positive(s.highSpeed) && positive(s.steerRate),
-          "steering limits must be >= 0, highSpeed and steerRate > 0");
-  require(!s.torqueCurve.empty(), "torqueCurve must have at least one point");
-  for (size_t i = 0; i < s.torqueCurve.size(); ++i) {
-    require(nonNegative(s.torqueCurve[i][0]) && nonNegative(s.torqueCurve[i][1]), "torqueCurve values must be finite and >= 0");
-    require(i == 0 || s.torqueCurve[i][0] > s.torqueCurve[i - 1][0], "torqueCurve rpm must increase");
-  }
-  require(!s.gearRatios.empty(), "gearRatios must not be empty");
-  for (double r : s.gearRatios) require(positive(r), "gearRatios must be > 0");
-  require(positive(s.reverseRatio) && positive(s.finalDrive), "reverseRatio and finalDrive must be > 0");
-  require(positive(s.idleRpm) && positive(s.shiftDownRpm) && s.shiftUpRpm > s.shiftDownRpm,
-          "idleRpm and shiftDownRpm must be > 0 and shiftUpRpm > shiftDownRpm");
-  require(nonNegative(s.brakeTorque) && nonNegative(s.handbrakeTorque) && nonNegative(s.rollingResistanceTorque),
-          "brake, handbrake and rolling resistance torques must be >= 0");
-  require(nonNegative(s.antiRollStiffness), "antiRollStiffness must be >= 0");
-  require(nonNegative(s.tyreFriction) && nonNegative(s.tyreLateralFriction) && nonNegative(s.rearLateralFrictionScale) &&
-              nonNegative(s.handbrakeLateralFrictionScale),
-          "tyre friction and its scales must be >= 0");
-  require(nonNegative(s.tyreSlipPerSpeed) && nonNegative(s.tyreLongitudinalSlipPerSpeed), "tyre slip must be >= 0");
-  require(positive(s.tyreStiffness) && nonNegative(s.tyreDamping), "tyreStiffness must be > 0, tyreDamping >= 0");
-  require(nonNegative(s.shiftDelay) && nonNegative(s.reverseEngageSpeed) && nonNegative(s.aeroDrag),
-          "shiftDelay, reverseEngageSpeed and aeroDrag must be >= 0");
-  require(positive(s.cabinHalfExtents.x) && positive(s.cabinHalfExtents.y) && positive(s.cabinHalfExtents.z) &&
-              std::isfinite(s.cabinOffset.x) && std::isfinite(s.cabinOffset.y) && std::isfinite(s.cabinOffset.z),
-          "cabinHalfExtents must be > 0 and cabinOffset finite");
-  validate(s.crash);
-  uint32_t kinds = 0;
-  for (const PartSettings& part : s.parts) {
-    validate(part);
-    require(!(kinds & partBit(part.kind)), "parts must not repeat a kind");
-    kinds |= partBit(part.kind);
-  }
-}
 
 DamageState undamaged(const VehicleSettings& s) {
   DamageState d;
@@ -262,7 +134,7 @@ void mountWheel(Vehicle& v, int i) {
   dBodyVectorToWorld(chassis, 0, 1, 0, steerAxis);
   dBodyVectorToWorld(chassis, 1, 0, 0, spinAxis);
   dJointSetHinge2Axes(joint.get(), steerAxis, spinAxis);
-  const SoftConstraint suspension = springDamper(s.suspensionStiffness, s.suspensionDamping, v.stepSeconds);
+  const SoftConstraint suspension = springDamper(s.suspension.stiffness, s.suspension.damping, v.stepSeconds);
   dJointSetHinge2Param(joint.get(), dParamSuspensionERP, suspension.erp);
   dJointSetHinge2Param(joint.get(), dParamSuspensionCFM, suspension.cfm);
   dJointSetHinge2Param(joint.get(), dParamVel2, 0.0);  // axis-2 motor at zero speed = brake
@@ -294,11 +166,6 @@ bool wheelAttached(const Vehicle& v, int wheel) { return v.suspension[size_t(whe
 glm::dvec3 wheelOffset(const Vehicle& v, int wheel) {
   const double setback = v.damage.wheels[size_t(wheel)].setback;
   return v.wheelOffsets[size_t(wheel)] + glm::dvec3(0.0, 0.0, isRearWheel(wheel) ? setback : -setback);
-}
-
-double steerLimit(const VehicleSettings& s, double speed) {
-  const double t = std::clamp(std::abs(speed) / s.highSpeed, 0.0, 1.0);
-  return s.maxSteer + t * (s.steerAtSpeed - s.maxSteer);
 }
 
 void deriveRunningGearDamage(const VehicleSettings& s, DamageState& d) {
@@ -399,7 +266,7 @@ Vehicle makeVehicle(dWorldID world, dSpaceID space, const VehicleSettings& setti
   // The car is built with its wheels hanging that much lower than at rest, so that it settles
   // with the box centre at chassisCentreHeight.
   const double wheelBase = s.wheelBaseFront + s.wheelBaseRear;
-  const double perWheelSag = s.mass * gravity / (2.0 * s.suspensionStiffness);
+  const double perWheelSag = s.mass * gravity / (2.0 * s.suspension.stiffness);
   const double frontSag = perWheelSag * s.wheelBaseRear / wheelBase;
   const double rearSag = perWheelSag * s.wheelBaseFront / wheelBase;
   v.spawnLift = s.chassisCentreHeight + 0.5 * (frontSag + rearSag);
@@ -463,161 +330,6 @@ void placeVehicle(Vehicle& v, const Pose& box) {
   rememberSanePose(v);
 }
 
-void driveVehicle(Vehicle& v, double h) {
-  const VehicleSettings& s = v.settings;
-  dBodyID chassis = v.chassis.get();
-  const glm::dvec3 forward = bodyAxis(chassis, 0, 0, 1);
-  const glm::dvec3 up = bodyAxis(chassis, 0, 1, 0);
-  const glm::dvec3 velocity = toGlm(dBodyGetLinearVel(chassis));
-  const glm::dvec3 chassisSpin = toGlm(dBodyGetAngularVel(chassis));
-  const double speed = glm::dot(velocity, forward);
-  const VehicleInput& in = v.input;
-
-  // Steering: the reachable angle shrinks with speed (a full lock at 50 m/s would spin the car),
-  // and the wheels turn towards the target at a limited rate (keyboard input is all-or-nothing).
-  const double target = in.steer * steerLimit(s, speed);
-  v.steerAngle += std::clamp(target - v.steerAngle, -s.steerRate * h, s.steerRate * h);
-  // ODE measures hinge2 angle 1 as the chassis turning relative to the wheel, so a wheel turned
-  // left (positive about the car's +Y) is a negative joint angle.
-  // A bent wheel keeps its toe on top of the steering (the rear ones only that).
-  for (int i = 0; i < kWheels; ++i) {
-    if (!wheelAttached(v, i)) continue;
-    const double steered = isRearWheel(i) ? 0.0 : v.steerAngle;
-    setSteerStops(v.suspension[size_t(i)].get(), -(steered + v.damage.wheels[size_t(i)].toe));
-  }
-
-  // Direction: a brake held at (near) standstill selects reverse, where the pedals swap roles,
-  // so a stuck car can back out; throttle near standstill goes back to first gear.
-  if (v.gear > 0 && in.brake > kPedalOn && in.throttle < kPedalOn && speed < s.reverseEngageSpeed) {
-    v.gear = -1;
-  } else if (v.gear < 0 && in.throttle > kPedalOn && speed > -s.reverseEngageSpeed) {
-    v.gear = 1;
-  }
-  const double drivePedal = v.gear > 0 ? in.throttle : in.brake;
-  const double brakePedal = v.gear > 0 ? in.brake : in.throttle;
-
-  // Engine speed follows the driven wheels' spin relative to the chassis (no clutch slip).
-  std::array<glm::dvec3, kWheels> axles;
-  std::array<double, kWheels> spins;
-  for (int i = 0; i < kWheels; ++i) {
-    axles[static_cast<size_t>(i)] = wheelAttached(v, i) ? hingeAxle(v.suspension[static_cast<size_t>(i)].get()) : glm::dvec3(0.0);
-    spins[static_cast<size_t>(i)] =
-        glm::dot(toGlm(dBodyGetAngularVel(v.wheels[static_cast<size_t>(i)].get())) - chassisSpin, axles[static_cast<size_t>(i)]);
-  }
-  const int firstDriven = s.allWheelDrive ? 0 : 2;
-  int drivenCount = 0;
-  double spinSum = 0.0;
-  for (int i = firstDriven; i < kWheels; ++i) {
-    if (!wheelAttached(v, i)) continue;
-    ++drivenCount;
-    spinSum += spins[static_cast<size_t>(i)];
-  }
-  const double meanSpin = drivenCount > 0 ? spinSum / drivenCount : 0.0;
-  v.rpm = std::max(s.idleRpm, rpmFromSpin(meanSpin, overallRatio(s, v.gear)));
-  v.shiftTimer = std::max(0.0, v.shiftTimer - h);
-  if (v.gear > 0 && v.shiftTimer == 0.0) {
-    const int top = static_cast<int>(s.gearRatios.size());
-    const int shifted = v.rpm > s.shiftUpRpm && v.gear < top ? v.gear + 1 : v.rpm < s.shiftDownRpm && v.gear > 1 ? v.gear - 1 : v.gear;
-    if (shifted != v.gear) {
-      v.gear = shifted;
-      v.shiftTimer = s.shiftDelay;
-      v.rpm = std::max(s.idleRpm, rpmFromSpin(meanSpin, overallRatio(s, v.gear)));
-    }
-  }
-  // A crushed front costs power (radiator, mounts, the engine itself).
-  const double wheelTorque = drivenCount == 0 ? 0.0
-                                              : engineTorque(s, v.rpm) * (1.0 - v.damage.engineLoss) * drivePedal *
-                                                    overallRatio(s, v.gear) * (v.gear > 0 ? 1.0 : -1.0) / drivenCount;
-
-  for (int i = 0; i < kWheels; ++i) {
-    const size_t w = static_cast<size_t>(i);
-    if (!wheelAttached(v, i)) continue;
-    dBodyID wheel = v.wheels[w].get();
-    const glm::dvec3 axle = axles[w];
-    if (i >= firstDriven) {
-      // Positive spin about the axle (car-local +X) rolls the wheel forward; the chassis takes
-      // the reaction torque, as a car body does through its engine mounts.
-      const glm::dvec3 torque = wheelTorque * axle;
-      dBodyAddTorque(wheel, torque.x, torque.y, torque.z);
-      dBodyAddTorque(chassis, -torque.x, -torque.y, -torque.z);
-    }
-    // Brakes are the axis-2 motor driven to zero relative spin with a torque limit: a friction
-    // brake that holds a stopped wheel without the overshoot an opposing torque would have.
-    const double brake = s.rollingResistanceTorque + brakePedal * s.brakeTorque +
-                         (isRearWheel(i) && in.handbrake ? s.handbrakeTorque : 0.0);
-    dJointSetHinge2Param(v.suspension[w].get(), dParamFMax2, brake);
-    dBodySetFiniteRotationAxis(wheel, axle.x, axle.y, axle.z);
-  }
-
-  // Anti-roll bar: a force pair between the wheels of an axle proportional to the difference in
-  // suspension compression, pushing the more compressed corner's chassis up and its wheel down.
-  for (int left = 0; left < kWheels; left += 2) {
-    if (!wheelAttached(v, left) || !wheelAttached(v, left + 1)) continue;  // no bar to a missing wheel
-    std::array<glm::dvec3, 2> chassisPoint;
-    std::array<double, 2> compression;
-    for (int side = 0; side < 2; ++side) {
-      dVector3 onChassis, onWheel;
-      dJointGetHinge2Anchor(v.suspension[static_cast<size_t>(left + side)].get(), onChassis);
-      dJointGetHinge2Anchor2(v.suspension[static_cast<size_t>(left + side)].get(), onWheel);
-      chassisPoint[static_cast<size_t>(side)] = toGlm(onChassis);
-      compression[static_cast<size_t>(side)] = glm::dot(toGlm(onWheel) - toGlm(onChassis), up);
-    }
-    const glm::dvec3 force = s.antiRollStiffness * (compression[0] - compression[1]) * up;
-    for (int side = 0; side < 2; ++side) {
-      const glm::dvec3 f = side == 0 ? force : -force;
-      const glm::dvec3& p = chassisPoint[static_cast<size_t>(side)];
-      dBodyAddForceAtPos(chassis, f.x, f.y, f.z, p.x, p.y, p.z);
-      dBodyAddForce(v.wheels[static_cast<size_t>(left + side)].get(), -f.x, -f.y, -f.z);
-    }
-  }
-
-  const glm::dvec3 drag = -s.aeroDrag * glm::length(velocity) * velocity;
-  dBodyAddForce(chassis, drag.x, drag.y, drag.z);
-}
-
-void setVehicleSpeed(Vehicle& v, double forwardSpeed) {
-  const glm::dvec3 velocity = forwardSpeed * bodyAxis(v.chassis.get(), 0, 0, 1);
-  dBodySetLinearVel(v.chassis.get(), velocity.x, velocity.y, velocity.z);
-  dBodySetAngularVel(v.chassis.get(), 0, 0, 0);
-  for (int i = 0; i < kWheels; ++i) {
-    if (!wheelAttached(v, i)) continue;
-    dBodyID wheel = v.wheels[static_cast<size_t>(i)].get();
-    const glm::dvec3 spin = (forwardSpeed / v.settings.wheelRadius) * hingeAxle(v.suspension[static_cast<size_t>(i)].get());
-    dBodySetLinearVel(wheel, velocity.x, velocity.y, velocity.z);
-    dBodySetAngularVel(wheel, spin.x, spin.y, spin.z);
-  }
-  v.gear = forwardSpeed < 0.0 ? -1 : gearForSpeed(v.settings, forwardSpeed);
-  v.shiftTimer = 0.0;
-}
-
-void setTyreSurface(const Vehicle& v, int wheel, double h, dContact& contact) {
-  const VehicleSettings& s = v.settings;
-  const SoftConstraint tyre = springDamper(s.tyreStiffness, s.tyreDamping, h);
-  const double wheelSpeed = length3(dBodyGetLinearVel(v.wheels[static_cast<size_t>(wheel)].get()));
-  dSurfaceParameters& surface = contact.surface;
-  surface.mode = dContactMu2 | dContactSlip1 | dContactSlip2 | dContactSoftERP | dContactSoftCFM | dContactApprox1;
-  surface.mu = s.tyreFriction;
-  surface.mu2 = s.tyreLateralFriction;
-  if (isRearWheel(wheel)) surface.mu2 *= s.rearLateralFrictionScale * (v.input.handbrake ? s.handbrakeLateralFrictionScale : 1.0);
-  // Force-dependent slip, (m/s)/N: growing with speed, the tyre gives progressively at speed
-  // instead of gripping like a rail; zero at rest, so a parked car does not creep.
-  surface.slip1 = s.tyreLongitudinalSlipPerSpeed * wheelSpeed;
-  surface.slip2 = s.tyreSlipPerSpeed * wheelSpeed;
-  surface.soft_erp = tyre.erp;
-  surface.soft_cfm = tyre.cfm;
-  // First friction direction: the wheel's heading in the contact plane (axle × normal). A wheel
-  // lying flat on the surface has no heading; ODE then picks the directions itself.
-  const glm::dvec3 heading = glm::cross(hingeAxle(v.suspension[static_cast<size_t>(wheel)].get()), toGlm(contact.geom.normal));
-  const double length = glm::length(heading);
-  if (length > 1e-3) {
-    surface.mode |= dContactFDir1;
-    const glm::dvec3 dir = heading / length;
-    contact.fdir1[0] = dir.x;
-    contact.fdir1[1] = dir.y;
-    contact.fdir1[2] = dir.z;
-  }
-}
-
 glm::dvec3 boxCentre(const Vehicle& v) {
   dVector3 p;
   dBodyGetRelPointPos(v.chassis.get(), 0, v.settings.centreOfMassDrop, 0, p);
@@ -647,9 +359,9 @@ VehicleState vehicleState(const Vehicle& v) {
   }
   st.velocity = toGlm(dBodyGetLinearVel(v.chassis.get()));
   st.speed = glm::dot(st.velocity, bodyAxis(v.chassis.get(), 0, 0, 1));
-  st.gear = v.gear;
-  st.rpm = v.rpm;
-  st.steerAngle = v.steerAngle;
+  st.gear = v.gearbox.gear;
+  st.rpm = v.engine.rpm;
+  st.steerAngle = v.steering.angle;
   // The track is the ground plane y = 0: a tyre touches it when its lowest point is within a
   // couple of centimetres, and its contact point then moves at v + w x (-r up).
   constexpr double kGroundContact = 0.03;  // m

@@ -37,6 +37,8 @@ inline constexpr double kMaxBodySpin = 40.0;  // rad/s
 inline constexpr int kWheels = 4;               // front-left, front-right, rear-left, rear-right
 inline constexpr int kBodies = 1 + kWheels;     // chassis first, then the wheels: hash and snapshot order
 
+inline bool isRearWheel(int wheel) { return wheel >= 2; }
+
 // The chassis body's box geoms: crumple blocks at the four corners of the lower body, its middle
 // section, and the greenhouse on top.
 enum class Block { FrontLeft, FrontRight, Middle, RearLeft, RearRight, Cabin };
@@ -53,6 +55,18 @@ struct BodyPose {
   std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};  // ODE order: w, x, y, z
 };
 
+// The controls' runtime state, beside their settings in VehicleSettings.
+struct SteeringState {
+  double angle = 0.0;  // rad, current front wheel angle (+ = left)
+};
+struct EngineState {
+  double rpm = 0.0;  // follows the driven wheels' spin (no clutch slip), never below idle
+};
+struct GearboxState {
+  int gear = 1;             // 1.. forward, -1 reverse
+  double shiftTimer = 0.0;  // s until the gearbox may shift again
+};
+
 struct Vehicle {
   VehicleSettings settings;
   double totalMass = 0.0;                        // kg, chassis + wheels: the car's mass in impacts
@@ -66,10 +80,9 @@ struct Vehicle {
   std::array<ode::Joint, kWheels> suspension;    // hinge2: axis 1 steering + suspension, axis 2 spin
 
   VehicleInput input;
-  double steerAngle = 0.0;                       // rad, current front wheel angle (+ = left)
-  int gear = 1;
-  double rpm = 0.0;
-  double shiftTimer = 0.0;                       // s until the gearbox may shift again
+  SteeringState steering;
+  EngineState engine;
+  GearboxState gearbox;
   std::array<BodyPose, kBodies> lastSanePose;    // where the car goes back to after a blow-up
   DamageState damage;                            // crush per zone since the last repair
   uint32_t shapedRevision = 0;                   // damage.revision the geoms and joints were last fitted to
@@ -78,9 +91,6 @@ struct Vehicle {
 
   dBodyID body(int i) const { return i == 0 ? chassis.get() : wheels[static_cast<size_t>(i - 1)].get(); }
 };
-
-// Throws std::invalid_argument naming the first field that makes no sense.
-void validate(const VehicleSettings& s);
 
 // Builds the bodies, geoms (in `space`, tagged with `carIndex`) and joints; the car is not yet
 // placed anywhere useful: call placeVehicle.
@@ -129,8 +139,12 @@ bool wheelAttached(const Vehicle& v, int wheel);
 // Car-local centre of wheel i as mounted now (its setback included).
 glm::dvec3 wheelOffset(const Vehicle& v, int wheel);
 
-// Turns the current input into joint settings, forces and torques for the coming step.
+// Turns the current input into joint settings, forces and torques for the coming step: steering,
+// engine and gearbox, brakes, anti-roll bars and aero drag, in that order.
 void driveVehicle(Vehicle& v, double stepSeconds);
+
+// Steering centred, first gear, engine at idle.
+void resetControls(Vehicle& v);
 
 // Every body moves along the car's forward axis at `forwardSpeed`, wheels spinning to match.
 void setVehicleSpeed(Vehicle& v, double forwardSpeed);

@@ -2,6 +2,7 @@
 
 #include "debris.hpp"
 #include "ode_handles.hpp"
+#include "ode_math.hpp"
 #include "vehicle.hpp"
 
 #include <glm/geometric.hpp>
@@ -55,8 +56,6 @@ constexpr double kBodyContactErp = 0.02;  // of the overlap corrected per step (
 constexpr uint64_t kNever = std::numeric_limits<uint64_t>::max();
 
 unsigned long categoryOf(dGeomID g) { return dGeomGetCategoryBits(g); }
-
-glm::dvec3 toGlm(const dReal* v) { return {v[0], v[1], v[2]}; }
 
 glm::dvec3 pointVelocity(dGeomID g, const dReal* point) {
   dBodyID b = dGeomGetBody(g);

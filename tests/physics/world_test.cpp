@@ -108,7 +108,7 @@ TEST(Vehicle, FullThrottleReachesPlausibleTopSpeedGoingForward) {
   EXPECT_LE(to100, 7.0);
   EXPECT_GE(top, 55.0);
   EXPECT_LE(top, 75.0);
-  EXPECT_EQ(maxGear, static_cast<int>(w.carSettings(0).gearRatios.size()));
+  EXPECT_EQ(maxGear, static_cast<int>(w.carSettings(0).gearbox.ratios.size()));
   EXPECT_EQ(w.nanResets(), 0);
 }
 
@@ -201,11 +201,11 @@ TEST(Vehicle, SteeringLimitShrinksWithSpeed) {
   fast.setCarSpeed(0, 50.0);
   for (World* w : {&slow, &fast}) w->setInput(0, {.steer = 1.0});
   run(slow, 0.05);
-  EXPECT_NEAR(slow.car(0).steerAngle, 0.05 * slow.carSettings(0).steerRate, 1e-9);  // rate limited
+  EXPECT_NEAR(slow.car(0).steerAngle, 0.05 * slow.carSettings(0).steering.rate, 1e-9);  // rate limited
   run(slow, 0.5);
   run(fast, 0.55);
-  EXPECT_NEAR(slow.car(0).steerAngle, slow.carSettings(0).maxSteer, 1e-3);
-  EXPECT_NEAR(fast.car(0).steerAngle, fast.carSettings(0).steerAtSpeed, 0.02);
+  EXPECT_NEAR(slow.car(0).steerAngle, slow.carSettings(0).steering.maxAngle, 1e-3);
+  EXPECT_NEAR(fast.car(0).steerAngle, fast.carSettings(0).steering.angleAtSpeed, 0.02);
 }
 
 TEST(Impacts, HeadOnGivesOpposedEventsOnBothCarsGrowingWithSpeed) {
@@ -485,7 +485,7 @@ TEST(World, RejectsBadArguments) {
   EXPECT_THROW(World(WorldSettings{.stepHz = 0.0}), std::invalid_argument);
   World w;
   VehicleSettings bad;
-  bad.gearRatios.clear();
+  bad.gearbox.ratios.clear();
   EXPECT_THROW(w.addCar(bad, {0, 0, 0}, 0.0), std::invalid_argument);
   EXPECT_EQ(w.carCount(), 0);
   EXPECT_THROW(w.car(0), std::out_of_range);

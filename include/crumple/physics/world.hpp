@@ -5,6 +5,7 @@
 // Other modules see car indices and plain structs, never ODE handles.
 #include "crumple/physics/damage.hpp"
 #include "crumple/physics/parts.hpp"
+#include "crumple/physics/vehicle_settings.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -17,80 +18,6 @@
 #include <vector>
 
 namespace crumple::physics {
-
-// Per-car parameters; defaults make a ~1.2 t car that is fun at 30-60 m/s.
-struct VehicleSettings {
-  double mass = 1200.0;                                  // kg, chassis (wheels extra)
-  // m, the lower body's collision box (x lateral, y up, z forward). It is built as five blocks, a
-  // crumple block at each front and rear corner and the middle section, whose outer faces move in
-  // as the zones crush (CrashSettings::zoneDepth long at the front and rear).
-  glm::dvec3 chassisHalfExtents{0.90, 0.40, 2.10};
-  // m, the greenhouse (pillars and roof) above it: half extents and centre relative to the lower
-  // box's centre. Its top moves down as the roof crushes.
-  glm::dvec3 cabinHalfExtents{0.68, 0.16, 1.00};
-  glm::dvec3 cabinOffset{0.0, 0.56, -0.30};
-  double chassisCentreHeight = 0.75;                     // m, box centre above ground at rest
-  // m, centre of mass below the box centre. 0.35 (was 0.25) puts it 0.40 m above the ground:
-  // with the 0.80 m half track the car tips only beyond 2 g, safely above the tyre grip.
-  double centreOfMassDrop = 0.35;
-  double wheelRadius = 0.34;                             // m
-  double wheelWidth = 0.24;                              // m
-  double wheelMass = 20.0;                               // kg
-  double wheelTrackHalf = 0.80;                          // m, lateral offset of wheel centres
-  double wheelBaseFront = 1.30;                          // m, front axle ahead of chassis centre
-  double wheelBaseRear = 1.25;                           // m, rear axle behind chassis centre
-  double suspensionStiffness = 45000.0;                  // N/m per wheel
-  double suspensionDamping = 3500.0;                     // N·s/m per wheel
-  double maxSteer = 0.55;                                // rad, at standstill
-  // rad, limit at highSpeed. Was 0.12: at 50 m/s that asks for ~10 g of cornering; 0.07 still
-  // saturates the front tyres but no longer snaps the car into a slide it cannot recover from.
-  double steerAtSpeed = 0.07;
-  double highSpeed = 50.0;                               // m/s, where the steering limit reaches steerAtSpeed
-  double steerRate = 3.0;                                // rad/s, how fast the wheels turn to the target
-  std::vector<std::array<double, 2>> torqueCurve{{{1000, 220}, {3000, 320}, {5000, 340}, {6500, 300}, {7200, 250}}};  // rpm, N·m
-  std::vector<double> gearRatios{3.2, 2.1, 1.5, 1.15, 0.92, 0.76};  // forward gears
-  double reverseRatio = 3.0;
-  double finalDrive = 3.7;
-  double shiftUpRpm = 6600.0;
-  double shiftDownRpm = 2800.0;
-  double idleRpm = 900.0;
-  bool allWheelDrive = false;                            // false: rear-wheel drive
-  double brakeTorque = 2600.0;                           // N·m per wheel at full brake
-  double handbrakeTorque = 3000.0;                       // N·m per rear wheel
-  double antiRollStiffness = 18000.0;                    // N/m between wheels of one axle
-  double tyreFriction = 1.6;                             // mu along the tyre heading
-  double tyreLateralFriction = 1.35;                     // mu across (was 1.5: full lock at 15 m/s rolled the car)
-  // Rear mu across = tyreLateralFriction × this. ODE's friction scales each axle's grip with its
-  // load, so with equal tyres the car is neutral at the limit and any overshoot spins it; a grippier
-  // rear lets the front go first (understeer), and the handbrake takes rear grip away to drift.
-  double rearLateralFrictionScale = 1.1;
-  double handbrakeLateralFrictionScale = 0.45;           // rear mu across × this while the handbrake is on
-  // ODE slip2 ((m/s)/N) per m/s of wheel speed; 1/(this) is the tyre's cornering stiffness,
-  // N/rad. Was 0.00012 (8 kN/rad, a third of a real tyre's): the car slid 30 degrees sideways in a
-  // slalom and rolled when it gripped again. 0.00002 (50 kN/rad) tracks and still slides at the limit.
-  double tyreSlipPerSpeed = 0.00002;
-  double tyreLongitudinalSlipPerSpeed = 0.00001;         // ODE slip1 ((m/s)/N) per m/s of wheel speed
-  double tyreStiffness = 250000.0;                       // N/m, radial tyre stiffness at the ground contact
-  double tyreDamping = 5000.0;                           // N·s/m, radial tyre damping
-  double rollingResistanceTorque = 12.0;                 // N·m per wheel, always opposing wheel spin
-  double shiftDelay = 0.30;                              // s, minimum time between automatic shifts
-  double reverseEngageSpeed = 0.5;                       // m/s, below this a held brake selects reverse
-  double aeroDrag = 0.45;                                // N per (m/s)^2 (was 0.38: top speed 76 m/s, now ~72)
-  CrashSettings crash;                                   // how the body crushes in impacts
-  // Body parts that tear off at their own crush, each a kind at most once; empty: the car loses
-  // none (its model names no such parts). defaultParts makes them for this body.
-  std::vector<PartSettings> parts;
-};
-
-// rad, the front wheels' steering angle at full lock at this speed (m/s): it shrinks with speed.
-double steerLimit(const VehicleSettings& s, double speed);
-
-// Parts of the given kinds for a car of these settings, sized from its lower box and cabin (so they
-// scale with the car) and torn off by crush in proportion to their zone's depth: bumpers at 0.35 of
-// the front or rear zone (0.35 m on the default 1 m), bonnet and boot lid at 0.6, doors at 0.83 of
-// the side zone (0.25 m of 0.3), mirrors at 1/6 (5 cm). Masses for a 1200 kg car, scaled with
-// the mass: bumper 8 kg, bonnet 15, boot lid 12, door 22, mirror 1.5.
-std::vector<PartSettings> defaultParts(const VehicleSettings& s, std::span<const PartKind> kinds);
 
 struct VehicleInput {
   double throttle = 0.0;   // 0..1
