@@ -134,6 +134,139 @@ std::string endpoint(const std::string& option, const std::string& text) {
   return text;
 }
 
+using OptionHandler = std::function<void(const std::string&)>;
+
+// Options with a value that set up the car, the scenario and the deformation.
+std::map<std::string, OptionHandler> setUpOptions(Options& o) {
+  return {
+    {"--car", [&](const std::string& v) { o.carPath = v; }},
+    {"--car-forward",
+     [&](const std::string& v) {
+       o.car.forward = model::parseAxis(v);
+       if (!o.car.forward) fail("--car-forward", "expected +x|-x|+z|-z, got '" + v + "'");
+     }},
+    {"--car-length", [&](const std::string& v) { o.car.length = parseNumber("--car-length", v, ranges::kMinCarLength, ranges::kMaxCarLength); }},
+    {"--scenario",
+     [&](const std::string& v) {
+       const auto kind = game::parseScenarioKind(v);
+       if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena|swipe|derby, got '" + v + "'");
+       o.scenario.kind = *kind;
+       o.scenarioGiven = true;
+       o.menuSkipped = true;
+     }},
+    {"--difficulty",
+     [&](const std::string& v) {
+       const auto skill = parseDifficulty(v);
+       if (!skill) fail("--difficulty", "expected easy|normal|hard, got '" + v + "'");
+       o.scenario.aiSkill = *skill;
+     }},
+    {"--colour",
+     [&](const std::string& v) {
+       if (!game::liveryPaint(v)) fail("--colour", "expected one of the liveries (red, blue, ...), got '" + v + "'");
+       o.colour = v;
+     }},
+    {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, ranges::kMinSpeed, ranges::kMaxSpeed); }},
+    {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, ranges::kMinOverlap, ranges::kMaxOverlap); }},
+    {"--angle",
+     [&](const std::string& v) {
+       o.scenario.angle = parseNumber("--angle", v, ranges::kMinAngle, ranges::kMaxAngle);
+       if (!(o.scenario.angle > 0.0)) fail("--angle", "must be more than 0 degrees, got '" + v + "'");
+     }},
+    {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, ranges::kMinOpponents, ranges::kMaxOpponents)); }},
+    {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, ranges::kMinLaps, ranges::kMaxLaps)); }},
+    {"--seed", [&](const std::string& v) { o.scenario.seed = uint32_t(parseInteger("--seed", v, ranges::kMinSeed, ranges::kMaxSeed)); }},
+    {"--mode",
+     [&](const std::string& v) {
+       o.warp.mode = parseChoice<warp::Mode>("--mode", v, {{"smooth", warp::Mode::Smooth}, {"paper", warp::Mode::Paper}});
+     }},
+    {"--tolerance", [&](const std::string& v) { o.warp.tolerance = parseTriple("--tolerance", v); }},
+    {"--k", [&](const std::string& v) { o.warp.k = float(parseNumber("--k", v, ranges::kMinK, ranges::kMaxK)); }},
+    {"--warp",
+     [&](const std::string& v) {
+       o.warpPath = parseChoice<WarpPath>("--warp", v, {{"indexed", WarpPath::Indexed}, {"naive", WarpPath::Naive}});
+     }},
+  };
+}
+
+// Options with a value for how the run goes: its length, outputs, window, camera and network.
+std::map<std::string, OptionHandler> runOptions(Options& o) {
+  return {
+    {"--audio-out", [&](const std::string& v) { o.audioOutPath = outputPath("--audio-out", v, ".wav"); }},
+    {"--audio-channels", [&](const std::string& v) { o.audioChannels = int(parseInteger("--audio-channels", v, 1, 2)); }},
+    {"--record", [&](const std::string& v) { o.recordPath = outputPath("--record", v, ""); }},
+    {"--replay",
+     [&](const std::string& v) {
+       if (v.empty()) fail("--replay", "expected a file path");
+       o.replayPath = v;
+       o.menuSkipped = true;
+     }},
+    {"--frames",
+     [&](const std::string& v) {
+       o.frames = parseInteger("--frames", v, ranges::kMinFrames, ranges::kMaxFrames);
+       o.menuSkipped = true;
+     }},
+    {"--fast-forward", [&](const std::string& v) { o.fastForward = parseInteger("--fast-forward", v, 0, 100000000); }},
+    {"--turns", [&](const std::string& v) { o.turns = turnDescriptors("--turns", v); }},
+    {"--cpu", [&](const std::string& v) { o.cpu = allowedCpu("--cpu", v); }},
+    {"--screenshot", [&](const std::string& v) { o.screenshotPath = outputPath("--screenshot", v, ".png"); }},
+    {"--report", [&](const std::string& v) { o.reportPath = outputPath("--report", v, ".json"); }},
+    {"--frame-times", [&](const std::string& v) { o.frameTimesPath = outputPath("--frame-times", v, ".csv"); }},
+    {"--camera",
+     [&](const std::string& v) {
+       o.camera = parseChoice<CameraMode>("--camera", v,
+                                          {{"chase", CameraMode::Chase}, {"hood", CameraMode::Hood},
+                                           {"orbit", CameraMode::Orbit}, {"crash", CameraMode::Crash}});
+     }},
+    {"--follow", [&](const std::string& v) { o.follow = int(parseInteger("--follow", v, 0, game::kMaxOpponents)); }},
+    {"--width", [&](const std::string& v) { o.width = int(parseInteger("--width", v, 320, 7680)); }},
+    {"--height", [&](const std::string& v) { o.height = int(parseInteger("--height", v, 240, 4320)); }},
+    {"--serve",
+     [&](const std::string& v) {
+       o.serve = endpoint("--serve", v);
+       o.menuSkipped = true;
+     }},
+    {"--join",
+     [&](const std::string& v) {
+       o.join = endpoint("--join", v);
+       o.menuSkipped = true;
+     }},
+    {"--clients", [&](const std::string& v) { o.clients = int(parseInteger("--clients", v, 1, net::kMaxPlayers)); }},
+    {"--wait", [&](const std::string& v) { o.wait = parseNumber("--wait", v, 0.1, 86400.0); }},
+  };
+}
+
+// Options without a value.
+std::map<std::string, std::function<void()>> flagOptions(Options& o) {
+  return {
+    {"--no-deform", [&] { o.deform = false; }},
+    {"--no-effects", [&] { o.effects = false; }},
+    {"--headless", [&] { o.headless = true; }},
+    {"--no-vsync", [&] { o.vsync = false; }},
+    {"--shadows", [&] { o.shadowMaps = true; }},
+    {"--menu", [&] { o.menu = true; }},
+    {"--mute", [&] { o.mute = true; }},
+    {"--reset-settings", [&] { o.resetSettings = true; }},
+    {"--help", [&] { o.help = true; }},
+    {"-h", [&] { o.help = true; }},
+  };
+}
+
+// Options that make no sense together, or out of their context.
+void checkCombinations(const Options& o, const std::vector<std::string>& args) {
+  if (!o.serve.empty() && !o.join.empty()) fail("--join", "a process either serves or joins, not both");
+  const auto given = [&](const char* name) { return std::find(args.begin(), args.end(), name) != args.end(); };
+  for (const char* serverOnly : {"--clients", "--wait"})
+    if (given(serverOnly) && o.serve.empty()) fail(serverOnly, "only with --serve");
+  if (!o.join.empty() && o.scenarioGiven) fail("--scenario", "the server chooses the scenario; give it to --serve");
+  if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
+  // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
+  if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)
+    fail("--speed", "must be at least 1 m/s (0 is valid for --scenario pull only)");
+  if (o.headless && o.menu) fail("--menu", "needs a window; it cannot be used with --headless");
+  if (!o.recordPath.empty() && !o.replayPath.empty()) fail("--record", "cannot record while replaying (--replay)");
+  if (const std::string problem = warp::validate(o.warp); !problem.empty()) fail("--tolerance/--k", problem);
+}
+
 }  // namespace
 
 std::optional<double> parseDifficulty(const std::string& name) {
@@ -214,108 +347,9 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
   ParseResult result;
   Options& o = result.options;
   o.carPath = defaultCarPath();
-  using Handler = std::function<void(const std::string&)>;
-  const std::map<std::string, Handler> withValue = {
-      {"--car", [&](const std::string& v) { o.carPath = v; }},
-      {"--car-forward",
-       [&](const std::string& v) {
-         o.car.forward = model::parseAxis(v);
-         if (!o.car.forward) fail("--car-forward", "expected +x|-x|+z|-z, got '" + v + "'");
-       }},
-      {"--car-length", [&](const std::string& v) { o.car.length = parseNumber("--car-length", v, ranges::kMinCarLength, ranges::kMaxCarLength); }},
-      {"--scenario",
-       [&](const std::string& v) {
-         const auto kind = game::parseScenarioKind(v);
-         if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena|swipe|derby, got '" + v + "'");
-         o.scenario.kind = *kind;
-         o.scenarioGiven = true;
-         o.menuSkipped = true;
-       }},
-      {"--difficulty",
-       [&](const std::string& v) {
-         const auto skill = parseDifficulty(v);
-         if (!skill) fail("--difficulty", "expected easy|normal|hard, got '" + v + "'");
-         o.scenario.aiSkill = *skill;
-       }},
-      {"--colour",
-       [&](const std::string& v) {
-         if (!game::liveryPaint(v)) fail("--colour", "expected one of the liveries (red, blue, ...), got '" + v + "'");
-         o.colour = v;
-       }},
-      {"--audio-out", [&](const std::string& v) { o.audioOutPath = outputPath("--audio-out", v, ".wav"); }},
-      {"--audio-channels", [&](const std::string& v) { o.audioChannels = int(parseInteger("--audio-channels", v, 1, 2)); }},
-      {"--record", [&](const std::string& v) { o.recordPath = outputPath("--record", v, ""); }},
-      {"--replay",
-       [&](const std::string& v) {
-         if (v.empty()) fail("--replay", "expected a file path");
-         o.replayPath = v;
-         o.menuSkipped = true;
-       }},
-      {"--speed", [&](const std::string& v) { o.scenario.speed = parseNumber("--speed", v, ranges::kMinSpeed, ranges::kMaxSpeed); }},
-      {"--overlap", [&](const std::string& v) { o.scenario.overlap = parseNumber("--overlap", v, ranges::kMinOverlap, ranges::kMaxOverlap); }},
-      {"--angle",
-       [&](const std::string& v) {
-         o.scenario.angle = parseNumber("--angle", v, ranges::kMinAngle, ranges::kMaxAngle);
-         if (!(o.scenario.angle > 0.0)) fail("--angle", "must be more than 0 degrees, got '" + v + "'");
-       }},
-      {"--opponents", [&](const std::string& v) { o.scenario.opponents = int(parseInteger("--opponents", v, ranges::kMinOpponents, ranges::kMaxOpponents)); }},
-      {"--laps", [&](const std::string& v) { o.scenario.laps = int(parseInteger("--laps", v, ranges::kMinLaps, ranges::kMaxLaps)); }},
-      {"--seed", [&](const std::string& v) { o.scenario.seed = uint32_t(parseInteger("--seed", v, ranges::kMinSeed, ranges::kMaxSeed)); }},
-      {"--mode",
-       [&](const std::string& v) {
-         o.warp.mode = parseChoice<warp::Mode>("--mode", v, {{"smooth", warp::Mode::Smooth}, {"paper", warp::Mode::Paper}});
-       }},
-      {"--tolerance", [&](const std::string& v) { o.warp.tolerance = parseTriple("--tolerance", v); }},
-      {"--k", [&](const std::string& v) { o.warp.k = float(parseNumber("--k", v, ranges::kMinK, ranges::kMaxK)); }},
-      {"--warp",
-       [&](const std::string& v) {
-         o.warpPath = parseChoice<WarpPath>("--warp", v, {{"indexed", WarpPath::Indexed}, {"naive", WarpPath::Naive}});
-       }},
-      {"--frames",
-       [&](const std::string& v) {
-         o.frames = parseInteger("--frames", v, ranges::kMinFrames, ranges::kMaxFrames);
-         o.menuSkipped = true;
-       }},
-      {"--fast-forward", [&](const std::string& v) { o.fastForward = parseInteger("--fast-forward", v, 0, 100000000); }},
-      {"--turns", [&](const std::string& v) { o.turns = turnDescriptors("--turns", v); }},
-      {"--cpu", [&](const std::string& v) { o.cpu = allowedCpu("--cpu", v); }},
-      {"--screenshot", [&](const std::string& v) { o.screenshotPath = outputPath("--screenshot", v, ".png"); }},
-      {"--report", [&](const std::string& v) { o.reportPath = outputPath("--report", v, ".json"); }},
-      {"--frame-times", [&](const std::string& v) { o.frameTimesPath = outputPath("--frame-times", v, ".csv"); }},
-      {"--camera",
-       [&](const std::string& v) {
-         o.camera = parseChoice<CameraMode>("--camera", v,
-                                            {{"chase", CameraMode::Chase}, {"hood", CameraMode::Hood},
-                                             {"orbit", CameraMode::Orbit}, {"crash", CameraMode::Crash}});
-       }},
-      {"--follow", [&](const std::string& v) { o.follow = int(parseInteger("--follow", v, 0, game::kMaxOpponents)); }},
-      {"--width", [&](const std::string& v) { o.width = int(parseInteger("--width", v, 320, 7680)); }},
-      {"--height", [&](const std::string& v) { o.height = int(parseInteger("--height", v, 240, 4320)); }},
-      {"--serve",
-       [&](const std::string& v) {
-         o.serve = endpoint("--serve", v);
-         o.menuSkipped = true;
-       }},
-      {"--join",
-       [&](const std::string& v) {
-         o.join = endpoint("--join", v);
-         o.menuSkipped = true;
-       }},
-      {"--clients", [&](const std::string& v) { o.clients = int(parseInteger("--clients", v, 1, net::kMaxPlayers)); }},
-      {"--wait", [&](const std::string& v) { o.wait = parseNumber("--wait", v, 0.1, 86400.0); }},
-  };
-  const std::map<std::string, std::function<void()>> flags = {
-      {"--no-deform", [&] { o.deform = false; }},
-      {"--no-effects", [&] { o.effects = false; }},
-      {"--headless", [&] { o.headless = true; }},
-      {"--no-vsync", [&] { o.vsync = false; }},
-      {"--shadows", [&] { o.shadowMaps = true; }},
-      {"--menu", [&] { o.menu = true; }},
-      {"--mute", [&] { o.mute = true; }},
-      {"--reset-settings", [&] { o.resetSettings = true; }},
-      {"--help", [&] { o.help = true; }},
-      {"-h", [&] { o.help = true; }},
-  };
+  std::map<std::string, OptionHandler> withValue = setUpOptions(o);
+  withValue.merge(runOptions(o));
+  const std::map<std::string, std::function<void()>> flags = flagOptions(o);
   try {
     for (size_t i = 0; i < args.size(); ++i) {
       const std::string& arg = args[i];
@@ -328,18 +362,7 @@ ParseResult parseOptions(const std::vector<std::string>& args) {
         fail(arg, "unknown option (see --help)");
       }
     }
-    if (!o.serve.empty() && !o.join.empty()) fail("--join", "a process either serves or joins, not both");
-    const auto given = [&](const char* name) { return std::find(args.begin(), args.end(), name) != args.end(); };
-    for (const char* serverOnly : {"--clients", "--wait"})
-      if (given(serverOnly) && o.serve.empty()) fail(serverOnly, "only with --serve");
-    if (!o.join.empty() && o.scenarioGiven) fail("--scenario", "the server chooses the scenario; give it to --serve");
-    if (o.headless && !o.screenshotPath.empty()) fail("--screenshot", "needs rendering; it cannot be used with --headless");
-    // Only the pull test has a meaning for no speed (drive past the post); elsewhere nothing would move.
-    if (o.scenario.speed < 1.0 && o.scenario.kind != game::ScenarioKind::Pull)
-      fail("--speed", "must be at least 1 m/s (0 is valid for --scenario pull only)");
-    if (o.headless && o.menu) fail("--menu", "needs a window; it cannot be used with --headless");
-    if (!o.recordPath.empty() && !o.replayPath.empty()) fail("--record", "cannot record while replaying (--replay)");
-    if (const std::string problem = warp::validate(o.warp); !problem.empty()) fail("--tolerance/--k", problem);
+    checkCombinations(o, args);
   } catch (const OptionError& e) {
     result.error = files::escapeControl(e.message);  // a value with a newline stays on the message's line
   }

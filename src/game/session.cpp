@@ -80,6 +80,23 @@ const char* scenarioName(ScenarioKind kind) {
 
 Session::Session(const ScenarioSettings& settings) : settings_(settings) {
   if (settings_.opponents < 0) settings_.opponents = defaultOpponents(settings_.kind);
+  checkSettings();
+  world_ = std::make_unique<physics::World>(settings_.world);
+  switch (settings_.kind) {
+    case ScenarioKind::Race: buildRace(); break;
+    case ScenarioKind::Headon: buildHeadon(); break;
+    case ScenarioKind::Wall: buildWall(); break;
+    case ScenarioKind::Tbone:
+    case ScenarioKind::Rear: buildStandingTarget(); break;
+    case ScenarioKind::Pull: buildPull(); break;
+    case ScenarioKind::Pileup: buildPileup(); break;
+    case ScenarioKind::Arena: buildSpiralArena(); break;
+    case ScenarioKind::Swipe: buildSwipe(); break;
+    case ScenarioKind::Derby: buildDerby(); break;
+  }
+}
+
+void Session::checkSettings() const {
   if (settings_.opponents > kMaxOpponents) throw std::invalid_argument("at most " + std::to_string(kMaxOpponents) + " opponents");
   const bool standingStart = settings_.kind == ScenarioKind::Pull;  // speed 0: drive past the post
   if (!((settings_.speed > 0.0 || (standingStart && settings_.speed == 0.0)) && settings_.speed <= 200.0))
@@ -88,101 +105,92 @@ Session::Session(const ScenarioSettings& settings) : settings_(settings) {
   if (!(settings_.overlap >= 0.0 && settings_.overlap <= 1.0)) throw std::invalid_argument("overlap must be in [0, 1]");
   if (!(settings_.angle > 0.0 && settings_.angle <= 90.0)) throw std::invalid_argument("angle must be in (0, 90] degrees");
   if (!(settings_.aiSkill >= 0.5 && settings_.aiSkill <= 1.5)) throw std::invalid_argument("AI skill must be in [0.5, 1.5]");
-  world_ = std::make_unique<physics::World>(settings_.world);
+}
 
+void Session::buildHeadon() {
+  // Impact about one second in; car 1 faces car 0, further cars (if asked for) wait at the side.
   const int cars = settings_.opponents + 1;
   const double speed = settings_.speed;
-  switch (settings_.kind) {
-    case ScenarioKind::Race:
-      buildRace();
-      break;
-    case ScenarioKind::Headon: {
-      // Impact about one second in; car 1 faces car 0, further cars (if asked for) wait at the side.
-      const double gap = speed * 1.0 + 2.0 * settings_.vehicle.chassisHalfExtents.z + 4.0;
-      buildArena(std::max(60.0, gap));
-      // Each offset sideways so the fronts overlap by `overlap` of the width (half, as in an offset
-      // crash test, by default): the cars spin apart afterwards and show their crumpled corners.
-      const double offset = (1.0 - settings_.overlap) * settings_.vehicle.chassisHalfExtents.x;
-      addCar({{-offset, 0.0, -gap / 2.0}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed / 2.0));
-      addCar({{offset, 0.0, gap / 2.0}, M_PI}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(M_PI, speed / 2.0));
-      for (int i = 2; i < cars; ++i)
-        addCar({{-20.0 - 6.0 * i, 0.0, 0.0}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
-      world_->setCarSpeed(0, speed / 2.0);
-      world_->setCarSpeed(1, speed / 2.0);
-      break;
-    }
-    case ScenarioKind::Wall: {
-      const double half = 60.0;
-      buildArena(half);
-      const double run = std::max(10.0, speed * 1.0);
-      const double z = half - settings_.vehicle.chassisHalfExtents.z - run;
-      addCar({{0.0, 0.0, z}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
-      for (int i = 1; i < cars; ++i)
-        addCar({{-10.0 - 6.0 * i, 0.0, z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
-      world_->setCarSpeed(0, speed);
-      break;
-    }
-    case ScenarioKind::Tbone:
-    case ScenarioKind::Rear: {
-      // Car 1 stands still in the middle of the arena, across car 0's path (its side centred on car
-      // 0's line) or facing away (its rear ahead); car 0 arrives after about a second.
-      const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
-      const bool side = settings_.kind == ScenarioKind::Tbone;
-      const double run = std::max(10.0, speed * 1.0);
-      const double start = -(run + half.z + (side ? half.x : half.z));
-      buildArena(std::max(60.0, run + 20.0));
-      addCar({{0.0, 0.0, start}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
-      const double heading = side ? M_PI / 2.0 : 0.0;
-      addCar({{0.0, 0.0, 0.0}, heading}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(heading, 0.0));
-      for (int i = 2; i < cars; ++i)
-        addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
-      world_->setCarSpeed(0, speed);
-      break;
-    }
-    case ScenarioKind::Pull: {
-      // A post 0.3 m square whose edge overlaps car 0's front-left corner by 0.3 m, a second ahead;
-      // with no speed the car runs 3 m to the right of it. Room for the whole 10 s drive beyond.
-      const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
-      const PullAutopilot::Timing timing;
-      const double lead = std::max(speed, timing.windowSpeed) * 1.0;
-      const double start = -100.0;
-      buildArena(200.0);
-      constexpr double kPostHalf = 0.15, kOverlap = 0.30;
-      const physics::StaticBox post{{half.x - kOverlap + kPostHalf, 0.75, start + half.z + lead + kPostHalf}, {kPostHalf, 0.75, kPostHalf}, 0.0};
-      walls_.push_back(post);
-      world_->addWall(post);
-      auto driver = std::make_unique<PullAutopilot>(0.0, speed, timing);
-      pullDriver_ = driver.get();
-      addCar({{speed > 0.0 ? 0.0 : -3.0, 0.0, start}, 0.0}, kLiveries[0].name, std::move(driver));
-      for (int i = 1; i < cars; ++i)
-        addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
-      world_->setCarSpeed(0, speed > 0.0 ? speed : timing.windowSpeed);
-      break;
-    }
-    case ScenarioKind::Pileup: {
-      // A ring of cars facing the centre of a small arena: they meet, then keep ramming each other
-      // and bouncing off the walls.
-      const double half = 40.0, radius = 26.0;
-      buildArena(half);
-      for (int i = 0; i < cars; ++i) {
-        const double angle = 2.0 * M_PI * i / cars;
-        const glm::dvec3 position(radius * std::sin(angle), 0.0, radius * std::cos(angle));
-        const double heading = angle + M_PI + 0.15 * signedRandom(settings_.seed, 2 * i);
-        const double jitter = 1.5 * signedRandom(settings_.seed, 2 * i + 1);
-        addCar({position, heading}, kLiveries[i].name, std::make_unique<RamAutopilot>(speed / 2.0, jitter));
-        world_->setCarSpeed(i, speed / 2.0);
-      }
-      break;
-    }
-    case ScenarioKind::Arena:
-      buildSpiralArena();
-      break;
-    case ScenarioKind::Swipe:
-      buildSwipe();
-      break;
-    case ScenarioKind::Derby:
-      buildDerby();
-      break;
+  const double gap = speed * 1.0 + 2.0 * settings_.vehicle.chassisHalfExtents.z + 4.0;
+  buildArena(std::max(60.0, gap));
+  // Each offset sideways so the fronts overlap by `overlap` of the width (half, as in an offset
+  // crash test, by default): the cars spin apart afterwards and show their crumpled corners.
+  const double offset = (1.0 - settings_.overlap) * settings_.vehicle.chassisHalfExtents.x;
+  addCar({{-offset, 0.0, -gap / 2.0}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed / 2.0));
+  addCar({{offset, 0.0, gap / 2.0}, M_PI}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(M_PI, speed / 2.0));
+  for (int i = 2; i < cars; ++i)
+    addCar({{-20.0 - 6.0 * i, 0.0, 0.0}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  world_->setCarSpeed(0, speed / 2.0);
+  world_->setCarSpeed(1, speed / 2.0);
+}
+
+void Session::buildWall() {
+  const int cars = settings_.opponents + 1;
+  const double speed = settings_.speed;
+  const double half = 60.0;
+  buildArena(half);
+  const double run = std::max(10.0, speed * 1.0);
+  const double z = half - settings_.vehicle.chassisHalfExtents.z - run;
+  addCar({{0.0, 0.0, z}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
+  for (int i = 1; i < cars; ++i)
+    addCar({{-10.0 - 6.0 * i, 0.0, z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  world_->setCarSpeed(0, speed);
+}
+
+void Session::buildStandingTarget() {
+  // Car 1 stands still in the middle of the arena, across car 0's path (its side centred on car
+  // 0's line) or facing away (its rear ahead); car 0 arrives after about a second.
+  const int cars = settings_.opponents + 1;
+  const double speed = settings_.speed;
+  const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
+  const bool side = settings_.kind == ScenarioKind::Tbone;
+  const double run = std::max(10.0, speed * 1.0);
+  const double start = -(run + half.z + (side ? half.x : half.z));
+  buildArena(std::max(60.0, run + 20.0));
+  addCar({{0.0, 0.0, start}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
+  const double heading = side ? M_PI / 2.0 : 0.0;
+  addCar({{0.0, 0.0, 0.0}, heading}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(heading, 0.0));
+  for (int i = 2; i < cars; ++i)
+    addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  world_->setCarSpeed(0, speed);
+}
+
+void Session::buildPull() {
+  // A post 0.3 m square whose edge overlaps car 0's front-left corner by 0.3 m, a second ahead;
+  // with no speed the car runs 3 m to the right of it. Room for the whole 10 s drive beyond.
+  const int cars = settings_.opponents + 1;
+  const double speed = settings_.speed;
+  const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
+  const PullAutopilot::Timing timing;
+  const double lead = std::max(speed, timing.windowSpeed) * 1.0;
+  const double start = -100.0;
+  buildArena(200.0);
+  constexpr double kPostHalf = 0.15, kOverlap = 0.30;
+  const physics::StaticBox post{{half.x - kOverlap + kPostHalf, 0.75, start + half.z + lead + kPostHalf}, {kPostHalf, 0.75, kPostHalf}, 0.0};
+  walls_.push_back(post);
+  world_->addWall(post);
+  auto driver = std::make_unique<PullAutopilot>(0.0, speed, timing);
+  pullDriver_ = driver.get();
+  addCar({{speed > 0.0 ? 0.0 : -3.0, 0.0, start}, 0.0}, kLiveries[0].name, std::move(driver));
+  for (int i = 1; i < cars; ++i)
+    addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  world_->setCarSpeed(0, speed > 0.0 ? speed : timing.windowSpeed);
+}
+
+void Session::buildPileup() {
+  // A ring of cars facing the centre of a small arena: they meet, then keep ramming each other
+  // and bouncing off the walls.
+  const int cars = settings_.opponents + 1;
+  const double speed = settings_.speed;
+  const double half = 40.0, radius = 26.0;
+  buildArena(half);
+  for (int i = 0; i < cars; ++i) {
+    const double angle = 2.0 * M_PI * i / cars;
+    const glm::dvec3 position(radius * std::sin(angle), 0.0, radius * std::cos(angle));
+    const double heading = angle + M_PI + 0.15 * signedRandom(settings_.seed, 2 * i);
+    const double jitter = 1.5 * signedRandom(settings_.seed, 2 * i + 1);
+    addCar({position, heading}, kLiveries[i].name, std::make_unique<RamAutopilot>(speed / 2.0, jitter));
+    world_->setCarSpeed(i, speed / 2.0);
   }
 }
 

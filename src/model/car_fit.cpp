@@ -443,6 +443,143 @@ void checkFittedSize(const CarModel& model, const CarFit& fit) {
   failFit(model, reason);
 }
 
+// ---- the fit, step by step ----------------------------------------------------------------------
+
+// Which triangles are wheels by name (decided before anything moves).
+struct NamedWheels {
+  std::vector<uint32_t> triangles;
+  bool any = false;
+};
+
+NamedWheels namedWheels(const CarModel& model, const FitSettings& settings) {
+  NamedWheels named;
+  for (const ModelPart& part : model.parts) {
+    if (!isWheelPart(part, settings.wheelNodes)) continue;
+    named.any = true;
+    for (uint32_t t = part.firstIndex / 3; t < (part.firstIndex + part.indexCount) / 3; ++t) named.triangles.push_back(t);
+  }
+  if (!settings.wheelNodes.empty() && !named.any) failFit(model, "no node or mesh named as the sidecar's wheels");
+  return named;
+}
+
+// Orientation and scale, from the file's bounds: the mesh turned to face +Z and scaled.
+void orient(CarModel& model, const FitSettings& settings, CarFit& fit) {
+  warp::SurfaceMesh& mesh = model.mesh;
+  Bounds3 file;
+  for (const glm::vec3& p : mesh.positions) file.add(glm::dvec3(p));
+  const Facing facing = findFacing(model, settings, file);
+  fit.forward = facing.axis;
+  fit.forwardFrom = facing.from;
+  fit.rotation = rotationFacing(facing.axis);
+  const glm::dvec3 turnedSize = glm::abs(fit.rotation * file.size());
+  const double length = turnedSize.z;
+  if (!(length > 0.0 && turnedSize.x > 0.0 && turnedSize.y > 0.0 && std::isfinite(length * turnedSize.x * turnedSize.y)))
+    failFit(model, "the body has no extent in length, width or height to fit a car to");
+  if (settings.length) fit.scale = *settings.length / length;
+  else if (length < kMinPlausibleLength || length > kMaxPlausibleLength) fit.scale = kDefaultLength / length;
+  const glm::dmat3 transform = fit.scale * fit.rotation;
+  for (glm::vec3& p : mesh.positions) p = glm::vec3(transform * glm::dvec3(p));
+  for (glm::vec3& n : mesh.normals) n = glm::vec3(fit.rotation * glm::dvec3(n));
+}
+
+// The model's own wheels: named ones, else wheel-shaped pieces at the corners; none unless all four
+// corners have one.
+struct ModelWheels {
+  std::optional<std::array<Piece, 4>> corners;
+  std::vector<bool> isWheel;  // per triangle
+};
+
+ModelWheels findWheels(const warp::SurfaceMesh& mesh, const NamedWheels& named) {
+  Bounds3 turned;
+  for (const glm::vec3& p : mesh.positions) turned.add(glm::dvec3(p));
+  const double margin = 0.01 * turned.size().z;
+  std::vector<Piece> candidates;
+  if (named.any) {
+    candidates = mergeOverlapping(connectedPieces(mesh, named.triangles), margin);
+  } else {
+    std::vector<uint32_t> all(mesh.indices.size() / 3);
+    std::iota(all.begin(), all.end(), 0u);
+    candidates = mergeOverlapping(discLikePieces(mesh, all, turned), margin);
+  }
+  ModelWheels wheels;
+  wheels.corners = fourCorners(std::move(candidates), turned.centre());
+  wheels.isWheel.assign(mesh.indices.size() / 3, false);
+  if (wheels.corners) {
+    for (const Piece& wheel : *wheels.corners)
+      for (uint32_t t : wheel.triangles) wheels.isWheel[t] = true;
+  }
+  return wheels;
+}
+
+// The body without its wheels, refined and moved so its lower box's centre is the origin.
+struct FittedBody {
+  warp::SurfaceMesh mesh;
+  std::vector<ModelPart> parts;
+  glm::dvec3 origin{0.0};  // m, the lower box's centre in the turned model
+};
+
+// The body on its own, refined; its silhouette gives the collision boxes and the car's origin.
+FittedBody fitBody(const CarModel& model, const ModelWheels& wheels, const FitSettings& settings, CarFit& fit) {
+  std::vector<bool> isBody(wheels.isWheel.size());
+  for (size_t t = 0; t < wheels.isWheel.size(); ++t) isBody[t] = !wheels.isWheel[t];
+  if (std::none_of(isBody.begin(), isBody.end(), [](bool b) { return b; })) failFit(model, "the model is all wheels, no body");
+  auto [body, bodyParts] = extract(model.mesh, model.parts, isBody, glm::vec3(0.0f));
+  refineLongEdges(body, bodyParts, settings.refineEdge, std::max(settings.refineBudget, body.positions.size()));
+  double floorY = std::numeric_limits<double>::lowest();
+  if (wheels.corners) {
+    double groundY = 0.0;
+    for (const Piece& wheel : *wheels.corners) groundY += wheelOf(wheel.bounds).centre.y - wheelOf(wheel.bounds).radius;
+    floorY = groundY / 4.0 + kMinClearance;
+  }
+  const Silhouette shape = silhouette(body, floorY);
+  const glm::dvec3 origin = shape.lower.centre;
+  const glm::vec3 shift(-origin);
+  for (glm::vec3& p : body.positions) p += shift;
+  fit.offset = -origin;
+  fit.lowerBody = {glm::dvec3(0.0), shape.lower.halfExtents};
+  fit.cabin = shape.cabin;
+  if (glm::length(fit.cabin.halfExtents) > 0.0) fit.cabin.centre -= origin;
+  return {std::move(body), std::move(bodyParts), origin};
+}
+
+// The model's four wheels as meshes of their own (model.wheels) and where they sit, or generated
+// wheels when it has none; and the ground under them.
+void takeWheels(CarModel& model, const ModelWheels& wheels, const glm::dvec3& origin, CarFit& fit) {
+  model.wheels.clear();
+  if (wheels.corners) {
+    for (size_t w = 0; w < 4; ++w) {
+      const Piece& piece = (*wheels.corners)[w];
+      fit.wheels[w] = wheelOf(piece.bounds);
+      fit.wheels[w].centre -= origin;
+      std::vector<bool> take(wheels.isWheel.size(), false);
+      for (uint32_t t : piece.triangles) take[t] = true;
+      auto [wheelMesh, wheelParts] = extract(model.mesh, model.parts, take, glm::vec3(-piece.bounds.centre()));
+      model.wheels.push_back({std::move(wheelMesh), std::move(wheelParts)});
+    }
+    fit.modelWheels = 4;
+  } else {
+    fit.wheels = generatedWheels(fit.lowerBody);
+  }
+  double groundY = 0.0;
+  for (const FittedWheel& wheel : fit.wheels) groundY += (wheel.centre.y - wheel.radius) / 4.0;
+  fit.groundY = groundY;
+}
+
+// The collision body's overall size, and its mass: the sidecar's, else the reference car's scaled by
+// the volume it fills.
+void sizeAndMass(const FitSettings& settings, CarFit& fit) {
+  const Box& lo = fit.lowerBody;
+  const Box& up = fit.cabin;
+  const double top = glm::length(up.halfExtents) > 0.0 ? up.centre.y + up.halfExtents.y : lo.halfExtents.y;
+  fit.bodySize = {2.0 * std::max(lo.halfExtents.x, up.halfExtents.x), top + lo.halfExtents.y,
+                  2.0 * std::max(lo.halfExtents.z, up.halfExtents.z)};
+  // The reference height is measured from the ground, as a car's height is quoted.
+  const double overallHeight = top - fit.groundY;
+  const double volumeShare =
+      (fit.bodySize.x * overallHeight * fit.bodySize.z) / (kReferenceSize.x * kReferenceSize.y * kReferenceSize.z);
+  fit.mass = settings.mass ? *settings.mass : std::clamp(kReferenceMass * volumeShare, kMinMass, kMaxMass);
+}
+
 }  // namespace
 
 std::optional<Axis> parseAxis(const std::string& text) {
@@ -470,107 +607,17 @@ CarFit fitCar(CarModel& model, const FitSettings& settings) {
   fit.zoneStiffness = settings.zoneStiffness;
   if (mesh.normals.size() != mesh.positions.size()) mesh.normals.assign(mesh.positions.size(), glm::vec3(0, 1, 0));
 
-  // Which triangles are wheels by name (decided before anything moves).
-  std::vector<uint32_t> named;
-  bool anyNamed = false;
-  for (const ModelPart& part : model.parts) {
-    if (!isWheelPart(part, settings.wheelNodes)) continue;
-    anyNamed = true;
-    for (uint32_t t = part.firstIndex / 3; t < (part.firstIndex + part.indexCount) / 3; ++t) named.push_back(t);
-  }
-  if (!settings.wheelNodes.empty() && !anyNamed) failFit(model, "no node or mesh named as the sidecar's wheels");
-
-  // Orientation and scale, from the file's bounds.
-  Bounds3 file;
-  for (const glm::vec3& p : mesh.positions) file.add(glm::dvec3(p));
-  const Facing facing = findFacing(model, settings, file);
-  fit.forward = facing.axis;
-  fit.forwardFrom = facing.from;
-  fit.rotation = rotationFacing(facing.axis);
-  const glm::dvec3 turnedSize = glm::abs(fit.rotation * file.size());
-  const double length = turnedSize.z;
-  if (!(length > 0.0 && turnedSize.x > 0.0 && turnedSize.y > 0.0 && std::isfinite(length * turnedSize.x * turnedSize.y)))
-    failFit(model, "the body has no extent in length, width or height to fit a car to");
-  if (settings.length) fit.scale = *settings.length / length;
-  else if (length < kMinPlausibleLength || length > kMaxPlausibleLength) fit.scale = kDefaultLength / length;
-  const glm::dmat3 transform = fit.scale * fit.rotation;
-  for (glm::vec3& p : mesh.positions) p = glm::vec3(transform * glm::dvec3(p));
-  for (glm::vec3& n : mesh.normals) n = glm::vec3(fit.rotation * glm::dvec3(n));
-
-  // The model's own wheels: named ones, else wheel-shaped pieces at the corners.
-  Bounds3 turned;
-  for (const glm::vec3& p : mesh.positions) turned.add(glm::dvec3(p));
-  const double margin = 0.01 * turned.size().z;
-  std::vector<Piece> candidates;
-  if (anyNamed) {
-    candidates = mergeOverlapping(connectedPieces(mesh, named), margin);
-  } else {
-    std::vector<uint32_t> all(mesh.indices.size() / 3);
-    std::iota(all.begin(), all.end(), 0u);
-    candidates = mergeOverlapping(discLikePieces(mesh, all, turned), margin);
-  }
-  const std::optional<std::array<Piece, 4>> corners = fourCorners(std::move(candidates), turned.centre());
-  std::vector<bool> isWheel(mesh.indices.size() / 3, false);
-  if (corners) {
-    for (const Piece& wheel : *corners)
-      for (uint32_t t : wheel.triangles) isWheel[t] = true;
-  }
-  std::vector<bool> isBody(isWheel.size());
-  for (size_t t = 0; t < isWheel.size(); ++t) isBody[t] = !isWheel[t];
-  if (std::none_of(isBody.begin(), isBody.end(), [](bool b) { return b; })) failFit(model, "the model is all wheels, no body");
-
-  // The body on its own, refined; its silhouette gives the collision boxes and the car's origin.
-  auto [body, bodyParts] = extract(mesh, model.parts, isBody, glm::vec3(0.0f));
-  refineLongEdges(body, bodyParts, settings.refineEdge, std::max(settings.refineBudget, body.positions.size()));
-  double floorY = std::numeric_limits<double>::lowest();
-  if (corners) {
-    double groundY = 0.0;
-    for (const Piece& wheel : *corners) groundY += wheelOf(wheel.bounds).centre.y - wheelOf(wheel.bounds).radius;
-    floorY = groundY / 4.0 + kMinClearance;
-  }
-  const Silhouette shape = silhouette(body, floorY);
-  const glm::dvec3 origin = shape.lower.centre;
-  const glm::vec3 shift(-origin);
-  for (glm::vec3& p : body.positions) p += shift;
-  fit.offset = -origin;
-  fit.lowerBody = {glm::dvec3(0.0), shape.lower.halfExtents};
-  fit.cabin = shape.cabin;
-  if (glm::length(fit.cabin.halfExtents) > 0.0) fit.cabin.centre -= origin;
-
-  model.wheels.clear();
-  if (corners) {
-    for (size_t w = 0; w < 4; ++w) {
-      const Piece& piece = (*corners)[w];
-      fit.wheels[w] = wheelOf(piece.bounds);
-      fit.wheels[w].centre -= origin;
-      std::vector<bool> take(isWheel.size(), false);
-      for (uint32_t t : piece.triangles) take[t] = true;
-      auto [wheelMesh, wheelParts] = extract(mesh, model.parts, take, glm::vec3(-piece.bounds.centre()));
-      model.wheels.push_back({std::move(wheelMesh), std::move(wheelParts)});
-    }
-    fit.modelWheels = 4;
-  } else {
-    fit.wheels = generatedWheels(fit.lowerBody);
-  }
-  double groundY = 0.0;
-  for (const FittedWheel& wheel : fit.wheels) groundY += (wheel.centre.y - wheel.radius) / 4.0;
-  fit.groundY = groundY;
-
-  const Box& lo = fit.lowerBody;
-  const Box& up = fit.cabin;
-  const double top = glm::length(up.halfExtents) > 0.0 ? up.centre.y + up.halfExtents.y : lo.halfExtents.y;
-  fit.bodySize = {2.0 * std::max(lo.halfExtents.x, up.halfExtents.x), top + lo.halfExtents.y,
-                  2.0 * std::max(lo.halfExtents.z, up.halfExtents.z)};
-  // The reference height is measured from the ground, as a car's height is quoted.
-  const double overallHeight = top - fit.groundY;
-  const double volumeShare =
-      (fit.bodySize.x * overallHeight * fit.bodySize.z) / (kReferenceSize.x * kReferenceSize.y * kReferenceSize.z);
-  fit.mass = settings.mass ? *settings.mass : std::clamp(kReferenceMass * volumeShare, kMinMass, kMaxMass);
+  const NamedWheels named = namedWheels(model, settings);
+  orient(model, settings, fit);
+  const ModelWheels wheels = findWheels(mesh, named);
+  FittedBody body = fitBody(model, wheels, settings, fit);
+  takeWheels(model, wheels, body.origin, fit);
+  sizeAndMass(settings, fit);
 
   checkFittedSize(model, fit);
 
-  mesh = std::move(body);
-  model.parts = std::move(bodyParts);
+  mesh = std::move(body.mesh);
+  model.parts = std::move(body.parts);
   fit.vertices = mesh.positions.size();
   return fit;
 }

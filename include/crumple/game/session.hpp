@@ -129,7 +129,13 @@ class Session {
  private:
   void recoverFlippedCars(double dt);
   void retireWrecks(const std::vector<physics::VehicleInput>& inputs);
+  void checkSettings() const;
   void buildRace();
+  void buildHeadon();
+  void buildWall();
+  void buildStandingTarget();  // tbone and rear: car 0 runs into car 1 standing still
+  void buildPull();
+  void buildPileup();
   void buildArena(double halfSize);
   void buildSpiralArena();
   void buildSwipe();
