@@ -107,9 +107,13 @@ void Session::checkSettings() const {
   if (!(settings_.aiSkill >= 0.5 && settings_.aiSkill <= 1.5)) throw std::invalid_argument("AI skill must be in [0.5, 1.5]");
 }
 
+void Session::addWaitingCars(int first, double x, double z) {
+  for (int i = first; i < settings_.opponents + 1; ++i)
+    addCar({{x - 6.0 * i, 0.0, z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+}
+
 void Session::buildHeadon() {
   // Impact about one second in; car 1 faces car 0, further cars (if asked for) wait at the side.
-  const int cars = settings_.opponents + 1;
   const double speed = settings_.speed;
   const double gap = speed * 1.0 + 2.0 * settings_.vehicle.chassisHalfExtents.z + 4.0;
   buildArena(std::max(60.0, gap));
@@ -118,29 +122,25 @@ void Session::buildHeadon() {
   const double offset = (1.0 - settings_.overlap) * settings_.vehicle.chassisHalfExtents.x;
   addCar({{-offset, 0.0, -gap / 2.0}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed / 2.0));
   addCar({{offset, 0.0, gap / 2.0}, M_PI}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(M_PI, speed / 2.0));
-  for (int i = 2; i < cars; ++i)
-    addCar({{-20.0 - 6.0 * i, 0.0, 0.0}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  addWaitingCars(2, -20.0, 0.0);
   world_->setCarSpeed(0, speed / 2.0);
   world_->setCarSpeed(1, speed / 2.0);
 }
 
 void Session::buildWall() {
-  const int cars = settings_.opponents + 1;
   const double speed = settings_.speed;
   const double half = 60.0;
   buildArena(half);
   const double run = std::max(10.0, speed * 1.0);
   const double z = half - settings_.vehicle.chassisHalfExtents.z - run;
   addCar({{0.0, 0.0, z}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
-  for (int i = 1; i < cars; ++i)
-    addCar({{-10.0 - 6.0 * i, 0.0, z}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  addWaitingCars(1, -10.0, z);
   world_->setCarSpeed(0, speed);
 }
 
 void Session::buildStandingTarget() {
   // Car 1 stands still in the middle of the arena, across car 0's path (its side centred on car
   // 0's line) or facing away (its rear ahead); car 0 arrives after about a second.
-  const int cars = settings_.opponents + 1;
   const double speed = settings_.speed;
   const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
   const bool side = settings_.kind == ScenarioKind::Tbone;
@@ -150,15 +150,13 @@ void Session::buildStandingTarget() {
   addCar({{0.0, 0.0, start}, 0.0}, kLiveries[0].name, std::make_unique<CruiseAutopilot>(0.0, speed));
   const double heading = side ? M_PI / 2.0 : 0.0;
   addCar({{0.0, 0.0, 0.0}, heading}, kLiveries[1].name, std::make_unique<CruiseAutopilot>(heading, 0.0));
-  for (int i = 2; i < cars; ++i)
-    addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  addWaitingCars(2, -20.0, start);
   world_->setCarSpeed(0, speed);
 }
 
 void Session::buildPull() {
   // A post 0.3 m square whose edge overlaps car 0's front-left corner by 0.3 m, a second ahead;
   // with no speed the car runs 3 m to the right of it. Room for the whole 10 s drive beyond.
-  const int cars = settings_.opponents + 1;
   const double speed = settings_.speed;
   const glm::dvec3 half = settings_.vehicle.chassisHalfExtents;
   const PullAutopilot::Timing timing;
@@ -172,8 +170,7 @@ void Session::buildPull() {
   auto driver = std::make_unique<PullAutopilot>(0.0, speed, timing);
   pullDriver_ = driver.get();
   addCar({{speed > 0.0 ? 0.0 : -3.0, 0.0, start}, 0.0}, kLiveries[0].name, std::move(driver));
-  for (int i = 1; i < cars; ++i)
-    addCar({{-20.0 - 6.0 * i, 0.0, start}, 0.0}, kLiveries[i].name, std::make_unique<CruiseAutopilot>(0.0, 0.0));
+  addWaitingCars(1, -20.0, start);
   world_->setCarSpeed(0, speed > 0.0 ? speed : timing.windowSpeed);
 }
 

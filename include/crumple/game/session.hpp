@@ -136,6 +136,8 @@ class Session {
   void buildStandingTarget();  // tbone and rear: car 0 runs into car 1 standing still
   void buildPull();
   void buildPileup();
+  // Cars first.. of the scenario's that take no part: parked in a row from (x, z), 6 m apart.
+  void addWaitingCars(int first, double x, double z);
   void buildArena(double halfSize);
   void buildSpiralArena();
   void buildSwipe();
