@@ -1,5 +1,5 @@
-// Micro-benchmarks of one dent: the indexed path against the brute-force reference, on a car-like
-// body of 10k .. 400k vertices.
+// Micro-benchmarks of one paper's dent (--mode paper): the indexed path against the brute-force
+// reference, on a car-like body of 10k .. 400k vertices; and of the crush drawer the game runs.
 //
 //   BM_WarpImpact/<path>/<N>              a 4.2 x 1.8 x 1.4 m body: more vertices = denser surface,
 //                                         so a dent moves more vertices as N grows
@@ -21,7 +21,7 @@
 //                                         grow5 (0.16, 0.32, ... 0.8 m over the whole front, five
 //                                         redraws in a row, as a crash deepening frame by frame)
 //
-// Each timed iteration of BM_WarpImpact* is what a frame pays for one contact: applyImpact (normals
+// Each timed iteration of BM_WarpImpact* is what a frame of --mode paper pays for one contact: applyImpact (normals
 // included) and takeDirtyRanges; of BM_WarpCrush, what a frame pays to redraw one car whose crush
 // grew (counter "redraws": the redraws per iteration; cpu_time / redraws is the cost of one). The
 // body is repaired between iterations with the timer paused, so every iteration starts at rest.
@@ -38,6 +38,13 @@
 namespace {
 
 using namespace crumple::warp;
+
+// The settings of --mode paper, whose dent BM_WarpImpact* and BM_WarpFloor time.
+WarpSettings paperSettings() {
+  WarpSettings s;
+  s.mode = Mode::Paper;
+  return s;
+}
 
 // Closed rounded box |x|^4 + |y|^4 + |z|^4 = 1 scaled to half extents 0.9 x 0.7 x 2.1 m (times
 // scale), nose along +Z, about `vertices` vertices: a latitude-longitude sphere projected radially
@@ -81,7 +88,7 @@ void evictCaches() {
 
 void warpImpact(benchmark::State& state, int vertices, bool indexed, bool fixedDensity, bool cold) {
   const float scale = fixedDensity ? std::sqrt(float(vertices) / 50000.0f) : 1.0f;
-  DeformableBody body(carBody(vertices, scale), WarpSettings{});
+  DeformableBody body(carBody(vertices, scale), paperSettings());
   // A frontal hit on the nose, pushing it back into the car.
   const Impact impact{{0.0f, 0.0f, body.bounds().max.z}, {0.0f, 0.0f, -1.0f}, 8000.0f};
   ImpactOutcome outcome;
@@ -111,7 +118,7 @@ void warpImpact(benchmark::State& state, int vertices, bool indexed, bool fixedD
 // normals read and written (each moved by a constant, so no store is dead), in the order of their
 // indices, as the timer runs round BM_WarpImpact's dent (repair outside).
 void warpFloor(benchmark::State& state) {
-  DeformableBody body(carBody(100'000, 1.0f), WarpSettings{});
+  DeformableBody body(carBody(100'000, 1.0f), paperSettings());
   const Impact impact{{0.0f, 0.0f, body.bounds().max.z}, {0.0f, 0.0f, -1.0f}, 8000.0f};
   const std::vector<glm::vec3> restNormals(body.normals().begin(), body.normals().end());
   body.applyImpact(impact);

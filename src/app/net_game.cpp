@@ -62,7 +62,7 @@ class NetView {
     renderer_.emplace(*window_, rendererSettings);
     // Every car of a network race has the one model the server and its players agreed on (Hello).
     const std::vector<const model::CarModel*> models(size_t(scene.carCount()), &car.model);
-    addScene(*renderer_, models, scene, bodies, carPaints(scene), options.warp.maxDepth);
+    addScene(*renderer_, models, scene, bodies, carPaints(scene), warp::kDrawnBoundsPadding);
     input_.emplace(window_->handle(), defaultKeyBindings());
   }
 

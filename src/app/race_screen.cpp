@@ -133,7 +133,7 @@ void RaceScreen::addCarsToScene() {
   }
   std::vector<const model::CarModel*> models;
   for (const auto& prepared : cars_) models.push_back(&prepared->model);
-  addScene(*renderer_, models, session_, bodies_, paints, options_.warp.maxDepth);
+  addScene(*renderer_, models, session_, bodies_, paints, warp::kDrawnBoundsPadding);
 }
 
 void RaceScreen::frame(Loop& loop, const FrameInput& input, double dt) {

@@ -297,7 +297,7 @@ std::vector<glm::vec3> carPaints(const game::Session& session) {
 }
 
 void addScene(render::Renderer& renderer, const std::vector<const model::CarModel*>& models, const game::Session& session,
-              const CarBodies& bodies, const std::vector<glm::vec3>& paints, float maxDepth) {
+              const CarBodies& bodies, const std::vector<glm::vec3>& paints, float boundsPadding) {
   for (int car = 0; car < session.carCount() && car < bodies.count(); ++car) {
     const model::CarModel& model = *models.at(size_t(car));
     std::vector<int> pieceOfPart;  // the renderer's piece of each model part: its PartKind, -1 for the body
@@ -305,7 +305,7 @@ void addScene(render::Renderer& renderer, const std::vector<const model::CarMode
     const physics::VehicleSettings& vehicle = session.world().carSettings(car);
     const warp::DeformableBody& body = bodies.body(car);
     renderer.addCar(model, body.positions(), body.normals(), paints.at(size_t(car)),
-                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, maxDepth, pieceOfPart, model.levels);
+                    {float(vehicle.wheelRadius), float(vehicle.wheelWidth)}, boundsPadding, pieceOfPart, model.levels);
   }
   for (const render::StaticMesh& mesh : sceneryFor(session)) renderer.addStaticMesh(mesh);
   renderer.addTrees(treesFor(session));

@@ -1,5 +1,7 @@
 add_library(crumple_warp
   warp.cpp
+  core.cpp
+  paper.cpp
   crush.cpp
   settings.cpp
   grid.cpp

@@ -1,6 +1,6 @@
-// Drawing physics' crush on a body: where each vertex goes is a pure function of its rest position,
-// its rest normal and the crush state (see CrushLook in warp.hpp for the shape of the map).
-#include "body.hpp"
+// Drawing physics' crush on a body: where each vertex goes is a pure function of its rest position
+// and the crush state (crushedPosition; see CrushLook in warp.hpp for the shape of the map).
+#include "crush.hpp"
 
 #include <glm/geometric.hpp>
 
@@ -10,7 +10,7 @@
 #include <numbers>
 #include <utility>
 
-namespace crumple::warp {
+namespace crumple::warp::detail {
 namespace {
 
 // A face of the car in terms of the car-local axes (0 = x, 1 = y, 2 = z).
@@ -264,10 +264,11 @@ float foldScale(const glm::vec3& rest, const glm::vec3& centre, int f, float beh
 
 }  // namespace
 
-// With the body, not when a face first crushes: the folds of a 260k-vertex body cost ~20 ms a face
-// (they would stall the frame a crash begins in), and the arrays are paged in at load, not then.
-void DeformableBody::Impl::prepareCrush() {
-  restCentre = 0.5f * (restBounds.min + restBounds.max);
+CrushDrawer::CrushDrawer(const BodyCore& body, const CrushLook& look) : look_(look) {
+  const Bounds& restBounds = body.restBounds;
+  const std::span<const glm::vec3> restPositions = body.restPositions;
+  const Topology& topology = body.topology;
+  restCentre_ = 0.5f * (restBounds.min + restBounds.max);
   const uint32_t groups = topology.groupCount();
   auto tables = std::make_shared<CrushTables>();
   for (int f = 0; f < kCrushFaces; ++f) {
@@ -313,118 +314,89 @@ void DeformableBody::Impl::prepareCrush() {
         table.behind[i] = table.extent - frame.sign * rest[frame.axis];
         table.lateral[i] = rest[frame.lateral];
         table.across[i] = rest[frame.across];
-        table.foldScale[g] = foldScale(rest, restCentre, f, table.behind[i], settings.crush);
+        table.foldScale[g] = foldScale(rest, restCentre_, f, table.behind[i], look_);
         table.stripLow[size_t(s)] = std::min(table.stripLow[size_t(s)], table.lateral[i]);
         table.stripHigh[size_t(s)] = std::max(table.stripHigh[size_t(s)], table.lateral[i]);
       }
     }
   }
-  crushTables = std::move(tables);
+  tables_ = std::move(tables);
+}
+
+// Calls visit(group) for the groups within reach of a face whose crush changed since shown_: the
+// old crush's reach too, since what it moved and the new one may not must go back. Strip by strip,
+// each against the reach of the samples it reads (a contact deepens a few of them), slice by slice
+// of depth until beyond the reach, each slice in group order: the table is read sequentially and
+// the groups of a slice visited in memory order (a list sorted by depth alone visits them
+// scattered, which is slower than computing every group). A group may be visited from two faces.
+void CrushDrawer::visitChanged(const CrushState& state, auto&& visit) const {
+  const CrushTables& tables = *tables_;
+  for (int f = 0; f < kCrushFaces; ++f) {
+    const FaceCrush &current = state.faces[f], &shown = shown_.faces[f];
+    if (std::memcmp(&current, &shown, sizeof(FaceCrush)) == 0) continue;
+    const SameCrush same(current, shown, look_);
+    const SampleMap mapNow(current), mapShown(shown);
+    const FaceTable& table = tables[size_t(f)];
+    for (int s = 0; s < kCrushStrips; ++s) {
+      const float low = table.stripLow[size_t(s)], high = table.stripHigh[size_t(s)];
+      if (!(low <= high) || same.coversStrip(low, high)) continue;  // empty, or the same
+      const float deepestNow = deepestBetween(current, mapNow, low, high);
+      const float deepestShown = deepestBetween(shown, mapShown, low, high);
+      const float stripReach = std::max(reachOf(deepestNow, look_), reachOf(deepestShown, look_));
+      AcrossRange across(current, deepestNow, look_);
+      across |= AcrossRange(shown, deepestShown, look_);
+      if (!(stripReach > 0.0f) || across.empty()) continue;  // nothing here moves in either state
+      // Deeper slices follow: an entry two slices beyond the reach ends the strip (one slice
+      // would do, the second is for the rounding of the slicing).
+      const float end = stripReach + 2.0f * table.sliceDepth;
+      for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i) {
+        if (table.behind[i] >= end) break;
+        if (table.behind[i] < stripReach && across.contains(table.across[i]) && !same.covers(table.lateral[i], table.across[i]))
+          visit(table.group[i]);
+      }
+    }
+  }
 }
 
 template <bool everyGroup>
-ImpactOutcome DeformableBody::Impl::drawCrush(const CrushState& state) {
+ImpactOutcome CrushDrawer::draw(BodyCore& body, const CrushState& state) {
   if (!finiteState(state)) {
-    ++rejected;
+    ++body.rejected;
     return {ImpactStatus::Rejected, 0};
   }
-  const CrushLook& look = settings.crush;
   FaceDrawing drawing[kCrushFaces];
-  for (int f = 0; f < kCrushFaces; ++f) drawing[f] = FaceDrawing(state.faces[f], look);
-  nextEpoch();
-  DentTally tally(bounds, displacementBound);
-  GroupMover mover(*this);
-  const std::span<const glm::vec3> p = positions, rest = restPositions;
-  const std::span<const uint32_t> representative = topology.representative;
-  const std::span<uint32_t> visitStamp = movedStamp;
-  const uint32_t now = epoch;
-  const glm::vec3 centre = restCentre;
-  const CrushTables& tables = *crushTables;
+  for (int f = 0; f < kCrushFaces; ++f) drawing[f] = FaceDrawing(state.faces[f], look_);
+  body.beginChange();
+  DentTally tally(body.bounds, body.displacementBound);
+  GroupMover mover(body);
+  const std::span<const glm::vec3> p = body.positions, rest = body.restPositions;
+  const std::span<const uint32_t> representative = body.topology.representative;
+  const std::span<uint32_t> visitStamp = body.movedStamp;
+  const uint32_t now = body.epoch;
+  const glm::vec3 centre = restCentre_;
+  const CrushTables& tables = *tables_;
+  const CrushLook& look = look_;
   const auto visit = [&](uint32_t group) {
     if constexpr (!everyGroup) {
       if (visitStamp[group] == now) return;  // reached from two faces
       visitStamp[group] = now;
     }
     const uint32_t r = representative[group];
-    const __m128 target = detail::vector3(crushedPosition(rest[r], group, centre, state, tables, drawing, look));
-    if (!detail::equal3(target, detail::load3(p[r]))) mover.move(group, r, target, tally);
+    const __m128 target = vector3(crushedPosition(rest[r], group, centre, state, tables, drawing, look));
+    if (!equal3(target, load3(p[r]))) mover.move(group, r, target, tally);
   };
   tally.anyInside = true;
   if constexpr (everyGroup) {
-    for (uint32_t g = 0; g < topology.groupCount(); ++g) visit(g);
+    for (uint32_t g = 0; g < body.topology.groupCount(); ++g) visit(g);
   } else {
-    // Groups within reach of a face whose crush changed: the old crush's reach too, since what it
-    // moved and the new one may not must go back. Strip by strip, each against the reach of the
-    // samples it reads (a contact deepens a few of them), slice by slice of depth until beyond
-    // the reach, each slice in group order: the table is read sequentially and the groups of a
-    // slice visited in memory order (a list sorted by depth alone visits them scattered, which
-    // measured slower than computing every group).
-    for (int f = 0; f < kCrushFaces; ++f) {
-      const FaceCrush &current = state.faces[f], &shown = shownCrush.faces[f];
-      if (std::memcmp(&current, &shown, sizeof(FaceCrush)) == 0) continue;
-      const SameCrush same(current, shown, look);
-      const SampleMap mapNow(current), mapShown(shown);
-      const FaceTable& table = tables[size_t(f)];
-      for (int s = 0; s < kCrushStrips; ++s) {
-        const float low = table.stripLow[size_t(s)], high = table.stripHigh[size_t(s)];
-        if (!(low <= high) || same.coversStrip(low, high)) continue;  // empty, or the same
-        const float deepestNow = deepestBetween(current, mapNow, low, high);
-        const float deepestShown = deepestBetween(shown, mapShown, low, high);
-        const float stripReach = std::max(reachOf(deepestNow, look), reachOf(deepestShown, look));
-        AcrossRange across(current, deepestNow, look);
-        across |= AcrossRange(shown, deepestShown, look);
-        if (!(stripReach > 0.0f) || across.empty()) continue;  // nothing here moves in either state
-        // Deeper slices follow: an entry two slices beyond the reach ends the strip (one slice
-        // would do, the second is for the rounding of the slicing).
-        const float end = stripReach + 2.0f * table.sliceDepth;
-        for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i) {
-          if (table.behind[i] >= end) break;
-          if (table.behind[i] < stripReach && across.contains(table.across[i]) &&
-              !same.covers(table.lateral[i], table.across[i]))
-            visit(table.group[i]);
-        }
-      }
-    }
+    visitChanged(state, visit);
   }
-  mover.store(*this);
-  shownCrush = state;
-  return finish(tally);
+  mover.store(body);
+  shown_ = state;
+  return body.finish(tally);
 }
 
-ImpactOutcome DeformableBody::applyCrush(const CrushState& state) { return impl_->drawCrush<false>(state); }
-ImpactOutcome DeformableBody::applyCrushBruteForce(const CrushState& state) { return impl_->drawCrush<true>(state); }
-// On demand, not per redraw: reports ask once a run, and it is a pure function of the shape drawn.
-float DeformableBody::maxEdgeStretch() const {
-  const Impl& m = *impl_;
-  float stretch2 = 1.0f;  // squared ratios: one square root per call
-  for (uint32_t g : m.displacedGroups()) {
-    for (uint32_t t : m.topology.triangles[g]) {
-      for (int e = 0; e < 3; ++e) {
-        const uint32_t a = m.indices[3 * size_t(t) + size_t(e)], b = m.indices[3 * size_t(t) + size_t((e + 1) % 3)];
-        const glm::vec3 restEdge = m.restPositions[a] - m.restPositions[b], edge = m.positions[a] - m.positions[b];
-        const float restLength2 = glm::dot(restEdge, restEdge);
-        if (restLength2 > 1e-12f) stretch2 = std::max(stretch2, glm::dot(edge, edge) / restLength2);
-      }
-    }
-  }
-  return std::sqrt(stretch2);
-}
+template ImpactOutcome CrushDrawer::draw<false>(BodyCore&, const CrushState&);
+template ImpactOutcome CrushDrawer::draw<true>(BodyCore&, const CrushState&);
 
-float DeformableBody::maxAreaStretch() const {
-  const Impl& m = *impl_;
-  float stretch2 = 1.0f;  // squared ratios, as for the edges
-  for (uint32_t g : m.displacedGroups()) {
-    for (uint32_t t : m.topology.triangles[g]) {
-      const uint32_t* corner = &m.indices[3 * size_t(t)];
-      const auto area2 = [&](std::span<const glm::vec3> p) {
-        const glm::vec3 doubled = glm::cross(p[corner[1]] - p[corner[0]], p[corner[2]] - p[corner[0]]);
-        return glm::dot(doubled, doubled);
-      };
-      const float rest2 = area2(m.restPositions);
-      if (rest2 > 1e-16f) stretch2 = std::max(stretch2, area2(m.positions) / rest2);
-    }
-  }
-  return std::sqrt(stretch2);
-}
-
-}  // namespace crumple::warp
+}  // namespace crumple::warp::detail

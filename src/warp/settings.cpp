@@ -22,8 +22,6 @@ bool nonNegativeFinite(float v) { return std::isfinite(v) && v >= 0.0f; }
 
 std::string validate(const WarpSettings& s) {
   if (s.mode != Mode::Smooth && s.mode != Mode::Paper) return "WarpSettings.mode is not a Mode value";
-  if (s.shape != Neighbourhood::Box && s.shape != Neighbourhood::Ellipsoid)
-    return "WarpSettings.shape is not a Neighbourhood value";
   if (s.paperSelection != PaperSelection::AnyAxis && s.paperSelection != PaperSelection::AllAxes)
     return "WarpSettings.paperSelection is not a PaperSelection value";
   const std::string reasons[] = {
@@ -32,11 +30,6 @@ std::string validate(const WarpSettings& s) {
       check("tolerance.z", s.tolerance.z, positiveFinite(s.tolerance.z), "finite and > 0 m"),
       check("k", s.k, positiveFinite(s.k), "finite and > 0"),
       check("minImpulse", s.minImpulse, nonNegativeFinite(s.minImpulse), "finite and >= 0 N·s"),
-      check("referenceImpulse", s.referenceImpulse, positiveFinite(s.referenceImpulse),
-            "finite and > 0 N·s"),
-      check("maxImpactDepth", s.maxImpactDepth, nonNegativeFinite(s.maxImpactDepth),
-            "finite and >= 0 m"),
-      check("maxDepth", s.maxDepth, nonNegativeFinite(s.maxDepth), "finite and >= 0 m"),
       check("crush.band", s.crush.band, positiveFinite(s.crush.band), "finite and > 0 m"),
       check("crush.bandPerCrush", s.crush.bandPerCrush, nonNegativeFinite(s.crush.bandPerCrush), "finite and >= 0"),
       check("crush.acrossMargin", s.crush.acrossMargin, nonNegativeFinite(s.crush.acrossMargin), "finite and >= 0 m"),
@@ -51,14 +44,6 @@ std::string validate(const WarpSettings& s) {
   for (const std::string& reason : reasons)
     if (!reason.empty()) return reason;
   return {};
-}
-
-// Saturating exponential: the first newtons of impulse above the threshold dent the most, and no
-// impulse, however large (a solver spike of 1e12 N·s), pushes deeper than maxImpactDepth / k.
-float depthForImpulse(const WarpSettings& s, float impulse) {
-  if (!(impulse >= s.minImpulse) || std::isnan(impulse)) return 0.0f;
-  const float excess = (impulse - s.minImpulse) / s.referenceImpulse;
-  return (s.maxImpactDepth / s.k) * -std::expm1(-excess);
 }
 
 }  // namespace crumple::warp

@@ -1,7 +1,7 @@
 // Runtime faults end to end: physics event -> app::CarBodies -> warp body -> report. Each bad value
 // is counted, ignored or clamped, and none reaches a vertex, a normal or the JSON report as NaN. The
 // whole-crash tests drive the path the game ships (damage state -> crush redraws on the helper
-// thread); the event tests drive the per-contact dent.
+// thread); the event tests drive the paper's dent per contact (--mode paper).
 // The warp module's own checks of bad impacts are in tests/warp/bad_input_test.cpp and the
 // physics NaN recovery in tests/physics/world_test.cpp; these tests cover the wiring between them.
 #include "crumple/app/car_bodies.hpp"
@@ -36,16 +36,23 @@ const warp::SurfaceMesh& carMesh() {
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-// Every position and normal finite and within maxDepth of rest.
+// The settings of --mode paper, whose bodies CarBodies::apply dents event by event.
+warp::WarpSettings paperSettings() {
+  warp::WarpSettings s;
+  s.mode = warp::Mode::Paper;
+  return s;
+}
+
+// Every position and normal finite, and within |T| of rest: as far as one paper dent moves a vertex.
 void expectSound(const warp::DeformableBody& body) {
-  const float limit = body.settings().maxDepth * (1.0f + 1e-5f);
+  const float limit = glm::length(body.settings().tolerance) * (1.0f + 1e-5f);
   size_t bad = 0;
   for (size_t v = 0; v < body.vertexCount(); ++v) {
     const bool ok = finite(body.positions()[v]) && finite(body.normals()[v]) &&
                     glm::length(body.positions()[v] - body.restPositions()[v]) <= limit;
     bad += ok ? 0 : 1;
   }
-  EXPECT_EQ(bad, 0u) << "vertices non-finite or beyond maxDepth";
+  EXPECT_EQ(bad, 0u) << "vertices non-finite or beyond one dent's reach";
   EXPECT_TRUE(std::isfinite(body.maxDisplacement()));
   EXPECT_TRUE(finite(body.dentCentroid()));
 }
@@ -124,7 +131,7 @@ void expectFiniteReport(const app::CarBodies& bodies) {
 }
 
 TEST(Faults, NonFiniteEventsAreRejectedCountedAndLeaveTheBodyAtRest) {
-  app::CarBodies bodies(carMesh(), 2, warp::WarpSettings{});
+  app::CarBodies bodies(carMesh(), 2, paperSettings());
   std::vector<physics::ImpactEvent> events;
   for (int field = 0; field < 6; ++field) {
     physics::ImpactEvent e = noseHit(8000.0);
@@ -181,24 +188,26 @@ TEST(Faults, NaNInThePhysicsNeverReachesAnEventOrABody) {
   RecordProperty("impact_events", int(events));
 }
 
-TEST(Faults, HugeImpulsesAreClampedToMaxDepth) {
-  app::CarBodies bodies(carMesh(), 1, warp::WarpSettings{});
-  const warp::WarpSettings& s = bodies.body(0).settings();
+// The paper's displacement has no impulse term: a solver spike dents as an ordinary hit does.
+TEST(Faults, HugeImpulsesDentAsAnOrdinaryHitAndBeyondFloatAreRejected) {
+  app::CarBodies bodies(carMesh(), 2, paperSettings());
   bodies.apply({noseHit(1e12)}, false);
-  EXPECT_EQ(bodies.stats().impacts, 1);
+  physics::ImpactEvent ordinary = noseHit(8000.0);
+  ordinary.car = 1;
+  bodies.apply({ordinary}, false);
+  EXPECT_EQ(bodies.stats().impacts, 2);
   EXPECT_GT(bodies.body(0).maxDisplacement(), 0.0f);
-  EXPECT_LE(bodies.body(0).maxDisplacement(), std::min(s.maxImpactDepth / s.k, s.maxDepth) * (1.0f + 1e-5f));
-  // The same crash over and over, and one beyond float range (it becomes Inf and is rejected).
-  bodies.apply(std::vector<physics::ImpactEvent>(200, noseHit(1e12)), false);
+  EXPECT_TRUE(std::equal(bodies.body(0).positions().begin(), bodies.body(0).positions().end(),
+                         bodies.body(1).positions().begin()));
+  // One beyond float range becomes Inf and is rejected.
   bodies.apply({noseHit(1e300)}, false);
   EXPECT_EQ(bodies.stats().rejected, 1);
   expectSound(bodies.body(0));
-  EXPECT_LE(bodies.body(0).maxDisplacement(), s.maxDepth * (1.0f + 1e-5f));
   expectFiniteReport(bodies);
 }
 
 TEST(Faults, ContactsFarOutsideOrBesideTheBodyMoveNothing) {
-  app::CarBodies bodies(carMesh(), 1, warp::WarpSettings{});
+  app::CarBodies bodies(carMesh(), 1, paperSettings());
   const warp::Bounds bounds = bodies.body(0).bounds();
   std::vector<physics::ImpactEvent> events;
   for (const glm::dvec3& point : {glm::dvec3(0.0, 0.0, 1e4), glm::dvec3(-1e30, 2e30, 0.0),
@@ -223,7 +232,7 @@ TEST(Faults, ContactsFarOutsideOrBesideTheBodyMoveNothing) {
 }
 
 TEST(Faults, ZeroLengthDirectionIsRejectedAndCounted) {
-  app::CarBodies bodies(carMesh(), 1, warp::WarpSettings{});
+  app::CarBodies bodies(carMesh(), 1, paperSettings());
   physics::ImpactEvent zero = noseHit(20000.0);
   zero.localNormal = glm::dvec3(0.0);
   // Non-zero as a double, zero once it is a float.

@@ -5,6 +5,7 @@
 #include "crumple/warp/warp.hpp"
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -78,6 +79,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (const glm::vec3& n : body->normals()) {
     if (!finite(n)) finding("non-finite normal after an impact");
   }
-  if (!(body->maxDisplacement() <= crumple::warp::WarpSettings{}.maxDepth * 1.001f)) finding("dent deeper than maxDepth");
+  // One paper dent moves a vertex by at most |T|.
+  if (!(body->maxDisplacement() <= glm::length(crumple::warp::WarpSettings{}.tolerance) * 1.001f)) finding("dent deeper than |T|");
   return 0;
 }

@@ -157,7 +157,7 @@ class RenderScene {
                        std::span<const BoxVisual> extraBoxes = {})
       : camera(view), window_(windowSettings()), renderer_(window_, settings) {
     car_ = renderer_.addCar(car.model, car.body->positions(), car.body->normals(), kPaint, WheelShape{},
-                            car.body->settings().maxDepth, car.pieceOfPart);
+                            warp::kDrawnBoundsPadding, car.pieceOfPart);
     poses.body.position = kBodyPosition;
     const float wheelX = 0.80f, wheelZ = 1.35f, wheelY = WheelShape{}.radius;
     poses.wheels = {VisualPose{{wheelX, wheelY, wheelZ}}, VisualPose{{-wheelX, wheelY, wheelZ}},

@@ -1,7 +1,7 @@
 add_executable(warp_tests
   settings_test.cpp
   paper_test.cpp
-  smooth_test.cpp
+  body_test.cpp
   equivalence_test.cpp
   welds_normals_test.cpp
   dirty_reorder_test.cpp

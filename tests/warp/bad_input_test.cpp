@@ -47,7 +47,8 @@ TEST(BadImpacts, HugeButFiniteValuesStayFinite) {
     EXPECT_TRUE(std::isfinite(body.positions()[v].z));
     EXPECT_TRUE(std::isfinite(body.normals()[v].z));
   }
-  EXPECT_LE(body.maxDisplacement(), WarpSettings{}.maxImpactDepth / WarpSettings{}.k + 1e-6f);
+  // The paper's push along -Z is at most T.z, whatever the impulse.
+  EXPECT_LE(body.maxDisplacement(), WarpSettings{}.tolerance.z + 1e-6f);
 }
 
 // The constructor's message, or "" when it did not throw.

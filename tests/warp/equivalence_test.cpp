@@ -1,5 +1,5 @@
-// Property: the indexed path and the brute-force path give bit-identical bodies, for random meshes,
-// random settings and random sequences of impacts (including dents deep enough that vertices leave
+// Property: the indexed path and the brute-force path of the paper's dent give bit-identical
+// bodies, for random meshes, random settings and random sequences of impacts (including dents deep enough that vertices leave
 // their rest cells, which only the padded grid query finds).
 #include "crumple/warp/warp.hpp"
 #include "meshes.hpp"
@@ -43,14 +43,8 @@ WarpSettings randomSettings(std::mt19937& rng) {
   std::uniform_real_distribution<float> tolerance(0.05f, 0.6f);
   s.tolerance = {tolerance(rng), tolerance(rng), tolerance(rng)};
   s.k = std::uniform_real_distribution<float>(0.3f, 2.0f)(rng);
-  s.maxDepth = std::uniform_real_distribution<float>(0.05f, 0.8f)(rng);
-  s.maxImpactDepth = std::uniform_real_distribution<float>(0.05f, 0.4f)(rng);
-  switch (rng() % 4) {
-    case 0: s.shape = Neighbourhood::Ellipsoid; break;
-    case 1: s.shape = Neighbourhood::Box; break;
-    case 2: s.mode = Mode::Paper; s.paperSelection = PaperSelection::AllAxes; break;
-    default: s.mode = Mode::Paper; s.paperSelection = PaperSelection::AnyAxis; break;
-  }
+  s.mode = Mode::Paper;
+  s.paperSelection = rng() % 2 ? PaperSelection::AnyAxis : PaperSelection::AllAxes;
   return s;
 }
 
@@ -97,19 +91,19 @@ TEST(IndexedVersusBruteForce, BitIdenticalOnRandomMeshesAndImpacts) {
 // A vertex pushed far from its rest cell must still be found by the indexed path.
 TEST(IndexedVersusBruteForce, FindsVerticesFarFromTheirRestCell) {
   WarpSettings s;
-  s.maxDepth = 0.5f;
-  s.maxImpactDepth = 0.3f;
+  s.mode = Mode::Paper;
   s.tolerance = {0.1f, 0.1f, 0.05f};
   const SurfaceMesh mesh = test::sheet(40, 40, 0.01f);
   DeformableBody indexed(mesh, s);
   DeformableBody brute(mesh, s);
-  for (int i = 0; i < 6; ++i) {
+  // Each hit on the bottom of the dent pushes it down by T.z.
+  for (int i = 0; i < 7; ++i) {
     const Impact impact{indexed.positions()[20 * 41 + 20], {0.0f, 0.0f, -1.0f}, 50000.0f};
     indexed.applyImpact(impact);
     brute.applyImpactBruteForce(impact);
   }
   const glm::vec3 bottom = indexed.positions()[20 * 41 + 20];
-  ASSERT_LT(bottom.z, -0.3f);  // six tolerances below the rest plane
+  ASSERT_LT(bottom.z, -0.3f);  // seven tolerances below the rest plane
   const Impact sideways{bottom, {1.0f, 0.0f, 0.0f}, 50000.0f};
   const ImpactOutcome a = indexed.applyImpact(sideways);
   const ImpactOutcome b = brute.applyImpactBruteForce(sideways);
@@ -129,8 +123,10 @@ TEST(IndexedVersusBruteForce, VerticesOnNoTriangleMoveAndAreUploaded) {
     mesh.positions.push_back({copy == 0 ? 0.005f : -0.005f, 0.005f, 0.0f});
     mesh.normals.push_back({0.0f, 0.0f, 1.0f});
   }
-  DeformableBody indexed(mesh, WarpSettings{});
-  DeformableBody brute(mesh, WarpSettings{});
+  WarpSettings s;
+  s.mode = Mode::Paper;
+  DeformableBody indexed(mesh, s);
+  DeformableBody brute(mesh, s);
   indexed.takeDirtyRanges();
   brute.takeDirtyRanges();
   const Impact impact{{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 9000.0f};
@@ -153,18 +149,17 @@ TEST(IndexedVersusBruteForce, VerticesOnNoTriangleMoveAndAreUploaded) {
   }
 }
 
-// A neighbourhood larger than the body, under every rule: every vertex and every triangle is in
+// A neighbourhood larger than the body, under both selections: every vertex and every triangle is in
 // the dent, so the scratch lists fill to the last slot (the branch-free appends write one past
 // the last kept entry), and both paths still agree bit for bit.
 TEST(IndexedVersusBruteForce, DentOfTheWholeBodyUnderEveryRule) {
   const SurfaceMesh mesh = test::ellipsoid(8, 16, {0.3f, 0.2f, 0.4f});
-  for (int rule = 0; rule < 4; ++rule) {
+  for (const PaperSelection rule : {PaperSelection::AllAxes, PaperSelection::AnyAxis}) {
     WarpSettings s;
     s.tolerance = {2.0f, 2.0f, 2.0f};
     s.k = 0.3f;
-    if (rule == 1) s.shape = Neighbourhood::Box;
-    if (rule >= 2) s.mode = Mode::Paper;
-    if (rule == 3) s.paperSelection = PaperSelection::AnyAxis;
+    s.mode = Mode::Paper;
+    s.paperSelection = rule;
     DeformableBody indexed(mesh, s);
     DeformableBody brute(mesh, s);
     indexed.takeDirtyRanges();
@@ -172,17 +167,17 @@ TEST(IndexedVersusBruteForce, DentOfTheWholeBodyUnderEveryRule) {
     const Impact impact{{0.05f, 0.0f, 0.1f}, {0.2f, 0.1f, -1.0f}, 20000.0f};
     const ImpactOutcome a = indexed.applyImpact(impact);
     const ImpactOutcome b = brute.applyImpactBruteForce(impact);
-    ASSERT_EQ(a.status, ImpactStatus::Applied) << rule;
-    EXPECT_EQ(a.verticesMoved, uint32_t(mesh.positions.size())) << rule;
-    EXPECT_EQ(a.verticesMoved, b.verticesMoved) << rule;
-    EXPECT_TRUE(bitwiseEqual(indexed.positions(), brute.positions())) << rule;
-    EXPECT_TRUE(bitwiseEqual(indexed.normals(), brute.normals())) << rule;
+    ASSERT_EQ(a.status, ImpactStatus::Applied) << int(rule);
+    EXPECT_EQ(a.verticesMoved, uint32_t(mesh.positions.size())) << int(rule);
+    EXPECT_EQ(a.verticesMoved, b.verticesMoved) << int(rule);
+    EXPECT_TRUE(bitwiseEqual(indexed.positions(), brute.positions())) << int(rule);
+    EXPECT_TRUE(bitwiseEqual(indexed.normals(), brute.normals())) << int(rule);
     const auto ra = indexed.takeDirtyRanges();
     const auto rb = brute.takeDirtyRanges();
-    ASSERT_EQ(ra.size(), 1u) << rule;
+    ASSERT_EQ(ra.size(), 1u) << int(rule);
     EXPECT_EQ(ra[0].first, 0u);
     EXPECT_EQ(ra[0].count, uint32_t(mesh.positions.size()));
-    ASSERT_EQ(rb.size(), 1u) << rule;
+    ASSERT_EQ(rb.size(), 1u) << int(rule);
     EXPECT_EQ(rb[0].count, ra[0].count);
   }
 }

@@ -31,7 +31,7 @@ std::vector<glm::vec3> carPaints(const game::Session& session);
 // scenery and trees, into a renderer.
 // models: each car's.
 void addScene(render::Renderer& renderer, const std::vector<const model::CarModel*>& models, const game::Session& session,
-              const CarBodies& bodies, const std::vector<glm::vec3>& paints, float maxDepth);
+              const CarBodies& bodies, const std::vector<glm::vec3>& paints, float boundsPadding);
 
 // Minimap dots of the track (empty for arenas) and of every car.
 void fillMinimap(const game::Session& session, render::HudContent& hud);

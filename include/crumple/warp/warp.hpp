@@ -19,10 +19,11 @@
 
 namespace crumple::warp {
 
+// What the game draws on a car. The body offers both (applyCrush, applyImpact); the mode picks one.
 enum class Mode {
-  Smooth,  // default: the body drawn as physics' crush says (DeformableBody::applyCrush); as a
-           // per-impact rule (applyImpact): all-axes neighbourhood, falloff to zero, clamped depth
-  Paper,   // the paper's rule literally: x_i' = x_i + (T_i - |c_i - x_i| * k) along the impact axes
+  Smooth,  // default: the body drawn as physics' crush says (DeformableBody::applyCrush)
+  Paper,   // the paper's dent per contact point (applyImpact):
+           // x_i' = x_i + (T_i - |c_i - x_i| * k) along the impact axes
 };
 // Paper mode, exactly as read here (x = current vertex position, c = contact, u = unit direction):
 //   neighbour   AnyAxis: |c_i - x_i| < T_i for at least one axis i (the paper's text and example);
@@ -31,21 +32,16 @@ enum class Mode {
 //               The paper adds d_i and says "the direction decides which axis moves"; scaling by
 //               u_i is that statement made exact: a frontal hit (u = -Z) moves only z, into the body.
 //   no impulse  the paper's formula has no impulse term; minImpulse still gates it (the paper runs on
-//               detected collisions, not on resting contact). No maxDepth clamp: that is Crumple's.
+//               detected collisions, not on resting contact). Nothing bounds the accumulated dent.
 // Under AnyAxis, d_i is negative on axes farther than T_i / k, so those vertices move out of the body:
 // the pathology this mode exists to show.
-
-enum class Neighbourhood {
-  Box,        // |c_i - x_i| <= T_i on every axis
-  Ellipsoid,  // sum((c_i - x_i) / T_i)^2 <= 1
-};
 
 enum class PaperSelection {
   AnyAxis,  // the paper's text: a vertex is a neighbour if ANY axis is within tolerance (selects slabs)
   AllAxes,  // every axis within tolerance (the box)
 };
 
-// How crush is drawn on a body (smooth mode). The crush of a face compresses the material behind
+// How crush is drawn on a body. The crush of a face compresses the material behind
 // it: the outer surface moves in by the crush C, a band behind it of band + bandPerCrush·C metres is
 // squeezed into what is left (so the panel bends instead of stepping), and the squeezed length
 // folds out of the surface like sheet metal does.
@@ -65,19 +61,18 @@ struct CrushLook {
 // Parameters of the warp; plain data, defaults in class, checked once by validate().
 struct WarpSettings {
   Mode mode = Mode::Smooth;
+  // The paper's dent (applyImpact):
   glm::vec3 tolerance{0.10f, 0.40f, 0.15f};  // m, half-extents T of the neighbourhood per car-local axis, > 0
   float k = 0.7f;                             // material hardness, > 0; larger = stiffer = smaller dent
-  Neighbourhood shape = Neighbourhood::Ellipsoid;           // smooth mode only
-  PaperSelection paperSelection = PaperSelection::AllAxes;  // paper mode only
-  float minImpulse = 400.0f;       // N·s; impacts below this leave no dent (resting contact, scrapes)
-  float referenceImpulse = 5000.0f;  // N·s; impulse scale of the depth curve (see depthForImpulse)
-  // m; deepest push of one impact at the centre (k = 1, huge impulse). A 30 m/s head-on reports about
-  // 4-6 kN·s per contact point, which at k = 0.7 pushes the centre in by ~15 cm: a dent that reads.
-  float maxImpactDepth = 0.20f;
-  float maxDepth = 0.30f;          // m; clamp of any vertex's accumulated displacement from rest
-                                   //    (length of position - rest), smooth mode's applyImpact only
-  CrushLook crush;                 // applyCrush
+  PaperSelection paperSelection = PaperSelection::AllAxes;
+  float minImpulse = 400.0f;  // N·s; impacts below this leave no dent (resting contact, scrapes)
+  CrushLook crush;            // applyCrush
 };
+
+// m; how far beyond its rest bounds the renderer lets a drawn body reach before it is culled: the
+// crush's folds rise a few centimetres out of the surface, the paper's dent moves a vertex by up
+// to T per contact.
+inline constexpr float kDrawnBoundsPadding = 0.30f;
 
 // The faces crush is drawn on, in physics' zone order.
 enum class CrushFace { Front, Rear, Left, Right, Roof };
@@ -117,8 +112,8 @@ struct VertexRange {
 };
 
 enum class ImpactStatus {
-  Applied,       // vertices inside the neighbourhood were displaced (verticesMoved may be 0 when all
-                 // of them already sat at maxDepth)
+  Applied,       // vertices inside the neighbourhood were displaced (verticesMoved may be 0 when
+                 // none of them changed position)
   BelowMinimum,  // impulse under WarpSettings::minImpulse
   NoVertices,    // nothing of the body inside the neighbourhood (contact far from the surface)
   Rejected,      // NaN/Inf or zero-length input: ignored, counted, mesh untouched
@@ -153,12 +148,14 @@ struct SurfaceMesh {
 // per vertex.
 void reorderForLocality(SurfaceMesh& mesh);
 
-// A deformable body: rest pose, current pose, normals, weld groups (vertices sharing a position),
-// and a uniform grid over the rest pose so an impact costs O(vertices it moves).
+// A deformable body: a shared core (rest pose, current pose, normals, weld groups of vertices
+// sharing a position, bounds, dirty ranges) and two ways of moving it, each in its own file: the
+// crush drawer the game runs (applyCrush) and the paper's dent (applyImpact), which searches a
+// uniform grid over the rest pose so an impact costs O(vertices it moves).
 //
 // Known limits: the grid indexes rest positions, so accumulated dents are searched with the
-// neighbourhood padded by the largest per-axis displacement so far (<= maxDepth in smooth mode);
-// paper mode with PaperSelection::AnyAxis selects slabs, so its indexed path visits every vertex;
+// neighbourhood padded by the largest per-axis displacement so far;
+// PaperSelection::AnyAxis selects slabs, so its indexed path visits every vertex;
 // normals recomputed after a dent are smooth across welded duplicates, so a hard edge inside a dent
 // loses its crease until repair(); topology never changes.
 class DeformableBody {
@@ -167,13 +164,15 @@ class DeformableBody {
   // an index count that is not a multiple of 3, or settings that fail validate().
   DeformableBody(SurfaceMesh mesh, const WarpSettings& settings);
   // A copy in every respect: shape, dents, pending dirty ranges. For many cars of one model it is
-  // far cheaper than building each from the mesh (no welds, adjacency, grid or fold tables).
+  // far cheaper than building each from the mesh (no welds, adjacency or grid; the crush tables,
+  // which depend on the rest pose only, are shared).
   DeformableBody(const DeformableBody& other);
   ~DeformableBody();
   DeformableBody(DeformableBody&&) noexcept;
   DeformableBody& operator=(DeformableBody&&) noexcept;
 
-  // Indexed path (the product's), O(vertices it moves): candidates from the grid, each weld group
+  // The paper's dent (Mode::Paper, the block above WarpSettings).
+  // Indexed path, O(vertices it moves): candidates from the grid, each weld group
   // displaced once through its representative; the triangles whose normals change are found
   // through the adjacency of the moved groups. direction need not be unit length: it is
   // normalised here. A negative impulse, non-finite data or a zero direction is Rejected.
@@ -191,8 +190,8 @@ class DeformableBody {
   // vertices within reach of a face whose crush changed since the last call are recomputed, found
   // through each face's per-vertex depth behind it, scanned in memory order, and of those only the
   // ones across from changed depth samples or near changed hit edges. The body then shows `state`
-  // until the next call or repair(). Rejected for non-finite or negative depths. Do not mix with applyImpact
-  // on one body: the crush recomputes positions from the rest pose.
+  // until the next call or repair(). Rejected for non-finite or negative depths. The crush
+  // recomputes positions from the rest pose: what applyImpact did where it redraws is gone.
   ImpactOutcome applyCrush(const CrushState& state);
   // The same result, bit for bit, by recomputing every vertex (the naive peer of benchmarks).
   ImpactOutcome applyCrushBruteForce(const CrushState& state);
@@ -233,9 +232,5 @@ class DeformableBody {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// Depth at the centre of one smooth-mode impact, m: 0 below minImpulse, then growing monotonically
-// with impulse towards maxImpactDepth / k, scaled down by hardness.
-float depthForImpulse(const WarpSettings& settings, float impulse);
 
 }  // namespace crumple::warp
