@@ -329,7 +329,8 @@ CrushDrawer::CrushDrawer(const BodyCore& body, const CrushLook& look) : look_(lo
 // of depth until beyond the reach, each slice in group order: the table is read sequentially and
 // the groups of a slice visited in memory order (a list sorted by depth alone visits them
 // scattered, which is slower than computing every group). A group may be visited from two faces.
-void CrushDrawer::visitChanged(const CrushState& state, auto&& visit) const {
+template <class Visit>
+void CrushDrawer::visitChanged(const CrushState& state, const Visit& visit) const {
   const CrushTables& tables = *tables_;
   for (int f = 0; f < kCrushFaces; ++f) {
     const FaceCrush &current = state.faces[f], &shown = shown_.faces[f];

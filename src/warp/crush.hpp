@@ -50,7 +50,9 @@ class CrushDrawer {
   void reset() { shown_ = {}; }
 
  private:
-  void visitChanged(const CrushState& state, auto&& visit) const;
+  // Inlined into draw(), so that what visit captures (the tally above all) stays in registers.
+  template <class Visit>
+  [[gnu::always_inline]] inline void visitChanged(const CrushState& state, const Visit& visit) const;
 
   CrushLook look_;
   std::shared_ptr<const CrushTables> tables_;
