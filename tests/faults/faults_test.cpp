@@ -18,6 +18,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <thread>
 
 namespace crumple {
 namespace {
@@ -72,6 +73,13 @@ void expectSoundCrush(const warp::DeformableBody& body) {
 void drawFrame(app::CarBodies& bodies, const physics::World& world) {
   bodies.beginDrawDamage(world, false);
   bodies.finishDrawDamage();
+}
+
+// With more than one CPU some of those redraws ran on the helper thread, as in the game.
+void expectHelperDrew(const app::CarBodies& bodies) {
+  if (std::thread::hardware_concurrency() > 1) {
+    EXPECT_GT(bodies.stats().helperCpuMs, 0.0) << "no redraw ran on the helper thread";
+  }
 }
 
 bool atRest(const warp::DeformableBody& body) {
@@ -184,6 +192,7 @@ TEST(Faults, NaNInThePhysicsNeverReachesAnEventOrABody) {
   EXPECT_EQ(bodies.stats().rejected, 0);
   EXPECT_GT(bodies.stats().impacts, 0) << "the crash was never drawn";
   for (int car = 0; car < bodies.count(); ++car) expectSoundCrush(bodies.body(car));
+  expectHelperDrew(bodies);
   expectFiniteReport(bodies);
   RecordProperty("impact_events", int(events));
 }
@@ -268,6 +277,7 @@ TEST(Faults, HeadonAtTheHighestSpeedStaysFiniteAndBounded) {
   EXPECT_GT(bodies.stats().impacts, 0);
   EXPECT_EQ(bodies.stats().rejected, 0);
   for (int car = 0; car < bodies.count(); ++car) expectSoundCrush(bodies.body(car));
+  expectHelperDrew(bodies);
   expectFiniteReport(bodies);
 }
 

@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <thread>
 
 namespace crumple {
 namespace {
@@ -111,6 +112,7 @@ struct SoakResult {
   long frames = 0;
   long impactEvents = 0;
   long redraws = 0;
+  double helperCpuMs = 0.0;  // CPU time the helper thread spent on the redraws handed to it
   float maxDisplacement = 0.0f;
   int nanResets = 0;
   int flipResets = 0;
@@ -165,6 +167,7 @@ SoakResult soak(long frames) {
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.rssEndKb = residentKb();
   result.redraws = bodies.stats().impacts;
+  result.helperCpuMs = bodies.stats().helperCpuMs;
   for (int car = 0; car < bodies.count(); ++car) {
     const warp::DeformableBody& body = bodies.body(car);
     result.maxDisplacement = std::max(result.maxDisplacement, body.maxDisplacement());
@@ -194,6 +197,10 @@ TEST(Soak, PileupStaysFiniteBoundedFlatAndDeterministic) {
   EXPECT_GT(first.redraws, 50);
   EXPECT_GT(first.maxDisplacement, 0.05f);
   EXPECT_EQ(first.nanResets, 0) << "the solver blew up during an ordinary pile-up";
+  // With more than one CPU the game hands its redraws to a helper thread: so does the soak.
+  if (std::thread::hardware_concurrency() > 1) {
+    EXPECT_GT(first.helperCpuMs, 0.0) << "no redraw ran on the helper thread";
+  }
   if (kMeasureRss) {
     ASSERT_GT(first.rssWarmKb, 0);
     // Flat: allocator noise and the bodies' dent bookkeeping (bounded by the vertex count) fit in 4 MB.
