@@ -252,6 +252,39 @@ physics::ZoneCrush readZone(Reader& r) {
   return zone;
 }
 
+// zlib at its fastest: the raw size, then the deflated bytes of `raw` (a message's payload).
+void writePacked(Writer& w, const std::vector<uint8_t>& raw) {
+  uLongf packedSize = compressBound(uLong(raw.size()));
+  std::vector<uint8_t> packed(packedSize);
+  if (compress2(packed.data(), &packedSize, raw.data(), uLong(raw.size()), Z_BEST_SPEED) != Z_OK) packedSize = 0;
+  packed.resize(packedSize);
+  w.u32(uint32_t(raw.size()));
+  w.raw(packed);
+}
+
+// The payload writePacked wrote, which must inflate to between minSize and maxSize bytes and end
+// the message.
+std::vector<uint8_t> readPacked(Reader& r, size_t minSize, size_t maxSize) {
+  const uint32_t rawSize = r.u32();
+  if (rawSize < minSize || rawSize > maxSize)
+    throw Malformed{std::string("inflated size does not match the car count in ") + r.what()};
+  const std::span<const uint8_t> packed = r.raw(r.left());
+  std::vector<uint8_t> raw(rawSize);
+  uLongf inflated = rawSize;
+  uLong consumed = uLong(packed.size());
+  if (uncompress2(raw.data(), &inflated, packed.data(), &consumed) != Z_OK || inflated != rawSize)
+    throw Malformed{std::string("corrupt compressed data in ") + r.what()};
+  if (consumed != packed.size()) throw Malformed{std::to_string(packed.size() - consumed) + " stray bytes after " + r.what()};
+  return raw;
+}
+
+// A payload written into a Writer of its own, without the header.
+std::vector<uint8_t> payloadOf(Writer& w) {
+  std::vector<uint8_t> raw = w.take();
+  raw.erase(raw.begin(), raw.begin() + kHeaderBytes);
+  return raw;
+}
+
 std::vector<uint8_t> encodeDamage(const Damage& d) {
   Writer entries(MessageType::Damage);  // only its payload is used: the header is cut off below
   for (const DamageEntry& e : d.cars) {
@@ -262,19 +295,12 @@ std::vector<uint8_t> encodeDamage(const Damage& d) {
       if (e.zones >> z & 1u) writeZone(entries, e.state.zones[size_t(z)]);
     writeRunningGear(entries, e.state);
   }
-  std::vector<uint8_t> raw = entries.take();
-  raw.erase(raw.begin(), raw.begin() + kHeaderBytes);
-  uLongf packedSize = compressBound(uLong(raw.size()));
-  std::vector<uint8_t> packed(packedSize);
-  if (compress2(packed.data(), &packedSize, raw.data(), uLong(raw.size()), Z_BEST_SPEED) != Z_OK) packedSize = 0;
-  packed.resize(packedSize);
   Writer w(MessageType::Damage);
   w.u32(d.sequence);
   w.u32(d.step);
   w.u8(d.full ? 1 : 0);
   w.u8(uint8_t(d.cars.size()));
-  w.u32(uint32_t(raw.size()));
-  w.raw(packed);
+  writePacked(w, payloadOf(entries));
   return w.take();
 }
 
@@ -285,16 +311,7 @@ Damage decodeDamage(Reader& r) {
   d.full = readFlag(r, "full");
   const size_t count = r.u8();
   if (count == 0 || count > size_t(kMaxCars)) throw Malformed{"car count out of range in Damage"};
-  const uint32_t rawSize = r.u32();
-  if (rawSize < count * damageEntryBytes(0) || rawSize > count * damageEntryBytes(kAllZones))
-    throw Malformed{"inflated size does not match the car count in Damage"};
-  const std::span<const uint8_t> packed = r.raw(r.left());
-  std::vector<uint8_t> raw(rawSize);
-  uLongf inflated = rawSize;
-  uLong consumed = uLong(packed.size());
-  if (uncompress2(raw.data(), &inflated, packed.data(), &consumed) != Z_OK || inflated != rawSize)
-    throw Malformed{"corrupt compressed data in Damage"};
-  if (consumed != packed.size()) throw Malformed{std::to_string(packed.size() - consumed) + " stray bytes after Damage"};
+  const std::vector<uint8_t> raw = readPacked(r, count * damageEntryBytes(0), count * damageEntryBytes(kAllZones));
   Reader entries(raw, "Damage");
   std::array<bool, kMaxCars> seen{};
   for (size_t i = 0; i < count; ++i) {
@@ -350,7 +367,9 @@ std::vector<uint8_t> encodeOne(const Snapshot& m) {
   w.u32(m.step);
   w.u8(uint8_t(m.cars.size()));
   w.u32(m.remoteCars);
-  for (const CarSnapshot& car : m.cars) writeCar(w, car);
+  Writer cars(MessageType::Snapshot);  // only its payload is used
+  for (const CarSnapshot& car : m.cars) writeCar(cars, car);
+  writePacked(w, payloadOf(cars));
   return w.take();
 }
 std::vector<uint8_t> encodeOne(const Damage& m) { return encodeDamage(m); }
@@ -426,8 +445,9 @@ Message decodeBody(MessageType type, Reader& r) {
       if (cars < 1 || cars > size_t(kMaxCars)) throw Malformed{"car count out of range in Snapshot"};
       m.remoteCars = r.u32();
       if (m.remoteCars >> cars) throw Malformed{"remote car beyond the grid in Snapshot"};
-      if (r.left() != cars * kCarSnapshotBytes) throw Malformed{"size does not match the car count in Snapshot"};
-      for (size_t i = 0; i < cars; ++i) m.cars.push_back(readCar(r));
+      const std::vector<uint8_t> raw = readPacked(r, cars * kCarSnapshotBytes, cars * kCarSnapshotBytes);
+      Reader carReader(raw, "Snapshot");
+      for (size_t i = 0; i < cars; ++i) m.cars.push_back(readCar(carReader));
       return m;
     }
     case MessageType::Damage: return decodeDamage(r);

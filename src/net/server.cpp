@@ -180,7 +180,7 @@ void Server::publish() {
   if (step == publishedStep_) return;
   publishedStep_ = step;
   const bool snapshot = step % settings_.snapshotSteps == 0;
-  const std::vector<uint8_t> damageBytes = encodeDamageChanges(snapshot);
+  const std::vector<uint8_t> damageBytes = encodeDamageChanges(step % (kScrapeSnapshots * settings_.snapshotSteps) == 0);
   if (damageBytes.empty() && !snapshot) return;
   std::vector<uint8_t> snapshotBytes;
   if (snapshot) {

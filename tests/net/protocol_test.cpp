@@ -75,8 +75,8 @@ TEST(Protocol, SnapshotRoundTripsWithinTheQuantisation) {
   net::Snapshot sent = sampleSnapshot(8);
   sent.remoteCars = 0b10000101;
   const std::vector<uint8_t> bytes = encode(sent);
-  // Header 7 + step 4 + count 1 + drivers 4 + 67 per car: the figure the bandwidth estimate in README uses.
-  EXPECT_EQ(bytes.size(), 7u + 4u + 1u + 4u + 8u * 67u);
+  // Header 7 + step 4 + count 1 + drivers 4 + inflated size 4, then the cars' 67 bytes each, compressed.
+  EXPECT_LT(bytes.size(), 7u + 4u + 1u + 4u + 4u + 8u * 67u);
   const net::Snapshot got = roundTrip(sent);
   ASSERT_EQ(got.cars.size(), 8u);
   EXPECT_EQ(got.step, 1234u);
@@ -315,9 +315,16 @@ TEST(Protocol, ForeignVersionsOversizedAndOutOfRangeAreRefusedWithAReason) {
   three.remoteCars = 1u << 3;
   EXPECT_NE(decode(encode(three)).error.find("remote car beyond the grid"), std::string::npos);
   // A gear that does not exist.
-  bytes = encode(sampleSnapshot(1));
-  bytes[7 + 4 + 1 + 4 + 12 + 4 + 40 + 6] = 0;
-  EXPECT_NE(decode(bytes).error.find("gear"), std::string::npos);
+  net::Snapshot neutral = sampleSnapshot(1);
+  neutral.cars[0].gear = 0;
+  EXPECT_NE(decode(encode(neutral)).error.find("gear"), std::string::npos);
+  // Compressed cars that inflate to other than the car count's size, or not at all.
+  bytes = encode(sampleSnapshot(2));
+  bytes[7 + 4 + 1 + 4] ^= 1;
+  EXPECT_NE(decode(bytes).error.find("inflated size"), std::string::npos);
+  bytes = encode(sampleSnapshot(2));
+  bytes.back() ^= 0xff;
+  EXPECT_NE(decode(bytes).error.find("corrupt compressed data in Snapshot"), std::string::npos);
   // Welcome giving a car beyond the grid.
   net::Welcome w;
   w.car = 3;

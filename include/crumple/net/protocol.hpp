@@ -8,7 +8,7 @@
 // on kUnreliableChannel (newer replaces older, a lost one is not resent); the session's set-up,
 // every damage change and the end go reliable and in order on kReliableChannel.
 //
-// Quantisation (what a snapshot costs, 67 bytes a car): chassis position in mm (int32), velocity in
+// Quantisation (what a snapshot costs, 67 bytes a car before zlib): chassis position in mm (int32), velocity in
 // cm/s (int16), rotations as "smallest three" quaternions in 32 bits (2 bits for the dropped
 // component, 10 bits for each other one: ≤ 0.002 per component), wheel centres in the chassis frame
 // in mm (int16), steering in 1e-4 rad, rpm in whole rpm. Damage travels exactly as the warp draws it:
@@ -32,7 +32,7 @@
 namespace crumple::net {
 
 inline constexpr uint32_t kMagic = 0x504d5243;  // "CRMP" little-endian
-inline constexpr uint16_t kProtocolVersion = 5;  // 5: Welcome says how bodies are drawn; Hello says unattended
+inline constexpr uint16_t kProtocolVersion = 6;  // 6: a Snapshot's cars are compressed
 inline constexpr size_t kHeaderBytes = 7;
 // Larger packets are dropped before decoding: the largest real one (every car's damage at once,
 // uncompressed) is under 10 KiB.

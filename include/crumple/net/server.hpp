@@ -20,6 +20,12 @@ namespace crumple::net {
 // so a player's share stays under 160 kbit/s with 16 cars (a snapshot is 67 bytes a car).
 inline uint32_t snapshotStepsFor(int cars) { return cars <= 12 ? 6 : 8; }
 
+// Snapshots between updates of a scraped area alone: about twice a second. Nothing draws the area
+// (players report it, and End brings the last one), and in a pile-up every car scrapes every step:
+// sent with every snapshot, it was a Damage entry a car 15 times a second (a quarter of a 16-car
+// pile-up's traffic).
+inline constexpr uint32_t kScrapeSnapshots = 8;
+
 struct ServerSettings {
   uint32_t snapshotSteps = 6;  // server steps between snapshots (snapshotStepsFor; bandwidth, README)
   Timeouts timeouts;
@@ -104,8 +110,9 @@ class Server {
   void sendBytes(const Player& player, uint8_t channel, std::span<const uint8_t> bytes, bool reliable);
   void dropPacket(PeerId peer, const std::string& why);
   // The Damage message of the cars with a new revision, and with withScrapes of those whose scraped
-  // area alone grew (it grows a little every step of a slide, with no revision: it rides along at the
-  // snapshot rate); empty when none changed. Updates sent_ and the sequence number.
+  // area alone grew (it grows a little every step of a slide, with no revision: it rides along with
+  // every kScrapeSnapshots-th snapshot and the End); empty when none changed. Updates sent_ and the
+  // sequence number.
   std::vector<uint8_t> encodeDamageChanges(bool withScrapes);
 
   game::Session& session_;
