@@ -398,41 +398,61 @@ void writeClientReport(const Options& options, const PreparedCar& car, net::Clie
   writeReport(r, options.reportPath);
 }
 
-// One race as a player (or a watcher), from connecting to the report.
-ClientRace playRace(const Options& options, const PreparedCar& car, const net::Hello& hello, const net::ClientSettings& settings) {
-  std::optional<net::Client> client;
+// Connects to the --join server and says which car this client drives; false (said on stderr) when
+// no server lets it in.
+bool connect(std::optional<net::Client>& client, const Options& options, const net::Hello& hello, const net::ClientSettings& settings) {
   try {
     client.emplace(endpointOf(options.join), hello, settings, std::cerr);
   } catch (const net::NetError& e) {
     std::cerr << "crumple: --join " << options.join << ": " << e.what() << '\n';
-    return {2};
+    return false;
   }
   const net::Welcome& welcome = client->welcome();
-  const bool watching = welcome.car == net::kWatching;
-  if (watching) std::cerr << "crumple: client: the race has started: watching it (the next race gives a car)\n";
+  if (welcome.car == net::kWatching) std::cerr << "crumple: client: the race has started: watching it (the next race gives a car)\n";
   else std::cerr << "crumple: client: driving car " << welcome.car << " of " << welcome.cars << '\n';
+  return true;
+}
+
+// What a client draws the race with: the server's scenario, its bodies, and its window unless headless.
+struct ClientScene {
+  std::optional<game::Session> session;
+  std::optional<CarBodies> bodies;
+  std::optional<NetView> view;
+};
+
+// Builds the scene while the server is kept answered (the bodies and the window can take seconds); the
+// window's first frame follows car `follow`.
+void buildScene(ClientScene& built, net::Client& client, const Options& options, const PreparedCar& car, int follow) {
+  const net::Welcome& welcome = client.welcome();
+  const game::ScenarioSettings scenario = scenarioOf(welcome, car);
+  keepingAlive([&](uint32_t ms) { client.poll(ms); },
+               [&] {
+                 built.session.emplace(scenario);
+                 built.bodies.emplace(car.model.mesh, welcome.cars, options.warp);
+                 if (options.headless) return;
+                 built.view.emplace(options, car, *built.session, *built.bodies,
+                                    "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit", welcome.naiveWarp);
+                 // The first frame compiles the shaders (seconds on software GL): the cars where they start.
+                 built.view->draw(sessionPoses(*built.session), *built.bodies, built.session->world().car(follow), "connected", nullptr,
+                                  kFrameSeconds);
+               });
+}
+
+// One race as a player (or a watcher), from connecting to the report.
+ClientRace playRace(const Options& options, const PreparedCar& car, const net::Hello& hello, const net::ClientSettings& settings) {
+  std::optional<net::Client> client;
+  if (!connect(client, options, hello, settings)) return {2};
+  const net::Welcome& welcome = client->welcome();
+  const bool watching = welcome.car == net::kWatching;
   const int mine = watching ? -1 : welcome.car;
   // The camera's car: --follow, else one's own (a watcher: car 0).
   const int follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
-  const game::ScenarioSettings scenario = scenarioOf(welcome, car);
-  std::optional<game::Session> sceneSlot;
-  std::optional<CarBodies> bodySlot;
-  std::optional<NetView> view;
-  keepingAlive([&](uint32_t ms) { client->poll(ms); },
-               [&] {
-                 sceneSlot.emplace(scenario);
-                 bodySlot.emplace(car.model.mesh, welcome.cars, options.warp);
-                 if (!options.headless) {
-                   view.emplace(options, car, *sceneSlot, *bodySlot, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit",
-                                welcome.naiveWarp);
-                   // The first frame compiles the shaders (seconds on software GL): the cars where they start.
-                   view->draw(sessionPoses(*sceneSlot), *bodySlot, sceneSlot->world().car(follow), "connected", nullptr,
-                              kFrameSeconds);
-                 }
-               });
-  game::Session& scene = *sceneSlot;
+  ClientScene built;
+  buildScene(built, *client, options, car, follow);
+  std::optional<NetView>& view = built.view;
+  game::Session& scene = *built.session;
   OwnCar own(scene, std::max(mine, 0), welcome.stepHz);
-  CarBodies& bodies = *bodySlot;
+  CarBodies& bodies = *built.bodies;
   DamageFeed feed(*client, bodies);
   game::InputMapper mapper;
   const double cpuStart = cpuSeconds();

@@ -375,88 +375,101 @@ std::vector<uint8_t> encodeOne(const End& m) {
   return w.take();
 }
 
+Hello decodeHello(Reader& r) {
+  Hello m;
+  m.meshHash = r.u64();
+  m.vertices = r.u32();
+  m.unattended = readFlag(r, "unattended");
+  return m;
+}
+
+Welcome decodeWelcome(Reader& r) {
+  Welcome m;
+  m.car = r.u8();
+  m.cars = r.u8();
+  if (m.cars < 1 || m.cars > kMaxCars || (m.car >= m.cars && m.car != kWatching)) throw Malformed{"car out of range in Welcome"};
+  const uint8_t kind = r.u8();
+  if (!isScenarioKind(kind)) throw Malformed{"unknown scenario " + std::to_string(kind) + " in Welcome"};
+  m.scenario = game::ScenarioKind(kind);
+  m.speed = r.f64();
+  m.overlap = r.f64();
+  m.laps = r.u16();
+  m.seed = r.u32();
+  m.stepHz = r.f64();
+  m.snapshotSteps = r.u32();
+  const uint8_t drawing = r.u8();
+  if (drawing & ~(kDrawDeform | kDrawNaive)) throw Malformed{"unknown drawing bits in Welcome"};
+  m.deform = drawing & kDrawDeform;
+  m.naiveWarp = drawing & kDrawNaive;
+  if (!(m.speed >= 0.0 && m.speed <= 200.0) || !(m.overlap >= 0.0 && m.overlap <= 1.0) || m.laps < 1 ||
+      !(m.stepHz >= 10.0 && m.stepHz <= 10000.0) || m.snapshotSteps < 1 || m.snapshotSteps > 10000)
+    throw Malformed{"setting out of range in Welcome"};
+  return m;
+}
+
+Input decodeInput(Reader& r) {
+  Input m;
+  m.sequence = r.u32();
+  m.input.throttle = r.u8() / 255.0;
+  m.input.brake = r.u8() / 255.0;
+  m.input.steer = std::clamp(int8_t(r.u8()) / 127.0, -1.0, 1.0);
+  const uint8_t flags = r.u8();
+  if (flags > 3) throw Malformed{"unknown flags in Input"};
+  m.input.handbrake = flags & 1;
+  m.reset = flags & 2;
+  return m;
+}
+
+Snapshot decodeSnapshot(Reader& r) {
+  Snapshot m;
+  m.step = r.u32();
+  const size_t cars = r.u8();
+  if (cars < 1 || cars > size_t(kMaxCars)) throw Malformed{"car count out of range in Snapshot"};
+  m.remoteCars = r.u32();
+  if (m.remoteCars >> cars) throw Malformed{"remote car beyond the grid in Snapshot"};
+  if (r.left() != cars * kCarSnapshotBytes) throw Malformed{"size does not match the car count in Snapshot"};
+  for (size_t i = 0; i < cars; ++i) m.cars.push_back(readCar(r));
+  return m;
+}
+
+game::DerbyResult decodeDerby(Reader& r) {
+  game::DerbyResult d;
+  d.winner = r.i32();
+  d.duration = r.f64();
+  const size_t wrecked = r.u8();
+  for (size_t i = 0; i < wrecked; ++i) d.order.push_back(r.u8());
+  const size_t cars = r.u8();
+  if (cars > size_t(kMaxCars) || wrecked > cars || d.winner < -1 || d.winner >= int(cars) || !std::isfinite(d.duration))
+    throw Malformed{"derby out of range in End"};
+  for (const int car : d.order)
+    if (car >= int(cars)) throw Malformed{"derby out of range in End"};
+  for (size_t i = 0; i < cars; ++i) {
+    game::DerbyCar c;
+    c.wrecked = readFlag(r, "wrecked");
+    c.wreckedAt = r.f64();
+    c.damageDealt = r.f64();
+    c.survived = r.f64();
+    c.score = r.f64();
+    d.cars.push_back(c);
+  }
+  return d;
+}
+
+End decodeEnd(Reader& r) {
+  End m;
+  m.step = r.u32();
+  if (readFlag(r, "derby")) m.derby = decodeDerby(r);
+  return m;
+}
+
 Message decodeBody(MessageType type, Reader& r) {
   switch (type) {
-    case MessageType::Hello: {
-      Hello m;
-      m.meshHash = r.u64();
-      m.vertices = r.u32();
-      m.unattended = readFlag(r, "unattended");
-      return m;
-    }
-    case MessageType::Welcome: {
-      Welcome m;
-      m.car = r.u8();
-      m.cars = r.u8();
-      if (m.cars < 1 || m.cars > kMaxCars || (m.car >= m.cars && m.car != kWatching)) throw Malformed{"car out of range in Welcome"};
-      const uint8_t kind = r.u8();
-      if (!isScenarioKind(kind)) throw Malformed{"unknown scenario " + std::to_string(kind) + " in Welcome"};
-      m.scenario = game::ScenarioKind(kind);
-      m.speed = r.f64();
-      m.overlap = r.f64();
-      m.laps = r.u16();
-      m.seed = r.u32();
-      m.stepHz = r.f64();
-      m.snapshotSteps = r.u32();
-      const uint8_t drawing = r.u8();
-      if (drawing & ~(kDrawDeform | kDrawNaive)) throw Malformed{"unknown drawing bits in Welcome"};
-      m.deform = drawing & kDrawDeform;
-      m.naiveWarp = drawing & kDrawNaive;
-      if (!(m.speed >= 0.0 && m.speed <= 200.0) || !(m.overlap >= 0.0 && m.overlap <= 1.0) || m.laps < 1 ||
-          !(m.stepHz >= 10.0 && m.stepHz <= 10000.0) || m.snapshotSteps < 1 || m.snapshotSteps > 10000)
-        throw Malformed{"setting out of range in Welcome"};
-      return m;
-    }
-    case MessageType::Input: {
-      Input m;
-      m.sequence = r.u32();
-      m.input.throttle = r.u8() / 255.0;
-      m.input.brake = r.u8() / 255.0;
-      m.input.steer = std::clamp(int8_t(r.u8()) / 127.0, -1.0, 1.0);
-      const uint8_t flags = r.u8();
-      if (flags > 3) throw Malformed{"unknown flags in Input"};
-      m.input.handbrake = flags & 1;
-      m.reset = flags & 2;
-      return m;
-    }
-    case MessageType::Snapshot: {
-      Snapshot m;
-      m.step = r.u32();
-      const size_t cars = r.u8();
-      if (cars < 1 || cars > size_t(kMaxCars)) throw Malformed{"car count out of range in Snapshot"};
-      m.remoteCars = r.u32();
-      if (m.remoteCars >> cars) throw Malformed{"remote car beyond the grid in Snapshot"};
-      if (r.left() != cars * kCarSnapshotBytes) throw Malformed{"size does not match the car count in Snapshot"};
-      for (size_t i = 0; i < cars; ++i) m.cars.push_back(readCar(r));
-      return m;
-    }
+    case MessageType::Hello: return decodeHello(r);
+    case MessageType::Welcome: return decodeWelcome(r);
+    case MessageType::Input: return decodeInput(r);
+    case MessageType::Snapshot: return decodeSnapshot(r);
     case MessageType::Damage: return decodeDamage(r);
-    case MessageType::End: {
-      End m;
-      m.step = r.u32();
-      if (!readFlag(r, "derby")) return m;
-      game::DerbyResult d;
-      d.winner = r.i32();
-      d.duration = r.f64();
-      const size_t wrecked = r.u8();
-      for (size_t i = 0; i < wrecked; ++i) d.order.push_back(r.u8());
-      const size_t cars = r.u8();
-      if (cars > size_t(kMaxCars) || wrecked > cars || d.winner < -1 || d.winner >= int(cars) || !std::isfinite(d.duration))
-        throw Malformed{"derby out of range in End"};
-      for (const int car : d.order)
-        if (car >= int(cars)) throw Malformed{"derby out of range in End"};
-      for (size_t i = 0; i < cars; ++i) {
-        game::DerbyCar c;
-        c.wrecked = readFlag(r, "wrecked");
-        c.wreckedAt = r.f64();
-        c.damageDealt = r.f64();
-        c.survived = r.f64();
-        c.score = r.f64();
-        d.cars.push_back(c);
-      }
-      m.derby = d;
-      return m;
-    }
+    case MessageType::End: return decodeEnd(r);
   }
   throw Malformed{"unknown message type " + std::to_string(int(type))};
 }
