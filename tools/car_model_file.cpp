@@ -21,9 +21,11 @@ const std::array<CarMaterialLook, kCarMaterialCount> kCarMaterialLooks{{
     {"plastic", {0.02f, 0.02f, 0.025f, 1.0f}, 0.0f, 0.60f, {0.0f, 0.0f, 0.0f}},
     {"headlight", {0.90f, 0.92f, 0.95f, 1.0f}, 0.0f, 0.05f, {0.55f, 0.55f, 0.50f}},
     {"taillight", {0.60f, 0.02f, 0.02f, 1.0f}, 0.0f, 0.10f, {0.45f, 0.0f, 0.0f}},
-    // Dark, but light enough that the shapes under a torn-off bonnet show.
+    // Dark, but light enough that the shapes under a torn-off bonnet show. The bay sits in the
+    // bonnet's shadow, where the sky's ambient alone leaves the underbody near-black: a faint glow
+    // of its own keeps its shadowed side grey, as the bare-metal back faces are.
     {"engine", {0.42f, 0.42f, 0.43f, 1.0f}, 0.3f, 0.45f, {0.0f, 0.0f, 0.0f}},
-    {"underbody", {0.22f, 0.22f, 0.23f, 1.0f}, 0.0f, 0.60f, {0.0f, 0.0f, 0.0f}},
+    {"underbody", {0.22f, 0.22f, 0.23f, 1.0f}, 0.0f, 0.60f, {0.05f, 0.05f, 0.05f}},
 }};
 
 namespace {
