@@ -532,6 +532,21 @@ TEST(RenderShadows, ShadowMapsDarkenWhatTheCarHidesFromTheSunAndKeepItsColour) {
   EXPECT_GT(inShadow.r, 1.8f * inShadow.g) << "a red strip in shadow is dark red, not the ambient's grey";
 }
 
+// From inside the cabin, looking into the nose: every surface seen is the shell's back faces (bare
+// steel) or the bay's parts in the bonnet's shadow. A fold turned past itself shows the same back
+// faces, so none of it may draw near-black (every channel below 30).
+TEST(RenderInsideOut, ShellSeenFromInsideIsGreyNotBlack) {
+  ASSERT_TRUE(haveDisplay());
+  const CameraView fromCabin{kBodyPosition + glm::vec3(0.0f, 0.35f, -0.3f), kBodyPosition + glm::vec3(0.0f, 0.0f, 2.0f), 1.2f};
+  RenderScene scene(testRendererSettings(), fromCabin);
+  const Picture picture = scene.shoot("inside_out.png");
+  int dark = 0;
+  forEachPixel(picture, {0, 0, kWidth, kHeight}, [&](int, int, const Rgb& c) { dark += c.r < 30 && c.g < 30 && c.b < 30; });
+  const double share = 100.0 * dark / (kWidth * kHeight);
+  std::printf("[ measured ] near-black from inside the cabin: %.3f %%\n", share);
+  EXPECT_LT(share, 0.5);
+}
+
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
   ASSERT_TRUE(haveDisplay());
   for (int round = 0; round < 2; ++round) {
