@@ -17,7 +17,7 @@
 namespace crumple::net {
 
 // Server steps between snapshots for a grid of `cars`: 20 Hz at 120 Hz up to 12 cars, 15 Hz beyond,
-// so a player's share stays under 160 kbit/s with 16 cars (a snapshot is 67 bytes a car).
+// so a player's share stays under 160 kbit/s with 16 cars (a snapshot is 67 bytes a car before zlib).
 inline uint32_t snapshotStepsFor(int cars) { return cars <= 12 ? 6 : 8; }
 
 // Snapshots between updates of a scraped area alone: about twice a second. Nothing draws the area
