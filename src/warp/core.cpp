@@ -130,6 +130,7 @@ BodyCore::BodyCore(SurfaceMesh&& mesh) {
   movedStamp.assign(topology.groupCount(), 0);
   faces.resize(triangleCount);
   normalGroups.resize(topology.groupCount());
+  visitBits.assign((size_t(topology.groupCount()) + 63) / 64, 0);
 }
 
 void BodyCore::beginChange() {

@@ -68,11 +68,14 @@ struct BodyCore {
   uint32_t epoch = 0;
   std::vector<uint32_t> triangleStamp;  // in faces
   std::vector<uint32_t> groupStamp;     // in normalGroups
-  std::vector<uint32_t> movedStamp;     // group moved (a dent's reference path) or visited (crush redraws)
+  std::vector<uint32_t> movedStamp;     // group moved (a dent's reference path)
   std::vector<uint32_t> faces;          // [0, faceCount): triangles with a moved corner
   uint32_t faceCount = 0;
   std::vector<uint32_t> normalGroups;   // [0, normalGroupCount): groups whose normal is recomputed
   uint32_t normalGroupCount = 0;
+  // A bit per group: to visit in a crush redraw, zero between changes. The faces' tables list the
+  // groups strip by strip; visited in group order instead, a redraw reads the body's arrays in runs.
+  std::vector<uint64_t> visitBits;
 
   // Throws std::invalid_argument naming the problem (see DeformableBody's constructor).
   explicit BodyCore(SurfaceMesh&& mesh);

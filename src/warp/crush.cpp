@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -319,15 +320,9 @@ ImpactOutcome CrushDrawer::draw(BodyCore& body, const CrushState& state) {
   GroupMover mover(body);
   const std::span<const glm::vec3> p = body.positions, rest = body.restPositions;
   const std::span<const uint32_t> representative = body.topology.representative;
-  const std::span<uint32_t> visitStamp = body.movedStamp;
-  const uint32_t now = body.epoch;
   const CrushTables& tables = *tables_;
   const CrushLook& look = look_;
   const auto visit = [&](uint32_t group) {
-    if constexpr (!everyGroup) {
-      if (visitStamp[group] == now) return;  // reached from two faces
-      visitStamp[group] = now;
-    }
     const uint32_t r = representative[group];
     const __m128 target = vector3(crushedPosition(rest[r], group, state, tables, drawing, look));
     if (!equal3(target, load3(p[r]))) mover.move(group, r, target, tally);
@@ -336,7 +331,16 @@ ImpactOutcome CrushDrawer::draw(BodyCore& body, const CrushState& state) {
   if constexpr (everyGroup) {
     for (uint32_t g = 0; g < body.topology.groupCount(); ++g) visit(g);
   } else {
-    visitChanged(state, visit);
+    // Marked first, then visited in group order: in the order of the tables (strip by strip) the
+    // groups' positions, folds, adjacency and triangles are read scattered, each a cache miss;
+    // in group order they are runs of memory (the vertices are in Morton order), and a group that
+    // two faces reach is visited once.
+    const std::span<uint64_t> bits = body.visitBits;
+    visitChanged(state, [bits](uint32_t group) { bits[group >> 6] |= uint64_t(1) << (group & 63); });
+    for (size_t w = 0; w < bits.size(); ++w) {
+      for (uint64_t word = bits[w]; word != 0; word &= word - 1) visit(uint32_t(w * 64 + size_t(std::countr_zero(word))));
+      bits[w] = 0;
+    }
   }
   mover.store(body);
   shown_ = state;
