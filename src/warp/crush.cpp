@@ -208,6 +208,102 @@ glm::vec3 crushedPosition(const glm::vec3& rest, uint32_t group, const CrushStat
   return p;
 }
 
+// crushedPosition for four groups at once, lane by lane the same IEEE operations in the same
+// order (SSE2 has no fused multiply-add to round differently), so every lane's result is the scalar
+// one bit for bit: the brute-force peer keeps the scalar code, and the tests compare the two.
+// A lane that a face does not move keeps its position (a blend, where the scalar code returns).
+struct FourPositions {
+  __m128 axis[3];  // x, y, z of the four
+};
+
+__m128 select(__m128 mask, __m128 yes, __m128 no) { return _mm_or_ps(_mm_and_ps(mask, yes), _mm_andnot_ps(mask, no)); }
+__m128 clampPs(__m128 v, float low, float high) { return _mm_min_ps(splat(high), _mm_max_ps(splat(low), v)); }
+// smoothstep01, as t * t * (3 - 2 t) after the clamp (std::clamp's low and high tests, as min/max
+// with the bound first: the same value for every input, -0 included).
+__m128 smoothstep4(__m128 t) {
+  t = clampPs(t, 0.0f, 1.0f);
+  return _mm_mul_ps(_mm_mul_ps(t, t), _mm_sub_ps(splat(3.0f), _mm_mul_ps(splat(2.0f), t)));
+}
+
+// sampleDepth of four lateral coordinates: four samples gathered per lane, the spline as there.
+__m128 sampleDepth4(const FaceCrush& f, const SampleMap& map, __m128 u) {
+  if (!map.spans()) return splat(f.depth[0]);
+  const __m128 x = clampPs(_mm_sub_ps(_mm_mul_ps(_mm_sub_ps(u, splat(map.spanLow)), splat(map.perMetre)), splat(0.5f)), 0.0f,
+                           float(kCrushSamples - 1));
+  const __m128 floorX = _mm_min_ps(_mm_cvtepi32_ps(_mm_cvttps_epi32(x)), splat(float(kCrushSamples - 2)));
+  alignas(16) int32_t index[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(index), _mm_cvttps_epi32(floorX));
+  alignas(16) float before[4], at[4], next[4], after[4];
+  for (int lane = 0; lane < 4; ++lane) {
+    const int i = index[lane];
+    before[lane] = f.depth[std::max(i - 1, 0)], at[lane] = f.depth[i], next[lane] = f.depth[i + 1];
+    after[lane] = f.depth[std::min(i + 2, kCrushSamples - 1)];
+  }
+  const __m128 s = _mm_sub_ps(x, floorX), s2 = _mm_mul_ps(s, s), s3 = _mm_mul_ps(s2, s), r = _mm_sub_ps(splat(1.0f), s);
+  const __m128 a = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(r, r), r), _mm_load_ps(before));
+  const __m128 b = _mm_mul_ps(_mm_add_ps(_mm_sub_ps(_mm_mul_ps(splat(3.0f), s3), _mm_mul_ps(splat(6.0f), s2)), splat(4.0f)), _mm_load_ps(at));
+  const __m128 c = _mm_mul_ps(
+      _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(splat(-3.0f), s3), _mm_mul_ps(splat(3.0f), s2)), _mm_mul_ps(splat(3.0f), s)), splat(1.0f)),
+      _mm_load_ps(next));
+  const __m128 d = _mm_mul_ps(s3, _mm_load_ps(after));
+  return _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_add_ps(a, b), c), d), splat(1.0f / 6.0f));
+}
+
+// acrossWeight of four, for a face with hits.
+__m128 acrossWeight4(const FaceCrush& f, __m128 w, __m128 crush, const CrushLook& look) {
+  const __m128 below = _mm_sub_ps(splat(f.hitLow - look.acrossMargin), w);
+  const __m128 above = _mm_sub_ps(_mm_sub_ps(w, splat(f.hitHigh)), splat(look.acrossMargin));
+  const __m128 outside = _mm_max_ps(_mm_max_ps(below, above), _mm_setzero_ps());
+  const __m128 width = _mm_add_ps(splat(look.acrossFalloff), _mm_mul_ps(splat(look.acrossFalloffPerCrush), crush));
+  const __m128 faded = smoothstep4(_mm_sub_ps(splat(1.0f), _mm_div_ps(outside, width)));
+  return select(_mm_cmpgt_ps(outside, _mm_setzero_ps()), faded, splat(1.0f));
+}
+
+// crushByFace of four groups (positions p, rest positions rest).
+template <int f>
+void crushByFace4(FourPositions& p, const FourPositions& rest, const uint32_t (&group)[4], const FaceCrush& crush,
+                  const FaceTable& table, const FaceDrawing& drawing, const CrushLook& look) {
+  constexpr FaceFrame frame = kFrames[f];
+  if (crush.hitLow > crush.hitHigh) return;  // acrossWeight 0: nothing of this face moves
+  const __m128 behind = _mm_sub_ps(splat(table.extent), _mm_mul_ps(splat(frame.sign), rest.axis[frame.axis]));
+  __m128 active = _mm_cmplt_ps(behind, splat(drawing.reach));
+  if (_mm_movemask_ps(active) == 0) return;
+  const __m128 full = sampleDepth4(crush, drawing.map, rest.axis[frame.lateral]);
+  active = _mm_and_ps(active, _mm_cmpgt_ps(full, _mm_setzero_ps()));
+  if (_mm_movemask_ps(active) == 0) return;
+  const __m128 c = _mm_mul_ps(full, acrossWeight4(crush, rest.axis[frame.across], full, look));
+  const __m128 length = _mm_add_ps(_mm_add_ps(c, splat(look.band)), _mm_mul_ps(splat(look.bandPerCrush), c));
+  active = _mm_and_ps(active, _mm_and_ps(_mm_cmpgt_ps(c, _mm_setzero_ps()), _mm_cmplt_ps(behind, length)));
+  if (_mm_movemask_ps(active) == 0) return;
+  const __m128 perLength = _mm_div_ps(splat(1.0f), length);
+  const __m128 t = _mm_mul_ps(behind, perLength);
+  __m128 moved[3] = {p.axis[0], p.axis[1], p.axis[2]};
+  moved[frame.axis] = _mm_sub_ps(moved[frame.axis], _mm_mul_ps(_mm_mul_ps(splat(frame.sign), c), _mm_sub_ps(splat(1.0f), t)));
+  const __m128 q = _mm_mul_ps(c, perLength);
+  const __m128 fade = _mm_mul_ps(smoothstep4(_mm_mul_ps(_mm_sub_ps(splat(1.0f), t), splat(1.0f / 0.3f))), smoothstep4(_mm_mul_ps(t, splat(5.0f))));
+  const __m128 rise = _mm_mul_ps(_mm_sqrt_ps(_mm_mul_ps(q, _mm_sub_ps(splat(2.0f), q))), fade);
+  const std::span<const glm::vec3> fold = table.fold;
+  for (int a = 0; a < 3; ++a) {
+    const __m128 foldAxis = _mm_setr_ps(fold[group[0]][a], fold[group[1]][a], fold[group[2]][a], fold[group[3]][a]);
+    p.axis[a] = select(active, _mm_add_ps(moved[a], _mm_mul_ps(foldAxis, rise)), p.axis[a]);
+  }
+}
+
+// Where the crush puts four groups (rest: their rest positions, lane 3 of each ignored).
+void crushedPositions4(__m128 (&position)[4], const uint32_t (&group)[4], const CrushState& state, const CrushTables& tables,
+                       const FaceDrawing (&drawing)[kCrushFaces], const CrushLook& look) {
+  __m128 rows[4] = {position[0], position[1], position[2], position[3]};
+  _MM_TRANSPOSE4_PS(rows[0], rows[1], rows[2], rows[3]);
+  const FourPositions rest{{rows[0], rows[1], rows[2]}};
+  FourPositions p = rest;
+  [&]<int... f>(std::integer_sequence<int, f...>) {
+    (crushByFace4<f>(p, rest, group, state.faces[f], tables[size_t(f)], drawing[f], look), ...);
+  }(std::make_integer_sequence<int, kCrushFaces>());
+  __m128 w = _mm_setzero_ps();
+  _MM_TRANSPOSE4_PS(p.axis[0], p.axis[1], p.axis[2], w);
+  for (int lane = 0; lane < 4; ++lane) position[lane] = zeroLane3(lane == 0 ? p.axis[0] : lane == 1 ? p.axis[1] : lane == 2 ? p.axis[2] : w);
+}
+
 }  // namespace
 
 CrushDrawer::CrushDrawer(const BodyCore& body, const CrushLook& look) : look_(look) {
@@ -337,10 +433,27 @@ ImpactOutcome CrushDrawer::draw(BodyCore& body, const CrushState& state) {
     // two faces reach is visited once.
     const std::span<uint64_t> bits = body.visitBits;
     visitChanged(state, [bits](uint32_t group) { bits[group >> 6] |= uint64_t(1) << (group & 63); });
+    // Four at a time: the last batch repeats its last group in the lanes it does not fill.
+    uint32_t batch[4];
+    int filled = 0;
+    const auto drawBatch = [&](int lanes) {
+      for (int lane = lanes; lane < 4; ++lane) batch[lane] = batch[lanes - 1];
+      __m128 target[4];
+      for (int lane = 0; lane < 4; ++lane) target[lane] = load3(rest[representative[batch[lane]]]);
+      crushedPositions4(target, batch, state, tables, drawing, look);
+      for (int lane = 0; lane < lanes; ++lane) {
+        const uint32_t r = representative[batch[lane]];
+        if (!equal3(target[lane], load3(p[r]))) mover.move(batch[lane], r, target[lane], tally);
+      }
+    };
     for (size_t w = 0; w < bits.size(); ++w) {
-      for (uint64_t word = bits[w]; word != 0; word &= word - 1) visit(uint32_t(w * 64 + size_t(std::countr_zero(word))));
+      for (uint64_t word = bits[w]; word != 0; word &= word - 1) {
+        batch[filled++] = uint32_t(w * 64 + size_t(std::countr_zero(word)));
+        if (filled == 4) drawBatch(4), filled = 0;
+      }
       bits[w] = 0;
     }
+    if (filled > 0) drawBatch(filled);
   }
   mover.store(body);
   shown_ = state;
