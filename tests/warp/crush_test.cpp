@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 
@@ -268,6 +269,52 @@ TEST(Crush, RandomSequencesOfRedrawsEndAsAFreshFullRedraw) {
     ASSERT_EQ(incremental.positions()[v], fresh.positions()[v]) << "vertex " << v;
     ASSERT_EQ(incremental.normals()[v], fresh.normals()[v]) << "vertex " << v;
   }
+}
+
+// A crash deepens a crush by a few centimetres a frame, on two faces that meet at a corner (the
+// groups there are reached from both), with a repair half way: every redraw recomputes only what
+// the change can move, so any vertex it wrongly leaves alone would stay behind. The body must end
+// bit for bit as one drawn once from the last state, and what a renderer holds (a copy updated
+// only through the dirty ranges) as the body.
+TEST(Crush, GrowingByCentimetresEndsAsAFreshRedrawAndTheDirtyRangesCarryEveryChange) {
+  const SurfaceMesh shell = carShell();
+  DeformableBody incremental(shell, WarpSettings{});
+  std::vector<glm::vec3> shownPositions(incremental.positions().begin(), incremental.positions().end());
+  std::vector<glm::vec3> shownNormals(incremental.normals().begin(), incremental.normals().end());
+  CrushState state;
+  FaceCrush &front = state.faces[int(CrushFace::Front)], &left = state.faces[int(CrushFace::Left)];
+  front = {{}, -0.9f, 0.9f, -0.1f, 0.1f};
+  left = {{}, -2.1f, 2.1f, -0.2f, 0.0f};
+  for (int step = 0; step < 40; ++step) {
+    if (step == 20) {
+      incremental.repair();
+      state = {};
+      front = {{}, -0.9f, 0.9f, -0.1f, 0.1f};
+      left = {{}, -2.1f, 2.1f, -0.2f, 0.0f};
+    }
+    const int grown = step % 20;
+    // The front's left corner (+x, the last samples) and the left side's front (+z, its last
+    // samples) deepen by 2 and 1.5 cm a frame; the patch widens and the hits grow every few frames.
+    patch(front, std::max(0, 18 - grown / 2), kCrushSamples - 1, 0.02f * float(grown + 1));
+    patch(left, std::max(0, 20 - grown / 3), kCrushSamples - 1, 0.015f * float(grown + 1));
+    if (grown % 4 == 3) front.hitLow -= 0.05f, left.hitHigh += 0.04f;
+    ASSERT_EQ(incremental.applyCrush(state).status, ImpactStatus::Applied) << "step " << step;
+    for (const VertexRange& r : incremental.takeDirtyRanges()) {
+      std::copy_n(incremental.positions().begin() + r.first, r.count, shownPositions.begin() + r.first);
+      std::copy_n(incremental.normals().begin() + r.first, r.count, shownNormals.begin() + r.first);
+    }
+  }
+  DeformableBody fresh(shell, WarpSettings{}), recomputed(shell, WarpSettings{});
+  fresh.applyCrush(state);
+  recomputed.applyCrushBruteForce(state);
+  ASSERT_GT(fresh.movedVertexCount(), 500u);
+  const size_t bytes = fresh.vertexCount() * sizeof(glm::vec3);
+  for (const DeformableBody* other : {&fresh, &recomputed}) {
+    EXPECT_EQ(std::memcmp(incremental.positions().data(), other->positions().data(), bytes), 0);
+    EXPECT_EQ(std::memcmp(incremental.normals().data(), other->normals().data(), bytes), 0);
+  }
+  EXPECT_EQ(std::memcmp(shownPositions.data(), incremental.positions().data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(shownNormals.data(), incremental.normals().data(), bytes), 0);
 }
 
 // Cars of one model share a body built once and copied: a copy must draw and dent exactly as a
