@@ -88,19 +88,17 @@ __m128 sumAround(std::span<const uint32_t> aroundStart, std::span<const uint32_t
 
 }  // namespace
 
-BodyCore::BodyCore(SurfaceMesh&& mesh) {
+RestShape::RestShape(SurfaceMesh&& mesh) {
   checkMesh(mesh);
-  vertexCount = uint32_t(mesh.positions.size());
+  const uint32_t vertexCount = uint32_t(mesh.positions.size());
   positions = std::move(mesh.positions);
   positions.emplace_back(0.0f);
   indices = byLowestCorner(mesh.indices, vertexCount);
-  restPositions = positions;
-  topology = Topology(vertexPositions(), indices);
+  topology = Topology({positions.data(), vertexCount}, indices);
 
   const uint32_t triangleCount = uint32_t(indices.size() / 3);
   faceNormals.resize(triangleCount);
   for (uint32_t t = 0; t < triangleCount; ++t) store(faceNormals[t], faceNormal(positions, indices, t));
-  restFaceNormals = faceNormals;
 
   normals = std::move(mesh.normals);
   if (normals.empty()) {
@@ -113,15 +111,29 @@ BodyCore::BodyCore(SurfaceMesh&& mesh) {
       for (uint32_t v : topology.members[g]) normals[v] = normal;
     }
   }
-  restNormals = normals;
 
-  restBounds = {positions[0], positions[0]};
-  for (const glm::vec3& p : vertexPositions()) {
-    restBounds.min = glm::min(restBounds.min, p);
-    restBounds.max = glm::max(restBounds.max, p);
+  bounds = {positions[0], positions[0]};
+  for (uint32_t v = 0; v < vertexCount; ++v) {
+    bounds.min = glm::min(bounds.min, positions[v]);
+    bounds.max = glm::max(bounds.max, positions[v]);
   }
+}
+
+BodyCore::BodyCore(SurfaceMesh&& mesh)
+    : shape(std::make_shared<const RestShape>(std::move(mesh))),
+      restPositions(shape->positions),
+      restNormals(shape->normals),
+      restFaceNormals(shape->faceNormals),
+      restBounds(shape->bounds),
+      indices(shape->indices),
+      topology(shape->topology) {
+  vertexCount = uint32_t(restPositions.size() - 1);
+  positions = restPositions;
+  normals = restNormals;
+  faceNormals = restFaceNormals;
   bounds = restBounds;
 
+  const uint32_t triangleCount = uint32_t(indices.size() / 3);
   displacedFlag.assign(topology.groupCount(), 0);
   displacedList.resize(size_t(topology.groupCount()) + 1);
   dirty = DirtyVertexSet(vertexCount);

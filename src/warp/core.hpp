@@ -9,6 +9,7 @@
 #include "simd.hpp"
 #include "topology.hpp"
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,21 @@ struct DentTally {
   }
 };
 
+// What depends on the mesh alone and never changes: built once per model and shared by its cars'
+// bodies, so that twelve cars of one model read one copy of it (~36 MB for a 260k-vertex body),
+// which then stays in the shared cache from one car's redraw to the next.
+struct RestShape {
+  std::vector<glm::vec3> positions;  // with one spare vec3, for load3
+  std::vector<glm::vec3> normals;    // as the mesh gave them, or area-weighted
+  std::vector<Float4> faceNormals;
+  Bounds bounds;
+  std::vector<uint32_t> indices;  // by lowest corner
+  Topology topology;
+
+  // Throws std::invalid_argument naming the problem (see DeformableBody's constructor).
+  explicit RestShape(SurfaceMesh&& mesh);
+};
+
 struct BodyCore {
   uint32_t vertexCount;
 
@@ -44,14 +60,15 @@ struct BodyCore {
   std::vector<glm::vec3> normals;
   std::vector<Float4> faceNormals;  // per triangle, always those of the current positions
 
-  // Rest pose, for repair() and for the drawers, which work from it.
-  std::vector<glm::vec3> restPositions;
-  std::vector<glm::vec3> restNormals;
-  std::vector<Float4> restFaceNormals;
-  Bounds restBounds;
-
-  std::vector<uint32_t> indices;
-  Topology topology;
+  // Rest pose and connectivity, for repair() and for the drawers, which work from them; shared by
+  // a body's copies (see RestShape).
+  std::shared_ptr<const RestShape> shape;
+  const std::vector<glm::vec3>& restPositions;
+  const std::vector<glm::vec3>& restNormals;
+  const std::vector<Float4>& restFaceNormals;
+  const Bounds& restBounds;
+  const std::vector<uint32_t>& indices;
+  const Topology& topology;
 
   // State since the last repair().
   Bounds bounds;
@@ -79,6 +96,10 @@ struct BodyCore {
 
   // Throws std::invalid_argument naming the problem (see DeformableBody's constructor).
   explicit BodyCore(SurfaceMesh&& mesh);
+  // A copy shares the rest shape: its references are bound to the same shape, which the copied
+  // pointer keeps alive.
+  BodyCore(const BodyCore& other) = default;
+  BodyCore& operator=(const BodyCore&) = delete;
 
   std::span<const glm::vec3> vertexPositions() const { return {positions.data(), vertexCount}; }
   std::span<const uint32_t> displacedGroups() const { return {displacedList.data(), displacedCount}; }
