@@ -164,8 +164,8 @@ class DeformableBody {
   // an index count that is not a multiple of 3, or settings that fail validate().
   DeformableBody(SurfaceMesh mesh, const WarpSettings& settings);
   // A copy in every respect: shape, dents, pending dirty ranges. For many cars of one model it is
-  // far cheaper than building each from the mesh (no welds, adjacency or grid; the crush tables,
-  // which depend on the rest pose only, are shared).
+  // far cheaper than building each from the mesh (no welds, adjacency or grid; the rest pose, its
+  // triangles and welds and the crush tables, which never change, are shared).
   DeformableBody(const DeformableBody& other);
   ~DeformableBody();
   DeformableBody(DeformableBody&&) noexcept;
