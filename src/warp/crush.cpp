@@ -299,9 +299,9 @@ void crushedPositions4(__m128 (&position)[4], const uint32_t (&group)[4], const 
   [&]<int... f>(std::integer_sequence<int, f...>) {
     (crushByFace4<f>(p, rest, group, state.faces[f], tables[size_t(f)], drawing[f], look), ...);
   }(std::make_integer_sequence<int, kCrushFaces>());
-  __m128 w = _mm_setzero_ps();
-  _MM_TRANSPOSE4_PS(p.axis[0], p.axis[1], p.axis[2], w);
-  for (int lane = 0; lane < 4; ++lane) position[lane] = zeroLane3(lane == 0 ? p.axis[0] : lane == 1 ? p.axis[1] : lane == 2 ? p.axis[2] : w);
+  __m128 moved[4] = {p.axis[0], p.axis[1], p.axis[2], _mm_setzero_ps()};
+  _MM_TRANSPOSE4_PS(moved[0], moved[1], moved[2], moved[3]);
+  for (int lane = 0; lane < 4; ++lane) position[lane] = zeroLane3(moved[lane]);
 }
 
 }  // namespace
@@ -370,9 +370,8 @@ CrushDrawer::CrushDrawer(const BodyCore& body, const CrushLook& look) : look_(lo
 // Calls visit(group) for the groups within reach of a face whose crush changed since shown_: the
 // old crush's reach too, since what it moved and the new one may not must go back. Strip by strip,
 // each against the reach of the samples it reads (a contact deepens a few of them), slice by slice
-// of depth until beyond the reach, each slice in group order: the table is read sequentially and
-// the groups of a slice visited in memory order (a list sorted by depth alone visits them
-// scattered, which is slower than computing every group). A group may be visited from two faces.
+// of depth until beyond the reach, each slice in group order, so the table is read sequentially.
+// A group may be visited from two faces.
 template <class Visit>
 void CrushDrawer::visitChanged(const CrushState& state, const Visit& visit) const {
   const CrushTables& tables = *tables_;
@@ -449,7 +448,10 @@ ImpactOutcome CrushDrawer::draw(BodyCore& body, const CrushState& state) {
     for (size_t w = 0; w < bits.size(); ++w) {
       for (uint64_t word = bits[w]; word != 0; word &= word - 1) {
         batch[filled++] = uint32_t(w * 64 + size_t(std::countr_zero(word)));
-        if (filled == 4) drawBatch(4), filled = 0;
+        if (filled == 4) {
+          drawBatch(4);
+          filled = 0;
+        }
       }
       bits[w] = 0;
     }
