@@ -272,6 +272,7 @@ render::CarPoses carPoses(const physics::World& world, int car, std::span<const 
   // A hanging part is drawn where its body swings on the hinge, as a torn-off one where it lies.
   poses.piecesOff = world.damage(car).detachedPartMask | world.damage(car).hangingPartMask;
   poses.brokenPanes = world.damage(car).brokenPanes;
+  poses.crackedPanes = world.damage(car).crackedPanes;
   for (const physics::PartDebris& piece : debris) {
     if (piece.car != car) continue;
     // The piece's vertices are car-local; its body started at localOffset, turned as the car was.

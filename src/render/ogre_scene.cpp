@@ -85,6 +85,7 @@ void OgreScene::shutDown() noexcept {
   if (sceneManager_ && overlaySystem_) sceneManager_->removeRenderQueueListener(overlaySystem_.get());
   materials_.clear();
   textures_.clear();
+  sharedTextures_.clear();
   vertexColourMaterial_.reset();
   unlitColourMaterial_.reset();
   tyreMaterial_.reset();
@@ -233,8 +234,23 @@ Ogre::MaterialPtr OgreScene::createSurfaceMaterial(const std::string& name, cons
     reflection->setColourOperationEx(Ogre::LBX_BLEND_MANUAL, Ogre::LBS_TEXTURE, Ogre::LBS_CURRENT, Ogre::ColourValue::White,
                                      Ogre::ColourValue::White, reflectivity);
   }
+  if (look.overlay) {
+    Ogre::TextureUnitState* overlay = pass->createTextureUnitState();
+    overlay->setTexture(sharedTexture(*look.overlay));
+    overlay->setTextureCoordSet(0);
+    overlay->setTextureAddressingMode(Ogre::TextureUnitState::TAM_CLAMP);
+    overlay->setColourOperationEx(Ogre::LBX_BLEND_TEXTURE_ALPHA, Ogre::LBS_TEXTURE, Ogre::LBS_CURRENT);
+  }
   if (look.twoSided) addBareMetalBackPass(*material);
   return material;
+}
+
+Ogre::TexturePtr OgreScene::sharedTexture(const Image& image) {
+  for (const auto& [made, texture] : sharedTextures_)
+    if (made == &image) return texture;
+  Ogre::TexturePtr texture = createTexture("crumple/shared" + std::to_string(sharedTextures_.size()), image);
+  sharedTextures_.emplace_back(&image, texture);
+  return texture;
 }
 
 // The back faces only (the first pass culls them), after the front ones so that the depth test

@@ -31,6 +31,9 @@ struct SurfaceLook {
   // Bodywork that crush may fold over: its back faces are drawn too, as bare steel, so a fold
   // that turns a panel past itself shows metal, not a hole or a black wedge.
   bool twoSided = false;
+  // Drawn over the lit surface by its alpha, through the first texture coordinates (a cracked
+  // pane's cracks). One texture per image, however many materials draw it.
+  const Image* overlay = nullptr;
 };
 
 // Overlay text and minimap dots.
@@ -113,6 +116,7 @@ class OgreScene {
   Ogre::MaterialPtr createShadowCasterMaterial();
   Ogre::MaterialPtr createMaterial(const std::string& name);
   Ogre::TexturePtr createTexture(const std::string& name, const Image& image);
+  Ogre::TexturePtr sharedTexture(const Image& image);
   Ogre::MaterialPtr createGroundMaterial(const std::string& name, const Image& image);
   void addBareMetalBackPass(Ogre::Material& material);
 
@@ -129,6 +133,7 @@ class OgreScene {
   std::unique_ptr<Hud> hud_;
   std::vector<Ogre::MaterialPtr> materials_;
   std::vector<Ogre::TexturePtr> textures_;
+  std::vector<std::pair<const Image*, Ogre::TexturePtr>> sharedTextures_;
   Ogre::MaterialPtr vertexColourMaterial_;
   Ogre::MaterialPtr unlitColourMaterial_;
   Ogre::MaterialPtr tyreMaterial_;

@@ -3,6 +3,7 @@
 #include "crumple/render/window.hpp"
 #include "effects.hpp"
 #include "ogre_scene.hpp"
+#include "textures.hpp"
 
 #include <Ogre.h>
 #include <glm/common.hpp>
@@ -37,6 +38,25 @@ struct PieceVisual {
 };
 
 constexpr size_t kPanes = 8;  // windows and lamps that break (CarPoses::brokenPanes)
+constexpr size_t kLamps = 4;  // the first panes are lamps: they go dark, windows go
+
+// What a pane's overlay draws: nothing (the pane whole on the body, or a window gone), its glass
+// cracked, or a broken lamp's dead housing.
+enum class PaneLook { None, Cracked, DeadLamp };
+
+// The panes drawn apart from the body while they are cracked or broken: their triangles on the
+// body's vertex buffers (so they dent with it), a submesh each, with texture coordinates laid flat
+// across each pane for the crack texture.
+struct PaneOverlay {
+  Ogre::MeshPtr mesh;
+  Ogre::HardwareVertexBufferSharedPtr uvs;
+  std::array<Ogre::SubMesh*, kPanes> submeshes{};  // null for a pane the car has not got
+  std::array<Ogre::SubEntity*, kPanes> subEntities{};
+  std::array<std::vector<std::pair<size_t, size_t>>, kPanes> levelRuns;  // per pane, per level: first index, count
+  std::array<uint32_t, kPanes> pieces{};  // per pane, the pieces its triangles are on: off, it goes with them
+  std::array<Ogre::MaterialPtr, kPanes> cracked;  // the pane's own glass, cracks over it
+  std::array<PaneLook, kPanes> shown{};
+};
 
 // A deformable car body and its wheels in the scene.
 struct CarVisual {
@@ -52,9 +72,11 @@ struct CarVisual {
   std::vector<uint32_t> indexCopy;                // what it holds with every piece on
   std::vector<PieceVisual> pieces;
   uint32_t piecesOff = 0;
-  // Per pane (CarPoses::brokenPanes order), where each of its triangles starts in `indices`.
+  // Per pane (CarPoses::brokenPanes order), where each of its triangles starts in `indices`, at
+  // every level; hidden on the body while the pane is cracked or broken.
   std::array<std::vector<size_t>, kPanes> paneTriangles;
-  uint32_t brokenPanes = 0;
+  uint32_t hiddenPanes = 0;
+  PaneOverlay overlay;
   size_t vertexCount = 0;
   // Levels of detail: each submesh's run in `indices` per level, and the level drawn.
   std::vector<Ogre::SubMesh*> submeshes;
@@ -68,6 +90,11 @@ struct CarVisual {
       submeshes[g]->indexData->indexStart = levelRuns[size_t(l)][g].first;
       submeshes[g]->indexData->indexCount = levelRuns[size_t(l)][g].second;
     }
+    for (size_t pane = 0; pane < kPanes; ++pane)
+      if (Ogre::SubMesh* sub = overlay.submeshes[pane]) {
+        sub->indexData->indexStart = overlay.levelRuns[pane][size_t(l)].first;
+        sub->indexData->indexCount = overlay.levelRuns[pane][size_t(l)].second;
+      }
   }
 
   void checkArrays(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) const {
@@ -148,6 +175,7 @@ struct PartLayout {
   std::vector<std::vector<size_t>> partStart;                       // per level, per part
   std::vector<std::vector<std::pair<size_t, size_t>>> groupRanges;  // per level, per submesh: first index, count
   std::vector<Ogre::MaterialPtr> partMaterial;
+  std::vector<SurfaceLook> partLook;
   std::vector<Ogre::SubMesh*> submeshes;
 };
 
@@ -168,6 +196,7 @@ PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const 
   PartLayout layout;
   std::vector<uint32_t>& ordered = layout.indices;
   layout.partMaterial.resize(parts.size());
+  layout.partLook.resize(parts.size());
   for (const IndexLevel& level : levels) {
     std::vector<size_t>& partStart = layout.partStart.emplace_back(parts.size());
     std::vector<std::pair<size_t, size_t>>& groupRanges = layout.groupRanges.emplace_back();
@@ -192,11 +221,11 @@ PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const 
     sub->indexData->indexStart = groupRanges[g].first;
     sub->indexData->indexCount = groupRanges[g].second;
     const Image* image = part.image >= 0 ? &images[static_cast<size_t>(part.image)] : nullptr;
-    const Ogre::MaterialPtr material =
-        scene.createSurfaceMaterial(name + "/part" + std::to_string(g), lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint));
+    const SurfaceLook look = lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint);
+    const Ogre::MaterialPtr material = scene.createSurfaceMaterial(name + "/part" + std::to_string(g), look);
     sub->setMaterial(material);
     layout.submeshes.push_back(sub);
-    for (size_t p : groups[g]) layout.partMaterial[p] = material;
+    for (size_t p : groups[g]) layout.partMaterial[p] = material, layout.partLook[p] = look;
   }
   return layout;
 }
@@ -282,40 +311,166 @@ int paneOf(const std::string& material, const glm::vec3& centroid, const glm::ve
   return centroid.z >= centre.z ? 4 : 5;
 }
 
-// Each pane's triangles in the body's index buffer (laid out as `layout` says), at every level of
-// detail, so a shattered pane is gone at whichever level the car is drawn.
-std::array<std::vector<size_t>, kPanes> paneTriangles(const PartLayout& layout, std::span<const IndexLevel> levels,
-                                                     std::span<const glm::vec3> positions) {
+// Each pane's triangles in the body's index buffer (laid out as `layout` says), per level of detail,
+// the pieces they are on and the part whose look the pane has.
+struct PaneTriangles {
+  std::vector<std::array<std::vector<size_t>, kPanes>> levels;  // per level, per pane: where each triangle starts
+  std::array<uint32_t, kPanes> pieces{};                         // per pane: a bit per piece its triangles are on
+  std::array<int, kPanes> part{};                                // per pane: its first part; -1: the car has none
+
+  std::array<std::vector<size_t>, kPanes> everyLevel() const {
+    std::array<std::vector<size_t>, kPanes> all;
+    for (const auto& level : levels)
+      for (size_t pane = 0; pane < kPanes; ++pane) all[pane].insert(all[pane].end(), level[pane].begin(), level[pane].end());
+    return all;
+  }
+};
+
+PaneTriangles paneTriangles(const PartLayout& layout, std::span<const IndexLevel> levels, std::span<const glm::vec3> positions,
+                            std::span<const int> pieceOfPart) {
   glm::vec3 low(INFINITY), high(-INFINITY);
   for (const glm::vec3& p : positions) low = glm::min(low, p), high = glm::max(high, p);
   const glm::vec3 centre = 0.5f * (low + high);
-  std::array<std::vector<size_t>, kPanes> panes;
+  PaneTriangles panes;
+  panes.part.fill(-1);
   for (size_t l = 0; l < levels.size(); ++l) {
+    std::array<std::vector<size_t>, kPanes>& byPane = panes.levels.emplace_back();
     const std::span<const ModelPart> parts = levels[l].parts;
     for (size_t p = 0; p < parts.size(); ++p) {
       const size_t start = layout.partStart[l][p];
       for (size_t i = start; i + 2 < start + parts[p].indexCount; i += 3) {
         const glm::vec3 &a = positions[layout.indices[i]], &b = positions[layout.indices[i + 1]], &c = positions[layout.indices[i + 2]];
         const int pane = paneOf(parts[p].material, (a + b + c) / 3.0f, glm::cross(b - a, c - a), centre);
-        if (pane >= 0) panes[size_t(pane)].push_back(i);
+        if (pane < 0) continue;
+        byPane[size_t(pane)].push_back(i);
+        if (panes.part[size_t(pane)] < 0) panes.part[size_t(pane)] = int(p);
+        if (p < pieceOfPart.size() && pieceOfPart[p] >= 0) panes.pieces[size_t(pane)] |= 1u << unsigned(pieceOfPart[p]);
       }
     }
   }
   return panes;
 }
 
-// Shattered panes are not drawn: their triangles degenerate, as a torn-off piece's; whole again
-// (after a repair) they are written back. Runs after showPieces, which may have written them back.
-void showPanes(CarVisual& car, const CarPoses& poses, bool piecesChanged) {
+// Texture coordinates laid flat across each pane (full detail) around its middle: the crack
+// texture's circle reaches the pane's farthest vertex, so the cracks run out to its frame.
+std::vector<glm::vec2> paneUvs(const PaneTriangles& panes, std::span<const uint32_t> indices, std::span<const glm::vec3> positions) {
+  std::vector<glm::vec2> uvs(positions.size(), glm::vec2(0.5f));
+  for (const std::vector<size_t>& triangles : panes.levels[0]) {
+    glm::vec3 normal(0.0f), centre(0.0f);
+    float area = 0.0f;
+    for (size_t first : triangles) {
+      const glm::vec3 &a = positions[indices[first]], &b = positions[indices[first + 1]], &c = positions[indices[first + 2]];
+      const glm::vec3 n = glm::cross(b - a, c - a);
+      normal += n, area += glm::length(n), centre += glm::length(n) * (a + b + c) / 3.0f;
+    }
+    if (!(area > 0.0f)) continue;
+    centre /= area;
+    normal = glm::length(normal) > 0.0f ? glm::normalize(normal) : glm::vec3(0.0f, 0.0f, 1.0f);
+    const glm::vec3 across = glm::normalize(glm::cross(std::abs(normal.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), normal));
+    const glm::vec3 upward = glm::cross(normal, across);
+    float reach = 1e-6f;
+    for (size_t first : triangles)
+      for (size_t k = 0; k < 3; ++k) {
+        const glm::vec3 d = positions[indices[first + k]] - centre;
+        reach = std::max(reach, glm::length(d - glm::dot(d, normal) * normal));
+      }
+    for (size_t first : triangles)
+      for (size_t k = 0; k < 3; ++k) {
+        const glm::vec3 d = positions[indices[first + k]] - centre;
+        uvs[indices[first + k]] = glm::vec2(0.5f) + (0.5f / reach) * glm::vec2(glm::dot(d, across), -glm::dot(d, upward));
+      }
+  }
+  return uvs;
+}
+
+// The overlay's runs: every pane's triangles, level after level, copied from the body's indices.
+std::vector<uint32_t> overlayIndices(PaneOverlay& overlay, const PaneTriangles& panes, std::span<const uint32_t> bodyIndices) {
+  std::vector<uint32_t> indices;
+  for (size_t pane = 0; pane < kPanes; ++pane)
+    for (const auto& level : panes.levels) {
+      const size_t first = indices.size();
+      for (size_t t : level[pane]) indices.insert(indices.end(), bodyIndices.begin() + std::ptrdiff_t(t), bodyIndices.begin() + std::ptrdiff_t(t + 3));
+      overlay.levelRuns[pane].emplace_back(first, indices.size() - first);
+    }
+  return indices;
+}
+
+// The car's panes as an overlay mesh on its vertex buffers (source 0 positions, 1 normals), each
+// pane cracked in its own glass's look. Empty for a car with no panes.
+PaneOverlay makePaneOverlay(OgreScene& scene, const std::string& name, const PartLayout& layout, const PaneTriangles& panes,
+                            std::span<const glm::vec3> positions, const Ogre::VertexData& body, const Image& cracks, float boundsPadding) {
+  PaneOverlay overlay;
+  overlay.pieces = panes.pieces;
+  const std::vector<uint32_t> indices = overlayIndices(overlay, panes, layout.indices);
+  if (indices.empty()) return overlay;
+  overlay.mesh = Ogre::MeshManager::getSingleton().createManual(name, Ogre::RGN_DEFAULT);
+  auto* data = new Ogre::VertexData();
+  overlay.mesh->sharedVertexData = data;
+  data->vertexCount = positions.size();
+  data->vertexDeclaration->addElement(0, 0, Ogre::VET_FLOAT3, Ogre::VES_POSITION);
+  data->vertexDeclaration->addElement(1, 0, Ogre::VET_FLOAT3, Ogre::VES_NORMAL);
+  data->vertexBufferBinding->setBinding(0, body.vertexBufferBinding->getBuffer(0));
+  data->vertexBufferBinding->setBinding(1, body.vertexBufferBinding->getBuffer(1));
+  overlay.uvs = bindUvs(*data, paneUvs(panes, layout.indices, positions));
+  const Ogre::HardwareIndexBufferSharedPtr buffer = scene.createIndexBuffer(indices, positions.size());
+  for (size_t pane = 0; pane < kPanes; ++pane) {
+    if (panes.part[pane] < 0 || overlay.levelRuns[pane][0].second == 0) continue;
+    Ogre::SubMesh* sub = overlay.mesh->createSubMesh();
+    sub->useSharedVertices = true;
+    sub->indexData->indexBuffer = buffer;
+    sub->indexData->indexStart = overlay.levelRuns[pane][0].first;
+    sub->indexData->indexCount = overlay.levelRuns[pane][0].second;
+    SurfaceLook look = layout.partLook[size_t(panes.part[pane])];
+    look.image = nullptr;  // the texture coordinates are the crack's
+    look.overlay = &cracks;
+    overlay.cracked[pane] = scene.createSurfaceMaterial(name + "/cracked" + std::to_string(pane), look);
+    sub->setMaterial(overlay.cracked[pane]);
+    overlay.submeshes[pane] = sub;
+  }
+  setBounds(*overlay.mesh, positions, boundsPadding);
+  overlay.mesh->load();
+  return overlay;
+}
+
+// The overlay drawn with the body (same node), each pane hidden until it cracks.
+void attachPaneOverlay(PaneOverlay& overlay, Ogre::SceneManager& sm, Ogre::SceneNode& bodyNode) {
+  if (!overlay.mesh) return;
+  Ogre::Entity* entity = sm.createEntity(overlay.mesh);
+  bodyNode.attachObject(entity);
+  size_t next = 0;
+  for (size_t pane = 0; pane < kPanes; ++pane)
+    if (overlay.submeshes[pane]) {
+      overlay.subEntities[pane] = entity->getSubEntity(next++);
+      overlay.subEntities[pane]->setVisible(false);
+    }
+}
+
+// A cracked pane is drawn with cracks over its glass, a shattered lamp as its dead housing, a
+// shattered window not at all; on the body they are hidden (their triangles degenerate, as a
+// torn-off piece's), and whole again after a repair they are written back. Runs after showPieces,
+// which may have written them back.
+void showPanes(CarVisual& car, const CarPoses& poses, bool piecesChanged, const Ogre::MaterialPtr& deadLamp) {
   constexpr uint32_t kGone[3] = {0u, 0u, 0u};
+  const uint32_t hidden = poses.crackedPanes | poses.brokenPanes;
   for (size_t pane = 0; pane < kPanes; ++pane) {
     const uint32_t bit = 1u << unsigned(pane);
-    const bool broken = (poses.brokenPanes & bit) != 0;
-    if (broken == ((car.brokenPanes & bit) != 0) && !(broken && piecesChanged)) continue;
-    for (size_t first : car.paneTriangles[pane])
-      writeIndices(*car.indices, first, broken ? std::span<const uint32_t>(kGone) : std::span<const uint32_t>(car.indexCopy.data() + first, 3));
+    const bool off = (hidden & bit) != 0;
+    if (off != ((car.hiddenPanes & bit) != 0) || (off && piecesChanged))
+      for (size_t first : car.paneTriangles[pane])
+        writeIndices(*car.indices, first, off ? std::span<const uint32_t>(kGone) : std::span<const uint32_t>(car.indexCopy.data() + first, 3));
+    Ogre::SubEntity* sub = car.overlay.subEntities[pane];
+    if (!sub) continue;
+    PaneLook look = PaneLook::None;
+    if ((car.overlay.pieces[pane] & poses.piecesOff) == 0) {
+      if (poses.brokenPanes & bit) look = pane < kLamps ? PaneLook::DeadLamp : PaneLook::None;
+      else if (poses.crackedPanes & bit) look = PaneLook::Cracked;
+    }
+    if (look == car.overlay.shown[pane]) continue;
+    sub->setVisible(look != PaneLook::None);
+    if (look != PaneLook::None) sub->setMaterial(look == PaneLook::Cracked ? car.overlay.cracked[pane] : deadLamp);
+    car.overlay.shown[pane] = look;
   }
-  car.brokenPanes = poses.brokenPanes;
+  car.hiddenPanes = hidden;
 }
 
 // Hides the pieces that are off on the body and shows them where they lie.
@@ -367,11 +522,15 @@ struct Renderer::Impl {
   std::vector<CarVisual> cars;
   Ogre::MeshPtr wheelMesh;
   Ogre::MeshPtr shadowMesh;
+  const Image cracks = crackTexture(256);  // every cracked pane's
+  Ogre::MaterialPtr deadLamp;              // every broken lamp's
 
   Impl(Window& window, const RendererSettings& settings)
       : scene(window, settings), effects(*scene.sceneManager(), settings.effects) {
     wheelMesh = scene.createCylinderMesh("crumple/wheel", 24);
     shadowMesh = scene.createShadowBlobMesh("crumple/shadow");
+    const Image housing = deadLampTexture(64);
+    deadLamp = scene.createSurfaceMaterial("crumple/deadLamp", {glm::vec4(1.0f), 0.0f, 0.7f, glm::vec3(0.0f), false, &housing});
   }
 
   ~Impl() {
@@ -383,10 +542,12 @@ struct Renderer::Impl {
       car.indices.reset();
       car.mesh.reset();
       for (PieceVisual& piece : car.pieces) piece.mesh.reset();
+      car.overlay = {};
       for (Ogre::MeshPtr& wheel : car.wheelMeshes) wheel.reset();
     }
     wheelMesh.reset();
     shadowMesh.reset();
+    deadLamp.reset();
   }
 
   CarVisual& car(int index) {
@@ -443,13 +604,16 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
     if (std::find(pieceOfPart.begin(), pieceOfPart.end(), id) != pieceOfPart.end())
       car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, levels, pieceOfPart, id,
                                      positions, boundsPadding));
-  car.paneTriangles = paneTriangles(layout, levels, positions);
+  const PaneTriangles panes = paneTriangles(layout, levels, positions, pieceOfPart);
+  car.paneTriangles = panes.everyLevel();
+  car.overlay = makePaneOverlay(impl_->scene, name + "/panes", layout, panes, positions, *vertexData, impl_->cracks, boundsPadding);
   car.indices = std::move(layout.buffer);
   car.indexCopy = std::move(layout.indices);
 
   Ogre::SceneManager* sm = impl_->scene.sceneManager();
   car.bodyNode = sm->getRootSceneNode()->createChildSceneNode();
   car.bodyNode->attachObject(sm->createEntity(car.mesh));
+  attachPaneOverlay(car.overlay, *sm, *car.bodyNode);
   const bool ownWheels = model.wheels.size() == car.wheelNodes.size();
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {
     Ogre::SceneNode*& wheelNode = car.wheelNodes[w];
@@ -478,7 +642,7 @@ void Renderer::setCarPoses(int index, const CarPoses& poses) {
   CarVisual& car = impl_->car(index);
   const bool piecesChanged = car.piecesOff != poses.piecesOff;
   showPieces(car, poses);
-  showPanes(car, poses, piecesChanged);
+  showPanes(car, poses, piecesChanged, impl_->deadLamp);
   car.bodyNode->setPosition(toOgre(poses.body.position));
   car.bodyNode->setOrientation(toOgre(poses.body.rotation));
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {

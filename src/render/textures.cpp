@@ -4,6 +4,8 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/constants.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -55,6 +57,26 @@ void put(Image& image, int x, int y, const glm::vec3& colour, float alpha = 1.0f
 
 Image blank(int size) { return {size, size, std::vector<uint8_t>(size_t(size) * size_t(size) * 4, 0)}; }
 
+// A crack from a to b (texture units 0..1) of the given width (texels) and strength, raised into
+// the alpha of the texels it covers (the strongest crack over a texel wins).
+void drawCrack(Image& image, glm::vec2 a, glm::vec2 b, float width, float strength) {
+  const float size = float(image.width);
+  a *= size, b *= size;
+  const glm::vec2 lo = glm::floor(glm::min(a, b) - width - 1.0f), hi = glm::ceil(glm::max(a, b) + width + 1.0f);
+  const glm::vec2 along = b - a;
+  const float length2 = std::max(glm::dot(along, along), 1e-6f);
+  for (int y = std::max(0, int(lo.y)); y < std::min(image.height, int(hi.y)); ++y)
+    for (int x = std::max(0, int(lo.x)); x < std::min(image.width, int(hi.x)); ++x) {
+      const glm::vec2 p(float(x) + 0.5f, float(y) + 0.5f);
+      const float t = glm::clamp(glm::dot(p - a, along) / length2, 0.0f, 1.0f);
+      const float distance = glm::length(p - (a + t * along));
+      const float alpha = strength * glm::clamp(1.0f - (distance - 0.5f * width) / 1.0f, 0.0f, 1.0f);
+      uint8_t& texel = image.rgba[(size_t(y) * size_t(image.width) + size_t(x)) * 4 + 3];
+      texel = std::max(texel, byte(alpha));
+    }
+}
+
+
 }  // namespace
 
 Image grassTexture(int size) {
@@ -102,6 +124,60 @@ Image treeTexture(int size) {
         const float light = 0.55f + 0.35f * (p.y - 0.3f) + 0.35f * (lumps - 0.5f) - 0.25f * r * r;
         put(image, x, y, glm::vec3(0.16f, 0.30f, 0.10f) * (0.6f + light) * (0.85f + 0.3f * hash(x, y, 33)));
       }
+    }
+  return image;
+}
+
+Image crackTexture(int size) {
+  Image image = blank(size);
+  for (size_t i = 0; i < image.rgba.size(); i += 4) image.rgba[i] = image.rgba[i + 1] = image.rgba[i + 2] = 255;
+  constexpr int kRays = 13, kSteps = 14;
+  const glm::vec2 centre(0.5f);
+  // Each ray wanders off its angle as it runs out; where it is at each step is kept for the rings.
+  std::array<std::array<glm::vec2, kSteps + 1>, kRays> rays;
+  for (int r = 0; r < kRays; ++r) {
+    float angle = glm::two_pi<float>() * (float(r) + 0.7f * hash(r, 0, 51)) / float(kRays);
+    const float reach = 0.30f + 0.19f * hash(r, 1, 51);
+    rays[size_t(r)][0] = centre;
+    for (int s = 1; s <= kSteps; ++s) {
+      angle += 0.22f * (hash(r, s, 52) - 0.5f);
+      const float radius = reach * float(s) / float(kSteps);
+      rays[size_t(r)][size_t(s)] = centre + radius * glm::vec2(std::cos(angle), std::sin(angle));
+      const float strength = 0.95f - 0.45f * float(s) / float(kSteps);
+      drawCrack(image, rays[size_t(r)][size_t(s - 1)], rays[size_t(r)][size_t(s)], 1.4f - 0.6f * float(s) / float(kSteps), strength);
+    }
+  }
+  // Rings: chords between neighbouring rays at a few distances out, some of them missing.
+  for (int ring : {2, 4, 7, 10})
+    for (int r = 0; r < kRays; ++r) {
+      if (hash(r, ring, 53) < 0.25f) continue;
+      const int step = std::min(kSteps, ring + int(2.0f * hash(r, ring, 54)));
+      drawCrack(image, rays[size_t(r)][size_t(step)], rays[size_t((r + 1) % kRays)][size_t(ring)], 1.0f, 0.75f - 0.035f * float(ring));
+    }
+  // Crushed glass at the point of impact: frosted white, thinning out.
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const float r = glm::length(glm::vec2(float(x) + 0.5f, float(y) + 0.5f) / float(size) - centre);
+      const float frost = 0.9f * glm::smoothstep(0.05f, 0.012f, r) * (0.6f + 0.4f * hash(x, y, 55));
+      uint8_t& alpha = image.rgba[(size_t(y) * size_t(size) + size_t(x)) * 4 + 3];
+      alpha = std::max(alpha, byte(frost));
+    }
+  return image;
+}
+
+Image deadLampTexture(int size) {
+  Image image = blank(size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const float r = glm::length(glm::vec2(float(x) + 0.5f, float(y) + 0.5f) / float(size) - glm::vec2(0.5f));
+      // The bowl's dull chrome, lighter towards its rim with a ring where it steps, the empty bulb
+      // socket dark in its middle; round it the housing's black plastic (dark grey, not black, so
+      // its shapes show in shade).
+      const float bowl = glm::smoothstep(0.36f, 0.33f, r);
+      const float step = 0.06f * glm::smoothstep(0.02f, 0.0f, std::abs(r - 0.22f));
+      const float socket = glm::smoothstep(0.05f, 0.07f, r);
+      const float shade = glm::mix(0.20f, (0.30f + 0.30f * r + step) * (0.55f + 0.45f * socket), bowl) + 0.03f * (hash(x, y, 56) - 0.5f);
+      put(image, x, y, glm::vec3(shade, shade, shade * 1.04f));
     }
   return image;
 }

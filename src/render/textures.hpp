@@ -18,6 +18,14 @@ Image asphaltTexture(int size);
 // A broadleaf tree's crown on a trunk, alpha 0 around it (alpha-tested billboards).
 Image treeTexture(int size);
 
+// Cracks in a pane of glass, radiating from an impact at the middle (0.5, 0.5) with rings of cracks
+// between the rays, all within the circle of radius 0.5: white, alpha the crack's strength (0 where
+// the glass is whole). Drawn over the glass by its alpha.
+Image crackTexture(int size);
+// A lamp whose glass has gone: the bare reflector bowl, dull and unlit, in the middle of a dark
+// housing (the same circle as the crack texture).
+Image deadLampTexture(int size);
+
 // The environment seen in direction d (unit, world): sky gradient with clouds above the horizon, a
 // tree line on it, fields below. Colours are display values 0..1.
 glm::vec3 environmentColour(const glm::vec3& d);

@@ -107,6 +107,31 @@ struct CarBody {
   static constexpr int kBumperPiece = 0;
   std::vector<int> pieceOfPart;  // the front bumper is a detachable piece, the rest is body
 
+  // Car-local centre of the vertices of the parts whose material names `material` that pass `keep`
+  // (given a vertex's rest position and normal).
+  template <typename Keep>
+  glm::vec3 materialCentre(const std::string& material, Keep keep) const {
+    glm::vec3 sum(0.0f);
+    int count = 0;
+    for (const crumple::model::ModelPart& part : model.parts) {
+      if (part.material.find(material) == std::string::npos) continue;
+      for (uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i) {
+        const uint32_t v = model.mesh.indices[i];
+        if (!keep(body->positions()[v], body->normals()[v])) continue;
+        sum += body->positions()[v];
+        ++count;
+      }
+    }
+    return sum / float(std::max(count, 1));
+  }
+  // The windscreen: glass ahead of the middle, not facing sideways; the left headlight (+X).
+  glm::vec3 windscreenCentre() const {
+    return materialCentre("glass", [](const glm::vec3& p, const glm::vec3& n) { return p.z > 0.0f && std::abs(n.x) < 0.55f; });
+  }
+  glm::vec3 leftHeadlightCentre() const {
+    return materialCentre("headlight", [](const glm::vec3& p, const glm::vec3&) { return p.x > 0.0f; });
+  }
+
   // Car-local centre of the bumper's vertices.
   glm::vec3 bumperCentre() const {
     glm::vec3 sum(0.0f);
@@ -379,6 +404,32 @@ TEST_F(RenderGl, PieceOffIsHiddenOnTheBodyAndDrawnWhereItLies) {
   scene->renderer().setCarPoses(scene->carIndex(), scene->poses);
   const Picture back = scene->shoot("piece_back.png");
   EXPECT_EQ(changedPixels(whole, back, {0, 0, kWidth, kHeight}), 0);
+}
+
+// Bits of CarPoses' panes (the physics Pane order).
+constexpr uint32_t kHeadlightLeft = 1u << 0, kWindscreen = 1u << 4;
+
+// A cracked windscreen shows light cracks over its dark glass, there and nowhere else; repaired it
+// is drawn exactly as before.
+TEST_F(RenderGl, CrackedPaneDrawsCracksOverItsGlassOnly) {
+  const Picture whole = scene->shoot("pane_whole.png");
+  CarPoses cracked = scene->poses;
+  cracked.crackedPanes = kWindscreen;
+  scene->renderer().setCarPoses(scene->carIndex(), cracked);
+  const Picture picture = scene->shoot("pane_cracked.png");
+  const glm::vec2 windscreen = scene->project(scene->car.windscreenCentre());
+  int lighter = 0;
+  forEachPixel(picture, around(windscreen, 25), [&](int x, int y, const Rgb& c) {
+    const Rgb& before = whole.at(x, y);
+    lighter += c.r + c.g + c.b > before.r + before.g + before.b + 90;
+  });
+  EXPECT_GT(lighter, 60) << "crack pixels around the windscreen's middle at (" << windscreen.x << ", " << windscreen.y << ")";
+  const glm::vec2 headlight = scene->project(scene->car.leftHeadlightCentre());
+  EXPECT_EQ(changedPixels(whole, picture, around(headlight, 8), 1), 0) << "the headlight is not cracked";
+  const glm::vec2 tail = scene->project(scene->car.surfacePoint({0.6f, 0.05f, -2.0f}, {1.0f, 0.0f, 0.0f}, 0.05f));
+  EXPECT_EQ(changedPixels(whole, picture, around(tail, 25), 1), 0) << "the car's rear left";
+  scene->renderer().setCarPoses(scene->carIndex(), scene->poses);
+  EXPECT_EQ(changedPixels(whole, scene->shoot("pane_repaired.png"), {0, 0, kWidth, kHeight}), 0) << "whole again";
 }
 
 TEST_F(RenderGl, HudDrawsTextTopLeftWithNarrowSpaces) {

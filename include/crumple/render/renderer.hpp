@@ -60,8 +60,11 @@ struct CarPoses {
   std::vector<LoosePiece> loosePieces;
   // Windows and lamps shattered, a bit each in this order: headlight left (+x), headlight right,
   // taillight left, taillight right, windscreen, rear window, left window, right window (the
-  // physics module's Pane order). Their glass is not drawn.
+  // physics module's Pane order). A window's glass is not drawn, a lamp is drawn dark (its glass
+  // gone, unlit).
   uint32_t brokenPanes = 0;
+  // Cracked (or worse), in the same order: drawn with cracks over the glass.
+  uint32_t crackedPanes = 0;
 };
 
 struct WheelShape {
