@@ -88,6 +88,19 @@ int changedPixels(const Picture& a, const Picture& b, Region region, int toleran
   return changed;
 }
 
+// Mean colour of a region.
+glm::vec3 meanColour(const Picture& picture, Region region) {
+  glm::vec3 sum(0.0f);
+  int count = 0;
+  forEachPixel(picture, region, [&](int, int, const Rgb& c) {
+    sum += glm::vec3(c.r, c.g, c.b);
+    ++count;
+  });
+  return sum / float(std::max(count, 1));
+}
+
+float brightness(const glm::vec3& rgb) { return rgb.r + rgb.g + rgb.b; }
+
 bool isPaint(const Rgb& c) { return c.r > 60 && c.r > 2 * c.g && c.r > 2 * c.b; }
 
 // The default car body, fitted and reordered as the game does, as a deformable body.
@@ -409,6 +422,7 @@ TEST_F(RenderGl, PieceOffIsHiddenOnTheBodyAndDrawnWhereItLies) {
 // Bits of CarPoses' panes (the physics Pane order).
 constexpr uint32_t kHeadlightLeft = 1u << 0, kWindscreen = 1u << 4;
 
+
 // A cracked windscreen shows light cracks over its dark glass, there and nowhere else; repaired it
 // is drawn exactly as before.
 TEST_F(RenderGl, CrackedPaneDrawsCracksOverItsGlassOnly) {
@@ -428,8 +442,37 @@ TEST_F(RenderGl, CrackedPaneDrawsCracksOverItsGlassOnly) {
   EXPECT_EQ(changedPixels(whole, picture, around(headlight, 8), 1), 0) << "the headlight is not cracked";
   const glm::vec2 tail = scene->project(scene->car.surfacePoint({0.6f, 0.05f, -2.0f}, {1.0f, 0.0f, 0.0f}, 0.05f));
   EXPECT_EQ(changedPixels(whole, picture, around(tail, 25), 1), 0) << "the car's rear left";
+  // Broken, the windscreen's glass is not drawn at all: the cabin shows through.
+  cracked.brokenPanes = kWindscreen;
+  scene->renderer().setCarPoses(scene->carIndex(), cracked);
+  EXPECT_GT(changedPixels(picture, scene->shoot("pane_broken.png"), around(windscreen, 20), 20), 400) << "the glass is gone";
   scene->renderer().setCarPoses(scene->carIndex(), scene->poses);
   EXPECT_EQ(changedPixels(whole, scene->shoot("pane_repaired.png"), {0, 0, kWidth, kHeight}), 0) << "whole again";
+}
+
+// A broken headlight goes dark: its lit glass gone, the dead housing drawn in its place, darker than
+// the lamp was but not a black hole, and grey, not the paint or the far side seen through it.
+// Repaired, it is back. Seen close, from ahead and to the left of the lamp.
+TEST(RenderPanes, BrokenLampIsDarkNotAHole) {
+  ASSERT_TRUE(haveDisplay());
+  const glm::vec3 lampAt{0.63f, 0.21f, 2.05f};  // the default car's left headlight, car-local
+  RenderScene scene(testRendererSettings(), {kBodyPosition + lampAt + glm::vec3(0.9f, 0.35f, 1.3f), kBodyPosition + lampAt, 0.45f});
+  ASSERT_LT(glm::length(scene.car.leftHeadlightCentre() - lampAt), 0.05f) << "the lamp moved: aim the camera again";
+  const Picture whole = scene.shoot("lamp_whole.png");
+  CarPoses broken = scene.poses;
+  broken.crackedPanes = broken.brokenPanes = kHeadlightLeft;
+  scene.renderer().setCarPoses(scene.carIndex(), broken);
+  const Picture picture = scene.shoot("lamp_broken.png");
+  const Region lamp = around(scene.project(lampAt), 10);
+  const glm::vec3 lit = meanColour(whole, lamp), dead = meanColour(picture, lamp);
+  std::printf("[ measured ] headlight mean colour: lit (%.0f, %.0f, %.0f), broken (%.0f, %.0f, %.0f)\n", lit.r, lit.g, lit.b, dead.r,
+              dead.g, dead.b);
+  EXPECT_GT(std::min({lit.r, lit.g, lit.b}), 170.0f) << "the lamp glows white when whole";
+  EXPECT_LT(brightness(dead), 0.5f * brightness(lit)) << "dark when broken";
+  EXPECT_GT(std::min({dead.r, dead.g, dead.b}), 30.0f) << "a dull housing, not near-black";
+  EXPECT_LT(std::max({dead.r, dead.g, dead.b}) - std::min({dead.r, dead.g, dead.b}), 20.0f) << "grey: not the paint behind it";
+  scene.renderer().setCarPoses(scene.carIndex(), scene.poses);
+  EXPECT_EQ(changedPixels(whole, scene.shoot("lamp_repaired.png"), {0, 0, kWidth, kHeight}), 0) << "whole again";
 }
 
 TEST_F(RenderGl, HudDrawsTextTopLeftWithNarrowSpaces) {
@@ -532,18 +575,6 @@ TEST_F(RenderGl, DamageDiagramColoursZonesAndShowsMissingWheels) {
   EXPECT_EQ(changedPixels(plain, picture, {0, 0, kWidth, y0}), 0) << "nothing outside the corner";
 }
 
-// Mean colour of a region.
-glm::vec3 meanColour(const Picture& picture, Region region) {
-  glm::vec3 sum(0.0f);
-  int count = 0;
-  forEachPixel(picture, region, [&](int, int, const Rgb& c) {
-    sum += glm::vec3(c.r, c.g, c.b);
-    ++count;
-  });
-  return sum / float(std::max(count, 1));
-}
-
-float brightness(const glm::vec3& rgb) { return rgb.r + rgb.g + rgb.b; }
 
 // Two red strips on the ground beside the car, seen from the side the sun's shadows fall to: one
 // in the car's shadow (by the sun's direction, from the roofline down past the left flank), one in
