@@ -1,6 +1,7 @@
 #include "crumple/app/effects_feed.hpp"
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -40,9 +41,39 @@ void validate(const EffectsFeedSettings& s) {
   requirePositive(s.tyreSmokePerSlip, "tyreSmokePerSlip");
   requirePositive(s.maxTyreSmokeRate, "maxTyreSmokeRate");
   requirePositive(s.markSpacing, "markSpacing");
+  requirePositive(s.shardsPerSquareMetre, "shardsPerSquareMetre");
+  requirePositive(s.minShardsPerPane, "minShardsPerPane");
+  if (!(s.maxShardsPerPane >= s.minShardsPerPane)) throw std::invalid_argument("EffectsFeedSettings::maxShardsPerPane must be at least minShardsPerPane");
+  if (!(s.shardThrowSpeed >= 0.0 && std::isfinite(s.shardThrowSpeed)))
+    throw std::invalid_argument("EffectsFeedSettings::shardThrowSpeed must be finite and not negative");
   if (!(s.fullMarkSlip > s.skidSlip)) throw std::invalid_argument("EffectsFeedSettings::fullMarkSlip must exceed skidSlip");
   if (!(s.engineSmokeMinLoss >= 0.0 && s.engineSmokeMinLoss < 1.0))
     throw std::invalid_argument("EffectsFeedSettings::engineSmokeMinLoss must be in [0, 1)");
+}
+
+std::array<PaneSpot, physics::kPanes> paneSpots(const physics::VehicleSettings& settings, const physics::DamageState& damage) {
+  using physics::Pane;
+  const glm::dvec3 h = settings.chassisHalfExtents, cabin = settings.cabinHalfExtents, at = settings.cabinOffset;
+  std::array<PaneSpot, physics::kPanes> spots;
+  for (int i = 0; i < physics::kPanes; ++i) {
+    const Pane pane = Pane(i);
+    const physics::PaneSettings where = physics::paneSettings(settings, pane);
+    PaneSpot& spot = spots[size_t(i)];
+    const double mid = 0.5 * (where.spanLow + where.spanHigh), half = 0.5 * (where.spanHigh - where.spanLow);
+    if (where.lamp) {
+      const double end = where.zone == physics::Zone::Front ? 1.0 : -1.0;
+      const double crush = physics::meanCrush(damage.zone(where.zone), where.spanLow, where.spanHigh);
+      spot = {{mid, 0.45 * h.y, end * std::max(0.0, h.z - crush)}, {0.8 * half, 0.0, 0.0}, {0.0, 0.15 * h.y, 0.0}, {0.0, 0.0, end}};
+    } else if (pane == Pane::Windscreen || pane == Pane::RearWindow) {
+      const double end = pane == Pane::Windscreen ? 1.0 : -1.0;
+      spot = {{0.0, at.y, at.z + end * cabin.z}, {0.85 * cabin.x, 0.0, 0.0}, {0.0, 0.8 * cabin.y, -end * 0.4 * cabin.y},
+              glm::normalize(glm::dvec3(0.0, 0.6, end))};
+    } else {
+      const double side = pane == Pane::WindowLeft ? 1.0 : -1.0;
+      spot = {{side * cabin.x, at.y, mid}, {0.0, 0.0, 0.9 * half}, {0.0, 0.8 * cabin.y, 0.0}, {side, 0.0, 0.0}};
+    }
+  }
+  return spots;
 }
 
 std::vector<FeedCar> feedCars(const physics::World& world) {
@@ -58,6 +89,7 @@ std::vector<FeedCar> feedCars(const physics::World& world) {
     car.engine = {0.0, half.y + 0.05, half.z - 0.5 * settings.crash.zoneDepth[size_t(physics::Zone::Front)]};
     car.wheelRadius = settings.wheelRadius;
     car.wheelWidth = settings.wheelWidth;
+    car.panes = paneSpots(settings, car.damage);
   }
   return cars;
 }
@@ -68,10 +100,15 @@ render::EffectsFrame EffectsFeed::update(std::span<const FeedCar> cars, std::spa
                                          double dt) {
   tyres_.resize(cars.size() * 4);
   engineCarry_.resize(cars.size(), 0.0);
+  brokenSeen_.resize(cars.size(), -1);
   render::EffectsFrame out;
   for (const physics::ImpactEvent& event : impacts) sparks(cars, event, out);
   for (size_t c = 0; c < cars.size(); ++c) {
     const FeedCar& car = cars[c];
+    // Shards only from a pane seen whole and then broken: a car first seen with broken glass (a
+    // client joining a race) throws none.
+    if (brokenSeen_[c] >= 0) shards(car, car.damage.brokenPanes & ~uint32_t(brokenSeen_[c]), out);
+    brokenSeen_[c] = car.damage.brokenPanes;
     const double loss = std::clamp(car.damage.engineLoss, 0.0, 1.0);
     if (loss >= settings_.engineSmokeMinLoss) {
       render::SmokePuffs puffs;
@@ -116,6 +153,28 @@ void EffectsFeed::sparks(std::span<const FeedCar> cars, const physics::ImpactEve
   burst.spread = float(2.0 + 0.25 * slideSpeed + 0.15 * std::max(0.0, event.relativeSpeed));
   burst.count = std::min(settings_.maxSparksPerContact, int(count));
   out.sparks.push_back(burst);
+}
+
+void EffectsFeed::shards(const FeedCar& car, uint32_t shattered, render::EffectsFrame& out) const {
+  const glm::dmat3 turn = glm::mat3_cast(car.state.chassis.rotation);
+  for (int i = 0; i < physics::kPanes; ++i) {
+    if (!(shattered & physics::paneBit(physics::Pane(i)))) continue;
+    const PaneSpot& spot = car.panes[size_t(i)];
+    const double area = 4.0 * glm::length(glm::cross(spot.across, spot.up));
+    render::ShardBurst burst;
+    burst.count = std::clamp(int(std::ceil(settings_.shardsPerSquareMetre * area)), settings_.minShardsPerPane, settings_.maxShardsPerPane);
+    burst.centre = glm::vec3(car.state.chassis.position + turn * spot.centre);
+    burst.across = glm::vec3(turn * spot.across);
+    burst.up = glm::vec3(turn * spot.up);
+    // Out of the pane and up with the car, scattered as glass bursting.
+    burst.velocity = glm::vec3(car.state.velocity + settings_.shardThrowSpeed * (turn * spot.outward) + kUp);
+    burst.spread = 2.0f;
+    // Lamps: a headlight's clear lens, a tail-light's red one; windows: tinted glass.
+    const bool tail = i == int(physics::Pane::TaillightLeft) || i == int(physics::Pane::TaillightRight);
+    const bool head = i == int(physics::Pane::HeadlightLeft) || i == int(physics::Pane::HeadlightRight);
+    burst.colour = tail ? glm::vec3(0.9f, 0.15f, 0.12f) : head ? glm::vec3(0.95f, 0.95f, 0.92f) : glm::vec3(0.75f, 0.85f, 0.9f);
+    out.shards.push_back(burst);
+  }
 }
 
 void EffectsFeed::tyre(const FeedCar& car, int wheel, Tyre& tyre, double dt, render::EffectsFrame& out) {

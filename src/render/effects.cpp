@@ -45,13 +45,13 @@ void addAffector(Ogre::ParticleSystem* system, const char* type, std::initialize
 }  // namespace
 
 Effects::Effects(Ogre::SceneManager& scene, const EffectsSettings& settings) : scene_(scene), settings_(settings) {
-  if (settings_.maxSparks <= 0 || settings_.maxSmoke <= 0 || settings_.skidMarks <= 0 || settings_.skidMarkPoints < 2 ||
-      !(settings_.sparkLife > 0.0f) || !(settings_.smokeLife > 0.0f))
+  if (settings_.maxSparks <= 0 || settings_.maxSmoke <= 0 || settings_.maxShards <= 0 || settings_.skidMarks <= 0 ||
+      settings_.skidMarkPoints < 2 || !(settings_.sparkLife > 0.0f) || !(settings_.smokeLife > 0.0f) || !(settings_.shardLife > 0.0f))
     throw std::invalid_argument("EffectsSettings: quotas and lives must be positive (and a mark at least 2 points)");
   puffTexture_ = makePuffTexture();
   node_ = scene_.getRootSceneNode()->createChildSceneNode();
 
-  sparks_ = makeSystem("crumple/effects/sparks", settings_.maxSparks, makeMaterial("crumple/effects/spark", Ogre::SBT_ADD, true));
+  sparks_ = makeSystem("crumple/effects/sparks", settings_.maxSparks, makeMaterial("crumple/effects/spark", Ogre::SBT_ADD, puffTexture_));
   // Streaks along their flight; additive, so a spark that fades to black has gone.
   sparks_->getRenderer()->setParameter("billboard_type", "oriented_self");
   sparks_->setDefaultDimensions(0.02f, 0.22f);
@@ -59,10 +59,21 @@ Effects::Effects(Ogre::SceneManager& scene, const EffectsSettings& settings) : s
   addAffector(sparks_, "ColourFader", {{"red", "-0.9"}, {"green", "-2.0"}, {"blue", "-2.6"}});
 
   smoke_ = makeSystem("crumple/effects/smoke", settings_.maxSmoke,
-                      makeMaterial("crumple/effects/smoke", Ogre::SBT_TRANSPARENT_ALPHA, true));
+                      makeMaterial("crumple/effects/smoke", Ogre::SBT_TRANSPARENT_ALPHA, puffTexture_));
   addAffector(smoke_, "LinearForce", {{"force_vector", "0 0.5 0"}});  // warm smoke rises
   addAffector(smoke_, "ColourFader", {{"alpha", std::to_string(-kSmokeFade)}});
   addAffector(smoke_, "Scaler", {{"rate", std::to_string(kSmokeGrowth)}});
+
+  // Shards: small sharp splinters that tumble as they fall, bounce off the ground and lie there
+  // until they fade.
+  shardTexture_ = makeShardTexture();
+  shards_ = makeSystem("crumple/effects/shards", settings_.maxShards,
+                       makeMaterial("crumple/effects/shard", Ogre::SBT_TRANSPARENT_ALPHA, shardTexture_));
+  shards_->setDefaultDimensions(0.05f, 0.05f);
+  addAffector(shards_, "LinearForce", {{"force_vector", "0 -9.81 0"}});
+  addAffector(shards_, "DeflectorPlane", {{"plane_point", "0 0.02 0"}, {"plane_normal", "0 1 0"}, {"bounce", "0.2"}});
+  addAffector(shards_, "Rotator", {});
+  addAffector(shards_, "ColourFader", {{"alpha", std::to_string(-1.0f / settings_.shardLife)}});
 
   skids_ = scene_.createBillboardChain("crumple/effects/skids");
   skids_->setNumberOfChains(size_t(settings_.skidMarks));
@@ -71,7 +82,7 @@ Effects::Effects(Ogre::SceneManager& scene, const EffectsSettings& settings) : s
   skids_->setUseVertexColours(true);
   // Flat on the ground: each strip spreads across its path, perpendicular to +Y.
   skids_->setFaceCamera(false, Ogre::Vector3::UNIT_Y);
-  Ogre::MaterialPtr rubber = makeMaterial("crumple/effects/skid", Ogre::SBT_TRANSPARENT_ALPHA, false);
+  Ogre::MaterialPtr rubber = makeMaterial("crumple/effects/skid", Ogre::SBT_TRANSPARENT_ALPHA, {});
   rubber->getTechnique(0)->getPass(0)->setDepthBias(1.0f, 1.0f);
   skids_->setMaterialName(rubber->getName(), rubber->getGroup());
   node_->attachObject(skids_);
@@ -81,14 +92,16 @@ Effects::Effects(Ogre::SceneManager& scene, const EffectsSettings& settings) : s
 Effects::~Effects() {
   scene_.destroyParticleSystem(sparks_);
   scene_.destroyParticleSystem(smoke_);
+  scene_.destroyParticleSystem(shards_);
   scene_.destroyBillboardChain(skids_);
   scene_.destroySceneNode(node_);
   // Handles released while their managers exist; Root frees the resources.
   materials_.clear();
   puffTexture_.reset();
+  shardTexture_.reset();
 }
 
-Ogre::MaterialPtr Effects::makeMaterial(const char* name, Ogre::SceneBlendType blend, bool puffTexture) {
+Ogre::MaterialPtr Effects::makeMaterial(const char* name, Ogre::SceneBlendType blend, const Ogre::TexturePtr& texture) {
   Ogre::MaterialPtr material = Ogre::MaterialManager::getSingleton().create(name, Ogre::RGN_DEFAULT);
   Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
   pass->setLightingEnabled(false);
@@ -98,7 +111,7 @@ Ogre::MaterialPtr Effects::makeMaterial(const char* name, Ogre::SceneBlendType b
   pass->setCullingMode(Ogre::CULL_NONE);
   // Fog would add the sky's colour to additive sparks far away: they glow through it instead.
   if (blend == Ogre::SBT_ADD) pass->setFog(true, Ogre::FOG_NONE);
-  if (puffTexture) pass->createTextureUnitState()->setTexture(puffTexture_);
+  if (texture) pass->createTextureUnitState()->setTexture(texture);
   materials_.push_back(material);
   return material;
 }
@@ -118,7 +131,7 @@ Ogre::ParticleSystem* Effects::makeSystem(const char* name, int quota, const Ogr
 }
 
 void Effects::update(const EffectsFrame& frame, float dt) {
-  for (Ogre::ParticleSystem* system : {sparks_, smoke_}) {
+  for (Ogre::ParticleSystem* system : {sparks_, smoke_, shards_}) {
     system->setSpeedFactor(1.0f);
     system->_update(std::max(0.0f, dt));  // ages, moves and retires particles; allocates the pool the first time
     system->setSpeedFactor(0.0f);
@@ -126,6 +139,7 @@ void Effects::update(const EffectsFrame& frame, float dt) {
   for (const SparkBurst& burst : frame.sparks) emitSparks(burst);
   for (const SmokePuffs& puffs : frame.smoke) emitSmoke(puffs);
   for (const SkidPoint& point : frame.skids) addSkidPoint(point);
+  for (const ShardBurst& burst : frame.shards) emitShards(burst);
 }
 
 // splitmix64: cheap, and the same sparks on every run.
@@ -166,6 +180,45 @@ void Effects::emitSmoke(const SmokePuffs& puffs) {
     p->setDimensions(size, size);
     // Retired when it has faded out, or at the end of its life.
     p->mTimeToLive = p->mTotalTimeToLive = std::min(settings_.smokeLife, opacity / kSmokeFade);
+  }
+}
+
+// A splinter: a thin sliver of glass, brighter along its edge (where it catches the light).
+Ogre::TexturePtr Effects::makeShardTexture() {
+  constexpr int kTexels = 32;
+  std::vector<uint8_t> texels(kTexels * kTexels * 4);
+  for (int y = 0; y < kTexels; ++y)
+    for (int x = 0; x < kTexels; ++x) {
+      const float u = (float(x) + 0.5f) / kTexels, v = (float(y) + 0.5f) / kTexels;
+      // Inside the triangle (0.1, 0.9), (0.9, 0.75), (0.35, 0.08): distance in from its nearest edge.
+      const float e1 = (0.9f - 0.1f) * (v - 0.9f) - (0.75f - 0.9f) * (u - 0.1f);
+      const float e2 = (0.35f - 0.9f) * (v - 0.75f) - (0.08f - 0.75f) * (u - 0.9f);
+      const float e3 = (0.1f - 0.35f) * (v - 0.08f) - (0.9f - 0.08f) * (u - 0.35f);
+      const float inside = std::min({-e1, -e2, -e3});
+      uint8_t* t = &texels[size_t(4 * (y * kTexels + x))];
+      const float edge = std::clamp(1.0f - inside * 12.0f, 0.0f, 1.0f);
+      t[0] = t[1] = t[2] = uint8_t(190.0f + 65.0f * edge);
+      t[3] = inside > 0.0f ? uint8_t(150.0f + 100.0f * edge) : 0;
+    }
+  Ogre::Image image;
+  image.loadDynamicImage(texels.data(), kTexels, kTexels, 1, Ogre::PF_BYTE_RGBA);
+  return Ogre::TextureManager::getSingleton().loadImage("crumple/effects/shard", Ogre::RGN_DEFAULT, image);
+}
+
+void Effects::emitShards(const ShardBurst& burst) {
+  for (int i = 0; i < burst.count; ++i) {
+    Ogre::Particle* p = shards_->createParticle();
+    if (!p) return;  // quota reached
+    const float a = 2.0f * random01() - 1.0f, b = 2.0f * random01() - 1.0f;
+    p->mPosition = toOgre(burst.centre + a * burst.across + b * burst.up);
+    p->mDirection = toOgre(burst.velocity) + randomInBall() * burst.spread;
+    const float glint = 0.85f + 0.3f * random01();
+    p->mColour = Ogre::ColourValue(burst.colour.r * glint, burst.colour.g * glint, burst.colour.b * glint, 1.0f);
+    const float size = 0.02f + 0.05f * random01() * random01();  // many small ones, a few large
+    p->setDimensions(size, size * (0.6f + 0.8f * random01()));
+    p->setRotation(Ogre::Radian(6.2832f * random01()));
+    p->mRotationSpeed = Ogre::Radian(12.0f * (random01() - 0.5f));
+    p->mTimeToLive = p->mTotalTimeToLive = settings_.shardLife * (0.7f + 0.3f * random01());
   }
 }
 

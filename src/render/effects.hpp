@@ -1,5 +1,5 @@
 #pragma once
-// Private to the render module: sparks and smoke as Ogre particle systems (affectors from the
+// Private to the render module: sparks, smoke and glass shards as Ogre particle systems (affectors from the
 // ParticleFX plugin), skid marks as flat billboard chains on the ground.
 //
 // Particles are created by hand where app says (no emitters), and the systems advance by the
@@ -28,10 +28,12 @@ class Effects {
 
  private:
   Ogre::ParticleSystem* makeSystem(const char* name, int quota, const Ogre::MaterialPtr& material);
-  Ogre::MaterialPtr makeMaterial(const char* name, Ogre::SceneBlendType blend, bool puffTexture);
+  Ogre::MaterialPtr makeMaterial(const char* name, Ogre::SceneBlendType blend, const Ogre::TexturePtr& texture);
   void emitSparks(const SparkBurst& burst);
   void emitSmoke(const SmokePuffs& puffs);
   void addSkidPoint(const SkidPoint& point);
+  void emitShards(const ShardBurst& burst);
+  Ogre::TexturePtr makeShardTexture();
   float random01();
   Ogre::Vector3 randomInBall();
 
@@ -40,11 +42,13 @@ class Effects {
   Ogre::SceneNode* node_ = nullptr;
   Ogre::ParticleSystem* sparks_ = nullptr;
   Ogre::ParticleSystem* smoke_ = nullptr;
+  Ogre::ParticleSystem* shards_ = nullptr;
   Ogre::BillboardChain* skids_ = nullptr;
   std::vector<int> chainMark_;  // per chain: the mark id it draws, -1 when free
   size_t nextChain_ = 0;        // the chain a new mark takes (round robin: the oldest mark)
   std::vector<Ogre::MaterialPtr> materials_;
   Ogre::TexturePtr puffTexture_;
+  Ogre::TexturePtr shardTexture_;
   uint64_t random_ = 0x9E3779B97F4A7C15ull;
 };
 

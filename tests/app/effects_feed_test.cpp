@@ -200,12 +200,63 @@ TEST(DamageDiagram, ZonesAreShareOfTheirDepthAndMissingWheelsShow) {
   EXPECT_EQ(d.wheelMissing, (std::array<bool, 4>{false, true, false, false}));
 }
 
+// A pane throws shards once, in the frame its broken bit turns on, from where it sits on the car;
+// nothing while it stays broken, again after a repair breaks it anew, and nothing from glass that
+// was already broken when the feed first saw the car.
+TEST(EffectsFeed, APaneThatShattersThrowsShardsOnceFromItsPlace) {
+  using physics::Pane;
+  using physics::paneBit;
+  EffectsFeed feed;
+  FeedCar car = carMoving({0.0, 0.0, 12.0});
+  car.panes = paneSpots(physics::VehicleSettings{}, car.damage);
+  std::vector<FeedCar> cars{car};
+  EXPECT_TRUE(feed.update(cars, {}, kDt).shards.empty()) << "all glass whole";
+  cars[0].damage.crackedPanes = cars[0].damage.brokenPanes = paneBit(Pane::HeadlightLeft) | paneBit(Pane::Windscreen);
+  const render::EffectsFrame frame = feed.update(cars, {}, kDt);
+  ASSERT_EQ(frame.shards.size(), 2u);
+  const render::ShardBurst &lamp = frame.shards[0], &windscreen = frame.shards[1];
+  const physics::VehicleSettings defaults;
+  EXPECT_GT(lamp.centre.x, 0.3f) << "the left headlight is on the car's left (+x)";
+  EXPECT_NEAR(lamp.centre.z, float(defaults.chassisHalfExtents.z), 1e-4f) << "at the front, uncrushed";
+  EXPECT_GT(windscreen.centre.y, lamp.centre.y + 0.3f) << "the windscreen is up on the cabin";
+  EXPECT_LT(windscreen.centre.z, lamp.centre.z - 0.5f);
+  EXPECT_GE(lamp.count, 12);
+  EXPECT_LE(windscreen.count, 70);
+  EXPECT_GT(windscreen.count, lamp.count) << "a bigger pane, more shards";
+  EXPECT_GT(windscreen.velocity.z, 12.0f) << "thrown out of the pane on top of the car's speed";
+  EXPECT_TRUE(feed.update(cars, {}, kDt).shards.empty()) << "still broken: nothing new";
+  cars[0].damage = {};  // repaired
+  EXPECT_TRUE(feed.update(cars, {}, kDt).shards.empty());
+  cars[0].damage.crackedPanes = cars[0].damage.brokenPanes = paneBit(Pane::TaillightRight);
+  const render::EffectsFrame again = feed.update(cars, {}, kDt);
+  ASSERT_EQ(again.shards.size(), 1u);
+  EXPECT_LT(again.shards[0].centre.z, 0.0f) << "a tail-light, at the back";
+  EXPECT_GT(again.shards[0].colour.r, 2.0f * again.shards[0].colour.g) << "red lens";
+  EffectsFeed late;
+  EXPECT_TRUE(late.update(cars, {}, kDt).shards.empty()) << "broken before the feed first saw it";
+}
+
+// Where the crush has pushed the front in, the headlights' shards come from the crushed face.
+TEST(EffectsFeed, LampShardsComeFromTheCrushedFace) {
+  const physics::VehicleSettings defaults;
+  physics::DamageState damage;
+  physics::ZoneCrush& front = damage.zones[size_t(physics::Zone::Front)];
+  front.spanLow = -defaults.chassisHalfExtents.x, front.spanHigh = defaults.chassisHalfExtents.x;
+  front.depth.fill(0.4);
+  const auto spots = paneSpots(defaults, damage);
+  EXPECT_NEAR(spots[size_t(physics::Pane::HeadlightRight)].centre.z, defaults.chassisHalfExtents.z - 0.4, 1e-9);
+  EXPECT_NEAR(spots[size_t(physics::Pane::TaillightRight)].centre.z, -defaults.chassisHalfExtents.z, 1e-9) << "the rear is whole";
+}
+
 TEST(EffectsFeed, NonsenseSettingsAreRefused) {
   EffectsFeedSettings s;
   s.markSpacing = 0.0;
   EXPECT_THROW(EffectsFeed{s}, std::invalid_argument);
   s = {};
   s.fullMarkSlip = s.skidSlip;
+  EXPECT_THROW(EffectsFeed{s}, std::invalid_argument);
+  s = {};
+  s.maxShardsPerPane = s.minShardsPerPane - 1;
   EXPECT_THROW(EffectsFeed{s}, std::invalid_argument);
 }
 

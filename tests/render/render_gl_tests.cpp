@@ -546,6 +546,27 @@ TEST_F(RenderGl, EffectsDrawNearTheirEmittersOnly) {
   EXPECT_EQ(changedPixels(before, later, around(at, 25), 1), 0) << "sparks and smoke gone";
 }
 
+// Glass shards burst from their pane, fall, lie on the ground and fade out within their life.
+TEST_F(RenderGl, ShardsFallFromTheirPaneAndFade) {
+  const Picture before = scene->shoot("shards_before.png");
+  const glm::vec3 pane{2.8f, 0.9f, 1.0f};  // car-local: a pane held up beside the car
+  EffectsFrame frame;
+  frame.shards.push_back({pane + kBodyPosition, {0.0f, 0.0f, 0.3f}, {0.0f, 0.2f, 0.0f}, {0.0f, 0.5f, 0.0f}, 0.5f, {0.8f, 0.9f, 0.95f}, 60});
+  scene->renderer().setEffects(frame, 0.0);
+  scene->renderer().setEffects({}, 0.05);
+  const Picture flying = scene->shoot("shards_flying.png");
+  const glm::vec2 at = scene->project(pane);
+  const int nearPane = changedPixels(before, flying, around(at, 30), 20);
+  EXPECT_GT(nearPane, 40) << "shards around the pane at (" << at.x << ", " << at.y << ")";
+  for (int i = 0; i < 12; ++i) scene->renderer().setEffects({}, 0.1);  // 1.2 s: fallen the 1.64 m to the ground
+  const Picture fallen = scene->shoot("shards_fallen.png");
+  const glm::vec2 ground = scene->project(glm::vec3(pane.x, 0.02f, pane.z) - glm::vec3(0.0f, kBodyPosition.y, 0.0f));
+  EXPECT_GT(changedPixels(before, fallen, around(ground, 30), 20), 20) << "lying on the ground at (" << ground.x << ", " << ground.y << ")";
+  EXPECT_LT(changedPixels(before, fallen, around(at, 12), 20), nearPane / 4) << "none left in the air";
+  for (int i = 0; i < 20; ++i) scene->renderer().setEffects({}, 0.1);  // past their 2.5 s life
+  EXPECT_EQ(changedPixels(before, scene->shoot("shards_gone.png"), {0, 0, kWidth, kHeight}, 1), 0) << "all gone";
+}
+
 // The damage diagram in the bottom-right corner: a crushed front red, a half-crushed left yellow,
 // undamaged zones green, a present wheel black, a missing one a red outline with the scene inside.
 TEST_F(RenderGl, DamageDiagramColoursZonesAndShowsMissingWheels) {

@@ -1,15 +1,18 @@
 #pragma once
 // Turns physics state and impact events into what the effects draw each frame: sparks where metal
 // scrapes or hits hard, smoke from damaged engines and sliding tyres, skid marks, and the damage
-// diagram. It only reads physics, so effects can never change the simulation.
+// diagram, glass shards where a pane shatters. It only reads physics, so effects can never change the
+// simulation.
 //
 // Known limits: the sliding speed at a contact is taken from the two chassis' linear velocities
 // (VehicleState has no spin), so a car spinning against a wall scrapes a little slower here than
 // it does; skid marks lie flat at ground level (the track is the plane y = 0).
+#include "crumple/physics/glass.hpp"
 #include "crumple/physics/world.hpp"
 #include "crumple/render/effects.hpp"
 
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -22,6 +25,11 @@ struct EffectsFeedSettings {
   double hitSpeed = 6.0;             // m/s of closing speed from which a hit throws a burst
   double sparksPerHitSpeed = 4.0;    // sparks per m/s of closing speed in such a hit
   int maxSparksPerContact = 80;
+  // Glass shards, when a pane's broken bit turns on (DamageState::brokenPanes).
+  double shardsPerSquareMetre = 200.0;  // of the pane
+  int minShardsPerPane = 12;            // a lamp's lens is small, but breaks into many pieces
+  int maxShardsPerPane = 70;
+  double shardThrowSpeed = 1.5;         // m/s out of the pane, on top of the car's velocity
   // Engine smoke, from DamageState::engineLoss.
   double engineSmokeMinLoss = 0.05;  // share of power lost below which an engine does not smoke
   double engineSmokeRate = 30.0;     // puffs/s at full loss (in proportion below it)
@@ -37,6 +45,19 @@ struct EffectsFeedSettings {
 // Throws std::invalid_argument naming the first field that makes no sense.
 void validate(const EffectsFeedSettings& settings);
 
+// Where a pane sits on its car, car-local (m): the parallelogram centre ± across ± up, and the way
+// its outside faces.
+struct PaneSpot {
+  glm::dvec3 centre{0.0};
+  glm::dvec3 across{0.0};
+  glm::dvec3 up{0.0};
+  glm::dvec3 outward{0.0, 0.0, 1.0};
+};
+
+// The panes of a car of these settings (physics::Pane order), on its collision boxes: lamps at the
+// corners of the lower box's ends where crush has pushed them, windows on the cabin's faces.
+std::array<PaneSpot, physics::kPanes> paneSpots(const physics::VehicleSettings& settings, const physics::DamageState& damage);
+
 // What the feed needs to know about one car.
 struct FeedCar {
   physics::VehicleState state;
@@ -44,6 +65,7 @@ struct FeedCar {
   glm::dvec3 engine{0.0, 0.45, 1.4};  // m, car-local: where engine smoke comes out (the bonnet)
   double wheelRadius = 0.34;          // m
   double wheelWidth = 0.24;           // m
+  std::array<PaneSpot, physics::kPanes> panes{};  // where shards come from
 };
 
 // Every car of the world, as the feed sees it.
@@ -66,10 +88,12 @@ class EffectsFeed {
   };
   void sparks(std::span<const FeedCar> cars, const physics::ImpactEvent& event, render::EffectsFrame& out) const;
   void tyre(const FeedCar& car, int wheel, Tyre& tyre, double dt, render::EffectsFrame& out);
+  void shards(const FeedCar& car, uint32_t shattered, render::EffectsFrame& out) const;
 
   EffectsFeedSettings settings_;
   std::vector<Tyre> tyres_;
   std::vector<double> engineCarry_;  // puffs, per car
+  std::vector<int64_t> brokenSeen_;  // per car: its broken panes last frame; -1 before its first
   int nextMark_ = 0;
 };
 

@@ -36,10 +36,23 @@ struct SkidPoint {
   float opacity = 0.6f;      // 0..1
 };
 
+// Glass shards thrown from a pane that has just shattered, from anywhere on it: the pane is the
+// parallelogram centre ± across ± up.
+struct ShardBurst {
+  glm::vec3 centre{0.0f};    // m
+  glm::vec3 across{0.0f};    // m, half the pane's width
+  glm::vec3 up{0.0f};        // m, half its height
+  glm::vec3 velocity{0.0f};  // m/s, the burst's mean velocity
+  float spread = 2.0f;       // m/s, random velocity added to each shard
+  glm::vec3 colour{0.8f, 0.88f, 0.92f};  // glass, or a lamp's lens
+  int count = 0;
+};
+
 struct EffectsFrame {
   std::vector<SparkBurst> sparks;
   std::vector<SmokePuffs> smoke;
   std::vector<SkidPoint> skids;
+  std::vector<ShardBurst> shards;
 };
 
 // Limits that keep effects cheap on software GL: particles past a quota are not emitted, and the
@@ -47,10 +60,12 @@ struct EffectsFrame {
 struct EffectsSettings {
   int maxSparks = 400;        // sparks alive at once
   int maxSmoke = 300;         // smoke puffs alive at once
+  int maxShards = 300;        // glass shards alive at once
   int skidMarks = 48;         // strips on the ground at once
   int skidMarkPoints = 60;    // points per strip; a longer mark loses its oldest points
   float sparkLife = 0.45f;    // s
   float smokeLife = 2.2f;     // s
+  float shardLife = 2.5f;     // s: they fall, bounce, lie glinting and fade
 };
 
 // The HUD's top view of the followed car: zones coloured by crush, missing wheels marked.
