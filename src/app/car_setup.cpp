@@ -1,5 +1,6 @@
 #include "crumple/app/car_setup.hpp"
 
+#include "crumple/model/inner_shell.hpp"
 #include "crumple/model/lod.hpp"
 
 #include "crumple/model/sidecar.hpp"
@@ -20,6 +21,7 @@ PreparedCar prepareCar(const std::string& path, const CarOverrides& overrides) {
   if (overrides.forward) settings.forward = overrides.forward;
   if (overrides.length) settings.length = overrides.length;
   car.fit = model::fitCar(car.model, settings);
+  model::addInnerShell(car.model);  // after the fit: physics is fitted to the car as it came
   warp::reorderForLocality(car.model.mesh);
   car.model.levels = model::makeLodLevels(car.model.mesh, car.model.parts);  // on the final vertex order
   return car;

@@ -7,6 +7,7 @@ add_library(crumple_model
   refine.cpp
   sidecar.cpp
   lod.cpp
+  inner_shell.cpp
 )
 target_include_directories(crumple_model PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${STB_IMAGE_DIR})
 # libstb (which libtinygltf itself links) for stbi_info_from_memory: image sizes are checked before decoding.

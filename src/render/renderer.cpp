@@ -1,5 +1,6 @@
 #include "crumple/render/renderer.hpp"
 
+#include "crumple/model/inner_shell.hpp"
 #include "crumple/render/window.hpp"
 #include "effects.hpp"
 #include "ogre_scene.hpp"
@@ -121,6 +122,8 @@ glm::vec3 stripeColour(const glm::vec3& paint) {
 }
 
 SurfaceLook lookFor(const ModelPart& part, const Image* image, const glm::vec3& paint, bool modelHasPaint) {
+  // The inner shell is seen from inside only, in its own dark colour whatever the livery.
+  if (part.material == model::kInnerShellMaterial) return {part.baseColour, part.metallic, part.roughness, part.emissive, false, image, false};
   SurfaceLook look{part.baseColour, part.metallic, part.roughness, part.emissive, false, image, true};
   if (modelHasPaint && !isPaint(part)) return look;
   look.colour *= glm::vec4(isStripe(part) ? stripeColour(paint) : paint, 1.0f);

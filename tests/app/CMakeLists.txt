@@ -11,6 +11,8 @@ add_executable(app_tests
 )
 target_include_directories(app_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(app_tests PRIVATE crumple_app crumple_export_cars nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(app_tests PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}")
+add_dependencies(app_tests car_models)
 # Prefixed so that `ctest -R app` selects this module.
 gtest_discover_tests(app_tests TEST_PREFIX "app.")
 

@@ -3,12 +3,20 @@
 // and the car stands on its wheels and drives off.
 #include "crumple/app/car_setup.hpp"
 #include "crumple/model/car_fit.hpp"
+#include "crumple/model/inner_shell.hpp"
 #include "crumple/physics/world.hpp"
 #include "export_cars.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 
@@ -69,6 +77,55 @@ TEST_F(CarSetup, EveryExportedCarDrives) {
     const fs::path path = dir / (std::string(car.name) + ".glb");
     ASSERT_TRUE(tools::writeExportCar(car.kind, path.string()));
     expectDrives(path);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Users' exports, shells with nothing inside, get a closed inner surface just inside their skin;
+// the generated cars, which have an engine bay and an inner floor, do not. The physics is fitted
+// before it is added, so it is the same either way.
+TEST_F(CarSetup, ShellsWithNothingInsideGetAnInnerSurface) {
+  for (const tools::ExportCar& car : tools::exportCars()) {
+    SCOPED_TRACE(car.name);
+    const fs::path path = dir / (std::string(car.name) + ".glb");
+    ASSERT_TRUE(tools::writeExportCar(car.kind, path.string()));
+    model::CarModel loaded = model::loadCarModel(path.string());
+    const model::CarFit fit = model::fitCar(loaded, {});
+    const app::PreparedCar prepared = app::prepareCar(path.string(), {});
+    const auto shell = std::find_if(prepared.model.parts.begin(), prepared.model.parts.end(),
+                                    [](const model::ModelPart& p) { return p.material == model::kInnerShellMaterial; });
+    if (model::hasInterior(loaded)) {
+      ADD_FAILURE() << "no export names an engine bay or a floor";
+      EXPECT_EQ(shell, prepared.model.parts.end()) << "it has its own insides";
+      continue;
+    }
+    ASSERT_NE(shell, prepared.model.parts.end()) << "no inner surface";
+    EXPECT_EQ(prepared.model.mesh.positions.size(), loaded.mesh.positions.size() + 40 * 32 + 2);
+    EXPECT_EQ(shell->indexCount, 3u * (2 * 39 * 32 + 2 * 32)) << "a tube of rings and two bulkheads across it";
+    EXPECT_EQ(prepared.fit.lowerBody.halfExtents, fit.lowerBody.halfExtents) << "physics fitted without it";
+    // Inside the body's bounds, and every triangle faces inwards (towards the tube's axis).
+    glm::vec3 low(INFINITY), high(-INFINITY);
+    for (const glm::vec3& p : loaded.mesh.positions) low = glm::min(low, p), high = glm::max(high, p);
+    for (uint32_t i = shell->firstIndex; i < shell->firstIndex + shell->indexCount; i += 3) {
+      const glm::vec3 &a = prepared.model.mesh.positions[prepared.model.mesh.indices[i]],
+                      &b = prepared.model.mesh.positions[prepared.model.mesh.indices[i + 1]],
+                      &c = prepared.model.mesh.positions[prepared.model.mesh.indices[i + 2]];
+      for (const glm::vec3& p : {a, b, c}) ASSERT_TRUE(glm::all(glm::greaterThan(p, low)) && glm::all(glm::lessThan(p, high)));
+      const glm::vec3 centre = (a + b + c) / 3.0f, normal = glm::cross(b - a, c - a);
+      // On the sides (off the top, bottom and caps), it faces across towards the middle.
+      if (std::abs(centre.x) > 0.3f && std::abs(normal.x) > 0.5f * glm::length(normal))
+        ASSERT_LT(normal.x * centre.x, 0.0f) << "faces outwards at " << i;
+    }
+  }
+  for (const char* name : {"car", "sedan", "pickup"}) {
+    const std::string path = std::string(CRUMPLE_MEDIA_DIR) + "/" + name + ".glb";
+    model::CarModel generated = model::loadCarModel(path);
+    model::fitCar(generated, {});
+    EXPECT_TRUE(model::hasInterior(generated)) << name;
+    EXPECT_EQ(model::addInnerShell(generated), 0u) << name << " has its own engine bay and floor";
   }
 }
 

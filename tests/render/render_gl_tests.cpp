@@ -2,6 +2,7 @@
 // They need an X display; scripts/test runs ctest under xvfb-run (Mesa llvmpipe gives GL 3.3 core).
 // Without DISPLAY every test fails with a message saying so, it never skips silently.
 #include "crumple/model/car_fit.hpp"
+#include "crumple/model/inner_shell.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "crumple/warp/warp.hpp"
@@ -108,17 +109,25 @@ struct CarBody {
   crumple::model::CarModel model;
   std::optional<warp::DeformableBody> body;
 
-  CarBody() {
+  // bareShell: the car as a user's export would come, without the engine bay and floor, given the
+  // inner shell as the game gives such a car.
+  explicit CarBody(bool bareShell = false) {
     model = crumple::model::loadCarModel(std::string(CRUMPLE_MEDIA_DIR) + "/car.glb");
     crumple::model::fitCar(model, {});
+    if (bareShell) {
+      std::erase_if(model.parts, [](const crumple::model::ModelPart& p) { return p.material == "engine" || p.material == "underbody"; });
+      EXPECT_GT(crumple::model::addInnerShell(model), 0u);
+    }
     warp::reorderForLocality(model.mesh);
     body.emplace(model.mesh, warp::WarpSettings{});
     for (const crumple::model::ModelPart& part : model.parts)
-      pieceOfPart.push_back(part.node.find("front_bumper") != std::string::npos ? kBumperPiece : -1);
+      pieceOfPart.push_back(part.node.find("front_bumper") != std::string::npos ? kBumperPiece
+                            : part.node.find("hood") != std::string::npos       ? kHoodPiece
+                                                                                : -1);
   }
 
-  static constexpr int kBumperPiece = 0;
-  std::vector<int> pieceOfPart;  // the front bumper is a detachable piece, the rest is body
+  static constexpr int kBumperPiece = 0, kHoodPiece = 1;
+  std::vector<int> pieceOfPart;  // the front bumper and the bonnet are detachable pieces, the rest is body
 
   // Car-local centre of the vertices of the parts whose material names `material` that pass `keep`
   // (given a vertex's rest position and normal).
@@ -192,8 +201,8 @@ RendererSettings testRendererSettings() {
 class RenderScene {
  public:
   explicit RenderScene(const RendererSettings& settings = testRendererSettings(), const CameraView& view = kFrontLeft,
-                       std::span<const BoxVisual> extraBoxes = {})
-      : camera(view), window_(windowSettings()), renderer_(window_, settings) {
+                       std::span<const BoxVisual> extraBoxes = {}, bool bareShell = false)
+      : camera(view), car(bareShell), window_(windowSettings()), renderer_(window_, settings) {
     car_ = renderer_.addCar(car.model, car.body->positions(), car.body->normals(), kPaint, WheelShape{},
                             warp::kDrawnBoundsPadding, car.pieceOfPart);
     poses.body.position = kBodyPosition;
@@ -648,6 +657,38 @@ TEST(RenderInsideOut, ShellSeenFromInsideIsGreyNotBlack) {
   const double share = 100.0 * dark / (kWidth * kHeight);
   std::printf("[ measured ] near-black from inside the cabin: %.3f %%\n", share);
   EXPECT_LT(share, 0.5);
+}
+
+// A bare shell (the default car without its engine bay and floor, as users' exports come) with its
+// bonnet and bumper gone: the inner shell closes it, so the bay shows a dark grey inside, lit enough
+// that it is not near-black, instead of the ground and the far wheel through an empty shell.
+TEST(RenderInnerShell, OpenBayOfABareShellIsClosedDarkGrey) {
+  ASSERT_TRUE(haveDisplay());
+  const glm::vec3 bay{0.0f, 0.05f, 1.35f};  // car-local, under the bonnet
+  const CameraView intoTheBay{kBodyPosition + glm::vec3(1.0f, 1.7f, 3.9f), kBodyPosition + bay, 0.6f};
+  const auto shoot = [&](bool bareShell, const std::string& name) {
+    RenderScene scene(testRendererSettings(), intoTheBay, {}, bareShell);
+    CarPoses open = scene.poses;
+    open.piecesOff = (1u << CarBody::kBumperPiece) | (1u << CarBody::kHoodPiece);
+    scene.renderer().setCarPoses(scene.carIndex(), open);
+    const Picture picture = scene.shoot(name);
+    return std::pair{picture, around(scene.project(bay), 14)};
+  };
+  const auto [shell, region] = shoot(true, "inner_shell.png");
+  int near = 0, total = 0;
+  forEachPixel(shell, region, [&](int, int, const Rgb& c) {
+    near += c.r < 30 && c.g < 30 && c.b < 30;
+    ++total;
+  });
+  const glm::vec3 inside = meanColour(shell, region);
+  std::printf("[ measured ] the open bay of a bare shell: mean (%.0f, %.0f, %.0f), near-black %d of %d\n", inside.r, inside.g, inside.b,
+              near, total);
+  EXPECT_LT(near, total / 20) << "not near-black";
+  EXPECT_LT(std::max({inside.r, inside.g, inside.b}), 120.0f) << "dark";
+  EXPECT_LT(std::max({inside.r, inside.g, inside.b}) - std::min({inside.r, inside.g, inside.b}), 20.0f) << "grey, not the paint";
+  // The same car drawn with its generated bay instead differs there: what is seen is the shell's.
+  const auto [bayCar, sameRegion] = shoot(false, "inner_bay.png");
+  EXPECT_GT(changedPixels(shell, bayCar, sameRegion, 20), total / 4);
 }
 
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
