@@ -164,6 +164,30 @@ bool finiteState(const CrushState& state) {
   return true;
 }
 
+// The bumper beams: a front or rear face bends as a beam around what it hits instead of being
+// pushed in flat with a step at the contact's edge. Beside the crushed samples it comes back out in
+// a smooth curve over kBeamBend (a sample's crush times 1 - smoothstep of its distance over that),
+// never deeper than the crush beside it; under an even crush (a wall) it stays flat. What is drawn
+// and what a redraw culls both read these samples.
+constexpr float kBeamBend = 0.5f;  // m
+
+FaceCrush beamCrush(const FaceCrush& f) {
+  FaceCrush beam = f;
+  const float perSample = (f.spanHigh - f.spanLow) / float(kCrushSamples) / kBeamBend;  // of the bend, per sample apart
+  if (!(perSample > 0.0f) || !std::isfinite(perSample)) return beam;
+  for (int i = 0; i < kCrushSamples; ++i)
+    for (int j = 0; j < kCrushSamples; ++j)
+      beam.depth[i] = std::max(beam.depth[i], f.depth[j] * (1.0f - smoothstep01(float(std::abs(i - j)) * perSample)));
+  return beam;
+}
+
+// The state as drawn: physics' crush with the front and rear faces bent as beams.
+CrushState drawnState(const CrushState& state) {
+  CrushState drawn = state;
+  for (CrushFace face : {CrushFace::Front, CrushFace::Rear}) drawn.faces[int(face)] = beamCrush(state.faces[int(face)]);
+  return drawn;
+}
+
 // What drawing one face of a crush state needs of it, worked out before the first vertex.
 struct FaceDrawing {
   float reach = 0.0f;  // farthest `length` (crushedPosition) of the face; 0: uncrushed
@@ -307,11 +331,12 @@ void CrushDrawer::visitChanged(const CrushState& state, const Visit& visit) cons
 }
 
 template <bool everyGroup>
-ImpactOutcome CrushDrawer::draw(BodyCore& body, const CrushState& state) {
-  if (!finiteState(state)) {
+ImpactOutcome CrushDrawer::draw(BodyCore& body, const CrushState& physicsState) {
+  if (!finiteState(physicsState)) {
     ++body.rejected;
     return {ImpactStatus::Rejected, 0};
   }
+  const CrushState state = drawnState(physicsState);  // shown_ keeps it, so a redraw compares like with like
   FaceDrawing drawing[kCrushFaces];
   for (int f = 0; f < kCrushFaces; ++f) drawing[f] = FaceDrawing(state.faces[f], look_);
   body.beginChange();

@@ -74,20 +74,44 @@ TEST(Crush, AnOffsetCrushLeavesTheOtherHalfAlone) {
   for (int i = kCrushSamples / 2; i < kCrushSamples; ++i) front.depth[i] = 0.5f;  // x > 0: the left half
   DeformableBody body(carShell(), WarpSettings{});
   body.applyCrush(state);
-  // The profile is a cubic B-spline of the samples (each reaches two sample spacings of 0.075 m
-  // either side of its point), so the crush ends two spacings below the first crushed sample's point
-  // at x = 0.0375 m.
-  const float sampleSpacing = 1.8f / kCrushSamples;
+  // The front bends as a beam, back out over 0.5 m beside the crushed samples, and the profile is a
+  // cubic B-spline of those (each reaches two sample spacings of 0.075 m either side of its point),
+  // so the crush ends 0.5 m and two spacings below the first crushed sample's point at x = 0.0375 m.
+  const float sampleSpacing = 1.8f / kCrushSamples, beamBend = 0.5f;
   bool leftMoved = false;
   for (size_t v = 0; v < body.vertexCount(); ++v) {
     const glm::vec3 rest = body.restPositions()[v];
-    if (rest.x < 0.5f * sampleSpacing - 2.0f * sampleSpacing) {
+    if (rest.x < 0.5f * sampleSpacing - beamBend - 2.0f * sampleSpacing) {
       EXPECT_EQ(body.positions()[v], rest);
     }
     if (rest.x > 0.3f && body.positions()[v] != rest) leftMoved = true;
   }
   EXPECT_TRUE(leftMoved);
   EXPECT_GT(body.dentCentroid().x, 0.0f);
+}
+
+// A narrow hit on the front: the bumper beam bends around it, coming back out smoothly beside it
+// (less and less the farther from the hit), not pushed in flat with a step at the patch's edge; it
+// is nowhere deeper than the crush.
+TEST(Crush, TheFrontBendsAroundANarrowHitAsABeam) {
+  CrushState state = frontCrush(0.0f);
+  FaceCrush& front = state.faces[int(CrushFace::Front)];
+  for (int i = 12; i < 16; ++i) front.depth[i] = 0.4f;  // x from 0.04 to 0.26 m
+  DeformableBody body(carShell(), WarpSettings{});
+  body.applyCrush(state);
+  // How far back the face went, by distance beside the hit, at the height of the nose.
+  std::vector<float> back(8, 0.0f);  // per 0.1 m to the right of x = 0
+  for (size_t v = 0; v < body.vertexCount(); ++v) {
+    const glm::vec3 rest = body.restPositions()[v];
+    if (rest.z < 1.6f || std::abs(rest.y) > 0.15f || rest.x > 0.0f) continue;
+    const size_t bin = size_t(std::min(7.0f, -rest.x / 0.1f));
+    back[bin] = std::max(back[bin], rest.z - body.positions()[v].z);
+    EXPECT_LE(rest.z - body.positions()[v].z, 0.4f + 1e-5f) << "never deeper than the crush";
+  }
+  for (size_t bin = 0; bin < back.size(); ++bin) std::printf("[ measured ] %.1f m beside the hit: back %.3f m\n", 0.1 * bin, back[bin]);
+  EXPECT_GT(back[2], 0.1f) << "0.2-0.3 m beside the hit, past the profile's own reach, the beam still bends in";
+  for (size_t bin = 1; bin < 6; ++bin) EXPECT_LT(back[bin], back[bin - 1]) << "and less the farther out, smoothly";
+  EXPECT_EQ(back[7], 0.0f) << "beyond the bend, untouched";
 }
 
 TEST(Crush, HitsLowDownLeaveTheTopAlone) {
