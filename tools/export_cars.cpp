@@ -345,14 +345,32 @@ void lowFlat(Writer& w) {
   for (int i = 0; i < 4; ++i) w.node("Cylinder.00" + std::to_string(i + 1), wheel, -1, corners[i]);
 }
 
+// The cabin with its window openings cut out, as a modeller leaves them for separate panes: the
+// sides between the pillars, the windscreen and the rear window, each from above the belt line to
+// below the roof's edge (the triangles whose middles lie there).
+Shape openCabin() {
+  Shape shape = cabin(3, false);
+  std::vector<uint32_t> kept;
+  for (size_t i = 0; i + 2 < shape.indices.size(); i += 3) {
+    const glm::vec3 c = (shape.positions[shape.indices[i]] + shape.positions[shape.indices[i + 1]] + shape.positions[shape.indices[i + 2]]) / 3.0f;
+    const bool glassHeight = c.y > kBelt + 0.05f && c.y < kRoof - 0.05f;
+    const bool side = std::abs(c.x) > 0.5f && c.z > -0.9f && c.z < 0.45f;
+    const bool ends = std::abs(c.x) < 0.55f && (c.z > 0.45f || c.z < -0.9f);
+    if (glassHeight && (side || ends)) continue;
+    kept.insert(kept.end(), shape.indices.begin() + std::ptrdiff_t(i), shape.indices.begin() + std::ptrdiff_t(i + 3));
+  }
+  shape.indices = std::move(kept);
+  return shape;
+}
+
 void detailed(Writer& w) {
   const Transform to{kFaceMinusX, 4.5f};  // about 8 units wide
   const int paint = w.material("Body_Paint", kPaint), glass = w.material("Window_Glass", kGlass);
   const int tyre = w.material("Tyre", kRubber), rim = w.material("Alloy", kMetal);
   const int seat = w.material("Seat_Leather", kSeatColour), plate = w.material("Plate", kPlateColour);
   const int root = w.node("Sedan", -1);
-  w.node("Shell", w.mesh("Shell", {{lowerBody(40, 3, false), paint}, {cabin(3, false), paint}}, to), root);
-  // Windows: thin panes just outside the cabin's sides, the windscreen and the rear window.
+  w.node("Shell", w.mesh("Shell", {{lowerBody(40, 3, false), paint}, {openCabin(), paint}}, to), root);
+  // Windows: thin panes in the cabin's openings, the windscreen and the rear window.
   w.node("Window_Left", w.mesh("Window_Left", {{box({0.72f, 0.95f, -0.75f}, {0.745f, 1.30f, 0.35f}), glass}}, to), root);
   w.node("Window_Right", w.mesh("Window_Right", {{box({-0.745f, 0.95f, -0.75f}, {-0.72f, 1.30f, 0.35f}), glass}}, to), root);
   w.node("Windscreen", w.mesh("Windscreen", {{box({-0.6f, 0.95f, 0.62f}, {0.6f, 1.25f, 0.66f}), glass}}, to), root);

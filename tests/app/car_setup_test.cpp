@@ -130,3 +130,51 @@ TEST_F(CarSetup, ShellsWithNothingInsideGetAnInnerSurface) {
 }
 
 }  // namespace
+
+namespace {
+
+// The first hit of a ray from `from` along `direction` on each triangle of the model, nearest
+// first, with the material of the part it belongs to.
+std::vector<std::pair<float, std::string>> hitsAlong(const model::CarModel& car, const glm::vec3& from, const glm::vec3& direction) {
+  std::vector<std::pair<float, std::string>> hits;
+  for (const model::ModelPart& part : car.parts)
+    for (uint32_t i = part.firstIndex; i + 2 < part.firstIndex + part.indexCount; i += 3) {
+      const glm::vec3 &a = car.mesh.positions[car.mesh.indices[i]], &b = car.mesh.positions[car.mesh.indices[i + 1]],
+                      &c = car.mesh.positions[car.mesh.indices[i + 2]];
+      const glm::vec3 e1 = b - a, e2 = c - a, p = glm::cross(direction, e2);
+      const float det = glm::dot(e1, p);
+      if (std::abs(det) < 1e-12f) continue;
+      const glm::vec3 t0 = from - a;
+      const float u = glm::dot(t0, p) / det, v = glm::dot(direction, glm::cross(t0, e1)) / det;
+      const float t = glm::dot(e2, glm::cross(t0, e1)) / det;
+      if (u >= 0.0f && v >= 0.0f && u + v <= 1.0f && t > 0.0f) hits.emplace_back(t, part.material);
+    }
+  std::sort(hits.begin(), hits.end());
+  return hits;
+}
+
+// The detailed export has real window openings, as modellers leave them for separate panes: a ray
+// through the middle of a side window meets the pane, then the cabin's inside (a seat or the far
+// pane), not painted bodywork behind the glass.
+TEST_F(CarSetup, TheDetailedExportHasWindowOpenings) {
+  const fs::path path = dir / "detailed.glb";
+  ASSERT_TRUE(tools::writeExportCar(tools::ExportKind::Detailed, path.string()));
+  model::CarModel car = model::loadCarModel(path.string());
+  model::fitCar(car, {});
+  glm::vec3 pane(0.0f);
+  int count = 0;
+  for (const model::ModelPart& part : car.parts) {
+    if (part.node.find("Window_Left") == std::string::npos) continue;
+    for (uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i, ++count) pane += car.mesh.positions[car.mesh.indices[i]];
+  }
+  ASSERT_GT(count, 0);
+  pane /= float(count);
+  const glm::vec3 side = pane.x > 0.0f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(-1.0f, 0.0f, 0.0f);
+  const auto hits = hitsAlong(car, pane + 2.0f * side, -side);
+  ASSERT_GE(hits.size(), 2u);
+  EXPECT_EQ(hits.front().second, "Window_Glass") << "the pane first";
+  for (size_t i = 1; i < hits.size() && hits[i].first < 2.0f + 2.0f * std::abs(pane.x); ++i)
+    EXPECT_NE(hits[i].second, "Body_Paint") << "behind the pane, at " << hits[i].first - 2.0f << " m: no bodywork";
+}
+
+}  // namespace
