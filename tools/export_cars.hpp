@@ -14,7 +14,7 @@ enum class ExportKind {
   FacingPlusX,  // front towards +X, wheel nodes WheelLF/WheelRF/WheelLB/WheelRB (tyre + rim meshes), metres
   Centimetres,  // +Z forward, every coordinate in cm, Tire_FL-style wheel nodes, a root node with a rotation
   LowPoly,      // a 1.8 m toy of about 200 vertices, +Z forward, no names at all ("Object.003"): wheels by shape
-  Detailed,     // ~8 units wide, front towards -X, seats, number plates, separate window meshes, all four
+  Detailed,     // ~8 units wide, front towards -X, seats, number plates, window openings with separate panes, all four
                 // tyres in one primitive of material "Tyre", rims in meshes of their own
   Mirrored,     // +Z forward, the right half drawn by the left half's nodes with scale (-1, 1, 1), textured
   LowFlat,      // a low, flat toy of about 200 vertices, 1.8 x 0.8 x 0.4 units, +Z forward, nothing named
