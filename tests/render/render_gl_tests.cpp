@@ -2,6 +2,7 @@
 // They need an X display; scripts/test runs ctest under xvfb-run (Mesa llvmpipe gives GL 3.3 core).
 // Without DISPLAY every test fails with a message saying so, it never skips silently.
 #include "crumple/model/car_fit.hpp"
+#include "crumple/model/inner_shell.hpp"
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "crumple/warp/warp.hpp"
@@ -88,6 +89,19 @@ int changedPixels(const Picture& a, const Picture& b, Region region, int toleran
   return changed;
 }
 
+// Mean colour of a region.
+glm::vec3 meanColour(const Picture& picture, Region region) {
+  glm::vec3 sum(0.0f);
+  int count = 0;
+  forEachPixel(picture, region, [&](int, int, const Rgb& c) {
+    sum += glm::vec3(c.r, c.g, c.b);
+    ++count;
+  });
+  return sum / float(std::max(count, 1));
+}
+
+float brightness(const glm::vec3& rgb) { return rgb.r + rgb.g + rgb.b; }
+
 bool isPaint(const Rgb& c) { return c.r > 60 && c.r > 2 * c.g && c.r > 2 * c.b; }
 
 // The default car body, fitted and reordered as the game does, as a deformable body.
@@ -95,17 +109,50 @@ struct CarBody {
   crumple::model::CarModel model;
   std::optional<warp::DeformableBody> body;
 
-  CarBody() {
+  // bareShell: the car as a user's export would come, without the engine bay and floor, given the
+  // inner shell as the game gives such a car.
+  explicit CarBody(bool bareShell = false) {
     model = crumple::model::loadCarModel(std::string(CRUMPLE_MEDIA_DIR) + "/car.glb");
     crumple::model::fitCar(model, {});
+    if (bareShell) {
+      std::erase_if(model.parts, [](const crumple::model::ModelPart& p) { return p.material == "engine" || p.material == "underbody"; });
+      EXPECT_GT(crumple::model::addInnerShell(model), 0u);
+    }
     warp::reorderForLocality(model.mesh);
     body.emplace(model.mesh, warp::WarpSettings{});
     for (const crumple::model::ModelPart& part : model.parts)
-      pieceOfPart.push_back(part.node.find("front_bumper") != std::string::npos ? kBumperPiece : -1);
+      pieceOfPart.push_back(part.node.find("front_bumper") != std::string::npos ? kBumperPiece
+                            : part.node.find("hood") != std::string::npos       ? kHoodPiece
+                                                                                : -1);
   }
 
-  static constexpr int kBumperPiece = 0;
-  std::vector<int> pieceOfPart;  // the front bumper is a detachable piece, the rest is body
+  static constexpr int kBumperPiece = 0, kHoodPiece = 1;
+  std::vector<int> pieceOfPart;  // the front bumper and the bonnet are detachable pieces, the rest is body
+
+  // Car-local centre of the vertices of the parts whose material names `material` that pass `keep`
+  // (given a vertex's rest position and normal).
+  template <typename Keep>
+  glm::vec3 materialCentre(const std::string& material, Keep keep) const {
+    glm::vec3 sum(0.0f);
+    int count = 0;
+    for (const crumple::model::ModelPart& part : model.parts) {
+      if (part.material.find(material) == std::string::npos) continue;
+      for (uint32_t i = part.firstIndex; i < part.firstIndex + part.indexCount; ++i) {
+        const uint32_t v = model.mesh.indices[i];
+        if (!keep(body->positions()[v], body->normals()[v])) continue;
+        sum += body->positions()[v];
+        ++count;
+      }
+    }
+    return sum / float(std::max(count, 1));
+  }
+  // The windscreen: glass ahead of the middle, not facing sideways; the left headlight (+X).
+  glm::vec3 windscreenCentre() const {
+    return materialCentre("glass", [](const glm::vec3& p, const glm::vec3& n) { return p.z > 0.0f && std::abs(n.x) < 0.55f; });
+  }
+  glm::vec3 leftHeadlightCentre() const {
+    return materialCentre("headlight", [](const glm::vec3& p, const glm::vec3&) { return p.x > 0.0f; });
+  }
 
   // Car-local centre of the bumper's vertices.
   glm::vec3 bumperCentre() const {
@@ -154,8 +201,8 @@ RendererSettings testRendererSettings() {
 class RenderScene {
  public:
   explicit RenderScene(const RendererSettings& settings = testRendererSettings(), const CameraView& view = kFrontLeft,
-                       std::span<const BoxVisual> extraBoxes = {})
-      : camera(view), window_(windowSettings()), renderer_(window_, settings) {
+                       std::span<const BoxVisual> extraBoxes = {}, bool bareShell = false)
+      : camera(view), car(bareShell), window_(windowSettings()), renderer_(window_, settings) {
     car_ = renderer_.addCar(car.model, car.body->positions(), car.body->normals(), kPaint, WheelShape{},
                             warp::kDrawnBoundsPadding, car.pieceOfPart);
     poses.body.position = kBodyPosition;
@@ -381,6 +428,62 @@ TEST_F(RenderGl, PieceOffIsHiddenOnTheBodyAndDrawnWhereItLies) {
   EXPECT_EQ(changedPixels(whole, back, {0, 0, kWidth, kHeight}), 0);
 }
 
+// Bits of CarPoses' panes (the physics Pane order).
+constexpr uint32_t kHeadlightLeft = 1u << 0, kWindscreen = 1u << 4;
+
+
+// A cracked windscreen shows light cracks over its dark glass, there and nowhere else; repaired it
+// is drawn exactly as before.
+TEST_F(RenderGl, CrackedPaneDrawsCracksOverItsGlassOnly) {
+  const Picture whole = scene->shoot("pane_whole.png");
+  CarPoses cracked = scene->poses;
+  cracked.crackedPanes = kWindscreen;
+  scene->renderer().setCarPoses(scene->carIndex(), cracked);
+  const Picture picture = scene->shoot("pane_cracked.png");
+  const glm::vec2 windscreen = scene->project(scene->car.windscreenCentre());
+  int lighter = 0;
+  forEachPixel(picture, around(windscreen, 25), [&](int x, int y, const Rgb& c) {
+    const Rgb& before = whole.at(x, y);
+    lighter += c.r + c.g + c.b > before.r + before.g + before.b + 90;
+  });
+  EXPECT_GT(lighter, 60) << "crack pixels around the windscreen's middle at (" << windscreen.x << ", " << windscreen.y << ")";
+  const glm::vec2 headlight = scene->project(scene->car.leftHeadlightCentre());
+  EXPECT_EQ(changedPixels(whole, picture, around(headlight, 8), 1), 0) << "the headlight is not cracked";
+  const glm::vec2 tail = scene->project(scene->car.surfacePoint({0.6f, 0.05f, -2.0f}, {1.0f, 0.0f, 0.0f}, 0.05f));
+  EXPECT_EQ(changedPixels(whole, picture, around(tail, 25), 1), 0) << "the car's rear left";
+  // Broken, the windscreen's glass is not drawn at all: the cabin shows through.
+  cracked.brokenPanes = kWindscreen;
+  scene->renderer().setCarPoses(scene->carIndex(), cracked);
+  EXPECT_GT(changedPixels(picture, scene->shoot("pane_broken.png"), around(windscreen, 20), 20), 400) << "the glass is gone";
+  scene->renderer().setCarPoses(scene->carIndex(), scene->poses);
+  EXPECT_EQ(changedPixels(whole, scene->shoot("pane_repaired.png"), {0, 0, kWidth, kHeight}), 0) << "whole again";
+}
+
+// A broken headlight goes dark: its lit glass gone, the dead housing drawn in its place, darker than
+// the lamp was but not a black hole, and grey, not the paint or the far side seen through it.
+// Repaired, it is back. Seen close, from ahead and to the left of the lamp.
+TEST(RenderPanes, BrokenLampIsDarkNotAHole) {
+  ASSERT_TRUE(haveDisplay());
+  const glm::vec3 lampAt{0.63f, 0.21f, 2.05f};  // the default car's left headlight, car-local
+  RenderScene scene(testRendererSettings(), {kBodyPosition + lampAt + glm::vec3(0.9f, 0.35f, 1.3f), kBodyPosition + lampAt, 0.45f});
+  ASSERT_LT(glm::length(scene.car.leftHeadlightCentre() - lampAt), 0.05f) << "the lamp moved: aim the camera again";
+  const Picture whole = scene.shoot("lamp_whole.png");
+  CarPoses broken = scene.poses;
+  broken.crackedPanes = broken.brokenPanes = kHeadlightLeft;
+  scene.renderer().setCarPoses(scene.carIndex(), broken);
+  const Picture picture = scene.shoot("lamp_broken.png");
+  const Region lamp = around(scene.project(lampAt), 10);
+  const glm::vec3 lit = meanColour(whole, lamp), dead = meanColour(picture, lamp);
+  std::printf("[ measured ] headlight mean colour: lit (%.0f, %.0f, %.0f), broken (%.0f, %.0f, %.0f)\n", lit.r, lit.g, lit.b, dead.r,
+              dead.g, dead.b);
+  EXPECT_GT(std::min({lit.r, lit.g, lit.b}), 170.0f) << "the lamp glows white when whole";
+  EXPECT_LT(brightness(dead), 0.5f * brightness(lit)) << "dark when broken";
+  EXPECT_GT(std::min({dead.r, dead.g, dead.b}), 30.0f) << "a dull housing, not near-black";
+  EXPECT_LT(std::max({dead.r, dead.g, dead.b}) - std::min({dead.r, dead.g, dead.b}), 20.0f) << "grey: not the paint behind it";
+  scene.renderer().setCarPoses(scene.carIndex(), scene.poses);
+  EXPECT_EQ(changedPixels(whole, scene.shoot("lamp_repaired.png"), {0, 0, kWidth, kHeight}), 0) << "whole again";
+}
+
 TEST_F(RenderGl, HudDrawsTextTopLeftWithNarrowSpaces) {
   const Region topLeft{0, 0, kWidth / 2, 60};
   const Picture plain = scene->shoot("hud_none.png");
@@ -452,6 +555,27 @@ TEST_F(RenderGl, EffectsDrawNearTheirEmittersOnly) {
   EXPECT_EQ(changedPixels(before, later, around(at, 25), 1), 0) << "sparks and smoke gone";
 }
 
+// Glass shards burst from their pane, fall, lie on the ground and fade out within their life.
+TEST_F(RenderGl, ShardsFallFromTheirPaneAndFade) {
+  const Picture before = scene->shoot("shards_before.png");
+  const glm::vec3 pane{2.8f, 0.9f, 1.0f};  // car-local: a pane held up beside the car
+  EffectsFrame frame;
+  frame.shards.push_back({pane + kBodyPosition, {0.0f, 0.0f, 0.3f}, {0.0f, 0.2f, 0.0f}, {0.0f, 0.5f, 0.0f}, 0.5f, {0.8f, 0.9f, 0.95f}, 60});
+  scene->renderer().setEffects(frame, 0.0);
+  scene->renderer().setEffects({}, 0.05);
+  const Picture flying = scene->shoot("shards_flying.png");
+  const glm::vec2 at = scene->project(pane);
+  const int nearPane = changedPixels(before, flying, around(at, 30), 20);
+  EXPECT_GT(nearPane, 40) << "shards around the pane at (" << at.x << ", " << at.y << ")";
+  for (int i = 0; i < 12; ++i) scene->renderer().setEffects({}, 0.1);  // 1.2 s: fallen the 1.64 m to the ground
+  const Picture fallen = scene->shoot("shards_fallen.png");
+  const glm::vec2 ground = scene->project(glm::vec3(pane.x, 0.02f, pane.z) - glm::vec3(0.0f, kBodyPosition.y, 0.0f));
+  EXPECT_GT(changedPixels(before, fallen, around(ground, 30), 20), 20) << "lying on the ground at (" << ground.x << ", " << ground.y << ")";
+  EXPECT_LT(changedPixels(before, fallen, around(at, 12), 20), nearPane / 4) << "none left in the air";
+  for (int i = 0; i < 20; ++i) scene->renderer().setEffects({}, 0.1);  // past their 2.5 s life
+  EXPECT_EQ(changedPixels(before, scene->shoot("shards_gone.png"), {0, 0, kWidth, kHeight}, 1), 0) << "all gone";
+}
+
 // The damage diagram in the bottom-right corner: a crushed front red, a half-crushed left yellow,
 // undamaged zones green, a present wheel black, a missing one a red outline with the scene inside.
 TEST_F(RenderGl, DamageDiagramColoursZonesAndShowsMissingWheels) {
@@ -481,18 +605,6 @@ TEST_F(RenderGl, DamageDiagramColoursZonesAndShowsMissingWheels) {
   EXPECT_EQ(changedPixels(plain, picture, {0, 0, kWidth, y0}), 0) << "nothing outside the corner";
 }
 
-// Mean colour of a region.
-glm::vec3 meanColour(const Picture& picture, Region region) {
-  glm::vec3 sum(0.0f);
-  int count = 0;
-  forEachPixel(picture, region, [&](int, int, const Rgb& c) {
-    sum += glm::vec3(c.r, c.g, c.b);
-    ++count;
-  });
-  return sum / float(std::max(count, 1));
-}
-
-float brightness(const glm::vec3& rgb) { return rgb.r + rgb.g + rgb.b; }
 
 // Two red strips on the ground beside the car, seen from the side the sun's shadows fall to: one
 // in the car's shadow (by the sun's direction, from the roofline down past the left flank), one in
@@ -545,6 +657,38 @@ TEST(RenderInsideOut, ShellSeenFromInsideIsGreyNotBlack) {
   const double share = 100.0 * dark / (kWidth * kHeight);
   std::printf("[ measured ] near-black from inside the cabin: %.3f %%\n", share);
   EXPECT_LT(share, 0.5);
+}
+
+// A bare shell (the default car without its engine bay and floor, as users' exports come) with its
+// bonnet and bumper gone: the inner shell closes it, so the bay shows a dark grey inside, lit enough
+// that it is not near-black, instead of the ground and the far wheel through an empty shell.
+TEST(RenderInnerShell, OpenBayOfABareShellIsClosedDarkGrey) {
+  ASSERT_TRUE(haveDisplay());
+  const glm::vec3 bay{0.0f, 0.05f, 1.35f};  // car-local, under the bonnet
+  const CameraView intoTheBay{kBodyPosition + glm::vec3(1.0f, 1.7f, 3.9f), kBodyPosition + bay, 0.6f};
+  const auto shoot = [&](bool bareShell, const std::string& name) {
+    RenderScene scene(testRendererSettings(), intoTheBay, {}, bareShell);
+    CarPoses open = scene.poses;
+    open.piecesOff = (1u << CarBody::kBumperPiece) | (1u << CarBody::kHoodPiece);
+    scene.renderer().setCarPoses(scene.carIndex(), open);
+    const Picture picture = scene.shoot(name);
+    return std::pair{picture, around(scene.project(bay), 14)};
+  };
+  const auto [shell, region] = shoot(true, "inner_shell.png");
+  int near = 0, total = 0;
+  forEachPixel(shell, region, [&](int, int, const Rgb& c) {
+    near += c.r < 30 && c.g < 30 && c.b < 30;
+    ++total;
+  });
+  const glm::vec3 inside = meanColour(shell, region);
+  std::printf("[ measured ] the open bay of a bare shell: mean (%.0f, %.0f, %.0f), near-black %d of %d\n", inside.r, inside.g, inside.b,
+              near, total);
+  EXPECT_LT(near, total / 20) << "not near-black";
+  EXPECT_LT(std::max({inside.r, inside.g, inside.b}), 120.0f) << "dark";
+  EXPECT_LT(std::max({inside.r, inside.g, inside.b}) - std::min({inside.r, inside.g, inside.b}), 20.0f) << "grey, not the paint";
+  // The same car drawn with its generated bay instead differs there: what is seen is the shell's.
+  const auto [bayCar, sameRegion] = shoot(false, "inner_bay.png");
+  EXPECT_GT(changedPixels(shell, bayCar, sameRegion, 20), total / 4);
 }
 
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
