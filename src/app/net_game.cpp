@@ -352,6 +352,7 @@ void drawFrame(NetView& view, CarBodies& bodies, const game::Session& scene, con
     poses.push_back(carPoses(cars.back()));
     poses.back().piecesOff = damage[i].detachedPartMask | damage[i].hangingPartMask;
     poses.back().brokenPanes = damage[i].brokenPanes;
+    poses.back().scrapes = scrapeMarks(damage[i]);
   }
   std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
   if (welcome.car == net::kWatching) hud += ", watching";

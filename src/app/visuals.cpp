@@ -267,11 +267,22 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
   return poses;
 }
 
+std::vector<render::ScrapeMark> scrapeMarks(const physics::DamageState& damage) {
+  std::vector<render::ScrapeMark> marks;
+  const auto point = [](const std::array<double, 3>& p) { return glm::vec3(float(p[0]), float(p[1]), float(p[2])); };
+  for (int i = 0; i < damage.strokeCount; ++i) {
+    const physics::ScrapeStroke& stroke = damage.strokes[size_t(i)];
+    marks.push_back({int(stroke.zone), point(stroke.from), point(stroke.to), float(stroke.width)});
+  }
+  return marks;
+}
+
 render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris) {
   render::CarPoses poses = carPoses(world.car(car));
   // A hanging part is drawn where its body swings on the hinge, as a torn-off one where it lies.
   poses.piecesOff = world.damage(car).detachedPartMask | world.damage(car).hangingPartMask;
   poses.brokenPanes = world.damage(car).brokenPanes;
+  poses.scrapes = scrapeMarks(world.damage(car));
   for (const physics::PartDebris& piece : debris) {
     if (piece.car != car) continue;
     // The piece's vertices are car-local; its body started at localOffset, turned as the car was.

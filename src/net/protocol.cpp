@@ -25,11 +25,15 @@ constexpr double kRotationRange = 0.70710678118654752;  // the three smaller com
 constexpr size_t kCarSnapshotBytes = 12 + 4 + 4 * (6 + 4) + 6 + 1 + 2 + 2;
 constexpr size_t kWheelDamageBytes = 3 * 4 + 1;  // toe, camber, setback, detached
 constexpr size_t kZoneBytes = (physics::kCrushBins + 4) * 4;
+constexpr size_t kStrokeBytes = 1 + 7 * 4;  // zone, from, to, width
 // car, revision, the zones sent (a bit each) and each of them, wheels, engine loss, the parts that
-// are off and those hanging (a bit each), the panes cracked and broken (a bit each), scraped area
-constexpr size_t damageEntryBytes(uint8_t zones) {
-  return 1 + 4 + 1 + size_t(std::popcount(zones)) * kZoneBytes + 4 * kWheelDamageBytes + 4 + 2 + 2 + 1 + 1 + 8;
+// are off and those hanging (a bit each), the panes cracked and broken (a bit each), scraped area,
+// the scrape strokes (a count and each of them)
+constexpr size_t damageEntryBytes(uint8_t zones, int strokes) {
+  return 1 + 4 + 1 + size_t(std::popcount(zones)) * kZoneBytes + 4 * kWheelDamageBytes + 4 + 2 + 2 + 1 + 1 + 8 + 1 +
+         size_t(strokes) * kStrokeBytes;
 }
+constexpr double kMaxStrokeWidth = 10.0;  // m; physics draws strokes under a third of a metre wide
 static_assert(physics::kPanes <= 8, "a Damage entry carries the panes in a byte");
 constexpr uint32_t kAllParts = (1u << physics::kPartKinds) - 1;
 constexpr double kMaxScrapedArea = 1e6;  // m²; a car's whole skin is under 30
@@ -207,6 +211,34 @@ void writeRunningGear(Writer& w, const physics::DamageState& state) {
   w.u8(uint8_t(state.brokenPanes));
   // As physics has it: the area only grows and is reported, and nothing draws it from floats.
   w.f64(state.scrapedArea);
+  // The strokes are drawn from floats, as the crush is.
+  // The count as given (a receiver refuses one past the bound); no more strokes than a car holds.
+  w.u8(uint8_t(state.strokeCount));
+  for (int i = 0; i < std::min(state.strokeCount, physics::kMaxScrapeStrokes); ++i) {
+    const physics::ScrapeStroke& stroke = state.strokes[size_t(i)];
+    w.u8(uint8_t(stroke.zone));
+    for (double v : stroke.from) w.f32(float(v));
+    for (double v : stroke.to) w.f32(float(v));
+    w.f32(float(stroke.width));
+  }
+}
+
+// The scrape strokes of a Damage entry: a count within the car's bound, each on a zone, with
+// coordinates within a car's reach and a positive width.
+void readStrokes(Reader& r, physics::DamageState& state) {
+  const uint8_t count = r.u8();
+  if (count > physics::kMaxScrapeStrokes) throw Malformed{"scrape stroke count out of range in Damage"};
+  state.strokeCount = count;
+  for (int i = 0; i < count; ++i) {
+    physics::ScrapeStroke& stroke = state.strokes[size_t(i)];
+    const uint8_t zone = r.u8();
+    if (zone >= physics::kZones) throw Malformed{"unknown scrape stroke zone in Damage"};
+    stroke.zone = physics::Zone(zone);
+    for (double& v : stroke.from) v = finiteWithin(r, kMaxCoordinate, "scrape stroke");
+    for (double& v : stroke.to) v = finiteWithin(r, kMaxCoordinate, "scrape stroke");
+    stroke.width = finiteWithin(r, kMaxStrokeWidth, "scrape stroke width");
+    if (!(stroke.width > 0.0)) throw Malformed{"scrape stroke width out of range in Damage"};
+  }
 }
 
 // A byte that must be 0 or 1.
@@ -237,6 +269,7 @@ void readRunningGear(Reader& r, physics::DamageState& state) {
   state.scrapedArea = r.f64();
   if (!std::isfinite(state.scrapedArea) || state.scrapedArea < 0.0 || state.scrapedArea > kMaxScrapedArea)
     throw Malformed{"scraped area out of range in Damage"};
+  readStrokes(r, state);
 }
 
 physics::ZoneCrush readZone(Reader& r) {
@@ -311,7 +344,7 @@ Damage decodeDamage(Reader& r) {
   d.full = readFlag(r, "full");
   const size_t count = r.u8();
   if (count == 0 || count > size_t(kMaxCars)) throw Malformed{"car count out of range in Damage"};
-  const std::vector<uint8_t> raw = readPacked(r, count * damageEntryBytes(0), count * damageEntryBytes(kAllZones));
+  const std::vector<uint8_t> raw = readPacked(r, count * damageEntryBytes(0, 0), count * damageEntryBytes(kAllZones, physics::kMaxScrapeStrokes));
   Reader entries(raw, "Damage");
   std::array<bool, kMaxCars> seen{};
   for (size_t i = 0; i < count; ++i) {
@@ -527,6 +560,18 @@ Decoded decode(std::span<const uint8_t> packet) {
   return out;
 }
 
+namespace {
+
+// Out of line: GCC 12's SLP vectoriser, inlining this into roundedForWire at -O2 and above, left the
+// last stroke's ends partly unrounded.
+[[gnu::noinline]] void roundStroke(physics::ScrapeStroke& stroke) {
+  for (double& v : stroke.from) v = double(float(v));
+  for (double& v : stroke.to) v = double(float(v));
+  stroke.width = double(float(stroke.width));
+}
+
+}  // namespace
+
 physics::DamageState roundedForWire(const physics::DamageState& state) {
   physics::DamageState out = state;
   for (physics::ZoneCrush& zone : out.zones) {
@@ -536,6 +581,7 @@ physics::DamageState roundedForWire(const physics::DamageState& state) {
   for (physics::WheelDamage& wheel : out.wheels)
     for (double* v : {&wheel.toe, &wheel.camber, &wheel.setback}) *v = double(float(*v));
   out.engineLoss = double(float(out.engineLoss));
+  for (physics::ScrapeStroke& stroke : out.strokes) roundStroke(stroke);
   return out;
 }
 

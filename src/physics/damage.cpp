@@ -63,6 +63,11 @@ void validate(const CrashSettings& s) {
 
 double ZoneCrush::deepest() const { return *std::max_element(depth.begin(), depth.end()); }
 
+double ScrapeStroke::length() const {
+  const double dx = to[0] - from[0], dy = to[1] - from[1], dz = to[2] - from[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
 double meanCrush(const ZoneCrush& c, double low, double high) {
   double sum = 0.0;
   int count = 0;

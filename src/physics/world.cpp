@@ -159,6 +159,9 @@ struct World::Impl {
   std::vector<PairSide> pairSides;
   std::vector<double> pairClosing;
   std::vector<double> pairSlide;  // per pair, fastest slide of this step (m/s)
+  // Per pair, the car's stroke its slide draws on (an index into the car's strokes); -1: none, the
+  // pair did not slide in the last step.
+  std::vector<int> pairStroke;
   std::vector<PairPush> pairPush;
   std::vector<double> crushCaused;  // per car: J of crush its contacts put into other cars
 
@@ -361,20 +364,71 @@ struct World::Impl {
     }
   }
 
+  static constexpr double kScrapeBand = 0.08;     // m, height of the scraped strip
+  static constexpr double kMaxStrokeWidth = 0.30;  // m: contacts spread wider are a crush, not a scrape
+  static constexpr double kStrokeReach = 1.0;      // m along the face a slide may jump and still draw its stroke on
+
   // Bodywork sliding along a wall or another car scrapes its paint off: a band of kScrapeBand along
-  // the track the contact slides, once per pair and step (however many points the collider found).
+  // the track the contact slides, once per pair and step (however many points the collider found),
+  // drawn on the car as a stroke where the contacts lie.
   void scrapeFromContacts(size_t pairs) {
-    constexpr double kScrapeBand = 0.08;  // m, height of the scraped strip
-    constexpr double kMinSlide = 0.5;     // m/s: slower is rubbing, not scraping
+    constexpr double kMinSlide = 0.5;  // m/s: slower is rubbing, not scraping
     pairSlide.assign(pairs, 0.0);
+    if (pairStroke.size() != pairs) pairStroke.assign(pairs, -1);
     for (const ImpactCandidate& c : candidates) {
       double& slide = pairSlide[pairKey(c.car, c.other)];
       slide = std::max(slide, c.slideSpeed);
     }
     for (size_t car = 0; car < cars.size(); ++car)
-      for (int other = -1; other < int(cars.size()); ++other)
-        if (const double slide = pairSlide[pairKey(int(car), other)]; slide > kMinSlide)
+      for (int other = -1; other < int(cars.size()); ++other) {
+        const size_t key = pairKey(int(car), other);
+        if (const double slide = pairSlide[key]; slide > kMinSlide) {
           cars[car].damage.scrapedArea += kScrapeBand * slide * stepSeconds;
+          strokeFromContacts(int(car), other, key);
+        } else {
+          pairStroke[key] = -1;
+        }
+      }
+  }
+
+  // This step's contacts of a sliding pair on the car, along the face of the zone the first of them
+  // pushes: their extent lengthens the stroke the pair draws on, or starts one.
+  void strokeFromContacts(int car, int other, size_t key) {
+    Vehicle& v = cars[size_t(car)];
+    std::optional<Zone> zone;
+    glm::dvec3 low(0.0), high(0.0);
+    double acrossLow = INFINITY, acrossHigh = -INFINITY;
+    for (const ImpactCandidate& c : candidates) {
+      if (c.car != car || c.other != other) continue;
+      const std::optional<Zone> pushed = zoneOfPush(worldToLocalVector(v, c.normal));
+      if (!pushed || (zone && *pushed != *zone)) continue;
+      const glm::dvec3 p = worldToLocalPoint(v, c.point);
+      if (!zone || lateralOf(*pushed, p) < lateralOf(*pushed, low)) low = p;
+      if (!zone || lateralOf(*pushed, p) > lateralOf(*pushed, high)) high = p;
+      zone = pushed;
+      acrossLow = std::min(acrossLow, acrossOf(*zone, p));
+      acrossHigh = std::max(acrossHigh, acrossOf(*zone, p));
+    }
+    if (!zone) return;
+    const double width = std::clamp(acrossHigh - acrossLow + kScrapeBand, kScrapeBand, kMaxStrokeWidth);
+    DamageState& d = v.damage;
+    int& active = pairStroke[key];
+    const auto point = [](const std::array<double, 3>& a) { return glm::dvec3(a[0], a[1], a[2]); };
+    const auto array = [](const glm::dvec3& p) { return std::array<double, 3>{p.x, p.y, p.z}; };
+    if (active >= 0 && active < d.strokeCount && d.strokes[size_t(active)].zone == *zone) {
+      ScrapeStroke& stroke = d.strokes[size_t(active)];
+      const double from = lateralOf(*zone, point(stroke.from)), to = lateralOf(*zone, point(stroke.to));
+      if (lateralOf(*zone, low) <= to + kStrokeReach && lateralOf(*zone, high) >= from - kStrokeReach) {
+        if (lateralOf(*zone, low) < from) stroke.from = array(low);
+        if (lateralOf(*zone, high) > to) stroke.to = array(high);
+        stroke.width = std::max(stroke.width, width);
+        return;
+      }
+    }
+    active = -1;
+    if (d.strokeCount >= kMaxScrapeStrokes) return;
+    active = d.strokeCount++;
+    d.strokes[size_t(active)] = {*zone, array(low), array(high), width};
   }
 
   static void crush(Vehicle& v, const CrushPatch& patch, double energy) {
@@ -562,6 +616,8 @@ void World::repairCar(int car) {
   const uint32_t revision = v.damage.revision;
   v.damage = undamaged(v.settings);
   v.damage.revision = revision + 1;
+  for (int other = -1; other < carCount(); ++other)
+    if (size_t key = impl_->pairKey(car, other); key < impl_->pairStroke.size()) impl_->pairStroke[key] = -1;
   followDamage(v);
   reattachWheels(v);
   impl_->debris.clearCar(car);
@@ -593,6 +649,15 @@ std::string World::stateHash() const {
     // Scraped paint is the one damage not drawn from the crush, the bodies and the parts (glass and
     // hanging parts are): a car with none hashes as its motion and crush alone.
     if (v.damage.scrapedArea > 0.0) mixBytes(&v.damage.scrapedArea, sizeof v.damage.scrapedArea);
+    // Where it was scraped, field by field (a stroke has padding); none mixes nothing.
+    for (int i = 0; i < v.damage.strokeCount; ++i) {
+      const ScrapeStroke& stroke = v.damage.strokes[size_t(i)];
+      const int zone = int(stroke.zone);
+      mixBytes(&zone, sizeof zone);
+      mixBytes(stroke.from.data(), sizeof stroke.from);
+      mixBytes(stroke.to.data(), sizeof stroke.to);
+      mixBytes(&stroke.width, sizeof stroke.width);
+    }
   }
   for (dBodyID piece : impl_->debris.bodies()) mixBody(piece);
   char text[17];

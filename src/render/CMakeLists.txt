@@ -9,6 +9,7 @@ add_library(crumple_render
   hud.cpp
   effects.cpp
   damage_diagram.cpp
+  body_wear.cpp
 )
 target_include_directories(crumple_render PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(crumple_render PUBLIC crumple_model crumple_warp glm::glm

@@ -207,11 +207,10 @@ Ogre::MaterialPtr OgreScene::createSurfaceMaterial(const std::string& name, cons
   Ogre::Pass* pass = material->getTechnique(0)->getPass(0);
   const glm::vec3 base(look.colour);
   const float smooth = 1.0f - look.roughness;
-  // Metals colour their reflection and scatter little; dielectrics scatter their colour and
-  // reflect white.
-  const glm::vec3 diffuse = base * (1.0f - 0.85f * look.metallic);
+  const glm::vec3 diffuse(diffuseOf(look));
   pass->setDiffuse(diffuse.r, diffuse.g, diffuse.b, look.colour.a);
   pass->setAmbient(0.8f * diffuse.r, 0.8f * diffuse.g, 0.8f * diffuse.b);
+  if (look.vertexColours) pass->setVertexColourTracking(Ogre::TVC_AMBIENT | Ogre::TVC_DIFFUSE);
   const glm::vec3 specular = look.clearCoat ? glm::vec3(1.0f) : glm::mix(glm::vec3(smooth * smooth), base, look.metallic);
   pass->setSpecular(specular.r, specular.g, specular.b, 1.0f);
   // A Blinn-Phong exponent whose highlight is about as wide as the GGX lobe of that roughness; the

@@ -31,7 +31,15 @@ struct SurfaceLook {
   // Bodywork that crush may fold over: its back faces are drawn too, as bare steel, so a fold
   // that turns a panel past itself shows metal, not a hole or a black wedge.
   bool twoSided = false;
+  // Ambient and diffuse colour from the vertices (the body's wear colours) instead of `colour`.
+  bool vertexColours = false;
 };
+
+// The diffuse colour a surface of this look is drawn with: metals colour their reflection and
+// scatter little; dielectrics scatter their colour and reflect white.
+inline glm::vec4 diffuseOf(const SurfaceLook& look) {
+  return glm::vec4(glm::vec3(look.colour) * (1.0f - 0.85f * look.metallic), look.colour.a);
+}
 
 // Overlay text and minimap dots.
 class Hud {

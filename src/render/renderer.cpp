@@ -1,6 +1,7 @@
 #include "crumple/render/renderer.hpp"
 
 #include "crumple/render/window.hpp"
+#include "body_wear.hpp"
 #include "effects.hpp"
 #include "ogre_scene.hpp"
 
@@ -48,6 +49,8 @@ struct CarVisual {
   Ogre::HardwareVertexBufferSharedPtr positions;  // dynamic: rewritten where the body dents
   Ogre::HardwareVertexBufferSharedPtr normals;    // dynamic
   Ogre::HardwareVertexBufferSharedPtr uvs;        // static
+  Ogre::HardwareVertexBufferSharedPtr colours;    // dynamic: the wear, rewritten with the dents and scrapes
+  std::optional<BodyWear> wear;
   Ogre::HardwareIndexBufferSharedPtr indices;     // static, shared by the parts' submeshes
   std::vector<uint32_t> indexCopy;                // what it holds with every piece on
   std::vector<PieceVisual> pieces;
@@ -149,15 +152,33 @@ struct PartLayout {
   std::vector<std::vector<std::pair<size_t, size_t>>> groupRanges;  // per level, per submesh: first index, count
   std::vector<Ogre::MaterialPtr> partMaterial;
   std::vector<Ogre::SubMesh*> submeshes;
+  // Per submesh (group of parts of one look), how it wears and its diffuse colour; per part, its group.
+  std::vector<WearKind> groupWear;
+  std::vector<glm::vec4> groupDiffuse;
+  std::vector<uint16_t> partGroup;
 };
+
+// How a body part of this look wears: paint creases and scrapes, dark plastic whitens, and glass,
+// lamps, chrome and light trim stay as they are.
+WearKind wearKindOf(const ModelPart& part, const SurfaceLook& look) {
+  if (look.clearCoat) return WearKind::Paint;
+  const std::string name = lowerCase(part.material);
+  for (const char* word : {"glass", "window", "light", "lamp"})
+    if (name.find(word) != std::string::npos) return WearKind::None;
+  const glm::vec4 diffuse = diffuseOf(look);
+  const float luminance = glm::dot(glm::vec3(diffuse), glm::vec3(0.2126f, 0.7152f, 0.0722f));
+  return diffuse.a > 0.99f && look.metallic < 0.5f && luminance < 0.12f ? WearKind::Plastic : WearKind::None;
+}
 
 // Submeshes by look: parts that share a material draw as one, since a car of many named nodes would
 // otherwise cost a draw call per glTF primitive, and software GL pays for each. Their index runs are
 // laid out group after group in a new index buffer. With a livery, paint parts take it (every part
 // does in a model that names no paint); without one, parts keep their colours.
 // Every level lays its parts out in the same groups, so a level switch only moves each submesh's run.
+// A body that wears (`wears`) draws its paint and dark plastic with the vertex colours.
 PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const IndexLevel> levels, size_t vertexCount,
-                            const std::vector<Image>& images, const std::optional<glm::vec3>& livery, const std::string& name) {
+                            const std::vector<Image>& images, const std::optional<glm::vec3>& livery, const std::string& name,
+                            bool wears = false) {
   const std::span<const ModelPart> parts = levels[0].parts;
   std::vector<std::vector<size_t>> groups;
   for (size_t p = 0; p < parts.size(); ++p) {
@@ -168,6 +189,7 @@ PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const 
   PartLayout layout;
   std::vector<uint32_t>& ordered = layout.indices;
   layout.partMaterial.resize(parts.size());
+  layout.partGroup.resize(parts.size());
   for (const IndexLevel& level : levels) {
     std::vector<size_t>& partStart = layout.partStart.emplace_back(parts.size());
     std::vector<std::pair<size_t, size_t>>& groupRanges = layout.groupRanges.emplace_back();
@@ -192,13 +214,52 @@ PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const 
     sub->indexData->indexStart = groupRanges[g].first;
     sub->indexData->indexCount = groupRanges[g].second;
     const Image* image = part.image >= 0 ? &images[static_cast<size_t>(part.image)] : nullptr;
-    const Ogre::MaterialPtr material =
-        scene.createSurfaceMaterial(name + "/part" + std::to_string(g), lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint));
+    SurfaceLook look = lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint);
+    const WearKind wear = wears && g <= UINT16_MAX ? wearKindOf(part, look) : WearKind::None;
+    look.vertexColours = wear != WearKind::None;
+    const Ogre::MaterialPtr material = scene.createSurfaceMaterial(name + "/part" + std::to_string(g), look);
     sub->setMaterial(material);
     layout.submeshes.push_back(sub);
-    for (size_t p : groups[g]) layout.partMaterial[p] = material;
+    layout.groupWear.push_back(wear);
+    layout.groupDiffuse.push_back(diffuseOf(look));
+    for (size_t p : groups[g]) layout.partMaterial[p] = material, layout.partGroup[p] = uint16_t(std::min<size_t>(g, UINT16_MAX));
   }
   return layout;
+}
+
+// The rest pose a model's bodies wear from, and how each vertex wears (its part's look, as laid out).
+// restNormals: the model's own, or what the body was given when the model has none.
+std::shared_ptr<const WearSurface> wearSurfaceOf(const model::CarModel& model, std::span<const glm::vec3> bodyNormals,
+                                                 const PartLayout& layout) {
+  auto surface = std::make_shared<WearSurface>();
+  const size_t n = model.mesh.positions.size();
+  surface->restPositions = model.mesh.positions;
+  if (model.mesh.normals.size() == n) surface->restNormals = model.mesh.normals;
+  else surface->restNormals.assign(bodyNormals.begin(), bodyNormals.end());
+  surface->kind.assign(n, WearKind::None);
+  surface->look.assign(n, 0);
+  for (size_t p = 0; p < model.parts.size(); ++p) {
+    const uint16_t group = layout.partGroup[p];
+    const ModelPart& part = model.parts[p];
+    for (size_t i = part.firstIndex; i < part.firstIndex + part.indexCount && i < model.mesh.indices.size(); ++i) {
+      const uint32_t v = model.mesh.indices[i];
+      surface->kind[v] = layout.groupWear[group];
+      surface->look[v] = group;
+    }
+  }
+  return surface;
+}
+
+// Writes runs of the wear colours to the body's colour source (discard=false: only those rows change).
+size_t writeColours(CarVisual& car, std::span<const warp::VertexRange> runs) {
+  size_t bytes = 0;
+  const std::span<const uint32_t> colours = car.wear->colours();
+  for (const warp::VertexRange& run : runs) {
+    if (run.count == 0) continue;
+    car.colours->writeData(run.first * sizeof(uint32_t), run.count * sizeof(uint32_t), &colours[run.first], false);
+    bytes += run.count * sizeof(uint32_t);
+  }
+  return bytes;
 }
 
 // Bounds of the positions grown by padding on every side; returns them.
@@ -365,6 +426,8 @@ struct Renderer::Impl {
   OgreScene scene;
   Effects effects;  // destroyed before the scene that owns Ogre
   std::vector<CarVisual> cars;
+  // Per model, the rest pose its bodies wear from (shared: a field of one model holds it once).
+  std::vector<std::pair<const model::CarModel*, std::shared_ptr<const WearSurface>>> wearSurfaces;
   Ogre::MeshPtr wheelMesh;
   Ogre::MeshPtr shadowMesh;
 
@@ -380,6 +443,7 @@ struct Renderer::Impl {
       car.positions.reset();
       car.normals.reset();
       car.uvs.reset();
+      car.colours.reset();
       car.indices.reset();
       car.mesh.reset();
       for (PieceVisual& piece : car.pieces) piece.mesh.reset();
@@ -424,6 +488,10 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   car.positions = bindSource(*vertexData, 0, Ogre::VES_POSITION, positions, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.normals = bindSource(*vertexData, 1, Ogre::VES_NORMAL, normals, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.uvs = bindUvs(*vertexData, model.mesh.uvs);
+  vertexData->vertexDeclaration->addElement(3, 0, Ogre::VET_UBYTE4_NORM, Ogre::VES_DIFFUSE);
+  car.colours = Ogre::HardwareBufferManager::getSingleton().createVertexBuffer(sizeof(uint32_t), car.vertexCount,
+                                                                               Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
+  vertexData->vertexBufferBinding->setBinding(3, car.colours);
   std::vector<IndexLevel> levels = {{model.mesh.indices, model.parts}};
   for (const model::LodLevel& lod : lods) {
     if (lod.parts.size() != model.parts.size())
@@ -431,7 +499,13 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
                                   std::to_string(model.parts.size()));
     levels.push_back({lod.indices, lod.parts});
   }
-  PartLayout layout = addPartSubmeshes(impl_->scene, *car.mesh, levels, car.vertexCount, model.images, paint, name);
+  PartLayout layout = addPartSubmeshes(impl_->scene, *car.mesh, levels, car.vertexCount, model.images, paint, name, true);
+  auto surface = std::find_if(impl_->wearSurfaces.begin(), impl_->wearSurfaces.end(), [&](const auto& s) { return s.first == &model; });
+  if (surface == impl_->wearSurfaces.end())
+    surface = impl_->wearSurfaces.insert(surface, {&model, wearSurfaceOf(model, normals, layout)});
+  car.wear.emplace(surface->second, layout.groupDiffuse);
+  car.wear->redraw(0, uint32_t(car.vertexCount), positions, normals);  // the body may come dented (a late join)
+  car.colours->writeData(0, car.colours->getSizeInBytes(), car.wear->colours().data(), true);
   car.submeshes = layout.submeshes;
   car.levelRuns = layout.groupRanges;
   car.levelError = {0.0f};
@@ -479,6 +553,7 @@ void Renderer::setCarPoses(int index, const CarPoses& poses) {
   const bool piecesChanged = car.piecesOff != poses.piecesOff;
   showPieces(car, poses);
   showPanes(car, poses, piecesChanged);
+  writeColours(car, car.wear->setScrapes(poses.scrapes));
   car.bodyNode->setPosition(toOgre(poses.body.position));
   car.bodyNode->setOrientation(toOgre(poses.body.rotation));
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {
@@ -508,9 +583,10 @@ size_t Renderer::uploadBodyRanges(int index, std::span<const glm::vec3> position
     // discard=false: a partial write with discard would orphan (and lose) the rest of the buffer.
     car.positions->writeData(offset, length, &positions[range.first], false);
     car.normals->writeData(offset, length, &normals[range.first], false);
+    car.wear->redraw(range.first, range.count, positions, normals);
     bytes += 2 * length;
   }
-  return bytes;
+  return bytes + writeColours(car, ranges);
 }
 
 size_t Renderer::uploadWholeBody(int index, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
@@ -518,11 +594,19 @@ size_t Renderer::uploadWholeBody(int index, std::span<const glm::vec3> positions
   car.checkArrays(positions, normals);
   car.positions->writeData(0, car.positions->getSizeInBytes(), positions.data(), true);
   car.normals->writeData(0, car.normals->getSizeInBytes(), normals.data(), true);
-  return car.positions->getSizeInBytes() + car.normals->getSizeInBytes();
+  car.wear->redraw(0, uint32_t(car.vertexCount), positions, normals);
+  car.colours->writeData(0, car.colours->getSizeInBytes(), car.wear->colours().data(), true);
+  return car.positions->getSizeInBytes() + car.normals->getSizeInBytes() + car.colours->getSizeInBytes();
 }
 
 std::vector<glm::vec3> Renderer::readBackPositions(int index) { return readBack(*impl_->car(index).positions); }
 std::vector<glm::vec3> Renderer::readBackNormals(int index) { return readBack(*impl_->car(index).normals); }
+std::vector<uint32_t> Renderer::readBackColours(int index) {
+  Ogre::HardwareVertexBuffer& buffer = *impl_->car(index).colours;
+  std::vector<uint32_t> out(buffer.getNumVertices());
+  buffer.readData(0, buffer.getSizeInBytes(), out.data());
+  return out;
+}
 
 void Renderer::addStaticMesh(const StaticMesh& mesh) { impl_->scene.addStaticMesh(mesh); }
 void Renderer::addTrees(std::span<const TreeVisual> trees) { impl_->scene.addTrees(trees); }

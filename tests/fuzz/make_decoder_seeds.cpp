@@ -65,12 +65,18 @@ void netMessages(const fs::path& dir) {
   damage.sequence = 3;
   damage.step = 200;
   damage.cars.push_back({1, {}});
+  net::Damage scraped = damage;  // a car with scrape strokes, so mutations reach their decoder
+  scraped.cars[0].state.scrapedArea = 0.4;
+  scraped.cars[0].state.strokes[0] = {crumple::physics::Zone::Left, {0.9, 0.45, -1.2}, {0.88, 0.5, 1.1}, 0.08};
+  scraped.cars[0].state.strokes[1] = {crumple::physics::Zone::Front, {-0.7, 0.4, 2.1}, {-0.2, 0.42, 2.1}, 0.16};
+  scraped.cars[0].state.strokeCount = 2;
   const std::vector<std::pair<std::string, net::Message>> messages = {
       {"hello", net::Hello{0x1234567890abcdefULL, 60000, true}},
       {"welcome", net::Welcome{}},
       {"input", net::Input{7, {0.5, 0.0, -0.25, false}, true}},
       {"snapshot", snapshot},
       {"damage", damage},
+      {"damage_scraped", scraped},
       {"end", net::End{480}}};
   for (const auto& [name, message] : messages) {
     const std::vector<uint8_t> bytes = net::encode(message);

@@ -44,6 +44,9 @@ physics::DamageState sampleDamage() {
   s.crackedPanes = physics::paneBit(physics::Pane::Windscreen) | physics::paneBit(physics::Pane::HeadlightLeft);
   s.brokenPanes = physics::paneBit(physics::Pane::HeadlightLeft);
   s.scrapedArea = 0.123456789;  // a double: the report's scraped_m2 must match the server's to the bit
+  s.strokes[0] = {physics::Zone::Left, {0.9, 0.45, -1.2}, {0.88, 0.5, 1.123456789}, 0.08};
+  s.strokes[1] = {physics::Zone::Front, {-0.7, 0.4, 2.1}, {-0.2, 0.42, 2.1}, 0.16};
+  s.strokeCount = 2;
   s.revision = 7;
   return s;
 }
@@ -159,6 +162,57 @@ TEST(Protocol, DamageArrivesAsTheFloatsTheWarpDraws) {
   EXPECT_EQ(state.crackedPanes, sampleDamage().crackedPanes);
   EXPECT_EQ(state.brokenPanes, sampleDamage().brokenPanes);
   EXPECT_EQ(state.scrapedArea, 0.123456789);
+  ASSERT_EQ(state.strokeCount, 2);
+  EXPECT_EQ(state.strokes[0].zone, physics::Zone::Left);
+  EXPECT_EQ(state.strokes[0].to[2], double(float(1.123456789)));  // drawn from floats, as the crush
+  EXPECT_EQ(state.strokes[0].width, double(0.08f));
+  EXPECT_EQ(state.strokes[1], net::roundedForWire(sampleDamage()).strokes[1]);
+  EXPECT_EQ(state.strokes[2], physics::ScrapeStroke{});
+}
+
+// Every car at its most (every zone, every stroke, none repeating another) still fits a packet.
+TEST(Protocol, AFullDamageStateWithEveryStrokeFitsAPacket) {
+  net::Damage full;
+  full.full = true;
+  for (int car = 0; car < net::kMaxCars; ++car) {
+    physics::DamageState s = sampleDamage();
+    for (int i = 0; i < physics::kMaxScrapeStrokes; ++i) {
+      const double u = 0.001 * (car * 97 + i * 13 + 1);
+      s.strokes[size_t(i)] = {physics::Zone(i % physics::kZones), {u, 0.3 + u, -1.0 - u}, {u * 3, 0.5 - u, 1.0 + u}, 0.05 + u};
+    }
+    s.strokeCount = physics::kMaxScrapeStrokes;
+    full.cars.push_back({car, s});
+  }
+  const std::vector<uint8_t> bytes = encode(full);
+  EXPECT_LT(bytes.size(), net::kMaxPacketBytes);
+  const net::Damage got = roundTrip(full);
+  ASSERT_EQ(got.cars.size(), size_t(net::kMaxCars));
+  EXPECT_EQ(got.cars[5].state.strokeCount, physics::kMaxScrapeStrokes);
+  // Every stroke of every car arrives as roundedForWire makes it (GCC 12 once left the last one's ends partly unrounded).
+  for (int car = 0; car < net::kMaxCars; ++car)
+    for (int i = 0; i < physics::kMaxScrapeStrokes; ++i)
+      EXPECT_EQ(got.cars[size_t(car)].state.strokes[size_t(i)], net::roundedForWire(full.cars[size_t(car)].state).strokes[size_t(i)]) << car << " " << i;
+}
+
+TEST(Protocol, DamageWithAMalformedScrapeStrokeIsRefusedWithAReason) {
+  const auto refusal = [](auto change) {
+    physics::DamageState s = sampleDamage();
+    change(s);
+    net::Damage d;
+    d.cars.push_back({1, s});
+    return decode(encode(d)).error;
+  };
+  EXPECT_EQ(refusal([](physics::DamageState& s) { s.strokeCount = physics::kMaxScrapeStrokes + 1; }),
+            "scrape stroke count out of range in Damage");
+  EXPECT_EQ(refusal([](physics::DamageState& s) { s.strokes[1].zone = physics::Zone(physics::kZones); }),
+            "unknown scrape stroke zone in Damage");
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 5000.0}) {
+    EXPECT_EQ(refusal([bad](physics::DamageState& s) { s.strokes[0].from[1] = bad; }), "scrape stroke out of range in Damage") << bad;
+    EXPECT_EQ(refusal([bad](physics::DamageState& s) { s.strokes[1].to[0] = bad; }), "scrape stroke out of range in Damage") << bad;
+    EXPECT_EQ(refusal([bad](physics::DamageState& s) { s.strokes[0].width = bad; }), "scrape stroke width out of range in Damage") << bad;
+  }
+  for (double bad : {0.0, -0.1})
+    EXPECT_EQ(refusal([bad](physics::DamageState& s) { s.strokes[1].width = bad; }), "scrape stroke width out of range in Damage") << bad;
 }
 
 // A change carries only the zones whose crush changed: the rest stay as the receiver has them.

@@ -21,6 +21,9 @@ render::CarPoses carPoses(const physics::VehicleState& state);
 // (a part is the renderer's piece int(kind)).
 render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris);
 
+// The car's scrape strokes as the renderer draws them (floats, car-local, the face by zone number).
+std::vector<render::ScrapeMark> scrapeMarks(const physics::DamageState& damage);
+
 // m:ss.ss, or -:--.-- for no time (0 or less).
 std::string formatLapTime(double seconds);
 // The window the options ask for (size, vsync).

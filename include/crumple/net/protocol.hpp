@@ -15,7 +15,8 @@
 // every sample and range as float32, with each wheel's toe, camber, setback and whether it is off,
 // the engine loss, the parts lost and hanging, the windows and lamps cracked and broken (the warp turns
 // physics' doubles into floats, so a client that has the floats draws bit-identical bodies) and the
-// scraped area as a double, zlib-compressed; only the zones whose crush changed.
+// scraped area as a double and the scrape strokes (each its zone, its ends and width as float32, as
+// they are drawn), zlib-compressed; only the zones whose crush changed.
 //
 // Units: metres, seconds, radians, server steps (1/120 s each by default).
 #include "crumple/game/session.hpp"
@@ -32,10 +33,10 @@
 namespace crumple::net {
 
 inline constexpr uint32_t kMagic = 0x504d5243;  // "CRMP" little-endian
-inline constexpr uint16_t kProtocolVersion = 6;  // 6: a Snapshot's cars are compressed
+inline constexpr uint16_t kProtocolVersion = 7;  // 7: Damage carries the scrape strokes
 inline constexpr size_t kHeaderBytes = 7;
 // Larger packets are dropped before decoding: the largest real one (every car's damage at once,
-// uncompressed) is under 10 KiB.
+// uncompressed, with every scrape stroke) is under 14 KiB.
 inline constexpr size_t kMaxPacketBytes = 16384;
 inline constexpr int kMaxCars = game::kMaxOpponents + 1;
 static_assert(kMaxCars <= 32, "Snapshot::remoteCars has a bit per car");

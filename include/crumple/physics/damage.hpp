@@ -86,6 +86,21 @@ struct WheelDamage {
   bool detached = false;
 };
 
+// A track of paint scraped to bare metal by a sliding contact, car-local: on one zone's face, from
+// the contact's one end to its other as it slid (from has the lower lateral coordinate of the zone,
+// x for front and rear, z for the sides and the roof), `width` across the face.
+struct ScrapeStroke {
+  Zone zone = Zone::Front;
+  std::array<double, 3> from{};  // m, car-local
+  std::array<double, 3> to{};
+  double width = 0.0;            // m
+  double length() const;
+  bool operator==(const ScrapeStroke&) const = default;
+};
+// A car keeps its first strokes: a contact that slides on within reach of its stroke lengthens it,
+// one that starts elsewhere adds one, and one more than this is scraped (its area counts) but not drawn.
+inline constexpr int kMaxScrapeStrokes = 8;
+
 struct DamageState {
   std::array<ZoneCrush, kZones> zones;
   std::array<WheelDamage, 4> wheels;  // front-left, front-right, rear-left, rear-right
@@ -93,6 +108,8 @@ struct DamageState {
   uint32_t detachedPartMask = 0;      // body parts torn off, a bit per PartKind (parts.hpp)
   int detachedParts = 0;              // how many: the bits set in detachedPartMask
   double scrapedArea = 0.0;           // m² of paint scraped to bare metal by sliding contacts
+  std::array<ScrapeStroke, kMaxScrapeStrokes> strokes{};  // where: the first strokeCount of them
+  int strokeCount = 0;
   uint32_t hangingPartMask = 0;       // parts loose on their hinge, not yet torn off (a bit per PartKind)
   uint32_t crackedPanes = 0;          // windows and lamps cracked (or worse), a bit per Pane (glass.hpp)
   uint32_t brokenPanes = 0;           // shattered: the glass is gone, a lamp is dark

@@ -147,7 +147,7 @@ class World {
   void repairCar(int car);
 
   // FNV-1a over position, rotation, linear and angular velocity of every body, every car's crush
-  // and detached-part mask and (once it has any) scraped area, then every part debris body (hanging or
+  // and detached-part mask and (once it has any) scraped area and scrape strokes, then every part debris body (hanging or
   // loose), as hex.
   std::string stateHash() const;
 

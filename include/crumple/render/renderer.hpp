@@ -51,6 +51,17 @@ struct LoosePiece {
   VisualPose pose;
 };
 
+// A track of paint scraped to bare metal on one face of a car's body, car-local (physics' zone
+// order: 0 front, 1 rear, 2 left (+x), 3 right, 4 roof): from one end of the track to the other,
+// `width` across it on the face. Drawn on the body's painted and plastic skin near that face.
+struct ScrapeMark {
+  int face = 0;
+  glm::vec3 from{0.0f};
+  glm::vec3 to{0.0f};
+  float width = 0.0f;  // m
+  bool operator==(const ScrapeMark&) const = default;
+};
+
 // A car's parts in world space: the chassis (body origin), the four wheels, and the pieces of its
 // body that have come off (a bit per piece: not drawn on the body) with where they lie.
 struct CarPoses {
@@ -62,6 +73,7 @@ struct CarPoses {
   // taillight left, taillight right, windscreen, rear window, left window, right window (the
   // physics module's Pane order). Their glass is not drawn.
   uint32_t brokenPanes = 0;
+  std::vector<ScrapeMark> scrapes;  // drawn as bare steel; the colours change only when these do
 };
 
 struct WheelShape {
@@ -144,7 +156,9 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // The body's vertices are the deformable body's (same order); positions and normals go to a
-  // dynamic vertex source, UVs to a static one. The model's own four wheels, when it has them, are
+  // dynamic vertex source, UVs to a static one, and a colour per vertex (the wear: crushed paint
+  // creased and dull, crushed black plastic whitened, scrapes bare steel, from how far each vertex
+  // is from the model's rest pose and how far its normal turned) to a third dynamic one. The model's own four wheels, when it has them, are
   // drawn at the wheel poses; otherwise discs of the given shape. pieceOfPart gives, per model part,
   // the detachable piece (0..31) it belongs to or -1; empty: none. A piece that comes off
   // (CarPoses) is drawn on its own from the same vertex buffers, crushed as the body is.
@@ -156,8 +170,8 @@ class Renderer {
              std::span<const model::LodLevel> lods = {});
   void setCarPoses(int car, const CarPoses& poses);
 
-  // Uploads only the given vertex ranges (glBufferSubData, no orphaning). Returns the bytes written:
-  // positions and normals of every range. positions and normals hold the whole body; throws
+  // Uploads only the given vertex ranges (glBufferSubData, no orphaning), with the wear colours they
+  // now have. Returns the bytes written: positions, normals and colours of every range. positions and normals hold the whole body; throws
   // std::out_of_range for a range or array that does not fit the car's vertex count.
   size_t uploadBodyRanges(int car, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
                           std::span<const warp::VertexRange> ranges);
@@ -189,6 +203,8 @@ class Renderer {
   // For tests: the vertex data the GPU will draw for a car body, read back from GL (this stalls).
   std::vector<glm::vec3> readBackPositions(int car);
   std::vector<glm::vec3> readBackNormals(int car);
+  // RGBA8 per vertex, red in the lowest byte: the wear colours the body is drawn with.
+  std::vector<uint32_t> readBackColours(int car);
 
  private:
   struct Impl;
