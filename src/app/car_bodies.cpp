@@ -213,6 +213,11 @@ CarReport bodyReport(const warp::DeformableBody& body, const model::CarFit& fit,
   for (int pane = 0; pane < physics::kPanes; ++pane)
     if (damage.brokenPanes & physics::paneBit(physics::Pane(pane))) c.broken.push_back(physics::paneName(physics::Pane(pane)));
   c.scrapedM2 = damage.scrapedArea;
+  const auto point = [](const std::array<double, 3>& p) { return glm::dvec3(p[0], p[1], p[2]); };
+  for (int i = 0; i < damage.strokeCount; ++i) {
+    const physics::ScrapeStroke& s = damage.strokes[size_t(i)];
+    c.scrapeStrokes.push_back({physics::zoneName(s.zone), point(s.from), point(s.to), s.width});
+  }
   c.bodyHash = hexHash(bodyHash(body));
   return c;
 }

@@ -26,8 +26,11 @@ nlohmann::json spread(const FrameSpread& s) { return {{"p50", s.p50}, {"p99", s.
 nlohmann::json damageJson(const CarReport& c) {
   nlohmann::json wheels = nlohmann::json::array();
   for (const WheelReport& w : c.wheels) wheels.push_back({{"toe_deg", w.toeDeg}, {"camber_deg", w.camberDeg}, {"detached", w.detached}});
+  nlohmann::json strokes = nlohmann::json::array();
+  for (const CarReport::Stroke& s : c.scrapeStrokes)
+    strokes.push_back({{"zone", s.zone}, {"from", vec3(s.from)}, {"to", vec3(s.to)}, {"width", s.width}});
   return {{"engine", c.engineLoss}, {"wheels", wheels}, {"detached_parts", c.detachedParts}, {"parts_off", c.partsOff},
-          {"broken", c.broken}, {"hanging_parts", c.hangingParts}, {"scraped_m2", c.scrapedM2}};
+          {"broken", c.broken}, {"hanging_parts", c.hangingParts}, {"scraped_m2", c.scrapedM2}, {"scrape_strokes", strokes}};
 }
 
 nlohmann::json carJson(const CarReport& c) {

@@ -105,6 +105,13 @@ std::optional<Zone> zoneOfPush(const glm::dvec3& n) {
 // Car-local coordinates along a zone's lateral axis and across it.
 double lateralOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Front || zone == Zone::Rear ? p.x : p.z; }
 double acrossOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Roof ? p.x : p.y; }
+// p moved along the zone's lateral axis to `lateral`.
+glm::dvec3 atLateral(Zone zone, glm::dvec3 p, double lateral) {
+  (zone == Zone::Front || zone == Zone::Rear ? p.x : p.z) = lateral;
+  return p;
+}
+glm::dvec3 toVec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+std::array<double, 3> toArray(const glm::dvec3& p) { return {p.x, p.y, p.z}; }
 
 // One car's side of a pair's contacts in a step, as the crush patch they load.
 // One side of a pair's contacts in a step, weighted by closing speed: where and which way it pushes.
@@ -159,9 +166,6 @@ struct World::Impl {
   std::vector<PairSide> pairSides;
   std::vector<double> pairClosing;
   std::vector<double> pairSlide;  // per pair, fastest slide of this step (m/s)
-  // Per pair, the car's stroke its slide draws on (an index into the car's strokes); -1: none, the
-  // pair did not slide in the last step.
-  std::vector<int> pairStroke;
   std::vector<PairPush> pairPush;
   std::vector<double> crushCaused;  // per car: J of crush its contacts put into other cars
 
@@ -367,6 +371,7 @@ struct World::Impl {
   static constexpr double kScrapeBand = 0.08;     // m, height of the scraped strip
   static constexpr double kMaxStrokeWidth = 0.30;  // m: contacts spread wider are a crush, not a scrape
   static constexpr double kStrokeReach = 1.0;      // m along the face a slide may jump and still draw its stroke on
+  static constexpr double kMinStrokeLength = 0.5;  // m
 
   // Bodywork sliding along a wall or another car scrapes its paint off: a band of kScrapeBand along
   // the track the contact slides, once per pair and step (however many points the collider found),
@@ -374,61 +379,59 @@ struct World::Impl {
   void scrapeFromContacts(size_t pairs) {
     constexpr double kMinSlide = 0.5;  // m/s: slower is rubbing, not scraping
     pairSlide.assign(pairs, 0.0);
-    if (pairStroke.size() != pairs) pairStroke.assign(pairs, -1);
     for (const ImpactCandidate& c : candidates) {
       double& slide = pairSlide[pairKey(c.car, c.other)];
       slide = std::max(slide, c.slideSpeed);
     }
     for (size_t car = 0; car < cars.size(); ++car)
       for (int other = -1; other < int(cars.size()); ++other) {
-        const size_t key = pairKey(int(car), other);
-        if (const double slide = pairSlide[key]; slide > kMinSlide) {
+        if (const double slide = pairSlide[pairKey(int(car), other)]; slide > kMinSlide) {
           cars[car].damage.scrapedArea += kScrapeBand * slide * stepSeconds;
-          strokeFromContacts(int(car), other, key);
-        } else {
-          pairStroke[key] = -1;
+          strokeFromContacts(int(car), other);
         }
       }
   }
 
-  // This step's contacts of a sliding pair on the car, along the face of the zone the first of them
-  // pushes: their extent lengthens the stroke the pair draws on, or starts one.
-  void strokeFromContacts(int car, int other, size_t key) {
+  // This step's contacts of a sliding pair on the car, on the face of the zone the first of them
+  // pushes: a track along the face through their mean height, over their extent along it (at
+  // least kMinStrokeLength: the collider's points sit on the box's edges, the skin's contact patch
+  // is wider), lengthening a stroke of that face within reach or starting one.
+  void strokeFromContacts(int car, int other) {
     Vehicle& v = cars[size_t(car)];
     std::optional<Zone> zone;
-    glm::dvec3 low(0.0), high(0.0);
-    double acrossLow = INFINITY, acrossHigh = -INFINITY;
+    double low = INFINITY, high = -INFINITY, acrossLow = INFINITY, acrossHigh = -INFINITY;
+    glm::dvec3 sum(0.0);
+    int count = 0;
     for (const ImpactCandidate& c : candidates) {
       if (c.car != car || c.other != other) continue;
       const std::optional<Zone> pushed = zoneOfPush(worldToLocalVector(v, c.normal));
       if (!pushed || (zone && *pushed != *zone)) continue;
-      const glm::dvec3 p = worldToLocalPoint(v, c.point);
-      if (!zone || lateralOf(*pushed, p) < lateralOf(*pushed, low)) low = p;
-      if (!zone || lateralOf(*pushed, p) > lateralOf(*pushed, high)) high = p;
       zone = pushed;
-      acrossLow = std::min(acrossLow, acrossOf(*zone, p));
-      acrossHigh = std::max(acrossHigh, acrossOf(*zone, p));
+      const glm::dvec3 p = worldToLocalPoint(v, c.point);
+      low = std::min(low, lateralOf(*zone, p)), high = std::max(high, lateralOf(*zone, p));
+      acrossLow = std::min(acrossLow, acrossOf(*zone, p)), acrossHigh = std::max(acrossHigh, acrossOf(*zone, p));
+      sum += p, ++count;
     }
     if (!zone) return;
+    const double middle = 0.5 * (low + high), half = std::max(0.5 * (high - low), 0.5 * kMinStrokeLength);
+    const glm::dvec3 centre = sum / double(count);
     const double width = std::clamp(acrossHigh - acrossLow + kScrapeBand, kScrapeBand, kMaxStrokeWidth);
     DamageState& d = v.damage;
-    int& active = pairStroke[key];
-    const auto point = [](const std::array<double, 3>& a) { return glm::dvec3(a[0], a[1], a[2]); };
-    const auto array = [](const glm::dvec3& p) { return std::array<double, 3>{p.x, p.y, p.z}; };
-    if (active >= 0 && active < d.strokeCount && d.strokes[size_t(active)].zone == *zone) {
-      ScrapeStroke& stroke = d.strokes[size_t(active)];
-      const double from = lateralOf(*zone, point(stroke.from)), to = lateralOf(*zone, point(stroke.to));
-      if (lateralOf(*zone, low) <= to + kStrokeReach && lateralOf(*zone, high) >= from - kStrokeReach) {
-        if (lateralOf(*zone, low) < from) stroke.from = array(low);
-        if (lateralOf(*zone, high) > to) stroke.to = array(high);
-        stroke.width = std::max(stroke.width, width);
-        return;
-      }
+    for (int i = 0; i < d.strokeCount; ++i) {
+      ScrapeStroke& stroke = d.strokes[size_t(i)];
+      const glm::dvec3 from = toVec(stroke.from), to = toVec(stroke.to);
+      const double strokeLow = lateralOf(*zone, from), strokeHigh = lateralOf(*zone, to);
+      if (stroke.zone != *zone || middle - half > strokeHigh + kStrokeReach || middle + half < strokeLow - kStrokeReach ||
+          std::abs(acrossOf(*zone, 0.5 * (from + to)) - acrossOf(*zone, centre)) > kStrokeReach * 0.3)
+        continue;
+      if (middle - half < strokeLow) stroke.from = toArray(atLateral(*zone, from, middle - half));
+      if (middle + half > strokeHigh) stroke.to = toArray(atLateral(*zone, to, middle + half));
+      stroke.width = std::max(stroke.width, width);
+      return;
     }
-    active = -1;
     if (d.strokeCount >= kMaxScrapeStrokes) return;
-    active = d.strokeCount++;
-    d.strokes[size_t(active)] = {*zone, array(low), array(high), width};
+    d.strokes[size_t(d.strokeCount++)] = {*zone, toArray(atLateral(*zone, centre, middle - half)),
+                                          toArray(atLateral(*zone, centre, middle + half)), width};
   }
 
   static void crush(Vehicle& v, const CrushPatch& patch, double energy) {
@@ -616,8 +619,6 @@ void World::repairCar(int car) {
   const uint32_t revision = v.damage.revision;
   v.damage = undamaged(v.settings);
   v.damage.revision = revision + 1;
-  for (int other = -1; other < carCount(); ++other)
-    if (size_t key = impl_->pairKey(car, other); key < impl_->pairStroke.size()) impl_->pairStroke[key] = -1;
   followDamage(v);
   reattachWheels(v);
   impl_->debris.clearCar(car);

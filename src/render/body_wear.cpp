@@ -50,7 +50,7 @@ constexpr float kDentStart = 0.01f, kDentFull = 0.12f;
 constexpr float kCreaseStart = 0.10f, kCreaseFull = 0.45f;
 
 const glm::vec3 kPrimer{0.72f, 0.71f, 0.68f};      // under cracked paint
-const glm::vec3 kBareSteel{0.62f, 0.63f, 0.65f};   // scraped to the metal
+const glm::vec3 kBareSteel{0.70f, 0.71f, 0.73f};   // scraped to the metal
 const glm::vec3 kWhitened{0.46f, 0.46f, 0.45f};    // bent black plastic
 const glm::vec3 kWhiteCrease{0.64f, 0.64f, 0.62f};  // and where it folds hardest
 const glm::vec3 kScuffed{0.50f, 0.50f, 0.50f};     // plastic scraped along a wall
@@ -81,7 +81,7 @@ float scrapeCover(const ScrapeMark& mark, const glm::vec3& rest, const glm::vec3
   // Streaks run along the track: bands across it, each scraped to its own depth.
   const glm::vec2 normal = length2 > 0.0f ? glm::vec2(-track.y, track.x) / std::sqrt(length2) : glm::vec2(0.0f, 1.0f);
   const float across = glm::dot(p - a, normal);
-  return smoothStep(half, 0.6f * half, distance) * (0.55f + 0.45f * streak(across));
+  return smoothStep(half, 0.7f * half, distance) * (0.7f + 0.3f * streak(across));
 }
 
 BodyWear::BodyWear(std::shared_ptr<const WearSurface> surface, std::vector<glm::vec4> baseColours)

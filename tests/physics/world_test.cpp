@@ -390,6 +390,46 @@ TEST(Determinism, ScrapedPaintAloneChangesTheHash) {
   EXPECT_EQ(a.stateHash(), b.stateHash());
 }
 
+// A car glancing along a wall on its left scrapes a track along its left side, where the contacts
+// lay: bounded, on that face, as long as the contact slid along it; the hash sees where it lies.
+TEST(Scrapes, AGlanceAlongAWallLeavesAStrokeOnThatSide) {
+  const auto glance = [](World& w) {
+    w.addWall({.centre = {4.0, 1.0, 40.0}, .halfExtents = {0.5, 1.0, 60.0}, .heading = 0.0});
+    w.addCar(VehicleSettings{}, {0, 0, 0}, 0.26);  // 15 degrees towards the wall on its left (+x)
+    run(w, 0.3);
+    w.setCarSpeed(0, 20.0);
+    run(w, 2.0);
+  };
+  World a, b;
+  glance(a);
+  glance(b);
+  const DamageState& d = a.damage(0);
+  ASSERT_GT(d.scrapedArea, 0.0);
+  ASSERT_GE(d.strokeCount, 1);
+  ASSERT_LE(d.strokeCount, kMaxScrapeStrokes);
+  const double halfWidth = VehicleSettings{}.chassisHalfExtents.x;
+  for (int i = 0; i < d.strokeCount; ++i) {
+    const ScrapeStroke& s = d.strokes[size_t(i)];
+    std::printf("[ measured ] stroke %d: %s, z %.2f..%.2f at height %.2f, x %.2f, %.2f m wide\n", i, zoneName(s.zone), s.from[2],
+                s.to[2], s.from[1], s.from[0], s.width);
+    EXPECT_EQ(s.zone, Zone::Left);
+    EXPECT_LE(s.from[2], s.to[2]);
+    EXPECT_GE(s.length(), 0.5 - 1e-9);
+    EXPECT_GE(s.width, 0.08 - 1e-12);
+    EXPECT_LE(s.width, 0.3 + 1e-12);
+    EXPECT_GT(s.from[0], 0.5 * halfWidth);  // on the left skin, not across the car
+  }
+  for (int i = d.strokeCount; i < kMaxScrapeStrokes; ++i) EXPECT_EQ(d.strokes[size_t(i)], ScrapeStroke{});
+  EXPECT_EQ(a.damage(0).strokes, b.damage(0).strokes);
+  EXPECT_EQ(a.stateHash(), b.stateHash());
+  DamageState moved = b.damage(0);
+  moved.strokes[0].to[2] += 0.01;
+  b.setDamage(0, moved);
+  EXPECT_NE(a.stateHash(), b.stateHash());
+  a.repairCar(0);
+  EXPECT_EQ(a.damage(0).strokeCount, 0);
+}
+
 TEST(Determinism, DifferentInputsHashDifferently) {
   World a, b;
   scriptedScene(a, 0.1);

@@ -280,7 +280,7 @@ TEST_F(RenderGl, UploadedRangesMatchTheBodyOnTheGpu) {
   // The whole-body path: another dent, uploaded in one piece.
   scene->car.dent({0.5f, 0.0f, 2.0f}, {0.0f, 0.0f, 1.0f}, 15000.0f);
   body.takeDirtyRanges();
-  const size_t bodyBytes = 2 * body.vertexCount() * sizeof(glm::vec3);
+  const size_t bodyBytes = body.vertexCount() * (2 * sizeof(glm::vec3) + sizeof(uint32_t));  // and the wear colours
   EXPECT_EQ(renderer.uploadWholeBody(car, body.positions(), body.normals()), bodyBytes);
   gpu = renderer.readBackPositions(car);
   gpuNormals = renderer.readBackNormals(car);
@@ -294,14 +294,15 @@ TEST_F(RenderGl, UploadWritesExactlyTheRangesGiven) {
   const warp::DeformableBody& body = *scene->car.body;
   ASSERT_GT(body.vertexCount(), 1100u);
   // Vertices 10-12 and 1000-1001 moved to a marker position: 5 vertices, a position and a normal
-  // of 3 floats each, 5 * 2 * 12 = 120 bytes, and nothing else on the GPU may change.
+  // of 3 floats each and a colour of 4 bytes, 5 * (2 * 12 + 4) = 140 bytes, and nothing else on the
+  // GPU may change.
   std::vector<glm::vec3> positions(body.positions().begin(), body.positions().end());
   std::vector<glm::vec3> normals(body.normals().begin(), body.normals().end());
   const std::vector<warp::VertexRange> ranges = {{10, 3}, {1000, 2}};
   const glm::vec3 marker{7.0f, 8.0f, 9.0f}, up{0.0f, 1.0f, 0.0f};
   for (const warp::VertexRange& range : ranges)
     for (uint32_t v = range.first; v < range.first + range.count; ++v) positions[v] = marker, normals[v] = up;
-  EXPECT_EQ(renderer.uploadBodyRanges(car, positions, normals, ranges), 120u);
+  EXPECT_EQ(renderer.uploadBodyRanges(car, positions, normals, ranges), 140u);
   const std::vector<glm::vec3> gpu = renderer.readBackPositions(car), gpuNormals = renderer.readBackNormals(car);
   ASSERT_EQ(gpu.size(), body.vertexCount());
   size_t markers = 0, restKept = 0;
@@ -320,9 +321,65 @@ TEST_F(RenderGl, SmallDentUploadsFewBytes) {
   const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
   ASSERT_FALSE(ranges.empty());
   const size_t bytes = scene->renderer().uploadBodyRanges(scene->carIndex(), body.positions(), body.normals(), ranges);
-  const size_t bodyBytes = 2 * body.vertexCount() * sizeof(glm::vec3);
+  const size_t bodyBytes = body.vertexCount() * (2 * sizeof(glm::vec3) + sizeof(uint32_t));
   EXPECT_GT(bytes, 0u);
   EXPECT_LT(double(bytes), 0.05 * double(bodyBytes)) << ranges.size() << " ranges for one small dent";
+}
+
+namespace {
+
+glm::vec3 rgbOf(uint32_t c) { return glm::vec3(float(c & 255u), float(c >> 8 & 255u), float(c >> 16 & 255u)) / 255.0f; }
+float luminance(uint32_t c) { return glm::dot(rgbOf(c), glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
+
+}  // namespace
+
+// The wear colours: a crushed front turns its black plastic grey and its paint darker, nothing
+// that did not move changes; a scrape mark on the left side turns paint there to grey steel, and
+// taking it away gives the crushed colours back.
+TEST_F(RenderGl, WearColoursFollowTheCrushAndTheScrapes) {
+  Renderer& renderer = scene->renderer();
+  const int car = scene->carIndex();
+  warp::DeformableBody& body = *scene->car.body;
+  const std::vector<glm::vec3> rest(body.positions().begin(), body.positions().end());
+  const std::vector<uint32_t> whole = renderer.readBackColours(car);
+  ASSERT_EQ(whole.size(), body.vertexCount());
+  warp::CrushState crush;
+  warp::FaceCrush& front = crush.faces[int(warp::CrushFace::Front)];
+  for (float& depth : front.depth) depth = 0.4f;
+  front.spanLow = -1.0f, front.spanHigh = 1.0f, front.hitLow = -1.0f, front.hitHigh = 2.0f;
+  ASSERT_EQ(body.applyCrush(crush).status, warp::ImpactStatus::Applied);
+  scene->uploadDirtyRanges();
+  const std::vector<uint32_t> crushed = renderer.readBackColours(car);
+  size_t unmovedKept = 0, unmoved = 0, darkMoved = 0, darkWhitened = 0, changed = 0;
+  for (size_t v = 0; v < rest.size(); ++v) {
+    const float moved = glm::length(body.positions()[v] - rest[v]);
+    if (moved == 0.0f) ++unmoved, unmovedKept += crushed[v] == whole[v];
+    changed += crushed[v] != whole[v];
+    if (moved > 0.15f && luminance(whole[v]) < 0.1f) ++darkMoved, darkWhitened += luminance(crushed[v]) > 0.3f;
+  }
+  std::printf("[ measured ] crush 0.4 m: %zu colours changed, %zu of %zu dark vertices moved > 0.15 m whitened\n", changed,
+              darkWhitened, darkMoved);
+  EXPECT_EQ(unmovedKept, unmoved);
+  EXPECT_GT(changed, 1000u);
+  ASSERT_GT(darkMoved, 50u);
+  EXPECT_GT(darkWhitened, darkMoved * 9 / 10);
+
+  CarPoses poses;
+  poses.scrapes = {{2, {0.9f, 0.0f, 0.3f}, {0.9f, 0.0f, 1.5f}, 0.3f}};  // along the left (+x) side
+  renderer.setCarPoses(car, poses);
+  const std::vector<uint32_t> scraped = renderer.readBackColours(car);
+  size_t steel = 0, elsewhere = 0;
+  for (size_t v = 0; v < rest.size(); ++v) {
+    if (scraped[v] == crushed[v]) continue;
+    const glm::vec3 c = rgbOf(scraped[v]);
+    steel += c.r > 0.45f && std::abs(c.r - c.b) < 0.2f;
+    elsewhere += rest[v].x < 0.3f || rest[v].z < 0.0f || rest[v].z > 1.8f;
+  }
+  std::printf("[ measured ] scrape 1.2 x 0.3 m: %zu vertices grey steel\n", steel);
+  EXPECT_GT(steel, 100u);
+  EXPECT_EQ(elsewhere, 0u);
+  renderer.setCarPoses(car, CarPoses{});
+  EXPECT_EQ(renderer.readBackColours(car), crushed);
 }
 
 TEST_F(RenderGl, DentChangesOnlyThePixelsAroundIt) {

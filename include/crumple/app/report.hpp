@@ -38,6 +38,12 @@ struct CarReport {
   std::vector<std::string> broken;    // windows and lamps shattered, in physics::Pane order
   std::vector<std::string> hangingParts;  // parts hanging on their hinge now, node names
   double scrapedM2 = 0.0;                 // m² of paint scraped off
+  struct Stroke {
+    std::string zone;                     // physics::zoneName
+    glm::dvec3 from{0.0}, to{0.0};        // m, car-local ends of the track
+    double width = 0.0;                   // m
+  };
+  std::vector<Stroke> scrapeStrokes;      // where it was scraped (physics::DamageState::strokes)
   std::optional<double> driftDeg;   // pull scenario: heading change over its straight-line window
   std::string bodyHash;             // FNV-1a of the deformed body's vertex positions, hex (bodyHash())
   std::string driver;               // network races: "ai", "remote" (a player's) or "me" (this client's); empty elsewhere
