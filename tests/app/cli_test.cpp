@@ -151,6 +151,15 @@ TEST_F(Cli, GlancesScrapeAndGlassBreaksAsPhysicsState) {
   EXPECT_LE(side(glance["cars"][0]), 0.5 * side(square["cars"][0]));
   EXPECT_GT(side(square["cars"][0]), 0.1);
   EXPECT_GT(glance["cars"][0]["damage"]["scraped_m2"].get<double>(), 0.0);
+  // Where: tracks along the side that met the wall (the left, +x), at most 8.
+  const json& strokes = glance["cars"][0]["damage"]["scrape_strokes"];
+  ASSERT_FALSE(strokes.empty());
+  EXPECT_LE(strokes.size(), 8u);
+  for (const json& stroke : strokes) {
+    EXPECT_EQ(stroke["zone"], "left") << stroke;
+    EXPECT_GT(stroke["from"][0].get<double>(), 0.5) << stroke;
+    EXPECT_GT(stroke["width"].get<double>(), 0.0) << stroke;
+  }
   const auto broken = [](const json& car, const std::string& word) {
     int count = 0;
     for (const json& name : car["damage"]["broken"]) count += name.get<std::string>().find(word) != std::string::npos;

@@ -348,6 +348,24 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
         EXPECT_EQ((*r)["cars"][c]["damage"][field], rs["cars"][c]["damage"][field]) << "car " << c << " " << field;
   for (const json& car : rs["cars"]) scraped += car["damage"]["scraped_m2"].get<double>();
   EXPECT_GT(scraped, 0.0);
+  // And where it was scraped, as the floats the strokes travel as (what both draw).
+  size_t strokes = 0;
+  const auto asFloat = [](const json& v) { return double(float(v.get<double>())); };
+  for (const json* r : {&ra, &rb})
+    for (size_t c = 0; c < rs["cars"].size(); ++c) {
+      const json &mine = (*r)["cars"][c]["damage"]["scrape_strokes"], &theirs = rs["cars"][c]["damage"]["scrape_strokes"];
+      ASSERT_EQ(mine.size(), theirs.size()) << "car " << c;
+      strokes += theirs.size();
+      for (size_t i = 0; i < theirs.size(); ++i) {
+        EXPECT_EQ(mine[i]["zone"], theirs[i]["zone"]);
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_EQ(mine[i]["from"][k].get<double>(), asFloat(theirs[i]["from"][k])) << "car " << c << " stroke " << i;
+          EXPECT_EQ(mine[i]["to"][k].get<double>(), asFloat(theirs[i]["to"][k])) << "car " << c << " stroke " << i;
+        }
+        EXPECT_EQ(mine[i]["width"].get<double>(), asFloat(theirs[i]["width"]));
+      }
+    }
+  EXPECT_GT(strokes, 0u);
   // Something was dented, and the changes came as numbered messages without a gap.
   int dented = 0;
   for (const json& car : rs["cars"]) dented += car["max_displacement"].get<double>() > 0.01 ? 1 : 0;
