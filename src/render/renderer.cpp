@@ -125,6 +125,15 @@ Ogre::HardwareVertexBufferSharedPtr bindSource(Ogre::VertexData& data, unsigned 
   return buffer;
 }
 
+// A colour per vertex in source 3, dynamic (the body's wear), written once the wear is known.
+Ogre::HardwareVertexBufferSharedPtr bindColours(Ogre::VertexData& data) {
+  data.vertexDeclaration->addElement(3, 0, Ogre::VET_UBYTE4_NORM, Ogre::VES_DIFFUSE);
+  auto buffer = Ogre::HardwareBufferManager::getSingleton().createVertexBuffer(sizeof(uint32_t), data.vertexCount,
+                                                                               Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
+  data.vertexBufferBinding->setBinding(3, buffer);
+  return buffer;
+}
+
 // Texture coordinates in source 2 when the mesh has one per vertex; null otherwise.
 Ogre::HardwareVertexBufferSharedPtr bindUvs(Ogre::VertexData& data, const std::vector<glm::vec2>& uvs) {
   if (uvs.size() != data.vertexCount) return {};
@@ -453,6 +462,16 @@ struct Renderer::Impl {
     shadowMesh.reset();
   }
 
+  // The car's wear colours, from its model's rest pose (made once per model) and its livery.
+  void startWear(CarVisual& car, const model::CarModel& model, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                 const PartLayout& layout) {
+    auto surface = std::find_if(wearSurfaces.begin(), wearSurfaces.end(), [&](const auto& s) { return s.first == &model; });
+    if (surface == wearSurfaces.end()) surface = wearSurfaces.insert(surface, {&model, wearSurfaceOf(model, normals, layout)});
+    car.wear.emplace(surface->second, layout.groupDiffuse);
+    car.wear->redraw(0, uint32_t(car.vertexCount), positions, normals);  // the body may come dented (a late join)
+    car.colours->writeData(0, car.colours->getSizeInBytes(), car.wear->colours().data(), true);
+  }
+
   CarVisual& car(int index) {
     if (index < 0 || static_cast<size_t>(index) >= cars.size()) throw std::out_of_range("no such car visual");
     return cars[static_cast<size_t>(index)];
@@ -488,10 +507,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   car.positions = bindSource(*vertexData, 0, Ogre::VES_POSITION, positions, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.normals = bindSource(*vertexData, 1, Ogre::VES_NORMAL, normals, Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
   car.uvs = bindUvs(*vertexData, model.mesh.uvs);
-  vertexData->vertexDeclaration->addElement(3, 0, Ogre::VET_UBYTE4_NORM, Ogre::VES_DIFFUSE);
-  car.colours = Ogre::HardwareBufferManager::getSingleton().createVertexBuffer(sizeof(uint32_t), car.vertexCount,
-                                                                               Ogre::HardwareBuffer::HBU_DYNAMIC_WRITE_ONLY);
-  vertexData->vertexBufferBinding->setBinding(3, car.colours);
+  car.colours = bindColours(*vertexData);  // before any piece shares the vertex data
   std::vector<IndexLevel> levels = {{model.mesh.indices, model.parts}};
   for (const model::LodLevel& lod : lods) {
     if (lod.parts.size() != model.parts.size())
@@ -500,12 +516,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
     levels.push_back({lod.indices, lod.parts});
   }
   PartLayout layout = addPartSubmeshes(impl_->scene, *car.mesh, levels, car.vertexCount, model.images, paint, name, true);
-  auto surface = std::find_if(impl_->wearSurfaces.begin(), impl_->wearSurfaces.end(), [&](const auto& s) { return s.first == &model; });
-  if (surface == impl_->wearSurfaces.end())
-    surface = impl_->wearSurfaces.insert(surface, {&model, wearSurfaceOf(model, normals, layout)});
-  car.wear.emplace(surface->second, layout.groupDiffuse);
-  car.wear->redraw(0, uint32_t(car.vertexCount), positions, normals);  // the body may come dented (a late join)
-  car.colours->writeData(0, car.colours->getSizeInBytes(), car.wear->colours().data(), true);
+  impl_->startWear(car, model, positions, normals, layout);
   car.submeshes = layout.submeshes;
   car.levelRuns = layout.groupRanges;
   car.levelError = {0.0f};

@@ -51,6 +51,16 @@ physics::DamageState sampleDamage() {
   return s;
 }
 
+// Why a Damage of sampleDamage() with `change` made to it is refused ("" when it is not).
+template <typename Change>
+std::string refusal(Change change) {
+  physics::DamageState s = sampleDamage();
+  change(s);
+  net::Damage d;
+  d.cars.push_back({1, s});
+  return decode(encode(d)).error;
+}
+
 net::Snapshot sampleSnapshot(int cars) {
   net::Snapshot s;
   s.step = 1234;
@@ -195,13 +205,6 @@ TEST(Protocol, AFullDamageStateWithEveryStrokeFitsAPacket) {
 }
 
 TEST(Protocol, DamageWithAMalformedScrapeStrokeIsRefusedWithAReason) {
-  const auto refusal = [](auto change) {
-    physics::DamageState s = sampleDamage();
-    change(s);
-    net::Damage d;
-    d.cars.push_back({1, s});
-    return decode(encode(d)).error;
-  };
   EXPECT_EQ(refusal([](physics::DamageState& s) { s.strokeCount = physics::kMaxScrapeStrokes + 1; }),
             "scrape stroke count out of range in Damage");
   EXPECT_EQ(refusal([](physics::DamageState& s) { s.strokes[1].zone = physics::Zone(physics::kZones); }),
@@ -411,13 +414,6 @@ TEST(Protocol, DamageWithNonFiniteOrNegativeCrushOrACorruptStreamIsRefused) {
   net::Damage unknown;
   unknown.cars.push_back({1, unknownPart});
   EXPECT_EQ(decode(encode(unknown)).error, "unknown part bits in Damage");
-  const auto refusal = [](auto change) {
-    physics::DamageState s = sampleDamage();
-    change(s);
-    net::Damage d;
-    d.cars.push_back({1, s});
-    return decode(encode(d)).error;
-  };
   EXPECT_EQ(refusal([](physics::DamageState& s) { s.hangingPartMask = 1u << physics::kPartKinds; }), "unknown hanging part bits in Damage");
   EXPECT_EQ(refusal([](physics::DamageState& s) { s.hangingPartMask = s.detachedPartMask; }), "a part both hanging and off in Damage");
   EXPECT_EQ(refusal([](physics::DamageState& s) { s.brokenPanes = physics::paneBit(physics::Pane::RearWindow); }), "a broken pane not cracked in Damage");
