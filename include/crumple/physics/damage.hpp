@@ -108,7 +108,9 @@ struct DamageState {
   uint32_t detachedPartMask = 0;      // body parts torn off, a bit per PartKind (parts.hpp)
   int detachedParts = 0;              // how many: the bits set in detachedPartMask
   double scrapedArea = 0.0;           // m² of paint scraped to bare metal by sliding contacts
-  std::array<ScrapeStroke, kMaxScrapeStrokes> strokes{};  // where: the first strokeCount of them
+  // Where: the first strokeCount of them. Like the area they grow without a new revision (no body
+  // is redrawn for them: the renderer's wear colours follow them on their own).
+  std::array<ScrapeStroke, kMaxScrapeStrokes> strokes{};
   int strokeCount = 0;
   uint32_t hangingPartMask = 0;       // parts loose on their hinge, not yet torn off (a bit per PartKind)
   uint32_t crackedPanes = 0;          // windows and lamps cracked (or worse), a bit per Pane (glass.hpp)
