@@ -105,6 +105,13 @@ std::optional<Zone> zoneOfPush(const glm::dvec3& n) {
 // Car-local coordinates along a zone's lateral axis and across it.
 double lateralOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Front || zone == Zone::Rear ? p.x : p.z; }
 double acrossOf(Zone zone, const glm::dvec3& p) { return zone == Zone::Roof ? p.x : p.y; }
+// p moved along the zone's lateral axis to `lateral`.
+glm::dvec3 atLateral(Zone zone, glm::dvec3 p, double lateral) {
+  (zone == Zone::Front || zone == Zone::Rear ? p.x : p.z) = lateral;
+  return p;
+}
+glm::dvec3 toVec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+std::array<double, 3> toArray(const glm::dvec3& p) { return {p.x, p.y, p.z}; }
 
 // One car's side of a pair's contacts in a step, as the crush patch they load.
 // One side of a pair's contacts in a step, weighted by closing speed: where and which way it pushes.
@@ -361,20 +368,70 @@ struct World::Impl {
     }
   }
 
+  static constexpr double kScrapeBand = 0.08;     // m, height of the scraped strip
+  static constexpr double kMaxStrokeWidth = 0.30;  // m: contacts spread wider are a crush, not a scrape
+  static constexpr double kStrokeReach = 1.0;      // m along the face a slide may jump and still draw its stroke on
+  static constexpr double kMinStrokeLength = 0.5;  // m
+
   // Bodywork sliding along a wall or another car scrapes its paint off: a band of kScrapeBand along
-  // the track the contact slides, once per pair and step (however many points the collider found).
+  // the track the contact slides, once per pair and step (however many points the collider found),
+  // drawn on the car as a stroke where the contacts lie.
   void scrapeFromContacts(size_t pairs) {
-    constexpr double kScrapeBand = 0.08;  // m, height of the scraped strip
-    constexpr double kMinSlide = 0.5;     // m/s: slower is rubbing, not scraping
+    constexpr double kMinSlide = 0.5;  // m/s: slower is rubbing, not scraping
     pairSlide.assign(pairs, 0.0);
     for (const ImpactCandidate& c : candidates) {
       double& slide = pairSlide[pairKey(c.car, c.other)];
       slide = std::max(slide, c.slideSpeed);
     }
     for (size_t car = 0; car < cars.size(); ++car)
-      for (int other = -1; other < int(cars.size()); ++other)
-        if (const double slide = pairSlide[pairKey(int(car), other)]; slide > kMinSlide)
+      for (int other = -1; other < int(cars.size()); ++other) {
+        if (const double slide = pairSlide[pairKey(int(car), other)]; slide > kMinSlide) {
           cars[car].damage.scrapedArea += kScrapeBand * slide * stepSeconds;
+          strokeFromContacts(int(car), other);
+        }
+      }
+  }
+
+  // This step's contacts of a sliding pair on the car, on the face of the zone the first of them
+  // pushes: a track along the face through their mean height, over their extent along it (at
+  // least kMinStrokeLength: the collider's points sit on the box's edges, the skin's contact patch
+  // is wider), lengthening a stroke of that face within reach or starting one.
+  void strokeFromContacts(int car, int other) {
+    Vehicle& v = cars[size_t(car)];
+    std::optional<Zone> zone;
+    double low = INFINITY, high = -INFINITY, acrossLow = INFINITY, acrossHigh = -INFINITY;
+    glm::dvec3 sum(0.0);
+    int count = 0;
+    for (const ImpactCandidate& c : candidates) {
+      if (c.car != car || c.other != other) continue;
+      const std::optional<Zone> pushed = zoneOfPush(worldToLocalVector(v, c.normal));
+      if (!pushed || (zone && *pushed != *zone)) continue;
+      zone = pushed;
+      const glm::dvec3 p = worldToLocalPoint(v, c.point);
+      low = std::min(low, lateralOf(*zone, p)), high = std::max(high, lateralOf(*zone, p));
+      acrossLow = std::min(acrossLow, acrossOf(*zone, p)), acrossHigh = std::max(acrossHigh, acrossOf(*zone, p));
+      sum += p, ++count;
+    }
+    if (!zone) return;
+    const double middle = 0.5 * (low + high), half = std::max(0.5 * (high - low), 0.5 * kMinStrokeLength);
+    const glm::dvec3 centre = sum / double(count);
+    const double width = std::clamp(acrossHigh - acrossLow + kScrapeBand, kScrapeBand, kMaxStrokeWidth);
+    DamageState& d = v.damage;
+    for (int i = 0; i < d.strokeCount; ++i) {
+      ScrapeStroke& stroke = d.strokes[size_t(i)];
+      const glm::dvec3 from = toVec(stroke.from), to = toVec(stroke.to);
+      const double strokeLow = lateralOf(*zone, from), strokeHigh = lateralOf(*zone, to);
+      if (stroke.zone != *zone || middle - half > strokeHigh + kStrokeReach || middle + half < strokeLow - kStrokeReach ||
+          std::abs(acrossOf(*zone, 0.5 * (from + to)) - acrossOf(*zone, centre)) > kStrokeReach * 0.3)
+        continue;
+      if (middle - half < strokeLow) stroke.from = toArray(atLateral(*zone, from, middle - half));
+      if (middle + half > strokeHigh) stroke.to = toArray(atLateral(*zone, to, middle + half));
+      stroke.width = std::max(stroke.width, width);
+      return;
+    }
+    if (d.strokeCount >= kMaxScrapeStrokes) return;
+    d.strokes[size_t(d.strokeCount++)] = {*zone, toArray(atLateral(*zone, centre, middle - half)),
+                                          toArray(atLateral(*zone, centre, middle + half)), width};
   }
 
   static void crush(Vehicle& v, const CrushPatch& patch, double energy) {
@@ -593,6 +650,15 @@ std::string World::stateHash() const {
     // Scraped paint is the one damage not drawn from the crush, the bodies and the parts (glass and
     // hanging parts are): a car with none hashes as its motion and crush alone.
     if (v.damage.scrapedArea > 0.0) mixBytes(&v.damage.scrapedArea, sizeof v.damage.scrapedArea);
+    // Where it was scraped, field by field (a stroke has padding); none mixes nothing.
+    for (int i = 0; i < v.damage.strokeCount; ++i) {
+      const ScrapeStroke& stroke = v.damage.strokes[size_t(i)];
+      const int zone = int(stroke.zone);
+      mixBytes(&zone, sizeof zone);
+      mixBytes(stroke.from.data(), sizeof stroke.from);
+      mixBytes(stroke.to.data(), sizeof stroke.to);
+      mixBytes(&stroke.width, sizeof stroke.width);
+    }
   }
   for (dBodyID piece : impl_->debris.bodies()) mixBody(piece);
   char text[17];

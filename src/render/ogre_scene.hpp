@@ -34,7 +34,15 @@ struct SurfaceLook {
   // Drawn over the lit surface by its alpha, through the first texture coordinates (a cracked
   // pane's cracks). One texture per image, however many materials draw it.
   const Image* overlay = nullptr;
+  // Ambient and diffuse colour from the vertices (the body's wear colours) instead of `colour`.
+  bool vertexColours = false;
 };
+
+// The diffuse colour a surface of this look is drawn with: metals colour their reflection and
+// scatter little; dielectrics scatter their colour and reflect white.
+inline glm::vec4 diffuseOf(const SurfaceLook& look) {
+  return glm::vec4(glm::vec3(look.colour) * (1.0f - 0.85f * look.metallic), look.colour.a);
+}
 
 // Overlay text and minimap dots.
 class Hud {
