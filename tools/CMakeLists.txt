@@ -10,7 +10,7 @@ target_link_libraries(crumple_car_shape PUBLIC glm::glm PRIVATE TinyGLTF::TinyGL
 # Cars shaped like users' glTF exports (other axes and units, own wheels, seats, mirrored halves), for
 # the tests and the README's screenshot.
 add_library(crumple_export_cars STATIC export_cars.cpp)
-target_include_directories(crumple_export_cars PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${STB_IMAGE_DIR})
+target_include_directories(crumple_export_cars PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_SOURCE_DIR}/include ${STB_IMAGE_DIR})
 target_link_libraries(crumple_export_cars PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 add_executable(make_export_car make_export_car.cpp)
 target_link_libraries(make_export_car PRIVATE crumple_export_cars)

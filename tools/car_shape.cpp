@@ -11,9 +11,18 @@
 
 namespace crumple::tools {
 
-const std::array<const char*, 15> kCarNodeNames{
-    "body",    "front_bumper", "rear_bumper", "hood",     "boot",     "door_fl",  "door_fr",  "door_rl",
-    "door_rr", "mirror_l",     "mirror_r",    "wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr"};
+namespace {
+
+constexpr std::array<const char*, kCarNodes> carNodeNames() {
+  std::array<const char*, kCarNodes> names{"body"};
+  for (vocab::PartKind part : vocab::kPartNames.all()) names[partNode(part)] = vocab::kPartNames[part];
+  for (vocab::Wheel wheel : vocab::kWheelNames.all()) names[wheelNode(wheel)] = vocab::kWheelNames[wheel];
+  return names;
+}
+
+}  // namespace
+
+const std::array<const char*, kCarNodes> kCarNodeNames = carNodeNames();
 
 namespace {
 
@@ -749,16 +758,19 @@ CarAsset makeCar(BodyStyle style, int targetVertices, const WheelLayout& wheels)
   const float mirrorZ = kFrontDoorZ - 0.03f;
   const Section at = shape.section(mirrorZ);
   const glm::vec3 mirrorLeft(kSealX - 0.02f, at.deck + 0.06f, mirrorZ);
-  car.nodes[9] = {"mirror_l", mirrorLeft, mirrorPrimitives()};
-  car.nodes[10] = {"mirror_r", mirrorLeft * glm::vec3(-1.0f, 1.0f, 1.0f), mirrorPrimitives()};
-  for (CarPrimitive& primitive : car.nodes[10].primitives) mirrorX(primitive.mesh);
+  const size_t left = partNode(vocab::PartKind::MirrorLeft), right = partNode(vocab::PartKind::MirrorRight);
+  car.nodes[left] = {kCarNodeNames[left], mirrorLeft, mirrorPrimitives()};
+  car.nodes[right] = {kCarNodeNames[right], mirrorLeft * glm::vec3(-1.0f, 1.0f, 1.0f), mirrorPrimitives()};
+  for (CarPrimitive& primitive : car.nodes[right].primitives) mirrorX(primitive.mesh);
 
   const int around = targetVertices >= 150000 ? 96 : 64;
   const struct {
     size_t node;
     glm::vec3 centre;
-  } wheelNodes[] = {{11, {wheels.lateral, wheels.centreY, wheels.frontZ}}, {12, {-wheels.lateral, wheels.centreY, wheels.frontZ}},
-                    {13, {wheels.lateral, wheels.centreY, wheels.rearZ}}, {14, {-wheels.lateral, wheels.centreY, wheels.rearZ}}};
+  } wheelNodes[] = {{wheelNode(vocab::Wheel::FrontLeft), {wheels.lateral, wheels.centreY, wheels.frontZ}},
+                    {wheelNode(vocab::Wheel::FrontRight), {-wheels.lateral, wheels.centreY, wheels.frontZ}},
+                    {wheelNode(vocab::Wheel::RearLeft), {wheels.lateral, wheels.centreY, wheels.rearZ}},
+                    {wheelNode(vocab::Wheel::RearRight), {-wheels.lateral, wheels.centreY, wheels.rearZ}}};
   for (const auto& wheel : wheelNodes) {
     CarNode& node = car.nodes[wheel.node];
     node.translation = wheel.centre;

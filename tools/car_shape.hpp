@@ -7,6 +7,7 @@
 // centre of the chassis box (PhysicsSettings' chassisHalfExtents 0.9 x 0.4 x 2.1 m, 0.75 m above
 // the ground). The body spans the box's length and width, its sills and bumpers reach below the
 // box and its cabin rises above it, as a real car's do; the wheels stand where physics puts them.
+#include "crumple/vocab.hpp"
 #include "crumple/warp/warp.hpp"
 
 #include <glm/vec3.hpp>
@@ -57,8 +58,12 @@ struct CarAsset {
   size_t bodyVertexCount() const;  // every node but the wheels: what deforms
 };
 
-// The names every generated car uses, each by exactly one node.
-extern const std::array<const char*, 15> kCarNodeNames;
+// The names every generated car uses, each by exactly one node: "body", then the parts
+// (vocab::kPartNames), then the wheels (vocab::kWheelNames), in the vocabulary's order.
+inline constexpr size_t kCarNodes = 1 + vocab::kPartKinds + vocab::kWheels;
+extern const std::array<const char*, kCarNodes> kCarNodeNames;
+constexpr size_t partNode(vocab::PartKind part) { return 1 + size_t(part); }
+constexpr size_t wheelNode(vocab::Wheel wheel) { return 1 + vocab::kPartKinds + size_t(wheel); }
 
 // targetVertices is met or exceeded (by at most ~10 %) by the parts that deform, the wheels come
 // on top. Throws std::invalid_argument below 2 000.

@@ -1,6 +1,8 @@
 #include "export_cars.hpp"
 #include "gltf_buffers.hpp"
 
+#include "crumple/vocab.hpp"
+
 #include <glm/geometric.hpp>
 #include <glm/gtc/constants.hpp>
 #include <glm/mat3x3.hpp>
@@ -383,10 +385,11 @@ void mirrored(Writer& w) {
   w.node("body_right", half, -1, glm::vec3(0.0f), glm::vec3(-1.0f, 1.0f, 1.0f));
   // The left wheels are modelled; the right ones are the same nodes mirrored.
   const int wheel = w.mesh("wheel", {{cylinder(kWheelRadius, kWheelWidth, 24), rubber}, {cylinder(0.2f, kWheelWidth + 0.01f, 16), metal}}, to);
-  w.node("wheel_fl", wheel, -1, kWheelCentres[0]);
-  w.node("wheel_fr", wheel, -1, kWheelCentres[1], glm::vec3(-1.0f, 1.0f, 1.0f));
-  w.node("wheel_rl", wheel, -1, kWheelCentres[2]);
-  w.node("wheel_rr", wheel, -1, kWheelCentres[3], glm::vec3(-1.0f, 1.0f, 1.0f));
+  using vocab::Wheel, vocab::kWheelNames;
+  w.node(kWheelNames[Wheel::FrontLeft], wheel, -1, kWheelCentres[0]);
+  w.node(kWheelNames[Wheel::FrontRight], wheel, -1, kWheelCentres[1], glm::vec3(-1.0f, 1.0f, 1.0f));
+  w.node(kWheelNames[Wheel::RearLeft], wheel, -1, kWheelCentres[2]);
+  w.node(kWheelNames[Wheel::RearRight], wheel, -1, kWheelCentres[3], glm::vec3(-1.0f, 1.0f, 1.0f));
 }
 
 }  // namespace

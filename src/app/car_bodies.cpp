@@ -15,9 +15,6 @@
 #include <optional>
 #include <thread>
 
-static_assert(crumple::warp::kCrushFaces == crumple::physics::kZones && crumple::warp::kCrushSamples == crumple::physics::kCrushBins,
-              "the warp draws physics' zones sample for sample");
-
 namespace crumple::app {
 
 CarBodies::CarBodies(const warp::SurfaceMesh& mesh, int cars, const warp::WarpSettings& settings)

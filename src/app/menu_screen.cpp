@@ -4,6 +4,7 @@
 #include "loop.hpp"
 #include "screens.hpp"
 #include "crumple/app/visuals.hpp"
+#include "crumple/vocab.hpp"
 
 #include <cmath>
 
@@ -17,7 +18,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kModes = {"race", "derby", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena"};
+// The scenarios the player drives, then the crash tests the player watches (vocab::menuPlace).
+std::vector<std::string> menuModes() {
+  std::vector<std::string> modes;
+  for (vocab::MenuPlace place : {vocab::MenuPlace::Drive, vocab::MenuPlace::Watch})
+    for (vocab::ScenarioKind kind : vocab::kScenarioNames.all())
+      if (vocab::menuPlace(kind) == place) modes.emplace_back(vocab::kScenarioNames[kind]);
+  return modes;
+}
+
+const std::vector<std::string> kModes = menuModes();
 const std::vector<std::string> kDifficulties = {"easy", "normal", "hard"};
 
 // The built-in bodies (media/), then the player's own .glb/.gltf in the user cars folder, by name.
@@ -120,7 +130,7 @@ class MenuScreen : public Screen {
     options.scenario.kind = game::parseScenarioKind(c.mode).value_or(game::ScenarioKind::Race);
     if (!options.speedGiven) options.scenario.speed = game::defaultSpeed(options.scenario.kind);
     // Crash tests drive themselves; the player drives in a race and a derby.
-    const bool drives = options.scenario.kind == game::ScenarioKind::Race || options.scenario.kind == game::ScenarioKind::Derby;
+    const bool drives = vocab::menuPlace(options.scenario.kind) == vocab::MenuPlace::Drive;
     options.scenarioGiven = !drives;
     options.scenario.opponents = drives ? std::max(1, c.opponents) : -1;
     options.scenario.laps = c.laps;
@@ -137,18 +147,19 @@ class MenuScreen : public Screen {
 
   render::HudContent::Menu menu() const {
     const MenuChoices& c = loop_.settings().menu;
-    const bool race = c.mode == "race";
-    const bool derby = c.mode == "derby";
+    const std::optional<game::ScenarioKind> kind = game::parseScenarioKind(c.mode);
+    const bool race = kind == game::ScenarioKind::Race;
+    const bool drives = kind && vocab::menuPlace(*kind) == vocab::MenuPlace::Drive;
     auto value = [](const std::string& label, const std::string& v) { return label + "   < " + v + " >"; };
     const bool builtIn = fs::path(c.car).parent_path() == fs::path(defaultCarPath()).parent_path();
     render::HudContent::Menu m;
     m.title = "CRUMPLE";
-    m.items = {value("Mode", race || derby ? c.mode : c.mode + " crash test"),
+    m.items = {value("Mode", drives ? c.mode : c.mode + " crash test"),
                value("Car", fs::path(c.car).stem().string() + (builtIn ? "" : " (yours)")),
                value("Colour", c.colour),
-               value("Opponents", race || derby ? std::to_string(c.opponents) : "-"),
+               value("Opponents", drives ? std::to_string(c.opponents) : "-"),
                value("Laps", race ? std::to_string(c.laps) : "-"),
-               value("AI", race || derby ? c.difficulty : "-"),
+               value("AI", drives ? c.difficulty : "-"),
                value("Volume", std::to_string(int(std::lround(loop_.settings().volume * 100.0f))) + "%"),
                "Start",
                "Quit"};

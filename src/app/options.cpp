@@ -5,6 +5,7 @@
 
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
+#include "crumple/vocab.hpp"
 
 #include <fcntl.h>
 #include <sched.h>
@@ -149,7 +150,7 @@ std::map<std::string, OptionHandler> setUpOptions(Options& o) {
     {"--scenario",
      [&](const std::string& v) {
        const auto kind = game::parseScenarioKind(v);
-       if (!kind) fail("--scenario", "expected race|headon|pileup|wall|tbone|rear|pull|arena|swipe|derby, got '" + v + "'");
+       if (!kind) fail("--scenario", "expected " + vocab::kScenarioNames.joined("|") + ", got '" + v + "'");
        o.scenario.kind = *kind;
        o.scenarioGiven = true;
        o.menuSkipped = true;
@@ -315,7 +316,7 @@ std::string usage() {
          "  --car PATH                 car body model, .glb or .gltf (default: " + defaultCarPath() + ")\n"
          "  --car-forward +x|-x|+z|-z  the model's axis its front faces (default: found from names/shape)\n"
          "  --car-length M             scale the car to M metres long (default: as is if 3-6 m, else 4.2)\n"
-         "  --scenario race|headon|pileup|wall|tbone|rear|pull|arena|swipe|derby   the race, a scripted crash or a derby (default: race)\n"
+         "  --scenario " + vocab::kScenarioNames.joined("|") + "   the race, a scripted crash or a derby (default: race)\n"
          "  --speed V                  closing speed of scripted scenarios, m/s (default 30, pull 23)\n"
          "  --overlap F                headon: share of the width the fronts overlap, 0..1 (default 0.5)\n"
          "  --angle DEG                swipe: degrees between the car's heading and the wall, (0, 90] (default 15)\n"

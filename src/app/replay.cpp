@@ -4,6 +4,7 @@
 #include "crumple/files/atomic_output.hpp"
 #include "crumple/files/bounded_read.hpp"
 #include "crumple/model/sidecar.hpp"
+#include "crumple/vocab.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -150,7 +151,7 @@ void fromHeader(const nlohmann::json& j, Replay& r, const Reader& in) {
   } catch (const nlohmann::json::exception&) {
     in.fail("set-up field of the wrong type");
   }
-  if (r.speed < 1.0 && r.scenario != "pull") outOfRange("speed", "at least 1 m/s except in pull");
+  if (r.speed < 1.0 && r.scenario != vocab::kScenarioNames[vocab::ScenarioKind::Pull]) outOfRange("speed", "at least 1 m/s except in pull");
 }
 }  // namespace
 

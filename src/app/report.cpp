@@ -1,6 +1,7 @@
 #include "crumple/app/report.hpp"
 
 #include "crumple/files/atomic_output.hpp"
+#include "crumple/vocab.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -30,6 +31,12 @@ nlohmann::json damageJson(const CarReport& c) {
           {"broken", c.broken}, {"hanging_parts", c.hangingParts}, {"scraped_m2", c.scrapedM2}};
 }
 
+nlohmann::json crushJson(const CarReport& c) {
+  nlohmann::json crush = nlohmann::json::object();
+  for (vocab::Zone zone : vocab::kZoneNames.all()) crush[vocab::kZoneNames[zone]] = c.crush[size_t(zone)];
+  return crush;
+}
+
 nlohmann::json carJson(const CarReport& c) {
   nlohmann::json car = {{"name", c.name},
                         {"vertices", c.vertices},
@@ -43,8 +50,7 @@ nlohmann::json carJson(const CarReport& c) {
                         {"lap", c.lap},
                         {"position", c.position},
                         {"retired", c.retired},
-                        {"crush",
-                         {{"front", c.crush[0]}, {"rear", c.crush[1]}, {"left", c.crush[2]}, {"right", c.crush[3]}, {"roof", c.crush[4]}}},
+                        {"crush", crushJson(c)},
                         {"damage", damageJson(c)},
                         {"drift_deg", c.driftDeg ? nlohmann::json(*c.driftDeg) : nlohmann::json(nullptr)},
                         {"body_hash", c.bodyHash}};

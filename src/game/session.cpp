@@ -54,28 +54,10 @@ std::optional<glm::vec3> liveryPaint(const std::string& name) {
   return std::nullopt;
 }
 
-std::optional<ScenarioKind> parseScenarioKind(const std::string& name) {
-  for (ScenarioKind kind : {ScenarioKind::Race, ScenarioKind::Headon, ScenarioKind::Pileup, ScenarioKind::Wall,
-                            ScenarioKind::Tbone, ScenarioKind::Rear, ScenarioKind::Pull, ScenarioKind::Arena,
-                            ScenarioKind::Swipe, ScenarioKind::Derby})
-    if (name == scenarioName(kind)) return kind;
-  return std::nullopt;
-}
+std::optional<ScenarioKind> parseScenarioKind(const std::string& name) { return vocab::kScenarioNames.find(name); }
 
 const char* scenarioName(ScenarioKind kind) {
-  switch (kind) {
-    case ScenarioKind::Race: return "race";
-    case ScenarioKind::Headon: return "headon";
-    case ScenarioKind::Pileup: return "pileup";
-    case ScenarioKind::Wall: return "wall";
-    case ScenarioKind::Tbone: return "tbone";
-    case ScenarioKind::Rear: return "rear";
-    case ScenarioKind::Pull: return "pull";
-    case ScenarioKind::Arena: return "arena";
-    case ScenarioKind::Swipe: return "swipe";
-    case ScenarioKind::Derby: return "derby";
-  }
-  return "?";
+  return vocab::kScenarioNames.holds(uint64_t(kind)) ? vocab::kScenarioNames[kind] : "?";
 }
 
 double defaultSpeed(ScenarioKind kind) { return kind == ScenarioKind::Pull ? 23.0 : 30.0; }

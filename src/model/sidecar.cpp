@@ -1,6 +1,7 @@
 #include "crumple/model/sidecar.hpp"
 
 #include "crumple/files/bounded_read.hpp"
+#include "crumple/vocab.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -85,28 +86,27 @@ class SidecarReader {
       for (size_t i = 0; i < value.size(); ++i) take("wheels[" + std::to_string(i) + "]", value[i]);
     } else if (value.is_object()) {
       for (const auto& [corner, name] : value.items()) {
-        if (corner != "front_left" && corner != "front_right" && corner != "rear_left" && corner != "rear_right")
-          fail("wheels." + corner, "unknown corner (known: front_left, front_right, rear_left, rear_right)");
+        if (!vocab::kWheelCorners.find(corner)) fail("wheels." + corner, "unknown corner (known: " + vocab::kWheelCorners.joined(", ") + ")");
         take("wheels." + corner, name);
       }
     } else {
-      fail("wheels", "expected a list of node names or an object of front_left, front_right, rear_left, rear_right");
+      fail("wheels", "expected a list of node names or an object of " + vocab::kWheelCorners.joined(", "));
     }
     if (names.empty()) fail("wheels", "names no node");
     return names;
   }
 
-  std::array<double, 5> stiffness(const json& value) const {
-    if (!value.is_object()) fail("stiffness", "expected an object of front, rear, left, right, roof in N/m");
-    std::array<double, 5> zones{};
-    for (size_t z = 0; z < kZoneNames.size(); ++z) {
-      const std::string field = std::string("stiffness.") + kZoneNames[z];
-      if (!value.contains(kZoneNames[z])) fail(field, "missing (every zone needs a stiffness, N/m)");
-      zones[z] = positive(field, value[kZoneNames[z]], kMinZoneStiffness, kMaxZoneStiffness);
+  std::array<double, vocab::kZones> stiffness(const json& value) const {
+    if (!value.is_object()) fail("stiffness", "expected an object of " + vocab::kZoneNames.joined(", ") + " in N/m");
+    std::array<double, vocab::kZones> zones{};
+    for (vocab::Zone zone : vocab::kZoneNames.all()) {
+      const char* name = vocab::kZoneNames[zone];
+      const std::string field = std::string("stiffness.") + name;
+      if (!value.contains(name)) fail(field, "missing (every zone needs a stiffness, N/m)");
+      zones[size_t(zone)] = positive(field, value[name], kMinZoneStiffness, kMaxZoneStiffness);
     }
     for (const auto& [zone, unused] : value.items()) {
-      if (std::find(kZoneNames.begin(), kZoneNames.end(), zone) == kZoneNames.end())
-        fail("stiffness." + zone, "unknown zone (known: front, rear, left, right, roof)");
+      if (!vocab::kZoneNames.find(zone)) fail("stiffness." + zone, "unknown zone (known: " + vocab::kZoneNames.joined(", ") + ")");
     }
     return zones;
   }

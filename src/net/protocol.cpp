@@ -2,6 +2,7 @@
 
 #include "crumple/physics/glass.hpp"
 #include "crumple/physics/parts.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 #include <zlib.h>
@@ -9,7 +10,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace crumple::net {
@@ -184,10 +184,6 @@ void writeZone(Writer& w, const physics::ZoneCrush& zone) {
   for (double depth : zone.depth) w.f32(float(depth));
   for (double v : {zone.spanLow, zone.spanHigh, zone.hitLow, zone.hitHigh}) w.f32(float(v));
 }
-
-// The scenario enum runs from 0 to its last value without gaps, and scenarioName names every value
-// in it ("?" past the last): so a scenario added to the enum is accepted here without a change.
-bool isScenarioKind(uint8_t value) { return std::strcmp(game::scenarioName(game::ScenarioKind(value)), "?") != 0; }
 
 double finiteWithin(Reader& r, double limit, const char* field) {
   const float v = r.f32();
@@ -408,7 +404,8 @@ Welcome decodeWelcome(Reader& r) {
   m.cars = r.u8();
   if (m.cars < 1 || m.cars > kMaxCars || (m.car >= m.cars && m.car != kWatching)) throw Malformed{"car out of range in Welcome"};
   const uint8_t kind = r.u8();
-  if (!isScenarioKind(kind)) throw Malformed{"unknown scenario " + std::to_string(kind) + " in Welcome"};
+  // Any scenario the vocabulary names: a scenario's number is its index there.
+  if (!vocab::kScenarioNames.holds(kind)) throw Malformed{"unknown scenario " + std::to_string(kind) + " in Welcome"};
   m.scenario = game::ScenarioKind(kind);
   m.speed = r.f64();
   m.overlap = r.f64();

@@ -1,5 +1,7 @@
 #include "crumple/physics/damage.hpp"
 
+#include "checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -7,10 +9,6 @@
 
 namespace crumple::physics {
 namespace {
-
-void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("CrashSettings: ") + what);
-}
 
 double span(const ZoneCrush& c) { return std::max(1e-6, c.spanHigh - c.spanLow); }
 
@@ -29,18 +27,10 @@ double storedEnergy(double x, double k, double depth, double factor) {
 
 }  // namespace
 
-const char* zoneName(Zone zone) {
-  switch (zone) {
-    case Zone::Front: return "front";
-    case Zone::Rear: return "rear";
-    case Zone::Left: return "left";
-    case Zone::Right: return "right";
-    case Zone::Roof: return "roof";
-  }
-  return "?";
-}
+const char* zoneName(Zone zone) { return vocab::kZoneNames.holds(uint64_t(zone)) ? vocab::kZoneNames[zone] : "?"; }
 
 void validate(const CrashSettings& s) {
+  const Check require{"CrashSettings"};
   for (int z = 0; z < kZones; ++z) {
     require(std::isfinite(s.stiffness[size_t(z)]) && s.stiffness[size_t(z)] > 0.0, "stiffness must be > 0");
     require(std::isfinite(s.zoneDepth[size_t(z)]) && s.zoneDepth[size_t(z)] > 0.0, "zoneDepth must be > 0");

@@ -2,6 +2,8 @@
 
 #include "crumple/physics/world.hpp"
 
+#include "checks.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -10,15 +12,6 @@
 
 namespace crumple::physics {
 namespace {
-
-constexpr std::array<const char*, kPartKinds> kPartNames{"front_bumper", "rear_bumper", "hood",    "boot",     "door_fl",
-                                                         "door_fr",      "door_rl",     "door_rr", "mirror_l", "mirror_r"};
-
-void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("PartSettings: ") + what);
-}
-
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // A box from its low and high corners.
 void setBox(PartSettings& part, const glm::dvec3& low, const glm::dvec3& high) {
@@ -31,11 +24,11 @@ constexpr double kReferenceMass = 1200.0;
 
 }  // namespace
 
-const char* partName(PartKind kind) { return kPartNames[size_t(kind)]; }
+const char* partName(PartKind kind) { return vocab::kPartNames[kind]; }
 
 std::optional<PartKind> partNamed(std::string_view name) {
   for (int k = 0; k < kPartKinds; ++k) {
-    const std::string_view known = kPartNames[size_t(k)];
+    const std::string_view known = vocab::kPartNames.spelled[size_t(k)];
     const bool same = known.size() == name.size() && std::equal(known.begin(), known.end(), name.begin(), [](char a, char b) {
                         return a == std::tolower(static_cast<unsigned char>(b));
                       });
@@ -45,6 +38,7 @@ std::optional<PartKind> partNamed(std::string_view name) {
 }
 
 void validate(const PartSettings& p) {
+  const Check require{"PartSettings"};
   require(std::isfinite(p.spanLow) && std::isfinite(p.spanHigh) && p.spanLow <= p.spanHigh, "span must be finite, low <= high");
   require(std::isfinite(p.detachCrush) && p.detachCrush > 0.0, "detachCrush must be > 0");
   require(std::isfinite(p.hangCrush) && p.hangCrush >= 0.0 && p.hangCrush <= p.detachCrush, "hangCrush must be in [0, detachCrush]");

@@ -34,7 +34,7 @@ inline int carOfGeom(dGeomID g) { return static_cast<int>(reinterpret_cast<uintp
 // solver artefact, never driving or tumbling.
 inline constexpr double kMaxBodySpin = 40.0;  // rad/s
 
-inline constexpr int kWheels = 4;               // front-left, front-right, rear-left, rear-right
+inline constexpr int kWheels = vocab::kWheels;  // in vocab::Wheel order: front-left, front-right, rear-left, rear-right
 inline constexpr int kBodies = 1 + kWheels;     // chassis first, then the wheels: hash and snapshot order
 
 inline bool isRearWheel(int wheel) { return wheel >= 2; }

@@ -1,5 +1,7 @@
 #include "crumple/physics/vehicle_settings.hpp"
 
+#include "checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,9 +11,8 @@
 namespace crumple::physics {
 namespace {
 
-void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(std::string("VehicleSettings: ") + what);
-}
+// Every part of a car's settings reports as the whole: "VehicleSettings: engine.idleRpm ...".
+constexpr Check require{"VehicleSettings"};
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 bool nonNegative(double x) { return std::isfinite(x) && x >= 0.0; }

@@ -1,5 +1,6 @@
 #include "crumple/physics/world.hpp"
 
+#include "checks.hpp"
 #include "debris.hpp"
 #include "ode_handles.hpp"
 #include "ode_math.hpp"
@@ -65,19 +66,14 @@ glm::dvec3 pointVelocity(dGeomID g, const dReal* point) {
   return toGlm(v);
 }
 
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
 void validate(const WorldSettings& s) {
-  require(std::isfinite(s.stepHz) && s.stepHz > 0.0, "WorldSettings: stepHz must be > 0");
-  require(std::isfinite(s.gravity), "WorldSettings: gravity must be finite");
-  require(s.solverIterations >= 1, "WorldSettings: solverIterations must be >= 1");
-  require(std::isfinite(s.minEventImpulse) && s.minEventImpulse >= 0.0, "WorldSettings: minEventImpulse must be >= 0");
-  require(std::isfinite(s.pairCooldown) && s.pairCooldown >= 0.0, "WorldSettings: pairCooldown must be >= 0");
-  require(s.maxDebris >= 0, "WorldSettings: maxDebris must be >= 0");
+  const Check require{"WorldSettings"};
+  require(std::isfinite(s.stepHz) && s.stepHz > 0.0, "stepHz must be > 0");
+  require(std::isfinite(s.gravity), "gravity must be finite");
+  require(s.solverIterations >= 1, "solverIterations must be >= 1");
+  require(std::isfinite(s.minEventImpulse) && s.minEventImpulse >= 0.0, "minEventImpulse must be >= 0");
+  require(std::isfinite(s.pairCooldown) && s.pairCooldown >= 0.0, "pairCooldown must be >= 0");
+  require(s.maxDebris >= 0, "maxDebris must be >= 0");
 }
 
 double pedal(double x) { return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.0; }
@@ -188,7 +184,8 @@ struct World::Impl {
   }
 
   Pose restPose(const Vehicle& v, glm::dvec3 ground, double heading) const {
-    require(finite(ground) && std::isfinite(heading), "World: car position and heading must be finite");
+    const Check require{"World"};
+    require(finite(ground) && std::isfinite(heading), "car position and heading must be finite");
     return {ground + glm::dvec3{0.0, v.spawnLift, 0.0}, glm::angleAxis(heading, glm::dvec3{0.0, 1.0, 0.0})};
   }
 
@@ -471,8 +468,9 @@ World::World(const WorldSettings& settings) {
 World::~World() = default;
 
 void World::addWall(const StaticBox& box) {
-  require(finite(box.centre) && finite(box.halfExtents) && std::isfinite(box.heading), "World::addWall: values must be finite");
-  require(box.halfExtents.x > 0 && box.halfExtents.y > 0 && box.halfExtents.z > 0, "World::addWall: halfExtents must be > 0");
+  const Check require{"World::addWall"};
+  require(finite(box.centre) && finite(box.halfExtents) && std::isfinite(box.heading), "values must be finite");
+  require(box.halfExtents.x > 0 && box.halfExtents.y > 0 && box.halfExtents.z > 0, "halfExtents must be > 0");
   dGeomID g = dCreateBox(impl_->staticSpace.get(), 2 * box.halfExtents.x, 2 * box.halfExtents.y, 2 * box.halfExtents.z);
   dGeomSetPosition(g, box.centre.x, box.centre.y, box.centre.z);
   dMatrix3 r;
@@ -518,13 +516,15 @@ void World::setCarPose(int car, const Pose& chassis) {
   Vehicle& v = impl_->checked(car);
   const glm::dquat& q = chassis.rotation;
   const double norm = glm::length(q);
-  require(finite(chassis.position) && std::isfinite(norm) && norm > 1e-9, "World::setCarPose: pose must be finite with a non-zero rotation");
+  const Check require{"World::setCarPose"};
+  require(finite(chassis.position) && std::isfinite(norm) && norm > 1e-9, "pose must be finite with a non-zero rotation");
   placeVehicle(v, chassis);
 }
 
 void World::setCarSpeed(int car, double forwardSpeed) {
   Vehicle& v = impl_->checked(car);
-  require(std::isfinite(forwardSpeed), "World::setCarSpeed: speed must be finite");
+  const Check require{"World::setCarSpeed"};
+  require(std::isfinite(forwardSpeed), "speed must be finite");
   setVehicleSpeed(v, forwardSpeed);
 }
 

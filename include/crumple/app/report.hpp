@@ -1,6 +1,7 @@
 #pragma once
 // The run report (--report), JSON; field names are the contract of docs/CONTRACT.md.
 #include "crumple/game/derby.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/vec3.hpp>
 
@@ -30,7 +31,7 @@ struct CarReport {
   int lap = 0;                      // laps completed
   int position = 1;                 // race position, 1 = leading
   bool retired = false;             // out of the race (DNF): lost its wheels
-  std::array<double, 5> crush{};    // m, deepest crush of front, rear, left, right, roof (physics state)
+  std::array<double, vocab::kZones> crush{};    // m, deepest crush of each zone, in vocab::Zone order (physics state)
   double engineLoss = 0.0;          // share of engine power lost, 0..1
   std::array<WheelReport, 4> wheels;  // FL, FR, RL, RR
   int detachedParts = 0;            // body parts torn off since the last repair

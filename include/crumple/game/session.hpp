@@ -6,6 +6,7 @@
 #include "crumple/game/race.hpp"
 #include "crumple/game/track.hpp"
 #include "crumple/physics/world.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/vec3.hpp>
 
@@ -18,23 +19,12 @@
 
 namespace crumple::game {
 
-enum class ScenarioKind {
-  Race,    // the circuit, AI opponents, laps
-  Headon,  // cars 0 and 1 drive into each other at `speed` closing speed
-  Pileup,  // 8 cars (or opponents + 1) converge in a walled arena and keep ramming
-  Wall,    // car 0 drives into a wall at `speed`
-  Tbone,   // car 0 drives into the side of car 1 (standing across its path) at `speed`
-  Rear,    // car 0 drives into the rear of car 1 (standing ahead of it) at `speed`
-  Pull,    // car 0 clips a post with its front-left corner at `speed` (0: passes it), then drives
-           // straight with the steering centred: does the damage pull it to one side?
-  Arena,   // 12 cars (or opponents + 1) start on a spiral and ram the pile in the middle one by one
-  Swipe,   // car 0 runs into a long wall at `angle` to it, its front-left corner first, and slides along
-  Derby,   // a demolition derby: 8 cars (or opponents + 1) in a walled arena, the last one driving wins
-};
+// The scenarios and their names: crumple/vocab.hpp.
+using ScenarioKind = vocab::ScenarioKind;
 
-// "race", "headon", "pileup", "wall", "tbone", "rear", "pull", "arena", "swipe", "derby"; nullopt for
-// anything else.
+// A name of vocab::kScenarioNames ("race", "headon", ...); nullopt for anything else.
 std::optional<ScenarioKind> parseScenarioKind(const std::string& name);
+// "?" for a number that is no scenario.
 const char* scenarioName(ScenarioKind kind);
 
 // m/s, the closing speed a scenario runs at unless one is asked for: 30, and 23 for the pull test,

@@ -7,6 +7,7 @@
 // axis and come in any unit). The fitted car's frame is the game's car-local frame: +X left, +Y up,
 // +Z forward, metres, origin at the centre of the lower-body collision box.
 #include "crumple/model/model.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
@@ -25,9 +26,6 @@ enum class Axis { PlusX, MinusX, PlusZ, MinusZ };
 std::optional<Axis> parseAxis(const std::string& text);
 const char* axisName(Axis axis);
 
-// Crush zones of the car, in the order of CarFit::zoneStiffness.
-inline constexpr std::array<const char*, 5> kZoneNames{"front", "rear", "left", "right", "roof"};
-
 // How to fit a car; every field may be left to the model (from a sidecar file or the command line).
 struct FitSettings {
   std::optional<Axis> forward;          // file axis the front faces; none: wheel/part names, else the shape
@@ -35,7 +33,7 @@ struct FitSettings {
   std::optional<double> mass;           // kg, > 0; none: from the collision body's volume
   // Names of nodes (or meshes) that are the car's wheels; empty: found by name, material or shape.
   std::vector<std::string> wheelNodes;
-  std::optional<std::array<double, 5>> zoneStiffness;  // N/m, > 0, per zone of kZoneNames
+  std::optional<std::array<double, vocab::kZones>> zoneStiffness;  // N/m, > 0, per zone of vocab::kZoneNames
   double refineEdge = 0.06;             // m, edges of the body longer than this are split at load
   size_t refineBudget = 120000;         // vertices the refined body may have at most
 };
@@ -77,7 +75,7 @@ struct CarFit {
   std::array<FittedWheel, 4> wheels;  // front-left, front-right, rear-left, rear-right
   int modelWheels = 0;            // wheels that came from the model: 0 or 4
   double mass = 0.0;              // kg, chassis without wheels
-  std::optional<std::array<double, 5>> zoneStiffness;  // N/m, from FitSettings when given
+  std::optional<std::array<double, vocab::kZones>> zoneStiffness;  // N/m, from FitSettings when given
   size_t verticesLoaded = 0;      // every vertex in the file, wheels included
   size_t vertices = 0;            // the deformable body after refinement (wheels out)
   // m, [width, height, length] of the collision body (lower box and cabin together).

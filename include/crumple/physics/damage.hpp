@@ -11,17 +11,20 @@
 //
 // Plain data and pure functions, no ODE: the world calls them, tests call them directly.
 // Units: metres, kilograms, seconds, joules, N/m. Car-local frame: +X left, +Y up, +Z forward.
+#include "crumple/vocab.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
 
 namespace crumple::physics {
 
-enum class Zone { Front, Rear, Left, Right, Roof };
-inline constexpr int kZones = 5;
-inline constexpr int kCrushBins = 24;  // samples of a zone's crush across its span
+// The crush zones, their names and sample count: crumple/vocab.hpp.
+using Zone = vocab::Zone;
+inline constexpr int kZones = vocab::kZones;
+inline constexpr int kCrushBins = vocab::kCrushSamples;  // samples of a zone's crush across its span
 
-const char* zoneName(Zone zone);  // "front", "rear", "left", "right", "roof"
+const char* zoneName(Zone zone);  // vocab::kZoneNames: "front", "rear", "left", "right", "roof"
 
 struct CrashSettings {
   // N/m over the whole span of the zone. Front 1 MN/m: a 1.2 t car crushes ~0.5 m at Δv = 15 m/s,
@@ -88,7 +91,7 @@ struct WheelDamage {
 
 struct DamageState {
   std::array<ZoneCrush, kZones> zones;
-  std::array<WheelDamage, 4> wheels;  // front-left, front-right, rear-left, rear-right
+  std::array<WheelDamage, vocab::kWheels> wheels;  // front-left, front-right, rear-left, rear-right
   double engineLoss = 0.0;            // share of engine power lost, 0..1 (radiator, engine mounts)
   uint32_t detachedPartMask = 0;      // body parts torn off, a bit per PartKind (parts.hpp)
   int detachedParts = 0;              // how many: the bits set in detachedPartMask

@@ -3,6 +3,7 @@
 // hangs on the car and how much crush under it tears it off. Plain data, no ODE.
 // Units: metres, kilograms. Car-local frame: +X left, +Y up, +Z forward, origin at the lower box's centre.
 #include "crumple/physics/damage.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/vec3.hpp>
 
@@ -13,22 +14,11 @@
 
 namespace crumple::physics {
 
-enum class PartKind {
-  FrontBumper,
-  RearBumper,
-  Bonnet,
-  Boot,
-  DoorFrontLeft,
-  DoorFrontRight,
-  DoorRearLeft,
-  DoorRearRight,
-  MirrorLeft,
-  MirrorRight,
-};
-inline constexpr int kPartKinds = 10;
+// The parts and the model nodes that draw them: crumple/vocab.hpp.
+using PartKind = vocab::PartKind;
+inline constexpr int kPartKinds = vocab::kPartKinds;
 
-// The model node each kind is drawn by: "front_bumper", "rear_bumper", "hood", "boot", "door_fl",
-// "door_fr", "door_rl", "door_rr", "mirror_l", "mirror_r".
+// vocab::kPartNames: "front_bumper", "rear_bumper", "hood", "boot", "door_fl", ...
 const char* partName(PartKind kind);
 // The kind a node of that name (any case) is; nullopt for any other name.
 std::optional<PartKind> partNamed(std::string_view name);

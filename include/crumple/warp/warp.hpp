@@ -8,6 +8,8 @@
 //
 // No Ogre, no ODE, no GL: positions in, positions out, plus the vertex ranges that changed.
 // x86-64 only: the per-vertex and per-triangle arithmetic is SSE2 (the x86-64 baseline).
+#include "crumple/vocab.hpp"
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -74,10 +76,10 @@ struct WarpSettings {
 // to T per contact.
 inline constexpr float kDrawnBoundsPadding = 0.30f;
 
-// The faces crush is drawn on, in physics' zone order.
-enum class CrushFace { Front, Rear, Left, Right, Roof };
-inline constexpr int kCrushFaces = 5;
-inline constexpr int kCrushSamples = 24;
+// The faces crush is drawn on are physics' crush zones (crumple/vocab.hpp), in the same order.
+using CrushFace = vocab::Zone;
+inline constexpr int kCrushFaces = vocab::kZones;
+inline constexpr int kCrushSamples = vocab::kCrushSamples;
 
 // One face's crush as physics computed it, in the car-local frame. The lateral axis runs across the
 // face (x for front and rear, z for the sides and the roof); "across" is height (x on the roof).
