@@ -22,15 +22,16 @@ struct Box {
   float x, y, w, h;  // pixels, relative to the diagram's top-left corner
 };
 
-// Body 60 x 116 px between wheel columns 12 px wide; zones in physics' order: front, rear, left,
-// right, roof. The car's left is the viewer's left (seen from above, front up).
+// Body 60 x 116 px between wheel columns 12 px wide; zones and wheels in the vocabulary's order
+// (front, rear, left, right, roof; front-left, front-right, rear-left, rear-right). The car's left
+// is the viewer's left (seen from above, front up).
 constexpr Box kBody{14.0f, 4.0f, 60.0f, 116.0f};
-constexpr std::array<Box, 5> kZones{{{18.0f, 6.0f, 52.0f, 20.0f},
+constexpr std::array<Box, vocab::kZones> kZoneBoxes{{{18.0f, 6.0f, 52.0f, 20.0f},
                                      {18.0f, 98.0f, 52.0f, 20.0f},
                                      {16.0f, 28.0f, 11.0f, 68.0f},
                                      {61.0f, 28.0f, 11.0f, 68.0f},
                                      {31.0f, 44.0f, 26.0f, 36.0f}}};
-constexpr std::array<Box, 4> kWheels{{{0.0f, 18.0f, 11.0f, 24.0f},
+constexpr std::array<Box, vocab::kWheels> kWheelBoxes{{{0.0f, 18.0f, 11.0f, 24.0f},
                                       {77.0f, 18.0f, 11.0f, 24.0f},
                                       {0.0f, 82.0f, 11.0f, 24.0f},
                                       {77.0f, 82.0f, 11.0f, 24.0f}}};
@@ -50,11 +51,11 @@ DamageDiagramPanel::DamageDiagramPanel(Ogre::OverlayContainer& parent, float x, 
   // draws before its children: the zones are children of the body's backing.
   Ogre::OverlayContainer* body = panel(*frame_, "crumple/hud/damage/body", kBody.x, kBody.y, kBody.w, kBody.h, kBacking);
   for (size_t z = 0; z < zones_.size(); ++z) {
-    const Box& b = kZones[z];
+    const Box& b = kZoneBoxes[z];
     zones_[z] = panel(*body, "crumple/hud/damage/zone" + std::to_string(z), b.x - kBody.x, b.y - kBody.y, b.w, b.h, kUndamaged);
   }
   for (size_t w = 0; w < tyres_.size(); ++w) {
-    const Box& b = kWheels[w];
+    const Box& b = kWheelBoxes[w];
     const std::string name = "crumple/hud/damage/wheel" + std::to_string(w);
     Ogre::OverlayContainer* wheel = panel(*frame_, name, b.x, b.y, b.w, b.h, std::nullopt);
     tyres_[w] = panel(*wheel, name + "/tyre", 0.0f, 0.0f, b.w, b.h, kTyre);

@@ -3,6 +3,7 @@
 // left on the left) in overlay panels: five zones coloured green -> yellow -> red by crush, four
 // wheels, a missing one drawn as an empty red outline.
 #include "crumple/render/effects.hpp"
+#include "crumple/vocab.hpp"
 
 #include <Overlay/OgreOverlayContainer.h>
 
@@ -36,9 +37,9 @@ class DamageDiagramPanel {
 
   ColourMaterial colourMaterial_;
   Ogre::OverlayContainer* frame_ = nullptr;  // places the pieces; draws nothing itself
-  std::array<Ogre::OverlayContainer*, 5> zones_{};
-  std::array<Ogre::OverlayContainer*, 4> tyres_{};     // a present wheel: solid black
-  std::array<Ogre::OverlayContainer*, 4> outlines_{};  // a missing one: a red outline
+  std::array<Ogre::OverlayContainer*, vocab::kZones> zones_{};
+  std::array<Ogre::OverlayContainer*, vocab::kWheels> tyres_{};   // a present wheel: solid black
+  std::array<Ogre::OverlayContainer*, vocab::kWheels> outlines_{};  // a missing one: a red outline
 };
 
 }  // namespace crumple::render

@@ -1,6 +1,7 @@
 // The game's command line (docs/CONTRACT.md): every bad value is a one-line error naming its option;
 // good ones land in the right fields; the defaults are the documented ones.
 #include "crumple/app/options.hpp"
+#include "crumple/vocab.hpp"
 
 #include <gtest/gtest.h>
 
@@ -212,6 +213,26 @@ TEST(Options, WindowedRunWithScreenshotAndEveryScenario) {
   result = parseOptions({"--help"});
   EXPECT_EQ(result.error, "");
   EXPECT_TRUE(result.options.help);
+}
+
+// Every scenario the vocabulary names is parsed by --scenario and printed back by scenarioName
+// under the same name; --help and the parser's refusal list all of them, in the table's order.
+TEST(Options, EveryScenarioNameRoundTripsThroughTheParserAndThePrinter) {
+  std::string listed;
+  for (const vocab::ScenarioKind kind : vocab::kScenarioNames.all()) {
+    const std::string name = vocab::kScenarioNames[kind];
+    const ParseResult result = parseOptions({"--scenario", name});
+    ASSERT_EQ(result.error, "") << name;
+    EXPECT_EQ(result.options.scenario.kind, kind) << name;
+    EXPECT_TRUE(result.options.scenarioGiven) << name;
+    EXPECT_EQ(game::scenarioName(result.options.scenario.kind), name);
+    EXPECT_EQ(game::parseScenarioKind(game::scenarioName(kind)), kind) << name;
+    listed += (listed.empty() ? "" : "|") + name;
+  }
+  EXPECT_EQ(listed, "race|headon|pileup|wall|tbone|rear|pull|arena|swipe|derby");
+  EXPECT_NE(usage().find("  --scenario " + listed + "   "), std::string::npos) << usage();
+  EXPECT_EQ(parseOptions({"--scenario", "Race"}).error, "--scenario: expected " + listed + ", got 'Race'");
+  EXPECT_STREQ(game::scenarioName(vocab::ScenarioKind(vocab::kScenarioNames.size())), "?");
 }
 
 TEST(Options, GameOptionsLandAndDecideTheMenu) {

@@ -4,6 +4,7 @@
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
 #include "crumple/physics/glass.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
@@ -275,6 +276,33 @@ TEST(Protocol, WelcomeCarriesEveryScenario) {
   net::Welcome past;
   past.scenario = game::ScenarioKind(kinds);
   EXPECT_EQ(decode(encode(past)).error, "unknown scenario " + std::to_string(kinds) + " in Welcome");
+}
+
+// Every scenario of the vocabulary, by the enum value, survives encode and decode with the rest of
+// the Welcome intact; the first number past the table is refused.
+TEST(Protocol, WelcomeRoundTripsEveryScenarioOfTheVocabulary) {
+  ASSERT_EQ(vocab::kScenarioNames.size(), 10u);
+  for (const vocab::ScenarioKind kind : vocab::kScenarioNames.all()) {
+    net::Welcome sent;
+    sent.car = 1;
+    sent.cars = 3;
+    sent.scenario = kind;
+    sent.speed = kind == vocab::ScenarioKind::Pull ? 0.0 : 17.5;
+    sent.laps = 4;
+    sent.seed = 77;
+    const net::Decoded decoded = decode(encode(sent));
+    ASSERT_TRUE(decoded.ok()) << vocab::kScenarioNames[kind] << ": " << decoded.error;
+    const net::Welcome got = std::get<net::Welcome>(std::get<net::Message>(decoded.message));
+    EXPECT_EQ(got.scenario, kind) << vocab::kScenarioNames[kind];
+    EXPECT_EQ(got.car, sent.car);
+    EXPECT_EQ(got.cars, sent.cars);
+    EXPECT_EQ(got.speed, sent.speed);
+    EXPECT_EQ(got.laps, sent.laps);
+    EXPECT_EQ(got.seed, sent.seed);
+  }
+  net::Welcome past;
+  past.scenario = vocab::ScenarioKind(vocab::kScenarioNames.size());
+  EXPECT_EQ(decode(encode(past)).error, "unknown scenario 10 in Welcome");
 }
 
 TEST(Protocol, EveryTruncationIsRefused) {

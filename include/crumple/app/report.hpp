@@ -33,7 +33,7 @@ struct CarReport {
   bool retired = false;             // out of the race (DNF): lost its wheels
   std::array<double, vocab::kZones> crush{};    // m, deepest crush of each zone, in vocab::Zone order (physics state)
   double engineLoss = 0.0;          // share of engine power lost, 0..1
-  std::array<WheelReport, 4> wheels;  // FL, FR, RL, RR
+  std::array<WheelReport, vocab::kWheels> wheels;  // in vocab::Wheel order: FL, FR, RL, RR
   int detachedParts = 0;            // body parts torn off since the last repair
   std::vector<std::string> partsOff;  // their node names, in physics::PartKind order
   std::vector<std::string> broken;    // windows and lamps shattered, in physics::Pane order

@@ -72,7 +72,7 @@ struct CarFit {
   std::string forwardFrom;        // why: "option", "names", "shape" or "glTF convention"
   Box lowerBody;                  // the collision box below the belt line; its centre is the origin
   Box cabin;                      // the greenhouse above the belt line; zero half extents when none
-  std::array<FittedWheel, 4> wheels;  // front-left, front-right, rear-left, rear-right
+  std::array<FittedWheel, vocab::kWheels> wheels;  // in vocab::Wheel order: front-left, front-right, rear-left, rear-right
   int modelWheels = 0;            // wheels that came from the model: 0 or 4
   double mass = 0.0;              // kg, chassis without wheels
   std::optional<std::array<double, vocab::kZones>> zoneStiffness;  // N/m, from FitSettings when given

@@ -20,6 +20,7 @@
 // Units: metres, seconds, radians, server steps (1/120 s each by default).
 #include "crumple/game/session.hpp"
 #include "crumple/physics/world.hpp"
+#include "crumple/vocab.hpp"
 
 #include <array>
 #include <cstdint>
@@ -86,7 +87,7 @@ struct Input {
 // One car as a snapshot carries it; wheel poses are in the chassis frame.
 struct CarSnapshot {
   physics::Pose chassis;
-  std::array<physics::Pose, 4> wheels;  // chassis-local
+  std::array<physics::Pose, vocab::kWheels> wheels;  // chassis-local
   glm::dvec3 velocity{0.0};             // m/s, world
   int gear = 1;
   double rpm = 0.0;

@@ -6,6 +6,7 @@
 #include "crumple/physics/damage.hpp"
 #include "crumple/physics/parts.hpp"
 #include "crumple/physics/vehicle_settings.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -32,7 +33,7 @@ struct Pose {
 
 struct VehicleState {
   Pose chassis;                 // world pose of the chassis box centre
-  std::array<Pose, 4> wheels;   // front-left, front-right, rear-left, rear-right
+  std::array<Pose, vocab::kWheels> wheels;  // in vocab::Wheel order: front-left, front-right, rear-left, rear-right
   glm::dvec3 velocity{0.0};     // m/s, world
   double speed = 0.0;           // m/s, signed along the car's forward axis
   int gear = 1;                 // 1.. forward, -1 reverse
@@ -40,8 +41,8 @@ struct VehicleState {
   double steerAngle = 0.0;      // rad, front wheels
   // m/s, how fast each tyre's contact patch slides over the ground (0 when rolling true or in the
   // air): for tyre smoke, skid marks and squeal.
-  std::array<double, 4> wheelSlip{};
-  std::array<bool, 4> wheelOnGround{};
+  std::array<double, vocab::kWheels> wheelSlip{};
+  std::array<bool, vocab::kWheels> wheelOnGround{};
 };
 
 // One contact point of an impact, for one car. A car-car contact yields one event per car.

@@ -2,6 +2,8 @@
 // What the effects draw in one frame, as plain data: sparks, smoke and skid marks in world space
 // (metres, seconds, +Y up), and the HUD's damage diagram. app fills these from physics state; the
 // renderer only draws them, so nothing here can feed back into the simulation.
+#include "crumple/vocab.hpp"
+
 #include <glm/vec3.hpp>
 
 #include <array>
@@ -57,8 +59,8 @@ struct EffectsSettings {
 struct DamageDiagram {
   // Share of each zone's crumple depth that is crushed, 0..1, in physics' zone order: front, rear,
   // left, right, roof.
-  std::array<float, 5> crush{};
-  std::array<bool, 4> wheelMissing{};  // front-left, front-right, rear-left, rear-right
+  std::array<float, vocab::kZones> crush{};
+  std::array<bool, vocab::kWheels> wheelMissing{};  // in vocab::Wheel order
 };
 
 }  // namespace crumple::render

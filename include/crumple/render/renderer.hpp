@@ -4,6 +4,7 @@
 #include "crumple/model/model.hpp"
 #include "crumple/render/effects.hpp"
 #include "crumple/warp/warp.hpp"
+#include "crumple/vocab.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
@@ -55,7 +56,7 @@ struct LoosePiece {
 // body that have come off (a bit per piece: not drawn on the body) with where they lie.
 struct CarPoses {
   VisualPose body;
-  std::array<VisualPose, 4> wheels;
+  std::array<VisualPose, vocab::kWheels> wheels;
   uint32_t piecesOff = 0;
   std::vector<LoosePiece> loosePieces;
   // Windows and lamps shattered, a bit each in this order: headlight left (+x), headlight right,
