@@ -9,13 +9,14 @@ namespace crumple::game {
 
 namespace {
 
-double wrapAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
+// An angle as a turn in [-pi, pi].
+double remainderAngle(double a) { return std::remainder(a, 2.0 * M_PI); }
 
 glm::dvec2 groundOf(const glm::dvec3& p) { return {p.x, p.z}; }
 
 // Steering input that turns a car at `heading` towards `direction`, and the angle between them.
 double steerTowards(double heading, const glm::dvec2& direction, double gain, double* angleOut = nullptr) {
-  const double angle = wrapAngle(headingOf(direction) - heading);
+  const double angle = remainderAngle(headingOf(direction) - heading);
   if (angleOut) *angleOut = angle;
   return std::clamp(gain * angle, -1.0, 1.0);
 }
@@ -183,7 +184,7 @@ physics::VehicleInput AiDriver::drive(const DriverView& view) {
   const glm::dvec2 aimPoint = aim.point + left * lineOffset;
   double aimAngle = 0.0;
   const double steer = steerTowards(heading, aimPoint - position, profile_.steerGain, &aimAngle);
-  const bool turnedAround = std::abs(wrapAngle(headingOf(track_.sampleAt(here.distance).tangent) - heading)) > 2.0;
+  const bool turnedAround = std::abs(remainderAngle(headingOf(track_.sampleAt(here.distance).tangent) - heading)) > 2.0;
 
   if (recovery_.update(speed, true, turnedAround, view.dt)) {
     input.brake = 1.0;  // held brake at standstill selects reverse
@@ -244,12 +245,12 @@ physics::VehicleInput PullAutopilot::drive(const DriverView& view) {
     return input;
   }
   if (time_ < windowStart + timing_.window) {
-    turned_ += wrapAngle(heading - lastHeading_);  // unwrapped, so a full spin still counts
+    turned_ += remainderAngle(heading - lastHeading_);  // unwrapped, so a full spin still counts
     lastHeading_ = heading;
     holdSpeed(input, view.self.speed, timing_.windowSpeed);
     return input;  // steering centred
   }
-  if (!windowOver_) turned_ += wrapAngle(heading - lastHeading_);
+  if (!windowOver_) turned_ += remainderAngle(heading - lastHeading_);
   windowOver_ = true;
   return stopping(view.self.speed);
 }

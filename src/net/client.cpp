@@ -7,7 +7,6 @@ namespace crumple::net {
 
 namespace {
 constexpr size_t kSnapshotsKept = 16;  // 0.8 s at 20 Hz: far more than interpolation needs
-constexpr int kEventsPerPoll = 256;
 
 }  // namespace
 

@@ -6,8 +6,6 @@
 namespace crumple::net {
 
 namespace {
-// Events handled per poll at most, so a flood of packets cannot keep the simulation from stepping.
-constexpr int kEventsPerPoll = 256;
 
 // The zones of `now` whose crush differs from `before` (DamageEntry::zones).
 uint8_t changedZones(const physics::DamageState& before, const physics::DamageState& now) {

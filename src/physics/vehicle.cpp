@@ -30,7 +30,7 @@ void setBodyAtRest(dBodyID b, const BodyPose& p) {
   dBodySetTorque(b, 0, 0, 0);
 }
 
-bool finite(const dReal* v, int n) {
+bool allFinite(const dReal* v, int n) {
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) return false;
   return true;
@@ -380,7 +380,7 @@ bool isSane(dBodyID b) {
   const dReal* p = dBodyGetPosition(b);
   const dReal* lin = dBodyGetLinearVel(b);
   const dReal* ang = dBodyGetAngularVel(b);
-  if (!finite(p, 3) || !finite(dBodyGetQuaternion(b), 4) || !finite(lin, 3) || !finite(ang, 3)) return false;
+  if (!allFinite(p, 3) || !allFinite(dBodyGetQuaternion(b), 4) || !allFinite(lin, 3) || !allFinite(ang, 3)) return false;
   return length3(p) <= kMaxSanePosition && length3(lin) <= kMaxSaneSpeed && length3(ang) <= kMaxSaneSpin;
 }
 

@@ -1,5 +1,7 @@
 #include "effects.hpp"
 
+#include "ogre_math.hpp"
+
 #include <OgreParticleAffector.h>
 #include <OgreParticleSystemRenderer.h>
 
@@ -17,8 +19,6 @@ constexpr float kSmokeGrowth = 0.9f;     // m/s a puff's diameter grows
 constexpr float kSmokeFade = 0.35f;      // opacity lost per second
 constexpr float kSkidHeight = 0.045f;    // m above y = 0: over the road (0.01), kerbs and start line (0.03)
 const Ogre::AxisAlignedBox kWorldBounds({-5000.0f, -50.0f, -5000.0f}, {5000.0f, 500.0f, 5000.0f});
-
-Ogre::Vector3 toOgre(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 
 // A soft round spot, white with alpha falling smoothly to the rim: one texture for sparks and smoke.
 Ogre::TexturePtr makePuffTexture() {

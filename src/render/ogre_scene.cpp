@@ -3,6 +3,7 @@
 #include "crumple/files/atomic_output.hpp"
 #include "crumple/files/bounded_read.hpp"
 #include "crumple/render/window.hpp"
+#include "ogre_math.hpp"
 #include "shadow_receiver.hpp"
 #include "textures.hpp"
 
@@ -33,7 +34,6 @@ class ShaderGeneratorListener : public Ogre::MaterialManager::Listener {
 };
 
 Ogre::ColourValue toColour(const glm::vec4& c) { return Ogre::ColourValue(c.r, c.g, c.b, c.a); }
-Ogre::Vector3 toOgre(const glm::vec3& v) { return {v.x, v.y, v.z}; }
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include "crumple/render/window.hpp"
 #include "effects.hpp"
+#include "ogre_math.hpp"
 #include "ogre_scene.hpp"
 
 #include <Ogre.h>
@@ -21,9 +22,6 @@ using model::Image;
 using model::ModelPart;
 
 namespace {
-
-Ogre::Vector3 toOgre(const glm::vec3& v) { return {v.x, v.y, v.z}; }
-Ogre::Quaternion toOgre(const glm::quat& q) { return {q.w, q.x, q.y, q.z}; }
 
 constexpr size_t kVec3Bytes = sizeof(float) * 3;
 

@@ -12,8 +12,6 @@ namespace crumple::warp::detail {
 
 namespace {
 
-bool isFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 [[noreturn]] void reject(const std::string& reason) { throw std::invalid_argument(reason); }
 
 void checkMesh(const SurfaceMesh& mesh) {

@@ -9,10 +9,13 @@
 #include "simd.hpp"
 #include "topology.hpp"
 
+#include <cmath>
 #include <span>
 #include <vector>
 
 namespace crumple::warp::detail {
+
+inline bool isFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // What one change did, grown in a local and stored once at the end: as members, bounds and the
 // displacement bound are re-read and re-written around every position store. Passed by value,

@@ -14,8 +14,6 @@ namespace {
 // vertices outside the box.
 constexpr float kCellsPerTolerance = 4.0f;
 
-bool isFinite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 // The paper's rule for one vertex, fixed before the first vertex is visited, so both candidate
 // enumerations run the very same arithmetic (x = current position, c = contact, u = direction):
 // a neighbour when |c_i - x_i| < T_i on every axis (anyAxis: on at least one), moved by

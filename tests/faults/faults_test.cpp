@@ -8,6 +8,7 @@
 #include "crumple/app/report.hpp"
 #include "crumple/game/session.hpp"
 #include "crumple/app/car_setup.hpp"
+#include "finite.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -33,9 +34,6 @@ const warp::SurfaceMesh& carMesh() {
   }();
   return mesh;
 }
-
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // The settings of --mode paper, whose bodies CarBodies::apply dents event by event.
 warp::WarpSettings paperSettings() {

@@ -3,6 +3,7 @@
 // ModelError or in a sound body, never in a crash, a NaN or an exception the game does not expect.
 #include "crumple/model/car_fit.hpp"
 #include "crumple/warp/warp.hpp"
+#include "finite.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,8 +18,6 @@ namespace crumple {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 std::vector<fs::path> fuzzFindings() {
   std::vector<fs::path> files;

@@ -6,14 +6,14 @@
 namespace crumple::game {
 namespace {
 
-constexpr double kDt = 1.0 / 60.0;
+constexpr double kInputFrame = 1.0 / 60.0;
 
 class Mapper : public ::testing::Test {
  protected:
   // Holds `state` for `seconds`, returns the last input.
   physics::VehicleInput hold(const ControlState& state, double seconds) {
-    physics::VehicleInput input = mapper.update(state, kDt);
-    for (double t = kDt; t < seconds - 1e-9; t += kDt) input = mapper.update(state, kDt);
+    physics::VehicleInput input = mapper.update(state, kInputFrame);
+    for (double t = kInputFrame; t < seconds - 1e-9; t += kInputFrame) input = mapper.update(state, kInputFrame);
     return input;
   }
   InputMapper mapper;
@@ -22,17 +22,17 @@ class Mapper : public ::testing::Test {
 TEST_F(Mapper, HeldKeyRampsSteeringInsteadOfSnapping) {
   ControlState left;
   left.left = true;
-  const double first = mapper.update(left, kDt).steer;
+  const double first = mapper.update(left, kInputFrame).steer;
   EXPECT_GT(first, 0.0);
   EXPECT_LT(first, 0.2) << "one frame of a key must not give (nearly) full lock";
-  const double second = mapper.update(left, kDt).steer;
+  const double second = mapper.update(left, kInputFrame).steer;
   EXPECT_GT(second, first);
   EXPECT_DOUBLE_EQ(hold(left, 1.0).steer, 1.0);  // full lock once held long enough
 
   mapper = InputMapper{};  // a fresh mapper, centred
   ControlState right;
   right.right = true;
-  EXPECT_LT(hold(right, 2.0 * kDt).steer, 0.0);
+  EXPECT_LT(hold(right, 2.0 * kInputFrame).steer, 0.0);
   EXPECT_DOUBLE_EQ(hold(right, 1.0).steer, -1.0);
 }
 
@@ -41,7 +41,7 @@ TEST_F(Mapper, ReleasingTheKeyReturnsToCentre) {
   left.left = true;
   ASSERT_DOUBLE_EQ(hold(left, 1.0).steer, 1.0);
   const ControlState none;
-  const double afterOneFrame = mapper.update(none, kDt).steer;
+  const double afterOneFrame = mapper.update(none, kInputFrame).steer;
   EXPECT_LT(afterOneFrame, 1.0);
   EXPECT_GT(afterOneFrame, 0.0) << "the return is a ramp too";
   EXPECT_DOUBLE_EQ(hold(none, 1.0).steer, 0.0) << "exactly centred, no drift left over";
@@ -57,27 +57,27 @@ TEST_F(Mapper, PadValuesPassThrough) {
   pad.padSteer = -0.37;
   pad.padThrottle = 0.62;
   pad.padBrake = 0.25;
-  const physics::VehicleInput input = mapper.update(pad, kDt);  // no ramp for analogue input
+  const physics::VehicleInput input = mapper.update(pad, kInputFrame);  // no ramp for analogue input
   EXPECT_DOUBLE_EQ(input.steer, -0.37);
   EXPECT_DOUBLE_EQ(input.throttle, 0.62);
   EXPECT_DOUBLE_EQ(input.brake, 0.25);
   EXPECT_FALSE(input.handbrake);
   pad.padSteer = 0.0;
-  EXPECT_DOUBLE_EQ(mapper.update(pad, kDt).steer, 0.0);
+  EXPECT_DOUBLE_EQ(mapper.update(pad, kInputFrame).steer, 0.0);
 }
 
 TEST_F(Mapper, KeysAreAllOrNothingForPedals) {
   ControlState keys;
   keys.accelerate = true;
   keys.handbrake = true;
-  physics::VehicleInput input = mapper.update(keys, kDt);
+  physics::VehicleInput input = mapper.update(keys, kInputFrame);
   EXPECT_DOUBLE_EQ(input.throttle, 1.0);
   EXPECT_DOUBLE_EQ(input.brake, 0.0);
   EXPECT_TRUE(input.handbrake);
   keys = {};
   keys.brake = true;
   keys.padThrottle = 0.3;  // a pad and a key together: the stronger wins
-  input = mapper.update(keys, kDt);
+  input = mapper.update(keys, kInputFrame);
   EXPECT_DOUBLE_EQ(input.brake, 1.0);
   EXPECT_DOUBLE_EQ(input.throttle, 0.3);
 }

@@ -10,7 +10,7 @@
 namespace crumple::game {
 namespace {
 
-constexpr double kDt = 1.0 / 120.0;
+constexpr double kDerbyStep = 1.0 / 120.0;
 
 std::vector<DerbyCarInput> standing(int cars) {
   std::vector<DerbyCarInput> in(static_cast<size_t>(cars));
@@ -38,15 +38,15 @@ TEST(DerbyRules, StuckOnlyAfterTenSecondsOfTryingWithinAMetre) {
   StuckWatch watch(1.0, 10.0);
   double t = 0.0;
   // Trying, creeping 0.5 m in the first 9.9 s: not yet.
-  for (; t < 9.9; t += kDt) EXPECT_FALSE(watch.update({0.05 * t, 0.0}, true, kDt));
+  for (; t < 9.9; t += kDerbyStep) EXPECT_FALSE(watch.update({0.05 * t, 0.0}, true, kDerbyStep));
   // Idle for a while: idling is not trying, the clock does not run.
-  for (int i = 0; i < 2000; ++i) EXPECT_FALSE(watch.update({0.5, 0.0}, false, kDt));
+  for (int i = 0; i < 2000; ++i) EXPECT_FALSE(watch.update({0.5, 0.0}, false, kDerbyStep));
   bool stuck = false;
-  for (int i = 0; i < 24 && !stuck; ++i) stuck = watch.update({0.5, 0.0}, true, kDt);
+  for (int i = 0; i < 24 && !stuck; ++i) stuck = watch.update({0.5, 0.0}, true, kDerbyStep);
   EXPECT_TRUE(stuck);
   // A car that keeps getting a metre further each few seconds is never stuck.
   StuckWatch moving(1.0, 10.0);
-  for (int i = 0; i < 120 * 60; ++i) EXPECT_FALSE(moving.update({0.5 * i * kDt, 0.0}, true, kDt));
+  for (int i = 0; i < 120 * 60; ++i) EXPECT_FALSE(moving.update({0.5 * i * kDerbyStep, 0.0}, true, kDerbyStep));
 }
 
 TEST(DerbyRules, OrderScoresAndTheLastCarStandingWins) {

@@ -11,7 +11,7 @@
 namespace crumple::game {
 namespace {
 
-constexpr double kDt = 1.0 / 60.0;
+constexpr double kRaceFrame = 1.0 / 60.0;
 
 class RaceOnDefaultTrack : public ::testing::Test {
  protected:
@@ -29,9 +29,9 @@ class RaceOnDefaultTrack : public ::testing::Test {
   // Steps the race with every car on its path until `seconds` of simulated time have passed.
   void run(Race& race, const std::vector<Path>& paths, double seconds) {
     std::vector<glm::dvec2> positions(paths.size());
-    for (; clock + kDt <= seconds + 1e-9; clock += kDt) {
-      for (size_t i = 0; i < paths.size(); ++i) positions[i] = pointAt(paths[i].distance(clock + kDt), paths[i].lateral(clock + kDt));
-      race.update(kDt, positions);
+    for (; clock + kRaceFrame <= seconds + 1e-9; clock += kRaceFrame) {
+      for (size_t i = 0; i < paths.size(); ++i) positions[i] = pointAt(paths[i].distance(clock + kRaceFrame), paths[i].lateral(clock + kRaceFrame));
+      race.update(kRaceFrame, positions);
     }
   }
 
@@ -61,8 +61,8 @@ TEST_F(RaceOnDefaultTrack, ALapIsCreditedAfterTheWholeLoopWithItsSimulatedTime) 
   ASSERT_EQ(race.cars()[0].lapsCompleted, 1);
   // From the start signal to crossing the line, standing start behind it: (L + grid) / speed.
   const double expected = (L + grid) / speed;
-  EXPECT_NEAR(race.cars()[0].lastLap, expected, 2.0 * kDt);
-  EXPECT_NEAR(race.cars()[0].bestLap, expected, 2.0 * kDt);
+  EXPECT_NEAR(race.cars()[0].lastLap, expected, 2.0 * kRaceFrame);
+  EXPECT_NEAR(race.cars()[0].bestLap, expected, 2.0 * kRaceFrame);
   RecordProperty("lap_time_s", std::to_string(race.cars()[0].lastLap));
 }
 
@@ -146,7 +146,7 @@ TEST_F(RaceOnDefaultTrack, FinishesAfterTheSetNumberOfLaps) {
   run(race, {fast, slow}, fastDone);
   EXPECT_TRUE(race.cars()[0].finished);
   EXPECT_EQ(race.cars()[0].lapsCompleted, 2);
-  EXPECT_NEAR(race.cars()[0].finishTime, (2.0 * L + 10.0) / 50.0, 2.0 * kDt);
+  EXPECT_NEAR(race.cars()[0].finishTime, (2.0 * L + 10.0) / 50.0, 2.0 * kRaceFrame);
   EXPECT_FALSE(race.cars()[1].finished);
   EXPECT_FALSE(race.finished());
 
@@ -211,7 +211,7 @@ TEST_F(RaceOnDefaultTrack, AResetCarIsNotCreditedForTheJump) {
     ASSERT_EQ(race.cars()[0].nextCheckpoint, 1);
     // 20 m further in one update: short enough to count as driving, unless the car was put there.
     if (reset) race.carReset(0);
-    race.update(kDt, {pointAt(gate + 10.0, 0.0)});
+    race.update(kRaceFrame, {pointAt(gate + 10.0, 0.0)});
     EXPECT_EQ(race.cars()[0].nextCheckpoint, reset ? 1 : 2) << (reset ? "after a reset" : "driven");
   }
 }

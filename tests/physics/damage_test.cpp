@@ -2,6 +2,7 @@
 // crashes in the world (crush grows with speed, the body gets shorter, the wheels and engine follow).
 #include "crumple/physics/damage.hpp"
 #include "crumple/physics/world.hpp"
+#include "wall_crash.hpp"
 
 #include <gtest/gtest.h>
 
@@ -101,25 +102,6 @@ TEST(CrashModel, BadSettingsAreRefusedByName) {
 }
 
 // ---- crashes in the world ------------------------------------------------------------------------
-
-constexpr double kPi = std::numbers::pi;
-
-void run(World& w, double seconds) {
-  for (int i = 0, n = int(std::lround(seconds / w.stepSeconds())); i < n; ++i) w.step();
-}
-
-// Car 0 drives into a wall at `speed`; returns the world after the crash has settled.
-struct WallCrash {
-  World world;
-  explicit WallCrash(double speed, const VehicleSettings& car = {}, const WorldSettings& settings = {}) : world(settings) {
-    world.addWall({{0.0, 0.75, 20.5}, {10.0, 0.75, 0.5}, 0.0});  // its face at z = 20
-    world.addCar(car, {0.0, 0.0, 20.0 - car.chassisHalfExtents.z - 5.0}, 0.0);
-    run(world, 0.3);
-    world.setCarSpeed(0, speed);
-    run(world, 1.5);
-  }
-  const ZoneCrush& zone(Zone z) const { return world.damage(0).zone(z); }
-};
 
 TEST(Crashes, WallCrushGrowsWithSpeedAndMatchesTheModel) {
   const VehicleSettings car;

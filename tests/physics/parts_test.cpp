@@ -2,6 +2,7 @@
 // cleared, in the hash) and repair.
 #include "crumple/physics/parts.hpp"
 #include "crumple/physics/world.hpp"
+#include "wall_crash.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,10 +14,6 @@
 namespace crumple::physics {
 namespace {
 
-void run(World& w, double seconds) {
-  for (int i = 0, n = int(seconds * 120.0 + 0.5); i < n; ++i) w.step();
-}
-
 constexpr std::array<PartKind, kPartKinds> kEveryPart{PartKind::FrontBumper,   PartKind::RearBumper,     PartKind::Bonnet,
                                                       PartKind::Boot,          PartKind::DoorFrontLeft,  PartKind::DoorFrontRight,
                                                       PartKind::DoorRearLeft,  PartKind::DoorRearRight,  PartKind::MirrorLeft,
@@ -27,19 +24,6 @@ VehicleSettings carWithEveryPart() {
   car.parts = defaultParts(car, kEveryPart);
   return car;
 }
-
-// The car drives into a wall whose face is at z = 20 m, as in the crash tests, and lies there 1.5 s.
-struct WallCrash {
-  World world;
-  WallCrash(double speed, const VehicleSettings& car, const WorldSettings& settings = {}) : world(settings) {
-    world.addWall({{0.0, 0.75, 20.5}, {10.0, 0.75, 0.5}, 0.0});
-    world.addCar(car, {0.0, 0.0, 20.0 - car.chassisHalfExtents.z - 5.0}, 0.0);
-    run(world, 0.3);
-    world.setCarSpeed(0, speed);
-    run(world, 1.5);
-  }
-  bool off(PartKind kind) const { return world.damage(0).detachedPartMask & partBit(kind); }
-};
 
 TEST(Parts, NamesAreTheModelsNodeNames) {
   EXPECT_STREQ(partName(PartKind::Bonnet), "hood");

@@ -1,5 +1,6 @@
 // Physics tests: everything runs on simulated time (fixed steps), so every figure is reproducible.
 #include "crumple/physics/world.hpp"
+#include "wall_crash.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,13 +18,7 @@
 namespace crumple::physics {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 int steps(const World& w, double seconds) { return static_cast<int>(std::lround(seconds / w.stepSeconds())); }
-
-void run(World& w, double seconds) {
-  for (int i = 0, n = steps(w, seconds); i < n; ++i) w.step();
-}
 
 glm::dvec3 forwardOf(const VehicleState& s) { return s.chassis.rotation * glm::dvec3{0, 0, 1}; }
 glm::dvec3 upOf(const VehicleState& s) { return s.chassis.rotation * glm::dvec3{0, 1, 0}; }

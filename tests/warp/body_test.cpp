@@ -16,13 +16,13 @@ namespace crumple::warp {
 namespace {
 
 // 1 cm sheet of 81 x 81 vertices, facing +Z, the contact on its centre vertex.
-constexpr int kSide = 80;
-constexpr float kSpacing = 0.01f;
+constexpr int kSheetSide = 80;
+constexpr float kSheetSpacing = 0.01f;
 const Impact kHit{{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 8000.0f};
 
 TEST(Body, BelowMinimumAndFarAwayLeaveNoTrace) {
   const WarpSettings s;
-  DeformableBody body(test::sheet(kSide, kSide, kSpacing), s);
+  DeformableBody body(test::sheet(kSheetSide, kSheetSide, kSheetSpacing), s);
   body.takeDirtyRanges();
   EXPECT_EQ(body.applyImpact({kHit.point, kHit.direction, s.minImpulse * 0.99f}).status,
             ImpactStatus::BelowMinimum);
@@ -78,7 +78,7 @@ TEST(Body, KeepsTheMeshsTrianglesInTheOrderOfTheirLowestCorner) {
 }
 
 TEST(Body, BoundsContainEveryPositionAndGrowOutward) {
-  DeformableBody body(test::sheet(kSide, kSide, kSpacing), WarpSettings{});
+  DeformableBody body(test::sheet(kSheetSide, kSheetSide, kSheetSpacing), WarpSettings{});
   const Bounds rest = body.bounds();
   for (int a = 0; a < 3; ++a) {
     EXPECT_NEAR(rest.min[a], a < 2 ? -0.4f : 0.0f, 1e-6f);
@@ -125,8 +125,8 @@ TEST(Body, RepairRestoresPositionsAndOriginalNormalsExactly) {
 }
 
 TEST(Body, DirectionLengthDoesNotMatter) {
-  DeformableBody unit(test::sheet(kSide, kSide, kSpacing), WarpSettings{});
-  DeformableBody scaled(test::sheet(kSide, kSide, kSpacing), WarpSettings{});
+  DeformableBody unit(test::sheet(kSheetSide, kSheetSide, kSheetSpacing), WarpSettings{});
+  DeformableBody scaled(test::sheet(kSheetSide, kSheetSide, kSheetSpacing), WarpSettings{});
   unit.applyImpact(kHit);
   scaled.applyImpact({kHit.point, {0.0f, 0.0f, -25.0f}, kHit.impulse});
   EXPECT_TRUE(std::equal(unit.positions().begin(), unit.positions().end(), scaled.positions().begin()));

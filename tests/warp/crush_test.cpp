@@ -17,18 +17,6 @@ namespace {
 // A car-sized ellipsoid: 1.8 m wide, 1.4 m high, 4.2 m long, ~7k vertices with seam and pole welds.
 SurfaceMesh carShell() { return test::ellipsoid(60, 120, {0.9f, 0.7f, 2.1f}); }
 
-// A front crush of `depth` m across the whole width; hits over the whole height.
-CrushState frontCrush(float depth) {
-  CrushState s;
-  FaceCrush& f = s.faces[int(CrushFace::Front)];
-  std::fill(std::begin(f.depth), std::end(f.depth), depth);
-  f.spanLow = -0.9f;
-  f.spanHigh = 0.9f;
-  f.hitLow = -0.7f;
-  f.hitHigh = 0.7f;
-  return s;
-}
-
 float frontmost(std::span<const glm::vec3> positions) {
   float z = -1e9f;
   for (const glm::vec3& p : positions) z = std::max(z, p.z);
@@ -37,7 +25,7 @@ float frontmost(std::span<const glm::vec3> positions) {
 
 TEST(Crush, TheFaceMovesInByTheCrushAndNothingMovesOutward) {
   DeformableBody body(carShell(), WarpSettings{});
-  const ImpactOutcome outcome = body.applyCrush(frontCrush(0.6f));
+  const ImpactOutcome outcome = body.applyCrush(test::frontCrush(0.6f));
   ASSERT_EQ(outcome.status, ImpactStatus::Applied);
   EXPECT_GT(outcome.verticesMoved, 0u);
   // The nose (the pole at z = 2.1) is pushed back by exactly the crush.
@@ -52,7 +40,7 @@ TEST(Crush, OnlyVerticesWithinReachMove) {
   const WarpSettings settings;
   DeformableBody body(carShell(), settings);
   constexpr float kCrush = 0.5f;
-  body.applyCrush(frontCrush(kCrush));
+  body.applyCrush(test::frontCrush(kCrush));
   // Reach behind the face: crush + band + bandPerCrush * crush.
   const float reach = kCrush + settings.crush.band + settings.crush.bandPerCrush * kCrush;
   size_t inside = 0;
@@ -69,7 +57,7 @@ TEST(Crush, OnlyVerticesWithinReachMove) {
 }
 
 TEST(Crush, AnOffsetCrushLeavesTheOtherHalfAlone) {
-  CrushState state = frontCrush(0.0f);
+  CrushState state = test::frontCrush(0.0f);
   FaceCrush& front = state.faces[int(CrushFace::Front)];
   for (int i = kCrushSamples / 2; i < kCrushSamples; ++i) front.depth[i] = 0.5f;  // x > 0: the left half
   DeformableBody body(carShell(), WarpSettings{});
@@ -92,7 +80,7 @@ TEST(Crush, AnOffsetCrushLeavesTheOtherHalfAlone) {
 
 TEST(Crush, HitsLowDownLeaveTheTopAlone) {
   const WarpSettings settings;
-  CrushState state = frontCrush(0.4f);
+  CrushState state = test::frontCrush(0.4f);
   FaceCrush& front = state.faces[int(CrushFace::Front)];
   front.hitLow = -0.7f;
   front.hitHigh = -0.3f;
@@ -107,7 +95,7 @@ TEST(Crush, HitsLowDownLeaveTheTopAlone) {
 }
 
 TEST(Crush, IndexedAndBruteForceAgreeBitForBit) {
-  CrushState state = frontCrush(0.7f);
+  CrushState state = test::frontCrush(0.7f);
   FaceCrush& left = state.faces[int(CrushFace::Left)];
   left.spanLow = -2.1f;
   left.spanHigh = 2.1f;
@@ -217,8 +205,8 @@ TEST(Crush, RedrawsOfEveryFaceOfTwoAtOnceAndOfOddSpansMatchRecomputingEverything
 
 TEST(Crush, TheBodyDependsOnTheStateNotOnHowItGrew) {
   DeformableBody stepwise(carShell(), WarpSettings{}), direct(carShell(), WarpSettings{});
-  for (float c : {0.1f, 0.35f, 0.2f, 0.8f}) stepwise.applyCrush(frontCrush(c));  // also a shallower one in between
-  direct.applyCrush(frontCrush(0.8f));
+  for (float c : {0.1f, 0.35f, 0.2f, 0.8f}) stepwise.applyCrush(test::frontCrush(c));  // also a shallower one in between
+  direct.applyCrush(test::frontCrush(0.8f));
   for (size_t v = 0; v < direct.vertexCount(); ++v) {
     ASSERT_EQ(stepwise.positions()[v], direct.positions()[v]) << "vertex " << v;
     ASSERT_EQ(stepwise.normals()[v], direct.normals()[v]) << "vertex " << v;
@@ -276,8 +264,8 @@ TEST(Crush, ACopyDrawsAsABodyBuiltFromTheMeshAndApartFromItsOriginal) {
   DeformableBody original(carShell(), WarpSettings{});
   DeformableBody copy(original);
   DeformableBody built(carShell(), WarpSettings{});
-  copy.applyCrush(frontCrush(0.5f));
-  built.applyCrush(frontCrush(0.5f));
+  copy.applyCrush(test::frontCrush(0.5f));
+  built.applyCrush(test::frontCrush(0.5f));
   ASSERT_EQ(copy.movedVertexCount(), built.movedVertexCount());
   EXPECT_GT(copy.movedVertexCount(), 0u);
   for (size_t v = 0; v < copy.vertexCount(); ++v) {
@@ -288,9 +276,9 @@ TEST(Crush, ACopyDrawsAsABodyBuiltFromTheMeshAndApartFromItsOriginal) {
   // A copy of a dented body carries its dents, and what is done to it stays with it.
   DeformableBody dentedCopy(copy);
   DeformableBody dentedBuilt(carShell(), WarpSettings{});
-  dentedBuilt.applyCrush(frontCrush(0.5f));
-  ASSERT_GT(dentedCopy.applyCrush(frontCrush(0.8f)).verticesMoved, 0u);
-  dentedBuilt.applyCrush(frontCrush(0.8f));
+  dentedBuilt.applyCrush(test::frontCrush(0.5f));
+  ASSERT_GT(dentedCopy.applyCrush(test::frontCrush(0.8f)).verticesMoved, 0u);
+  dentedBuilt.applyCrush(test::frontCrush(0.8f));
   for (size_t v = 0; v < copy.vertexCount(); ++v) {
     ASSERT_EQ(dentedCopy.positions()[v], dentedBuilt.positions()[v]) << "vertex " << v;
     ASSERT_EQ(copy.positions()[v], built.positions()[v]) << "the copied body changed, vertex " << v;
@@ -299,7 +287,7 @@ TEST(Crush, ACopyDrawsAsABodyBuiltFromTheMeshAndApartFromItsOriginal) {
 
 TEST(Crush, WeldedDuplicatesMoveTogether) {
   DeformableBody body(carShell(), WarpSettings{});
-  body.applyCrush(frontCrush(0.9f));
+  body.applyCrush(test::frontCrush(0.9f));
   const std::span<const glm::vec3> rest = body.restPositions(), now = body.positions();
   size_t pairs = 0;
   for (size_t a = 0; a < body.vertexCount(); ++a)
@@ -314,7 +302,7 @@ TEST(Crush, WeldedDuplicatesMoveTogether) {
 TEST(Crush, FoldsStayWithinTheStretchBound) {
   DeformableBody body(carShell(), WarpSettings{});
   EXPECT_EQ(body.maxEdgeStretch(), 1.0f);
-  body.applyCrush(frontCrush(1.1f));
+  body.applyCrush(test::frontCrush(1.1f));
   EXPECT_GT(body.maxEdgeStretch(), 1.0f) << "folds lengthen some edges";
   EXPECT_LE(body.maxEdgeStretch(), 3.0f);
   EXPECT_EQ(DeformableBody(carShell(), WarpSettings{}).maxAreaStretch(), 1.0f);
@@ -325,7 +313,7 @@ TEST(Crush, FoldsStayWithinTheStretchBound) {
 
 TEST(Crush, BadStatesAreRejectedAndLeaveTheBodyAlone) {
   DeformableBody body(carShell(), WarpSettings{});
-  CrushState nan = frontCrush(0.3f), negative = frontCrush(0.3f), span = frontCrush(0.3f);
+  CrushState nan = test::frontCrush(0.3f), negative = test::frontCrush(0.3f), span = test::frontCrush(0.3f);
   nan.faces[0].depth[3] = std::numeric_limits<float>::quiet_NaN();
   negative.faces[2].depth[0] = -0.1f;
   span.faces[1].spanHigh = std::numeric_limits<float>::infinity();
@@ -337,12 +325,12 @@ TEST(Crush, BadStatesAreRejectedAndLeaveTheBodyAlone) {
 
 TEST(Crush, RepairRestoresAndTheSameStateDrawsAgain) {
   DeformableBody body(carShell(), WarpSettings{});
-  body.applyCrush(frontCrush(0.5f));
+  body.applyCrush(test::frontCrush(0.5f));
   const std::vector<glm::vec3> crushed(body.positions().begin(), body.positions().end());
   body.repair();
   for (size_t v = 0; v < body.vertexCount(); ++v) ASSERT_EQ(body.positions()[v], body.restPositions()[v]);
   EXPECT_EQ(body.maxEdgeStretch(), 1.0f);
-  body.applyCrush(frontCrush(0.5f));
+  body.applyCrush(test::frontCrush(0.5f));
   for (size_t v = 0; v < body.vertexCount(); ++v) ASSERT_EQ(body.positions()[v], crushed[v]);
 }
 

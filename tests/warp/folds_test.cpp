@@ -20,17 +20,6 @@ constexpr float kNose = 2.1f;  // m, the front of the test shells (+z)
 // A car-sized ellipsoid, dense enough along its length to resolve folds of a few centimetres.
 SurfaceMesh denseShell() { return test::ellipsoid(240, 120, {0.9f, 0.7f, kNose}); }
 
-CrushState frontCrush(float depth, float spanLow = -0.9f, float spanHigh = 0.9f) {
-  CrushState s;
-  FaceCrush& f = s.faces[int(CrushFace::Front)];
-  std::fill(std::begin(f.depth), std::end(f.depth), depth);
-  f.spanLow = spanLow;
-  f.spanHigh = spanHigh;
-  f.hitLow = -0.7f;
-  f.hitHigh = 0.7f;
-  return s;
-}
-
 struct Ridge {
   float z, rise;  // crushed position along the length, m; rise above the rest surface, m
 };
@@ -55,7 +44,7 @@ std::vector<Ridge> bonnetRidges(const DeformableBody& body, float degrees = 0.0f
 // Along the centre line and two lines 15 degrees either side of it (about 0.25 m at the front).
 TEST(Folds, RidgesAlongTheBonnetDifferInSpacingAndHeight) {
   DeformableBody body(denseShell(), WarpSettings{});
-  body.applyCrush(frontCrush(0.8f));
+  body.applyCrush(test::frontCrush(0.8f));
   std::vector<float> spacing, rise;
   for (float degrees : {-15.0f, 0.0f, 15.0f}) {
     const std::vector<Ridge> ridges = bonnetRidges(body, degrees);
@@ -77,7 +66,7 @@ TEST(Folds, TheBonnetBucklesHighestAtItsWeakLine) {
   for (const glm::vec3& p : mesh.positions) behind.push_back(kNose - p.z);
   const FoldField field({2, 0, 1}, int(CrushFace::Front), mesh.positions, behind, CrushLook{});
   DeformableBody body(mesh, WarpSettings{});
-  body.applyCrush(frontCrush(0.8f));
+  body.applyCrush(test::frontCrush(0.8f));
   const std::vector<Ridge> ridges = bonnetRidges(body);
   ASSERT_FALSE(ridges.empty());
   const Ridge highest = *std::max_element(ridges.begin(), ridges.end(), [](const Ridge& a, const Ridge& b) { return a.rise < b.rise; });
@@ -155,7 +144,7 @@ TEST(Folds, BodiesOfAnySizeGetFiniteFolds) {
 // areas stretch past the contract's bound of 3.
 TEST(Folds, AnOffsetCrushStaysWithinTheEdgeAndAreaBounds) {
   DeformableBody body(denseShell(), WarpSettings{});
-  CrushState state = frontCrush(0.0f);
+  CrushState state = test::frontCrush(0.0f);
   for (int i = 0; i < kCrushSamples; ++i)
     state.faces[int(CrushFace::Front)].depth[i] = 0.9f * std::clamp(float(i - 8) / 8.0f, 0.0f, 1.0f);
   body.applyCrush(state);

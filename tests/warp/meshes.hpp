@@ -4,7 +4,9 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <cstdint>
 #include <numbers>
 
@@ -72,6 +74,19 @@ inline SurfaceMesh ellipsoid(int rows, int columns, glm::vec3 radii) {
     }
   }
   return mesh;
+}
+
+// A front crush of `depth` m, even across the span (the whole width by default); hits over the
+// whole height.
+inline CrushState frontCrush(float depth, float spanLow = -0.9f, float spanHigh = 0.9f) {
+  CrushState s;
+  FaceCrush& f = s.faces[int(CrushFace::Front)];
+  std::fill(std::begin(f.depth), std::end(f.depth), depth);
+  f.spanLow = spanLow;
+  f.spanHigh = spanHigh;
+  f.hitLow = -0.7f;
+  f.hitHigh = 0.7f;
+  return s;
 }
 
 }  // namespace crumple::warp::test

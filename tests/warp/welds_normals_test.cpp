@@ -14,21 +14,21 @@
 namespace crumple::warp {
 namespace {
 
-constexpr int kSide = 60;
-constexpr float kSpacing = 0.01f;
+constexpr int kSplitSide = 60;
+constexpr float kSplitSpacing = 0.01f;
 constexpr int kSeam = 30;  // the column through the sheet's centre
 
 // Grid point (i, j) of the split sheet: the seam column has two copies, (first, second).
 uint32_t splitVertex(int i, int j, bool second = false) {
-  const int perRow = kSide + 2;
+  const int perRow = kSplitSide + 2;
   return uint32_t(j * perRow + (i < kSeam ? i : i == kSeam ? i + (second ? 1 : 0) : i + 1));
 }
-uint32_t wholeVertex(int i, int j) { return uint32_t(j * (kSide + 1) + i); }
+uint32_t wholeVertex(int i, int j) { return uint32_t(j * (kSplitSide + 1) + i); }
 
 TEST(Welds, SplitSheetDentsExactlyLikeTheUnsplitOne) {
-  DeformableBody split(test::sheet(kSide, kSide, kSpacing, kSeam), WarpSettings{});
-  DeformableBody whole(test::sheet(kSide, kSide, kSpacing), WarpSettings{});
-  ASSERT_EQ(split.vertexCount(), whole.vertexCount() + kSide + 1);
+  DeformableBody split(test::sheet(kSplitSide, kSplitSide, kSplitSpacing, kSeam), WarpSettings{});
+  DeformableBody whole(test::sheet(kSplitSide, kSplitSide, kSplitSpacing), WarpSettings{});
+  ASSERT_EQ(split.vertexCount(), whole.vertexCount() + kSplitSide + 1);
   // On the seam, and beside it, obliquely, twice: the duplicates must never drift apart.
   for (const Impact& impact : {Impact{{0.0f, 0.0f, 0.0f}, {0.3f, 0.0f, -1.0f}, 9000.0f},
                                Impact{{0.03f, 0.05f, -0.05f}, {0.0f, 0.2f, -1.0f}, 20000.0f}}) {
@@ -36,12 +36,12 @@ TEST(Welds, SplitSheetDentsExactlyLikeTheUnsplitOne) {
     whole.applyImpact(impact);
   }
   int seamMoved = 0;
-  for (int j = 0; j <= kSide; ++j) {
+  for (int j = 0; j <= kSplitSide; ++j) {
     const uint32_t a = splitVertex(kSeam, j), b = splitVertex(kSeam, j, true);
     EXPECT_EQ(split.positions()[a], split.positions()[b]) << j;
     EXPECT_EQ(split.normals()[a], split.normals()[b]) << j;
     seamMoved += split.positions()[a] != split.restPositions()[a];
-    for (int i = 0; i <= kSide; ++i) {
+    for (int i = 0; i <= kSplitSide; ++i) {
       EXPECT_EQ(split.positions()[splitVertex(i, j)], whole.positions()[wholeVertex(i, j)]);
       EXPECT_EQ(split.normals()[splitVertex(i, j)], whole.normals()[wholeVertex(i, j)]);
     }
@@ -93,7 +93,7 @@ std::vector<glm::vec3> referenceNormals(const DeformableBody& body) {
 TEST(Normals, AreAreaWeightedNormalsOfTheDentedSurface) {
   // No normals given: the body starts from computed ones, so after any dent every normal must
   // match a full recomputation, touched or not.
-  SurfaceMesh mesh = test::sheet(kSide, kSide, kSpacing, kSeam);
+  SurfaceMesh mesh = test::sheet(kSplitSide, kSplitSide, kSplitSpacing, kSeam);
   mesh.normals.clear();
   DeformableBody body(std::move(mesh), WarpSettings{});
   body.applyImpact({{0.0f, 0.0f, 0.0f}, {0.3f, 0.0f, -1.0f}, 9000.0f});
@@ -112,7 +112,7 @@ TEST(Normals, AreAreaWeightedNormalsOfTheDentedSurface) {
 }
 
 TEST(Normals, RingOutsideTheDentIsRecomputedButUnmovedVerticesFarAwayKeepTheirs) {
-  SurfaceMesh mesh = test::sheet(kSide, kSide, kSpacing);
+  SurfaceMesh mesh = test::sheet(kSplitSide, kSplitSide, kSplitSpacing);
   for (glm::vec3& n : mesh.normals) n = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));  // loaded, not computed
   WarpSettings s;
   s.tolerance.x = 0.095f;  // the rim falls between grid columns
@@ -120,8 +120,8 @@ TEST(Normals, RingOutsideTheDentIsRecomputedButUnmovedVerticesFarAwayKeepTheirs)
   body.applyImpact({{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, 9000.0f});
   // Along +x, 9 columns out moves, 10 columns out does not but shares triangles with column 9, so
   // its normal is recomputed; column 11 shares triangles only with unmoved vertices.
-  const uint32_t ring = wholeVertex(kSeam + 10, kSide / 2);
-  const uint32_t far = wholeVertex(kSeam + 11, kSide / 2);
+  const uint32_t ring = wholeVertex(kSeam + 10, kSplitSide / 2);
+  const uint32_t far = wholeVertex(kSeam + 11, kSplitSide / 2);
   EXPECT_NE(body.positions()[ring - 1], body.restPositions()[ring - 1]);
   EXPECT_EQ(body.positions()[ring], body.restPositions()[ring]);
   EXPECT_NE(body.normals()[ring], mesh.normals[ring]);

@@ -34,6 +34,10 @@ struct Timeouts {
 
 using PeerId = uint32_t;
 
+// Events a server or a player handles per poll at most, so that a flood of packets cannot keep the
+// simulation from stepping.
+inline constexpr int kEventsPerPoll = 256;
+
 // A server's defence against connections that never become players: a flood of ENet CONNECT
 // datagrams would otherwise hold every peer slot half-open for ENet's 30 s timeout.
 struct ConnectionGuard {
