@@ -46,7 +46,7 @@ struct Names {
   }
 };
 
-// Counts the names from the list, so that a table can be no shorter than it is written.
+// A table as long as the names written: no entry is left empty.
 template <class Kind, class... Spelling>
 constexpr Names<Kind, sizeof...(Spelling)> names(Spelling... spelling) {
   return {{spelling...}};
