@@ -33,6 +33,9 @@ add_library(crumple_app
   user_settings.cpp
   loop.cpp
   frame_turns.cpp
+  frame_profile.cpp
+  race_simulation.cpp
+  race_view.cpp
   race_screen.cpp
   race_history.cpp
   sound_feed.cpp

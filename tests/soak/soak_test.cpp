@@ -1,4 +1,4 @@
-// Soak: the pile-up scenario wired as the windowed game wires it (src/app/race_screen.cpp: Session ->
+// Soak: the pile-up scenario wired as the windowed game wires it (src/app/race_simulation.cpp: Session ->
 // damage state -> CarBodies' crush redraws handed to the helper thread, then settled -> dirty
 // ranges), run for a long stretch of simulated carnage. Every body vertex, normal and physics value
 // stays finite, no triangle edge stretches past the contract's bound, every body ends equal to a
