@@ -4,6 +4,7 @@
 add_library(crumple_core
   options.cpp
   report.cpp
+  race_report.cpp
   car_bodies.cpp
   worker_pool.cpp
   car_setup.cpp
@@ -24,7 +25,8 @@ if(CRUMPLE_SERVER_ONLY)
   return()
 endif()
 
-# The game: one loop (loop.cpp) over a stack of screens: menu, race, pause and results, instant replay.
+# The game: the loop (loop.cpp) over a stack of screens: menu, race, pause and results, instant replay;
+# the network runs (net_game.cpp).
 add_library(crumple_app
   visuals.cpp
   effects_feed.cpp

@@ -1,6 +1,7 @@
 #include "frame_profile.hpp"
 
 #include "crumple/files/atomic_output.hpp"
+#include "race_source.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -41,8 +42,7 @@ void FrameProfile::endFrame(double ms, double swapMs, double cpuMs, const Deform
 }
 
 void FrameProfile::fill(RunReport& r, double wallSeconds) const {
-  r.frames = frames();
-  r.fps = wallSeconds > 0.0 ? double(r.frames) / wallSeconds : 0.0;
+  reportFrames(r, frames(), wallSeconds);
   r.frameP50 = percentile(frameMs_, 50.0);
   r.frameP99 = percentile(frameMs_, 99.0);
   r.deformCpuMs += uploadMs_;

@@ -1,7 +1,8 @@
 #pragma once
-// Private to app: the one loop every run goes through, windowed or headless. It owns what lives as long
-// as the run (window, input, mixer, the player's settings and records, prepared cars) and the stack of
-// screens; screens ask it for the next screen, which takes over after the frame.
+// Private to app: the loop local races, crashes and replays go through, windowed or headless (network
+// runs keep their own: net_game.cpp, net_serve.cpp). It owns what lives as long as the run (window,
+// input, mixer, the player's settings and records, prepared cars) and the stack of screens; screens
+// ask it for the next screen, which takes over after the frame.
 #include "crumple/app/car_setup.hpp"
 #include "crumple/app/options.hpp"
 #include "crumple/app/user_settings.hpp"

@@ -229,12 +229,6 @@ class OwnCar {
   std::vector<int> delays_;  // frames, per change timed
 };
 
-std::string speedText(const physics::VehicleState& car) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, car.gear < 0 ? "R" : std::to_string(car.gear).c_str());
-  return text;
-}
-
 // The window of crumple --serve: watches the race, following --follow.
 class ServerWindow : public ServerWatch {
  public:
@@ -364,21 +358,43 @@ struct ClientRace {
   bool watched = false;  // it watched a race to its end: the next race has a car for it
 };
 
+// A player's race as its report reads it: the server's scenario never stepped, every car as drawn
+// from the snapshots and the damage messages.
+class PlayerSource : public RaceSource {
+ public:
+  PlayerSource(const PreparedCar& car, const net::Client& client, const game::Session& scene, const CarBodies& bodies, const DamageFeed& feed,
+               const std::vector<net::CarSnapshot>& drawn)
+      : car_(car), client_(client), scene_(scene), bodies_(bodies), feed_(feed), drawn_(drawn) {}
+  const game::Session& session() const override { return scene_; }
+  const CarBodies& bodies() const override { return bodies_; }
+  const PreparedCar& preparedCar(int) const override { return car_; }
+  BodyDrawing drawing() const override { return {client_.welcome().deform, client_.welcome().naiveWarp}; }
+  CarFacts carFacts(int car) const override {
+    const physics::VehicleState state = drawn_.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn_[size_t(car)]);
+    const char* driver = car == client_.welcome().car ? "me" : (client_.remoteCars() >> car & 1u) ? "remote" : "ai";
+    return {state.chassis.position, &feed_.damage()[size_t(car)], 0, driver};
+  }
+  bool hasPhysics() const override { return false; }
+  double simSeconds() const override { return std::max(0.0, client_.drawStep()) / client_.welcome().stepHz; }
+  std::optional<game::DerbyResult> derbyResult() const override { return client_.derby(); }
+
+ private:
+  const PreparedCar& car_;
+  const net::Client& client_;
+  const game::Session& scene_;
+  const CarBodies& bodies_;
+  const DamageFeed& feed_;
+  const std::vector<net::CarSnapshot>& drawn_;
+};
+
 void writeClientReport(const Options& options, const PreparedCar& car, net::Client& client, const game::Session& scene,
                        const CarBodies& bodies, const DamageFeed& feed, const std::vector<net::CarSnapshot>& drawn, long frames,
                        double wallSeconds, double cpu, const OwnCar& own) {
-  const std::vector<physics::DamageState>& damage = feed.damage();
   const DentLog& dentLog = feed.dents();
   const net::Welcome& welcome = client.welcome();
   const net::ClientStats stats = client.stats();
-  RunReport r = baseReport(options, {welcome.deform, welcome.naiveWarp}, welcome.scenario, welcome.seed, frames, wallSeconds, bodies);
-  r.simSeconds = std::max(0.0, client.drawStep()) / welcome.stepHz;
-  for (int i = 0; i < welcome.cars; ++i) {
-    const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
-    const char* driver = i == welcome.car ? "me" : (client.remoteCars() >> i & 1u) ? "remote" : "ai";
-    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
-  }
-  if (client.derby()) addDerby(r, *client.derby());
+  RunReport r = raceReport(PlayerSource(car, client, scene, bodies, feed, drawn));
+  reportFrames(r, frames, wallSeconds);
   NetReport n;
   n.role = "client";
   if (welcome.car != net::kWatching) n.car = welcome.car;

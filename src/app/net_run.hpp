@@ -9,6 +9,7 @@
 #include "crumple/net/host.hpp"
 #include "crumple/net/protocol.hpp"
 #include "frame_clock.hpp"
+#include "race_source.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -28,20 +29,7 @@ net::Hello helloFor(const warp::DeformableBody& restBody, bool unattended);
 // The car of a network race, or nullopt after one line on stderr (`program`: "crumple", ...).
 std::optional<PreparedCar> networkCar(const Options& options, const char* program);
 
-// How a network race's bodies are drawn: the server's --no-deform and --warp, which its players take
-// from the Welcome. The mode is the crush's alone (networkCar).
-struct BodyDrawing {
-  bool deform = true;
-  bool naive = false;  // --warp naive: every vertex tested on each redraw, whole bodies uploaded
-};
-BodyDrawing drawingOf(const Options& options);
-
-// One car's line of the report, from what this process has: its state and its drawn body.
-CarReport carReport(const game::Session& scene, const PreparedCar& car, const CarBodies& bodies, int index,
-                    const physics::VehicleState& state, const physics::DamageState& damage, std::string driver);
-// The fields every network run's report has.
-RunReport baseReport(const Options& options, const BodyDrawing& drawing, game::ScenarioKind kind, uint32_t seed, long frames,
-                     double wallSeconds, const CarBodies& bodies);
+// The fields of a network run's report beyond raceReport()'s (race_source.hpp).
 void fillTraffic(NetReport& n, double seconds, uint64_t received, uint64_t sent);
 // `cpu` s of CPU time over `wallSeconds` of `frames` frames.
 void fillCpu(NetReport& n, double cpu, double wallSeconds, long frames);

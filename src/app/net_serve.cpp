@@ -35,37 +35,6 @@ std::optional<PreparedCar> networkCar(const Options& options, const char* progra
   return prepareCarOrSay(options.carPath, options.car);
 }
 
-CarReport carReport(const game::Session& scene, const PreparedCar& car, const CarBodies& bodies, int index,
-                    const physics::VehicleState& state, const physics::DamageState& damage, std::string driver) {
-  CarReport c = bodyReport(bodies.body(index), car.fit, damage);
-  c.name = scene.carName(index);
-  c.world = state.chassis.position;
-  c.position = index + 1;
-  c.driver = std::move(driver);
-  return c;
-}
-
-BodyDrawing drawingOf(const Options& options) { return {options.deform, options.warpPath == WarpPath::Naive}; }
-
-RunReport baseReport(const Options& options, const BodyDrawing& drawing, game::ScenarioKind kind, uint32_t seed, long frames,
-                     double wallSeconds, const CarBodies& bodies) {
-  RunReport r;
-  r.frames = frames;
-  r.fps = wallSeconds > 0.0 ? double(frames) / wallSeconds : 0.0;
-  r.scenario = game::scenarioName(kind);
-  r.seed = seed;
-  r.deformEnabled = drawing.deform;
-  r.deformMode = warpModeName(options.warp.mode);
-  r.warpPath = warpPathName(drawing.naive ? WarpPath::Naive : WarpPath::Indexed);
-  r.deformImpacts = bodies.stats().impacts;
-  r.verticesMoved = bodies.stats().verticesMoved;
-  r.rejectedImpacts = bodies.stats().rejected;
-  r.deformCpuMs = bodies.stats().cpuMs;
-  for (int i = 0; i < bodies.count(); ++i) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies.body(i).maxEdgeStretch()));
-  for (int i = 0; i < bodies.count(); ++i) r.maxAreaStretch = std::max(r.maxAreaStretch, double(bodies.body(i).maxAreaStretch()));
-  return r;
-}
-
 void fillTraffic(NetReport& n, double seconds, uint64_t received, uint64_t sent) {
   n.seconds = seconds;
   n.receivedBytes = (long long)received;
@@ -95,24 +64,37 @@ std::unique_ptr<game::Session> makeSession(const Options& options, const Prepare
   return session;
 }
 
+// The server's race as its report reads it: the authoritative session, every car of one model.
+class ServedSource : public RaceSource {
+ public:
+  ServedSource(const Options& options, const PreparedCar& car, const game::Session& session, const CarBodies& bodies,
+               const std::vector<bool>& remote, const std::vector<long>& impacts)
+      : options_(options), car_(car), session_(session), bodies_(bodies), remote_(remote), impacts_(impacts) {}
+  const game::Session& session() const override { return session_; }
+  const CarBodies& bodies() const override { return bodies_; }
+  const PreparedCar& preparedCar(int) const override { return car_; }
+  BodyDrawing drawing() const override { return drawingOf(options_); }
+  CarFacts carFacts(int car) const override {
+    return {session_.world().car(car).chassis.position, &session_.world().damage(car), impacts_[size_t(car)],
+            remote_[size_t(car)] ? "remote" : "ai"};
+  }
+
+ private:
+  const Options& options_;
+  const PreparedCar& car_;
+  const game::Session& session_;
+  const CarBodies& bodies_;
+  const std::vector<bool>& remote_;
+  const std::vector<long>& impacts_;
+};
+
 RunReport serverReport(const Options& options, const PreparedCar& car, const game::Session& session, const CarBodies& bodies,
                        const net::Server& server, const std::vector<bool>& remote, const std::vector<long>& impacts, long step,
                        double wallSeconds, double cpu) {
   const double stepSeconds = session.world().stepSeconds();
   const long frames = long(double(step) * stepSeconds / kFrameSeconds);
-  RunReport r = baseReport(options, drawingOf(options), session.settings().kind, session.settings().seed, frames, wallSeconds, bodies);
-  r.simSeconds = session.simSeconds();
-  r.nanResets = session.world().nanResets();
-  for (int i = 0; i < session.carCount(); ++i) {
-    r.cars.push_back(carReport(session, car, bodies, i, session.world().car(i), session.world().damage(i), remote[size_t(i)] ? "remote" : "ai"));
-    r.cars.back().impacts = impacts[size_t(i)];
-    if (const game::Race* race = session.race()) {
-      r.cars.back().lap = race->cars()[size_t(i)].lapsCompleted;
-      r.cars.back().position = race->cars()[size_t(i)].position;
-    }
-  }
-  if (const game::Derby* derby = session.derby()) addDerby(r, derby->result());
-  r.stateHash = session.world().stateHash();
+  RunReport r = raceReport(ServedSource(options, car, session, bodies, remote, impacts));
+  reportFrames(r, frames, wallSeconds);
   const net::ServerStats stats = server.stats();
   NetReport n;
   n.role = "server";

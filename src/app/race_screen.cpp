@@ -76,7 +76,7 @@ bool RaceScreen::runOver() const {
 void RaceScreen::writeOutputs(double wallSeconds) {
   simulation_.drawFinalDamage();
   if (!options().reportPath.empty()) {
-    RunReport r = simulation_.report();
+    RunReport r = raceReport(simulation_);
     profile_.fill(r, wallSeconds);
     view_.fill(r);
     writeReport(r, options().reportPath);

@@ -206,40 +206,8 @@ void RaceSimulation::drawFinalDamage() {
 
 void RaceSimulation::leave(long frames) { replay_.finish(frames + options_.fastForward, session_.world().stateHash(), options_.recordPath); }
 
-RunReport RaceSimulation::report() const {
-  RunReport r;
-  r.simSeconds = session_.simSeconds();
-  r.scenario = game::scenarioName(options_.scenario.kind);
-  r.seed = options_.scenario.seed;
-  r.deformEnabled = options_.deform;
-  r.deformMode = warpModeName(options_.warp.mode);
-  r.warpPath = warpPathName(options_.warpPath);
-  const DeformStats& stats = bodies_.stats();
-  r.deformImpacts = stats.impacts;
-  r.verticesMoved = stats.verticesMoved;
-  r.rejectedImpacts = stats.rejected;
-  for (int car = 0; car < bodies_.count(); ++car) r.maxEdgeStretch = std::max(r.maxEdgeStretch, double(bodies_.body(car).maxEdgeStretch()));
-  for (int car = 0; car < bodies_.count(); ++car) r.maxAreaStretch = std::max(r.maxAreaStretch, double(bodies_.body(car).maxAreaStretch()));
-  r.deformCpuMs = stats.cpuMs;
-  r.lagFramesMax = stats.lagFramesMax;
-  r.lod.vertices = {long(bodies_.body(0).vertexCount())};
-  for (const model::LodLevel& level : cars_[0]->model.levels) r.lod.vertices.push_back(level.vertices);
-  r.nanResets = session_.world().nanResets();
-  const game::Race* race = session_.race();
-  for (int car = 0; car < session_.carCount(); ++car) {
-    CarReport c = bodyReport(bodies_.body(car), cars_[size_t(car)]->fit, session_.world().damage(car));
-    c.name = session_.carName(car);
-    c.impacts = impactsPerCar_[size_t(car)];
-    c.world = session_.world().car(car).chassis.position;
-    c.lap = race ? race->cars()[size_t(car)].lapsCompleted : 0;
-    c.position = race ? race->cars()[size_t(car)].position : car + 1;
-    c.retired = race && race->cars()[size_t(car)].retired;
-    c.driftDeg = session_.driftDegrees(car);
-    r.cars.push_back(c);
-  }
-  if (const game::Derby* derby = session_.derby()) addDerby(r, derby->result());
-  r.stateHash = session_.world().stateHash();
-  return r;
+CarFacts RaceSimulation::carFacts(int car) const {
+  return {session_.world().car(car).chassis.position, &session_.world().damage(car), impactsPerCar_[size_t(car)], {}};
 }
 
 }  // namespace crumple::app

@@ -10,6 +10,7 @@
 #include "crumple/game/session.hpp"
 #include "frame_profile.hpp"
 #include "race_history.hpp"
+#include "race_source.hpp"
 
 #include <functional>
 #include <memory>
@@ -62,7 +63,7 @@ struct SimulatedFrame {
   std::vector<physics::ImpactEvent> impacts;
 };
 
-class RaceSimulation {
+class RaceSimulation : public RaceSource {
  public:
   // options: the race's set-up; playback: the replay to play, or null. Throws std::invalid_argument
   // for settings the session or the warp refuse, and for a --follow or replay beyond the cars.
@@ -89,8 +90,11 @@ class RaceSimulation {
   void drawFinalDamage();
 
   const Options& options() const { return options_; }
-  const game::Session& session() const { return session_; }
-  const CarBodies& bodies() const { return bodies_; }
+  const game::Session& session() const override { return session_; }
+  const CarBodies& bodies() const override { return bodies_; }
+  const PreparedCar& preparedCar(int car) const override { return *cars_[size_t(car)]; }
+  BodyDrawing drawing() const override { return drawingOf(options_); }
+  CarFacts carFacts(int car) const override;
   const std::vector<std::shared_ptr<const PreparedCar>>& cars() const { return cars_; }
   const RaceHistory& history() const { return history_; }
   int playerCar() const { return session_.playerCar(); }
@@ -98,8 +102,6 @@ class RaceSimulation {
   bool playbackDone() const { return replay_.done(session_.world().stepCount()); }
   // Writes the recording (--record) of the `frames` frames shown.
   void leave(long frames);
-  // The report's fields of the race itself: scenario, deformation, bodies, cars, derby, state hash.
-  RunReport report() const;
 
  private:
   void beforeStep();

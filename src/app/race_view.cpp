@@ -215,9 +215,7 @@ render::HudContent RaceView::hudContent() const {
   for (int z = 1; z < physics::kZones; ++z)
     if (damage.zones[size_t(z)].deepest() > damage.zones[size_t(worst)].deepest()) worst = z;
   char text[512];
-  const char* gear = car.gear < 0 ? "R" : nullptr;
-  std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, gear ? gear : std::to_string(car.gear).c_str());
-  hud.topLeft = text;
+  hud.topLeft = speedText(car);
   if (const game::Race* race = session.race()) {
     const game::RaceCar& me = race->cars()[size_t(focus)];
     const std::optional<double> record = loop_.records().bestLap(kTrackName);

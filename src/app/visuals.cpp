@@ -19,6 +19,12 @@ std::string formatLapTime(double seconds) {
   return text;
 }
 
+std::string speedText(const physics::VehicleState& car) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, car.gear < 0 ? "R" : std::to_string(car.gear).c_str());
+  return text;
+}
+
 namespace {
 
 const glm::vec4 kGrass{0.30f, 0.50f, 0.22f, 1.0f};

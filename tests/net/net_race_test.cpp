@@ -724,6 +724,25 @@ TEST_F(NetRace, EveryScenarioIsServedAndJoinedAndThePlayerDrawsAsTheServer) {
   }
 }
 
+// Every run's report has one writer: a network race reports the bodies' levels of detail as a
+// local run of the same scenario does, on the server and on the player.
+TEST_F(NetRace, ANetworkReportHasTheLevelsOfDetailOfALocalRun) {
+  ASSERT_EQ(start("local", {"--scenario", "headon", "--frames", "10"})->wait(kDeadline), 0);
+  const auto s = start("server", {"--serve", address, "--clients", "1", "--frames", "120", "--scenario", "headon", "--wait", "30"});
+  ASSERT_TRUE(s->waitForLog("waiting for", kDeadline)) << s->err();
+  const auto p = client("player");
+  ASSERT_EQ(s->wait(kDeadline), 0) << s->err() << p->err();
+  ASSERT_EQ(p->wait(kDeadline), 0) << p->err();
+  const json lr = report("local");
+  ASSERT_GE(lr["lod"]["levels"].get<int>(), 2) << lr["lod"];
+  for (const json& r : {report("server"), report("player")}) {
+    EXPECT_EQ(r["lod"]["levels"], lr["lod"]["levels"]);
+    EXPECT_EQ(r["lod"]["vertices"], lr["lod"]["vertices"]);
+    EXPECT_EQ(r["lod"]["frames"].size(), lr["lod"]["vertices"].size());
+    EXPECT_EQ(r["cars"].size(), lr["cars"].size());
+  }
+}
+
 TEST_F(NetRace, SigtermEndsTheDedicatedServerWithExit0AndItsTable) {
   Process s(dir, "server", {"--serve", address, "--clients", "1"}, CRUMPLE_SERVER_EXE);
   ASSERT_TRUE(s.waitForLog("waiting for 1 player(s)", kDeadline)) << s.err();

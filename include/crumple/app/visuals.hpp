@@ -23,6 +23,8 @@ render::CarPoses carPoses(const physics::World& world, int car, std::span<const 
 
 // m:ss.ss, or -:--.-- for no time (0 or less).
 std::string formatLapTime(double seconds);
+// The HUD's first line: speed and gear of the car the camera follows.
+std::string speedText(const physics::VehicleState& car);
 // The window the options ask for (size, vsync).
 render::WindowSettings windowSettingsFor(const Options& options);
 // The session's liveries, one per car.
