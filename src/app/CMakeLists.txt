@@ -25,8 +25,8 @@ if(CRUMPLE_SERVER_ONLY)
   return()
 endif()
 
-# The game: the loop (loop.cpp) over a stack of screens: menu, race, pause and results, instant replay;
-# the network runs (net_game.cpp).
+# The game: the loop (loop.cpp) over a stack of screens: menu, race, pause and results, instant replay,
+# a network player's race; the network runs (net_game.cpp).
 add_library(crumple_app
   visuals.cpp
   effects_feed.cpp

@@ -3,7 +3,9 @@
 // CPU time are what they cost.
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 
 namespace crumple::app {
 
@@ -33,6 +35,16 @@ inline double threadCpuMs() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
+// Calls `serve(ms)` until `until` (at least once), so the network is handled while waiting for the
+// next step or frame instead of sleeping through it.
+template <typename Serve>
+void serveUntil(Clock::time_point until, Serve&& serve) {
+  do {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+    serve(uint32_t(std::max<long long>(0, left)));
+  } while (Clock::now() < until);
 }
 
 }  // namespace crumple::app

@@ -34,8 +34,8 @@ void runOnCpu(int cpu) {
 
 }  // namespace
 
-Loop::Loop(const Options& options, UserSettings settings, Records records)
-    : options_(options), settings_(std::move(settings)), records_(std::move(records)) {
+Loop::Loop(const Options& options, UserSettings settings, Records records, bool persistent)
+    : options_(options), settings_(std::move(settings)), records_(std::move(records)), persistent_(persistent) {
   if (!options_.headless) {
     render::WindowSettings w;
     w.width = options_.width.value_or(settings_.width);
@@ -122,6 +122,33 @@ void Loop::followWindowSize() {
   for (const auto& screen : screens_) screen->rebuildScene();
 }
 
+double Loop::startFrame(Screen& top, long frames, Clock::time_point start, Clock::time_point& last, bool fixedStep) {
+  if (top.paced()) {
+    serveUntil(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(frames) * kFrameSeconds)),
+               [&](uint32_t ms) { top.serviceNetwork(ms); });
+    last = Clock::now();
+    return kFrameSeconds;
+  }
+  const Clock::time_point now = Clock::now();
+  const double dt = fixedStep ? kFrameSeconds : std::min(0.1, std::chrono::duration<double>(now - last).count());
+  last = now;
+  return dt;
+}
+
+FrameInput Loop::takeInput() {
+  FrameInput input;
+  if (!input_) return input;
+  input_->poll();
+  input.device = &*input_;
+  input.menuKeys = input_->takeMenuKeys();
+  for (const PlayerAction action : input_->takeActions()) {
+    if (action == PlayerAction::Fullscreen) window_->setFullscreen(!window_->fullscreen());
+    else input.actions.push_back(action);
+  }
+  followWindowSize();
+  return input;
+}
+
 int Loop::run(const ScreenFactory& first) {
   screens_.push_back(first());
   // Fixed 1/60 s per frame when a frame count is given (reproducible runs) and in headless replays;
@@ -134,22 +161,11 @@ int Loop::run(const ScreenFactory& first) {
   const Clock::time_point start = last;
   for (long frames = 0; !quit_ && !screens_.empty() && (options_.frames < 0 || frames < options_.frames); ++frames) {
     if (turns) turns->wait();  // before the frame's clock starts: waiting is not the frame's time
-    const Clock::time_point frameStart = Clock::now();
-    const double cpuStart = threadCpuMs();
-    const double dt = fixedStep ? kFrameSeconds : std::min(0.1, std::chrono::duration<double>(frameStart - last).count());
-    last = frameStart;
-    FrameInput input;
-    if (input_) {
-      input_->poll();
-      input.device = &*input_;
-      input.menuKeys = input_->takeMenuKeys();
-      for (const PlayerAction action : input_->takeActions()) {
-        if (action == PlayerAction::Fullscreen) window_->setFullscreen(!window_->fullscreen());
-        else input.actions.push_back(action);
-      }
-      followWindowSize();
-    }
     Screen& top = *screens_.back();
+    const double dt = startFrame(top, frames, start, last, fixedStep);
+    const Clock::time_point frameStart = last;
+    const double cpuStart = threadCpuMs();
+    const FrameInput input = takeInput();
     top.frame(*this, input, dt);
     double swapMs = 0.0;
     if (window_ && top.renderer()) {
@@ -160,7 +176,7 @@ int Loop::run(const ScreenFactory& first) {
       framePending_ = true;
     }
     if (mixer_) mixer_->advance(dt);
-    if (RaceScreen* race = top.race()) {
+    if (RaceRun* race = top.race()) {
       race->noteFrameTime(millisecondsSince(frameStart), swapMs, threadCpuMs() - cpuStart);
       if (race->runOver()) quit_ = true;
     }
@@ -189,11 +205,11 @@ void Loop::finish(double wallSeconds) {
     if (render::Renderer* renderer = top.renderer(); renderer && !options_.screenshotPath.empty())
       renderer->saveScreenshot(options_.screenshotPath);
     presentLastFrame();
-    if (RaceScreen* race = top.race()) race->writeOutputs(wallSeconds);
+    if (RaceRun* race = top.race()) race->writeOutputs(wallSeconds);
   }
   leaveAll();
   if (mixer_) mixer_->finish();
-  if (window_) {
+  if (window_ && persistent_) {
     if (!options_.width && !options_.height) {
       settings_.width = window_->windowedWidth();
       settings_.height = window_->windowedHeight();

@@ -1,6 +1,6 @@
 #pragma once
-// Private to app: the loop local races, crashes and replays go through, windowed or headless (network
-// runs keep their own: net_game.cpp, net_serve.cpp). It owns what lives as long as the run (window,
+// Private to app: the loop local races, crashes, replays and network players go through, windowed or
+// headless (the servers keep their own: serveRace, net_serve.cpp). It owns what lives as long as the run (window,
 // input, mixer, the player's settings and records, prepared cars) and the stack of screens; screens
 // ask it for the next screen, which takes over after the frame.
 #include "crumple/app/car_setup.hpp"
@@ -24,7 +24,9 @@ class Loop {
  public:
   // headless: no window, no input. Opens the mixer when there is something to hear or to write.
   // Throws std::runtime_error for a window or WAV that cannot be opened.
-  Loop(const Options& options, UserSettings settings, Records records);
+  // persistent: the settings and records are the player's (loaded from and saved to their files);
+  // a network player's are the defaults, and nothing is saved.
+  Loop(const Options& options, UserSettings settings, Records records, bool persistent = true);
   ~Loop();
   Loop(const Loop&) = delete;
   Loop& operator=(const Loop&) = delete;
@@ -53,6 +55,10 @@ class Loop {
   void leaveAll();
   void followWindowSize();
   void finish(double wallSeconds);
+  // Before frame `frames` of the run started at `start`: its time step; a paced screen's frame waits
+  // for its time, answering the network meanwhile.
+  double startFrame(Screen& top, long frames, Clock::time_point start, Clock::time_point& last, bool fixedStep);
+  FrameInput takeInput();
   // Swaps the frame drawn last, if it is not shown yet; returns the time the swap took, ms.
   double presentLastFrame();
 
@@ -67,6 +73,7 @@ class Loop {
   Change change_ = Change::None;
   ScreenFactory next_;
   bool quit_ = false;
+  bool persistent_ = true;
   bool framePending_ = false;  // a frame is drawn and not yet presented
   int framebufferWidth_ = 0, framebufferHeight_ = 0;  // the size the renderers were made for
   std::optional<std::chrono::steady_clock::time_point> resizedAt_;  // the size last changed; null: settled

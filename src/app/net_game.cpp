@@ -12,8 +12,12 @@
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "frame_clock.hpp"
+#include "frame_profile.hpp"
+#include "loop.hpp"
 #include "net_run.hpp"
 #include "player_input.hpp"
+#include "race_view.hpp"
+#include "screen.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -334,37 +338,19 @@ game::ScenarioSettings scenarioOf(const net::Welcome& welcome, const PreparedCar
   return scenario;
 }
 
-// A frame of the client's window: the cars as drawn, following car `follow`.
-void drawFrame(NetView& view, CarBodies& bodies, const game::Session& scene, const net::Welcome& welcome,
-               const std::vector<net::CarSnapshot>& drawn, const std::vector<physics::DamageState>& damage, int follow) {
-  std::vector<physics::VehicleState> cars;
-  std::vector<render::CarPoses> poses;
-  for (size_t i = 0; i < drawn.size(); ++i) {
-    cars.push_back(net::vehicleStateOf(drawn[i]));
-    // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
-    // alone (not sent).
-    poses.push_back(carPoses(cars.back()));
-    poses.back().piecesOff = damage[i].detachedPartMask | damage[i].hangingPartMask;
-    poses.back().brokenPanes = damage[i].brokenPanes;
-  }
-  std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
-  if (welcome.car == net::kWatching) hud += ", watching";
-  else if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
-  view.draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
-}
-
 struct ClientRace {
   int status = 0;
   bool watched = false;  // it watched a race to its end: the next race has a car for it
 };
 
-// A player's race as its report reads it: the server's scenario never stepped, every car as drawn
-// from the snapshots and the damage messages.
-class PlayerSource : public RaceSource {
+// A player's race as the race view and the report read it: the server's scenario never stepped,
+// every car as drawn from the snapshots and the damage messages.
+class PlayerSource : public DrawnRace {
  public:
+  // follow: the car the camera follows.
   PlayerSource(const PreparedCar& car, const net::Client& client, const game::Session& scene, const CarBodies& bodies, const DamageFeed& feed,
-               const std::vector<net::CarSnapshot>& drawn)
-      : car_(car), client_(client), scene_(scene), bodies_(bodies), feed_(feed), drawn_(drawn) {}
+               const std::vector<net::CarSnapshot>& drawn, int follow)
+      : car_(car), client_(client), scene_(scene), bodies_(bodies), feed_(feed), drawn_(drawn), follow_(follow) {}
   const game::Session& session() const override { return scene_; }
   const CarBodies& bodies() const override { return bodies_; }
   const PreparedCar& preparedCar(int) const override { return car_; }
@@ -378,6 +364,32 @@ class PlayerSource : public RaceSource {
   double simSeconds() const override { return std::max(0.0, client_.drawStep()) / client_.welcome().stepHz; }
   std::optional<game::DerbyResult> derbyResult() const override { return client_.derby(); }
 
+  // Before the first snapshot, the cars where the scenario starts them.
+  physics::VehicleState carState(int car) const override {
+    return drawn_.empty() ? scene_.world().car(car) : net::vehicleStateOf(drawn_[size_t(car)]);
+  }
+  const physics::DamageState& carDamage(int car) const override { return feed_.damage()[size_t(car)]; }
+  std::vector<render::CarPoses> poses() const override {
+    if (drawn_.empty()) return DrawnRace::poses();
+    std::vector<render::CarPoses> poses;
+    for (size_t i = 0; i < drawn_.size(); ++i) {
+      // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
+      // alone (not sent).
+      const physics::DamageState& damage = feed_.damage()[i];
+      poses.push_back(carPoses(net::vehicleStateOf(drawn_[i])));
+      poses.back().piecesOff = damage.detachedPartMask | damage.hangingPartMask;
+      poses.back().brokenPanes = damage.brokenPanes;
+    }
+    return poses;
+  }
+  std::string hudNote() const override {
+    const int mine = client_.welcome().car;
+    std::string note = "\ncar " + std::to_string(follow_) + " (" + scene_.carName(follow_) + ")";
+    if (mine == net::kWatching) note += ", watching";
+    else if (follow_ != mine) note += ", you drive car " + std::to_string(mine) + " (" + scene_.carName(mine) + ")";
+    return note;
+  }
+
  private:
   const PreparedCar& car_;
   const net::Client& client_;
@@ -385,15 +397,16 @@ class PlayerSource : public RaceSource {
   const CarBodies& bodies_;
   const DamageFeed& feed_;
   const std::vector<net::CarSnapshot>& drawn_;
+  int follow_;
 };
 
-void writeClientReport(const Options& options, const PreparedCar& car, net::Client& client, const game::Session& scene,
-                       const CarBodies& bodies, const DamageFeed& feed, const std::vector<net::CarSnapshot>& drawn, long frames,
-                       double wallSeconds, double cpu, const OwnCar& own) {
+// `frames` frames over `wallSeconds`, `cpu` s of CPU time.
+void writeClientReport(const std::string& path, const PlayerSource& source, const net::Client& client, const DamageFeed& feed, const OwnCar& own,
+                       long frames, double wallSeconds, double cpu) {
   const DentLog& dentLog = feed.dents();
   const net::Welcome& welcome = client.welcome();
   const net::ClientStats stats = client.stats();
-  RunReport r = raceReport(PlayerSource(car, client, scene, bodies, feed, drawn));
+  RunReport r = raceReport(source);
   reportFrames(r, frames, wallSeconds);
   NetReport n;
   n.role = "client";
@@ -411,7 +424,7 @@ void writeClientReport(const Options& options, const PreparedCar& car, net::Clie
   n.dentLatencyMax = dentLog.latencyMax;
   own.fill(n);
   r.net = n;
-  writeReport(r, options.reportPath);
+  writeReport(r, path);
 }
 
 // Connects to the --join server and says which car this client drives; false (said on stderr) when
@@ -429,90 +442,162 @@ bool connect(std::optional<net::Client>& client, const Options& options, const n
   return true;
 }
 
-// What a client draws the race with: the server's scenario, its bodies, and its window unless headless.
-struct ClientScene {
-  std::optional<game::Session> session;
-  std::optional<CarBodies> bodies;
-  std::optional<NetView> view;
+// What a client draws the race with: the server's scenario and its bodies.
+struct PlayerScene {
+  PlayerScene(const net::Welcome& welcome, const PreparedCar& car, const warp::WarpSettings& warp)
+      : session(scenarioOf(welcome, car)), bodies(car.model.mesh, welcome.cars, warp) {}
+  game::Session session;
+  CarBodies bodies;
 };
 
-// Builds the scene while the server is kept answered (the bodies and the window can take seconds); the
-// window's first frame follows car `follow`.
-void buildScene(ClientScene& built, net::Client& client, const Options& options, const PreparedCar& car, int follow) {
-  const net::Welcome& welcome = client.welcome();
-  const game::ScenarioSettings scenario = scenarioOf(welcome, car);
-  keepingAlive([&](uint32_t ms) { client.poll(ms); },
-               [&] {
-                 built.session.emplace(scenario);
-                 built.bodies.emplace(car.model.mesh, welcome.cars, options.warp);
-                 if (options.headless) return;
-                 built.view.emplace(options, car, *built.session, *built.bodies,
-                                    "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit", welcome.naiveWarp);
-                 // The first frame compiles the shaders (seconds on software GL): the cars where they start.
-                 built.view->draw(sessionPoses(*built.session), *built.bodies, built.session->world().car(follow), "connected", nullptr,
-                                  kFrameSeconds);
-               });
+// The view's options: the camera follows --follow, else one's own car (a watcher: car 0); every car
+// has the livery the server's scenario gives it.
+Options viewOptions(const Options& options, const net::Welcome& welcome) {
+  Options view = options;
+  const bool watching = welcome.car == net::kWatching;
+  view.follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
+  view.colour.clear();
+  return view;
 }
 
-// One race as a player (or a watcher), from connecting to the report.
+// One race as a network player (or a watcher) on the loop: real-time frames at 60 Hz, the network
+// answered while waiting for the next. Each frame sends the player's input (the keys, or with no
+// one at the wheel the car's driver run here on the predicted car, so the server knows this
+// client as ready and alive), draws the damage that is due, and draws the cars from the snapshots,
+// its own predicted. --frames counts the frames from the first snapshot.
+class PlayerScreen : public Screen, public RaceRun {
+ public:
+  PlayerScreen(Loop& loop, const Options& options, const PreparedCar& car, net::Client& client, ClientRace& outcome)
+      : options_(viewOptions(options, client.welcome())), client_(client), outcome_(outcome),
+        scene_(client.welcome(), car, options.warp), feed_(client, scene_.bodies),
+        own_(scene_.session, std::max(client.welcome().car, 0), client.welcome().stepHz),
+        source_(car, client, scene_.session, scene_.bodies, feed_, drawn_, options_.follow),
+        view_(loop, source_, options_, profile_, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit") {
+    progress_.cpuStart = cpuSeconds();
+  }
+
+  // The first frame compiles the shaders (seconds on software GL): the cars where they start.
+  void drawFirstFrame() {
+    if (!view_.renderer()) return;
+    view_.follow({kFrameSeconds, {}});
+    view_.draw({});
+  }
+
+  void frame(Loop& loop, const FrameInput& input, double dt) override;
+  void draw(double) override {
+    if (progress_.over) return;
+    view_.uploadChanged(scene_.bodies);
+    view_.draw({});
+  }
+  render::Renderer* renderer() override { return view_.renderer(); }
+  RaceRun* race() override { return this; }
+  bool paced() const override { return true; }
+  void serviceNetwork(uint32_t ms) override { client_.poll(ms); }
+
+  void noteFrameTime(double ms, double swapMs, double cpuMs) override {
+    profile_.endFrame(ms, swapMs, cpuMs, scene_.bodies.stats(), view_.windowed());
+  }
+  bool runOver() const override { return progress_.over; }
+  void writeOutputs(double wallSeconds) override;
+
+ private:
+  bool watching() const { return client_.welcome().car == net::kWatching; }
+  // This frame's input; Esc leaves the race (a network race cannot pause), R asks for a reset.
+  physics::VehicleInput takeInput(const FrameInput& input, double arrival, bool& reset);
+
+  struct Progress {
+    long frames = 0;      // frames since the loop began
+    long raceFrames = 0;  // since the first snapshot (--frames)
+    double cpuStart = 0.0;
+    bool over = false;
+  };
+  Options options_;
+  net::Client& client_;
+  ClientRace& outcome_;
+  PlayerScene scene_;
+  DamageFeed feed_;
+  OwnCar own_;
+  std::vector<net::CarSnapshot> drawn_;
+  PlayerSource source_;
+  FrameProfile profile_;
+  RaceView view_;
+  game::InputMapper mapper_;
+  Progress progress_;
+};
+
+void PlayerScreen::frame(Loop&, const FrameInput& input, double) {
+  profile_.beginFrame(scene_.bodies.stats());
+  if (client_.drawStep() >= 0.0) ++progress_.raceFrames;
+  if (client_.ended()) {
+    progress_.over = true;
+    return;
+  }
+  if (client_.lost()) {
+    std::cerr << "crumple: --join " << options_.join << ": the server stopped answering\n";
+    outcome_.status = 1;
+    progress_.over = true;
+    return;
+  }
+  const double arrival = client_.arrivalStep();
+  bool reset = false;
+  const physics::VehicleInput in = takeInput(input, arrival, reset);
+  if (progress_.over) return;
+  client_.sendInput({0, in, reset});
+  const double drawStep = client_.drawStep();
+  feed_.drawDue(drawStep);
+  drawn_ = client_.carsAt(drawStep);
+  if (const net::Snapshot* newest = client_.newest(); newest && !watching())
+    drawn_[size_t(client_.welcome().car)] = own_.update(*newest, arrival, in, progress_.frames);
+  view_.follow({kFrameSeconds, {}});
+  ++progress_.frames;
+  if (options_.frames >= 0 && progress_.raceFrames >= options_.frames) progress_.over = true;
+}
+
+physics::VehicleInput PlayerScreen::takeInput(const FrameInput& input, double arrival, bool& reset) {
+  for (const PlayerAction action : input.actions) {
+    if (action == PlayerAction::Pause) progress_.over = true;
+    else if (action == PlayerAction::CycleCamera) view_.cycleCamera();
+    else if (action == PlayerAction::ResetCar) reset = true;
+  }
+  if (input.device) return mapper_.update(input.device->controls(), kFrameSeconds);
+  if (watching()) return {};
+  return own_.driverInput(drawn_, feed_.damage(), arrival);
+}
+
+void PlayerScreen::writeOutputs(double wallSeconds) {
+  if (outcome_.status != 0) return;  // the server stopped answering: nothing to report
+  const bool ended = client_.ended();
+  feed_.drawDue(client_.drawStep(), true);
+  const double cpu = cpuSeconds() - progress_.cpuStart;
+  if (!ended) client_.leave(1.0);
+  std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
+  if (!options_.reportPath.empty()) writeClientReport(options_.reportPath, source_, client_, feed_, own_, progress_.frames, wallSeconds, cpu);
+  outcome_.watched = watching() && ended;
+}
+
+// One race as a player (or a watcher), from connecting to the report: the loop's window (unless
+// headless) and the race are built while the server is kept answered, which can take seconds.
 ClientRace playRace(const Options& options, const PreparedCar& car, const net::Hello& hello, const net::ClientSettings& settings) {
   std::optional<net::Client> client;
   if (!connect(client, options, hello, settings)) return {2};
-  const net::Welcome& welcome = client->welcome();
-  const bool watching = welcome.car == net::kWatching;
-  const int mine = watching ? -1 : welcome.car;
-  // The camera's car: --follow, else one's own (a watcher: car 0).
-  const int follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
-  ClientScene built;
-  buildScene(built, *client, options, car, follow);
-  std::optional<NetView>& view = built.view;
-  game::Session& scene = *built.session;
-  OwnCar own(scene, std::max(mine, 0), welcome.stepHz);
-  CarBodies& bodies = *built.bodies;
-  DamageFeed feed(*client, bodies);
-  game::InputMapper mapper;
-  const double cpuStart = cpuSeconds();
-  const Clock::time_point start = Clock::now();
-  long frame = 0, raceFrames = 0;  // frames since the loop began, and since the first snapshot (--frames)
-  std::vector<net::CarSnapshot> drawn;
-  for (; options.frames < 0 || raceFrames < options.frames; ++frame) {
-    if (client->drawStep() >= 0.0) ++raceFrames;
-    serveUntil(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(frame) * kFrameSeconds)),
-               [&](uint32_t ms) { client->poll(ms); });
-    if (client->ended()) break;
-    if (client->lost()) {
-      std::cerr << "crumple: --join " << options.join << ": the server stopped answering\n";
-      return {1};
-    }
-    // Every frame, so the server knows we are ready and alive. With no one at the wheel (headless)
-    // the car's driver runs here and its input is sent, so this client knows it as a player's own.
-    const double arrival = client->arrivalStep();
-    physics::VehicleInput input;
-    bool reset = false;
-    if (view) {
-      reset = view->handleActions();
-      if (view->closeRequested()) break;
-      input = mapper.update(view->input().controls(), kFrameSeconds);
-    } else if (!watching) {
-      input = own.driverInput(drawn, feed.damage(), arrival);
-    }
-    client->sendInput({0, input, reset});
-    const double drawStep = client->drawStep();
-    feed.drawDue(drawStep);
-    drawn = client->carsAt(drawStep);
-    if (const net::Snapshot* newest = client->newest(); newest && !watching) drawn[size_t(welcome.car)] = own.update(*newest, arrival, input, frame);
-    if (view && !drawn.empty()) drawFrame(*view, bodies, scene, welcome, drawn, feed.damage(), follow);
-  }
-  const bool ended = client->ended();
-  feed.drawDue(client->drawStep(), true);
-  const double wallSeconds = secondsSince(start);
-  const double cpu = cpuSeconds() - cpuStart;
-  if (!ended) client->leave(1.0);
-  std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
-  if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
-  if (!options.reportPath.empty())
-    writeClientReport(options, car, *client, scene, bodies, feed, drawn, frame, wallSeconds, cpu, own);
-  return {0, watching && ended};
+  ClientRace outcome;
+  Options loopOptions = options;
+  loopOptions.frames = -1;  // the screen counts the race's frames, from the first snapshot
+  // A player's world is never stepped: there are no engines or impacts to hear.
+  loopOptions.mute = true;
+  loopOptions.audioOutPath.clear();
+  UserSettings defaults;
+  defaults.keys = defaultKeyBindings();
+  std::optional<Loop> loop;
+  std::unique_ptr<PlayerScreen> screen;
+  keepingAlive([&](uint32_t ms) { client->poll(ms); },
+               [&] {
+                 loop.emplace(loopOptions, std::move(defaults), Records{}, false);
+                 screen = std::make_unique<PlayerScreen>(*loop, options, car, *client, outcome);
+                 screen->drawFirstFrame();
+               });
+  loop->run([&]() -> std::unique_ptr<Screen> { return std::move(screen); });
+  return outcome;
 }
 
 }  // namespace

@@ -34,16 +34,6 @@ void fillTraffic(NetReport& n, double seconds, uint64_t received, uint64_t sent)
 // `cpu` s of CPU time over `wallSeconds` of `frames` frames.
 void fillCpu(NetReport& n, double cpu, double wallSeconds, long frames);
 
-// Calls `serve(ms)` until `until` (at least once), so the network is handled while waiting for the
-// next step or frame instead of sleeping through it.
-template <typename Serve>
-void serveUntil(Clock::time_point until, Serve&& serve) {
-  do {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
-    serve(uint32_t(std::max<long long>(0, left)));
-  } while (Clock::now() < until);
-}
-
 // A window on a served race; the dedicated server has none.
 class ServerWatch {
  public:

@@ -7,7 +7,11 @@ namespace crumple::app {
 
 RaceScreen::RaceScreen(Loop& loop, const Options& options, std::shared_ptr<const PreparedCar> car,
                        const std::vector<std::shared_ptr<const PreparedCar>>& field, std::shared_ptr<const Replay> playback)
-    : loop_(loop), simulation_(options, std::move(car), field, std::move(playback)), view_(loop, simulation_, profile_) {
+    : loop_(loop),
+      simulation_(options, std::move(car), field, std::move(playback)),
+      view_(loop, simulation_, simulation_.options(), profile_,
+            "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  Backspace replay  Esc/P pause") {
+  simulation_.setOutlet(&view_);
   // The approach to a scripted crash, simulated and dented like any frame, but neither drawn nor timed.
   for (long frames = 0; frames < options.fastForward; ++frames) simulate(kFrameSeconds, nullptr);
 }

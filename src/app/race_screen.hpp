@@ -15,7 +15,7 @@
 
 namespace crumple::app {
 
-class RaceScreen : public Screen {
+class RaceScreen : public Screen, public RaceRun {
  public:
   // options: the race's set-up (scenario, car, colour, deformation, camera, report paths, replay).
   // playback: the replay to play, or null. Throws std::invalid_argument for settings the session or
@@ -51,13 +51,10 @@ class RaceScreen : public Screen {
   std::string resultsText() const { return app::resultsText(session()); }
   std::string resultsTitle() const { return app::resultsTitle(session()); }
 
-  // The frame just shown took `ms` of wall time, `swapMs` of it presenting, and `cpuMs` of the main
-  // thread's CPU time (the --frame-times columns the loop measures).
-  void noteFrameTime(double ms, double swapMs, double cpuMs);
-  // The run has nothing left to show: the replay ended, or a derby without a window has its winner.
-  bool runOver() const;
-  // Report and frame times, as the options ask.
-  void writeOutputs(double wallSeconds);
+  void noteFrameTime(double ms, double swapMs, double cpuMs) override;
+  // The replay ended, or a derby without a window has its winner.
+  bool runOver() const override;
+  void writeOutputs(double wallSeconds) override;
 
  private:
   void handle(Loop& loop, PlayerAction action);

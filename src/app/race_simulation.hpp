@@ -10,7 +10,7 @@
 #include "crumple/game/session.hpp"
 #include "frame_profile.hpp"
 #include "race_history.hpp"
-#include "race_source.hpp"
+#include "drawn_race.hpp"
 
 #include <functional>
 #include <memory>
@@ -63,7 +63,7 @@ struct SimulatedFrame {
   std::vector<physics::ImpactEvent> impacts;
 };
 
-class RaceSimulation : public RaceSource {
+class RaceSimulation : public DrawnRace {
  public:
   // options: the race's set-up; playback: the replay to play, or null. Throws std::invalid_argument
   // for settings the session or the warp refuse, and for a --follow or replay beyond the cars.
@@ -81,6 +81,8 @@ class RaceSimulation : public RaceSource {
   void apply(const CarAction& action);
   void toggleDeform() { deformEnabled_ = !deformEnabled_; }
   bool deformEnabled() const { return deformEnabled_; }
+  bool deforming() const override { return deformEnabled_; }
+  std::string hudNote() const override { return playing() ? "\nREPLAY" : ""; }
   // Waits for the crush redraws advance() started, and writes them out.
   void settleBodies();
   // The bodies as the damage of a past moment draws them (instant replay), and back to now.

@@ -93,13 +93,20 @@ std::string resultsText(const game::Session& session) {
   return out;
 }
 
-RaceView::RaceView(Loop& loop, RaceSimulation& simulation, FrameProfile& profile)
-    : loop_(loop), simulation_(simulation), profile_(profile), camera_(startCamera(simulation.options())) {
+std::vector<render::CarPoses> DrawnRace::poses() const {
+  const physics::World& world = session().world();
+  const std::vector<physics::PartDebris> debris = world.debris();
+  std::vector<render::CarPoses> poses;
+  for (int car = 0; car < session().carCount(); ++car) poses.push_back(carPoses(world, car, debris));
+  return poses;
+}
+
+RaceView::RaceView(Loop& loop, const DrawnRace& source, const Options& options, FrameProfile& profile, const char* help)
+    : loop_(loop), source_(source), options_(options), profile_(profile), help_(help), camera_(startCamera(options)) {
   if (render::Window* window = loop.window()) {
     renderer_.emplace(*window, rendererSettings());
     addCarsToScene();
   }
-  simulation.setOutlet(this);
 }
 
 RaceView::~RaceView() { silence(); }
@@ -117,13 +124,13 @@ void RaceView::rebuildScene() {
 
 render::RendererSettings RaceView::rendererSettings() const {
   render::RendererSettings settings;
-  settings.shadowMaps = simulation_.options().shadowMaps;
+  settings.shadowMaps = options_.shadowMaps;
   return settings;
 }
 
 void RaceView::addCarsToScene() {
-  const game::Session& session = simulation_.session();
-  const std::string& colour = simulation_.options().colour;
+  const game::Session& session = source_.session();
+  const std::string& colour = options_.colour;
   const int player = session.playerCar();
   // The player's colour; the car whose livery it was takes the player's usual one instead.
   const std::optional<glm::vec3> chosen = game::liveryPaint(colour);
@@ -134,12 +141,12 @@ void RaceView::addCarsToScene() {
     else if (chosen && session.carName(car) == colour) paints.back() = session.carPaint(player);
   }
   std::vector<const model::CarModel*> models;
-  for (const auto& prepared : simulation_.cars()) models.push_back(&prepared->model);
-  addScene(*renderer_, models, session, simulation_.bodies(), paints, warp::kDrawnBoundsPadding);
+  for (int car = 0; car < session.carCount(); ++car) models.push_back(&source_.preparedCar(car).model);
+  addScene(*renderer_, models, session, source_.bodies(), paints, warp::kDrawnBoundsPadding);
 }
 
 void RaceView::uploadChanged(CarBodies& bodies) {
-  const bool naive = simulation_.options().warpPath == WarpPath::Naive;
+  const bool naive = source_.drawing().naive;
   const Clock::time_point start = Clock::now();
   long long bytes = 0;
   for (int car = 0; car < bodies.count(); ++car) {
@@ -158,16 +165,19 @@ void RaceView::uploadWhole(int car, warp::DeformableBody& body) {
 }
 
 void RaceView::follow(const SimulatedFrame& frame) {
-  const game::Session& session = simulation_.session();
-  const Options& options = simulation_.options();
+  const game::Session& session = source_.session();
+  if (!source_.hasPhysics()) {
+    cameraView_ = camera_.update(session, source_.carState(options_.follow), frame.dt);
+    return;
+  }
   contacts_.add(frame.impacts, session.simSeconds());
-  if (options.effects) feedEffects(frame.impacts, frame.dt);
-  cameraView_ = camera_.update(session, options.follow, frame.dt);
+  if (options_.effects) feedEffects(frame.impacts, frame.dt);
+  cameraView_ = camera_.update(session, options_.follow, frame.dt);
   if (audio::Mixer* mixer = loop_.mixer()) sound_.update(*mixer, session, frame.impacts, cameraView_, frame.dt);
 }
 
 void RaceView::feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt) {
-  const render::EffectsFrame effects = effects_.update(feedCars(simulation_.session().world()), impacts, dt);
+  const render::EffectsFrame effects = effects_.update(feedCars(source_.session().world()), impacts, dt);
   for (const render::SparkBurst& burst : effects.sparks) effectsEmitted_.sparks += burst.count;
   for (const render::SmokePuffs& puffs : effects.smoke) effectsEmitted_.smokePuffs += puffs.count;
   effectsEmitted_.skidPoints += long(effects.skids.size());
@@ -175,7 +185,7 @@ void RaceView::feedEffects(const std::vector<physics::ImpactEvent>& impacts, dou
 }
 
 void RaceView::drawMoment(const RaceMoment& moment, const render::CameraView& view, const std::string& banner) {
-  for (int car = 0; car < simulation_.session().carCount(); ++car) renderer_->setCarPoses(car, moment.poses[size_t(car)]);
+  for (int car = 0; car < source_.session().carCount(); ++car) renderer_->setCarPoses(car, moment.poses[size_t(car)]);
   renderer_->setCamera(view);
   renderer_->setDebugLines({});
   render::HudContent hud;
@@ -186,10 +196,10 @@ void RaceView::drawMoment(const RaceMoment& moment, const render::CameraView& vi
 }
 
 void RaceView::draw(const render::HudContent::Menu& menu) {
-  const game::Session& session = simulation_.session();
+  const game::Session& session = source_.session();
   Clock::time_point start = Clock::now();
-  const std::vector<physics::PartDebris> debris = session.world().debris();
-  for (int car = 0; car < session.carCount(); ++car) renderer_->setCarPoses(car, carPoses(session.world(), car, debris));
+  const std::vector<render::CarPoses> poses = source_.poses();
+  for (int car = 0; car < session.carCount() && car < int(poses.size()); ++car) renderer_->setCarPoses(car, poses[size_t(car)]);
   renderer_->setCamera(cameraView_);
   renderer_->setDebugLines(contacts_.lines(session.simSeconds()));
   render::HudContent hud = hudContent();
@@ -204,18 +214,31 @@ void RaceView::draw(const render::HudContent::Menu& menu) {
 }
 
 render::HudContent RaceView::hudContent() const {
-  const game::Session& session = simulation_.session();
-  const Options& options = simulation_.options();
+  const game::Session& session = source_.session();
   render::HudContent hud;
-  const int focus = options.follow;
-  const physics::VehicleState car = session.world().car(focus);
+  const int focus = options_.follow;
   // The deepest crush and where it is: physics state, so the HUD reads the same with --no-deform.
-  const physics::DamageState& damage = session.world().damage(focus);
+  const physics::DamageState& damage = source_.carDamage(focus);
   int worst = 0;
   for (int z = 1; z < physics::kZones; ++z)
     if (damage.zones[size_t(z)].deepest() > damage.zones[size_t(worst)].deepest()) worst = z;
+  hud.topLeft = speedText(source_.carState(focus));
+  // The laps, places and derby scores of a race whose rules run here; a network player's are the server's.
+  if (source_.hasPhysics()) addRaceLines(hud, focus);
   char text[512];
-  hud.topLeft = speedText(car);
+  std::snprintf(text, sizeof text, "Crush %.2f m %s   engine %.0f%%\n%.0f fps   deform %s (%s)%s", damage.zones[size_t(worst)].deepest(),
+                physics::zoneName(physics::Zone(worst)), 100.0 * (1.0 - damage.engineLoss), profile_.fps(), source_.deforming() ? "ON" : "OFF",
+                warpModeName(source_.drawing().mode), source_.hudNote().c_str());
+  hud.topLeft += text;
+  hud.bottomLeft = help_;
+  if (source_.hasPhysics()) fillMinimap(session, hud);
+  if (options_.effects) hud.damage = damageDiagram(damage, session.world().carSettings(focus).crash);
+  return hud;
+}
+
+void RaceView::addRaceLines(render::HudContent& hud, int focus) const {
+  const game::Session& session = source_.session();
+  char text[512];
   if (const game::Race* race = session.race()) {
     const game::RaceCar& me = race->cars()[size_t(focus)];
     const std::optional<double> record = loop_.records().bestLap(kTrackName);
@@ -236,19 +259,11 @@ render::HudContent RaceView::hudContent() const {
     if (derby->over()) hud.centre = resultsTitle(session) + "\n" + resultsText(session);
     else if (derby->time() < 1.5) hud.centre = "WRECK THEM!";
   }
-  std::snprintf(text, sizeof text, "Crush %.2f m %s   engine %.0f%%\n%.0f fps   deform %s (%s)%s", damage.zones[size_t(worst)].deepest(),
-                physics::zoneName(physics::Zone(worst)), 100.0 * (1.0 - damage.engineLoss), profile_.fps(),
-                simulation_.deformEnabled() ? "ON" : "OFF", warpModeName(options.warp.mode), simulation_.playing() ? "\nREPLAY" : "");
-  hud.topLeft += text;
-  hud.bottomLeft = "arrows/WASD drive  Space handbrake  R reset  F repair\nC camera  F1 deform  F3 contacts  Backspace replay  Esc/P pause";
-  fillMinimap(session, hud);
-  if (options.effects) hud.damage = damageDiagram(damage, session.world().carSettings(focus).crash);
-  return hud;
 }
 
 void RaceView::fill(RunReport& r) const {
   r.effects = effectsEmitted_;
-  r.effects.enabled = simulation_.options().effects;
+  r.effects.enabled = options_.effects;
 }
 
 }  // namespace crumple::app

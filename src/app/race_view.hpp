@@ -1,11 +1,14 @@
 #pragma once
-// Private to app: what a race shows and sounds like. It draws the simulation's session and bodies
-// (a window's renderer; none headless), moves the camera, writes the HUD, feeds the effects and the
-// mixer, and writes the bodies' changes to the vertex buffers, counted in the frame profile.
+// Private to app: what a race shows and sounds like, wherever its state comes from (a DrawnRace: the
+// local simulation, or a network player's snapshots). It draws the source's session and bodies (a
+// window's renderer; none headless), moves the camera, writes the HUD, feeds the effects and the
+// mixer (a race with physics: they need the world's contacts), and writes the bodies' changes to the
+// vertex buffers, counted in the frame profile.
 #include "crumple/app/effects_feed.hpp"
 #include "crumple/app/report.hpp"
 #include "crumple/app/visuals.hpp"
 #include "crumple/render/renderer.hpp"
+#include "drawn_race.hpp"
 #include "frame_profile.hpp"
 #include "race_simulation.hpp"
 #include "sound_feed.hpp"
@@ -42,8 +45,9 @@ std::string resultsText(const game::Session& session);
 
 class RaceView : public BodyOutlet {
  public:
-  // A renderer when the loop has a window. The simulation's outlet is this view.
-  RaceView(Loop& loop, RaceSimulation& simulation, FrameProfile& profile);
+  // A renderer when the loop has a window. `options`: the camera, --follow, --colour, effects and
+  // shadows; `help`: the keys line at the bottom of the HUD. Both outlive the view.
+  RaceView(Loop& loop, const DrawnRace& source, const Options& options, FrameProfile& profile, const char* help);
   ~RaceView() override;
 
   void uploadChanged(CarBodies& bodies) override;
@@ -73,10 +77,13 @@ class RaceView : public BodyOutlet {
   void addCarsToScene();
   void feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt);
   render::HudContent hudContent() const;
+  void addRaceLines(render::HudContent& hud, int focus) const;
 
   Loop& loop_;
-  const RaceSimulation& simulation_;
+  const DrawnRace& source_;
+  const Options& options_;
   FrameProfile& profile_;
+  const char* help_;
   CameraRig camera_;
   render::CameraView cameraView_;
   std::optional<render::Renderer> renderer_;

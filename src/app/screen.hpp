@@ -3,6 +3,7 @@
 // loop (loop.hpp). The top screen gets the frame's input; the ones below it wait.
 #include "player_input.hpp"
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -14,7 +15,20 @@ class Renderer;
 namespace crumple::app {
 
 class Loop;
-class RaceScreen;
+
+// The race a screen shows, as the loop sees it: it times its frames, ends the run when it is over,
+// and has it write the run's outputs.
+class RaceRun {
+ public:
+  virtual ~RaceRun() = default;
+  // The frame just shown took `ms` of wall time, `swapMs` of it presenting, and `cpuMs` of the main
+  // thread's CPU time (the --frame-times columns the loop measures).
+  virtual void noteFrameTime(double ms, double swapMs, double cpuMs) = 0;
+  // The run has nothing left to show.
+  virtual bool runOver() const = 0;
+  // Report and frame times, as the options ask.
+  virtual void writeOutputs(double wallSeconds) = 0;
+};
 
 // One frame's input for the top screen. Empty in headless runs (no window, nobody at the keys).
 struct FrameInput {
@@ -35,7 +49,12 @@ class Screen {
   // The window changed size: a screen that owns a renderer makes it anew, with its scene as it stands.
   virtual void rebuildScene() {}
   // The race this screen shows, if any: it reports at the end of the run.
-  virtual RaceScreen* race() { return nullptr; }
+  virtual RaceRun* race() { return nullptr; }
+  // A network race keeps real time with its server: the loop starts its frames every kFrameSeconds
+  // and, while it waits, lets the screen answer the network for up to `ms` at a time (a local race's
+  // frames take the time they take).
+  virtual bool paced() const { return false; }
+  virtual void serviceNetwork(uint32_t /*ms*/) {}
   // Leaving for good (the loop destroys it next): last words that may fail, such as writing a file.
   virtual void leave() {}
 };
