@@ -6,6 +6,7 @@
 #include "race_source.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace crumple::app {
@@ -20,6 +21,24 @@ class DrawnRace : public RaceSource {
   // of race (a replay, the car a network player drives).
   virtual bool deforming() const { return drawing().deform; }
   virtual std::string hudNote() const { return {}; }
+};
+
+// Any race source drawn as its session's world stands (the window of a served race), with a note
+// its screen writes.
+class DrawnSource : public DrawnRace {
+ public:
+  explicit DrawnSource(const RaceSource& source) : source_(source) {}
+  const game::Session& session() const override { return source_.session(); }
+  const CarBodies& bodies() const override { return source_.bodies(); }
+  const PreparedCar& preparedCar(int car) const override { return source_.preparedCar(car); }
+  BodyDrawing drawing() const override { return source_.drawing(); }
+  CarFacts carFacts(int car) const override { return source_.carFacts(car); }
+  std::string hudNote() const override { return note_; }
+  void setNote(std::string note) { note_ = std::move(note); }
+
+ private:
+  const RaceSource& source_;
+  std::string note_;
 };
 
 }  // namespace crumple::app

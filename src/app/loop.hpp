@@ -1,6 +1,7 @@
 #pragma once
-// Private to app: the loop local races, crashes, replays and network players go through, windowed or
-// headless (the servers keep their own: serveRace, net_serve.cpp). It owns what lives as long as the run (window,
+// Private to app: the loop every run of crumple goes through, windowed or headless: local races,
+// crashes, replays, network players and servers (crumple-server, which has no window, steps its races
+// in serveRace, net_serve.cpp). It owns what lives as long as the run (window,
 // input, mixer, the player's settings and records, prepared cars) and the stack of screens; screens
 // ask it for the next screen, which takes over after the frame.
 #include "crumple/app/car_setup.hpp"

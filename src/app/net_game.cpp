@@ -53,84 +53,6 @@ void keepingAlive(Poll&& poll, Work&& work) {
   work();
 }
 
-// The window of a network race: the scenario's scenery, every car at the pose it is given, each
-// body's changed vertex ranges uploaded.
-class NetView {
- public:
-  // `help`: the key line at the bottom (a server's window only watches).
-  // `naive`: whole bodies uploaded (--warp naive), not their changed ranges.
-  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies, std::string help,
-          bool naive)
-      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)), help_(std::move(help)), effects_(options.effects),
-        naive_(naive) {
-    window_.emplace(windowSettingsFor(options));
-    render::RendererSettings rendererSettings;
-    rendererSettings.shadowMaps = options.shadowMaps;
-    renderer_.emplace(*window_, rendererSettings);
-    // Every car of a network race has the one model the server and its players agreed on (Hello).
-    const std::vector<const model::CarModel*> models(size_t(scene.carCount()), &car.model);
-    addScene(*renderer_, models, scene, bodies, carPaints(scene), warp::kDrawnBoundsPadding);
-    input_.emplace(window_->handle(), defaultKeyBindings());
-  }
-
-  PlayerInput& input() { return *input_; }
-  bool closeRequested() const { return quit_ || window_->closeRequested(); }
-
-  // Polls the window: Esc quits, C changes the camera; true when R asked for a reset.
-  bool handleActions() {
-    input_->poll();
-    bool reset = false;
-    for (const PlayerAction action : input_->takeActions()) {
-      if (action == PlayerAction::Pause) quit_ = true;  // a network race cannot pause: Esc leaves it
-      else if (action == PlayerAction::CycleCamera) camera_.cycle();
-      else if (action == PlayerAction::ResetCar) reset = true;
-    }
-    return reset;
-  }
-
-  // `followed`: the car the camera follows; `damage`: its damage, for the damage diagram (none
-  // while nothing has arrived).
-  void draw(const std::vector<render::CarPoses>& poses, CarBodies& bodies, const physics::VehicleState& followed,
-            const std::string& hudText, const physics::DamageState* damage, double dt) {
-    for (int i = 0; i < bodies.count() && i < int(poses.size()); ++i) {
-      warp::DeformableBody& body = bodies.body(i);
-      const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
-      if (!ranges.empty() && naive_) renderer_->uploadWholeBody(i, body.positions(), body.normals());
-      else if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
-      renderer_->setCarPoses(i, poses[size_t(i)]);
-    }
-    renderer_->setCamera(camera_.update(scene_, followed, dt));
-    render::HudContent hud;
-    hud.topLeft = hudText;
-    hud.bottomLeft = help_;
-    if (damage && effects_) hud.damage = damageDiagram(*damage, scene_.settings().vehicle.crash);
-    renderer_->setHud(hud);
-    renderer_->renderFrame();
-    window_->swapBuffers();
-  }
-
-  void screenshot(const std::string& path) { renderer_->saveScreenshot(path); }
-
- private:
-  const game::Session& scene_;
-  CameraRig camera_;
-  std::string help_;
-  bool effects_ = true;  // the damage diagram (the rest of the effects need the world's contacts)
-  bool naive_ = false;
-  std::optional<render::Window> window_;
-  std::optional<render::Renderer> renderer_;
-  std::optional<PlayerInput> input_;
-  bool quit_ = false;
-};
-
-// Every car of a session as drawn: its parts that are off hidden, and lying where they lie.
-std::vector<render::CarPoses> sessionPoses(const game::Session& session) {
-  const std::vector<physics::PartDebris> debris = session.world().debris();
-  std::vector<render::CarPoses> poses;
-  for (int i = 0; i < session.carCount(); ++i) poses.push_back(carPoses(session.world(), i, debris));
-  return poses;
-}
-
 // The same command to the car: inputs beyond their range (a driver may ask for more than full lock)
 // are the range's end.
 bool sameInput(const physics::VehicleInput& a, const physics::VehicleInput& b) {
@@ -232,50 +154,6 @@ class OwnCar {
   std::optional<Change> change_;
   std::vector<int> delays_;  // frames, per change timed
 };
-
-// The window of crumple --serve: watches the race, following --follow.
-class ServerWindow : public ServerWatch {
- public:
-  ServerWindow(const Options& options, const PreparedCar& car, const game::Session& session, CarBodies& bodies)
-      : view_(options, car, session, bodies, "C camera  Esc end the session", drawingOf(options).naive), session_(session), bodies_(bodies),
-        follow_(std::min(options.follow, session.carCount() - 1)), screenshotPath_(options.screenshotPath) {}
-  bool closeRequested() override {
-    view_.handleActions();
-    return view_.closeRequested();
-  }
-  void draw(const std::string& status) override {
-    const physics::VehicleState followed = session_.world().car(follow_);
-    view_.draw(sessionPoses(session_), bodies_, followed, speedText(followed) + status, &session_.world().damage(follow_), kFrameSeconds);
-  }
-  void finish() override {
-    if (!screenshotPath_.empty()) view_.screenshot(screenshotPath_);
-  }
-
- private:
-  NetView view_;
-  const game::Session& session_;
-  CarBodies& bodies_;
-  int follow_;
-  std::string screenshotPath_;
-};
-
-}  // namespace
-
-int runServer(const Options& options) {
-  std::optional<PreparedCar> car = networkCar(options, "crumple");
-  if (!car) return 2;
-  ServeSettings settings;
-  if (!options.headless)
-    settings.openWatch = [&](const game::Session& session, CarBodies& bodies) {
-      return std::make_unique<ServerWindow>(options, *car, session, bodies);
-    };
-  ServedRace race = serveRace(options, *car, settings, std::cerr);
-  if (race.status != 0) return race.status;
-  if (!options.reportPath.empty()) writeReport(race.report, options.reportPath);
-  return 0;
-}
-
-namespace {
 
 // Seconds a watcher keeps knocking for the next race: the server builds its session and bodies
 // before it listens again, which can take a while on a loaded machine.
@@ -460,6 +338,19 @@ Options viewOptions(const Options& options, const net::Welcome& welcome) {
   return view;
 }
 
+// The loop a network run goes through: its --frames are the screen's to count, a network race has
+// no sound of its own (a player's world is never stepped; a server's window only watches), and the
+// settings are the defaults, saved nowhere.
+void emplaceNetworkLoop(std::optional<Loop>& loop, const Options& options) {
+  Options loopOptions = options;
+  loopOptions.frames = -1;
+  loopOptions.mute = true;
+  loopOptions.audioOutPath.clear();
+  UserSettings defaults;
+  defaults.keys = defaultKeyBindings();
+  loop.emplace(loopOptions, std::move(defaults), Records{}, false);
+}
+
 // One race as a network player (or a watcher) on the loop: real-time frames at 60 Hz, the network
 // answered while waiting for the next. Each frame sends the player's input (the keys, or with no
 // one at the wheel the car's driver run here on the predicted car, so the server knows this
@@ -581,18 +472,11 @@ ClientRace playRace(const Options& options, const PreparedCar& car, const net::H
   std::optional<net::Client> client;
   if (!connect(client, options, hello, settings)) return {2};
   ClientRace outcome;
-  Options loopOptions = options;
-  loopOptions.frames = -1;  // the screen counts the race's frames, from the first snapshot
-  // A player's world is never stepped: there are no engines or impacts to hear.
-  loopOptions.mute = true;
-  loopOptions.audioOutPath.clear();
-  UserSettings defaults;
-  defaults.keys = defaultKeyBindings();
   std::optional<Loop> loop;
   std::unique_ptr<PlayerScreen> screen;
   keepingAlive([&](uint32_t ms) { client->poll(ms); },
                [&] {
-                 loop.emplace(loopOptions, std::move(defaults), Records{}, false);
+                 emplaceNetworkLoop(loop, options);
                  screen = std::make_unique<PlayerScreen>(*loop, options, car, *client, outcome);
                  screen->drawFirstFrame();
                });
@@ -600,7 +484,101 @@ ClientRace playRace(const Options& options, const PreparedCar& car, const net::H
   return outcome;
 }
 
+// A served race on the loop, windowed (crumple --serve watches it, following --follow) or headless:
+// the frames poll the network at 60 Hz until the players are ready, then step the race at 120 Hz in
+// real time, drawing every other step while on time (RaceServer::drawDue).
+class ServerScreen : public Screen, public RaceRun {
+ public:
+  ServerScreen(Loop& loop, const Options& options, RaceServer& server, ServedRace& outcome)
+      : options_(watchOptions(options, server.session())), server_(server), outcome_(outcome), source_(server.source()),
+        view_(loop, source_, options_, profile_, "C camera  Esc end the session") {}
+
+  // The first frame compiles the shaders (seconds on software GL): drawn before the server listens.
+  void drawFirstFrame() {
+    if (!view_.renderer()) return;
+    source_.setNote("\nwaiting for players");
+    view_.follow({kFrameSeconds, {}});
+    view_.draw({});
+  }
+
+  void frame(Loop& loop, const FrameInput& input, double dt) override;
+  void draw(double) override {
+    view_.uploadChanged(server_.bodies());
+    view_.draw({});
+  }
+  render::Renderer* renderer() override { return view_.renderer(); }
+  RaceRun* race() override { return this; }
+  bool paced() const override { return !started_; }  // racing, the steps keep the time
+  void serviceNetwork(uint32_t ms) override { server_.poll(ms); }
+  void noteFrameTime(double ms, double swapMs, double cpuMs) override {
+    profile_.endFrame(ms, swapMs, cpuMs, server_.bodies().stats(), view_.windowed());
+  }
+  bool runOver() const override { return over_; }
+  void writeOutputs(double) override { outcome_ = started_ ? server_.finish() : server_.outcome(); }
+
+ private:
+  // The window follows --follow (within the grid); every car has its scenario's livery.
+  static Options watchOptions(const Options& options, const game::Session& session) {
+    Options watch = options;
+    watch.follow = std::min(options.follow, session.carCount() - 1);
+    watch.colour.clear();
+    return watch;
+  }
+
+  Options options_;
+  RaceServer& server_;
+  ServedRace& outcome_;
+  DrawnSource source_;
+  FrameProfile profile_;
+  RaceView view_;
+  bool started_ = false;
+  bool over_ = false;
+};
+
+void ServerScreen::frame(Loop&, const FrameInput& input, double) {
+  for (const PlayerAction action : input.actions) {
+    if (action == PlayerAction::Pause) over_ = true;
+    else if (action == PlayerAction::CycleCamera) view_.cycleCamera();
+  }
+  if (over_) return;
+  if (!started_) {
+    const RaceServer::Wait wait = server_.waitForPlayers();
+    over_ = wait == RaceServer::Wait::Ended;
+    started_ = wait == RaceServer::Wait::Started;
+    if (!started_) return;
+  }
+  profile_.beginFrame(server_.bodies().stats());
+  std::vector<physics::ImpactEvent> impacts;
+  do {
+    if (server_.over(view_.windowed())) {
+      over_ = true;
+      break;
+    }
+    for (const physics::ImpactEvent& event : server_.step()) impacts.push_back(event);
+  } while (!server_.drawDue());
+  source_.setNote("\n" + std::to_string(server_.players()) + " player(s)");
+  view_.follow({kFrameSeconds, std::move(impacts)});
+}
+
 }  // namespace
+
+int runServer(const Options& options) {
+  std::optional<PreparedCar> car = networkCar(options, "crumple");
+  if (!car) return 2;
+  const ServeSettings settings;
+  RaceServer race(options, *car, settings, std::cerr);
+  if (race.status() != 0) return race.status();
+  ServedRace outcome;
+  std::optional<Loop> loop;
+  emplaceNetworkLoop(loop, options);
+  auto screen = std::make_unique<ServerScreen>(*loop, options, race, outcome);
+  screen->drawFirstFrame();
+  if (!race.listen()) return race.status();
+  loop->run([&]() -> std::unique_ptr<Screen> { return std::move(screen); });
+  if (outcome.status != 0) return outcome.status;
+  if (outcome.started && !options.reportPath.empty()) writeReport(outcome.report, options.reportPath);
+  return 0;
+}
 
 // A watcher stays for the next race: once the server has ended the race it watched, it joins again
 // and takes a car (its report is each race's in turn).

@@ -64,36 +64,10 @@ std::unique_ptr<game::Session> makeSession(const Options& options, const Prepare
   return session;
 }
 
-// The server's race as its report reads it: the authoritative session, every car of one model.
-class ServedSource : public RaceSource {
- public:
-  ServedSource(const Options& options, const PreparedCar& car, const game::Session& session, const CarBodies& bodies,
-               const std::vector<bool>& remote, const std::vector<long>& impacts)
-      : options_(options), car_(car), session_(session), bodies_(bodies), remote_(remote), impacts_(impacts) {}
-  const game::Session& session() const override { return session_; }
-  const CarBodies& bodies() const override { return bodies_; }
-  const PreparedCar& preparedCar(int) const override { return car_; }
-  BodyDrawing drawing() const override { return drawingOf(options_); }
-  CarFacts carFacts(int car) const override {
-    return {session_.world().car(car).chassis.position, &session_.world().damage(car), impacts_[size_t(car)],
-            remote_[size_t(car)] ? "remote" : "ai"};
-  }
-
- private:
-  const Options& options_;
-  const PreparedCar& car_;
-  const game::Session& session_;
-  const CarBodies& bodies_;
-  const std::vector<bool>& remote_;
-  const std::vector<long>& impacts_;
-};
-
-RunReport serverReport(const Options& options, const PreparedCar& car, const game::Session& session, const CarBodies& bodies,
-                       const net::Server& server, const std::vector<bool>& remote, const std::vector<long>& impacts, long step,
-                       double wallSeconds, double cpu) {
-  const double stepSeconds = session.world().stepSeconds();
+RunReport serverReport(const RaceSource& source, const net::Server& server, long step, double wallSeconds, double cpu) {
+  const double stepSeconds = source.session().world().stepSeconds();
   const long frames = long(double(step) * stepSeconds / kFrameSeconds);
-  RunReport r = raceReport(ServedSource(options, car, session, bodies, remote, impacts));
+  RunReport r = raceReport(source);
   reportFrames(r, frames, wallSeconds);
   const net::ServerStats stats = server.stats();
   NetReport n;
@@ -115,80 +89,113 @@ RunReport serverReport(const Options& options, const PreparedCar& car, const gam
 
 }  // namespace
 
-ServedRace serveRace(const Options& options, const PreparedCar& car, const ServeSettings& settings, std::ostream& log) {
-  ServedRace out;
-  const std::string say = std::string(settings.program) + ": ";
-  std::unique_ptr<game::Session> session;
+CarFacts ServedSource::carFacts(int car) const {
+  return {session_.world().car(car).chassis.position, &session_.world().damage(car), impacts_[size_t(car)], remote_[size_t(car)] ? "remote" : "ai"};
+}
+
+RaceServer::RaceServer(const Options& options, const PreparedCar& car, const ServeSettings& settings, std::ostream& log)
+    : options_(options), car_(car), settings_(settings), log_(log) {
   try {
-    session = makeSession(options, car);
+    session_ = makeSession(options, car);
   } catch (const std::invalid_argument& e) {
-    log << say << e.what() << '\n';
-    out.status = 2;
-    return out;
+    log << settings.program << ": " << e.what() << '\n';
+    out_.status = 2;
+    return;
   }
-  CarBodies bodies(car.model.mesh, session->carCount(), options.warp);
-  std::unique_ptr<ServerWatch> watch = settings.openWatch ? settings.openWatch(*session, bodies) : nullptr;
-  if (watch) watch->draw("waiting for players");  // the first frame compiles the shaders: seconds on software GL
-  std::optional<net::Server> server;
+  bodies_ = std::make_unique<CarBodies>(car.model.mesh, session_->carCount(), options.warp);
+  remote_.assign(size_t(session_->carCount()), false);
+  impacts_.assign(size_t(session_->carCount()), 0);
+  source_ = std::make_unique<ServedSource>(options, car, *session_, *bodies_, remote_, impacts_);
+}
+
+RaceServer::~RaceServer() = default;
+
+bool RaceServer::listen() {
   try {
     net::ServerSettings serverSettings;
-    serverSettings.logPrefix = settings.eventPrefix;
-    serverSettings.lateJoinersWatch = settings.lateJoinersWatch;
-    serverSettings.snapshotSteps = net::snapshotStepsFor(session->carCount());
-    serverSettings.deform = options.deform;
-    serverSettings.naiveWarp = drawingOf(options).naive;
-    server.emplace(*session, endpointOf(options.serve), helloFor(bodies.body(0), false), serverSettings, log);
+    serverSettings.logPrefix = settings_.eventPrefix;
+    serverSettings.lateJoinersWatch = settings_.lateJoinersWatch;
+    serverSettings.snapshotSteps = net::snapshotStepsFor(session_->carCount());
+    serverSettings.deform = options_.deform;
+    serverSettings.naiveWarp = drawingOf(options_).naive;
+    server_ = std::make_unique<net::Server>(*session_, endpointOf(options_.serve), helloFor(bodies_->body(0), false), serverSettings, log_);
   } catch (const net::NetError& e) {
-    log << say << "--serve: " << e.what() << '\n';
-    out.status = 2;
-    return out;
+    log_ << settings_.program << ": --serve: " << e.what() << '\n';
+    out_.status = 2;
+    return false;
   }
-  log << settings.eventPrefix << options.serve << ", waiting for " << options.clients << " player(s)\n";
-  const Clock::time_point waitStart = Clock::now();
-  while (server->readyPlayers() < options.clients) {
-    if (stopped(settings)) return out;
-    if (secondsSince(waitStart) > options.wait) {
-      log << say << "--wait: " << server->readyPlayers() << " of " << options.clients << " players joined within " << options.wait << " s\n";
-      out.status = 1;
-      return out;
-    }
-    server->poll(20);
+  log_ << settings_.eventPrefix << options_.serve << ", waiting for " << options_.clients << " player(s)\n";
+  clocks_.wait = Clock::now();
+  return true;
+}
+
+void RaceServer::poll(uint32_t ms) { server_->poll(ms); }
+
+int RaceServer::players() const { return server_->players(); }
+
+RaceServer::Wait RaceServer::waitForPlayers() {
+  if (server_->readyPlayers() < options_.clients) {
+    if (stopped(settings_)) return Wait::Ended;
+    if (secondsSince(clocks_.wait) <= options_.wait) return Wait::Waiting;
+    log_ << settings_.program << ": --wait: " << server_->readyPlayers() << " of " << options_.clients << " players joined within "
+         << options_.wait << " s\n";
+    out_.status = 1;
+    return Wait::Ended;
   }
-  server->start();
-  out.started = true;
-  log << settings.eventPrefix << "the race starts (" << game::scenarioName(session->settings().kind) << ", " << session->carCount() << " cars, "
-      << server->players() << " player(s))\n";
-  const double cpuStart = cpuSeconds();
-  const Clock::time_point start = Clock::now();
-  const double stepSeconds = session->world().stepSeconds();
-  const long steps = options.frames < 0 ? -1 : long(std::lround(double(options.frames) * kFrameSeconds / stepSeconds));
-  std::vector<long> impacts(size_t(session->carCount()), 0);
-  long step = 0;
-  auto stepTime = [&](long k) { return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(k) * stepSeconds)); };
-  for (; steps < 0 || step < steps; ++step) {
-    // Without --frames the session lasts while anyone plays (or the window is open).
-    if (steps < 0 && !watch && server->players() == 0) break;
-    if ((watch && watch->closeRequested()) || stopped(settings)) break;
-    serveUntil(stepTime(step), [&](uint32_t ms) { server->poll(ms); });
-    session->step();
-    for (const physics::ImpactEvent& event : session->takeImpacts()) ++impacts[size_t(event.car)];
-    if (options.deform) bodies.drawDamage(session->world(), drawingOf(options).naive);
-    server->publish();
-    if (session->derby() && session->derby()->over()) break;  // the derby has its winner: the race ends
-    // Every other step (60 Hz) while on time; a window slower than that (software GL) is drawn when
-    // the simulation has caught up again, so the players' race keeps real time.
-    if (watch && step % 2 == 1 && Clock::now() < stepTime(step + 1)) watch->draw(std::to_string(server->players()) + " player(s)");
-  }
-  const double wallSeconds = secondsSince(start);
-  const double cpu = cpuSeconds() - cpuStart;
-  std::vector<bool> remote;  // before the end, when every player leaves
-  for (int i = 0; i < session->carCount(); ++i) remote.push_back(server->remote(i));
-  server->end();
-  log << settings.eventPrefix << "the race ended after " << step << " steps\n";
-  if (watch) watch->finish();
-  out.steps = step;
-  out.report = serverReport(options, car, *session, bodies, *server, remote, impacts, step, wallSeconds, cpu);
-  return out;
+  server_->start();
+  out_.started = true;
+  log_ << settings_.eventPrefix << "the race starts (" << game::scenarioName(session_->settings().kind) << ", " << session_->carCount()
+       << " cars, " << server_->players() << " player(s))\n";
+  clocks_.cpuStart = cpuSeconds();
+  clocks_.start = Clock::now();
+  const double stepSeconds = session_->world().stepSeconds();
+  clocks_.steps = options_.frames < 0 ? -1 : long(std::lround(double(options_.frames) * kFrameSeconds / stepSeconds));
+  return Wait::Started;
+}
+
+Clock::time_point RaceServer::stepTime(long k) const {
+  return clocks_.start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(k) * session_->world().stepSeconds()));
+}
+
+bool RaceServer::over(bool watched) const {
+  if (clocks_.derbyOver || (clocks_.steps >= 0 && clocks_.step >= clocks_.steps)) return true;
+  // Without --frames the session lasts while anyone plays (or the window is open).
+  return (clocks_.steps < 0 && !watched && server_->players() == 0) || stopped(settings_);
+}
+
+std::vector<physics::ImpactEvent> RaceServer::step() {
+  serveUntil(stepTime(clocks_.step), [&](uint32_t ms) { server_->poll(ms); });
+  session_->step();
+  std::vector<physics::ImpactEvent> impacts = session_->takeImpacts();
+  for (const physics::ImpactEvent& event : impacts) ++impacts_[size_t(event.car)];
+  if (options_.deform) bodies_->drawDamage(session_->world(), drawingOf(options_).naive);
+  server_->publish();
+  // The derby has its winner: the race ends, at the step count it had before this step.
+  if (session_->derby() && session_->derby()->over()) clocks_.derbyOver = true;
+  else ++clocks_.step;
+  return impacts;
+}
+
+bool RaceServer::drawDue() const { return clocks_.step % 2 == 0 && Clock::now() < stepTime(clocks_.step); }
+
+ServedRace RaceServer::finish() {
+  const double wallSeconds = secondsSince(clocks_.start);
+  const double cpu = cpuSeconds() - clocks_.cpuStart;
+  for (int i = 0; i < session_->carCount(); ++i) remote_[size_t(i)] = server_->remote(i);
+  server_->end();
+  log_ << settings_.eventPrefix << "the race ended after " << clocks_.step << " steps\n";
+  out_.steps = clocks_.step;
+  out_.report = serverReport(*source_, *server_, clocks_.step, wallSeconds, cpu);
+  return out_;
+}
+
+ServedRace serveRace(const Options& options, const PreparedCar& car, const ServeSettings& settings, std::ostream& log) {
+  RaceServer race(options, car, settings, log);
+  if (race.status() != 0 || !race.listen()) return race.outcome();
+  for (RaceServer::Wait wait; (wait = race.waitForPlayers()) != RaceServer::Wait::Started; race.poll(20))
+    if (wait == RaceServer::Wait::Ended) return race.outcome();
+  while (!race.over(false)) race.step();
+  return race.finish();
 }
 
 }  // namespace crumple::app

@@ -1,6 +1,6 @@
 #pragma once
 // Private to app: where a race's state comes from, as the run's one report writer reads it: a local
-// simulation (RaceSimulation), a server's authoritative session (serveRace), or a network player's
+// simulation (RaceSimulation), a server's authoritative session (RaceServer), or a network player's
 // snapshots and damage messages (the client). Each kind adds its own fields beside (`net`); the
 // rest of the report is raceReport()'s.
 #include "crumple/app/car_bodies.hpp"
