@@ -1,7 +1,9 @@
 #pragma once
-// Private to app: the one loop every run goes through, windowed or headless. It owns what lives as long
-// as the run (window, input, mixer, the player's settings and records, prepared cars) and the stack of
-// screens; screens ask it for the next screen, which takes over after the frame.
+// Private to app: the loop every run of crumple goes through, windowed or headless: local races,
+// crashes, replays, network players and servers (crumple-server, which has no window, steps its races
+// in serveRace, net_serve.cpp). It owns what lives as long as the run (window,
+// input, mixer, the player's settings and records, prepared cars) and the stack of screens; screens
+// ask it for the next screen, which takes over after the frame.
 #include "crumple/app/car_setup.hpp"
 #include "crumple/app/options.hpp"
 #include "crumple/app/user_settings.hpp"
@@ -23,7 +25,9 @@ class Loop {
  public:
   // headless: no window, no input. Opens the mixer when there is something to hear or to write.
   // Throws std::runtime_error for a window or WAV that cannot be opened.
-  Loop(const Options& options, UserSettings settings, Records records);
+  // persistent: the settings and records are the player's (loaded from and saved to their files);
+  // a network player's are the defaults, and nothing is saved.
+  Loop(const Options& options, UserSettings settings, Records records, bool persistent = true);
   ~Loop();
   Loop(const Loop&) = delete;
   Loop& operator=(const Loop&) = delete;
@@ -52,6 +56,10 @@ class Loop {
   void leaveAll();
   void followWindowSize();
   void finish(double wallSeconds);
+  // Before frame `frames` of the run started at `start`: its time step; a paced screen's frame waits
+  // for its time, answering the network meanwhile.
+  double startFrame(Screen& top, long frames, Clock::time_point start, Clock::time_point& last, bool fixedStep);
+  FrameInput takeInput();
   // Swaps the frame drawn last, if it is not shown yet; returns the time the swap took, ms.
   double presentLastFrame();
 
@@ -66,6 +74,7 @@ class Loop {
   Change change_ = Change::None;
   ScreenFactory next_;
   bool quit_ = false;
+  bool persistent_ = true;
   bool framePending_ = false;  // a frame is drawn and not yet presented
   int framebufferWidth_ = 0, framebufferHeight_ = 0;  // the size the renderers were made for
   std::optional<std::chrono::steady_clock::time_point> resizedAt_;  // the size last changed; null: settled

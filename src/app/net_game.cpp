@@ -12,8 +12,12 @@
 #include "crumple/render/renderer.hpp"
 #include "crumple/render/window.hpp"
 #include "frame_clock.hpp"
+#include "frame_profile.hpp"
+#include "loop.hpp"
 #include "net_run.hpp"
 #include "player_input.hpp"
+#include "race_view.hpp"
+#include "screen.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -47,84 +51,6 @@ void keepingAlive(Poll&& poll, Work&& work) {
     }
   } join{done, pump};
   work();
-}
-
-// The window of a network race: the scenario's scenery, every car at the pose it is given, each
-// body's changed vertex ranges uploaded.
-class NetView {
- public:
-  // `help`: the key line at the bottom (a server's window only watches).
-  // `naive`: whole bodies uploaded (--warp naive), not their changed ranges.
-  NetView(const Options& options, const PreparedCar& car, const game::Session& scene, const CarBodies& bodies, std::string help,
-          bool naive)
-      : scene_(scene), camera_(options.camera.value_or(CameraMode::Chase)), help_(std::move(help)), effects_(options.effects),
-        naive_(naive) {
-    window_.emplace(windowSettingsFor(options));
-    render::RendererSettings rendererSettings;
-    rendererSettings.shadowMaps = options.shadowMaps;
-    renderer_.emplace(*window_, rendererSettings);
-    // Every car of a network race has the one model the server and its players agreed on (Hello).
-    const std::vector<const model::CarModel*> models(size_t(scene.carCount()), &car.model);
-    addScene(*renderer_, models, scene, bodies, carPaints(scene), warp::kDrawnBoundsPadding);
-    input_.emplace(window_->handle(), defaultKeyBindings());
-  }
-
-  PlayerInput& input() { return *input_; }
-  bool closeRequested() const { return quit_ || window_->closeRequested(); }
-
-  // Polls the window: Esc quits, C changes the camera; true when R asked for a reset.
-  bool handleActions() {
-    input_->poll();
-    bool reset = false;
-    for (const PlayerAction action : input_->takeActions()) {
-      if (action == PlayerAction::Pause) quit_ = true;  // a network race cannot pause: Esc leaves it
-      else if (action == PlayerAction::CycleCamera) camera_.cycle();
-      else if (action == PlayerAction::ResetCar) reset = true;
-    }
-    return reset;
-  }
-
-  // `followed`: the car the camera follows; `damage`: its damage, for the damage diagram (none
-  // while nothing has arrived).
-  void draw(const std::vector<render::CarPoses>& poses, CarBodies& bodies, const physics::VehicleState& followed,
-            const std::string& hudText, const physics::DamageState* damage, double dt) {
-    for (int i = 0; i < bodies.count() && i < int(poses.size()); ++i) {
-      warp::DeformableBody& body = bodies.body(i);
-      const std::vector<warp::VertexRange> ranges = body.takeDirtyRanges();
-      if (!ranges.empty() && naive_) renderer_->uploadWholeBody(i, body.positions(), body.normals());
-      else if (!ranges.empty()) renderer_->uploadBodyRanges(i, body.positions(), body.normals(), ranges);
-      renderer_->setCarPoses(i, poses[size_t(i)]);
-    }
-    renderer_->setCamera(camera_.update(scene_, followed, dt));
-    render::HudContent hud;
-    hud.topLeft = hudText;
-    hud.bottomLeft = help_;
-    if (damage && effects_) hud.damage = damageDiagram(*damage, scene_.settings().vehicle.crash);
-    renderer_->setHud(hud);
-    renderer_->renderFrame();
-    window_->swapBuffers();
-  }
-
-  void screenshot(const std::string& path) { renderer_->saveScreenshot(path); }
-
- private:
-  const game::Session& scene_;
-  CameraRig camera_;
-  std::string help_;
-  bool effects_ = true;  // the damage diagram (the rest of the effects need the world's contacts)
-  bool naive_ = false;
-  std::optional<render::Window> window_;
-  std::optional<render::Renderer> renderer_;
-  std::optional<PlayerInput> input_;
-  bool quit_ = false;
-};
-
-// Every car of a session as drawn: its parts that are off hidden, and lying where they lie.
-std::vector<render::CarPoses> sessionPoses(const game::Session& session) {
-  const std::vector<physics::PartDebris> debris = session.world().debris();
-  std::vector<render::CarPoses> poses;
-  for (int i = 0; i < session.carCount(); ++i) poses.push_back(carPoses(session.world(), i, debris));
-  return poses;
 }
 
 // The same command to the car: inputs beyond their range (a driver may ask for more than full lock)
@@ -229,56 +155,6 @@ class OwnCar {
   std::vector<int> delays_;  // frames, per change timed
 };
 
-std::string speedText(const physics::VehicleState& car) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, car.gear < 0 ? "R" : std::to_string(car.gear).c_str());
-  return text;
-}
-
-// The window of crumple --serve: watches the race, following --follow.
-class ServerWindow : public ServerWatch {
- public:
-  ServerWindow(const Options& options, const PreparedCar& car, const game::Session& session, CarBodies& bodies)
-      : view_(options, car, session, bodies, "C camera  Esc end the session", drawingOf(options).naive), session_(session), bodies_(bodies),
-        follow_(std::min(options.follow, session.carCount() - 1)), screenshotPath_(options.screenshotPath) {}
-  bool closeRequested() override {
-    view_.handleActions();
-    return view_.closeRequested();
-  }
-  void draw(const std::string& status) override {
-    const physics::VehicleState followed = session_.world().car(follow_);
-    view_.draw(sessionPoses(session_), bodies_, followed, speedText(followed) + status, &session_.world().damage(follow_), kFrameSeconds);
-  }
-  void finish() override {
-    if (!screenshotPath_.empty()) view_.screenshot(screenshotPath_);
-  }
-
- private:
-  NetView view_;
-  const game::Session& session_;
-  CarBodies& bodies_;
-  int follow_;
-  std::string screenshotPath_;
-};
-
-}  // namespace
-
-int runServer(const Options& options) {
-  std::optional<PreparedCar> car = networkCar(options, "crumple");
-  if (!car) return 2;
-  ServeSettings settings;
-  if (!options.headless)
-    settings.openWatch = [&](const game::Session& session, CarBodies& bodies) {
-      return std::make_unique<ServerWindow>(options, *car, session, bodies);
-    };
-  ServedRace race = serveRace(options, *car, settings, std::cerr);
-  if (race.status != 0) return race.status;
-  if (!options.reportPath.empty()) writeReport(race.report, options.reportPath);
-  return 0;
-}
-
-namespace {
-
 // Seconds a watcher keeps knocking for the next race: the server builds its session and bodies
 // before it listens again, which can take a while on a loaded machine.
 constexpr double kNextRaceSeconds = 30.0;
@@ -340,47 +216,72 @@ game::ScenarioSettings scenarioOf(const net::Welcome& welcome, const PreparedCar
   return scenario;
 }
 
-// A frame of the client's window: the cars as drawn, following car `follow`.
-void drawFrame(NetView& view, CarBodies& bodies, const game::Session& scene, const net::Welcome& welcome,
-               const std::vector<net::CarSnapshot>& drawn, const std::vector<physics::DamageState>& damage, int follow) {
-  std::vector<physics::VehicleState> cars;
-  std::vector<render::CarPoses> poses;
-  for (size_t i = 0; i < drawn.size(); ++i) {
-    cars.push_back(net::vehicleStateOf(drawn[i]));
-    // Parts that are off or hanging are hidden; where their pieces lie or swing is the server's
-    // alone (not sent).
-    poses.push_back(carPoses(cars.back()));
-    poses.back().piecesOff = damage[i].detachedPartMask | damage[i].hangingPartMask;
-    poses.back().brokenPanes = damage[i].brokenPanes;
-    poses.back().crackedPanes = damage[i].crackedPanes;
-    poses.back().scrapes = scrapeMarks(damage[i]);
-  }
-  std::string hud = speedText(cars[size_t(follow)]) + "car " + std::to_string(follow) + " (" + scene.carName(follow) + ")";
-  if (welcome.car == net::kWatching) hud += ", watching";
-  else if (follow != welcome.car) hud += ", you drive car " + std::to_string(welcome.car) + " (" + scene.carName(welcome.car) + ")";
-  view.draw(poses, bodies, cars[size_t(follow)], hud, &damage[size_t(follow)], kFrameSeconds);
-}
-
 struct ClientRace {
   int status = 0;
   bool watched = false;  // it watched a race to its end: the next race has a car for it
 };
 
-void writeClientReport(const Options& options, const PreparedCar& car, net::Client& client, const game::Session& scene,
-                       const CarBodies& bodies, const DamageFeed& feed, const std::vector<net::CarSnapshot>& drawn, long frames,
-                       double wallSeconds, double cpu, const OwnCar& own) {
-  const std::vector<physics::DamageState>& damage = feed.damage();
+// A player's race as the race view and the report read it: the server's scenario never stepped,
+// every car as drawn from the snapshots and the damage messages.
+class PlayerSource : public DrawnRace {
+ public:
+  // follow: the car the camera follows.
+  PlayerSource(const PreparedCar& car, const net::Client& client, const game::Session& scene, const CarBodies& bodies, const DamageFeed& feed,
+               const std::vector<net::CarSnapshot>& drawn, int follow)
+      : car_(car), client_(client), scene_(scene), bodies_(bodies), feed_(feed), drawn_(drawn), follow_(follow) {}
+  const game::Session& session() const override { return scene_; }
+  const CarBodies& bodies() const override { return bodies_; }
+  const PreparedCar& preparedCar(int) const override { return car_; }
+  BodyDrawing drawing() const override { return {client_.welcome().deform, client_.welcome().naiveWarp}; }
+  CarFacts carFacts(int car) const override {
+    const physics::VehicleState state = drawn_.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn_[size_t(car)]);
+    const char* driver = car == client_.welcome().car ? "me" : (client_.remoteCars() >> car & 1u) ? "remote" : "ai";
+    return {state.chassis.position, &feed_.damage()[size_t(car)], 0, driver};
+  }
+  bool hasPhysics() const override { return false; }
+  double simSeconds() const override { return std::max(0.0, client_.drawStep()) / client_.welcome().stepHz; }
+  std::optional<game::DerbyResult> derbyResult() const override { return client_.derby(); }
+
+  // Before the first snapshot, the cars where the scenario starts them.
+  physics::VehicleState carState(int car) const override {
+    return drawn_.empty() ? scene_.world().car(car) : net::vehicleStateOf(drawn_[size_t(car)]);
+  }
+  const physics::DamageState& carDamage(int car) const override { return feed_.damage()[size_t(car)]; }
+  std::vector<render::CarPoses> poses() const override {
+    if (drawn_.empty()) return DrawnRace::poses();
+    std::vector<render::CarPoses> poses;
+    for (size_t i = 0; i < drawn_.size(); ++i) {
+      // Where the pieces that are off lie or swing is the server's alone (not sent).
+      poses.push_back(carPoses(net::vehicleStateOf(drawn_[i]), feed_.damage()[i]));
+    }
+    return poses;
+  }
+  std::string hudNote() const override {
+    const int mine = client_.welcome().car;
+    std::string note = "\ncar " + std::to_string(follow_) + " (" + scene_.carName(follow_) + ")";
+    if (mine == net::kWatching) note += ", watching";
+    else if (follow_ != mine) note += ", you drive car " + std::to_string(mine) + " (" + scene_.carName(mine) + ")";
+    return note;
+  }
+
+ private:
+  const PreparedCar& car_;
+  const net::Client& client_;
+  const game::Session& scene_;
+  const CarBodies& bodies_;
+  const DamageFeed& feed_;
+  const std::vector<net::CarSnapshot>& drawn_;
+  int follow_;
+};
+
+// `frames` frames over `wallSeconds`, `cpu` s of CPU time.
+void writeClientReport(const std::string& path, const PlayerSource& source, const net::Client& client, const DamageFeed& feed, const OwnCar& own,
+                       long frames, double wallSeconds, double cpu) {
   const DentLog& dentLog = feed.dents();
   const net::Welcome& welcome = client.welcome();
   const net::ClientStats stats = client.stats();
-  RunReport r = baseReport(options, {welcome.deform, welcome.naiveWarp}, welcome.scenario, welcome.seed, frames, wallSeconds, bodies);
-  r.simSeconds = std::max(0.0, client.drawStep()) / welcome.stepHz;
-  for (int i = 0; i < welcome.cars; ++i) {
-    const physics::VehicleState state = drawn.empty() ? physics::VehicleState{} : net::vehicleStateOf(drawn[size_t(i)]);
-    const char* driver = i == welcome.car ? "me" : (client.remoteCars() >> i & 1u) ? "remote" : "ai";
-    r.cars.push_back(carReport(scene, car, bodies, i, state, damage[size_t(i)], driver));
-  }
-  if (client.derby()) addDerby(r, *client.derby());
+  RunReport r = raceReport(source);
+  reportFrames(r, frames, wallSeconds);
   NetReport n;
   n.role = "client";
   if (welcome.car != net::kWatching) n.car = welcome.car;
@@ -397,7 +298,7 @@ void writeClientReport(const Options& options, const PreparedCar& car, net::Clie
   n.dentLatencyMax = dentLog.latencyMax;
   own.fill(n);
   r.net = n;
-  writeReport(r, options.reportPath);
+  writeReport(r, path);
 }
 
 // Connects to the --join server and says which car this client drives; false (said on stderr) when
@@ -415,93 +316,265 @@ bool connect(std::optional<net::Client>& client, const Options& options, const n
   return true;
 }
 
-// What a client draws the race with: the server's scenario, its bodies, and its window unless headless.
-struct ClientScene {
-  std::optional<game::Session> session;
-  std::optional<CarBodies> bodies;
-  std::optional<NetView> view;
+// What a client draws the race with: the server's scenario and its bodies.
+struct PlayerScene {
+  PlayerScene(const net::Welcome& welcome, const PreparedCar& car, const warp::WarpSettings& warp)
+      : session(scenarioOf(welcome, car)), bodies(car.model.mesh, welcome.cars, warp) {}
+  game::Session session;
+  CarBodies bodies;
 };
 
-// Builds the scene while the server is kept answered (the bodies and the window can take seconds); the
-// window's first frame follows car `follow`.
-void buildScene(ClientScene& built, net::Client& client, const Options& options, const PreparedCar& car, int follow) {
-  const net::Welcome& welcome = client.welcome();
-  const game::ScenarioSettings scenario = scenarioOf(welcome, car);
-  keepingAlive([&](uint32_t ms) { client.poll(ms); },
-               [&] {
-                 built.session.emplace(scenario);
-                 built.bodies.emplace(car.model.mesh, welcome.cars, options.warp);
-                 if (options.headless) return;
-                 built.view.emplace(options, car, *built.session, *built.bodies,
-                                    "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit", welcome.naiveWarp);
-                 // The first frame compiles the shaders (seconds on software GL): the cars where they start.
-                 built.view->draw(sessionPoses(*built.session), *built.bodies, built.session->world().car(follow), "connected", nullptr,
-                                  kFrameSeconds);
-               });
+// The view's options: the camera follows --follow, else one's own car (a watcher: car 0); every car
+// has the livery the server's scenario gives it.
+Options viewOptions(const Options& options, const net::Welcome& welcome) {
+  Options view = options;
+  const bool watching = welcome.car == net::kWatching;
+  view.follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
+  view.colour.clear();
+  return view;
 }
 
-// One race as a player (or a watcher), from connecting to the report.
+// The loop a network run goes through: its --frames are the screen's to count, a network race has
+// no sound of its own (a player's world is never stepped; a server's window only watches), and the
+// settings are the defaults, saved nowhere.
+void emplaceNetworkLoop(std::optional<Loop>& loop, const Options& options) {
+  Options loopOptions = options;
+  loopOptions.frames = -1;
+  loopOptions.mute = true;
+  loopOptions.audioOutPath.clear();
+  UserSettings defaults;
+  defaults.keys = defaultKeyBindings();
+  loop.emplace(loopOptions, std::move(defaults), Records{}, false);
+}
+
+// One race as a network player (or a watcher) on the loop: real-time frames at 60 Hz, the network
+// answered while waiting for the next. Each frame sends the player's input (the keys, or with no
+// one at the wheel the car's driver run here on the predicted car, so the server knows this
+// client as ready and alive), draws the damage that is due, and draws the cars from the snapshots,
+// its own predicted. --frames counts the frames from the first snapshot.
+class PlayerScreen : public Screen, public RaceRun {
+ public:
+  PlayerScreen(Loop& loop, const Options& options, const PreparedCar& car, net::Client& client, ClientRace& outcome)
+      : options_(viewOptions(options, client.welcome())), client_(client), outcome_(outcome),
+        scene_(client.welcome(), car, options.warp), feed_(client, scene_.bodies),
+        own_(scene_.session, std::max(client.welcome().car, 0), client.welcome().stepHz),
+        source_(car, client, scene_.session, scene_.bodies, feed_, drawn_, options_.follow),
+        view_(loop, source_, options_, profile_, "arrows/WASD drive  Space handbrake  R reset  C camera  Esc quit") {
+    progress_.cpuStart = cpuSeconds();
+  }
+
+  // The first frame compiles the shaders (seconds on software GL): the cars where they start.
+  void drawFirstFrame() {
+    if (!view_.renderer()) return;
+    view_.follow({kFrameSeconds, {}});
+    view_.draw({});
+  }
+
+  void frame(Loop& loop, const FrameInput& input, double dt) override;
+  void draw(double) override {
+    if (progress_.over) return;
+    view_.uploadChanged(scene_.bodies);
+    view_.draw({});
+  }
+  render::Renderer* renderer() override { return view_.renderer(); }
+  RaceRun* race() override { return this; }
+  bool paced() const override { return true; }
+  void serviceNetwork(uint32_t ms) override { client_.poll(ms); }
+
+  void noteFrameTime(double ms, double swapMs, double cpuMs) override {
+    profile_.endFrame(ms, swapMs, cpuMs, scene_.bodies.stats(), view_.windowed());
+  }
+  bool runOver() const override { return progress_.over; }
+  void writeOutputs(double wallSeconds) override;
+
+ private:
+  bool watching() const { return client_.welcome().car == net::kWatching; }
+  // This frame's input; Esc leaves the race (a network race cannot pause), R asks for a reset.
+  physics::VehicleInput takeInput(const FrameInput& input, double arrival, bool& reset);
+
+  struct Progress {
+    long frames = 0;      // frames since the loop began
+    long raceFrames = 0;  // since the first snapshot (--frames)
+    double cpuStart = 0.0;
+    bool over = false;
+  };
+  Options options_;
+  net::Client& client_;
+  ClientRace& outcome_;
+  PlayerScene scene_;
+  DamageFeed feed_;
+  OwnCar own_;
+  std::vector<net::CarSnapshot> drawn_;
+  PlayerSource source_;
+  FrameProfile profile_;
+  RaceView view_;
+  game::InputMapper mapper_;
+  Progress progress_;
+};
+
+void PlayerScreen::frame(Loop&, const FrameInput& input, double) {
+  profile_.beginFrame(scene_.bodies.stats());
+  if (client_.drawStep() >= 0.0) ++progress_.raceFrames;
+  if (client_.ended()) {
+    progress_.over = true;
+    return;
+  }
+  if (client_.lost()) {
+    std::cerr << "crumple: --join " << options_.join << ": the server stopped answering\n";
+    outcome_.status = 1;
+    progress_.over = true;
+    return;
+  }
+  const double arrival = client_.arrivalStep();
+  bool reset = false;
+  const physics::VehicleInput in = takeInput(input, arrival, reset);
+  if (progress_.over) return;
+  client_.sendInput({0, in, reset});
+  const double drawStep = client_.drawStep();
+  feed_.drawDue(drawStep);
+  drawn_ = client_.carsAt(drawStep);
+  if (const net::Snapshot* newest = client_.newest(); newest && !watching())
+    drawn_[size_t(client_.welcome().car)] = own_.update(*newest, arrival, in, progress_.frames);
+  view_.follow({kFrameSeconds, {}});
+  ++progress_.frames;
+  if (options_.frames >= 0 && progress_.raceFrames >= options_.frames) progress_.over = true;
+}
+
+physics::VehicleInput PlayerScreen::takeInput(const FrameInput& input, double arrival, bool& reset) {
+  for (const PlayerAction action : input.actions) {
+    if (action == PlayerAction::Pause) progress_.over = true;
+    else if (action == PlayerAction::CycleCamera) view_.cycleCamera();
+    else if (action == PlayerAction::ResetCar) reset = true;
+  }
+  if (input.device) return mapper_.update(input.device->controls(), kFrameSeconds);
+  if (watching()) return {};
+  return own_.driverInput(drawn_, feed_.damage(), arrival);
+}
+
+void PlayerScreen::writeOutputs(double wallSeconds) {
+  if (outcome_.status != 0) return;  // the server stopped answering: nothing to report
+  const bool ended = client_.ended();
+  feed_.drawDue(client_.drawStep(), true);
+  const double cpu = cpuSeconds() - progress_.cpuStart;
+  if (!ended) client_.leave(1.0);
+  std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
+  if (!options_.reportPath.empty()) writeClientReport(options_.reportPath, source_, client_, feed_, own_, progress_.frames, wallSeconds, cpu);
+  outcome_.watched = watching() && ended;
+}
+
+// One race as a player (or a watcher), from connecting to the report: the loop's window (unless
+// headless) and the race are built while the server is kept answered, which can take seconds.
 ClientRace playRace(const Options& options, const PreparedCar& car, const net::Hello& hello, const net::ClientSettings& settings) {
   std::optional<net::Client> client;
   if (!connect(client, options, hello, settings)) return {2};
-  const net::Welcome& welcome = client->welcome();
-  const bool watching = welcome.car == net::kWatching;
-  const int mine = watching ? -1 : welcome.car;
-  // The camera's car: --follow, else one's own (a watcher: car 0).
-  const int follow = options.follow != 0 || watching ? std::min(options.follow, welcome.cars - 1) : welcome.car;
-  ClientScene built;
-  buildScene(built, *client, options, car, follow);
-  std::optional<NetView>& view = built.view;
-  game::Session& scene = *built.session;
-  OwnCar own(scene, std::max(mine, 0), welcome.stepHz);
-  CarBodies& bodies = *built.bodies;
-  DamageFeed feed(*client, bodies);
-  game::InputMapper mapper;
-  const double cpuStart = cpuSeconds();
-  const Clock::time_point start = Clock::now();
-  long frame = 0, raceFrames = 0;  // frames since the loop began, and since the first snapshot (--frames)
-  std::vector<net::CarSnapshot> drawn;
-  for (; options.frames < 0 || raceFrames < options.frames; ++frame) {
-    if (client->drawStep() >= 0.0) ++raceFrames;
-    serveUntil(start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(double(frame) * kFrameSeconds)),
-               [&](uint32_t ms) { client->poll(ms); });
-    if (client->ended()) break;
-    if (client->lost()) {
-      std::cerr << "crumple: --join " << options.join << ": the server stopped answering\n";
-      return {1};
-    }
-    // Every frame, so the server knows we are ready and alive. With no one at the wheel (headless)
-    // the car's driver runs here and its input is sent, so this client knows it as a player's own.
-    const double arrival = client->arrivalStep();
-    physics::VehicleInput input;
-    bool reset = false;
-    if (view) {
-      reset = view->handleActions();
-      if (view->closeRequested()) break;
-      input = mapper.update(view->input().controls(), kFrameSeconds);
-    } else if (!watching) {
-      input = own.driverInput(drawn, feed.damage(), arrival);
-    }
-    client->sendInput({0, input, reset});
-    const double drawStep = client->drawStep();
-    feed.drawDue(drawStep);
-    drawn = client->carsAt(drawStep);
-    if (const net::Snapshot* newest = client->newest(); newest && !watching) drawn[size_t(welcome.car)] = own.update(*newest, arrival, input, frame);
-    if (view && !drawn.empty()) drawFrame(*view, bodies, scene, welcome, drawn, feed.damage(), follow);
+  ClientRace outcome;
+  std::optional<Loop> loop;
+  std::unique_ptr<PlayerScreen> screen;
+  keepingAlive([&](uint32_t ms) { client->poll(ms); },
+               [&] {
+                 emplaceNetworkLoop(loop, options);
+                 screen = std::make_unique<PlayerScreen>(*loop, options, car, *client, outcome);
+                 screen->drawFirstFrame();
+               });
+  loop->run([&]() -> std::unique_ptr<Screen> { return std::move(screen); });
+  return outcome;
+}
+
+// A served race on the loop, windowed (crumple --serve watches it, following --follow) or headless:
+// the frames poll the network at 60 Hz until the players are ready, then step the race at 120 Hz in
+// real time, drawing every other step while on time (RaceServer::drawDue).
+class ServerScreen : public Screen, public RaceRun {
+ public:
+  ServerScreen(Loop& loop, const Options& options, RaceServer& server, ServedRace& outcome)
+      : options_(watchOptions(options, server.session())), server_(server), outcome_(outcome), source_(server.source()),
+        view_(loop, source_, options_, profile_, "C camera  Esc end the session") {}
+
+  // The first frame compiles the shaders (seconds on software GL): drawn before the server listens.
+  void drawFirstFrame() {
+    if (!view_.renderer()) return;
+    source_.setNote("\nwaiting for players");
+    view_.follow({kFrameSeconds, {}});
+    view_.draw({});
   }
-  const bool ended = client->ended();
-  feed.drawDue(client->drawStep(), true);
-  const double wallSeconds = secondsSince(start);
-  const double cpu = cpuSeconds() - cpuStart;
-  if (!ended) client->leave(1.0);
-  std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
-  if (view && !options.screenshotPath.empty()) view->screenshot(options.screenshotPath);
-  if (!options.reportPath.empty())
-    writeClientReport(options, car, *client, scene, bodies, feed, drawn, frame, wallSeconds, cpu, own);
-  return {0, watching && ended};
+
+  void frame(Loop& loop, const FrameInput& input, double dt) override;
+  void draw(double) override {
+    view_.uploadChanged(server_.bodies());
+    view_.draw({});
+  }
+  render::Renderer* renderer() override { return view_.renderer(); }
+  RaceRun* race() override { return this; }
+  bool paced() const override { return !started_; }  // racing, the steps keep the time
+  void serviceNetwork(uint32_t ms) override { server_.poll(ms); }
+  void noteFrameTime(double ms, double swapMs, double cpuMs) override {
+    profile_.endFrame(ms, swapMs, cpuMs, server_.bodies().stats(), view_.windowed());
+  }
+  bool runOver() const override { return over_; }
+  void writeOutputs(double) override { outcome_ = started_ ? server_.finish() : server_.outcome(); }
+
+ private:
+  // The window follows --follow (within the grid); every car has its scenario's livery.
+  static Options watchOptions(const Options& options, const game::Session& session) {
+    Options watch = options;
+    watch.follow = std::min(options.follow, session.carCount() - 1);
+    watch.colour.clear();
+    return watch;
+  }
+
+  Options options_;
+  RaceServer& server_;
+  ServedRace& outcome_;
+  DrawnSource source_;
+  FrameProfile profile_;
+  RaceView view_;
+  bool started_ = false;
+  bool over_ = false;
+};
+
+void ServerScreen::frame(Loop&, const FrameInput& input, double) {
+  for (const PlayerAction action : input.actions) {
+    if (action == PlayerAction::Pause) over_ = true;
+    else if (action == PlayerAction::CycleCamera) view_.cycleCamera();
+  }
+  if (over_) return;
+  if (!started_) {
+    const RaceServer::Wait wait = server_.waitForPlayers();
+    over_ = wait == RaceServer::Wait::Ended;
+    started_ = wait == RaceServer::Wait::Started;
+    if (!started_) return;
+  }
+  profile_.beginFrame(server_.bodies().stats());
+  std::vector<physics::ImpactEvent> impacts;
+  do {
+    if (server_.over(view_.windowed())) {
+      over_ = true;
+      break;
+    }
+    for (const physics::ImpactEvent& event : server_.step()) impacts.push_back(event);
+  } while (!server_.drawDue());
+  source_.setNote("\n" + std::to_string(server_.players()) + " player(s)");
+  view_.follow({kFrameSeconds, std::move(impacts)});
 }
 
 }  // namespace
+
+int runServer(const Options& options) {
+  std::optional<PreparedCar> car = networkCar(options, "crumple");
+  if (!car) return 2;
+  const ServeSettings settings;
+  RaceServer race(options, *car, settings, std::cerr);
+  if (race.status() != 0) return race.status();
+  ServedRace outcome;
+  std::optional<Loop> loop;
+  emplaceNetworkLoop(loop, options);
+  auto screen = std::make_unique<ServerScreen>(*loop, options, race, outcome);
+  screen->drawFirstFrame();
+  if (!race.listen()) return race.status();
+  loop->run([&]() -> std::unique_ptr<Screen> { return std::move(screen); });
+  if (outcome.status != 0) return outcome.status;
+  if (outcome.started && !options.reportPath.empty()) writeReport(outcome.report, options.reportPath);
+  return 0;
+}
 
 // A watcher stays for the next race: once the server has ended the race it watched, it joins again
 // and takes a car (its report is each race's in turn).

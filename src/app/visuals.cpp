@@ -19,6 +19,12 @@ std::string formatLapTime(double seconds) {
   return text;
 }
 
+std::string speedText(const physics::VehicleState& car) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%3.0f km/h   gear %s\n", std::abs(car.speed) * 3.6, car.gear < 0 ? "R" : std::to_string(car.gear).c_str());
+  return text;
+}
+
 namespace {
 
 const glm::vec4 kGrass{0.30f, 0.50f, 0.22f, 1.0f};
@@ -236,6 +242,17 @@ std::vector<render::StaticMesh> arenaScenery(const game::Session& session) {
   return meshes;
 }
 
+// The car's scrape strokes as the renderer draws them (floats, car-local, the face by zone number).
+std::vector<render::ScrapeMark> scrapeMarks(const physics::DamageState& damage) {
+  std::vector<render::ScrapeMark> marks;
+  const auto point = [](const std::array<double, 3>& p) { return glm::vec3(float(p[0]), float(p[1]), float(p[2])); };
+  for (int i = 0; i < damage.strokeCount; ++i) {
+    const physics::ScrapeStroke& stroke = damage.strokes[size_t(i)];
+    marks.push_back({int(stroke.zone), point(stroke.from), point(stroke.to), float(stroke.width)});
+  }
+  return marks;
+}
+
 }  // namespace
 
 std::vector<render::StaticMesh> sceneryFor(const game::Session& session) {
@@ -267,23 +284,18 @@ render::CarPoses carPoses(const physics::VehicleState& state) {
   return poses;
 }
 
-std::vector<render::ScrapeMark> scrapeMarks(const physics::DamageState& damage) {
-  std::vector<render::ScrapeMark> marks;
-  const auto point = [](const std::array<double, 3>& p) { return glm::vec3(float(p[0]), float(p[1]), float(p[2])); };
-  for (int i = 0; i < damage.strokeCount; ++i) {
-    const physics::ScrapeStroke& stroke = damage.strokes[size_t(i)];
-    marks.push_back({int(stroke.zone), point(stroke.from), point(stroke.to), float(stroke.width)});
-  }
-  return marks;
+render::CarPoses carPoses(const physics::VehicleState& state, const physics::DamageState& damage) {
+  render::CarPoses poses = carPoses(state);
+  poses.piecesOff = damage.detachedPartMask | damage.hangingPartMask;
+  poses.brokenPanes = damage.brokenPanes;
+  poses.crackedPanes = damage.crackedPanes;
+  poses.scrapes = scrapeMarks(damage);
+  return poses;
 }
 
 render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris) {
-  render::CarPoses poses = carPoses(world.car(car));
   // A hanging part is drawn where its body swings on the hinge, as a torn-off one where it lies.
-  poses.piecesOff = world.damage(car).detachedPartMask | world.damage(car).hangingPartMask;
-  poses.brokenPanes = world.damage(car).brokenPanes;
-  poses.crackedPanes = world.damage(car).crackedPanes;
-  poses.scrapes = scrapeMarks(world.damage(car));
+  render::CarPoses poses = carPoses(world.car(car), world.damage(car));
   for (const physics::PartDebris& piece : debris) {
     if (piece.car != car) continue;
     // The piece's vertices are car-local; its body started at localOffset, turned as the car was.

@@ -17,15 +17,17 @@ std::vector<render::StaticMesh> sceneryFor(const game::Session& session);
 std::vector<render::TreeVisual> treesFor(const game::Session& session);
 
 render::CarPoses carPoses(const physics::VehicleState& state);
+// The same with what its damage shows on the body: parts off or hanging hidden, glass cracked and
+// broken, scrapes. Where the pieces lie or swing is not here (a network player is not sent it).
+render::CarPoses carPoses(const physics::VehicleState& state, const physics::DamageState& damage);
 // The same with the car's torn-off parts: not drawn on the body, drawn where their debris lies
 // (a part is the renderer's piece int(kind)).
 render::CarPoses carPoses(const physics::World& world, int car, std::span<const physics::PartDebris> debris);
 
-// The car's scrape strokes as the renderer draws them (floats, car-local, the face by zone number).
-std::vector<render::ScrapeMark> scrapeMarks(const physics::DamageState& damage);
-
 // m:ss.ss, or -:--.-- for no time (0 or less).
 std::string formatLapTime(double seconds);
+// The HUD's first line: speed and gear of the car the camera follows.
+std::string speedText(const physics::VehicleState& car);
 // The window the options ask for (size, vsync).
 render::WindowSettings windowSettingsFor(const Options& options);
 // The session's liveries, one per car.
