@@ -645,8 +645,9 @@ TEST_F(NetRace, TheDedicatedServerServesRacesBackToBackAndPrintsTheirTable) {
 // A player that joins during a race watches it to the end (every body the server's), then joins the
 // next race by itself and drives in it.
 TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
-  // 8 s races: the watcher joins 2 s in, after the first crush, with room for its own start-up.
-  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "480", "--races", "2",
+  // 16 s races: the watcher joins 2 s in, after the first crush, with room for its own start-up
+  // (seconds under the sanitizers, loading and fitting eight cars, on a loaded machine).
+  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "960", "--races", "2",
                             "--wait", "30", "--report", (dir / "server.json").string()},
             CRUMPLE_SERVER_EXE);
   auto first = client("first");
@@ -683,7 +684,7 @@ TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
   EXPECT_EQ(drove["net"]["watching"], false);
   EXPECT_EQ(drove["cars"][0]["driver"], "me");
   EXPECT_EQ(race2["cars"][0]["driver"], "remote");
-  EXPECT_EQ(countOf(s.err(), "the race ended after 960 steps"), 2) << s.err();
+  EXPECT_EQ(countOf(s.err(), "the race ended after 1920 steps"), 2) << s.err();
 }
 
 // Every scenario crumple --help lists, served with --warp naive and joined by a headless player:
