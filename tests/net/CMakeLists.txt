@@ -13,4 +13,4 @@ target_link_libraries(net_race_tests PRIVATE crumple_net nlohmann_json::nlohmann
 target_compile_definitions(net_race_tests PRIVATE CRUMPLE_EXE="$<TARGET_FILE:crumple>"
   CRUMPLE_SERVER_EXE="$<TARGET_FILE:crumple-server>")
 add_dependencies(net_race_tests crumple crumple-server)
-gtest_discover_tests(net_race_tests TEST_PREFIX "net.race." PROPERTIES TIMEOUT 120)
+gtest_discover_tests(net_race_tests TEST_PREFIX "net.race." PROPERTIES TIMEOUT 300)

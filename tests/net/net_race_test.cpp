@@ -645,9 +645,11 @@ TEST_F(NetRace, TheDedicatedServerServesRacesBackToBackAndPrintsTheirTable) {
 // A player that joins during a race watches it to the end (every body the server's), then joins the
 // next race by itself and drives in it.
 TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
-  // 16 s races: the watcher joins 2 s in, after the first crush, with room for its own start-up
-  // (seconds under the sanitizers, loading and fitting eight cars, on a loaded machine).
-  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "960", "--races", "2",
+  // 60 s races: the watcher joins 2 s in, after the first crush, with room for its own start-up
+  // (3 s under the sanitizers on an idle machine; over 20 s beside other sanitized tests, loading
+  // eight cars). A wait that spans a race has the race's length on top of the deadline.
+  const double raceDeadline = kDeadline + 60.0;
+  Process s(dir, "server", {"--serve", address, "--clients", "1", "--scenario", "pileup", "--frames", "3600", "--races", "2",
                             "--wait", "30", "--report", (dir / "server.json").string()},
             CRUMPLE_SERVER_EXE);
   auto first = client("first");
@@ -655,10 +657,10 @@ TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
   std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   auto watcher = client("watcher");
   ASSERT_TRUE(watcher->waitForLog("watching it", kDeadline)) << watcher->err() << s.err();
-  ASSERT_EQ(first->wait(kDeadline), 0) << first->err() << s.err();
+  ASSERT_EQ(first->wait(raceDeadline), 0) << first->err() << s.err();
   // Each process writes its report of race 1 before the next race can start: the server before it
   // listens again, the watcher before it joins again.
-  ASSERT_TRUE(s.waitForCount("waiting for", 2, kDeadline)) << s.err();
+  ASSERT_TRUE(s.waitForCount("waiting for", 2, raceDeadline)) << s.err();
   ASSERT_TRUE(watcher->waitForLog("joining the next race", kDeadline)) << watcher->err();
   const json watched = report("watcher"), served = report("server");
   EXPECT_EQ(hashes(watched), hashes(served));
@@ -675,8 +677,8 @@ TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
   for (const json& car : served["cars"]) dented += car["max_displacement"].get<double>() > 0.01 ? 1 : 0;
   EXPECT_GE(dented, 2);
   // Race 2: the watcher drives car 0 to the end.
-  ASSERT_EQ(watcher->wait(kDeadline), 0) << watcher->err() << s.err();
-  ASSERT_EQ(s.wait(kDeadline), 0) << s.err();
+  ASSERT_EQ(watcher->wait(raceDeadline), 0) << watcher->err() << s.err();
+  ASSERT_EQ(s.wait(raceDeadline), 0) << s.err();
   const json drove = report("watcher"), race2 = report("server");
   EXPECT_EQ(hashes(drove), hashes(race2));
   EXPECT_NE(hashes(drove), hashes(watched));
@@ -684,7 +686,7 @@ TEST_F(NetRace, AWatcherOfARaceDrivesInTheNextOne) {
   EXPECT_EQ(drove["net"]["watching"], false);
   EXPECT_EQ(drove["cars"][0]["driver"], "me");
   EXPECT_EQ(race2["cars"][0]["driver"], "remote");
-  EXPECT_EQ(countOf(s.err(), "the race ended after 1920 steps"), 2) << s.err();
+  EXPECT_EQ(countOf(s.err(), "the race ended after 7200 steps"), 2) << s.err();
 }
 
 // Every scenario crumple --help lists, served with --warp naive and joined by a headless player:
