@@ -1,8 +1,9 @@
 // dark_pixels PICTURE.png [REFERENCE.png]: the share of near-black pixels (every channel below 30)
 // in a picture, and with a reference of the same size how many more the picture has than the
 // reference, as a percentage of the picture. Inside-out shading shows as near-black patches that
-// the same frame drawn with --no-deform does not have.
-// Prints "near_black_percent P [reference R excess E]"; exit 2 for a file it cannot read.
+// the same frame drawn with --no-deform does not have: "new" counts the pixels near-black in the
+// picture and not in the reference, pixel by pixel, so dark moved elsewhere is not netted out.
+// Prints "near_black_percent P [reference R excess E new N]"; exit 2 for a file it cannot read.
 #define STB_IMAGE_IMPLEMENTATION  // stb is header-only; this program is its one user
 #include <stb_image.h>
 
@@ -24,13 +25,16 @@ bool load(const char* path, Picture& picture) {
   return picture.pixels != nullptr;
 }
 
-double darkPercent(const Picture& p) {
+bool darkAt(const Picture& p, long i) {
+  const stbi_uc* c = p.pixels.get() + 3 * i;
+  return c[0] < kDark && c[1] < kDark && c[2] < kDark;
+}
+
+// The share of pixels near-black in the picture and, with a reference, not near-black there.
+double darkPercent(const Picture& p, const Picture* unlessDarkIn = nullptr) {
   long dark = 0;
   const long count = long(p.width) * p.height;
-  for (long i = 0; i < count; ++i) {
-    const stbi_uc* c = p.pixels.get() + 3 * i;
-    dark += c[0] < kDark && c[1] < kDark && c[2] < kDark;
-  }
+  for (long i = 0; i < count; ++i) dark += darkAt(p, i) && !(unlessDarkIn && darkAt(*unlessDarkIn, i));
   return count > 0 ? 100.0 * double(dark) / double(count) : 0.0;
 }
 
@@ -56,6 +60,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double base = darkPercent(reference);
-  std::printf("near_black_percent %.4f reference %.4f excess %.4f\n", share, base, share - base);
+  std::printf("near_black_percent %.4f reference %.4f excess %.4f new %.4f\n", share, base, share - base,
+              darkPercent(picture, &reference));
   return 0;
 }
