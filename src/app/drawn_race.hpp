@@ -17,6 +17,9 @@ class DrawnRace : public RaceSource {
   virtual const physics::DamageState& carDamage(int car) const { return session().world().damage(car); }
   // Parts off, panes broken, and where torn-off parts lie.
   virtual std::vector<render::CarPoses> poses() const;
+  // The panes (physics::paneBit) of `car` broken now that this process did not see break (a network
+  // player's join brings the race's damage so far): the effects throw no shards for them.
+  virtual uint32_t panesBrokenUnseen(int) const { return 0; }
   // Whether dents are drawn now (a local race toggles them), and a line the HUD adds for this kind
   // of race (a replay, the car a network player drives).
   virtual bool deforming() const { return drawing().deform; }

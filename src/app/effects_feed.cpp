@@ -76,21 +76,36 @@ std::array<PaneSpot, physics::kPanes> paneSpots(const physics::VehicleSettings& 
   return spots;
 }
 
+namespace {
+
+FeedCar feedCar(const physics::VehicleSettings& settings, const physics::VehicleState& state, const physics::DamageState& damage) {
+  FeedCar car;
+  car.state = state;
+  car.damage = damage;
+  // Smoke leaves the engine bay through the bonnet: on top of the lower body, in the middle of the
+  // front crumple zone.
+  const glm::dvec3& half = settings.chassisHalfExtents;
+  car.engine = {0.0, half.y + 0.05, half.z - 0.5 * settings.crash.zoneDepth[size_t(physics::Zone::Front)]};
+  car.wheelRadius = settings.wheelRadius;
+  car.wheelWidth = settings.wheelWidth;
+  car.panes = paneSpots(settings, damage);
+  return car;
+}
+
+}  // namespace
+
 std::vector<FeedCar> feedCars(const physics::World& world) {
-  std::vector<FeedCar> cars(size_t(world.carCount()));
-  for (int i = 0; i < world.carCount(); ++i) {
-    FeedCar& car = cars[size_t(i)];
-    const physics::VehicleSettings& settings = world.carSettings(i);
-    car.state = world.car(i);
-    car.damage = world.damage(i);
-    // Smoke leaves the engine bay through the bonnet: on top of the lower body, in the middle of the
-    // front crumple zone.
-    const glm::dvec3& half = settings.chassisHalfExtents;
-    car.engine = {0.0, half.y + 0.05, half.z - 0.5 * settings.crash.zoneDepth[size_t(physics::Zone::Front)]};
-    car.wheelRadius = settings.wheelRadius;
-    car.wheelWidth = settings.wheelWidth;
-    car.panes = paneSpots(settings, car.damage);
-  }
+  std::vector<FeedCar> cars;
+  for (int i = 0; i < world.carCount(); ++i) cars.push_back(feedCar(world.carSettings(i), world.car(i), world.damage(i)));
+  return cars;
+}
+
+std::vector<FeedCar> feedCars(const physics::World& scene, std::span<const physics::VehicleState> states,
+                              std::span<const physics::DamageState> damage) {
+  if (states.size() != damage.size() || states.size() != size_t(scene.carCount()))
+    throw std::invalid_argument("feedCars: one state and one damage state per car of the scene");
+  std::vector<FeedCar> cars;
+  for (int i = 0; i < scene.carCount(); ++i) cars.push_back(feedCar(scene.carSettings(i), states[size_t(i)], damage[size_t(i)]));
   return cars;
 }
 
@@ -105,9 +120,9 @@ render::EffectsFrame EffectsFeed::update(std::span<const FeedCar> cars, std::spa
   for (const physics::ImpactEvent& event : impacts) sparks(cars, event, out);
   for (size_t c = 0; c < cars.size(); ++c) {
     const FeedCar& car = cars[c];
-    // Shards only from a pane seen whole and then broken: a car first seen with broken glass (a
-    // client joining a race) throws none.
-    if (brokenSeen_[c] >= 0) shards(car, car.damage.brokenPanes & ~uint32_t(brokenSeen_[c]), out);
+    // Shards only from a pane seen whole and then broken: a car first seen with broken glass, or
+    // whose glass broke where this process could not see it (a client joining a race), throws none.
+    if (brokenSeen_[c] >= 0) shards(car, car.damage.brokenPanes & ~uint32_t(brokenSeen_[c]) & ~car.brokenUnseen, out);
     brokenSeen_[c] = car.damage.brokenPanes;
     const double loss = std::clamp(car.damage.engineLoss, 0.0, 1.0);
     if (loss >= settings_.engineSmokeMinLoss) {

@@ -170,7 +170,8 @@ struct DentLog {
 // its bodies (Welcome).
 class DamageFeed {
  public:
-  DamageFeed(net::Client& client, CarBodies& bodies) : client_(client), bodies_(bodies), damage_(size_t(client.welcome().cars)) {}
+  DamageFeed(net::Client& client, CarBodies& bodies)
+      : client_(client), bodies_(bodies), damage_(size_t(client.welcome().cars)), brokenUnseen_(damage_.size(), 0u) {}
 
   // What has arrived and is due at server step `drawStep`; `all`: everything that has arrived (the
   // end: the reliable channel keeps order, so nothing is missing).
@@ -182,12 +183,17 @@ class DamageFeed {
     pending_.erase(pending_.begin(), due);
   }
   const std::vector<physics::DamageState>& damage() const { return damage_; }
+  // The panes of `car` broken now that broke before this client joined (a full state brought them).
+  uint32_t brokenUnseen(int car) const { return brokenUnseen_[size_t(car)]; }
   const DentLog& dents() const { return dents_; }
 
  private:
   void draw(const net::ReceivedDamage& d) {
     const net::Welcome& welcome = client_.welcome();
     damage_[size_t(d.entry.car)] = d.entry.state;
+    uint32_t& unseen = brokenUnseen_[size_t(d.entry.car)];
+    // A repaired pane that breaks again is seen breaking.
+    unseen = (d.full ? unseen | d.entry.state.brokenPanes : unseen) & d.entry.state.brokenPanes;
     if (welcome.deform) bodies_.drawDamage(d.entry.car, d.entry.state, welcome.naiveWarp);
     if (d.full) return;  // a join's full state is no dent of the race
     const double latency = client_.serverStep() - double(d.step);
@@ -199,6 +205,7 @@ class DamageFeed {
   net::Client& client_;
   CarBodies& bodies_;
   std::vector<physics::DamageState> damage_;  // per car, as drawn
+  std::vector<uint32_t> brokenUnseen_;        // per car
   std::vector<net::ReceivedDamage> pending_;
   DentLog dents_;
 };
@@ -247,6 +254,7 @@ class PlayerSource : public DrawnRace {
     return drawn_.empty() ? scene_.world().car(car) : net::vehicleStateOf(drawn_[size_t(car)]);
   }
   const physics::DamageState& carDamage(int car) const override { return feed_.damage()[size_t(car)]; }
+  uint32_t panesBrokenUnseen(int car) const override { return feed_.brokenUnseen(car); }
   std::vector<render::CarPoses> poses() const override {
     if (drawn_.empty()) return DrawnRace::poses();
     std::vector<render::CarPoses> poses;
@@ -275,13 +283,14 @@ class PlayerSource : public DrawnRace {
 };
 
 // `frames` frames over `wallSeconds`, `cpu` s of CPU time.
-void writeClientReport(const std::string& path, const PlayerSource& source, const net::Client& client, const DamageFeed& feed, const OwnCar& own,
-                       long frames, double wallSeconds, double cpu) {
+void writeClientReport(const std::string& path, const PlayerSource& source, const RaceView& view, const net::Client& client,
+                       const DamageFeed& feed, const OwnCar& own, long frames, double wallSeconds, double cpu) {
   const DentLog& dentLog = feed.dents();
   const net::Welcome& welcome = client.welcome();
   const net::ClientStats stats = client.stats();
   RunReport r = raceReport(source);
   reportFrames(r, frames, wallSeconds);
+  view.fill(r);
   NetReport n;
   n.role = "client";
   if (welcome.car != net::kWatching) n.car = welcome.car;
@@ -458,7 +467,7 @@ void PlayerScreen::writeOutputs(double wallSeconds) {
   const double cpu = cpuSeconds() - progress_.cpuStart;
   if (!ended) client_.leave(1.0);
   std::cerr << "crumple: client: " << (ended ? "the server ended the session" : "left the session") << '\n';
-  if (!options_.reportPath.empty()) writeClientReport(options_.reportPath, source_, client_, feed_, own_, progress_.frames, wallSeconds, cpu);
+  if (!options_.reportPath.empty()) writeClientReport(options_.reportPath, source_, view_, client_, feed_, own_, progress_.frames, wallSeconds, cpu);
   outcome_.watched = watching() && ended;
 }
 

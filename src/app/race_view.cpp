@@ -167,6 +167,8 @@ void RaceView::uploadWhole(int car, warp::DeformableBody& body) {
 void RaceView::follow(const SimulatedFrame& frame) {
   const game::Session& session = source_.session();
   if (!source_.hasPhysics()) {
+    // No contacts without physics: the received damage's broken glass and engines still show.
+    if (options_.effects) feedEffects({}, frame.dt);
     cameraView_ = camera_.update(session, source_.carState(options_.follow), frame.dt);
     return;
   }
@@ -177,11 +179,26 @@ void RaceView::follow(const SimulatedFrame& frame) {
 }
 
 void RaceView::feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt) {
-  const render::EffectsFrame effects = effects_.update(feedCars(source_.session().world()), impacts, dt);
+  const render::EffectsFrame effects = effects_.update(feedCarsNow(), impacts, dt);
   for (const render::SparkBurst& burst : effects.sparks) effectsEmitted_.sparks += burst.count;
+  for (const render::ShardBurst& burst : effects.shards) effectsEmitted_.shards += burst.count;
   for (const render::SmokePuffs& puffs : effects.smoke) effectsEmitted_.smokePuffs += puffs.count;
   effectsEmitted_.skidPoints += long(effects.skids.size());
   if (renderer_) renderer_->setEffects(effects, dt);
+}
+
+std::vector<FeedCar> RaceView::feedCarsNow() const {
+  const physics::World& world = source_.session().world();
+  if (source_.hasPhysics()) return feedCars(world);
+  std::vector<physics::VehicleState> states;
+  std::vector<physics::DamageState> damage;
+  for (int car = 0; car < world.carCount(); ++car) {
+    states.push_back(source_.carState(car));
+    damage.push_back(source_.carDamage(car));
+  }
+  std::vector<FeedCar> cars = feedCars(world, states, damage);
+  for (int car = 0; car < world.carCount(); ++car) cars[size_t(car)].brokenUnseen = source_.panesBrokenUnseen(car);
+  return cars;
 }
 
 void RaceView::drawMoment(const RaceMoment& moment, const render::CameraView& view, const std::string& banner) {

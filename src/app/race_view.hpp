@@ -76,6 +76,8 @@ class RaceView : public BodyOutlet {
   render::RendererSettings rendererSettings() const;
   void addCarsToScene();
   void feedEffects(const std::vector<physics::ImpactEvent>& impacts, double dt);
+  // The cars as the effects see them: the world's with physics, else as drawn and received.
+  std::vector<FeedCar> feedCarsNow() const;
   render::HudContent hudContent() const;
   void addRaceLines(render::HudContent& hud, int focus) const;
 

@@ -146,7 +146,8 @@ std::string toJson(const RunReport& r) {
        {{"enabled", r.effects.enabled},
         {"sparks", r.effects.sparks},
         {"smoke_puffs", r.effects.smokePuffs},
-        {"skid_points", r.effects.skidPoints}}},
+        {"skid_points", r.effects.skidPoints},
+        {"shards", r.effects.shards}}},
       {"cars", cars},
       {"state_hash", r.stateHash},
   };

@@ -4,6 +4,9 @@
 // times the loss (from 5 % loss); tyres smoke and mark above 3 m/s of slip, a point every 0.3 m.
 #include "crumple/app/effects_feed.hpp"
 
+#include "crumple/game/session.hpp"
+#include "crumple/net/protocol.hpp"
+
 #include <gtest/gtest.h>
 
 #include <glm/gtc/quaternion.hpp>
@@ -246,6 +249,66 @@ TEST(EffectsFeed, LampShardsComeFromTheCrushedFace) {
   const auto spots = paneSpots(defaults, damage);
   EXPECT_NEAR(spots[size_t(physics::Pane::HeadlightRight)].centre.z, defaults.chassisHalfExtents.z - 0.4, 1e-9);
   EXPECT_NEAR(spots[size_t(physics::Pane::TaillightRight)].centre.z, -defaults.chassisHalfExtents.z, 1e-9) << "the rear is whole";
+}
+
+// A network player has no physics: what it knows of a car is the snapshot's pose and the damage the
+// server's messages bring. Fed that, a 30 m/s head-on (which breaks both windscreens and headlights)
+// throws the same shards as the feed of the simulating process, in the same frames, from the same
+// places; a player that joins with the glass already broken (a full state) throws none for it.
+TEST(EffectsFeed, ANetworkPlayerThrowsTheShardsOfTheGlassItsDamageMessagesBreak) {
+  game::ScenarioSettings settings;
+  settings.kind = game::ScenarioKind::Headon;
+  settings.seed = 4;
+  game::Session race(settings), scene(settings);  // the scene is the player's: never stepped
+  const int cars = race.world().carCount();
+  EffectsFeed local, player, joiner;
+  std::vector<physics::DamageState> received(static_cast<size_t>(cars));
+  uint32_t everBroken = 0;
+  size_t bursts = 0;
+  auto shardsOf = [](const render::EffectsFrame& frame) {
+    long n = 0;
+    for (const render::ShardBurst& burst : frame.shards) n += burst.count;
+    return n;
+  };
+  for (int frame = 0; frame < 240; ++frame) {
+    race.advance(kDt);
+    net::Damage message;
+    message.sequence = uint32_t(frame + 1);
+    for (int c = 0; c < cars; ++c) message.cars.push_back({c, net::roundedForWire(race.world().damage(c))});
+    const net::Decoded decoded = net::decode(net::encode(message));
+    ASSERT_TRUE(decoded.ok()) << decoded.error;
+    std::vector<physics::VehicleState> states;
+    for (const net::DamageEntry& entry : std::get<net::Damage>(std::get<net::Message>(decoded.message)).cars) {
+      received[size_t(entry.car)] = entry.state;
+      states.push_back(net::vehicleStateOf(net::snapshotOf(race.world().car(entry.car))));
+    }
+    const render::EffectsFrame mine = local.update(feedCars(race.world()), {}, kDt);
+    const render::EffectsFrame theirs = player.update(feedCars(scene.world(), states, received), {}, kDt);
+    ASSERT_EQ(theirs.shards.size(), mine.shards.size()) << "frame " << frame;
+    EXPECT_EQ(shardsOf(theirs), shardsOf(mine)) << "frame " << frame;
+    for (size_t b = 0; b < mine.shards.size(); ++b) {
+      EXPECT_LT(glm::length(theirs.shards[b].centre - mine.shards[b].centre), 1e-3f) << "frame " << frame;
+      EXPECT_EQ(theirs.shards[b].colour, mine.shards[b].colour);
+    }
+    bursts += mine.shards.size();
+    for (int c = 0; c < cars; ++c) everBroken |= received[size_t(c)].brokenPanes;
+  }
+  EXPECT_TRUE(everBroken & physics::paneBit(physics::Pane::Windscreen));
+  EXPECT_GE(bursts, 4u) << "both windscreens and at least a headlight each";
+  // Joined after the crash: its first damage is the full state, the glass already broken.
+  std::vector<physics::VehicleState> states;
+  for (int c = 0; c < cars; ++c) states.push_back(race.world().car(c));
+  std::vector<FeedCar> whole = feedCars(scene.world(), states, std::vector<physics::DamageState>(size_t(cars)));
+  EXPECT_TRUE(joiner.update(whole, {}, kDt).shards.empty()) << "nothing broken yet";
+  whole = feedCars(scene.world(), states, received);
+  for (int c = 0; c < cars; ++c) whole[size_t(c)].brokenUnseen = received[size_t(c)].brokenPanes;
+  EXPECT_TRUE(joiner.update(whole, {}, kDt).shards.empty()) << "broken before it joined";
+  int whole0 = 0;
+  while (whole0 < physics::kPanes && (whole[0].damage.brokenPanes & physics::paneBit(physics::Pane(whole0)))) ++whole0;
+  ASSERT_LT(whole0, physics::kPanes) << "a head-on leaves some glass whole";
+  whole[0].damage.brokenPanes |= physics::paneBit(physics::Pane(whole0));
+  ASSERT_EQ(joiner.update(whole, {}, kDt).shards.size(), 1u) << "breaking in its sight";
+  EXPECT_THROW(feedCars(scene.world(), states, std::vector<physics::DamageState>(1)), std::invalid_argument);
 }
 
 TEST(EffectsFeed, NonsenseSettingsAreRefused) {

@@ -348,6 +348,11 @@ TEST_F(NetRace, TwoClientsThroughAPileUpEndWithTheServersBodies) {
         EXPECT_EQ((*r)["cars"][c]["damage"][field], rs["cars"][c]["damage"][field]) << "car " << c << " " << field;
   for (const json& car : rs["cars"]) scraped += car["damage"]["scraped_m2"].get<double>();
   EXPECT_GT(scraped, 0.0);
+  // The glass that broke in the players' sight burst into shards on their screens too.
+  size_t broken = 0;
+  for (const json& car : rs["cars"]) broken += car["damage"]["broken"].size();
+  EXPECT_GT(broken, 0u);
+  for (const json* r : {&ra, &rb}) EXPECT_GT((*r)["effects"]["shards"].get<long>(), 0) << (*r)["effects"];
   // And where it was scraped, as the floats the strokes travel as (what both draw).
   size_t strokes = 0;
   const auto asFloat = [](const json& v) { return double(float(v.get<double>())); };

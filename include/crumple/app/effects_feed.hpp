@@ -66,10 +66,18 @@ struct FeedCar {
   double wheelRadius = 0.34;          // m
   double wheelWidth = 0.24;           // m
   std::array<PaneSpot, physics::kPanes> panes{};  // where shards come from
+  // Panes (physics::paneBit) that broke where this process could not see them break (a network
+  // player's join brings the race's damage so far): broken already, they throw no shards.
+  uint32_t brokenUnseen = 0;
 };
 
 // Every car of the world, as the feed sees it.
 std::vector<FeedCar> feedCars(const physics::World& world);
+// Every car of a race drawn from received state (a network player's): each car as drawn and its
+// damage as received, one per car of `scene`, whose world (never stepped) gives the cars' settings.
+// Throws std::invalid_argument when the counts differ.
+std::vector<FeedCar> feedCars(const physics::World& scene, std::span<const physics::VehicleState> states,
+                              std::span<const physics::DamageState> damage);
 
 class EffectsFeed {
  public:

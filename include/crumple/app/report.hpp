@@ -134,6 +134,7 @@ struct RunReport {
     long sparks = 0;
     long smokePuffs = 0;
     long skidPoints = 0;
+    long shards = 0;
   } effects;
   std::vector<CarReport> cars;
   std::optional<DerbyReport> derby;
