@@ -28,21 +28,29 @@ namespace {
 
 constexpr size_t kVec3Bytes = sizeof(float) * 3;
 
-// A detachable piece of a body: where its triangles are in the body's index buffer (hidden there
-// once it is off) and its own mesh on the body's vertex buffers, drawn where it lies.
-struct PieceVisual {
-  int id = 0;
-  std::vector<std::pair<size_t, size_t>> runs;  // first index, index count
-  Ogre::MeshPtr mesh;
-  Ogre::SceneNode* node = nullptr;
-};
-
 constexpr size_t kPanes = 8;  // windows and lamps that break (CarPoses::brokenPanes)
 constexpr size_t kLamps = 4;  // the first panes are lamps: they go dark, windows go
 
 // What a pane's overlay draws: nothing (the pane whole on the body, or a window gone), its glass
 // cracked, or a broken lamp's dead housing.
 enum class PaneLook { None, Cracked, DeadLamp };
+
+// A detachable piece of a body: where its triangles are in the body's index buffer (hidden there
+// once it is off) and its own mesh on the body's vertex buffers, drawn where it lies. Its glass
+// (a door's window, a boot lid's rear window) breaks with the car's: hidden in its own indices
+// while cracked or broken, and drawn cracked or dead by the car's pane overlay on its node.
+struct PieceVisual {
+  int id = 0;
+  std::vector<std::pair<size_t, size_t>> runs;  // first index, index count
+  Ogre::MeshPtr mesh;
+  Ogre::SceneNode* node = nullptr;
+  Ogre::HardwareIndexBufferSharedPtr indices;  // its own (full detail)
+  std::vector<uint32_t> indexCopy;             // what they hold with every pane whole
+  std::array<std::vector<size_t>, kPanes> paneTriangles;  // per pane, where each of its triangles on the piece starts
+  uint32_t hiddenPanes = 0;
+  std::array<Ogre::SubEntity*, kPanes> overlay{};  // the pane overlay drawn with the piece
+  std::array<PaneLook, kPanes> shown{};
+};
 
 // The panes drawn apart from the body while they are cracked or broken: their triangles on the
 // body's vertex buffers (so they dent with it), a submesh each, with texture coordinates laid flat
@@ -328,46 +336,6 @@ void writeIndices(Ogre::HardwareIndexBuffer& buffer, size_t first, std::span<con
   }
 }
 
-// Piece `id` of a body: its parts' runs in the body's index buffer, and their triangles as a mesh of
-// their own on the body's vertex buffers (so the piece is drawn as crushed as the body is), with the
-// body's materials. The node is hidden until the piece comes off.
-// Hidden on the body, a piece is hidden at every level.
-PieceVisual makePiece(OgreScene& scene, const std::string& name, const Ogre::Mesh& body, const PartLayout& layout,
-                      std::span<const IndexLevel> levels, std::span<const int> pieceOfPart, int id,
-                      std::span<const glm::vec3> positions, float boundsPadding) {
-  const std::span<const ModelPart> parts = levels[0].parts;
-  PieceVisual piece;
-  piece.id = id;
-  piece.mesh = Ogre::MeshManager::getSingleton().createManual(name, Ogre::RGN_DEFAULT);
-  piece.mesh->sharedVertexData = body.sharedVertexData->clone(false);  // the same buffers, not a copy
-  std::vector<uint32_t> indices;
-  std::vector<Ogre::SubMesh*> submeshes;
-  for (size_t p = 0; p < parts.size(); ++p) {
-    if (pieceOfPart[p] != id) continue;
-    for (size_t l = 0; l < levels.size(); ++l) piece.runs.emplace_back(layout.partStart[l][p], levels[l].parts[p].indexCount);
-    Ogre::SubMesh* sub = piece.mesh->createSubMesh();
-    sub->useSharedVertices = true;
-    sub->indexData->indexStart = indices.size();
-    sub->indexData->indexCount = parts[p].indexCount;
-    sub->setMaterial(layout.partMaterial[p]);
-    submeshes.push_back(sub);
-    const auto run = layout.indices.begin() + std::ptrdiff_t(layout.partStart[0][p]);
-    indices.insert(indices.end(), run, run + parts[p].indexCount);
-  }
-  const Ogre::HardwareIndexBufferSharedPtr buffer = scene.createIndexBuffer(indices, positions.size());
-  for (Ogre::SubMesh* sub : submeshes) sub->indexData->indexBuffer = buffer;
-  std::vector<glm::vec3> corners;
-  corners.reserve(indices.size());
-  for (uint32_t i : indices) corners.push_back(positions[i]);
-  setBounds(*piece.mesh, corners, boundsPadding);
-  piece.mesh->load();
-  Ogre::SceneManager* sm = scene.sceneManager();
-  piece.node = sm->getRootSceneNode()->createChildSceneNode();
-  piece.node->attachObject(sm->createEntity(piece.mesh));
-  piece.node->setVisible(false);
-  return piece;
-}
-
 // Which pane (CarPoses::brokenPanes order) a triangle of a part made of this material is, from its
 // rest centroid and normal against the body's centre; -1 for bodywork. Lamps by their side; glass
 // facing sideways by its side, the rest by its end (windscreen ahead of the centre).
@@ -421,6 +389,57 @@ PaneTriangles paneTriangles(const PartLayout& layout, std::span<const IndexLevel
     }
   }
   return panes;
+}
+
+// The triangles of the panes that lie in the body's run [from, from + count) of full detail, as
+// they lie in the piece's indices from `at`.
+void addPaneTriangles(PieceVisual& piece, const PaneTriangles& panes, size_t from, size_t count, size_t at) {
+  for (size_t pane = 0; pane < kPanes; ++pane)
+    for (const size_t t : panes.levels[0][pane])
+      if (t >= from && t < from + count) piece.paneTriangles[pane].push_back(at + (t - from));
+}
+
+// Piece `id` of a body: its parts' runs in the body's index buffer, and their triangles as a mesh of
+// their own on the body's vertex buffers (so the piece is drawn as crushed as the body is), with the
+// body's materials. The node is hidden until the piece comes off.
+// Hidden on the body, a piece is hidden at every level.
+PieceVisual makePiece(OgreScene& scene, const std::string& name, const Ogre::Mesh& body, const PartLayout& layout,
+                      std::span<const IndexLevel> levels, std::span<const int> pieceOfPart, int id,
+                      std::span<const glm::vec3> positions, float boundsPadding, const PaneTriangles& panes) {
+  const std::span<const ModelPart> parts = levels[0].parts;
+  PieceVisual piece;
+  piece.id = id;
+  piece.mesh = Ogre::MeshManager::getSingleton().createManual(name, Ogre::RGN_DEFAULT);
+  piece.mesh->sharedVertexData = body.sharedVertexData->clone(false);  // the same buffers, not a copy
+  std::vector<uint32_t> indices;
+  std::vector<Ogre::SubMesh*> submeshes;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    if (pieceOfPart[p] != id) continue;
+    for (size_t l = 0; l < levels.size(); ++l) piece.runs.emplace_back(layout.partStart[l][p], levels[l].parts[p].indexCount);
+    Ogre::SubMesh* sub = piece.mesh->createSubMesh();
+    sub->useSharedVertices = true;
+    sub->indexData->indexStart = indices.size();
+    sub->indexData->indexCount = parts[p].indexCount;
+    sub->setMaterial(layout.partMaterial[p]);
+    submeshes.push_back(sub);
+    const size_t from = layout.partStart[0][p];
+    addPaneTriangles(piece, panes, from, parts[p].indexCount, indices.size());
+    const auto run = layout.indices.begin() + std::ptrdiff_t(from);
+    indices.insert(indices.end(), run, run + parts[p].indexCount);
+  }
+  piece.indices = scene.createIndexBuffer(indices, positions.size());
+  for (Ogre::SubMesh* sub : submeshes) sub->indexData->indexBuffer = piece.indices;
+  std::vector<glm::vec3> corners;
+  corners.reserve(indices.size());
+  for (uint32_t i : indices) corners.push_back(positions[i]);
+  setBounds(*piece.mesh, corners, boundsPadding);
+  piece.mesh->load();
+  Ogre::SceneManager* sm = scene.sceneManager();
+  piece.node = sm->getRootSceneNode()->createChildSceneNode();
+  piece.node->attachObject(sm->createEntity(piece.mesh));
+  piece.node->setVisible(false);
+  piece.indexCopy = std::move(indices);
+  return piece;
 }
 
 // Texture coordinates laid flat across each pane (full detail) around its middle: the crack
@@ -504,45 +523,71 @@ PaneOverlay makePaneOverlay(OgreScene& scene, const std::string& name, const Par
   return overlay;
 }
 
-// The overlay drawn with the body (same node), each pane hidden until it cracks.
-void attachPaneOverlay(PaneOverlay& overlay, Ogre::SceneManager& sm, Ogre::SceneNode& bodyNode) {
-  if (!overlay.mesh) return;
+// The overlay drawn with `node` (the body's, or a torn-off piece's), each pane hidden until it cracks.
+std::array<Ogre::SubEntity*, kPanes> attachPaneOverlay(const PaneOverlay& overlay, Ogre::SceneManager& sm, Ogre::SceneNode& node) {
+  std::array<Ogre::SubEntity*, kPanes> subEntities{};
+  if (!overlay.mesh) return subEntities;
   Ogre::Entity* entity = sm.createEntity(overlay.mesh);
-  bodyNode.attachObject(entity);
+  node.attachObject(entity);
   size_t next = 0;
   for (size_t pane = 0; pane < kPanes; ++pane)
     if (overlay.submeshes[pane]) {
-      overlay.subEntities[pane] = entity->getSubEntity(next++);
-      overlay.subEntities[pane]->setVisible(false);
+      subEntities[pane] = entity->getSubEntity(next++);
+      subEntities[pane]->setVisible(false);
     }
+  return subEntities;
+}
+
+// The car's pane overlay drawn with its body, and with each piece that has glass, where it lies.
+void attachPaneOverlays(CarVisual& car, Ogre::SceneManager& sm) {
+  car.overlay.subEntities = attachPaneOverlay(car.overlay, sm, *car.bodyNode);
+  for (PieceVisual& piece : car.pieces)
+    if (std::any_of(piece.paneTriangles.begin(), piece.paneTriangles.end(), [](const auto& t) { return !t.empty(); }))
+      piece.overlay = attachPaneOverlay(car.overlay, sm, *piece.node);
+}
+
+// A pane's triangles in an index buffer (the body's or a piece's): degenerate while the pane is
+// cracked or broken (its overlay draws it), `whole` written back once it is whole again.
+void writePaneTriangles(Ogre::HardwareIndexBuffer& buffer, std::span<const size_t> triangles, const std::vector<uint32_t>& whole, bool off) {
+  constexpr uint32_t kGone[3] = {0u, 0u, 0u};
+  for (const size_t first : triangles)
+    writeIndices(buffer, first, off ? std::span<const uint32_t>(kGone) : std::span<const uint32_t>(whole.data() + first, 3));
+}
+
+void showLook(Ogre::SubEntity* sub, PaneLook look, PaneLook& shown, const Ogre::MaterialPtr& cracked, const Ogre::MaterialPtr& deadLamp) {
+  if (!sub || look == shown) return;
+  sub->setVisible(look != PaneLook::None);
+  if (look != PaneLook::None) sub->setMaterial(look == PaneLook::Cracked ? cracked : deadLamp);
+  shown = look;
 }
 
 // A cracked pane is drawn with cracks over its glass, a shattered lamp as its dead housing, a
 // shattered window not at all; on the body they are hidden (their triangles degenerate, as a
-// torn-off piece's), and whole again after a repair they are written back. Runs after showPieces,
-// which may have written them back.
+// torn-off piece's), and whole again after a repair they are written back. A pane on a piece that
+// is off is drawn so with the piece, where it lies. Runs after showPieces, which may have written
+// the body's back.
 void showPanes(CarVisual& car, const CarPoses& poses, bool piecesChanged, const Ogre::MaterialPtr& deadLamp) {
-  constexpr uint32_t kGone[3] = {0u, 0u, 0u};
   const uint32_t hidden = poses.crackedPanes | poses.brokenPanes;
   for (size_t pane = 0; pane < kPanes; ++pane) {
     const uint32_t bit = 1u << unsigned(pane);
     const bool off = (hidden & bit) != 0;
     if (off != ((car.hiddenPanes & bit) != 0) || (off && piecesChanged))
-      for (size_t first : car.paneTriangles[pane])
-        writeIndices(*car.indices, first, off ? std::span<const uint32_t>(kGone) : std::span<const uint32_t>(car.indexCopy.data() + first, 3));
-    Ogre::SubEntity* sub = car.overlay.subEntities[pane];
-    if (!sub) continue;
+      writePaneTriangles(*car.indices, car.paneTriangles[pane], car.indexCopy, off);
     PaneLook look = PaneLook::None;
-    if ((car.overlay.pieces[pane] & poses.piecesOff) == 0) {
-      if (poses.brokenPanes & bit) look = pane < kLamps ? PaneLook::DeadLamp : PaneLook::None;
-      else if (poses.crackedPanes & bit) look = PaneLook::Cracked;
+    if (poses.brokenPanes & bit) look = pane < kLamps ? PaneLook::DeadLamp : PaneLook::None;
+    else if (poses.crackedPanes & bit) look = PaneLook::Cracked;
+    const Ogre::MaterialPtr& cracked = car.overlay.cracked[pane];
+    const bool withPiece = (car.overlay.pieces[pane] & poses.piecesOff) != 0;
+    showLook(car.overlay.subEntities[pane], withPiece ? PaneLook::None : look, car.overlay.shown[pane], cracked, deadLamp);
+    for (PieceVisual& piece : car.pieces) {
+      if (piece.paneTriangles[pane].empty()) continue;
+      if (off != ((piece.hiddenPanes & bit) != 0)) writePaneTriangles(*piece.indices, piece.paneTriangles[pane], piece.indexCopy, off);
+      const bool pieceOff = (poses.piecesOff >> unsigned(piece.id) & 1u) != 0;
+      showLook(piece.overlay[pane], pieceOff ? look : PaneLook::None, piece.shown[pane], cracked, deadLamp);
     }
-    if (look == car.overlay.shown[pane]) continue;
-    sub->setVisible(look != PaneLook::None);
-    if (look != PaneLook::None) sub->setMaterial(look == PaneLook::Cracked ? car.overlay.cracked[pane] : deadLamp);
-    car.overlay.shown[pane] = look;
   }
   car.hiddenPanes = hidden;
+  for (PieceVisual& piece : car.pieces) piece.hiddenPanes = hidden;
 }
 
 // Hides the pieces that are off on the body and shows them where they lie.
@@ -616,7 +661,10 @@ struct Renderer::Impl {
       car.colours.reset();
       car.indices.reset();
       car.mesh.reset();
-      for (PieceVisual& piece : car.pieces) piece.mesh.reset();
+      for (PieceVisual& piece : car.pieces) {
+        piece.indices.reset();
+        piece.mesh.reset();
+      }
       car.overlay = {};
       for (Ogre::MeshPtr& wheel : car.wheelMeshes) wheel.reset();
     }
@@ -687,11 +735,11 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   // Padded once by the deepest dent allowed, so the bounds stay valid however the body deforms.
   const Ogre::AxisAlignedBox bounds = setBounds(*car.mesh, positions, boundsPadding);
   car.mesh->load();
+  const PaneTriangles panes = paneTriangles(layout, levels, positions, pieceOfPart);
   for (int id = 0; id < 32; ++id)
     if (std::find(pieceOfPart.begin(), pieceOfPart.end(), id) != pieceOfPart.end())
       car.pieces.push_back(makePiece(impl_->scene, name + "/piece" + std::to_string(id), *car.mesh, layout, levels, pieceOfPart, id,
-                                     positions, boundsPadding));
-  const PaneTriangles panes = paneTriangles(layout, levels, positions, pieceOfPart);
+                                     positions, boundsPadding, panes));
   car.paneTriangles = panes.everyLevel();
   car.overlay = makePaneOverlay(impl_->scene, name + "/panes", layout, panes, positions, *vertexData, impl_->cracks, boundsPadding);
   car.indices = std::move(layout.buffer);
@@ -700,7 +748,7 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   Ogre::SceneManager* sm = impl_->scene.sceneManager();
   car.bodyNode = sm->getRootSceneNode()->createChildSceneNode();
   car.bodyNode->attachObject(sm->createEntity(car.mesh));
-  attachPaneOverlay(car.overlay, *sm, *car.bodyNode);
+  attachPaneOverlays(car, *sm);
   const bool ownWheels = model.wheels.size() == car.wheelNodes.size();
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {
     Ogre::SceneNode*& wheelNode = car.wheelNodes[w];

@@ -123,11 +123,14 @@ struct CarBody {
     for (const crumple::model::ModelPart& part : model.parts)
       pieceOfPart.push_back(part.node.find("front_bumper") != std::string::npos ? kBumperPiece
                             : part.node.find("hood") != std::string::npos       ? kHoodPiece
+                            : part.node == "boot"                               ? kBootPiece
                                                                                 : -1);
   }
 
-  static constexpr int kBumperPiece = 0, kHoodPiece = 1;
-  std::vector<int> pieceOfPart;  // the front bumper and the bonnet are detachable pieces, the rest is body
+  static constexpr int kBumperPiece = 0, kHoodPiece = 1, kBootPiece = 2;
+  // The front bumper, the bonnet and the boot lid (with the rear window and tail-lights) are
+  // detachable pieces, the rest is body.
+  std::vector<int> pieceOfPart;
 
   // Car-local centre of the vertices of the parts whose material names `material` that pass `keep`
   // (given a vertex's rest position and normal).
@@ -154,12 +157,17 @@ struct CarBody {
     return materialCentre("headlight", [](const glm::vec3& p, const glm::vec3&) { return p.x > 0.0f; });
   }
 
-  // Car-local centre of the bumper's vertices.
-  glm::vec3 bumperCentre() const {
+  // The rear window: glass behind the middle, not facing sideways.
+  glm::vec3 rearWindowCentre() const {
+    return materialCentre("glass", [](const glm::vec3& p, const glm::vec3& n) { return p.z < 0.0f && std::abs(n.x) < 0.55f; });
+  }
+
+  // Car-local centre of a piece's vertices (by default the front bumper's).
+  glm::vec3 bumperCentre(int piece = kBumperPiece) const {
     glm::vec3 sum(0.0f);
     int count = 0;
     for (size_t p = 0; p < model.parts.size(); ++p) {
-      if (pieceOfPart[p] != kBumperPiece) continue;
+      if (pieceOfPart[p] != piece) continue;
       for (uint32_t i = model.parts[p].firstIndex; i < model.parts[p].firstIndex + model.parts[p].indexCount; ++i, ++count)
         sum += body->positions()[model.mesh.indices[i]];
     }
@@ -514,6 +522,39 @@ TEST_F(RenderGl, CrackedPaneDrawsCracksOverItsGlassOnly) {
   EXPECT_GT(changedPixels(picture, scene->shoot("pane_broken.png"), around(windscreen, 20), 20), 400) << "the glass is gone";
   scene->renderer().setCarPoses(scene->carIndex(), scene->poses);
   EXPECT_EQ(changedPixels(whole, scene->shoot("pane_repaired.png"), {0, 0, kWidth, kHeight}), 0) << "whole again";
+}
+
+// A torn-off boot lid's rear window breaks with the car's: lying on the ground (turned so its
+// window faces the camera), it shows cracks when the car's damage cracks that pane, and no glass once
+// the pane is broken; whole again, the car is drawn exactly as before.
+TEST_F(RenderGl, TornOffBootLidsGlassFollowsTheCarsBrokenPanes) {
+  constexpr uint32_t kRearWindow = 1u << 5;
+  const Picture whole = scene->shoot("boot_on.png");
+  const glm::vec3 boot = scene->car.bumperCentre(CarBody::kBootPiece), window = scene->car.rearWindowCentre();
+  ASSERT_LT(window.z, -1.0f) << "the rear window is at the back";
+  const glm::quat turned(0.0f, 0.0f, 1.0f, 0.0f);  // half a turn about +Y: the window faces forward
+  const glm::vec3 lying = scene->car.bumperCentre() + glm::vec3(1.6f, 0.35f, 1.4f);
+  CarPoses off = scene->poses;
+  off.piecesOff = 1u << CarBody::kBootPiece;
+  off.loosePieces.push_back({CarBody::kBootPiece, {kBodyPosition + lying - turned * boot, turned}});
+  scene->renderer().setCarPoses(scene->carIndex(), off);
+  const Picture intact = scene->shoot("boot_off.png");
+  const Region glass = around(scene->project(lying + turned * (window - boot)), 10);
+  off.crackedPanes = kRearWindow;
+  scene->renderer().setCarPoses(scene->carIndex(), off);
+  const Picture cracked = scene->shoot("boot_off_cracked.png");
+  int lighter = 0;
+  forEachPixel(cracked, glass, [&](int x, int y, const Rgb& c) {
+    const Rgb& before = intact.at(x, y);
+    lighter += c.r + c.g + c.b > before.r + before.g + before.b + 90;
+  });
+  EXPECT_GT(lighter, 15) << "cracks over the lying rear window";
+  off.brokenPanes = kRearWindow;
+  scene->renderer().setCarPoses(scene->carIndex(), off);
+  const Picture broken = scene->shoot("boot_off_broken.png");
+  EXPECT_GT(changedPixels(intact, broken, glass, 20), 100) << "the lying boot lid's glass is gone";
+  scene->renderer().setCarPoses(scene->carIndex(), scene->poses);
+  EXPECT_EQ(changedPixels(whole, scene->shoot("boot_back.png"), {0, 0, kWidth, kHeight}), 0) << "back on, whole again";
 }
 
 // A broken headlight goes dark: its lit glass gone, the dead housing drawn in its place, darker than
