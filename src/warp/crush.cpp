@@ -170,7 +170,7 @@ bool finiteState(const CrushState& state) {
 // a smooth curve over kBeamBend (a sample's crush times 1 - smoothstep of its distance over that),
 // never deeper than the crush beside it; under an even crush (a wall) it stays flat. What is drawn
 // and what a redraw culls both read these samples.
-constexpr float kBeamBend = 0.5f;  // m
+constexpr float kBeamBend = 0.7f;  // m
 
 FaceCrush beamCrush(const FaceCrush& f) {
   FaceCrush beam = f;
@@ -198,6 +198,20 @@ struct FaceDrawing {
   FaceDrawing(const FaceCrush& f, const CrushLook& look) : reach(reachOf(deepest(f), look)), map(f) {}
 };
 
+// How far in the squeeze moves material t of the way from the face (0, in by all of the crush) to
+// the band's end (1, where it was): linearly, a little steeper than 1 - t, then easing out to 0 with
+// no kink over the band's last kSqueezeEase. A kink there (the linear profile meets the still
+// material behind) bends a long thin triangle that straddles it into a spike: the detailed export's
+// tyres and underside had 4x their area at 50 m/s. The steepest squeeze, kSqueezeSlope * c / length,
+// stays under 1 (length > 1.4 c), so material behind the face never passes what is ahead of it.
+constexpr float kSqueezeEase = 0.4f;
+constexpr float kSqueezeSlope = 1.0f / (1.0f - 0.5f * kSqueezeEase);
+constexpr float kSqueezeCurve = 0.5f * kSqueezeSlope / kSqueezeEase;
+float squeezeProfile(float t) {
+  const float r = 1.0f - t;
+  return r > kSqueezeEase ? 1.0f - kSqueezeSlope * t : kSqueezeCurve * (r * r);
+}
+
 // What one face's crush does to a vertex, added to p (see crushedPosition). A template on the face:
 // its axes are then constants, so the vertex's coordinates stay in registers (indexed by a
 // variable, a glm::vec3 goes through memory), and the faces are unrolled.
@@ -214,7 +228,7 @@ void crushByFace(glm::vec3& p, const glm::vec3& rest, uint32_t group, const Face
   if (!(c > 0.0f) || behind >= length) return;
   const float perLength = 1.0f / length;
   const float t = behind * perLength;  // the vertex's share of the squeezed depth
-  p[frame.axis] -= frame.sign * c * (1.0f - t);
+  p[frame.axis] -= frame.sign * c * squeezeProfile(t);
   p += table.fold[group] * foldRise(c * perLength, t);
 }
 
@@ -273,6 +287,14 @@ __m128 sampleDepth4(const FaceCrush& f, const SampleMap& map, __m128 u) {
   return _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_add_ps(a, b), c), d), splat(1.0f / 6.0f));
 }
 
+// squeezeProfile of four, each lane's branch chosen as there.
+__m128 squeezeProfile4(__m128 t) {
+  const __m128 r = _mm_sub_ps(splat(1.0f), t);
+  const __m128 linear = _mm_sub_ps(splat(1.0f), _mm_mul_ps(splat(kSqueezeSlope), t));
+  const __m128 eased = _mm_mul_ps(splat(kSqueezeCurve), _mm_mul_ps(r, r));
+  return select(_mm_cmpgt_ps(r, splat(kSqueezeEase)), linear, eased);
+}
+
 // acrossWeight of four, for a face with hits.
 __m128 acrossWeight4(const FaceCrush& f, __m128 w, __m128 crush, const CrushLook& look) {
   const __m128 below = _mm_sub_ps(splat(f.hitLow - look.acrossMargin), w);
@@ -302,7 +324,7 @@ void crushByFace4(FourPositions& p, const FourPositions& rest, const uint32_t (&
   const __m128 perLength = _mm_div_ps(splat(1.0f), length);
   const __m128 t = _mm_mul_ps(behind, perLength);
   __m128 moved[3] = {p.axis[0], p.axis[1], p.axis[2]};
-  moved[frame.axis] = _mm_sub_ps(moved[frame.axis], _mm_mul_ps(_mm_mul_ps(splat(frame.sign), c), _mm_sub_ps(splat(1.0f), t)));
+  moved[frame.axis] = _mm_sub_ps(moved[frame.axis], _mm_mul_ps(_mm_mul_ps(splat(frame.sign), c), squeezeProfile4(t)));
   const __m128 q = _mm_mul_ps(c, perLength);
   const __m128 fade = _mm_mul_ps(smoothstep4(_mm_mul_ps(_mm_sub_ps(splat(1.0f), t), splat(1.0f / 0.3f))), smoothstep4(_mm_mul_ps(t, splat(5.0f))));
   const __m128 rise = _mm_mul_ps(_mm_sqrt_ps(_mm_mul_ps(q, _mm_sub_ps(splat(2.0f), q))), fade);

@@ -457,6 +457,25 @@ TEST_F(Cli, ExportedCarsFitAndDentAtTheFront) {
     EXPECT_GE(c.at("max_displacement").get<double>(), 0.15);
     EXPECT_GT(c.at("crush").at("front").get<double>(), 0.15);
     EXPECT_EQ(c.at("damage").at("detached_parts"), 0) << "it names no bumper, bonnet or doors: nothing to come off";
+    // Its triangles as exported (slivers along curved outlines, tyres and seats in the body) crush
+    // without spikes.
+    EXPECT_LE(j["deform"]["max_edge_stretch"].get<double>(), 3.0);
+    EXPECT_LE(j["deform"]["max_area_stretch"].get<double>(), 3.0);
+  }
+}
+
+// The detailed export (seats, open windows, four tyres in one primitive, slivers along its rounded
+// nose) in the head-ons of the crash model's targets: no triangle's area or edge more than 3x its own.
+TEST_F(Cli, TheDetailedExportCrushesWithoutSpikesInHeadOns) {
+  const fs::path model = dir / "detailed.glb";
+  ASSERT_TRUE(crumple::tools::writeExportCar(crumple::tools::ExportKind::Detailed, model.string()));
+  for (const char* speed : {"15", "30", "50"}) {
+    const json j = report({"--car", model.string(), "--scenario", "headon", "--speed", speed, "--seed", "4", "--frames", "240"});
+    std::printf("[ measured ] detailed export, head-on %s m/s: edge stretch %.2f, area stretch %.2f\n", speed,
+                j["deform"]["max_edge_stretch"].get<double>(), j["deform"]["max_area_stretch"].get<double>());
+    EXPECT_GT(j["cars"][0]["max_displacement"].get<double>(), 0.15) << "head-on " << speed << ": crushed";
+    EXPECT_LE(j["deform"]["max_edge_stretch"].get<double>(), 3.0) << "head-on " << speed;
+    EXPECT_LE(j["deform"]["max_area_stretch"].get<double>(), 3.0) << "head-on " << speed;
   }
 }
 
