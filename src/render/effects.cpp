@@ -18,6 +18,9 @@ constexpr int kPuffTexels = 32;
 constexpr float kSmokeGrowth = 0.9f;     // m/s a puff's diameter grows
 constexpr float kSmokeFade = 0.35f;      // opacity lost per second
 constexpr float kSkidHeight = 0.045f;    // m above y = 0: over the road (0.01), kerbs and start line (0.03)
+// Rubber laid on the road: as dark as a tyre's shaded side (asRubberPhotographs), so marks laid over
+// each other darken towards that grey, never to black.
+constexpr float kSkidGrey = 0.15f;
 const Ogre::AxisAlignedBox kWorldBounds({-5000.0f, -50.0f, -5000.0f}, {5000.0f, 500.0f, 5000.0f});
 
 // A soft round spot, white with alpha falling smoothly to the rim: one texture for sparks and smoke.
@@ -233,7 +236,7 @@ void Effects::addSkidPoint(const SkidPoint& point) {
   }
   const glm::vec3 at{point.position.x, kSkidHeight, point.position.z};
   skids_->addChainElement(chain, Ogre::BillboardChain::Element(toOgre(at), point.width, 0.0f,
-                                                               Ogre::ColourValue(0.04f, 0.04f, 0.04f, point.opacity),
+                                                               Ogre::ColourValue(kSkidGrey, kSkidGrey, kSkidGrey, point.opacity),
                                                                Ogre::Quaternion::IDENTITY));
 }
 

@@ -170,7 +170,7 @@ void OgreScene::setUpScene() {
   textures_.push_back(environment_);
   setUpSky();
 
-  tyreMaterial_ = createSurfaceMaterial("crumple/tyre", {glm::vec4(0.05f, 0.05f, 0.05f, 1.0f), 0.0f, 0.9f});
+  tyreMaterial_ = createSurfaceMaterial("crumple/tyre", asRubberPhotographs({glm::vec4(0.05f, 0.05f, 0.05f, 1.0f), 0.0f, 0.9f}));
   grassMaterial_ = createGroundMaterial("crumple/grass", grassTexture(256));
   asphaltMaterial_ = createGroundMaterial("crumple/asphalt", asphaltTexture(256));
   treeMaterial_ = createMaterial("crumple/tree");

@@ -7,6 +7,8 @@
 #include <Overlay/OgreOverlaySystem.h>
 #include <Overlay/OgreTextAreaOverlayElement.h>
 #include <RTShaderSystem/OgreShaderSubRenderState.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <memory>
 #include <span>
@@ -42,6 +44,26 @@ struct SurfaceLook {
 // scatter little; dielectrics scatter their colour and reflect white.
 inline glm::vec4 diffuseOf(const SurfaceLook& look) {
   return glm::vec4(glm::vec3(look.colour) * (1.0f - 0.85f * look.metallic), look.colour.a);
+}
+
+// Tyres and black plastic as they photograph: dark grey rubber whose round shape shows, not a
+// black hole. The scene lights colours as they are shown, so rubber's few percent of reflectance
+// comes out as black as a gap between panels, and in the sky's ambient alone (a tyre under its
+// arch, a liner in the wheel well) it loses its shape. A rough, opaque, untextured dielectric
+// darker than that grey is lifted to it, keeping its tint, and glows a little of its own, as the
+// bare-metal back faces do, so its shadowed side stays dark grey and its sunlit side twice as light.
+// Smooth dark surfaces (glass, gloss paint) show by their reflections and keep their colour.
+inline SurfaceLook asRubberPhotographs(SurfaceLook look) {
+  constexpr float kRubberGrey = 0.16f;   // the diffuse luminance of a rubber or black-plastic surface
+  constexpr float kRubberGlow = 0.09f;   // its glow: about 40 of 255 where only the ambient reaches
+  constexpr float kLeastRoughness = 0.4f;
+  const float luminance = glm::dot(glm::vec3(diffuseOf(look)), glm::vec3(0.2126f, 0.7152f, 0.0722f));
+  if (look.clearCoat || look.image || look.colour.a < 0.99f || look.metallic >= 0.5f || look.roughness < kLeastRoughness ||
+      luminance >= kRubberGrey)
+    return look;
+  look.colour += glm::vec4(glm::vec3(kRubberGrey - luminance), 0.0f);
+  look.emissive = glm::max(look.emissive, glm::vec3(kRubberGlow));
+  return look;
 }
 
 // Overlay text and minimap dots.

@@ -196,13 +196,19 @@ struct PartLayout {
   std::vector<uint16_t> partGroup;
 };
 
+// Glass and lamps keep their own look, however dark (a lamp's housing, a tinted pane).
+bool namesGlassOrLamp(const ModelPart& part) {
+  const std::string name = lowerCase(part.material);
+  for (const char* word : {"glass", "window", "light", "lamp"})
+    if (name.find(word) != std::string::npos) return true;
+  return false;
+}
+
 // How a body part of this look wears: paint creases and scrapes, dark plastic whitens, and glass,
 // lamps, chrome and light trim stay as they are.
 WearKind wearKindOf(const ModelPart& part, const SurfaceLook& look) {
   if (look.clearCoat) return WearKind::Paint;
-  const std::string name = lowerCase(part.material);
-  for (const char* word : {"glass", "window", "light", "lamp"})
-    if (name.find(word) != std::string::npos) return WearKind::None;
+  if (namesGlassOrLamp(part)) return WearKind::None;
   const glm::vec4 diffuse = diffuseOf(look);
   const float luminance = glm::dot(glm::vec3(diffuse), glm::vec3(0.2126f, 0.7152f, 0.0722f));
   return diffuse.a > 0.99f && look.metallic < 0.5f && luminance < 0.12f ? WearKind::Plastic : WearKind::None;
@@ -256,6 +262,7 @@ PartLayout addPartSubmeshes(OgreScene& scene, Ogre::Mesh& mesh, std::span<const 
     SurfaceLook look = lookFor(part, image, livery.value_or(glm::vec3(1.0f)), namesPaint);
     const WearKind wear = wears && g <= UINT16_MAX ? wearKindOf(part, look) : WearKind::None;
     look.vertexColours = wear != WearKind::None;
+    if (part.material != model::kInnerShellMaterial && !namesGlassOrLamp(part)) look = asRubberPhotographs(look);
     const Ogre::MaterialPtr material = scene.createSurfaceMaterial(name + "/part" + std::to_string(g), look);
     sub->setMaterial(material);
     layout.submeshes.push_back(sub);

@@ -14,6 +14,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -98,6 +99,14 @@ glm::vec3 meanColour(const Picture& picture, Region region) {
     ++count;
   });
   return sum / float(std::max(count, 1));
+}
+
+// Pixels of the region with every channel below 30, and with `unlessIn`, not so there.
+int nearBlack(const Picture& picture, Region region, const Picture* unlessIn = nullptr) {
+  int dark = 0;
+  const auto black = [](const Rgb& c) { return c.r < 30 && c.g < 30 && c.b < 30; };
+  forEachPixel(picture, region, [&](int x, int y, const Rgb& c) { dark += black(c) && !(unlessIn && black(unlessIn->at(x, y))); });
+  return dark;
 }
 
 float brightness(const glm::vec3& rgb) { return rgb.r + rgb.g + rgb.b; }
@@ -402,7 +411,8 @@ TEST_F(RenderGl, WearColoursFollowTheCrushAndTheScrapes) {
     const float moved = glm::length(body.positions()[v] - rest[v]);
     if (moved == 0.0f) ++unmoved, unmovedKept += crushed[v] == whole[v];
     changed += crushed[v] != whole[v];
-    if (moved > 0.15f && luminance(whole[v]) < 0.1f) ++darkMoved, darkWhitened += luminance(crushed[v]) > 0.3f;
+    // Black plastic is drawn as dark grey rubber (luminance 0.16), the red paint lighter.
+    if (moved > 0.15f && luminance(whole[v]) < 0.2f) ++darkMoved, darkWhitened += luminance(crushed[v]) > 0.3f;
   }
   std::printf("[ measured ] crush 0.4 m: %zu colours changed, %zu of %zu dark vertices moved > 0.15 m whitened\n", changed,
               darkWhitened, darkMoved);
@@ -603,6 +613,7 @@ TEST_F(RenderGl, EffectsDrawNearTheirEmittersOnly) {
   int darker = 0;
   forEachPixel(after, around(mark, 4), [&](int x, int y, const Rgb& c) { darker += c.g + 20 < before.at(x, y).g; });
   EXPECT_GT(darker, 40) << "the skid mark darkens the ground at (" << mark.x << ", " << mark.y << ")";
+  EXPECT_EQ(nearBlack(after, around(mark, 4)), 0) << "rubber on the road is dark grey, as a tyre is";
   const glm::vec2 tail = scene->project(scene->car.surfacePoint({0.6f, 0.05f, -2.0f}, {1.0f, 0.0f, 0.0f}, 0.05f));
   EXPECT_EQ(changedPixels(before, after, around(tail, 25), 1), 0) << "the car's rear left";
 
@@ -709,8 +720,7 @@ TEST(RenderInsideOut, ShellSeenFromInsideIsGreyNotBlack) {
   const CameraView fromCabin{kBodyPosition + glm::vec3(0.0f, 0.35f, -0.3f), kBodyPosition + glm::vec3(0.0f, 0.0f, 2.0f), 1.2f};
   RenderScene scene(testRendererSettings(), fromCabin);
   const Picture picture = scene.shoot("inside_out.png");
-  int dark = 0;
-  forEachPixel(picture, {0, 0, kWidth, kHeight}, [&](int, int, const Rgb& c) { dark += c.r < 30 && c.g < 30 && c.b < 30; });
+  const int dark = nearBlack(picture, {0, 0, kWidth, kHeight});
   const double share = 100.0 * dark / (kWidth * kHeight);
   std::printf("[ measured ] near-black from inside the cabin: %.3f %%\n", share);
   EXPECT_LT(share, 0.5);
@@ -732,11 +742,9 @@ TEST(RenderInnerShell, OpenBayOfABareShellIsClosedDarkGrey) {
     return std::pair{picture, around(scene.project(bay), 14)};
   };
   const auto [shell, region] = shoot(true, "inner_shell.png");
-  int near = 0, total = 0;
-  forEachPixel(shell, region, [&](int, int, const Rgb& c) {
-    near += c.r < 30 && c.g < 30 && c.b < 30;
-    ++total;
-  });
+  const int near = nearBlack(shell, region);
+  int total = 0;
+  forEachPixel(shell, region, [&](int, int, const Rgb&) { ++total; });
   const glm::vec3 inside = meanColour(shell, region);
   std::printf("[ measured ] the open bay of a bare shell: mean (%.0f, %.0f, %.0f), near-black %d of %d\n", inside.r, inside.g, inside.b,
               near, total);
@@ -746,6 +754,65 @@ TEST(RenderInnerShell, OpenBayOfABareShellIsClosedDarkGrey) {
   // The same car drawn with its generated bay instead differs there: what is seen is the shell's.
   const auto [bayCar, sameRegion] = shoot(false, "inner_bay.png");
   EXPECT_GT(changedPixels(shell, bayCar, sameRegion, 20), total / 4);
+}
+
+// The right front wheel, from its side: the car's right side faces away from the sun, so its tyre's
+// sidewall has the sky's ambient only, as a tyre under a crushed arch has.
+const glm::vec3 kRightFrontWheel{-0.80f, WheelShape{}.radius, 1.35f};  // world, as RenderScene poses it
+const CameraView kAtTheRightFrontWheel{{-3.4f, 1.0f, 2.6f}, kRightFrontWheel, 0.42f};
+
+// Points of the tyre's outer sidewall, car-local: a ring between the rim and the tread, lower half.
+std::vector<glm::vec3> sidewallPoints() {
+  const float r = 0.85f * WheelShape{}.radius, x = kRightFrontWheel.x - 0.5f * WheelShape{}.width;
+  std::vector<glm::vec3> points;
+  for (int i = 0; i <= 8; ++i) {
+    const float a = float(M_PI) * (1.1f + 0.8f * float(i) / 8.0f);  // from behind, under the axle, to in front
+    points.push_back(glm::vec3(x, kRightFrontWheel.y + r * std::sin(a), kRightFrontWheel.z - r * std::cos(a)) - kBodyPosition);
+  }
+  return points;
+}
+
+// A tyre in the shade is dark grey rubber, not a black hole: not near-black, darker than the
+// ground, grey; the sunlit tread is lighter than the shaded sidewall, so its round shape shows.
+TEST(RenderRubber, TyreInTheShadeIsDarkGreyAndShowsItsShape) {
+  ASSERT_TRUE(haveDisplay());
+  RenderScene scene(testRendererSettings(), kAtTheRightFrontWheel);
+  const Picture picture = scene.shoot("tyre_in_the_shade.png");
+  glm::vec3 sidewall(0.0f);
+  int dark = 0, total = 0;
+  for (const glm::vec3& p : sidewallPoints()) {
+    const Region r = around(scene.project(p), 2);
+    sidewall += meanColour(picture, r) / float(sidewallPoints().size());
+    dark += nearBlack(picture, r);
+    total += (r.x1 - r.x0) * (r.y1 - r.y0);
+  }
+  // The tyre's shoulder above the front of the axle faces up, into the sun.
+  const float up = glm::radians(45.0f), shoulder = 0.97f * WheelShape{}.radius;
+  const glm::vec3 shoulderPoint = kRightFrontWheel + glm::vec3(-0.08f, shoulder * std::sin(up), shoulder * std::cos(up));
+  const glm::vec3 tread = meanColour(picture, around(scene.project(shoulderPoint - kBodyPosition), 1));
+  std::printf("[ measured ] shaded sidewall mean (%.0f, %.0f, %.0f), near-black %d of %d; sunlit shoulder (%.0f, %.0f, %.0f)\n",
+              sidewall.r, sidewall.g, sidewall.b, dark, total, tread.r, tread.g, tread.b);
+  EXPECT_LT(dark, total / 20) << "not near-black";
+  EXPECT_LT(std::max({sidewall.r, sidewall.g, sidewall.b}), 80.0f) << "dark, as black rubber is";
+  EXPECT_LT(std::max({sidewall.r, sidewall.g, sidewall.b}) - std::min({sidewall.r, sidewall.g, sidewall.b}), 12.0f) << "grey";
+  EXPECT_GT(brightness(tread), brightness(sidewall) + 30.0f) << "the shoulder the sun reaches is lighter";
+}
+
+// A side hit that pushes the skin over the front wheel inwards shows more of the tyre and the wheel
+// well than before: what it uncovers is dark grey, so the dent adds (almost) no near-black pixel.
+TEST(RenderRubber, SideCrushOverTheWheelUncoversNoNearBlack) {
+  ASSERT_TRUE(haveDisplay());
+  RenderScene scene(testRendererSettings(), kAtTheRightFrontWheel);
+  const Picture before = scene.shoot("arch_before.png");
+  const glm::vec3 archLip = kRightFrontWheel + glm::vec3(0.0f, WheelShape{}.radius + 0.25f, 0.0f) - kBodyPosition;
+  for (const float dz : {-0.25f, 0.0f, 0.25f}) scene.car.dent(archLip + glm::vec3(0.0f, 0.0f, dz), {-1.0f, 0.0f, 0.0f}, 20000.0f);
+  scene.uploadDirtyRanges();
+  const Picture after = scene.shoot("arch_after.png");
+  const Region wheel = around(scene.project(archLip), 90);
+  const int changed = changedPixels(before, after, wheel, 20), added = nearBlack(after, wheel, &before);
+  std::printf("[ measured ] side crush over the wheel: %d pixels changed, %d newly near-black\n", changed, added);
+  EXPECT_GT(changed, 500) << "the dent shows";
+  EXPECT_LT(added, changed / 50) << "what it uncovers is not near-black";
 }
 
 TEST(RenderLifetime, WindowAndRendererCanBeMadeTwice) {
