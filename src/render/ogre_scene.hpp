@@ -51,7 +51,7 @@ inline glm::vec4 diffuseOf(const SurfaceLook& look) {
 // comes out as black as a gap between panels, and in the sky's ambient alone (a tyre under its
 // arch, a liner in the wheel well) it loses its shape. A rough, opaque, untextured dielectric
 // darker than that grey is lifted to it, keeping its tint, and glows a little of its own, as the
-// bare-metal back faces do, so its shadowed side stays dark grey and its sunlit side twice as light.
+// bare-metal back faces do: its shadowed side stays dark grey, its sunlit side nearly twice as light.
 // Smooth dark surfaces (glass, gloss paint) show by their reflections and keep their colour.
 inline SurfaceLook asRubberPhotographs(SurfaceLook look) {
   constexpr float kRubberGrey = 0.16f;   // the diffuse luminance of a rubber or black-plastic surface
