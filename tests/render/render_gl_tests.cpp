@@ -419,8 +419,9 @@ TEST_F(RenderGl, WearColoursFollowTheCrushAndTheScrapes) {
     const float moved = glm::length(body.positions()[v] - rest[v]);
     if (moved == 0.0f) ++unmoved, unmovedKept += crushed[v] == whole[v];
     changed += crushed[v] != whole[v];
-    // Black plastic is drawn as dark grey rubber (luminance 0.16), the red paint lighter.
-    if (moved > 0.15f && luminance(whole[v]) < 0.2f) ++darkMoved, darkWhitened += luminance(crushed[v]) > 0.3f;
+    // Black plastic is drawn as dark grey rubber (luminance 0.16); the red paint is lighter and the
+    // tinted glass (0.12), which does not wear, darker.
+    if (moved > 0.15f && std::abs(luminance(whole[v]) - 0.16f) < 0.02f) ++darkMoved, darkWhitened += luminance(crushed[v]) > 0.3f;
   }
   std::printf("[ measured ] crush 0.4 m: %zu colours changed, %zu of %zu dark vertices moved > 0.15 m whitened\n", changed,
               darkWhitened, darkMoved);
