@@ -21,3 +21,7 @@ add_dependencies(net_bench crumple)
 add_executable(budget_bench budget_bench.cpp)
 target_link_libraries(budget_bench PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(budget_bench crumple)
+
+# redraw_replay: one headless run's crush redraws replayed on one thread, least of N (see its top).
+add_executable(redraw_replay redraw_replay.cpp)
+target_link_libraries(redraw_replay PRIVATE crumple_app)
