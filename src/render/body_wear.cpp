@@ -55,12 +55,19 @@ const glm::vec3 kWhitened{0.46f, 0.46f, 0.45f};    // bent black plastic
 const glm::vec3 kWhiteCrease{0.64f, 0.64f, 0.62f};  // and where it folds hardest
 const glm::vec3 kScuffed{0.50f, 0.50f, 0.50f};     // plastic scraped along a wall
 
-uint8_t quantise(float share) { return uint8_t(std::lround(std::clamp(share, 0.0f, 1.0f) * 255.0f)); }
-
-uint32_t packed(const glm::vec4& c) {
-  const auto byte = [](float v) { return uint32_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
-  return byte(c.r) | byte(c.g) << 8 | byte(c.b) << 16 | byte(c.a) << 24;
+// std::lround(share * 255) of a share clamped to [0, 1] (NaN to 0), inline: for x in [0, 255]
+// the fraction x - trunc(x) is exact, so rounding half away from zero is this comparison, where
+// lround is a call into libm (six of them a vertex made most of a redraw's colour time).
+uint32_t byteOf(float share) {
+  const float x = std::clamp(share, 0.0f, 1.0f) * 255.0f;
+  if (!(x > 0.0f)) return 0;
+  const uint32_t whole = uint32_t(x);
+  return whole + uint32_t(x - float(whole) >= 0.5f);
 }
+
+uint8_t quantise(float share) { return uint8_t(byteOf(share)); }
+
+uint32_t packed(const glm::vec4& c) { return byteOf(c.r) | byteOf(c.g) << 8 | byteOf(c.b) << 16 | byteOf(c.a) << 24; }
 
 }  // namespace
 
@@ -92,6 +99,12 @@ BodyWear::BodyWear(std::shared_ptr<const WearSurface> surface, std::vector<glm::
   scrape_.assign(n, 0);
   colours_.resize(n);
   for (uint32_t v = 0; v < n; ++v) colours_[v] = colourOf(v);
+  const std::vector<glm::vec3>& rest = surface_->restPositions;
+  for (size_t first = 0; first < n; first += kScrapeBlock) {
+    Box box{rest[first], rest[first]};
+    for (size_t v = first; v < std::min(n, first + kScrapeBlock); ++v) box = {glm::min(box.low, rest[v]), glm::max(box.high, rest[v])};
+    blocks_.push_back(box);
+  }
 }
 
 uint32_t BodyWear::colourOf(uint32_t v) const {
@@ -130,15 +143,29 @@ std::vector<warp::VertexRange> BodyWear::setScrapes(std::span<const ScrapeMark> 
   std::vector<warp::VertexRange> runs;
   if (std::equal(marks.begin(), marks.end(), marks_.begin(), marks_.end())) return runs;
   marks_.assign(marks.begin(), marks.end());
-  // Only vertices inside the marks' reach can be scraped: the rest keep 0 (or lose an old mark's).
+  // Only vertices inside the marks' reach can be scraped: the rest keep 0, or lose an old mark's,
+  // which only vertices inside the old marks' reach had. So a block of vertices outside both
+  // reaches keeps its zeros, and only the blocks that meet either are tested, vertex by vertex.
   glm::vec3 low(INFINITY), high(-INFINITY);
   for (const ScrapeMark& m : marks_) {
     const glm::vec3 reach(0.5f * m.width + kSkinDepth);
     low = glm::min(low, glm::min(m.from, m.to) - reach);
     high = glm::max(high, glm::max(m.from, m.to) + reach);
   }
+  const Box reach{low, high}, before = reach_;
+  reach_ = reach;
+  const auto meets = [](const Box& a, const Box& b) {
+    return glm::all(glm::lessThanEqual(a.low, b.high)) && glm::all(glm::lessThanEqual(b.low, a.high));
+  };
   const WearSurface& s = *surface_;
   for (uint32_t v = 0; v < scrape_.size(); ++v) {
+    if (v % kScrapeBlock == 0) {
+      const Box& block = blocks_[v / kScrapeBlock];
+      if (!meets(block, reach) && !meets(block, before)) {
+        v += kScrapeBlock - 1;
+        continue;
+      }
+    }
     if (s.kind[v] == WearKind::None) continue;
     float cover = 0.0f;
     const glm::vec3& p = s.restPositions[v];

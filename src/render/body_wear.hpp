@@ -12,6 +12,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -55,6 +56,14 @@ class BodyWear {
  private:
   uint32_t colourOf(uint32_t vertex) const;
 
+  // Axis-aligned bounds of rest positions.
+  struct Box {
+    glm::vec3 low{INFINITY}, high{-INFINITY};  // empty
+  };
+  // Vertices are in Morton order of their rest positions, so a run of them is a compact patch of the
+  // body: setScrapes skips the runs whose bounds miss the marks' reach.
+  static constexpr uint32_t kScrapeBlock = 64;
+
   std::shared_ptr<const WearSurface> surface_;
   std::vector<glm::vec4> baseColours_;
   std::vector<uint8_t> crush_;   // 0..255: how far the vertex moved, as a share of a deep dent
@@ -62,6 +71,8 @@ class BodyWear {
   std::vector<uint8_t> scrape_;  // 0..255: bare steel
   std::vector<uint32_t> colours_;
   std::vector<ScrapeMark> marks_;
+  std::vector<Box> blocks_;  // per kScrapeBlock vertices, their rest bounds
+  Box reach_;                // the marks' reach: outside it every vertex's scrape is 0
 };
 
 }  // namespace crumple::render

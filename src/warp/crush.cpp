@@ -193,9 +193,17 @@ CrushState drawnState(const CrushState& state) {
 struct FaceDrawing {
   float reach = 0.0f;  // farthest `length` (crushedPosition) of the face; 0: uncrushed
   SampleMap map;
+  // The samples with the first repeated before them and the last twice after: the four that
+  // sampleDepth reads at interval i (indices clamped to the samples) are padded[i .. i + 3], one
+  // unaligned load.
+  alignas(16) float padded[kCrushSamples + 4] = {};
 
   FaceDrawing() = default;
-  FaceDrawing(const FaceCrush& f, const CrushLook& look) : reach(reachOf(deepest(f), look)), map(f) {}
+  FaceDrawing(const FaceCrush& f, const CrushLook& look) : reach(reachOf(deepest(f), look)), map(f) {
+    padded[0] = f.depth[0];
+    std::copy(std::begin(f.depth), std::end(f.depth), padded + 1);
+    padded[kCrushSamples + 1] = padded[kCrushSamples + 2] = padded[kCrushSamples + 3] = f.depth[kCrushSamples - 1];
+  }
 };
 
 // What one face's crush does to a vertex, added to p (see crushedPosition). A template on the face:
@@ -249,27 +257,28 @@ __m128 smoothstep4(__m128 t) {
   return _mm_mul_ps(_mm_mul_ps(t, t), _mm_sub_ps(splat(3.0f), _mm_mul_ps(splat(2.0f), t)));
 }
 
-// sampleDepth of four lateral coordinates: four samples gathered per lane, the spline as there.
-__m128 sampleDepth4(const FaceCrush& f, const SampleMap& map, __m128 u) {
+// sampleDepth of four lateral coordinates: each lane's four samples in one load from the padded
+// samples, transposed into before, at, next and after; the spline as there.
+__m128 sampleDepth4(const FaceCrush& f, const FaceDrawing& drawing, __m128 u) {
+  const SampleMap& map = drawing.map;
   if (!map.spans()) return splat(f.depth[0]);
   const __m128 x = clampPs(_mm_sub_ps(_mm_mul_ps(_mm_sub_ps(u, splat(map.spanLow)), splat(map.perMetre)), splat(0.5f)), 0.0f,
                            float(kCrushSamples - 1));
   const __m128 floorX = _mm_min_ps(_mm_cvtepi32_ps(_mm_cvttps_epi32(x)), splat(float(kCrushSamples - 2)));
-  alignas(16) int32_t index[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(index), _mm_cvttps_epi32(floorX));
-  alignas(16) float before[4], at[4], next[4], after[4];
-  for (int lane = 0; lane < 4; ++lane) {
-    const int i = index[lane];
-    before[lane] = f.depth[std::max(i - 1, 0)], at[lane] = f.depth[i], next[lane] = f.depth[i + 1];
-    after[lane] = f.depth[std::min(i + 2, kCrushSamples - 1)];
-  }
+  const __m128i index = _mm_cvttps_epi32(floorX);
+  const float* padded = drawing.padded;
+  __m128 before = _mm_loadu_ps(padded + _mm_cvtsi128_si32(index));
+  __m128 at = _mm_loadu_ps(padded + _mm_cvtsi128_si32(_mm_shuffle_epi32(index, _MM_SHUFFLE(1, 1, 1, 1))));
+  __m128 next = _mm_loadu_ps(padded + _mm_cvtsi128_si32(_mm_shuffle_epi32(index, _MM_SHUFFLE(2, 2, 2, 2))));
+  __m128 after = _mm_loadu_ps(padded + _mm_cvtsi128_si32(_mm_shuffle_epi32(index, _MM_SHUFFLE(3, 3, 3, 3))));
+  _MM_TRANSPOSE4_PS(before, at, next, after);
   const __m128 s = _mm_sub_ps(x, floorX), s2 = _mm_mul_ps(s, s), s3 = _mm_mul_ps(s2, s), r = _mm_sub_ps(splat(1.0f), s);
-  const __m128 a = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(r, r), r), _mm_load_ps(before));
-  const __m128 b = _mm_mul_ps(_mm_add_ps(_mm_sub_ps(_mm_mul_ps(splat(3.0f), s3), _mm_mul_ps(splat(6.0f), s2)), splat(4.0f)), _mm_load_ps(at));
+  const __m128 a = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(r, r), r), before);
+  const __m128 b = _mm_mul_ps(_mm_add_ps(_mm_sub_ps(_mm_mul_ps(splat(3.0f), s3), _mm_mul_ps(splat(6.0f), s2)), splat(4.0f)), at);
   const __m128 c = _mm_mul_ps(
       _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(splat(-3.0f), s3), _mm_mul_ps(splat(3.0f), s2)), _mm_mul_ps(splat(3.0f), s)), splat(1.0f)),
-      _mm_load_ps(next));
-  const __m128 d = _mm_mul_ps(s3, _mm_load_ps(after));
+      next);
+  const __m128 d = _mm_mul_ps(s3, after);
   return _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_add_ps(a, b), c), d), splat(1.0f / 6.0f));
 }
 
@@ -292,7 +301,7 @@ void crushByFace4(FourPositions& p, const FourPositions& rest, const uint32_t (&
   const __m128 behind = _mm_sub_ps(splat(table.extent), _mm_mul_ps(splat(frame.sign), rest.axis[frame.axis]));
   __m128 active = _mm_cmplt_ps(behind, splat(drawing.reach));
   if (_mm_movemask_ps(active) == 0) return;
-  const __m128 full = sampleDepth4(crush, drawing.map, rest.axis[frame.lateral]);
+  const __m128 full = sampleDepth4(crush, drawing, rest.axis[frame.lateral]);
   active = _mm_and_ps(active, _mm_cmpgt_ps(full, _mm_setzero_ps()));
   if (_mm_movemask_ps(active) == 0) return;
   const __m128 c = _mm_mul_ps(full, acrossWeight4(crush, rest.axis[frame.across], full, look));
@@ -306,11 +315,11 @@ void crushByFace4(FourPositions& p, const FourPositions& rest, const uint32_t (&
   const __m128 q = _mm_mul_ps(c, perLength);
   const __m128 fade = _mm_mul_ps(smoothstep4(_mm_mul_ps(_mm_sub_ps(splat(1.0f), t), splat(1.0f / 0.3f))), smoothstep4(_mm_mul_ps(t, splat(5.0f))));
   const __m128 rise = _mm_mul_ps(_mm_sqrt_ps(_mm_mul_ps(q, _mm_sub_ps(splat(2.0f), q))), fade);
+  // The four folds in one load each (the table has a spare vec3 for the last), transposed.
   const std::span<const glm::vec3> fold = table.fold;
-  for (int a = 0; a < 3; ++a) {
-    const __m128 foldAxis = _mm_setr_ps(fold[group[0]][a], fold[group[1]][a], fold[group[2]][a], fold[group[3]][a]);
-    p.axis[a] = select(active, _mm_add_ps(moved[a], _mm_mul_ps(foldAxis, rise)), p.axis[a]);
-  }
+  __m128 foldAxis[4] = {load3(fold[group[0]]), load3(fold[group[1]]), load3(fold[group[2]]), load3(fold[group[3]])};
+  _MM_TRANSPOSE4_PS(foldAxis[0], foldAxis[1], foldAxis[2], foldAxis[3]);
+  for (int a = 0; a < 3; ++a) p.axis[a] = select(active, _mm_add_ps(moved[a], _mm_mul_ps(foldAxis[a], rise)), p.axis[a]);
 }
 
 // Where the crush puts four groups (rest: their rest positions, lane 3 of each ignored).
@@ -385,7 +394,7 @@ CrushDrawer::CrushDrawer(const BodyCore& body, const CrushLook& look) : look_(lo
     std::vector<glm::vec3> entryRest(groups);
     for (uint32_t i = 0; i < groups; ++i) entryRest[i] = restPositions[topology.representative[table.group[i]]];
     const FoldField folds({frame.axis, frame.lateral, frame.across}, f, entryRest, table.behind, look_);
-    table.fold.resize(groups);
+    table.fold.resize(size_t(groups) + 1);  // a spare vec3 for load3
     for (uint32_t i = 0; i < groups; ++i) table.fold[table.group[i]] = folds.at(entryRest[i], table.behind[i]);
   }
   tables_ = std::move(tables);

@@ -26,7 +26,7 @@ inline constexpr int kCrushMaxSlices = 1024;
 // samples each strip reads, in memory order.
 struct FaceTable {
   float extent = 0.0f;           // m, outermost rest coordinate along the face's outward axis
-  std::vector<glm::vec3> fold;   // per group: its fold at full squeeze (FoldField::at)
+  std::vector<glm::vec3> fold;   // per group: its fold at full squeeze (FoldField::at); one spare for load3
   float sliceDepth = kCrushSliceDepth;      // m
   std::vector<uint32_t> stripStart;         // strip s is entries [stripStart[s], stripStart[s + 1])
   std::vector<float> stripLow, stripHigh;   // m, lateral range of each strip's entries
