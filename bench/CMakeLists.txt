@@ -25,3 +25,9 @@ add_dependencies(budget_bench crumple)
 # redraw_replay: one headless run's crush redraws replayed on one thread, least of N (see its top).
 add_executable(redraw_replay redraw_replay.cpp)
 target_link_libraries(redraw_replay PRIVATE crumple_app)
+
+# wear: the wear colours' scrape marks and redraw on media/car_hi.glb (see the top of wear_bench.cpp).
+add_executable(wear_bench wear_bench.cpp)
+target_link_libraries(wear_bench PRIVATE crumple_core crumple_render benchmark::benchmark)
+target_compile_definitions(wear_bench PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}")
+add_dependencies(wear_bench car_models)
