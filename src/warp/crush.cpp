@@ -337,6 +337,55 @@ void crushedPositions4(__m128 (&position)[4], const uint32_t (&group)[4], const 
   for (int lane = 0; lane < 4; ++lane) position[lane] = zeroLane3(moved[lane]);
 }
 
+// Which entries of a strip a redraw visits: those within reach, across the hits and not the same
+// in both states, up to the first entry beyond `end`.
+struct StripTest {
+  float end, reach;
+  AcrossRange across;
+  const SameCrush& same;
+
+  bool visits(float behind, float lateral, float across) const {
+    return behind < reach && this->across.contains(across) && !same.covers(lateral, across);
+  }
+  // The same for four entries, a lane each, by the same IEEE operations (SampleMap::at's clamp
+  // as clampPs), so the same entries test true.
+  int visits4(__m128 behind, __m128 lateral, __m128 w) const {
+    __m128 take = _mm_and_ps(_mm_cmplt_ps(behind, splat(reach)), _mm_and_ps(_mm_cmpgt_ps(w, splat(across.low)), _mm_cmplt_ps(w, splat(across.high))));
+    if (same.comparable) {
+      const SampleMap& map = same.map;
+      const __m128 x = clampPs(_mm_sub_ps(_mm_mul_ps(_mm_sub_ps(lateral, splat(map.spanLow)), splat(map.perMetre)), splat(0.5f)), 0.0f,
+                               float(kCrushSamples - 1));
+      __m128 covered = _mm_or_ps(_mm_cmplt_ps(x, splat(same.changedLow)), _mm_cmpgt_ps(x, splat(same.changedHigh)));
+      if (!same.lowSame) covered = _mm_and_ps(covered, _mm_cmpge_ps(w, splat(same.lowBound)));
+      if (!same.highSame) covered = _mm_and_ps(covered, _mm_cmple_ps(w, splat(same.highBound)));
+      take = _mm_andnot_ps(covered, take);
+    }
+    return _mm_movemask_ps(take);
+  }
+};
+
+// Calls visit(group) for the entries [first, last) of a face's table that the test takes, four
+// at a time: the table's arrays are per entry, so four entries are one load of each.
+template <class Visit>
+[[gnu::always_inline]] inline void visitStrip(const FaceTable& table, uint32_t first, uint32_t last, const StripTest& test,
+                                              const Visit& visit) {
+  const float *behind = table.behind.data(), *lateral = table.lateral.data(), *across = table.across.data();
+  const uint32_t* group = table.group.data();
+  uint32_t i = first;
+  for (; i + 4 <= last; i += 4) {
+    const __m128 b = _mm_loadu_ps(behind + i);
+    int take = test.visits4(b, _mm_loadu_ps(lateral + i), _mm_loadu_ps(across + i));
+    const int beyond = _mm_movemask_ps(_mm_cmpge_ps(b, splat(test.end)));
+    if (beyond != 0) take &= (1 << std::countr_zero(unsigned(beyond))) - 1;  // the entries before the first beyond
+    for (; take != 0; take &= take - 1) visit(group[i + uint32_t(std::countr_zero(unsigned(take)))]);
+    if (beyond != 0) return;
+  }
+  for (; i < last; ++i) {
+    if (behind[i] >= test.end) return;
+    if (test.visits(behind[i], lateral[i], across[i])) visit(group[i]);
+  }
+}
+
 }  // namespace
 
 CrushDrawer::CrushDrawer(const BodyCore& body, const CrushLook& look) : look_(look) {
@@ -426,11 +475,7 @@ void CrushDrawer::visitChanged(const CrushState& state, const Visit& visit) cons
       // Deeper slices follow: an entry two slices beyond the reach ends the strip (one slice
       // would do, the second is for the rounding of the slicing).
       const float end = stripReach + 2.0f * table.sliceDepth;
-      for (uint32_t i = table.stripStart[size_t(s)]; i < table.stripStart[size_t(s) + 1]; ++i) {
-        if (table.behind[i] >= end) break;
-        if (table.behind[i] < stripReach && across.contains(table.across[i]) && !same.covers(table.lateral[i], table.across[i]))
-          visit(table.group[i]);
-      }
+      visitStrip(table, table.stripStart[size_t(s)], table.stripStart[size_t(s) + 1], {end, stripReach, across, same}, visit);
     }
   }
 }
