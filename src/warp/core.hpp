@@ -172,14 +172,23 @@ struct GroupMover {
     // The bounds in locals: the stores in the loop could alias aroundStart, so it would be
     // re-read on every triangle. Neighbouring groups come one after another along the grid rows
     // and the strips, so the test whether a triangle is new predicts well.
+    const uint32_t* it = around.data() + aroundStart[group];
     const uint32_t* const last = around.data() + aroundStart[group + 1];
-#pragma GCC unroll 4
-    for (const uint32_t* it = around.data() + aroundStart[group]; it != last; ++it) {
-      const uint32_t t = *it;  // once: the stamp store could alias *it
-      if (triangleStamp[t] == now) continue;
-      triangleStamp[t] = now;
-      *nextFace++ = t;
+    // Most groups of a closed surface are on six triangles: those in a row, with no remainder
+    // dispatch of the unrolled loop.
+    if (last - it == 6) {
+      for (int i = 0; i < 6; ++i) addFace(it[i]);
+      return;
     }
+#pragma GCC unroll 4
+    for (; it != last; ++it) addFace(*it);
+  }
+
+  // Triangle t to the list of those whose normals are recomputed, unless it is there already.
+  void addFace(uint32_t t) {  // t by value: the stamp store could alias the adjacency
+    if (triangleStamp[t] == now) return;
+    triangleStamp[t] = now;
+    *nextFace++ = t;
   }
 
   // The lists' lengths, into the body.
