@@ -259,7 +259,7 @@ __m128 smoothstep4(__m128 t) {
 
 // sampleDepth of four lateral coordinates: each lane's four samples in one load from the padded
 // samples, transposed into before, at, next and after; the spline as there.
-__m128 sampleDepth4(const FaceCrush& f, const FaceDrawing& drawing, __m128 u) {
+[[gnu::always_inline]] inline __m128 sampleDepth4(const FaceCrush& f, const FaceDrawing& drawing, __m128 u) {
   const SampleMap& map = drawing.map;
   if (!map.spans()) return splat(f.depth[0]);
   const __m128 x = clampPs(_mm_sub_ps(_mm_mul_ps(_mm_sub_ps(u, splat(map.spanLow)), splat(map.perMetre)), splat(0.5f)), 0.0f,
@@ -323,7 +323,7 @@ void crushByFace4(FourPositions& p, const FourPositions& rest, const uint32_t (&
 }
 
 // Where the crush puts four groups (rest: their rest positions, lane 3 of each ignored).
-void crushedPositions4(__m128 (&position)[4], const uint32_t (&group)[4], const CrushState& state, const CrushTables& tables,
+[[gnu::always_inline]] inline void crushedPositions4(__m128 (&position)[4], const uint32_t (&group)[4], const CrushState& state, const CrushTables& tables,
                        const FaceDrawing (&drawing)[kCrushFaces], const CrushLook& look) {
   __m128 rows[4] = {position[0], position[1], position[2], position[3]};
   _MM_TRANSPOSE4_PS(rows[0], rows[1], rows[2], rows[3]);
