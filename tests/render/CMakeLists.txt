@@ -26,3 +26,8 @@ target_link_libraries(render_gl_tests PRIVATE crumple_render ${STB_LIBRARY} GTes
 target_compile_definitions(render_gl_tests PRIVATE CRUMPLE_MEDIA_DIR="${CRUMPLE_MEDIA_DIR}"
   CRUMPLE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(render_gl_tests TEST_PREFIX "render." PROPERTIES TIMEOUT 60)
+
+# The wear colours' scrape marks on the CPU alone (no display).
+add_executable(body_wear_tests body_wear_test.cpp)
+target_link_libraries(body_wear_tests PRIVATE crumple_render GTest::gtest_main)
+gtest_discover_tests(body_wear_tests TEST_PREFIX "render.")
