@@ -58,6 +58,14 @@ struct PaneOverlay {
   std::array<PaneLook, kPanes> shown{};
 };
 
+// A group of two-sided bodywork (SurfaceLook::twoSided) on the body: its material, which draws the
+// back faces as bare steel in a pass of their own, and the same material without that pass.
+struct TwoSidedGroup {
+  Ogre::SubEntity* sub = nullptr;
+  Ogre::MaterialPtr withBackFaces;
+  Ogre::MaterialPtr frontOnly;
+};
+
 // A deformable car body and its wheels in the scene.
 struct CarVisual {
   Ogre::MeshPtr mesh;
@@ -85,6 +93,11 @@ struct CarVisual {
   std::vector<std::vector<std::pair<size_t, size_t>>> levelRuns;
   std::vector<float> levelError;  // m, per level (0 for full detail)
   int level = 0;
+  // The back-face pass runs the vertex stage over the whole body a second time, and a body shows
+  // no back face but where it has folded past itself or to an eye inside it: it is drawn only then.
+  std::vector<TwoSidedGroup> twoSided;
+  bool backFaces = true;  // what the groups draw now
+  bool dented = false;    // the body has left its rest pose (it stays so after a repair)
 
   void drawAtLevel(int l) {
     level = l;
@@ -97,6 +110,12 @@ struct CarVisual {
         sub->indexData->indexStart = overlay.levelRuns[pane][size_t(l)].first;
         sub->indexData->indexCount = overlay.levelRuns[pane][size_t(l)].second;
       }
+  }
+
+  void drawBackFaces(bool draw) {
+    if (draw == backFaces) return;
+    backFaces = draw;
+    for (TwoSidedGroup& group : twoSided) group.sub->setMaterial(draw ? group.withBackFaces : group.frontOnly);
   }
 
   void checkArrays(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) const {
@@ -586,6 +605,29 @@ Ogre::MeshPtr wheelMesh(OgreScene& scene, const std::string& name, const model::
   return mesh;
 }
 
+// The body's two-sided groups, each with a copy of its material without the back-face pass (the
+// passes that cull front faces). Made before the first frame, so the shader generator builds the
+// copy's shaders with the original's.
+std::vector<TwoSidedGroup> twoSidedGroups(Ogre::Entity& body) {
+  std::vector<TwoSidedGroup> groups;
+  for (size_t i = 0; i < body.getNumSubEntities(); ++i) {
+    Ogre::SubEntity* sub = body.getSubEntity(i);
+    const Ogre::MaterialPtr& material = sub->getMaterial();
+    Ogre::Technique* technique = material->getTechnique(0);
+    if (technique->getNumPasses() < 2) continue;
+    Ogre::MaterialPtr frontOnly = material->clone(material->getName() + "/frontOnly");
+    Ogre::Technique* copy = frontOnly->getTechnique(0);
+    for (unsigned short pass = copy->getNumPasses(); pass-- > 0;)
+      if (copy->getPass(pass)->getCullingMode() == Ogre::CULL_ANTICLOCKWISE) copy->removePass(pass);
+    groups.push_back({sub, material, frontOnly});
+  }
+  return groups;
+}
+
+bool sameVertices(std::span<const glm::vec3> a, std::span<const glm::vec3> b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -598,6 +640,7 @@ struct Renderer::Impl {
   Ogre::MeshPtr shadowMesh;
   const Image cracks = crackTexture(256);  // every cracked pane's
   Ogre::MaterialPtr deadLamp;              // every broken lamp's
+  bool drewFrame = false;
 
   Impl(Window& window, const RendererSettings& settings)
       : scene(window, settings), effects(*scene.sceneManager(), settings.effects) {
@@ -619,6 +662,7 @@ struct Renderer::Impl {
       for (PieceVisual& piece : car.pieces) piece.mesh.reset();
       car.overlay = {};
       for (Ogre::MeshPtr& wheel : car.wheelMeshes) wheel.reset();
+      car.twoSided.clear();
     }
     wheelMesh.reset();
     shadowMesh.reset();
@@ -699,7 +743,10 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
 
   Ogre::SceneManager* sm = impl_->scene.sceneManager();
   car.bodyNode = sm->getRootSceneNode()->createChildSceneNode();
-  car.bodyNode->attachObject(sm->createEntity(car.mesh));
+  Ogre::Entity* body = sm->createEntity(car.mesh);
+  car.bodyNode->attachObject(body);
+  car.twoSided = twoSidedGroups(*body);
+  car.dented = !sameVertices(positions, model.mesh.positions);  // a late join's body may come dented
   attachPaneOverlay(car.overlay, *sm, *car.bodyNode);
   const bool ownWheels = model.wheels.size() == car.wheelNodes.size();
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {
@@ -756,6 +803,7 @@ size_t Renderer::uploadBodyRanges(int index, std::span<const glm::vec3> position
       throw std::out_of_range("vertex range " + std::to_string(range.first) + "+" + std::to_string(range.count) +
                               " beyond the body's " + std::to_string(car.vertexCount) + " vertices");
     if (range.count == 0) continue;
+    car.dented = true;
     const size_t offset = range.first * kVec3Bytes, length = range.count * kVec3Bytes;
     // discard=false: a partial write with discard would orphan (and lose) the rest of the buffer.
     car.positions->writeData(offset, length, &positions[range.first], false);
@@ -769,6 +817,7 @@ size_t Renderer::uploadBodyRanges(int index, std::span<const glm::vec3> position
 size_t Renderer::uploadWholeBody(int index, std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
   CarVisual& car = impl_->car(index);
   car.checkArrays(positions, normals);
+  car.dented = true;
   car.positions->writeData(0, car.positions->getSizeInBytes(), positions.data(), true);
   car.normals->writeData(0, car.normals->getSizeInBytes(), normals.data(), true);
   car.wear->redraw(0, uint32_t(car.vertexCount), positions, normals);
@@ -814,12 +863,18 @@ void Renderer::renderFrame() {
     while (level + 1 < int(car.levelError.size()) && car.levelError[size_t(level) + 1] / distance * pixelsPerRadian <= kLodMaxPixelError)
       ++level;
     if (level != car.level) car.drawAtLevel(level);
+    // The first frame draws every pass, so that all their shaders are built while the race loads. A
+    // coarser level's back faces come through its front in specks, and its folds are a few pixels.
+    const bool eyeInside = bounds.isFinite() && bounds.contains(eye);
+    car.drawBackFaces(!impl_->drewFrame || eyeInside || (car.dented && level == 0));
   }
   impl_->scene.renderFrame();
+  impl_->drewFrame = true;
 }
 
 int Renderer::drawnLevel(int car) { return impl_->car(car).level; }
 int Renderer::levelCount(int car) { return int(impl_->car(car).levelRuns.size()); }
+bool Renderer::drewBackFaces(int car) { return impl_->car(car).backFaces; }
 void Renderer::saveScreenshot(const std::string& path) { impl_->scene.saveScreenshot(path); }
 
 }  // namespace crumple::render

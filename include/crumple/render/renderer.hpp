@@ -200,6 +200,10 @@ class Renderer {
   // The level of detail the car was drawn at in the last frame (0: full detail), and how many it has.
   int drawnLevel(int car);
   int levelCount(int car);
+  // Whether the car's two-sided bodywork was drawn with its back faces in the last frame: after the
+  // first frame, only with the eye inside the car's bounds or once its body has dented and only at
+  // full detail.
+  bool drewBackFaces(int car);
   // Renders the scene as it stands and writes that frame as PNG, read from the back buffer before any
   // swap (after a swap its contents are undefined). Throws std::runtime_error naming the path on failure.
   void saveScreenshot(const std::string& path);
