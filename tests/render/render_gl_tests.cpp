@@ -448,6 +448,32 @@ TEST_F(RenderGl, DentChangesOnlyThePixelsAroundIt) {
   EXPECT_EQ(changedPixels(before, after, {0, 0, kWidth, kHeight / 6}, 1), 0) << "the sky";
 }
 
+// The back faces of two-sided bodywork cost a second vertex pass over the body: a body at rest seen
+// from outside is drawn without them, and with them once it dents. The first frame drew them (their
+// shaders are built then). Picture-wise the pass changes nothing on a body at rest. (A screenshot
+// draws the scene as the last renderFrame left it.)
+TEST_F(RenderGl, BackFacesAreDrawnOnceTheBodyDents) {
+  EXPECT_TRUE(scene->renderer().drewBackFaces(scene->carIndex())) << "the first frame";
+  const Picture first = scene->shoot("back_faces_first_frame.png");
+  scene->renderer().renderFrame();
+  const Picture atRest = scene->shoot("back_faces_at_rest.png");
+  EXPECT_FALSE(scene->renderer().drewBackFaces(scene->carIndex())) << "a body at rest from outside";
+  EXPECT_EQ(changedPixels(first, atRest, {0, 0, kWidth, kHeight}, 1), 0) << "the same picture without the pass";
+  scene->car.dent({0.9f, 0.05f, 1.35f}, {1.0f, 0.0f, 0.0f}, 20000.0f);
+  scene->uploadDirtyRanges();
+  scene->renderer().renderFrame();
+  EXPECT_EQ(scene->renderer().drawnLevel(scene->carIndex()), 0);
+  EXPECT_TRUE(scene->renderer().drewBackFaces(scene->carIndex())) << "a dented body at full detail";
+}
+
+// Seen from inside, a body at rest shows nothing but back faces: they are drawn.
+TEST(RenderBackFaces, EyeInsideTheBodyDrawsThem) {
+  ASSERT_TRUE(haveDisplay());
+  RenderScene scene(testRendererSettings(), {kBodyPosition + glm::vec3(0.0f, 0.35f, -0.3f), kBodyPosition + glm::vec3(0.0f, 0.0f, 2.0f), 1.2f});
+  scene.renderer().renderFrame();
+  EXPECT_TRUE(scene.renderer().drewBackFaces(scene.carIndex()));
+}
+
 // Extent in x of the bright (text) pixels in a region, -1 when there are none.
 struct Extent {
   int first = -1, last = -1;
@@ -708,6 +734,7 @@ TEST(RenderInsideOut, ShellSeenFromInsideIsGreyNotBlack) {
   ASSERT_TRUE(haveDisplay());
   const CameraView fromCabin{kBodyPosition + glm::vec3(0.0f, 0.35f, -0.3f), kBodyPosition + glm::vec3(0.0f, 0.0f, 2.0f), 1.2f};
   RenderScene scene(testRendererSettings(), fromCabin);
+  scene.renderer().renderFrame();  // the passes this eye takes, not the first frame's (all of them)
   const Picture picture = scene.shoot("inside_out.png");
   int dark = 0;
   forEachPixel(picture, {0, 0, kWidth, kHeight}, [&](int, int, const Rgb& c) { dark += c.r < 30 && c.g < 30 && c.b < 30; });
