@@ -675,7 +675,8 @@ struct Renderer::Impl {
     auto surface = std::find_if(wearSurfaces.begin(), wearSurfaces.end(), [&](const auto& s) { return s.first == &model; });
     if (surface == wearSurfaces.end()) surface = wearSurfaces.insert(surface, {&model, wearSurfaceOf(model, normals, layout)});
     car.wear.emplace(surface->second, layout.groupDiffuse);
-    car.wear->redraw(0, uint32_t(car.vertexCount), positions, normals);  // the body may come dented (a late join)
+    car.dented = !sameVertices(positions, model.mesh.positions);  // the body may come dented (a late join)
+    car.wear->redraw(0, uint32_t(car.vertexCount), positions, normals);
     car.colours->writeData(0, car.colours->getSizeInBytes(), car.wear->colours().data(), true);
   }
 
@@ -746,7 +747,6 @@ int Renderer::addCar(const model::CarModel& model, std::span<const glm::vec3> po
   Ogre::Entity* body = sm->createEntity(car.mesh);
   car.bodyNode->attachObject(body);
   car.twoSided = twoSidedGroups(*body);
-  car.dented = !sameVertices(positions, model.mesh.positions);  // a late join's body may come dented
   attachPaneOverlay(car.overlay, *sm, *car.bodyNode);
   const bool ownWheels = model.wheels.size() == car.wheelNodes.size();
   for (size_t w = 0; w < car.wheelNodes.size(); ++w) {
