@@ -333,6 +333,10 @@ struct Silhouette {
   Box lower, cabin;
 };
 
+// floor(x) limited to [low, high] before it becomes an int: a body of absurd size gives bin counts
+// and indices past what an int holds, and converting those is undefined.
+int clampedFloor(double x, int low, int high) { return int(std::clamp(std::floor(x), double(low), double(high))); }
+
 // The body cut in horizontal slices: slices (nearly) as long as the whole body are the lower body,
 // the shorter ones above them the greenhouse. Each box takes the extents of its slices.
 Silhouette silhouette(const warp::SurfaceMesh& mesh, double floorY) {
@@ -340,14 +344,14 @@ Silhouette silhouette(const warp::SurfaceMesh& mesh, double floorY) {
   for (const glm::vec3& p : mesh.positions) all.add(glm::dvec3(p));
   const double bottom = std::max(all.lo.y, floorY);
   const double height = std::max(all.hi.y - bottom, kBinHeight);
-  const int bins = std::clamp(int(std::ceil(height / kBinHeight)), 4, 600);
+  const int bins = clampedFloor(std::ceil(height / kBinHeight), 4, 600);
   const double binHeight = height / bins;
   std::vector<Bounds3> slice(static_cast<size_t>(bins));
   for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
     Bounds3 triangle;
     for (int k = 0; k < 3; ++k) triangle.add(glm::dvec3(mesh.positions[mesh.indices[t + size_t(k)]]));
-    const int first = std::clamp(int(std::floor((triangle.lo.y - bottom) / binHeight)), 0, bins - 1);
-    const int last = std::clamp(int(std::floor((triangle.hi.y - bottom) / binHeight)), 0, bins - 1);
+    const int first = clampedFloor((triangle.lo.y - bottom) / binHeight, 0, bins - 1);
+    const int last = clampedFloor((triangle.hi.y - bottom) / binHeight, 0, bins - 1);
     if (triangle.hi.y < bottom) continue;
     for (int b = first; b <= last; ++b) slice[size_t(b)].add(triangle);
   }
